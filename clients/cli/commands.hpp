@@ -1,0 +1,13 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace pitwall::cli {
+
+// Each returns the process exit code (command_line.hpp) and prints its result on stdout.
+int runTrackCommand(const std::vector<std::string>& args);
+int runVehicleCommand(const std::vector<std::string>& args);
+int runLtoCommand(const std::vector<std::string>& args);
+
+}  // namespace pitwall::cli

@@ -1,0 +1,102 @@
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+
+#include <nlohmann/json.hpp>
+
+#include "clients/cli/command_line.hpp"
+#include "clients/cli/commands.hpp"
+#include "clients/cli/input_error.hpp"
+#include "solver/lto/lto_solver.hpp"
+#include "solver/lto/race_line_export.hpp"
+#include "solver/track/track.hpp"
+#include "solver/track/track_source.hpp"
+#include "solver/vehicle/default_vehicle.hpp"
+#include "solver/vehicle/vehicle_json.hpp"
+
+namespace pitwall::cli {
+
+int runLtoCommand(const std::vector<std::string>& args) {
+  const CommandLine cl(args, {"track", "vehicle", "nodes", "vmax", "out", "format", "max-iter"},
+                       {"progress"});
+  if (!cl.positional().empty())
+    throw UsageError("unexpected argument '" + cl.positional()[0] + "'");
+  const std::string track_path = cl.required("track");
+  const std::string out_path = cl.required("out");
+  RaceLineFormat format = RaceLineFormat::Tum;
+  try {
+    format = parseRaceLineFormat(cl.option("format").value_or("tum"));
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
+  LtoOptions options;
+  if (auto n = cl.integer("nodes")) {
+    if (*n < 10 || *n > 100000) throw UsageError("--nodes must be between 10 and 100000");
+    options.nodes = *n;
+  }
+  if (auto it = cl.integer("max-iter")) {
+    if (*it < 1) throw UsageError("--max-iter must be at least 1");
+    options.max_iterations = *it;
+  }
+  if (auto v = cl.number("vmax")) {
+    if (*v <= 0.0) throw UsageError("--vmax must be positive (m/s)");
+    options.vx_max = *v;
+  }
+  const bool show_progress = cl.flag("progress");
+
+  return withInputErrors([&] {
+    const VehicleParams vehicle =
+        cl.option("vehicle") ? loadVehicleFile(*cl.option("vehicle")) : defaultVehicle();
+    if (options.vx_max && *options.vx_max <= vehicle.vx_min) {
+      throw UsageError("--vmax must exceed the vehicle's minimum speed");
+    }
+    const TrackSource source = loadTrackFile(track_path);
+    const Track track = Track::fromSource(source);
+    checkTrackFitsCar(track, vehicle.car_width);
+
+    LtoProgressCallback progress;
+    if (show_progress) {
+      progress = [](const LtoProgress& p) {
+        std::fprintf(stderr, "iter %4d  objective %.6f  inf_pr %.2e  inf_du %.2e\n", p.iteration,
+                     p.objective, p.primal_infeasibility, p.dual_infeasibility);
+        return true;
+      };
+    }
+    const LtoResult result = solveLto(track, vehicle, options, progress);
+    nlohmann::json summary = ltoSummaryJson(result);
+    summary["track"] = track_path;
+    summary["vehicle"] = vehicle.name;
+    if (!result.solved()) {
+      std::cerr << "pitwall: LTO not solved: " << result.message << "\n";
+      std::cout << summary.dump() << std::endl;
+      return static_cast<int>(kExitNotSolved);
+    }
+    // Write to a temporary name first so a failed write never leaves a truncated race line.
+    const std::string tmp = out_path + ".tmp";
+    {
+      std::ofstream out(tmp, std::ios::trunc);
+      if (out) writeRaceLine(out, result, format);
+      out.flush();
+      if (!out) {
+        std::remove(tmp.c_str());
+        std::cerr << "pitwall: cannot write " << out_path << "\n";
+        summary["status"] = "io_error";
+        std::cout << summary.dump() << std::endl;
+        return static_cast<int>(kExitIoError);
+      }
+    }
+    if (std::rename(tmp.c_str(), out_path.c_str()) != 0) {
+      std::remove(tmp.c_str());
+      std::cerr << "pitwall: cannot write " << out_path << "\n";
+      summary["status"] = "io_error";
+      std::cout << summary.dump() << std::endl;
+      return static_cast<int>(kExitIoError);
+    }
+    summary["out"] = out_path;
+    summary["format"] = toString(format);
+    std::cout << summary.dump() << std::endl;
+    return static_cast<int>(kExitOk);
+  });
+}
+
+}  // namespace pitwall::cli

@@ -1,0 +1,47 @@
+// pitwall: the command-line front end of the solver core.
+#include <exception>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "clients/cli/command_line.hpp"
+#include "clients/cli/commands.hpp"
+
+namespace {
+
+constexpr const char* kUsage = R"(usage:
+  pitwall track info TRACK
+  pitwall vehicle default
+  pitwall vehicle check FILE
+  pitwall lto --track TRACK [--vehicle FILE] [--nodes N] [--vmax MPS] --out FILE
+              [--format tum|csv|json] [--max-iter K] [--progress]
+
+TRACK: TUM/EPFL centre-line CSV, fssim cone YAML, FSDS/EUFS/EPFL cone CSV, MPCC or Pitwall JSON.
+The last stdout line of every command is one JSON object.
+exit codes: 0 ok, 1 not solved, 2 usage, 3 bad track or vehicle input, 4 output not written
+)";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace pitwall::cli;
+  std::vector<std::string> args(argv + 1, argv + argc);
+  if (args.empty() || args[0] == "-h" || args[0] == "--help" || args[0] == "help") {
+    std::cout << kUsage;
+    return args.empty() ? kExitUsage : kExitOk;
+  }
+  const std::string command = args[0];
+  const std::vector<std::string> rest(args.begin() + 1, args.end());
+  try {
+    if (command == "track") return runTrackCommand(rest);
+    if (command == "vehicle") return runVehicleCommand(rest);
+    if (command == "lto") return runLtoCommand(rest);
+    throw UsageError("unknown command '" + command + "'");
+  } catch (const UsageError& e) {
+    std::cerr << "pitwall: " << e.what() << "\n\n" << kUsage;
+    return kExitUsage;
+  } catch (const std::exception& e) {
+    std::cerr << "pitwall: internal error: " << e.what() << "\n";
+    return kExitNotSolved;
+  }
+}

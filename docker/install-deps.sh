@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# Installs every Debian 12 package Pitwall needs to build, test and run.
+# Used by the README, by .ci/run and by docker/Dockerfile, so all three agree.
+set -euo pipefail
+packages=(
+  build-essential cmake pkg-config git
+  coinor-libipopt-dev libeigen3-dev nlohmann-json3-dev libyaml-cpp-dev
+  libsqlite3-dev libcpp-httplib-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+)
+if [ "${1:-}" = "--print" ]; then printf '%s\n' "${packages[@]}"; exit 0; fi
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then exit 0; fi
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO=sudo; fi
+$SUDO apt-get update -qq
+DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"

@@ -1,0 +1,32 @@
+#pragma once
+
+#include <functional>
+#include <optional>
+
+namespace pitwall {
+
+struct LtoOptions {
+  // The paper's N: the loop has N + 1 nodes k = 0..N, (N + 1) Delta s = track length.
+  int nodes = 1000;
+  // Upper bound on v_x [m/s], tighter than the vehicle's own (the paper used 17 m/s for safety).
+  std::optional<double> vx_max;
+  int max_iterations = 1000;
+  double tolerance = 1e-6;  // Ipopt tol (scaled NLP error)
+  // Ipopt 3.11 has max_cpu_time only (no wall-time limit). The service also kills the worker.
+  double max_cpu_time_s = 600.0;
+  int print_level = 0;  // Ipopt's own console output, 0 = silent
+};
+
+// One Ipopt iteration, as reported by its intermediate callback.
+struct LtoProgress {
+  int iteration = 0;
+  double objective = 0.0;
+  double primal_infeasibility = 0.0;
+  double dual_infeasibility = 0.0;
+  double barrier_parameter = 0.0;
+};
+
+// Called once per iteration; return false to cancel the solve.
+using LtoProgressCallback = std::function<bool(const LtoProgress&)>;
+
+}  // namespace pitwall

@@ -1,0 +1,1 @@
+# solver/model is header-only: the model template, its constraints and the AD scalars.

@@ -1,0 +1,8 @@
+# sources of solver/vehicle
+target_sources(pitwall_solver PRIVATE
+  default_vehicle.cpp
+  nearest_key.cpp
+  vehicle_error.cpp
+  vehicle_json.cpp
+  vehicle_schema.cpp
+  vehicle_validation.cpp)

@@ -1,0 +1,78 @@
+#pragma once
+
+#include <string>
+
+namespace pitwall {
+
+// Simplified Pacejka coefficients of one axle: F_y = F_N * D * sin(C * atan(B * alpha)).
+// D is a friction coefficient (dimensionless), so the force scales with the axle's normal load.
+struct TireParams {
+  double B = 0.0;  // stiffness factor [1/rad]
+  double C = 0.0;  // shape factor [-]; negative with the paper's slip-angle sign (see DESIGN.md)
+  double D = 0.0;  // peak friction coefficient [-]
+};
+
+// Weights of the LTO cost regularisers (paper eq. for j_LTO). Dimensionless multipliers on
+// squared SI quantities: R = diag(steering_rate, throttle_rate), q_beta on (beta_dyn - beta_kin)^2.
+struct LtoWeights {
+  double steering_rate = 0.0;  // on (d delta/dt)^2, (rad/s)^-2 s
+  double throttle_rate = 0.0;  // on (dT/dt)^2, s^3
+  double slip_angle = 0.0;     // q_beta on (beta_dyn - beta_kin)^2, s/rad^2
+};
+
+// Weights of the MPC-Curv cost (paper §III-B).
+struct MpcWeights {
+  double lateral_deviation = 0.0;  // q_n on n^2 [1/m^2]
+  double heading_deviation = 0.0;  // q_mu on mu^2 [1/rad^2]
+  double steering_rate = 0.0;
+  double throttle_rate = 0.0;
+  double slip_angle = 0.0;
+};
+
+// Every parameter of the paper's curvilinear dynamic bicycle model and its constraints, in SI
+// units. The JSON keys (solver/vehicle/vehicle_json.cpp) carry the unit in their names.
+struct VehicleParams {
+  std::string name;
+
+  // inertia and geometry
+  double mass = 0.0;         // m [kg]
+  double yaw_inertia = 0.0;  // I_z [kg m^2]
+  double lf = 0.0;           // CoG to front axle [m]
+  double lr = 0.0;           // CoG to rear axle [m]
+  double car_length = 0.0;   // L_c, for the track constraints [m]
+  double car_width = 0.0;    // W_c, for the track constraints [m]
+  double gravity = 9.81;     // g [m/s^2]
+
+  TireParams tire_front;
+  TireParams tire_rear;
+
+  // drivetrain: F_x = C_m T - C_r0 - C_r2 v_x^2
+  double motor_force = 0.0;            // C_m [N per unit of T]
+  double rolling_resistance = 0.0;     // C_r0 [N]
+  double drag_coefficient = 0.0;       // C_r2 [N s^2/m^2] = [kg/m]
+  double torque_vectoring_gain = 0.0;  // p_tv [N m s/rad]
+
+  // friction ellipse per axle: (rho_long F_M/2)^2 + F_y^2 <= (lambda D F_N)^2
+  double ellipse_long_weight = 1.0;  // rho_long [-]
+  double ellipse_scale = 1.0;        // lambda [-]
+
+  // box constraints a = [delta, T, d delta, dT]
+  double steering_max = 0.0;       // |delta| <= [rad]
+  double steering_rate_max = 0.0;  // |d delta/dt| <= [rad/s]
+  double throttle_min = -1.0;      // T >= [-]
+  double throttle_max = 1.0;       // T <= [-]
+  double throttle_rate_max = 0.0;  // |dT/dt| <= [1/s]
+
+  // speed bounds: the space-domain model divides by s-dot, so v_x stays positive
+  double vx_min = 0.0;  // [m/s]
+  double vx_max = 0.0;  // [m/s]
+
+  LtoWeights lto_weights;
+  MpcWeights mpc_weights;
+
+  double wheelbase() const { return lf + lr; }
+  double normalLoadFront() const { return lr / (lf + lr) * mass * gravity; }
+  double normalLoadRear() const { return lf / (lf + lr) * mass * gravity; }
+};
+
+}  // namespace pitwall

@@ -1,0 +1,68 @@
+// LTO benchmark: solve time, iterations and lap time per track, repeated; prints one JSON line
+// per track with the median and worst solve time, and where the time went.
+//   build/bin/bench_lto [--repeat K] [--nodes N] [TRACK ...]   (default: FSG, N = 1000, K = 5)
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "solver/lto/lto_solver.hpp"
+#include "solver/track/track.hpp"
+#include "solver/vehicle/default_vehicle.hpp"
+
+int main(int argc, char** argv) {
+  using namespace pitwall;
+  int repeat = 5;
+  int nodes = 1000;
+  std::vector<std::string> tracks;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--repeat" && i + 1 < argc) {
+      repeat = std::atoi(argv[++i]);
+    } else if (a == "--nodes" && i + 1 < argc) {
+      nodes = std::atoi(argv[++i]);
+    } else {
+      tracks.push_back(a);
+    }
+  }
+  if (tracks.empty())
+    tracks.push_back(std::string(PITWALL_DATA_DIR) + "/tracks/amz_fssim/FSG.yaml");
+  const VehicleParams vehicle = defaultVehicle();
+  int failures = 0;
+  for (const std::string& path : tracks) {
+    nlohmann::json row = {{"track", path}, {"nodes", nodes}, {"repeat", repeat}};
+    try {
+      const Track track = Track::fromSource(loadTrackFile(path));
+      LtoOptions opt;
+      opt.nodes = nodes;
+      std::vector<double> times;
+      LtoResult last;
+      for (int r = 0; r < repeat; ++r) {
+        last = solveLto(track, vehicle, opt);
+        times.push_back(last.solve_time_s);
+      }
+      std::sort(times.begin(), times.end());
+      row["status"] = toString(last.status);
+      row["lap_time_s"] = last.lap_time_s;
+      row["iterations"] = last.iterations;
+      row["solve_time_median_s"] = times[times.size() / 2];
+      row["solve_time_max_s"] = times.back();
+      row["solve_time_min_s"] = times.front();
+      row["track_length_m"] = last.track_length_m;
+      if (!last.solved()) {
+        ++failures;
+        row["message"] = last.message;
+      }
+    } catch (const std::exception& e) {
+      ++failures;
+      row["status"] = "error";
+      row["message"] = e.what();
+    }
+    std::cout << row.dump() << std::endl;
+  }
+  return failures == 0 ? 0 : 1;
+}

@@ -1,0 +1,13 @@
+# The CLI contract, end to end on the built binary.
+set(FSG ${PITWALL_DATA_DIR}/tracks/amz_fssim/FSG.yaml)
+add_test(NAME cli.track_info COMMAND pitwall track info ${FSG})
+set_tests_properties(cli.track_info PROPERTIES PASS_REGULAR_EXPRESSION "\"length_m\":")
+add_test(NAME cli.vehicle_default COMMAND pitwall vehicle default)
+set_tests_properties(cli.vehicle_default PROPERTIES PASS_REGULAR_EXPRESSION "\"mass_kg\": 190")
+add_test(NAME cli.lto_fsg COMMAND pitwall lto --track ${FSG} --nodes 300 --out ${CMAKE_CURRENT_BINARY_DIR}/fsg.csv)
+set_tests_properties(cli.lto_fsg PROPERTIES PASS_REGULAR_EXPRESSION "\"status\":\"solved\"")
+add_test(NAME cli.lto_bad_track COMMAND pitwall lto --track ${PITWALL_DATA_DIR}/tracks/amz_fssim/skidpad.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/bad.csv)
+set_tests_properties(cli.lto_bad_track PROPERTIES WILL_FAIL TRUE)
+add_test(NAME cli.lto_bad_track_message COMMAND sh -c "$<TARGET_FILE:pitwall> lto --track ${PITWALL_DATA_DIR}/tracks/amz_fssim/skidpad.yaml --out /tmp/never.csv; test $? -eq 3")
+add_test(NAME cli.lto_not_solved_exit_1 COMMAND sh -c "$<TARGET_FILE:pitwall> lto --track ${FSG} --nodes 100 --max-iter 2 --out ${CMAKE_CURRENT_BINARY_DIR}/limit.csv; test $? -eq 1 && test ! -e ${CMAKE_CURRENT_BINARY_DIR}/limit.csv")
+add_test(NAME cli.usage_exit_2 COMMAND sh -c "$<TARGET_FILE:pitwall> lto --track ${FSG} --nodes x --out /tmp/x.csv; test $? -eq 2")

@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# The project's test command (README, .ci/run): installs the Debian packages, builds Release
+# (warnings as errors) and runs every test, then builds with ASan+UBSan and runs the unit tests
+# again under the sanitizers.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+jobs=$(nproc)
+
+docker/install-deps.sh
+
+echo "== Release build"
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build build -j"$jobs"
+echo "== Release tests"
+ctest --test-dir build --output-on-failure -j"$jobs"
+
+if [ "${PITWALL_SKIP_SANITIZERS:-0}" != "1" ]; then
+  echo "== ASan+UBSan build"
+  cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPITWALL_SANITIZE=ON \
+        -DPITWALL_BUILD_BENCHMARKS=OFF >/dev/null
+  cmake --build build-asan -j"$jobs"
+  echo "== ASan+UBSan tests"
+  # MUMPS/gfortran allocate at start-up in ways LeakSanitizer reports but we do not own.
+  ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+    ctest --test-dir build-asan --output-on-failure -j"$jobs"
+fi

@@ -1,0 +1,1 @@
+target_sources(pitwall_unit_tests PRIVATE model_derivatives_test.cpp)

@@ -1,0 +1,5 @@
+# tests of solver/vehicle
+target_sources(pitwall_unit_tests PRIVATE
+  vehicle_default_test.cpp
+  vehicle_json_test.cpp
+  vehicle_validation_test.cpp)
