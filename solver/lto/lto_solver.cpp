@@ -204,6 +204,90 @@ double ltoSpeedLimit(const VehicleParams& vehicle, const LtoOptions& options) {
   return options.vx_max ? std::min(*options.vx_max, vehicle.vx_max) : vehicle.vx_max;
 }
 
+namespace {
+
+struct IpoptRun {
+  Ipopt::ApplicationReturnStatus status = Ipopt::Internal_Error;
+  int iterations = 0;
+  std::vector<double> solution;
+};
+
+// One Ipopt solve of the LTO on `grid` from `guess`. Progress iterations are reported with
+// `iteration_offset` added, so a multi-grid solve reports one increasing sequence.
+IpoptRun runIpopt(const VehicleParams& vehicle, const LtoGrid& grid, double vx_max,
+                  std::vector<double> guess, const LtoOptions& options,
+                  const LtoProgressCallback& progress, int iteration_offset, int max_iterations) {
+  LtoProgressCallback shifted;
+  if (progress) {
+    shifted = [&progress, iteration_offset](const LtoProgress& p) {
+      LtoProgress q = p;
+      q.iteration += iteration_offset;
+      return progress(q);
+    };
+  }
+  // Ipopt owns its TNLP through an intrusive SmartPtr, which must be handed a new'd object.
+  Ipopt::SmartPtr<LtoNlp> nlp = new LtoNlp(vehicle, grid, vx_max, std::move(guess), shifted);
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
+  auto opts = app->Options();
+  opts->SetIntegerValue("print_level", options.print_level);
+  opts->SetStringValue("sb", "yes");
+  opts->SetStringValue("linear_solver", "mumps");
+  opts->SetStringValue("mu_strategy", "adaptive");
+  // QAMD ordering and a tight MUMPS workspace: Ipopt's default (1000% extra) made every
+  // factorisation allocate and clear far more memory than the banded KKT system needs; Ipopt
+  // grows it again by itself if MUMPS runs short (docs/lto.md).
+  opts->SetIntegerValue("mumps_pivot_order", 6);
+  opts->SetIntegerValue("mumps_mem_percent", 10);
+  opts->SetNumericValue("tol", options.tolerance);
+  opts->SetNumericValue("constr_viol_tol", 1e-6);
+  opts->SetNumericValue("acceptable_tol", 1e-4);
+  opts->SetNumericValue("acceptable_constr_viol_tol", 1e-5);
+  opts->SetIntegerValue("max_iter", max_iterations);
+  opts->SetNumericValue("max_cpu_time", options.max_cpu_time_s);
+  // Ipopt reads ./ipopt.opt by default; a service must not change behaviour with its working
+  // directory, so only an explicitly named file is read (for experiments).
+  const char* options_file = std::getenv("PITWALL_IPOPT_OPTIONS_FILE");
+  IpoptRun run;
+  run.status = app->Initialize(options_file ? options_file : "");
+  if (run.status == Ipopt::Solve_Succeeded) {
+    run.status = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(nlp)));
+  }
+  if (Ipopt::IsValid(app->Statistics())) run.iterations = app->Statistics()->IterationCount();
+  if (run.iterations == 0) run.iterations = nlp->lastIteration();
+  if (nlp->finalized()) run.solution = nlp->solution();
+  return run;
+}
+
+// Periodic linear interpolation of stage variables from a coarse grid onto a fine one.
+std::vector<double> interpolateStages(const LtoGrid& coarse, const std::vector<double>& zc,
+                                      const LtoGrid& fine) {
+  const int nc = coarse.stageCount();
+  std::vector<double> z(static_cast<size_t>(fine.stageCount()) * kStageVars);
+  for (int k = 0; k < fine.stageCount(); ++k) {
+    const double pos = fine.s[k] / coarse.ds;
+    const int j = std::min(static_cast<int>(pos), nc - 1);
+    const double t = pos - j;
+    const int next = (j + 1) % nc;
+    for (int i = 0; i < kStageVars; ++i) {
+      z[k * kStageVars + i] = (1.0 - t) * zc[j * kStageVars + i] + t * zc[next * kStageVars + i];
+    }
+  }
+  return z;
+}
+
+bool stopped(Ipopt::ApplicationReturnStatus s) {
+  return s == Ipopt::User_Requested_Stop || s == Ipopt::Maximum_CpuTime_Exceeded;
+}
+
+bool converged(Ipopt::ApplicationReturnStatus s) {
+  return s == Ipopt::Solve_Succeeded || s == Ipopt::Solved_To_Acceptable_Level;
+}
+
+constexpr int kCoarseNodes = 250;
+constexpr int kDirectIterationBudget = 100;
+
+}  // namespace
+
 LtoResult solveLto(const Track& track, const VehicleParams& vehicle, const LtoOptions& options,
                    const LtoProgressCallback& progress) {
   if (options.vx_max && !(*options.vx_max > vehicle.vx_min)) {
@@ -219,46 +303,48 @@ LtoResult solveLto(const Track& track, const VehicleParams& vehicle, const LtoOp
   result.track_length_m = grid.length;
   result.ds_m = grid.ds;
 
-  // Ipopt owns its TNLP through an intrusive SmartPtr, which must be handed a new'd object.
-  Ipopt::SmartPtr<LtoNlp> nlp =
-      new LtoNlp(vehicle, grid, vx_max, ltoInitialGuess(vehicle, grid, vx_max), progress);
-  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
-  auto opts = app->Options();
-  opts->SetIntegerValue("print_level", options.print_level);
-  opts->SetStringValue("sb", "yes");
-  opts->SetStringValue("linear_solver", "mumps");
-  opts->SetStringValue("mu_strategy", "adaptive");
-  // QAMD ordering and a tight MUMPS workspace: Ipopt's default (1000% extra) made every
-  // factorisation allocate and clear far more memory than the banded KKT system needs; Ipopt
-  // grows it again by itself if MUMPS runs short (tests/bench/README.md has the figures).
-  opts->SetIntegerValue("mumps_pivot_order", 6);
-  opts->SetIntegerValue("mumps_mem_percent", 10);
-  opts->SetNumericValue("tol", options.tolerance);
-  opts->SetNumericValue("constr_viol_tol", 1e-6);
-  opts->SetNumericValue("acceptable_tol", 1e-4);
-  opts->SetNumericValue("acceptable_constr_viol_tol", 1e-5);
-  opts->SetIntegerValue("max_iter", options.max_iterations);
-  opts->SetNumericValue("max_cpu_time", options.max_cpu_time_s);
-
   std::lock_guard<std::mutex> lock(ipoptMutex());
   const auto start = std::chrono::steady_clock::now();
-  // Ipopt reads ./ipopt.opt by default; a service must not change behaviour with its working
-  // directory, so only an explicitly named file is read (for experiments).
-  const char* options_file = std::getenv("PITWALL_IPOPT_OPTIONS_FILE");
-  Ipopt::ApplicationReturnStatus status = app->Initialize(options_file ? options_file : "");
-  if (status == Ipopt::Solve_Succeeded) {
-    status = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(nlp)));
+  IpoptRun run;
+  int iterations = 0;  // Ipopt iterations over all attempts
+  int offset = 0;      // next progress iteration number (each attempt also reports its iterate 0)
+  auto attempt = [&](const LtoGrid& g, std::vector<double> guess, int max_iter) {
+    IpoptRun r =
+        runIpopt(vehicle, g, vx_max, std::move(guess), options, progress, offset, max_iter);
+    iterations += r.iterations;
+    offset += r.iterations + 1;
+    return r;
+  };
+  // Direct solve from the quasi-steady-state guess: enough for most tracks. When it does not
+  // converge within a short budget (Ipopt sometimes strays on fine grids: an early long step
+  // into high infeasibility), solve a coarse grid first and start the fine grid from it.
+  const bool can_refine = options.nodes > 2 * kCoarseNodes;
+  const int direct_budget = can_refine ? std::min(options.max_iterations, kDirectIterationBudget)
+                                       : options.max_iterations;
+  run = attempt(grid, ltoInitialGuess(vehicle, grid, vx_max), direct_budget);
+  const bool retry = can_refine && !converged(run.status) && !stopped(run.status) &&
+                     options.max_iterations > direct_budget;
+  if (retry) {
+    const LtoGrid coarse = makeLtoGrid(track, kCoarseNodes);
+    const IpoptRun first =
+        attempt(coarse, ltoInitialGuess(vehicle, coarse, vx_max), options.max_iterations);
+    if (converged(first.status)) {
+      run = attempt(grid, interpolateStages(coarse, first.solution, grid), options.max_iterations);
+    } else if (stopped(first.status)) {
+      run = first;
+    } else {
+      run = attempt(grid, ltoInitialGuess(vehicle, grid, vx_max), options.max_iterations);
+    }
   }
   result.solve_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  result.ipopt_status = ipoptReturnName(status);
-  result.status = statusFor(status);
+  result.iterations = iterations;
+  result.ipopt_status = ipoptReturnName(run.status);
+  result.status = statusFor(run.status);
   result.message = messageFor(result.status, result.ipopt_status, options);
-  if (Ipopt::IsValid(app->Statistics())) result.iterations = app->Statistics()->IterationCount();
-  if (result.iterations == 0) result.iterations = nlp->lastIteration();
 
-  if (nlp->finalized() && !nlp->solution().empty()) {
-    describeSolution(track, vehicle, grid, nlp->solution(), result);
+  if (run.solution.size() == grid.s.size() * kStageVars) {
+    describeSolution(track, vehicle, grid, run.solution, result);
   }
   if (result.status == LtoStatus::Solved) {
     // Ipopt's acceptable level is a looser test; never hand out a line that breaks the model.
