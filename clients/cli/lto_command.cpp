@@ -73,19 +73,14 @@ int runLtoCommand(const std::vector<std::string>& args) {
     }
     // Write to a temporary name first so a failed write never leaves a truncated race line.
     const std::string tmp = out_path + ".tmp";
+    bool written = false;
     {
       std::ofstream out(tmp, std::ios::trunc);
       if (out) writeRaceLine(out, result, format);
       out.flush();
-      if (!out) {
-        std::remove(tmp.c_str());
-        std::cerr << "pitwall: cannot write " << out_path << "\n";
-        summary["status"] = "io_error";
-        std::cout << summary.dump() << std::endl;
-        return static_cast<int>(kExitIoError);
-      }
+      written = static_cast<bool>(out);
     }
-    if (std::rename(tmp.c_str(), out_path.c_str()) != 0) {
+    if (!written || std::rename(tmp.c_str(), out_path.c_str()) != 0) {
       std::remove(tmp.c_str());
       std::cerr << "pitwall: cannot write " << out_path << "\n";
       summary["status"] = "io_error";
