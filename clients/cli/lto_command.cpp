@@ -1,6 +1,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <optional>
 
 #include <nlohmann/json.hpp>
 
@@ -30,9 +31,9 @@ int runLtoCommand(const std::vector<std::string>& args) {
     throw UsageError(e.what());
   }
   LtoOptions options;
-  if (auto n = cl.integer("nodes")) {
-    if (*n < 10 || *n > 100000) throw UsageError("--nodes must be between 10 and 100000");
-    options.nodes = *n;
+  const std::optional<int> nodes = cl.integer("nodes");
+  if (nodes && (*nodes < 10 || *nodes > 100000)) {
+    throw UsageError("--nodes must be between 10 and 100000");
   }
   if (auto it = cl.integer("max-iter")) {
     if (*it < 1) throw UsageError("--max-iter must be at least 1");
@@ -53,6 +54,13 @@ int runLtoCommand(const std::vector<std::string>& args) {
     const TrackSource source = loadTrackFile(track_path);
     const Track track = Track::fromSource(source);
     checkTrackFitsCar(track, vehicle.car_width);
+    options.nodes = nodes ? *nodes : defaultLtoNodes(track.length());
+    const double ds = track.length() / (options.nodes + 1);
+    if (ds > 2.0 * kMaxDefaultNodeSpacing) {
+      std::cerr << "pitwall: warning: Delta s = " << ds << " m; forward Euler may be unstable at "
+                << "speed beyond ~2 m, and Ipopt may not converge (use --nodes "
+                << defaultLtoNodes(track.length()) << ")\n";
+    }
 
     LtoProgressCallback progress;
     if (show_progress) {

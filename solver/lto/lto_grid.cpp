@@ -1,11 +1,19 @@
 #include "solver/lto/lto_grid.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
+#include "solver/lto/lto_options.hpp"
 #include "solver/track/track.hpp"
 
 namespace pitwall {
+
+int defaultLtoNodes(double track_length_m) {
+  const int needed = static_cast<int>(std::ceil(track_length_m / kMaxDefaultNodeSpacing)) - 1;
+  return std::max(1000, needed);
+}
 
 LtoGrid makeLtoGrid(const Track& track, int nodes) {
   if (nodes < 10) {

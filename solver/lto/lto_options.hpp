@@ -5,6 +5,13 @@
 
 namespace pitwall {
 
+// Forward Euler in s is unstable for the lateral/yaw dynamics once a step lasts longer than
+// about 2/lambda (lambda ~ C_alpha/(m v_x), ~9/s for the FS car at 30 m/s): keep Delta s <= 1 m.
+constexpr double kMaxDefaultNodeSpacing = 1.0;
+
+// The paper's N = 1000, raised for long tracks so that Delta s <= kMaxDefaultNodeSpacing.
+int defaultLtoNodes(double track_length_m);
+
 struct LtoOptions {
   // The paper's N: the loop has N + 1 nodes k = 0..N, (N + 1) Delta s = track length.
   int nodes = 1000;
