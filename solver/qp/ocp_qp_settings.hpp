@@ -1,0 +1,28 @@
+#pragma once
+
+namespace pitwall {
+
+struct OcpQpSettings {
+  int max_iterations = 50;
+  double tol_stationarity = 1e-8;
+  double tol_equality = 1e-8;
+  double tol_inequality = 1e-8;
+  double tol_complementarity = 1e-8;
+  // Added to the Hessian diagonals inside the Riccati recursion only (the residuals stay exact),
+  // so a merely semidefinite cost still factorizes; the iteration corrects the tiny bias.
+  double regularization = 1e-12;
+  // Fraction of the step to the boundary of t, lam >= 0 (Mehrotra's tau).
+  double step_fraction = 0.995;
+  // A step shorter than this means the iteration is stuck: reported as NumericalFailure.
+  double min_step = 1e-12;
+  // Cold start: interior-point slacks are at least initial_slack, multipliers initial_mu / slack.
+  double initial_slack = 1.0;
+  double initial_mu = 1.0;
+  // Warm start from the solver's stored primal solution (the previous one, optionally advanced by
+  // shiftSolution()). Slacks and multipliers are re-initialized with the warm_* values.
+  bool warm_start = false;
+  double warm_slack = 1e-2;
+  double warm_mu = 1e-1;
+};
+
+}  // namespace pitwall

@@ -1,0 +1,8 @@
+target_sources(pitwall_unit_tests PRIVATE
+  ocp_qp_allocation_test.cpp
+  ocp_qp_constraints_test.cpp
+  ocp_qp_lqr_test.cpp
+  ocp_qp_soft_test.cpp
+  ocp_qp_timing_test.cpp
+  ocp_qp_warm_start_test.cpp
+)

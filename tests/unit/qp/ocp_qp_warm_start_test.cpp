@@ -1,0 +1,100 @@
+// Warm starting from the previous primal solution must save iterations on a nearby problem.
+#include <cstdio>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "solver/qp/ocp_qp_solver.hpp"
+#include "tests/unit/qp/ocp_qp_kkt_check.hpp"
+#include "tests/unit/qp/ocp_qp_test_problems.hpp"
+
+namespace pitwall {
+namespace {
+
+OcpQp<7, 2, 8> constrainedProblem(int horizon, unsigned seed) {
+  std::mt19937 rng(seed);
+  auto qp = ocp_qp_test::makeRandomLqQp<7, 2, 8>(horizon, rng);
+  ocp_qp_test::addFeasibleConstraints(qp, 2, 6, 0.3, rng);
+  return qp;
+}
+
+TEST(OcpQpWarmStart, PerturbedProblemNeedsFewerIterations) {
+  constexpr int kHorizon = 30;
+  int total_cold = 0;
+  int total_warm = 0;
+  for (unsigned seed = 1; seed <= 5; ++seed) {
+    auto qp = constrainedProblem(kHorizon, seed);
+    OcpQpSolver<7, 2, 8> solver(kHorizon);
+    ASSERT_EQ(solver.solve(qp).status, OcpQpStatus::Solved);
+
+    std::mt19937 rng(1000 + seed);
+    for (auto& stage : qp.stages) stage.q += ocp_qp_test::randomMatrix<7, 1>(rng, 0.01);
+    qp.x0 += ocp_qp_test::randomMatrix<7, 1>(rng, 0.005);
+
+    OcpQpSolver<7, 2, 8> cold_solver(kHorizon);
+    const OcpQpInfo cold = cold_solver.solve(qp);
+    OcpQpSettings settings;
+    settings.warm_start = true;
+    solver.setSettings(settings);
+    const OcpQpInfo warm = solver.solve(qp);
+    ASSERT_EQ(cold.status, OcpQpStatus::Solved);
+    ASSERT_EQ(warm.status, OcpQpStatus::Solved);
+    EXPECT_NEAR(warm.objective, cold.objective, 1e-6 * (1.0 + std::abs(cold.objective)));
+    EXPECT_LT(ocp_qp_test::kktViolation(qp, solver.solution()).worst(), 1e-6);
+    EXPECT_LE(warm.iterations, cold.iterations) << "seed " << seed;
+    total_cold += cold.iterations;
+    total_warm += warm.iterations;
+  }
+  std::printf("[ qp ] warm start: %d iterations in total vs %d cold (5 problems)\n", total_warm,
+              total_cold);
+  EXPECT_LT(total_warm, total_cold);
+}
+
+TEST(OcpQpWarmStart, ShiftedSolutionInRecedingHorizonLoop) {
+  // Receding horizon on a time-invariant problem: apply u_0, shift, re-solve warm. State and
+  // general rows are soft (as in MPC-Curv) because x_0 may start outside them.
+  constexpr int kHorizon = 20;
+  auto qp = constrainedProblem(kHorizon, 42);
+  auto stage = qp.stages[1];
+  stage.b.setZero();
+  stage.lbu.setConstant(-0.5);
+  stage.ubu.setConstant(0.5);
+  stage.lbx.setConstant(-0.3);
+  stage.ubx.setConstant(0.3);
+  stage.lg.setConstant(-0.3);
+  stage.ug.setConstant(0.3);
+  stage.soft_bx.fill(true);
+  stage.soft_g.fill(true);
+  stage.z_bx.setConstant(10.0);
+  stage.Z_bx.setConstant(1.0);
+  stage.z_g.setConstant(10.0);
+  stage.Z_g.setConstant(1.0);
+  for (int k = 0; k <= kHorizon; ++k) qp.stages[static_cast<std::size_t>(k)] = stage;
+  qp.stages[0].nbx = 0;
+  OcpQpSettings warm_settings;
+  warm_settings.warm_start = true;
+  OcpQpSolver<7, 2, 8> warm_solver(kHorizon, warm_settings);
+  OcpQpSolver<7, 2, 8> cold_solver(kHorizon);
+  ASSERT_EQ(warm_solver.solve(qp).status, OcpQpStatus::Solved);
+  int total_cold = 0;
+  int total_warm = 0;
+  for (int step = 0; step < 10; ++step) {
+    const auto& sol = warm_solver.solution();
+    const auto& s0 = qp.stages[0];
+    qp.x0 = s0.A * qp.x0 + s0.B * sol.stages[0].u + s0.b;
+    warm_solver.shiftSolution();
+    const OcpQpInfo warm = warm_solver.solve(qp);
+    const OcpQpInfo cold = cold_solver.solve(qp);
+    ASSERT_EQ(warm.status, OcpQpStatus::Solved) << "step " << step;
+    ASSERT_EQ(cold.status, OcpQpStatus::Solved) << "step " << step;
+    EXPECT_NEAR(warm.objective, cold.objective, 1e-6 * (1.0 + std::abs(cold.objective)));
+    total_cold += cold.iterations;
+    total_warm += warm.iterations;
+  }
+  std::printf("[ qp ] receding horizon: %d warm vs %d cold iterations over 10 steps\n", total_warm,
+              total_cold);
+  EXPECT_LT(total_warm, total_cold);
+}
+
+}  // namespace
+}  // namespace pitwall
