@@ -9,9 +9,7 @@
 namespace pitwall {
 namespace {
 
-constexpr int kTrackCols[2] = {0, 1};              // n, mu
-constexpr int kFrictionCols[5] = {2, 3, 4, 5, 6};  // v_x, v_y, r, delta, T
-constexpr double kHugeBound = 1e19;                // Ipopt's "no bound"
+constexpr double kHugeBound = 1e19;  // Ipopt's "no bound"
 
 template <typename S>
 std::array<S, kStageVars> stageVariables(const double* z, int k) {
@@ -39,6 +37,7 @@ bool allFinite(const double* v, int count) {
 LtoNlp::LtoNlp(const VehicleParams& vehicle, const LtoGrid& grid, double vx_max,
                std::vector<double> initial_guess, LtoProgressCallback progress)
     : vehicle_(vehicle),
+      sparsity_(detectStageSparsity(vehicle)),
       grid_(grid),
       vx_max_(vx_max),
       initial_guess_(std::move(initial_guess)),
@@ -48,8 +47,8 @@ bool LtoNlp::get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag
                           IndexStyleEnum& index_style) {
   n = stages() * kStageVars;
   m = stages() * kStageRows;
-  nnz_jac_g = stages() * kJacobianPerStage;
-  nnz_h_lag = stages() * kHessianPerStage;
+  nnz_jac_g = stages() * jacobianEntriesPerStage();
+  nnz_h_lag = stages() * hessianEntriesPerStage();
   index_style = C_STYLE;
   return true;
 }
@@ -141,25 +140,13 @@ bool LtoNlp::eval_jac_g(Index, const Number* z, bool, Index, Index nele_jac, Ind
       const Index row0 = k * kStageRows;
       const Index col0 = k * kStageVars;
       const Index next0 = ((k + 1) % count) * kStageVars;
+      for (const auto& [row, col] : sparsity_.jacobian) {
+        iRow[e] = row0 + row;
+        jCol[e++] = col0 + col;
+      }
       for (int i = 0; i < State::kSize; ++i) {
-        for (int j = 0; j < kStageVars; ++j) {
-          iRow[e] = row0 + i;
-          jCol[e++] = col0 + j;
-        }
         iRow[e] = row0 + i;
         jCol[e++] = next0 + i;
-      }
-      for (int i = 0; i < kTrackConstraints; ++i) {
-        for (int c : kTrackCols) {
-          iRow[e] = row0 + State::kSize + i;
-          jCol[e++] = col0 + c;
-        }
-      }
-      for (int i = 0; i < kFrictionConstraints; ++i) {
-        for (int c : kFrictionCols) {
-          iRow[e] = row0 + State::kSize + kTrackConstraints + i;
-          jCol[e++] = col0 + c;
-        }
       }
     }
     return e == nele_jac;
@@ -168,18 +155,14 @@ bool LtoNlp::eval_jac_g(Index, const Number* z, bool, Index, Index nele_jac, Ind
   for (int k = 0; k < count; ++k) {
     const auto out =
         evaluateStage(vehicle_, stageVariables<Jet<kStageVars>>(z, k), grid_.stages[k], grid_.ds);
-    for (int i = 0; i < State::kSize; ++i) {
-      for (int j = 0; j < kStageVars; ++j) {
-        values[e++] = -out.step[i].g[j] - (i == j ? 1.0 : 0.0);
+    for (const auto& [row, col] : sparsity_.jacobian) {
+      if (row < State::kSize) {
+        values[e++] = -out.step[row].g[col] - (row == col ? 1.0 : 0.0);
+      } else {
+        values[e++] = out.inequalities[row - State::kSize].g[col];
       }
-      values[e++] = 1.0;
     }
-    for (int i = 0; i < kTrackConstraints; ++i) {
-      for (int c : kTrackCols) values[e++] = out.inequalities[i].g[c];
-    }
-    for (int i = 0; i < kFrictionConstraints; ++i) {
-      for (int c : kFrictionCols) values[e++] = out.inequalities[kTrackConstraints + i].g[c];
-    }
+    for (int i = 0; i < State::kSize; ++i) values[e++] = 1.0;
   }
   return allFinite(values, nele_jac);
 }
@@ -191,11 +174,9 @@ bool LtoNlp::eval_h(Index, const Number* z, bool, Number obj_factor, Index, cons
     Index e = 0;
     for (int k = 0; k < count; ++k) {
       const Index col0 = k * kStageVars;
-      for (int i = 0; i < kStageVars; ++i) {
-        for (int j = 0; j <= i; ++j) {
-          iRow[e] = col0 + i;
-          jCol[e++] = col0 + j;
-        }
+      for (const auto& [i, j] : sparsity_.hessian) {
+        iRow[e] = col0 + i;
+        jCol[e++] = col0 + j;
       }
     }
     return e == nele_hess;
@@ -211,9 +192,7 @@ bool LtoNlp::eval_h(Index, const Number* z, bool, Number obj_factor, Index, cons
     for (int i = 0; i < kStageInequalities; ++i) {
       hess.noalias() += lk[State::kSize + i] * out.inequalities[i].h;
     }
-    for (int i = 0; i < kStageVars; ++i) {
-      for (int j = 0; j <= i; ++j) values[e++] = hess(i, j);
-    }
+    for (const auto& [i, j] : sparsity_.hessian) values[e++] = hess(i, j);
   }
   return allFinite(values, nele_hess);
 }

@@ -11,6 +11,7 @@
 
 #include "solver/lto/lto_grid.hpp"
 #include "solver/lto/lto_options.hpp"
+#include "solver/lto/stage_sparsity.hpp"
 #include "solver/vehicle/vehicle_params.hpp"
 
 namespace pitwall {
@@ -53,15 +54,19 @@ class LtoNlp : public Ipopt::TNLP {
   Ipopt::SolverReturn solverReturn() const { return return_status_; }
   bool finalized() const { return finalized_; }
   int lastIteration() const { return last_iteration_; }
-  bool evaluationFailed() const { return evaluation_failed_; }
 
-  static constexpr int kJacobianPerStage = 7 * kStageVars + 7 + 4 * 2 + 2 * 5;  // 88
-  static constexpr int kHessianPerStage = kStageVars * (kStageVars + 1) / 2;    // 45
+  // Structural entries per stage, as detected from the model (stage_sparsity.hpp); the
+  // Jacobian also has the +I on x_{k+1} of each defect.
+  int jacobianEntriesPerStage() const {
+    return static_cast<int>(sparsity_.jacobian.size()) + State::kSize;
+  }
+  int hessianEntriesPerStage() const { return static_cast<int>(sparsity_.hessian.size()); }
 
  private:
   int stages() const { return grid_.stageCount(); }
 
   VehicleParams vehicle_;
+  StageSparsity sparsity_;
   LtoGrid grid_;
   double vx_max_;
   std::vector<double> initial_guess_;
@@ -70,7 +75,6 @@ class LtoNlp : public Ipopt::TNLP {
   std::vector<double> solution_;
   Ipopt::SolverReturn return_status_ = Ipopt::INTERNAL_ERROR;
   bool finalized_ = false;
-  bool evaluation_failed_ = false;
   int last_iteration_ = 0;
 };
 

@@ -1,0 +1,54 @@
+#include "solver/lto/stage_sparsity.hpp"
+
+#include <array>
+#include <random>
+
+#include "solver/lto/lto_stage.hpp"
+#include "solver/model/jet.hpp"
+
+namespace pitwall {
+
+StageSparsity detectStageSparsity(const VehicleParams& vehicle) {
+  using H = HessianJet<kStageVars>;
+  constexpr int kRows = State::kSize + kStageInequalities;
+  std::array<std::array<bool, kStageVars>, kRows> jac{};
+  std::array<std::array<bool, kStageVars>, kStageVars> hess{};
+  std::mt19937 rng(20261212);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  for (int sample = 0; sample < 3; ++sample) {
+    const std::array<double, kStageVars> scale = {0.5, 0.3, 3.0, 0.5, 0.5, 0.2, 0.5, 1.0, 3.0};
+    std::array<H, kStageVars> z;
+    for (int i = 0; i < kStageVars; ++i) {
+      z[i] = H::variable((i == 2 ? 10.0 : 0.0) + scale[i] * unit(rng), i);
+    }
+    const StageData data{0.1 * unit(rng), 2.0, 2.0};
+    const StageOutputs<H> out = evaluateStage(vehicle, z, data, 0.3);
+    auto mark = [&](const H& value, int row) {
+      for (int j = 0; j < kStageVars; ++j) {
+        if (row >= 0 && value.g[j] != 0.0) jac[row][j] = true;
+        for (int i = 0; i < kStageVars; ++i) {
+          if (value.h(i, j) != 0.0) hess[i][j] = true;
+        }
+      }
+    };
+    for (int i = 0; i < State::kSize; ++i) mark(out.step[i], i);
+    mark(out.cost, -1);
+    for (int i = 0; i < kStageInequalities; ++i) mark(out.inequalities[i], State::kSize + i);
+  }
+  for (int i = 0; i < State::kSize; ++i) jac[i][i] = true;  // the -x_k of the defect
+
+  StageSparsity s;
+  for (int row = 0; row < kRows; ++row) {
+    for (int col = 0; col < kStageVars; ++col) {
+      if (jac[row][col]) s.jacobian.emplace_back(row, col);
+    }
+  }
+  for (int i = 0; i < kStageVars; ++i) {
+    for (int j = 0; j <= i; ++j) {
+      if (hess[i][j] || hess[j][i]) s.hessian.emplace_back(i, j);
+    }
+  }
+  return s;
+}
+
+}  // namespace pitwall
