@@ -1,0 +1,87 @@
+#include "clients/car/car_options.hpp"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+
+namespace pitwall::car {
+
+const char* const kCarUsage = R"(usage:
+  mpc-curv --track TRACK --raceline FILE [--vehicle FILE] [--reference raceline|centerline]
+           [--horizon N] [--no-terminal] [--stale-ms MS] [--replay LOG] [--stats-every K]
+
+Reads one JSON state estimate per line on stdin (or from LOG with --replay, as fast as possible)
+and writes one JSON command per line on stdout; deadline statistics go to stderr as the last line.
+See docs/car.md for the protocol.
+exit codes: 0 stream ended, 2 usage, 3 bad track/race line/vehicle/replay file, 4 stdout closed,
+            1 internal error
+)";
+
+namespace {
+
+long long parseInteger(const std::string& option, const std::string& text, long long min,
+                       long long max) {
+  errno = 0;
+  char* end = nullptr;
+  const long long v = std::strtoll(text.c_str(), &end, 10);
+  if (text.empty() || *end != '\0' || errno == ERANGE || v < min || v > max) {
+    throw UsageError(option + " needs an integer in [" + std::to_string(min) + ", " +
+                     std::to_string(max) + "], got '" + text + "'");
+  }
+  return v;
+}
+
+double parsePositive(const std::string& option, const std::string& text) {
+  errno = 0;
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || *end != '\0' || errno == ERANGE || !std::isfinite(v) || !(v > 0.0)) {
+    throw UsageError(option + " needs a positive number, got '" + text + "'");
+  }
+  return v;
+}
+
+}  // namespace
+
+CarOptions parseCarOptions(const std::vector<std::string>& args) {
+  CarOptions o;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    const auto value = [&]() -> const std::string& {
+      if (i + 1 >= args.size()) throw UsageError(a + " needs a value");
+      return args[++i];
+    };
+    if (a == "-h" || a == "--help") {
+      o.help = true;
+    } else if (a == "--track") {
+      o.track = value();
+    } else if (a == "--raceline") {
+      o.raceline = value();
+    } else if (a == "--vehicle") {
+      o.vehicle = value();
+    } else if (a == "--reference") {
+      o.reference = value();
+      if (o.reference != "raceline" && o.reference != "centerline") {
+        throw UsageError("--reference must be raceline or centerline, got '" + o.reference + "'");
+      }
+    } else if (a == "--horizon") {
+      o.horizon = static_cast<int>(parseInteger(a, value(), 1, 1000));
+    } else if (a == "--no-terminal") {
+      o.terminal = false;
+    } else if (a == "--stale-ms") {
+      o.stale_ms = parsePositive(a, value());
+    } else if (a == "--replay") {
+      o.replay = value();
+    } else if (a == "--stats-every") {
+      o.stats_every = parseInteger(a, value(), 0, 1000000000);
+    } else {
+      throw UsageError("unknown option '" + a + "'");
+    }
+  }
+  if (o.help) return o;
+  if (o.track.empty()) throw UsageError("--track is required");
+  if (o.raceline.empty()) throw UsageError("--raceline is required");
+  return o;
+}
+
+}  // namespace pitwall::car

@@ -1,0 +1,34 @@
+#pragma once
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace pitwall::car {
+
+// mpc-curv --track TRACK --raceline FILE [--vehicle FILE] [--reference raceline|centerline]
+//          [--horizon N] [--no-terminal] [--stale-ms MS] [--replay LOG] [--stats-every K]
+struct CarOptions {
+  std::string track;
+  std::string raceline;
+  std::string vehicle;             // empty: the default car
+  std::string reference = "raceline";
+  int horizon = 40;
+  bool terminal = true;
+  double stale_ms = 100.0;
+  std::string replay;              // empty: live on stdin
+  long long stats_every = 0;       // 0: statistics only at the end
+  bool help = false;
+};
+
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Throws UsageError naming the option at fault.
+CarOptions parseCarOptions(const std::vector<std::string>& args);
+
+extern const char* const kCarUsage;
+
+}  // namespace pitwall::car

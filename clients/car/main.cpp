@@ -1,0 +1,202 @@
+// mpc-curv: the real-time MPC-Curv program for the car (docs/car.md). Reads state estimates as
+// NDJSON on stdin (or a recorded log with --replay), answers each with one command line on
+// stdout, and ends with deadline statistics on stderr. Everything but the wiring lives in the
+// small testable units next to this file.
+#include <cerrno>
+#include <csignal>
+#include <cstdio>
+#include <cstring>
+#include <exception>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "clients/car/car_loop.hpp"
+#include "clients/car/car_options.hpp"
+#include "clients/car/line_reader.hpp"
+#include "clients/car/state_csv.hpp"
+#include "clients/car/state_message.hpp"
+#include "solver/mpc/mpc_curv.hpp"
+#include "solver/raceline/race_line_file.hpp"
+#include "solver/raceline/reference_path.hpp"
+#include "solver/track/track.hpp"
+#include "solver/track/track_source.hpp"
+#include "solver/vehicle/default_vehicle.hpp"
+#include "solver/vehicle/vehicle_json.hpp"
+
+namespace {
+
+using namespace pitwall;
+using namespace pitwall::car;
+
+constexpr int kExitOk = 0;
+constexpr int kExitInternal = 1;
+constexpr int kExitUsage = 2;
+constexpr int kExitBadInput = 3;
+constexpr int kExitOutputClosed = 4;
+
+volatile std::sig_atomic_t g_signal = 0;
+
+extern "C" void onSignal(int sig) { g_signal = sig; }
+
+// SIGINT/SIGTERM end the run cleanly (statistics still printed): no SA_RESTART, so a blocked
+// read returns and the loop sees the end of input. SIGPIPE is ignored: a closed stdout is a
+// write error we report.
+void installSignalHandlers() {
+  struct sigaction sa;
+  std::memset(&sa, 0, sizeof sa);
+  sa.sa_handler = onSignal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = 0;
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+  std::signal(SIGPIPE, SIG_IGN);
+}
+
+struct Setup {
+  VehicleParams vehicle;
+  std::optional<Track> track;
+  std::optional<ReferencePath> reference;
+};
+
+Setup load(const CarOptions& o) {
+  Setup s;
+  s.vehicle = o.vehicle.empty() ? defaultVehicle() : loadVehicleFile(o.vehicle);
+  s.track.emplace(Track::fromSource(loadTrackFile(o.track)));
+  const RaceLine line = loadRaceLineFile(o.raceline);
+  if (o.reference == "centerline") {
+    s.reference.emplace(ReferencePath::fromCenterline(*s.track, line));
+  } else {
+    s.reference.emplace(ReferencePath::fromRaceLine(line, *s.track));
+  }
+  return s;
+}
+
+bool writeCommand(const Command& command) {
+  char buf[kCommandBufferBytes];
+  const std::size_t n = formatCommand(command, buf, sizeof buf);
+  if (n == 0) return false;
+  if (std::fwrite(buf, 1, n, stdout) != n) return false;
+  return std::fflush(stdout) == 0;
+}
+
+int run(const CarOptions& options) {
+  Setup setup;
+  try {
+    setup = load(options);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "mpc-curv: %s\n", e.what());
+    return kExitBadInput;
+  }
+
+  FilePtr replay;
+  if (!options.replay.empty()) {
+    replay.reset(std::fopen(options.replay.c_str(), "rb"));
+    if (!replay) {
+      std::fprintf(stderr, "mpc-curv: cannot open replay log '%s': %s\n", options.replay.c_str(),
+                   std::strerror(errno));
+      return kExitBadInput;
+    }
+  }
+
+  MpcOptions mpc_options;
+  mpc_options.horizon = options.horizon;
+  mpc_options.terminal_speed_constraint = options.terminal;
+  MpcCurv controller(setup.vehicle, *setup.reference, mpc_options);
+  CarLoop loop(setup.vehicle, controller, LoopSettings{mpc_options.dt, options.stale_ms / 1000.0});
+
+  {
+    nlohmann::ordered_json ready;
+    ready["event"] = "ready";
+    ready["reference"] = options.reference;
+    ready["reference_length_m"] = setup.reference->length();
+    ready["horizon"] = mpc_options.horizon;
+    ready["dt_s"] = mpc_options.dt;
+    ready["terminal_speed_constraint"] = mpc_options.terminal_speed_constraint;
+    ready["stale_ms"] = options.stale_ms;
+    ready["input"] = options.replay.empty() ? "stdin" : options.replay;
+    std::fprintf(stderr, "%s\n", ready.dump().c_str());
+  }
+
+  LineReader reader(replay ? replay.get() : stdin, kMaxStateLineBytes);
+  std::optional<StateCsv> csv;
+  bool first = true;
+  bool output_closed = false;
+  std::string_view line;
+  StateMessage message;
+  while (g_signal == 0) {
+    const LineReader::Result result = reader.next(line);
+    if (result == LineReader::Result::End) break;
+    if (first && replay && result == LineReader::Result::Line) {
+      first = false;
+      csv = StateCsv::fromHeader(line);
+      if (csv) {
+        if (!csv->missingColumns().empty()) {
+          std::string missing;
+          for (const auto& c : csv->missingColumns()) missing += (missing.empty() ? "" : ", ") + c;
+          std::fprintf(stderr, "mpc-curv: replay log '%s' lacks the columns %s\n",
+                       options.replay.c_str(), missing.c_str());
+          return kExitBadInput;
+        }
+        if (csv->derivesPsi()) {
+          // The simulator logs s and mu on the track's centre line.
+          const Track& centre = *setup.track;
+          csv->setHeadingAt([&centre](double s) { return centre.heading(s); });
+          std::fprintf(stderr,
+                       "mpc-curv: the log has no psi: psi = heading(s) + mu on the track's "
+                       "centre line\n");
+        }
+        continue;  // the header gets no command
+      }
+    }
+    first = false;
+    if (result == LineReader::Result::TooLong) {
+      message = StateMessage{};
+      message.error = "line longer than " + std::to_string(kMaxStateLineBytes) + " bytes";
+    } else {
+      message = csv ? csv->parse(line) : parseStateMessage(line);
+    }
+    const Command& command = loop.step(message);
+    if (!writeCommand(command)) {
+      std::fprintf(stderr, "mpc-curv: cannot write to stdout: %s\n", std::strerror(errno));
+      output_closed = true;
+      break;
+    }
+    if (!loop.lastNotice().empty()) {
+      std::fprintf(stderr, "mpc-curv: seq %lld: %s%s\n", command.seq, loop.lastNotice().c_str(),
+                   command.mode == CommandMode::Stop ? " -> stop" : "");
+    }
+    if (options.stats_every > 0 && command.seq % options.stats_every == 0) {
+      std::fprintf(stderr, "%s\n", loop.stats().toJson().c_str());
+    }
+  }
+  if (g_signal != 0) std::fprintf(stderr, "mpc-curv: signal %d, stopping\n", int(g_signal));
+  std::fprintf(stderr, "%s\n", loop.stats().toJson().c_str());
+  if (output_closed) return kExitOutputClosed;
+  return g_signal != 0 ? 128 + int(g_signal) : kExitOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  installSignalHandlers();
+  CarOptions options;
+  try {
+    options = parseCarOptions(std::vector<std::string>(argv + 1, argv + argc));
+  } catch (const UsageError& e) {
+    std::fprintf(stderr, "mpc-curv: %s\n\n%s", e.what(), kCarUsage);
+    return kExitUsage;
+  }
+  if (options.help) {
+    std::fputs(kCarUsage, stdout);
+    return kExitOk;
+  }
+  try {
+    return run(options);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "mpc-curv: internal error: %s\n", e.what());
+    return kExitInternal;
+  }
+}

@@ -1,0 +1,1 @@
+target_sources(pitwall_solver PRIVATE mpc_curv.cpp)

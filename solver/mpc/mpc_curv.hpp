@@ -1,0 +1,65 @@
+#pragma once
+
+// MPC-Curv (paper §III-B): time-domain NMPC on the curvilinear model, RK4 with Delta t = 25 ms,
+// progress s fixed from the previous solution, cost -Delta t s-dot + q_n n^2 + q_mu mu^2 + u'Ru +
+// q_beta (beta_dyn - beta_kin)^2, soft track / friction-ellipse / terminal-speed constraints.
+// Solved by real-time iterations: each control step linearises the model along the shifted
+// previous solution (exact Jacobians through the model template) and solves one structured QP
+// (solver/qp). Everything is sized in the constructor; control() allocates nothing.
+
+#include <vector>
+
+#include "solver/model/model_state.hpp"
+#include "solver/mpc/mpc_options.hpp"
+#include "solver/qp/ocp_qp.hpp"
+#include "solver/qp/ocp_qp_solver.hpp"
+#include "solver/raceline/reference_path.hpp"
+#include "solver/sim/controller.hpp"
+#include "solver/vehicle/vehicle_params.hpp"
+
+namespace pitwall {
+
+class MpcCurv : public Controller {
+ public:
+  static constexpr int kNx = State::kSize;
+  static constexpr int kNu = Input::kSize;
+  static constexpr int kNg = 8;
+  using Qp = OcpQp<kNx, kNu, kNg>;
+  using QpSolver = OcpQpSolver<kNx, kNu, kNg>;
+
+  // The reference path must outlive the controller.
+  MpcCurv(const VehicleParams& vehicle, const ReferencePath& reference, const MpcOptions& options);
+
+  ControlOutput control(const CarState& state) override;
+  void reset() override;
+
+  // The curvilinear state of `state` on the reference path (the MPC's x_0).
+  State toPathState(const CarState& state, double& s) const;
+
+  // The last predicted trajectory (stages 0..T) and its progress values.
+  const std::vector<State>& predictedStates() const { return x_bar_; }
+  const std::vector<double>& predictedProgress() const { return s_bar_; }
+  const MpcOptions& options() const { return options_; }
+
+ private:
+  void initialiseTrajectory(const State& x0);
+  void buildQp(const State& x0);
+  bool solveOnce(const State& x0, int& iterations);
+  void shiftTrajectory();
+  void updateProgress(double s0);
+  Input fallbackInput(const State& x0) const;
+
+  VehicleParams vehicle_;
+  const ReferencePath& reference_;
+  MpcOptions options_;
+  Qp qp_;
+  QpSolver solver_;
+  std::vector<State> x_bar_;   // linearisation trajectory, stages 0..T
+  std::vector<Input> u_bar_;   // stages 0..T-1
+  std::vector<double> s_bar_;  // fixed progress per stage (unwrapped)
+  bool has_solution_ = false;
+  int failed_steps_ = 0;
+  double last_s_ = 0.0;
+};
+
+}  // namespace pitwall

@@ -1,0 +1,54 @@
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace pitwall {
+
+enum class SimStatus {
+  Completed,     // the requested number of laps
+  OffTrack,      // a corner of the car went beyond an edge by more than the tolerance
+  SolverFailed,  // too many consecutive failed control steps, or a non-finite / stopped plant
+  TimeLimit,     // simulated time or wall-clock budget exhausted
+  Cancelled,     // the progress callback returned false
+};
+
+// "completed" | "off_track" | "solver_failed" | "time_limit" | "cancelled".
+const char* toString(SimStatus status);
+
+// One control step: the true plant state when the controller was called, the command applied
+// over the period (after saturation) and what the controller reported.
+struct SimLogRow {
+  double time = 0.0;  // [s]
+  double s = 0.0;     // centre-line progress in [0, L) [m]
+  double n = 0.0, mu = 0.0, vx = 0.0, vy = 0.0, r = 0.0, delta = 0.0, T = 0.0;
+  double steer_rate = 0.0, throttle_rate = 0.0;
+  double solve_time_ms = 0.0;  // wall time of Controller::control [ms]
+  int qp_iterations = 0;
+  double max_slack = 0.0;
+  double x = 0.0, y = 0.0;  // global position [m]
+};
+
+struct OffTrackEvent {
+  double time = 0.0;  // [s]
+  double s = 0.0;     // centre-line progress in [0, L) [m]
+  double x = 0.0, y = 0.0;
+  double violation_m = 0.0;  // distance of the farthest corner beyond the edge
+  bool left = false;         // which edge
+};
+
+struct SimResult {
+  SimStatus status = SimStatus::TimeLimit;
+  std::string message;
+  std::vector<double> lap_times_s;
+  std::vector<SimLogRow> log;
+  int steps = 0;
+  double sim_time_s = 0.0;
+  double wall_time_s = 0.0;
+  // Largest excess of a corner beyond an edge over the run, >= 0 [m].
+  double max_track_violation_m = 0.0;
+  std::optional<OffTrackEvent> off_track;
+};
+
+}  // namespace pitwall

@@ -1,0 +1,265 @@
+#include "solver/sim/simulator.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "solver/sim/lap_timer.hpp"
+#include "solver/sim/measurement_noise_source.hpp"
+#include "solver/sim/plant.hpp"
+
+namespace pitwall {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// The log is reserved up front so the loop does not reallocate; a huge max_time must not
+// reserve gigabytes, beyond this the vector grows normally.
+constexpr std::size_t kMaxReservedRows = 1'000'000;
+
+double seconds(Clock::duration d) {
+  return std::chrono::duration<double>(d).count();
+}
+
+double wrap(double s, double period) {
+  double u = std::fmod(s, period);
+  if (u < 0.0) u += period;
+  return u >= period ? 0.0 : u;
+}
+
+void checkOptions(const SimOptions& o) {
+  if (!(o.control_period_s > 0.0) || o.substeps < 1 || o.laps < 1 || !(o.max_time_s > 0.0) ||
+      o.time_budget_s < 0.0 || !(o.off_track_tolerance_m >= 0.0) ||
+      o.max_consecutive_failures < 0) {
+    throw std::invalid_argument(
+        "simulation options: control period, substeps, laps and max time must be positive, "
+        "time budget, off-track tolerance and failure count non-negative");
+  }
+  if (o.start == StartMode::Flying && !o.initial_state) {
+    throw std::invalid_argument("a flying start needs SimOptions::initial_state");
+  }
+}
+
+PlantState initialState(const Track& track, const VehicleParams& plant, const SimOptions& o) {
+  if (o.start == StartMode::Flying) return plantFromCarState(track, *o.initial_state);
+  PlantState state;
+  state.x.vx = plant.vx_min > 0.0 ? plant.vx_min : 1.0;
+  return state;
+}
+
+bool finiteInput(const Input& u) {
+  return std::isfinite(u.steer_rate) && std::isfinite(u.throttle_rate);
+}
+
+SimLogRow logRow(const Track& track, const PlantState& state, const CarState& truth, double time,
+                 const Input& applied, const ControlOutput& out, double solve_s) {
+  SimLogRow row;
+  row.time = time;
+  row.s = wrap(state.s, track.length());
+  row.n = state.x.n;
+  row.mu = state.x.mu;
+  row.vx = state.x.vx;
+  row.vy = state.x.vy;
+  row.r = state.x.r;
+  row.delta = state.x.delta;
+  row.T = state.x.T;
+  row.steer_rate = applied.steer_rate;
+  row.throttle_rate = applied.throttle_rate;
+  row.solve_time_ms = 1e3 * solve_s;
+  row.qp_iterations = out.iterations;
+  row.max_slack = out.max_slack;
+  row.x = truth.x;
+  row.y = truth.y;
+  return row;
+}
+
+// The run state that the checks after each substep update.
+class Run {
+ public:
+  Run(const Track& track, const VehicleParams& plant, const SimOptions& options,
+      const PlantState& start)
+      : track_(track),
+        plant_(plant),
+        options_(options),
+        state_(start),
+        laps_(track.length(), start.s, 0.0) {}
+
+  // Integrates one control period; false when the run ended (result_.status set).
+  bool advance(const Input& u, SimResult& result) {
+    const Input held = saturateInputRates(plant_, u);
+    const double h = options_.control_period_s / options_.substeps;
+    for (int k = 0; k < options_.substeps; ++k) {
+      const PlantState before = state_;
+      const double t0 = time_;
+      state_ = rk4PlantStep(track_, plant_, state_, held, h);
+      // Counted, not accumulated, so 40 periods of 25 ms end at exactly 1 s.
+      ++substeps_done_;
+      time_ = static_cast<double>(substeps_done_) * h;
+      if (!isFinite(state_)) {
+        return end(result, SimStatus::SolverFailed,
+                   "the plant state became non-finite at t = " + std::to_string(time_) + " s");
+      }
+      if (state_.x.vx < options_.min_speed_mps) {
+        return end(result, SimStatus::SolverFailed,
+                   "the car stopped (v_x = " + std::to_string(state_.x.vx) +
+                       " m/s at s = " + std::to_string(wrap(state_.s, track_.length())) +
+                       " m): the model is singular at standstill");
+      }
+      bool left = false;
+      const double violation = trackViolation(track_, plant_, state_, &left);
+      result.max_track_violation_m = std::max(result.max_track_violation_m, violation);
+      if (violation > options_.off_track_tolerance_m) {
+        const CarState pose = carStateFromPlant(track_, state_, time_);
+        OffTrackEvent event{time_, wrap(state_.s, track_.length()), pose.x, pose.y, violation,
+                            left};
+        result.off_track = event;
+        return end(result, SimStatus::OffTrack,
+                   "off track at t = " + std::to_string(time_) + " s, s = " +
+                       std::to_string(event.s) + " m (" + std::to_string(pose.x) + ", " +
+                       std::to_string(pose.y) + "): a corner is " + std::to_string(violation) +
+                       " m beyond the " + (left ? "left" : "right") + " edge");
+      }
+      if (const auto lap = laps_.update(t0, before.s, time_, state_.s)) {
+        result.lap_times_s.push_back(*lap);
+        lap_completed_ = true;
+        if (laps_.lapsCompleted() >= options_.laps) {
+          return end(result, SimStatus::Completed,
+                     std::to_string(laps_.lapsCompleted()) + " laps completed");
+        }
+      }
+    }
+    return true;
+  }
+
+  bool end(SimResult& result, SimStatus status, std::string message) {
+    result.status = status;
+    result.message = std::move(message);
+    return false;
+  }
+
+  // Due after a completed lap or a new simulated second.
+  bool progressDue() {
+    const bool second_passed = time_ >= next_progress_time_ - 1e-9;
+    const bool due = lap_completed_ || second_passed;
+    if (second_passed) next_progress_time_ = std::floor(time_ + 1e-9) + 1.0;
+    lap_completed_ = false;
+    return due;
+  }
+
+  const PlantState& state() const { return state_; }
+  double time() const { return time_; }
+  int lapsCompleted() const { return laps_.lapsCompleted(); }
+
+ private:
+  const Track& track_;
+  const VehicleParams& plant_;
+  const SimOptions& options_;
+  PlantState state_;
+  LapTimer laps_;
+  double time_ = 0.0;
+  long substeps_done_ = 0;
+  double next_progress_time_ = 1.0;
+  bool lap_completed_ = false;
+};
+
+}  // namespace
+
+const char* toString(SimStatus status) {
+  switch (status) {
+    case SimStatus::Completed:
+      return "completed";
+    case SimStatus::OffTrack:
+      return "off_track";
+    case SimStatus::SolverFailed:
+      return "solver_failed";
+    case SimStatus::TimeLimit:
+      return "time_limit";
+    case SimStatus::Cancelled:
+      return "cancelled";
+  }
+  return "solver_failed";
+}
+
+SimResult runSimulation(const Track& track, const VehicleParams& plant, Controller& controller,
+                        const SimOptions& options, const SimProgressCallback& progress) {
+  checkOptions(options);
+  const Clock::time_point wall_start = Clock::now();
+  SimResult result;
+  const auto max_steps =
+      static_cast<std::size_t>(std::ceil(options.max_time_s / options.control_period_s)) + 1;
+  result.log.reserve(std::min(max_steps, kMaxReservedRows));
+  result.lap_times_s.reserve(static_cast<std::size_t>(options.laps));
+
+  const PlantState start = initialState(track, plant, options);
+  Run run(track, plant, options, start);
+  MeasurementNoiseSource noise(options.noise, options.seed);
+  controller.reset();
+  int consecutive_failures = 0;
+  bool running = true;
+  if (!isFinite(start) || !(start.x.vx >= options.min_speed_mps)) {
+    running = run.end(result, SimStatus::SolverFailed,
+                      "the initial state is not finite or slower than the minimum speed");
+  }
+  while (running) {
+    if (run.time() >= options.max_time_s - 1e-9) {
+      running = run.end(result, SimStatus::TimeLimit,
+                        "simulated time limit of " + std::to_string(options.max_time_s) +
+                            " s reached after " + std::to_string(run.lapsCompleted()) + " laps");
+      break;
+    }
+    if (options.time_budget_s > 0.0 && seconds(Clock::now() - wall_start) > options.time_budget_s) {
+      running = run.end(result, SimStatus::TimeLimit,
+                        "wall-clock budget of " + std::to_string(options.time_budget_s) +
+                            " s exhausted at t = " + std::to_string(run.time()) + " s");
+      break;
+    }
+    const CarState truth = carStateFromPlant(track, run.state(), run.time());
+    const CarState measured = noise.apply(truth);
+    const Clock::time_point solve_start = Clock::now();
+    const ControlOutput out = controller.control(measured);
+    const double solve_s = seconds(Clock::now() - solve_start);
+    // A non-finite command would poison the plant: count it as a failed step and hold still.
+    const bool usable = finiteInput(out.u);
+    const Input applied = usable ? saturateInputRates(plant, out.u) : Input{};
+    consecutive_failures = out.ok && usable ? 0 : consecutive_failures + 1;
+    result.log.push_back(logRow(track, run.state(), truth, run.time(), applied, out, solve_s));
+    if (consecutive_failures > options.max_consecutive_failures) {
+      running = run.end(result, SimStatus::SolverFailed,
+                        "the controller failed " + std::to_string(consecutive_failures) +
+                            " consecutive steps (at t = " + std::to_string(run.time()) + " s)");
+      break;
+    }
+    running = run.advance(applied, result);
+    if (running && progress && run.progressDue()) {
+      const SimProgress report{run.time(), run.lapsCompleted(), wrap(run.state().s, track.length()),
+                               result.lap_times_s.empty() ? 0.0 : result.lap_times_s.back()};
+      if (!progress(report)) {
+        running = run.end(result, SimStatus::Cancelled,
+                          "cancelled at t = " + std::to_string(run.time()) + " s");
+      }
+    }
+  }
+  result.steps = static_cast<int>(result.log.size());
+  result.sim_time_s = run.time();
+  result.wall_time_s = seconds(Clock::now() - wall_start);
+  return result;
+}
+
+CarState flyingStart(const RaceLine& line, const VehicleParams& vehicle) {
+  if (line.size() == 0) throw std::invalid_argument("flyingStart: empty race line");
+  CarState car;
+  car.x = line.x[0];
+  car.y = line.y[0];
+  car.psi = line.psi[0];
+  car.vx = line.vx[0];
+  car.r = line.vx[0] * line.kappa[0];
+  car.delta = std::clamp(std::atan(vehicle.wheelbase() * line.kappa[0]), -vehicle.steering_max,
+                         vehicle.steering_max);
+  const double resistance = vehicle.rolling_resistance + vehicle.drag_coefficient * car.vx * car.vx;
+  car.T = std::clamp(resistance / vehicle.motor_force, vehicle.throttle_min, vehicle.throttle_max);
+  return car;
+}
+
+}  // namespace pitwall

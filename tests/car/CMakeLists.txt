@@ -1,0 +1,46 @@
+# The car binary (clients/car): unit tests of its parts, and the real binary on recorded streams.
+add_executable(car_unit_tests
+  state_message_test.cpp
+  state_csv_test.cpp
+  stale_guard_test.cpp
+  command_message_test.cpp
+  deadline_stats_test.cpp
+  line_reader_test.cpp
+  car_loop_test.cpp
+  car_options_test.cpp
+)
+target_link_libraries(car_unit_tests PRIVATE pitwall_car GTest::gtest_main)
+gtest_discover_tests(car_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60)
+
+add_executable(car_stream_test car_stream_test.cpp)
+target_link_libraries(car_stream_test PRIVATE pitwall_solver)
+add_dependencies(car_stream_test mpc-curv pitwall)
+
+set(CAR_FSG ${PITWALL_DATA_DIR}/tracks/amz_fssim/FSG.yaml)
+set(CAR_RACELINE ${CMAKE_CURRENT_BINARY_DIR}/fsg_race_tum.csv)
+
+# Fixture: the race line the car loads, exported by the real CLI.
+add_test(NAME car.lto_raceline
+         COMMAND pitwall lto --track ${CAR_FSG} --nodes 300 --format tum --out ${CAR_RACELINE})
+set_tests_properties(car.lto_raceline PROPERTIES FIXTURES_SETUP car_raceline TIMEOUT 300
+                     PASS_REGULAR_EXPRESSION "\"status\":\"solved\"")
+
+foreach(scenario clean faults replay replay_faults csv simlog)
+  add_test(NAME car.stream_${scenario}
+           COMMAND car_stream_test --binary $<TARGET_FILE:mpc-curv> --track ${CAR_FSG}
+                   --raceline ${CAR_RACELINE} --workdir ${CMAKE_CURRENT_BINARY_DIR}
+                   --scenario ${scenario})
+  set_tests_properties(car.stream_${scenario} PROPERTIES FIXTURES_REQUIRED car_raceline TIMEOUT 120)
+endforeach()
+
+# Exit codes of the binary.
+add_test(NAME car.usage_exit_2
+         COMMAND sh -c "$<TARGET_FILE:mpc-curv> --track ${CAR_FSG} < /dev/null; test $? -eq 2")
+add_test(NAME car.missing_raceline_exit_3
+         COMMAND sh -c "$<TARGET_FILE:mpc-curv> --track ${CAR_FSG} --raceline /nonexistent.csv < /dev/null; test $? -eq 3")
+add_test(NAME car.missing_replay_exit_3
+         COMMAND sh -c "$<TARGET_FILE:mpc-curv> --track ${CAR_FSG} --raceline ${CAR_RACELINE} --replay /nonexistent.ndjson; test $? -eq 3")
+set_tests_properties(car.missing_replay_exit_3 PROPERTIES FIXTURES_REQUIRED car_raceline)
+add_test(NAME car.empty_stream_prints_stats
+         COMMAND sh -c "$<TARGET_FILE:mpc-curv> --track ${CAR_FSG} --raceline ${CAR_RACELINE} < /dev/null 2>&1 >/dev/null | tail -n 1 | grep -q '\"event\":\"deadline_stats\",\"steps\":0'")
+set_tests_properties(car.empty_stream_prints_stats PROPERTIES FIXTURES_REQUIRED car_raceline)

@@ -1,0 +1,1 @@
+target_sources(pitwall_unit_tests PRIVATE mpc_curv_test.cpp)

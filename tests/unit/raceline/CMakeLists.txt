@@ -1,0 +1,5 @@
+# tests of solver/raceline
+target_sources(pitwall_unit_tests PRIVATE
+  race_line_file_test.cpp
+  reference_path_test.cpp
+)
