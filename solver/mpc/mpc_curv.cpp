@@ -156,7 +156,8 @@ void MpcCurv::buildQp(const State& x0) {
                                          path.widthRight(s)};
       const auto forces = modelForces(p, xj);
       const auto friction = frictionEllipse(p, forces);
-      st.ng = kTrackRows + kFrictionRows + kSlipRows;
+      const int slip_rows = options_.slip_angle_constraint ? kSlipRows : 0;
+      st.ng = kTrackRows + kFrictionRows + slip_rows;
       st.C.setZero();
       st.D.setZero();
       for (int i = 0; i < kTrackRows; ++i) {
@@ -181,7 +182,7 @@ void MpcCurv::buildQp(const State& x0) {
       // spins. Keeping both slip angles below the peak rules out the second branch.
       const J7 alphas[kSlipRows] = {forces.alpha_front, forces.alpha_rear};
       const double peaks[kSlipRows] = {peakSlipAngle(p.tire_front), peakSlipAngle(p.tire_rear)};
-      for (int i = 0; i < kSlipRows; ++i) {
+      for (int i = 0; i < slip_rows; ++i) {
         const int row = kTrackRows + kFrictionRows + i;
         st.C.row(row) = alphas[i].g.transpose();
         const double offset = alphas[i].g.dot(xv) - alphas[i].v;

@@ -60,10 +60,10 @@ TEST(MpcCurv, OneStepPredictionIsWhatThePlantDoes) {
     const State actual = mpc.toPathState(carStateFromPlant(f.track, ps, t), s);
     // The QP's x_1 is the RK4 step linearised at the previous plan's input, so it differs from
     // the plant (10 RK4 substeps, kappa following s) by the linearisation error in the input
-    // change: millimetres and millimetres per second.
+    // change: millimetres, and 0.1% of the speed (a wrong Jacobian is off by far more).
     EXPECT_NEAR(predicted.n, actual.n, 5e-3) << "step " << step;
     EXPECT_NEAR(predicted.mu, actual.mu, 5e-3) << "step " << step;
-    EXPECT_NEAR(predicted.vx, actual.vx, 1e-2) << "step " << step;
+    EXPECT_NEAR(predicted.vx, actual.vx, 1e-3 * actual.vx) << "step " << step;
     EXPECT_NEAR(predicted.delta, actual.delta, 1e-9) << "step " << step;
     EXPECT_NEAR(predicted.T, actual.T, 1e-9) << "step " << step;
   }
