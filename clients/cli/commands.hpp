@@ -9,5 +9,6 @@ namespace pitwall::cli {
 int runTrackCommand(const std::vector<std::string>& args);
 int runVehicleCommand(const std::vector<std::string>& args);
 int runLtoCommand(const std::vector<std::string>& args);
+int runSimCommand(const std::vector<std::string>& args);
 
 }  // namespace pitwall::cli

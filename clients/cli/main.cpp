@@ -15,10 +15,13 @@ constexpr const char* kUsage = R"(usage:
   pitwall vehicle check FILE
   pitwall lto --track TRACK [--vehicle FILE] [--nodes N] [--vmax MPS] --out FILE
               [--format tum|csv|json] [--max-iter K] [--progress]
+  pitwall sim --track TRACK --raceline FILE [--vehicle FILE] [--reference raceline|centerline]
+              [--horizon N] [--no-terminal] [--laps K] [--start flying|rest] [--max-time S]
+              [--out LOG.csv]
 
 TRACK: TUM/EPFL centre-line CSV, fssim cone YAML, FSDS/EUFS/EPFL cone CSV, MPCC or Pitwall JSON.
 The last stdout line of every command is one JSON object.
-exit codes: 0 ok, 1 not solved, 2 usage, 3 bad track or vehicle input, 4 output not written
+exit codes: 0 ok, 1 not solved (lto) or not completed (sim), 2 usage, 3 bad track or vehicle input, 4 output not written
 )";
 
 }  // namespace
@@ -36,6 +39,7 @@ int main(int argc, char** argv) {
     if (command == "track") return runTrackCommand(rest);
     if (command == "vehicle") return runVehicleCommand(rest);
     if (command == "lto") return runLtoCommand(rest);
+    if (command == "sim") return runSimCommand(rest);
     throw UsageError("unknown command '" + command + "'");
   } catch (const UsageError& e) {
     std::cerr << "pitwall: " << e.what() << "\n\n" << kUsage;

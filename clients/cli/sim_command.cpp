@@ -1,0 +1,99 @@
+#include <fstream>
+#include <iostream>
+
+#include <nlohmann/json.hpp>
+
+#include "clients/cli/command_line.hpp"
+#include "clients/cli/commands.hpp"
+#include "clients/cli/input_error.hpp"
+#include "solver/mpc/mpc_curv.hpp"
+#include "solver/raceline/race_line_error.hpp"
+#include "solver/raceline/race_line_file.hpp"
+#include "solver/raceline/reference_path.hpp"
+#include "solver/sim/sim_report.hpp"
+#include "solver/sim/simulator.hpp"
+#include "solver/track/track.hpp"
+#include "solver/track/track_source.hpp"
+#include "solver/vehicle/default_vehicle.hpp"
+#include "solver/vehicle/vehicle_json.hpp"
+
+namespace pitwall::cli {
+
+int runSimCommand(const std::vector<std::string>& args) {
+  const CommandLine cl(
+      args,
+      {"track", "raceline", "vehicle", "reference", "horizon", "laps", "out", "start", "max-time"},
+      {"no-terminal"});
+  if (!cl.positional().empty())
+    throw UsageError("unexpected argument '" + cl.positional()[0] + "'");
+  const std::string reference_kind = cl.option("reference").value_or("raceline");
+  if (reference_kind != "raceline" && reference_kind != "centerline") {
+    throw UsageError("--reference must be raceline or centerline");
+  }
+  const std::string start = cl.option("start").value_or("flying");
+  if (start != "flying" && start != "rest") throw UsageError("--start must be flying or rest");
+  MpcOptions mpc_options;
+  if (auto h = cl.integer("horizon")) {
+    if (*h < 2 || *h > 400) throw UsageError("--horizon must be between 2 and 400 steps");
+    mpc_options.horizon = *h;
+  }
+  mpc_options.terminal_speed_constraint = !cl.flag("no-terminal");
+  SimOptions sim_options;
+  if (auto laps = cl.integer("laps")) {
+    if (*laps < 1 || *laps > 100) throw UsageError("--laps must be between 1 and 100");
+    sim_options.laps = *laps;
+  }
+  if (auto t = cl.number("max-time")) {
+    if (*t <= 0.0) throw UsageError("--max-time must be positive (s)");
+    sim_options.max_time_s = *t;
+  }
+  const std::string track_path = cl.required("track");
+  const std::string raceline_path = cl.required("raceline");
+
+  return withInputErrors([&] {
+    const VehicleParams vehicle =
+        cl.option("vehicle") ? loadVehicleFile(*cl.option("vehicle")) : defaultVehicle();
+    const Track track = Track::fromSource(loadTrackFile(track_path));
+    RaceLine line;
+    try {
+      line = loadRaceLineFile(raceline_path);
+    } catch (const RaceLineError& e) {
+      std::cerr << "pitwall: " << e.what() << "\n";
+      std::cout << nlohmann::json{{"status", "bad_input"},
+                                  {"input", "raceline"},
+                                  {"error", e.what()}}
+                       .dump()
+                << std::endl;
+      return static_cast<int>(kExitBadInput);
+    }
+    const ReferencePath reference = reference_kind == "raceline"
+                                        ? ReferencePath::fromRaceLine(line, track)
+                                        : ReferencePath::fromCenterline(track, line);
+    MpcCurv mpc(vehicle, reference, mpc_options);
+    if (start == "flying") {
+      sim_options.start = StartMode::Flying;
+      sim_options.initial_state = flyingStart(line, vehicle);
+    }
+    const SimResult result = runSimulation(track, vehicle, mpc, sim_options);
+    nlohmann::json summary = simSummaryJson(result, sim_options.control_period_s);
+    summary["track"] = track_path;
+    summary["raceline"] = raceline_path;
+    summary["reference"] = reference_kind;
+    summary["horizon"] = mpc_options.horizon;
+    summary["terminal_constraint"] = mpc_options.terminal_speed_constraint;
+    summary["lto_lap_time_s"] = line.lap_time_s;
+    if (auto out_path = cl.option("out")) {
+      std::ofstream out(*out_path, std::ios::trunc);
+      if (out) writeSimLogCsv(out, result);
+      if (!out) {
+        std::cerr << "pitwall: cannot write " << *out_path << "\n";
+        summary["log_error"] = "cannot write " + *out_path;
+      }
+    }
+    std::cout << summary.dump() << std::endl;
+    return summary.value("status", "") == "completed" ? static_cast<int>(kExitOk)
+                                                      : static_cast<int>(kExitNotSolved);
+  });
+}
+
+}  // namespace pitwall::cli
