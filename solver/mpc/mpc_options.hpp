@@ -31,7 +31,13 @@ struct MpcOptions {
   double projection_window_m = 10.0;
   // After this many consecutive failed QPs the controller reports ok = false every step.
   int max_fallback_steps = 10;
-  OcpQpSettings qp;
+  // The QP's own cap of 50 iterations cut plans off before convergence in the FSG closed loop;
+  // 200 took the car from 45 m to 138 m before it left the track (docs/mpc.md).
+  OcpQpSettings qp = [] {
+    OcpQpSettings s;
+    s.max_iterations = 200;
+    return s;
+  }();
 };
 
 }  // namespace pitwall
