@@ -16,8 +16,10 @@ ctest --test-dir build --output-on-failure -j"$jobs"
 
 if [ "${PITWALL_SKIP_SANITIZERS:-0}" != "1" ]; then
   echo "== ASan+UBSan build"
-  cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPITWALL_SANITIZE=ON \
-        -DPITWALL_BUILD_BENCHMARKS=OFF >/dev/null
+  # -O1 without debug info: the template-heavy QP tests took minutes per file at -O2 -g under
+  # ASan; -O1 keeps the sanitizers' reports useful (frame pointers are kept) at a fraction.
+  cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1" \
+        -DPITWALL_SANITIZE=ON -DPITWALL_BUILD_BENCHMARKS=OFF >/dev/null
   cmake --build build-asan -j"$jobs"
   echo "== ASan+UBSan tests"
   # MUMPS/gfortran allocate at start-up in ways LeakSanitizer reports but we do not own.
