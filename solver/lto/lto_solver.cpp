@@ -284,6 +284,13 @@ bool converged(Ipopt::ApplicationReturnStatus s) {
 }
 
 constexpr int kCoarseNodes = 250;
+// The coarse grid must still be a stable forward-Euler discretisation (lto_options.hpp):
+// steps of at most 2.5 m, so an F1 circuit's coarse grid has ~1600 nodes, not 250.
+constexpr double kMaxCoarseNodeSpacing = 2.5;
+
+int coarseNodes(double length) {
+  return std::max(kCoarseNodes, static_cast<int>(std::ceil(length / kMaxCoarseNodeSpacing)) - 1);
+}
 constexpr int kDirectIterationBudget = 100;
 
 }  // namespace
@@ -318,14 +325,15 @@ LtoResult solveLto(const Track& track, const VehicleParams& vehicle, const LtoOp
   // Direct solve from the quasi-steady-state guess: enough for most tracks. When it does not
   // converge within a short budget (Ipopt sometimes strays on fine grids: an early long step
   // into high infeasibility), solve a coarse grid first and start the fine grid from it.
-  const bool can_refine = options.nodes > 2 * kCoarseNodes;
+  const int coarse_nodes = coarseNodes(grid.length);
+  const bool can_refine = options.nodes > 2 * coarse_nodes;
   const int direct_budget = can_refine ? std::min(options.max_iterations, kDirectIterationBudget)
                                        : options.max_iterations;
   run = attempt(grid, ltoInitialGuess(vehicle, grid, vx_max), direct_budget);
   const bool retry = can_refine && !converged(run.status) && !stopped(run.status) &&
                      options.max_iterations > direct_budget;
   if (retry) {
-    const LtoGrid coarse = makeLtoGrid(track, kCoarseNodes);
+    const LtoGrid coarse = makeLtoGrid(track, coarse_nodes);
     const IpoptRun first =
         attempt(coarse, ltoInitialGuess(vehicle, coarse, vx_max), options.max_iterations);
     if (converged(first.status)) {
