@@ -1,4 +1,5 @@
 #include "solver/raceline/periodic_profile.hpp"
+#include "solver/track/periodic_coordinate.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,15 +7,7 @@
 #include <utility>
 
 namespace pitwall {
-namespace {
-
-double wrap(double s, double period) {
-  double u = std::fmod(s, period);
-  if (u < 0.0) u += period;
-  return u >= period ? 0.0 : u;
-}
-
-}  // namespace
+namespace {}  // namespace
 
 PeriodicProfile::PeriodicProfile(const std::vector<double>& s, const std::vector<double>& values,
                                  double period, double spacing)
@@ -26,7 +19,8 @@ PeriodicProfile::PeriodicProfile(const std::vector<double>& s, const std::vector
   }
   std::vector<std::pair<double, double>> samples;
   samples.reserve(s.size() + 2);
-  for (std::size_t i = 0; i < s.size(); ++i) samples.emplace_back(wrap(s[i], period), values[i]);
+  for (std::size_t i = 0; i < s.size(); ++i)
+    samples.emplace_back(wrapPeriodic(s[i], period), values[i]);
   std::sort(samples.begin(), samples.end());
   // Periodic copies at both ends, so every grid point has a neighbour on each side.
   const auto first = samples.front(), last = samples.back();
@@ -50,7 +44,7 @@ PeriodicProfile::PeriodicProfile(const std::vector<double>& s, const std::vector
 }
 
 double PeriodicProfile::operator()(double s) const {
-  const double u = wrap(s, period_) / spacing_;
+  const double u = wrapPeriodic(s, period_) / spacing_;
   std::size_t i = static_cast<std::size_t>(u);
   if (i >= values_.size()) i = values_.size() - 1;
   const std::size_t next = i + 1 == values_.size() ? 0 : i + 1;

@@ -7,17 +7,12 @@
 #include "solver/track/centerline_validation.hpp"
 #include "solver/track/closed_polyline.hpp"
 #include "solver/track/loop_crossing.hpp"
+#include "solver/track/periodic_coordinate.hpp"
 #include "solver/track/periodic_smoother.hpp"
 #include "solver/track/track_error.hpp"
 
 namespace pitwall {
 namespace {
-
-double wrap(double s, double period) {
-  double u = std::fmod(s, period);
-  if (u < 0.0) u += period;
-  return u >= period ? 0.0 : u;
-}
 
 double median(std::vector<double> values) {
   std::nth_element(values.begin(), values.begin() + static_cast<long>(values.size() / 2),
@@ -252,7 +247,7 @@ double Track::curvature(double s) const {
 }
 
 double Track::interpolateNodes(const std::vector<double>& values, double s) const {
-  const double u = wrap(s, length_) / spacing_;
+  const double u = wrapPeriodic(s, length_) / spacing_;
   std::size_t i = static_cast<std::size_t>(u);
   if (i >= values.size()) i = values.size() - 1;
   const std::size_t next = i + 1 == values.size() ? 0 : i + 1;
@@ -291,7 +286,7 @@ Track::Frenet Track::project(const Eigen::Vector2d& p, double s_guess, double wi
   const long nodes = static_cast<long>(node_s_.size());
   const long reach = static_cast<long>(std::ceil(std::abs(window) / spacing_)) + 1;
   if (2 * reach + 1 >= nodes) return project(p);
-  const long center = std::lround(wrap(s_guess, length_) / spacing_);
+  const long center = std::lround(wrapPeriodic(s_guess, length_) / spacing_);
   long best = center;
   double best_distance = std::numeric_limits<double>::infinity();
   for (long d = -reach; d <= reach; ++d) {
@@ -320,7 +315,7 @@ Track::Frenet Track::refine(const Eigen::Vector2d& p, double s) const {
     s += step;
     if (std::abs(step) < 1e-12 * std::max(1.0, length_)) break;
   }
-  s = wrap(s, length_);
+  s = wrapPeriodic(s, length_);
   const PeriodicCubicSpline::Sample x = x_.evaluate(s), y = y_.evaluate(s);
   const double speed = std::hypot(x.first, y.first);
   const double n = ((p.x() - x.value) * -y.first + (p.y() - y.value) * x.first) / speed;
