@@ -7,8 +7,6 @@
 #include <utility>
 
 namespace pitwall {
-namespace {}  // namespace
-
 PeriodicProfile::PeriodicProfile(const std::vector<double>& s, const std::vector<double>& values,
                                  double period, double spacing)
     : period_(period) {
