@@ -2,3 +2,8 @@ add_executable(bench_lto bench_lto.cpp)
 target_include_directories(bench_lto PRIVATE ${CMAKE_SOURCE_DIR})
 target_link_libraries(bench_lto PRIVATE pitwall_solver)
 target_compile_definitions(bench_lto PRIVATE PITWALL_DATA_DIR="${PITWALL_DATA_DIR}")
+
+add_executable(bench_mpc bench_mpc.cpp)
+target_include_directories(bench_mpc PRIVATE ${CMAKE_SOURCE_DIR})
+target_link_libraries(bench_mpc PRIVATE pitwall_solver)
+target_compile_definitions(bench_mpc PRIVATE PITWALL_DATA_DIR="${PITWALL_DATA_DIR}")
