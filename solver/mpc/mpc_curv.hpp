@@ -40,6 +40,9 @@ class MpcCurv : public Controller {
   const std::vector<State>& predictedStates() const { return x_bar_; }
   const std::vector<double>& predictedProgress() const { return s_bar_; }
   const MpcOptions& options() const { return options_; }
+  // The last QP and its solution, for diagnostics (which soft row took the slack).
+  const Qp& lastQp() const { return qp_; }
+  const QpSolver::Solution& lastQpSolution() const { return solver_.solution(); }
 
  private:
   void initialiseTrajectory(const State& x0);

@@ -17,10 +17,10 @@ struct MpcOptions {
   // Soft constraints: L1 (exact) and L2 penalties per unit of violation.
   double track_slack_l1 = 1e3;     // per m
   double track_slack_l2 = 1e4;     // per m^2
-  // Ellipse (normalised) and slip-angle (rad) rows. Penalties of 1e3 and more made the closed
-  // loop on FSG worse (docs/mpc.md), so these stay at 1e2 / 1e3.
-  double friction_slack_l1 = 1e2;
-  double friction_slack_l2 = 1e3;
+  // Ellipse (normalised) and slip-angle (rad) rows. At 1e2 / 1e3 plans overdrew the ellipse by
+  // 30-50% near the horizon's end; 1e3 / 1e4 was the best of the values tried (docs/mpc.md).
+  double friction_slack_l1 = 1e3;
+  double friction_slack_l2 = 1e4;
   double speed_slack_l1 = 10.0;  // terminal speed bound and v_x >= v_x,min, per m/s
   double speed_slack_l2 = 10.0;
   // Keep both axles' slip angles below the tyre's peak (see mpc_curv.cpp). Off by default: in
