@@ -5,6 +5,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "solver/sim/solve_time_stats.hpp"
+
 namespace pitwall::car {
 
 DeadlineStats::DeadlineStats(double deadline_ms, std::size_t reserve) : deadline_ms_(deadline_ms) {
@@ -15,15 +17,28 @@ DeadlineStats::DeadlineStats(double deadline_ms, std::size_t reserve) : deadline
 void DeadlineStats::add(const Command& c, StopReason reason) {
   ++counts_.steps;
   switch (c.mode) {
-    case CommandMode::Mpc: ++counts_.mpc; break;
-    case CommandMode::Fallback: ++counts_.fallbacks; break;
-    case CommandMode::Stop: ++counts_.stops; break;
+    case CommandMode::Mpc:
+      ++counts_.mpc;
+      break;
+    case CommandMode::Fallback:
+      ++counts_.fallbacks;
+      break;
+    case CommandMode::Stop:
+      ++counts_.stops;
+      break;
   }
   switch (reason) {
-    case StopReason::Malformed: ++counts_.malformed; break;
-    case StopReason::Stale: ++counts_.stale; break;
-    case StopReason::ControllerError: ++counts_.controller_errors; break;
-    case StopReason::None: break;
+    case StopReason::Malformed:
+      ++counts_.malformed;
+      break;
+    case StopReason::Stale:
+      ++counts_.stale;
+      break;
+    case StopReason::ControllerError:
+      ++counts_.controller_errors;
+      break;
+    case StopReason::None:
+      break;
   }
   if (c.mode != CommandMode::Stop) {
     ++counts_.solves;
@@ -35,19 +50,16 @@ void DeadlineStats::add(const Command& c, StopReason reason) {
 DeadlineSummary DeadlineStats::summary() const {
   DeadlineSummary s = counts_;
   if (solve_ms_.empty()) return s;
-  std::vector<double> v = solve_ms_;
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  s.median_ms = n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-  // nearest rank: the smallest value with at least 99% of the samples at or below it
-  std::size_t rank = static_cast<std::size_t>(std::ceil(0.99 * static_cast<double>(n)));
-  rank = std::clamp<std::size_t>(rank, 1, n);
-  s.p99_ms = v[rank - 1];
-  s.max_ms = v.back();
+  const SolveTimeStats t = summarizeSolveTimes(solve_ms_);
+  s.median_ms = t.median_ms;
+  s.p99_ms = t.p99_ms;
+  s.max_ms = t.max_ms;
   return s;
 }
 
-std::string DeadlineStats::toJson() const { return car::toJson(summary()); }
+std::string DeadlineStats::toJson() const {
+  return car::toJson(summary());
+}
 
 std::string toJson(const DeadlineSummary& s) {
   const auto opt = [](const std::optional<double>& v) {

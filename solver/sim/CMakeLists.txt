@@ -4,5 +4,6 @@ target_sources(pitwall_solver PRIVATE
   measurement_noise_source.cpp
   plant.cpp
   sim_report.cpp
+  solve_time_stats.cpp
   simulator.cpp
 )

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <iomanip>
 #include <ostream>
+#include <utility>
 
 namespace pitwall {
 namespace {
@@ -15,18 +16,10 @@ nlohmann::json finiteOrNull(double v) {
 }  // namespace
 
 SolveTimeStats solveTimeStats(const std::vector<SimLogRow>& log) {
-  SolveTimeStats stats;
-  if (log.empty()) return stats;
   std::vector<double> ms;
   ms.reserve(log.size());
   for (const SimLogRow& row : log) ms.push_back(row.solve_time_ms);
-  std::sort(ms.begin(), ms.end());
-  const std::size_t n = ms.size();
-  stats.median_ms = n % 2 == 1 ? ms[n / 2] : 0.5 * (ms[n / 2 - 1] + ms[n / 2]);
-  const auto rank = static_cast<std::size_t>(std::ceil(0.99 * static_cast<double>(n)));
-  stats.p99_ms = ms[std::max<std::size_t>(rank, 1) - 1];
-  stats.max_ms = ms.back();
-  return stats;
+  return summarizeSolveTimes(std::move(ms));
 }
 
 int deadlineMisses(const std::vector<SimLogRow>& log, double control_period_s) {

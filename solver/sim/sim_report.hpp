@@ -7,13 +7,9 @@
 
 #include "solver/sim/sim_result.hpp"
 
-namespace pitwall {
+#include "solver/sim/solve_time_stats.hpp"
 
-struct SolveTimeStats {
-  double median_ms = 0.0;
-  double p99_ms = 0.0;  // nearest rank: the smallest value >= 99% of the steps
-  double max_ms = 0.0;
-};
+namespace pitwall {
 
 SolveTimeStats solveTimeStats(const std::vector<SimLogRow>& log);
 

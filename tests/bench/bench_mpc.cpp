@@ -17,6 +17,7 @@
 #include "solver/raceline/reference_path.hpp"
 #include "solver/sim/plant.hpp"
 #include "solver/sim/simulator.hpp"
+#include "solver/sim/solve_time_stats.hpp"
 #include "solver/track/track.hpp"
 #include "solver/vehicle/default_vehicle.hpp"
 
@@ -84,9 +85,8 @@ int main(int argc, char** argv) {
                         {"ended", ended},
                         {"sim_time_s", t}};
   if (!sorted.empty()) {
-    row["solve_ms"] = {{"median", sorted[sorted.size() / 2]},
-                       {"p99", sorted[std::min(sorted.size() - 1, sorted.size() * 99 / 100)]},
-                       {"max", sorted.back()}};
+    const SolveTimeStats stats = summarizeSolveTimes(sorted);
+    row["solve_ms"] = {{"median", stats.median_ms}, {"p99", stats.p99_ms}, {"max", stats.max_ms}};
     row["deadline_misses"] = std::count_if(sorted.begin(), sorted.end(),
                                            [&](double ms) { return ms > 1e3 * options.dt; });
     std::sort(qp_iterations.begin(), qp_iterations.end());
