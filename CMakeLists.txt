@@ -33,6 +33,9 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 
 add_subdirectory(solver)
+add_subdirectory(storage)
+add_subdirectory(api)
+add_subdirectory(server)
 add_subdirectory(clients)
 
 enable_testing()

@@ -1,0 +1,18 @@
+# HTTP-independent request handling: validation, JSON shapes, problem+json, OpenAPI.
+add_library(pitwall_api STATIC
+  api_types.cpp
+  problem.cpp
+  json_body.cpp
+  pagination.cpp
+  resource_json.cpp
+  service_context.cpp
+  job_options.cpp
+  track_handlers.cpp
+  vehicle_handlers.cpp
+  job_handlers.cpp
+  result_handlers.cpp
+  system_handlers.cpp
+  routes.cpp
+)
+target_include_directories(pitwall_api PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(pitwall_api PUBLIC pitwall_storage pitwall_solver nlohmann_json::nlohmann_json)

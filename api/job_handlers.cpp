@@ -1,0 +1,200 @@
+#include "api/job_handlers.hpp"
+
+#include "api/job_options.hpp"
+#include "api/json_body.hpp"
+#include "api/pagination.hpp"
+#include "api/problem.hpp"
+#include "api/resource_json.hpp"
+#include "solver/track/track.hpp"
+#include "solver/track/track_error.hpp"
+#include "solver/vehicle/vehicle_json.hpp"
+#include "storage/content_hash.hpp"
+#include "storage/job_store.hpp"
+#include "storage/track_store.hpp"
+#include "storage/vehicle_store.hpp"
+
+namespace pitwall::api {
+
+namespace {
+
+ApiError unknownReference(const std::string& field, std::int64_t id) {
+  return ApiError(422, "unknown_reference", "Unknown reference",
+                  field + ": no such id " + std::to_string(id), nlohmann::json{{"field", field}});
+}
+
+// The car must fit between the edges: found now, not by a worker minutes later.
+void checkFits(const storage::TrackRecord& track, const storage::VehicleRecord& vehicle) {
+  try {
+    const Track built = Track::fromSource(parseTrack(track.source, track.filename));
+    checkTrackFitsCar(built, vehicleFromJson(nlohmann::json::parse(vehicle.params)).car_width);
+  } catch (const TrackError& e) {
+    throw ApiError(422, "track_too_narrow", "Track too narrow for the car", e.what(),
+                   nlohmann::json{{"code", e.code()}, {"field", "vehicle_id"}});
+  }
+}
+
+ApiResponse jobResponse(int status, const storage::JobRecord& job) {
+  ApiResponse response;
+  response.status = status;
+  response.body = dumpJson(jobJson(job));
+  response.headers.emplace_back("Location", "/v1/jobs/" + std::to_string(job.id));
+  return response;
+}
+
+}  // namespace
+
+ApiResponse createJob(ServiceContext& ctx, const ApiRequest& request) {
+  const nlohmann::json body = parseJsonObject(request.body);
+  FieldReader in(body, "");
+  const std::string type = in.oneOf("type", {"lto", "sim"}).value_or("");
+  if (type.empty()) throw invalidField("type", "required: \"lto\" or \"sim\"");
+  std::optional<std::int64_t> track_id = in.integer("track_id", 1, INT64_MAX);
+  std::optional<std::int64_t> vehicle_id = in.integer("vehicle_id", 1, INT64_MAX);
+  const std::optional<std::int64_t> lto_job_id = in.integer("lto_job_id", 1, INT64_MAX);
+  const nlohmann::json raw_options = in.object("options").value_or(nlohmann::json::object());
+  in.rejectUnknown();
+
+  storage::Database& db = ctx.db();
+  storage::JobStore jobs(db);
+  storage::NewJob job;
+  job.type = type;
+  if (type == "sim") {
+    if (!lto_job_id)
+      throw invalidField("lto_job_id",
+                         "required for a sim job: the LTO job whose race line it follows");
+    const auto lto = jobs.find(*lto_job_id);
+    if (!lto || lto->type != "lto") throw unknownReference("lto_job_id", *lto_job_id);
+    if (lto->state != "succeeded") {
+      throw ApiError(409, "lto_not_succeeded", "LTO job has no race line",
+                     "lto_job_id: job " + std::to_string(lto->id) + " is " + lto->state +
+                         "; a sim job needs a succeeded LTO job",
+                     nlohmann::json{{"field", "lto_job_id"}, {"state", lto->state}});
+    }
+    if (track_id && *track_id != lto->track_id) {
+      throw invalidField("track_id", "differs from the LTO job's track " +
+                                         std::to_string(lto->track_id) + "; omit it");
+    }
+    track_id = lto->track_id;
+    if (!vehicle_id) vehicle_id = lto->vehicle_id;
+    job.lto_job_id = lto->id;
+    job.options = dumpJson(normalizeSimOptions(raw_options));
+  } else {
+    if (lto_job_id) throw invalidField("lto_job_id", "only for sim jobs");
+    if (!track_id) throw invalidField("track_id", "required");
+    job.options = dumpJson(normalizeLtoOptions(raw_options));
+  }
+  if (!vehicle_id) vehicle_id = ctx.defaultVehicleId();
+  const auto track = storage::TrackStore(db).find(*track_id);
+  if (!track) throw unknownReference("track_id", *track_id);
+  const auto vehicle = storage::VehicleStore(db).find(*vehicle_id);
+  if (!vehicle) throw unknownReference("vehicle_id", *vehicle_id);
+  checkFits(*track, *vehicle);
+
+  job.track_id = *track_id;
+  job.vehicle_id = *vehicle_id;
+  job.max_attempts = ctx.limits().default_max_attempts;
+  job.idempotency_key = request.header("idempotency-key");
+  if (job.idempotency_key && (job.idempotency_key->empty() || job.idempotency_key->size() > 200)) {
+    throw badRequest("invalid_header", "Idempotency-Key must be 1 to 200 characters",
+                     nlohmann::json{{"header", "Idempotency-Key"}});
+  }
+  // The fingerprint covers what the job will do, so equal requests written differently
+  // (key order, defaults spelled out) are the same request.
+  job.request_sha256 = storage::sha256Hex(
+      dumpJson({{"type", job.type},
+                {"track_id", job.track_id},
+                {"vehicle_id", job.vehicle_id},
+                {"lto_job_id", job.lto_job_id ? nlohmann::json(*job.lto_job_id) : nullptr},
+                {"options", nlohmann::json::parse(job.options)}}));
+  try {
+    const auto [record, created] = jobs.create(job);
+    if (created) ctx.jobQueued();
+    ApiResponse response = jobResponse(created ? 202 : 200, record);
+    if (!created) response.headers.emplace_back("Idempotent-Replayed", "true");
+    return response;
+  } catch (const storage::IdempotencyConflict& e) {
+    throw ApiError(422, "idempotency_key_reused", "Idempotency-Key reused",
+                   "Idempotency-Key was already used for job " + std::to_string(e.jobId()) +
+                       " with a different request; use a new key",
+                   nlohmann::json{{"header", "Idempotency-Key"}, {"job_id", e.jobId()}});
+  }
+}
+
+ApiResponse listJobs(ServiceContext& ctx, const ApiRequest& request) {
+  const Page page = parsePage(request, ctx.limits().page_limit_max);
+  storage::JobFilter filter;
+  if (auto state = request.queryValue("state")) {
+    static const std::vector<std::string> states = {"queued", "running", "succeeded", "failed",
+                                                    "cancelled"};
+    if (std::find(states.begin(), states.end(), *state) == states.end()) {
+      throw ApiError(
+          400, "invalid_parameter", "Invalid query parameter",
+          "state must be queued, running, succeeded, failed or cancelled, got '" + *state + "'",
+          nlohmann::json{{"parameter", "state"}});
+    }
+    filter.state = *state;
+  }
+  if (auto type = request.queryValue("type")) {
+    if (*type != "lto" && *type != "sim") {
+      throw ApiError(400, "invalid_parameter", "Invalid query parameter",
+                     "type must be lto or sim, got '" + *type + "'",
+                     nlohmann::json{{"parameter", "type"}});
+    }
+    filter.type = *type;
+  }
+  filter.track_id = queryId(request, "track_id");
+  filter.vehicle_id = queryId(request, "vehicle_id");
+  const auto jobs = storage::JobStore(ctx.db()).list(filter, page.before_id, page.limit);
+  nlohmann::json items = nlohmann::json::array();
+  for (const auto& j : jobs) items.push_back(jobJson(j));
+  ApiResponse response;
+  response.body =
+      dumpJson(pageJson(std::move(items), page,
+                        jobs.empty() ? std::nullopt : std::optional<std::int64_t>(jobs.back().id)));
+  return response;
+}
+
+ApiResponse getJob(ServiceContext& ctx, const ApiRequest& request) {
+  const std::int64_t id = pathId(request);
+  const auto job = storage::JobStore(ctx.db()).find(id);
+  if (!job) throw notFound("job", "no job with id " + std::to_string(id));
+  ApiResponse response;
+  response.body = dumpJson(jobJson(*job));
+  return response;
+}
+
+ApiResponse cancelJob(ServiceContext& ctx, const ApiRequest& request) {
+  const std::int64_t id = pathId(request);
+  storage::JobStore jobs(ctx.db());
+  const auto before = jobs.find(id);
+  if (!before) throw notFound("job", "no job with id " + std::to_string(id));
+  if (before->terminal()) {
+    throw ApiError(409, "job_finished", "Job already finished",
+                   "job " + std::to_string(id) + " is " + before->state + "; nothing to cancel",
+                   nlohmann::json{{"state", before->state}});
+  }
+  const auto after = jobs.requestCancel(id);
+  ctx.jobQueued();  // wakes the supervisor, which stops a running worker
+  return jobResponse(after->state == "cancelled" ? 200 : 202, *after);
+}
+
+ApiResponse listLapTimes(ServiceContext& ctx, const ApiRequest& request) {
+  const Page page = parsePage(request, 10000);
+  const auto rows = storage::JobStore(ctx.db()).lapTimes(
+      queryId(request, "track_id"), queryId(request, "vehicle_id"), page.limit);
+  nlohmann::json items = nlohmann::json::array();
+  for (const auto& r : rows) {
+    items.push_back({{"job_id", r.job_id},
+                     {"type", r.type},
+                     {"track_id", r.track_id},
+                     {"vehicle_id", r.vehicle_id},
+                     {"lap", r.lap},
+                     {"lap_time_s", r.lap_time_s},
+                     {"finished_at", r.finished_at}});
+  }
+  ApiResponse response;
+  response.body = dumpJson({{"items", items}});
+  return response;
+}
+
+}  // namespace pitwall::api

@@ -1,0 +1,56 @@
+#include "api/job_options.hpp"
+
+#include "api/json_body.hpp"
+
+namespace pitwall::api {
+
+nlohmann::json normalizeLtoOptions(const nlohmann::json& options) {
+  FieldReader in(options, "options");
+  nlohmann::json out;
+  out["nodes"] = in.integer("nodes", 0, 20000).value_or(0);
+  const std::optional<double> vmax = in.number("vx_max_mps", 1.0, 100.0);
+  out["vx_max_mps"] = vmax ? nlohmann::json(*vmax) : nlohmann::json(nullptr);
+  out["max_iterations"] = in.integer("max_iterations", 1, 5000).value_or(1000);
+  out["tolerance"] = in.number("tolerance", 1e-10, 1e-2).value_or(1e-6);
+  out["max_cpu_time_s"] = in.number("max_cpu_time_s", 1.0, 3600.0).value_or(600.0);
+  in.rejectUnknown();
+  return out;
+}
+
+nlohmann::json normalizeSimOptions(const nlohmann::json& options) {
+  FieldReader in(options, "options");
+  nlohmann::json out;
+  out["reference"] = in.oneOf("reference", {"raceline", "centerline"}).value_or("raceline");
+  out["horizon"] = in.integer("horizon", 2, 400).value_or(40);
+  out["terminal_constraint"] = in.boolean("terminal_constraint").value_or(true);
+  out["laps"] = in.integer("laps", 1, 20).value_or(1);
+  out["start"] = in.oneOf("start", {"flying", "rest"}).value_or("flying");
+  out["max_time_s"] = in.number("max_time_s", 1.0, 3600.0).value_or(300.0);
+  in.rejectUnknown();
+  return out;
+}
+
+LtoOptions ltoOptionsFromJson(const nlohmann::json& normalized, double track_length_m) {
+  LtoOptions o;
+  const int nodes = normalized.at("nodes").get<int>();
+  o.nodes = nodes > 0 ? nodes : defaultLtoNodes(track_length_m);
+  if (!normalized.at("vx_max_mps").is_null()) o.vx_max = normalized.at("vx_max_mps").get<double>();
+  o.max_iterations = normalized.at("max_iterations").get<int>();
+  o.tolerance = normalized.at("tolerance").get<double>();
+  o.max_cpu_time_s = normalized.at("max_cpu_time_s").get<double>();
+  return o;
+}
+
+SimJobOptions simOptionsFromJson(const nlohmann::json& normalized) {
+  SimJobOptions o;
+  o.centerline_reference = normalized.at("reference").get<std::string>() == "centerline";
+  o.flying_start = normalized.at("start").get<std::string>() == "flying";
+  o.mpc.horizon = normalized.at("horizon").get<int>();
+  o.mpc.terminal_speed_constraint = normalized.at("terminal_constraint").get<bool>();
+  o.sim.laps = normalized.at("laps").get<int>();
+  o.sim.max_time_s = normalized.at("max_time_s").get<double>();
+  o.sim.start = o.flying_start ? StartMode::Flying : StartMode::Rest;
+  return o;
+}
+
+}  // namespace pitwall::api

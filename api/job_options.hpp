@@ -1,0 +1,28 @@
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include "solver/lto/lto_options.hpp"
+#include "solver/mpc/mpc_options.hpp"
+#include "solver/sim/sim_options.hpp"
+
+namespace pitwall::api {
+
+// Job options as the API accepts them (docs/api.md). normalize* validate a request's "options"
+// object (ApiError naming "options.<key>") and return it with every default filled in, which is
+// what is stored and what the worker reads back, so a stored job says exactly how it was solved.
+nlohmann::json normalizeLtoOptions(const nlohmann::json& options);
+nlohmann::json normalizeSimOptions(const nlohmann::json& options);
+
+// From normalized options. nodes = 0 means the default for the track length.
+LtoOptions ltoOptionsFromJson(const nlohmann::json& normalized, double track_length_m);
+
+struct SimJobOptions {
+  bool centerline_reference = false;
+  bool flying_start = true;
+  MpcOptions mpc;
+  SimOptions sim;
+};
+SimJobOptions simOptionsFromJson(const nlohmann::json& normalized);
+
+}  // namespace pitwall::api

@@ -1,0 +1,41 @@
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace pitwall::api {
+
+// Parses a request body as one JSON object; ApiError 400 "malformed_json" naming line and
+// column, or "invalid_field" when it is valid JSON but not an object.
+nlohmann::json parseJsonObject(const std::string& body);
+
+// Typed, range-checked access to the members of a request object. Every accessor records the
+// key; rejectUnknown() then names the first member nobody asked for, so a typo such as
+// "node" for "nodes" is an error instead of a silently ignored option.
+class FieldReader {
+ public:
+  FieldReader(const nlohmann::json& object, std::string path_prefix);
+
+  std::optional<std::int64_t> integer(const std::string& key, std::int64_t min, std::int64_t max);
+  std::optional<double> number(const std::string& key, double min, double max);
+  std::optional<bool> boolean(const std::string& key);
+  std::optional<std::string> string(const std::string& key, std::size_t max_length = 200);
+  std::optional<std::string> oneOf(const std::string& key, const std::vector<std::string>& values);
+  // The member if it is an object (or absent): for nested readers.
+  std::optional<nlohmann::json> object(const std::string& key);
+  void rejectUnknown() const;
+  std::string path(const std::string& key) const;
+
+ private:
+  const nlohmann::json* find(const std::string& key);
+  const nlohmann::json& object_;
+  std::string prefix_;
+  std::set<std::string> known_;
+};
+
+}  // namespace pitwall::api

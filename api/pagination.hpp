@@ -1,0 +1,30 @@
+#pragma once
+
+#include <cstdint>
+#include <optional>
+
+#include <nlohmann/json.hpp>
+
+#include "api/api_types.hpp"
+
+namespace pitwall::api {
+
+// ?limit=1..max (default 50) and ?cursor=<opaque> from a previous page's next_cursor.
+// Lists are newest first and the cursor is the last id seen, so pages stay stable while
+// new items arrive.
+struct Page {
+  std::optional<std::int64_t> before_id;
+  int limit = 50;
+};
+
+Page parsePage(const ApiRequest& request, int max_limit);
+// {"items": items, "next_cursor": id or null}
+nlohmann::json pageJson(nlohmann::json items, const Page& page,
+                        std::optional<std::int64_t> last_id);
+
+// ?key=<positive integer>, ApiError naming the parameter otherwise.
+std::optional<std::int64_t> queryId(const ApiRequest& request, const std::string& key);
+// The {id} path parameter.
+std::int64_t pathId(const ApiRequest& request, const std::string& key = "id");
+
+}  // namespace pitwall::api

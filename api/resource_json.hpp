@@ -1,0 +1,16 @@
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include "storage/records.hpp"
+
+namespace pitwall::api {
+
+nlohmann::json trackJson(const storage::TrackRecord& track);
+nlohmann::json vehicleJson(const storage::VehicleRecord& vehicle);
+nlohmann::json jobJson(const storage::JobRecord& job);
+
+// Dumps for a response body; invalid UTF-8 from user input is replaced, never thrown on.
+std::string dumpJson(const nlohmann::json& value);
+
+}  // namespace pitwall::api

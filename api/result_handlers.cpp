@@ -1,0 +1,111 @@
+#include "api/result_handlers.hpp"
+
+#include "api/pagination.hpp"
+#include "api/problem.hpp"
+#include "storage/job_store.hpp"
+#include "storage/track_store.hpp"
+
+namespace pitwall::api {
+
+namespace {
+
+const char* raceLineFile(const ApiRequest& request) {
+  if (auto format = request.queryValue("format")) {
+    if (*format == "tum") return kRaceLineTumFile;
+    if (*format == "csv") return kRaceLineCsvFile;
+    if (*format == "json") return kRaceLineJsonFile;
+    throw ApiError(400, "invalid_parameter", "Invalid query parameter",
+                   "format must be tum, csv or json, got '" + *format + "'",
+                   nlohmann::json{{"parameter", "format"}});
+  }
+  const std::string accept = request.header("accept").value_or("");
+  if (accept.find("application/json") != std::string::npos) return kRaceLineJsonFile;
+  if (accept.find("text/csv") != std::string::npos) return kRaceLineCsvFile;
+  return kRaceLineTumFile;  // what the car and TUM tools read
+}
+
+ApiResponse fileResponse(const ApiRequest& request, const storage::JobFile& file,
+                         const storage::JobRecord& job) {
+  ApiResponse response;
+  const std::string etag = "\"" + file.sha256 + "\"";
+  response.headers.emplace_back("ETag", etag);
+  response.headers.emplace_back("X-Pitwall-Job-Id", std::to_string(job.id));
+  response.headers.emplace_back("X-Content-SHA256", file.sha256);
+  response.headers.emplace_back("Cache-Control", "no-cache");
+  if (auto match = request.header("if-none-match")) {
+    if (*match == etag || *match == "*" || *match == "W/" + etag) {
+      response.status = 304;
+      response.content_type.clear();
+      return response;
+    }
+  }
+  response.content_type = file.content_type;
+  response.body = file.content;
+  return response;
+}
+
+storage::JobRecord requireJob(storage::JobStore& jobs, std::int64_t id) {
+  const auto job = jobs.find(id);
+  if (!job) throw notFound("job", "no job with id " + std::to_string(id));
+  return *job;
+}
+
+}  // namespace
+
+ApiResponse getJobRaceLine(ServiceContext& ctx, const ApiRequest& request) {
+  const char* name = raceLineFile(request);
+  storage::JobStore jobs(ctx.db());
+  const storage::JobRecord job = requireJob(jobs, pathId(request));
+  if (job.type != "lto") {
+    throw notFound("race line", "job " + std::to_string(job.id) +
+                                    " is a sim job; its race line is that of LTO job " +
+                                    std::to_string(job.lto_job_id.value_or(0)));
+  }
+  const auto file = jobs.file(job.id, name);
+  if (!file) {
+    throw ApiError(404, "no_result", "No race line",
+                   "job " + std::to_string(job.id) + " is " + job.state +
+                       (job.state == "failed" ? ": " + job.error.value_or("") : "") +
+                       "; a race line exists once it has succeeded",
+                   nlohmann::json{{"state", job.state}});
+  }
+  return fileResponse(request, *file, job);
+}
+
+ApiResponse getTrackRaceLine(ServiceContext& ctx, const ApiRequest& request) {
+  const char* name = raceLineFile(request);
+  const std::int64_t track_id = pathId(request);
+  storage::Database& db = ctx.db();
+  if (!storage::TrackStore(db).find(track_id)) {
+    throw notFound("track", "no track with id " + std::to_string(track_id));
+  }
+  const std::int64_t vehicle_id = queryId(request, "vehicle_id").value_or(ctx.defaultVehicleId());
+  storage::JobStore jobs(db);
+  const auto job = jobs.latestSucceededLto(track_id, vehicle_id);
+  if (!job) {
+    throw ApiError(404, "no_result", "No race line",
+                   "no succeeded LTO job for track " + std::to_string(track_id) + " and vehicle " +
+                       std::to_string(vehicle_id) + "; POST /v1/jobs first");
+  }
+  const auto file = jobs.file(job->id, name);
+  if (!file) throw notFound("race line", "job " + std::to_string(job->id) + " stored no race line");
+  return fileResponse(request, *file, *job);
+}
+
+ApiResponse getSimLog(ServiceContext& ctx, const ApiRequest& request) {
+  storage::JobStore jobs(ctx.db());
+  const storage::JobRecord job = requireJob(jobs, pathId(request));
+  if (job.type != "sim") {
+    throw notFound("log",
+                   "job " + std::to_string(job.id) + " is an LTO job; logs are for sim jobs");
+  }
+  const auto file = jobs.file(job.id, kSimLogFile);
+  if (!file) {
+    throw ApiError(404, "no_result", "No log",
+                   "job " + std::to_string(job.id) + " is " + job.state + "; no log stored yet",
+                   nlohmann::json{{"state", job.state}});
+  }
+  return fileResponse(request, *file, job);
+}
+
+}  // namespace pitwall::api

@@ -1,0 +1,49 @@
+#pragma once
+
+#include <atomic>
+#include <cstddef>
+#include <functional>
+#include <string>
+
+#include "storage/sqlite_database.hpp"
+
+namespace pitwall::api {
+
+struct ServiceLimits {
+  std::size_t max_body_bytes = 16u << 20;  // uploads larger than this get 413
+  int max_open_streams = 32;               // SSE streams beyond this get 503 + Retry-After
+  int default_max_attempts = 3;            // worker deaths tolerated per job
+  int page_limit_max = 200;
+};
+
+// What the handlers share: where the database is, limits, and how to wake the job supervisor.
+// Each thread gets its own SQLite connection, opened on first use.
+class ServiceContext {
+ public:
+  ServiceContext(std::string db_path, ServiceLimits limits);
+
+  storage::Database& db();  // this thread's connection
+  const ServiceLimits& limits() const { return limits_; }
+  const std::string& dbPath() const { return db_path_; }
+  std::int64_t defaultVehicleId() const { return default_vehicle_id_; }
+
+  void setJobQueuedHook(std::function<void()> hook) { job_queued_ = std::move(hook); }
+  void jobQueued() const {
+    if (job_queued_) job_queued_();
+  }
+  std::atomic<int>& openStreams() { return open_streams_; }
+  std::atomic<int>& runningWorkers() { return running_workers_; }
+  int workerCount() const { return worker_count_; }
+  void setWorkerCount(int n) { worker_count_ = n; }
+
+ private:
+  std::string db_path_;
+  ServiceLimits limits_;
+  std::int64_t default_vehicle_id_ = 0;
+  std::function<void()> job_queued_;
+  std::atomic<int> open_streams_{0};
+  std::atomic<int> running_workers_{0};
+  int worker_count_ = 0;
+};
+
+}  // namespace pitwall::api

@@ -1,0 +1,57 @@
+#include "api/vehicle_handlers.hpp"
+
+#include "api/json_body.hpp"
+#include "api/pagination.hpp"
+#include "api/problem.hpp"
+#include "api/resource_json.hpp"
+#include "solver/vehicle/vehicle_error.hpp"
+#include "solver/vehicle/vehicle_json.hpp"
+#include "storage/vehicle_store.hpp"
+
+namespace pitwall::api {
+
+ApiResponse createVehicle(ServiceContext& ctx, const ApiRequest& request) {
+  const nlohmann::json doc = parseJsonObject(request.body);
+  VehicleParams params;
+  try {
+    params = vehicleFromJson(doc);
+  } catch (const VehicleError& e) {
+    throw ApiError(422, "vehicle_rejected", "Vehicle rejected", e.what(),
+                   nlohmann::json{{"field", e.key()}});
+  }
+  if (params.name.empty() || params.name.size() > 200) {
+    throw invalidField("name", "must be 1 to 200 characters");
+  }
+  storage::VehicleRecord record;
+  record.name = params.name;
+  record.params = dumpJson(vehicleToJson(params));
+  const storage::VehicleRecord stored = storage::VehicleStore(ctx.db()).insert(record);
+  ApiResponse response;
+  response.status = 201;
+  response.body = dumpJson(vehicleJson(stored));
+  response.headers.emplace_back("Location", "/v1/vehicles/" + std::to_string(stored.id));
+  return response;
+}
+
+ApiResponse listVehicles(ServiceContext& ctx, const ApiRequest& request) {
+  const Page page = parsePage(request, ctx.limits().page_limit_max);
+  const auto vehicles = storage::VehicleStore(ctx.db()).list(page.before_id, page.limit);
+  nlohmann::json items = nlohmann::json::array();
+  for (const auto& v : vehicles) items.push_back(vehicleJson(v));
+  ApiResponse response;
+  response.body = dumpJson(
+      pageJson(std::move(items), page,
+               vehicles.empty() ? std::nullopt : std::optional<std::int64_t>(vehicles.back().id)));
+  return response;
+}
+
+ApiResponse getVehicle(ServiceContext& ctx, const ApiRequest& request) {
+  const std::int64_t id = pathId(request);
+  const auto vehicle = storage::VehicleStore(ctx.db()).find(id);
+  if (!vehicle) throw notFound("vehicle", "no vehicle with id " + std::to_string(id));
+  ApiResponse response;
+  response.body = dumpJson(vehicleJson(*vehicle));
+  return response;
+}
+
+}  // namespace pitwall::api

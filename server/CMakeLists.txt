@@ -1,0 +1,18 @@
+# pitwall-server: config, HTTP listener, job supervisor, worker processes.
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+add_library(pitwall_server_core STATIC
+  child_process.cpp
+  request_auth.cpp
+  http_server.cpp
+  job_supervisor.cpp
+  job_worker.cpp
+  server_config.cpp
+)
+target_include_directories(pitwall_server_core PUBLIC ${CMAKE_SOURCE_DIR})
+# The Debian package is compiled with OpenSSL/zlib/brotli support: its CFLAGS must be used, or
+# the class layouts in httplib.h disagree with the library.
+target_link_libraries(pitwall_server_core PUBLIC pitwall_api PkgConfig::HTTPLIB)
+add_executable(pitwall-server main.cpp)
+target_compile_definitions(pitwall-server PRIVATE
+  PITWALL_DEFAULT_WEB_ROOT="${CMAKE_SOURCE_DIR}/clients/web")
+target_link_libraries(pitwall-server PRIVATE pitwall_server_core)

@@ -1,0 +1,102 @@
+#include "server/child_process.hpp"
+
+#include <csignal>
+#include <cstring>
+#include <system_error>
+#include <utility>
+
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace pitwall::server {
+
+ChildProcess::ChildProcess(const std::string& executable, const std::vector<std::string>& args) {
+  // Everything the child needs is built before fork: between fork and exec a multi-threaded
+  // parent's child may only make async-signal-safe calls.
+  std::vector<std::string> storage;
+  storage.reserve(args.size() + 1);
+  storage.push_back(executable);
+  for (const std::string& a : args) storage.push_back(a);
+  std::vector<char*> argv;
+  for (std::string& s : storage) argv.push_back(s.data());
+  argv.push_back(nullptr);
+  const pid_t parent = getpid();
+
+  const pid_t pid = fork();
+  if (pid < 0) throw std::system_error(errno, std::generic_category(), "fork");
+  if (pid == 0) {
+    // The server blocks SIGTERM/SIGINT in every thread to sigwait for them; the mask survives
+    // exec, so give the worker the default one back.
+    sigset_t none;
+    sigemptyset(&none);
+    sigprocmask(SIG_SETMASK, &none, nullptr);
+    prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (getppid() != parent) _exit(126);  // the parent died before prctl took effect
+    execv(argv[0], argv.data());
+    _exit(127);
+  }
+  pid_ = pid;
+}
+
+ChildProcess::~ChildProcess() {
+  killAndReap();
+}
+
+ChildProcess::ChildProcess(ChildProcess&& other) noexcept
+    : pid_(std::exchange(other.pid_, -1)), status_(std::exchange(other.status_, std::nullopt)) {}
+
+ChildProcess& ChildProcess::operator=(ChildProcess&& other) noexcept {
+  if (this != &other) {
+    killAndReap();
+    pid_ = std::exchange(other.pid_, -1);
+    status_ = std::exchange(other.status_, std::nullopt);
+  }
+  return *this;
+}
+
+std::optional<int> ChildProcess::poll() {
+  if (status_ || pid_ <= 0) return status_;
+  int status = 0;
+  const pid_t r = waitpid(pid_, &status, WNOHANG);
+  if (r == pid_) status_ = status;
+  return status_;
+}
+
+int ChildProcess::wait() {
+  if (status_ || pid_ <= 0) return status_.value_or(0);
+  int status = 0;
+  while (waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
+  }
+  status_ = status;
+  return status;
+}
+
+void ChildProcess::signal(int sig) {
+  if (running()) kill(pid_, sig);
+}
+
+void ChildProcess::killAndReap() {
+  if (running()) {
+    kill(pid_, SIGKILL);
+    wait();
+  }
+}
+
+std::string ChildProcess::describe(int s) {
+  if (WIFEXITED(s)) return "exit code " + std::to_string(WEXITSTATUS(s));
+  if (WIFSIGNALED(s)) {
+    const char* name = strsignal(WTERMSIG(s));
+    return "killed by signal " + std::to_string(WTERMSIG(s)) + " (" + (name ? name : "?") + ")";
+  }
+  return "wait status " + std::to_string(s);
+}
+
+std::string selfExecutable() {
+  char buffer[4096];
+  const ssize_t n = readlink("/proc/self/exe", buffer, sizeof(buffer) - 1);
+  if (n <= 0) throw std::system_error(errno, std::generic_category(), "readlink /proc/self/exe");
+  return std::string(buffer, static_cast<std::size_t>(n));
+}
+
+}  // namespace pitwall::server

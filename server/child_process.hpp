@@ -1,0 +1,44 @@
+#pragma once
+
+#include <sys/types.h>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace pitwall::server {
+
+// A child process (RAII): started with fork + execv, killed and reaped in the destructor so a
+// worker never outlives the object that owns it. The child also gets PR_SET_PDEATHSIG(SIGKILL):
+// when the server dies (even by kill -9) its workers die with it instead of writing results
+// for jobs that the restarted server has re-queued.
+class ChildProcess {
+ public:
+  // Throws std::system_error when fork fails; an exec failure shows as exit code 127.
+  ChildProcess(const std::string& executable, const std::vector<std::string>& args);
+  ~ChildProcess();
+  ChildProcess(const ChildProcess&) = delete;
+  ChildProcess& operator=(const ChildProcess&) = delete;
+  ChildProcess(ChildProcess&& other) noexcept;
+  ChildProcess& operator=(ChildProcess&& other) noexcept;
+
+  pid_t pid() const { return pid_; }
+  // Non-blocking: the wait status once the child has exited, nullopt while it runs.
+  std::optional<int> poll();
+  // Blocks until the child has exited; returns the wait status.
+  int wait();
+  void signal(int sig);
+  bool running() const { return pid_ > 0 && !status_; }
+
+  // "exit code 1", "killed by signal 9 (Killed)".
+  static std::string describe(int wait_status);
+
+ private:
+  void killAndReap();
+  pid_t pid_ = -1;
+  std::optional<int> status_;
+};
+
+// The path of the running executable (/proc/self/exe), to start workers from the same binary.
+std::string selfExecutable();
+
+}  // namespace pitwall::server

@@ -1,0 +1,337 @@
+#include "server/http_server.hpp"
+
+#include <httplib.h>
+
+#include <chrono>
+#include <iostream>
+#include <regex>
+#include <thread>
+
+#include "api/problem.hpp"
+#include "api/routes.hpp"
+#include "server/request_auth.hpp"
+#include "storage/job_store.hpp"
+
+namespace pitwall::server {
+
+namespace {
+
+std::string lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+// Compiled once: a std::regex costs tens of microseconds to build.
+const std::regex& patternOf(const api::Route& route) {
+  static const std::vector<std::regex> patterns = [] {
+    std::vector<std::regex> out;
+    for (const api::Route& r : api::apiRoutes()) out.emplace_back(r.pattern);
+    return out;
+  }();
+  return patterns[static_cast<std::size_t>(&route - api::apiRoutes().data())];
+}
+
+api::ApiRequest toApiRequest(const httplib::Request& req, const api::Route& route) {
+  api::ApiRequest r;
+  r.method = req.method;
+  r.path = req.path;
+  std::smatch match;
+  if (std::regex_match(req.path, match, patternOf(route))) {
+    for (std::size_t i = 0; i < route.path_params.size() && i + 1 < match.size(); ++i) {
+      r.path_params[route.path_params[i]] = match[i + 1];
+    }
+  }
+  for (const auto& [k, v] : req.params) r.query.emplace(k, v);  // keeps the first of repeats
+  for (const auto& [k, v] : req.headers) r.headers.emplace(lower(k), v);
+  r.body = req.body;
+  for (const auto& [name, file] : req.files) {
+    r.form.emplace(name, std::make_pair(file.filename, file.content));
+  }
+  return r;
+}
+
+void apply(const api::ApiResponse& response, httplib::Response& res) {
+  res.status = response.status;
+  for (const auto& [k, v] : response.headers) res.set_header(k, v);
+  if (!response.content_type.empty()) res.set_content(response.body, response.content_type.c_str());
+}
+
+void applyProblem(const api::ApiError& error, const httplib::Request& req, httplib::Response& res) {
+  apply(api::problemResponse(error, req.path), res);
+}
+
+// Runs a handler; every exception becomes a problem response here, so nothing a request does
+// can reach cpp-httplib's own exception path (which would put what() in a header).
+void run(api::ServiceContext& ctx, const api::Route& route, const httplib::Request& req,
+         httplib::Response& res) {
+  try {
+    apply(route.handler(ctx, toApiRequest(req, route)), res);
+  } catch (const api::ApiError& e) {
+    applyProblem(e, req, res);
+  } catch (const storage::StorageError& e) {
+    std::cerr << "pitwall-server: " << req.method << " " << req.path << ": " << e.what() << "\n";
+    if (e.isBusy()) {
+      applyProblem(api::ApiError(503, "database_busy", "Database busy",
+                                 "the database is busy; retry shortly")
+                       .withHeader("Retry-After", "1"),
+                   req, res);
+    } else {
+      applyProblem(api::ApiError(500, "internal_error", "Internal error",
+                                 "storage error; the server log has the details"),
+                   req, res);
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "pitwall-server: " << req.method << " " << req.path << ": " << e.what() << "\n";
+    applyProblem(api::ApiError(500, "internal_error", "Internal error",
+                               "unexpected error; the server log has the details"),
+                 req, res);
+  }
+}
+
+const api::Route* findRoute(const std::string& method, const std::string& path) {
+  for (const api::Route& route : api::apiRoutes()) {
+    if (method == route.method && std::regex_match(path, patternOf(route))) return &route;
+  }
+  return nullptr;
+}
+
+std::string sseEvent(const storage::JobEvent& e) {
+  return "id: " + std::to_string(e.seq) + "\nevent: " + e.kind + "\ndata: " + e.data + "\n\n";
+}
+
+}  // namespace
+
+HttpServer::HttpServer(api::ServiceContext& ctx, HttpOptions options)
+    : ctx_(ctx), options_(std::move(options)), server_(std::make_unique<httplib::Server>()) {
+  const int threads = options_.threads;
+  // cpp-httplib 0.11 owns the queue it is handed through this factory (its API, not ours).
+  server_->new_task_queue = [threads] {
+    return new httplib::ThreadPool(static_cast<size_t>(threads));
+  };
+  server_->set_payload_max_length(ctx_.limits().max_body_bytes);
+  server_->set_keep_alive_max_count(1000);
+  server_->set_read_timeout(30, 0);
+  server_->set_write_timeout(30, 0);
+
+  server_->set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
+    // cpp-httplib 0.11.4 checks the size limit against Content-Length only: a chunked or
+    // compressed body would pass it (CVE-2025-46728), so such bodies are refused before any
+    // byte of them is read.
+    if (req.has_header("Transfer-Encoding")) {
+      applyProblem(api::ApiError(411, "length_required", "Length required",
+                                 "chunked request bodies are not accepted; send Content-Length"),
+                   req, res);
+      return httplib::Server::HandlerResponse::Handled;
+    }
+    if (req.has_header("Content-Encoding") &&
+        lower(req.get_header_value("Content-Encoding")) != "identity") {
+      applyProblem(api::ApiError(415, "unsupported_encoding", "Unsupported content encoding",
+                                 "compressed request bodies (Content-Encoding: " +
+                                     req.get_header_value("Content-Encoding") +
+                                     ") are not accepted; send the file uncompressed"),
+                   req, res);
+      return httplib::Server::HandlerResponse::Handled;
+    }
+    if (req.has_header("Content-Length")) {
+      const std::string length = req.get_header_value("Content-Length");
+      const unsigned long long n = std::strtoull(length.c_str(), nullptr, 10);
+      if (n > ctx_.limits().max_body_bytes) {
+        applyProblem(api::ApiError(413, "payload_too_large", "Payload too large",
+                                   "request body of " + length + " bytes exceeds the limit of " +
+                                       std::to_string(ctx_.limits().max_body_bytes) + " bytes"),
+                     req, res);
+        return httplib::Server::HandlerResponse::Handled;
+      }
+    }
+    // cpp-httplib parses form-urlencoded bodies itself and refuses them above 8 KiB with a bare
+    // 413; curl --data-binary sends exactly that type, so say what to send instead.
+    if (req.method == "POST" &&
+        req.get_header_value("Content-Type").rfind("application/x-www-form-urlencoded", 0) == 0) {
+      applyProblem(api::ApiError(415, "unsupported_media_type", "Unsupported media type",
+                                 "request bodies must not be application/x-www-form-urlencoded: "
+                                 "upload a file as multipart (curl -F file=@track.yaml) or as the "
+                                 "raw body with its type (curl --data-binary @track.csv -H "
+                                 "'Content-Type: text/csv'); JSON bodies need "
+                                 "'Content-Type: application/json'"),
+                   req, res);
+      return httplib::Server::HandlerResponse::Handled;
+    }
+    const api::Route* route = findRoute(req.method, req.path);
+    const bool needs_token = route ? route->write || options_.reads_need_token
+                                   : req.method != "GET" || options_.reads_need_token;
+    if (needs_token && !options_.token_sha256.empty() &&
+        !bearerTokenAccepted(req.get_header_value("Authorization"), options_.token_sha256)) {
+      applyProblem(api::ApiError(401, "unauthorized", "Unauthorized",
+                                 "this request needs 'Authorization: Bearer <token>' with a "
+                                 "configured token")
+                       .withHeader("WWW-Authenticate", "Bearer realm=\"pitwall\""),
+                   req, res);
+      return httplib::Server::HandlerResponse::Handled;
+    }
+    // cpp-httplib answers a POST without Content-Length with a bare 400 before routing; `curl
+    // -X POST .../cancel` sends exactly that. Such a request has no body: run it here.
+    if (route && route->handler && req.method == "POST" && !req.has_header("Content-Length")) {
+      run(ctx_, *route, req, res);
+      return httplib::Server::HandlerResponse::Handled;
+    }
+    return httplib::Server::HandlerResponse::Unhandled;
+  });
+
+  server_->set_error_handler(
+      httplib::Server::HandlerWithResponse([](const httplib::Request& req, httplib::Response& res) {
+        if (!res.body.empty()) return httplib::Server::HandlerResponse::Unhandled;  // ours already
+        const int status = res.status;
+        if (status == 404) {
+          applyProblem(
+              api::ApiError(404, "not_found", "Not found",
+                            "no route " + req.method + " " + req.path + " (see /openapi.json)"),
+              req, res);
+        } else if (status == 413) {
+          applyProblem(api::ApiError(413, "payload_too_large", "Payload too large",
+                                     "request body exceeds the limit"),
+                       req, res);
+        } else {
+          applyProblem(api::ApiError(status, "http_error", "HTTP error " + std::to_string(status),
+                                     "request could not be processed"),
+                       req, res);
+        }
+        return httplib::Server::HandlerResponse::Handled;
+      }));
+  server_->set_exception_handler(
+      [](const httplib::Request& req, httplib::Response& res, std::exception_ptr) {
+        applyProblem(api::ApiError(500, "internal_error", "Internal error",
+                                   "unexpected error; the server log has the details"),
+                     req, res);
+      });
+  if (!options_.web_root.empty() && !server_->set_mount_point("/", options_.web_root)) {
+    throw std::runtime_error("web root " + options_.web_root + " is not a directory");
+  }
+  installRoutes();
+  installEventStream();
+}
+
+HttpServer::~HttpServer() = default;
+
+void HttpServer::installRoutes() {
+  for (const api::Route& route : api::apiRoutes()) {
+    if (!route.handler) continue;
+    const api::Route* r = &route;
+    auto handler = [this, r](const httplib::Request& req, httplib::Response& res) {
+      run(ctx_, *r, req, res);
+    };
+    if (std::string(route.method) == "GET") {
+      server_->Get(route.pattern, handler);
+    } else {
+      server_->Post(route.pattern, handler);
+    }
+  }
+}
+
+void HttpServer::installEventStream() {
+  server_->Get(R"(/v1/jobs/(\d+)/events)", [this](const httplib::Request& req,
+                                                  httplib::Response& res) {
+    std::int64_t job_id = 0;
+    std::int64_t after = 0;
+    try {
+      job_id = std::stoll(req.matches[1]);
+      if (!storage::JobStore(ctx_.db()).find(job_id)) {
+        throw api::notFound("job", "no job with id " + std::to_string(job_id));
+      }
+      std::string last = req.get_header_value("Last-Event-ID");
+      if (last.empty() && req.has_param("last_event_id"))
+        last = req.get_param_value("last_event_id");
+      if (!last.empty()) {
+        char* end = nullptr;
+        after = std::strtoll(last.c_str(), &end, 10);
+        if (*end != '\0' || after < 0) {
+          throw api::ApiError(
+              400, "invalid_header", "Invalid Last-Event-ID",
+              "Last-Event-ID must be an event id (a non-negative integer), got '" + last + "'",
+              nlohmann::json{{"header", "Last-Event-ID"}});
+        }
+      }
+      if (++ctx_.openStreams() > ctx_.limits().max_open_streams) {
+        --ctx_.openStreams();
+        throw api::ApiError(503, "too_many_streams", "Too many event streams",
+                            "the server has " + std::to_string(ctx_.limits().max_open_streams) +
+                                " event streams open; retry later or poll GET /v1/jobs/{id}")
+            .withHeader("Retry-After", "5");
+      }
+    } catch (const api::ApiError& e) {
+      applyProblem(e, req, res);
+      return;
+    } catch (const std::exception& e) {
+      applyProblem(api::ApiError(500, "internal_error", "Internal error", "cannot open stream"),
+                   req, res);
+      return;
+    }
+    struct StreamState {
+      std::int64_t last_seq;
+      std::chrono::steady_clock::time_point last_write = std::chrono::steady_clock::now();
+    };
+    auto state = std::make_shared<StreamState>(StreamState{after});
+    res.set_header("Cache-Control", "no-cache");
+    res.set_header("X-Accel-Buffering", "no");
+    res.set_chunked_content_provider(
+        "text/event-stream",
+        [this, job_id, state](size_t, httplib::DataSink& sink) {
+          // Without this check a closed browser tab keeps the provider spinning.
+          if (!sink.is_writable()) return false;
+          try {
+            storage::JobStore jobs(ctx_.db());
+            const auto events = jobs.eventsAfter(job_id, state->last_seq, 100);
+            for (const storage::JobEvent& e : events) {
+              const std::string text = sseEvent(e);
+              if (!sink.write(text.data(), text.size())) return false;
+              state->last_seq = e.seq;
+              state->last_write = std::chrono::steady_clock::now();
+            }
+            if (events.empty()) {
+              const auto job = jobs.find(job_id);
+              if (!job || job->terminal()) {
+                // The final event is written in the same transaction as the terminal state,
+                // so "no more events" after seeing a terminal state means the stream is done.
+                if (jobs.eventsAfter(job_id, state->last_seq, 1).empty()) {
+                  sink.done();
+                  return true;
+                }
+                return true;
+              }
+              if (std::chrono::steady_clock::now() - state->last_write > std::chrono::seconds(10)) {
+                static const std::string beat = ": heartbeat\n\n";
+                if (!sink.write(beat.data(), beat.size())) return false;
+                state->last_write = std::chrono::steady_clock::now();
+              }
+              std::this_thread::sleep_for(std::chrono::milliseconds(100));
+            }
+            return true;
+          } catch (const std::exception& e) {
+            std::cerr << "pitwall-server: event stream of job " << job_id << ": " << e.what()
+                      << "\n";
+            return false;
+          }
+        },
+        [this](bool) { --ctx_.openStreams(); });
+  });
+}
+
+int HttpServer::bind() {
+  const int port = options_.port == 0
+                       ? server_->bind_to_any_port(options_.host)
+                       : (server_->bind_to_port(options_.host, options_.port) ? options_.port : -1);
+  if (port < 0) {
+    throw std::runtime_error("cannot listen on " + options_.host + ":" +
+                             std::to_string(options_.port) + " (in use or not allowed)");
+  }
+  return port;
+}
+
+void HttpServer::serve() {
+  server_->listen_after_bind();
+}
+
+void HttpServer::stop() {
+  server_->stop();
+}
+
+}  // namespace pitwall::server

@@ -1,0 +1,46 @@
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <set>
+#include <string>
+
+#include "api/service_context.hpp"
+
+namespace httplib {
+class Server;
+}
+
+namespace pitwall::server {
+
+struct HttpOptions {
+  std::string host = "127.0.0.1";
+  int port = 8080;  // 0 = any free port (printed at start)
+  int threads = 16;
+  std::set<std::string> token_sha256;  // empty: no token needed
+  bool reads_need_token = false;
+  std::string web_root;  // static files served at /, empty = none
+};
+
+// The HTTP boundary: translates requests to api:: handlers, and every failure to
+// application/problem+json. Owns the cpp-httplib server.
+class HttpServer {
+ public:
+  HttpServer(api::ServiceContext& ctx, HttpOptions options);
+  ~HttpServer();
+  HttpServer(const HttpServer&) = delete;
+  HttpServer& operator=(const HttpServer&) = delete;
+
+  int bind();    // returns the port; throws when it cannot bind
+  void serve();  // blocks until stop()
+  void stop();
+
+ private:
+  void installRoutes();
+  void installEventStream();
+  api::ServiceContext& ctx_;
+  HttpOptions options_;
+  std::unique_ptr<httplib::Server> server_;
+};
+
+}  // namespace pitwall::server

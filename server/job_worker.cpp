@@ -1,0 +1,191 @@
+#include "server/job_worker.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <iostream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "api/job_options.hpp"
+#include "api/result_handlers.hpp"
+#include "solver/lto/lto_solver.hpp"
+#include "solver/lto/race_line_export.hpp"
+#include "solver/mpc/mpc_curv.hpp"
+#include "solver/raceline/race_line_file.hpp"
+#include "solver/raceline/reference_path.hpp"
+#include "solver/sim/sim_report.hpp"
+#include "solver/sim/simulator.hpp"
+#include "solver/track/track.hpp"
+#include "solver/track/track_source.hpp"
+#include "solver/vehicle/vehicle_json.hpp"
+#include "storage/content_hash.hpp"
+#include "storage/job_store.hpp"
+#include "storage/track_store.hpp"
+#include "storage/vehicle_store.hpp"
+
+namespace pitwall::server {
+
+namespace {
+
+using nlohmann::json;
+using storage::JobFile;
+using storage::JobOutcome;
+
+JobFile makeFile(const std::string& name, const std::string& type, std::string content) {
+  JobFile f;
+  f.name = name;
+  f.content_type = type;
+  f.sha256 = storage::sha256Hex(content);
+  f.content = std::move(content);
+  return f;
+}
+
+// Checks the cancel flag now and then: a cancelled solve stops at its next iteration and
+// stores "cancelled" itself; the supervisor's kill is the fallback for a hung worker.
+class CancelPoll {
+ public:
+  CancelPoll(storage::JobStore& jobs, std::int64_t id) : jobs_(jobs), id_(id) {}
+  bool cancelled() {
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_ < std::chrono::milliseconds(200)) return false;
+    last_ = now;
+    const auto job = jobs_.find(id_);
+    return !job || job->cancel_requested;
+  }
+
+ private:
+  storage::JobStore& jobs_;
+  std::int64_t id_;
+  std::chrono::steady_clock::time_point last_{};
+};
+
+JobOutcome runLto(storage::JobStore& jobs, const storage::JobRecord& job, const Track& track,
+                  const VehicleParams& vehicle) {
+  const LtoOptions options = api::ltoOptionsFromJson(json::parse(job.options), track.length());
+  CancelPoll cancel(jobs, job.id);
+  const LtoProgressCallback progress = [&](const LtoProgress& p) {
+    // Ipopt does not know how many iterations it will need; most FS tracks take 25-60.
+    const double fraction = std::min(0.99, 1.0 - std::exp(-p.iteration / 30.0));
+    const json data = {{"iteration", p.iteration},
+                       {"objective", std::isfinite(p.objective) ? json(p.objective) : json()},
+                       {"inf_pr", p.primal_infeasibility},
+                       {"inf_du", p.dual_infeasibility}};
+    if (!jobs.recordProgress(job.id, job.attempts, fraction, "iteration", data.dump()))
+      return false;
+    return !cancel.cancelled();
+  };
+  const LtoResult result = solveLto(track, vehicle, options, progress);
+  JobOutcome outcome;
+  json summary = ltoSummaryJson(result);
+  summary["vehicle"] = vehicle.name;
+  if (result.solved()) {
+    std::ostringstream tum, csv;
+    writeTumRaceLine(tum, result);
+    writeFullCsvRaceLine(csv, result);
+    outcome.files.push_back(makeFile(api::kRaceLineTumFile, "text/csv", tum.str()));
+    outcome.files.push_back(makeFile(api::kRaceLineCsvFile, "text/csv", csv.str()));
+    outcome.files.push_back(
+        makeFile(api::kRaceLineJsonFile, "application/json", raceLineToJson(result).dump()));
+    outcome.lap_times_s.push_back(result.lap_time_s);
+    outcome.state = "succeeded";
+  } else {
+    outcome.state = result.status == LtoStatus::Cancelled ? "cancelled" : "failed";
+    outcome.error = std::string("LTO ") + toString(result.status) + ": " + result.message;
+  }
+  outcome.result = summary.dump(-1, ' ', false, json::error_handler_t::replace);
+  outcome.final_event_data = json{
+      {"state", outcome.state},
+      {"lap_time_s", result.solved() ? json(result.lap_time_s) : json()},
+      {"iterations", result.iterations},
+      {"solve_time_s", result.solve_time_s},
+      {"error", outcome.error
+                    ? json(*outcome.error)
+                    : json()}}.dump();
+  return outcome;
+}
+
+JobOutcome runSim(storage::JobStore& jobs, const storage::JobRecord& job, const Track& track,
+                  const VehicleParams& vehicle) {
+  const api::SimJobOptions o = api::simOptionsFromJson(json::parse(job.options));
+  const auto line_file = jobs.file(*job.lto_job_id, api::kRaceLineJsonFile);
+  if (!line_file)
+    throw std::runtime_error("LTO job " + std::to_string(*job.lto_job_id) +
+                             " has no stored race line");
+  const RaceLine line = parseRaceLine(line_file->content, "raceline.json");
+  const ReferencePath reference = o.centerline_reference
+                                      ? ReferencePath::fromCenterline(track, line)
+                                      : ReferencePath::fromRaceLine(line, track);
+  MpcCurv mpc(vehicle, reference, o.mpc);
+  SimOptions sim = o.sim;
+  if (o.flying_start) sim.initial_state = flyingStart(line, vehicle);
+  const double expected_s = std::max(1.0, sim.laps * line.lap_time_s * 1.1);
+  CancelPoll cancel(jobs, job.id);
+  const SimProgressCallback progress = [&](const SimProgress& p) {
+    const json data = {{"sim_time_s", p.sim_time_s},
+                       {"laps_completed", p.laps_completed},
+                       {"s_m", p.s},
+                       {"last_lap_s", p.last_lap_s}};
+    const double fraction = std::min(0.99, p.sim_time_s / expected_s);
+    if (!jobs.recordProgress(job.id, job.attempts, fraction, "progress", data.dump())) return false;
+    return !cancel.cancelled();
+  };
+  const SimResult result = runSimulation(track, vehicle, mpc, sim, progress);
+  json summary = simSummaryJson(result, sim.control_period_s);
+  summary["lto_lap_time_s"] = line.lap_time_s;
+  JobOutcome outcome;
+  std::ostringstream log;
+  writeSimLogCsv(log, result);
+  outcome.files.push_back(makeFile(api::kSimLogFile, "text/csv", log.str()));
+  outcome.lap_times_s = result.lap_times_s;
+  if (result.status == SimStatus::Completed) {
+    outcome.state = "succeeded";
+  } else {
+    outcome.state = result.status == SimStatus::Cancelled ? "cancelled" : "failed";
+    outcome.error = std::string("simulation ") + toString(result.status) + ": " + result.message;
+  }
+  outcome.result = summary.dump(-1, ' ', false, json::error_handler_t::replace);
+  outcome.final_event_data = json{{"state", outcome.state},
+                                  {"lap_times_s", result.lap_times_s},
+                                  {"error", outcome.error ? json(*outcome.error) : json()}}
+                                 .dump();
+  return outcome;
+}
+
+}  // namespace
+
+int runWorker(const std::string& db_path, std::int64_t job_id, int attempt) {
+  try {
+    storage::Database db(db_path);
+    storage::JobStore jobs(db);
+    const auto job = jobs.find(job_id);
+    if (!job || job->state != "running" || job->attempts != attempt) return kWorkerStale;
+    const auto track_record = storage::TrackStore(db).find(job->track_id);
+    const auto vehicle_record = storage::VehicleStore(db).find(job->vehicle_id);
+    if (!track_record || !vehicle_record) throw std::runtime_error("track or vehicle missing");
+    const Track track = Track::fromSource(parseTrack(track_record->source, track_record->filename));
+    const VehicleParams vehicle = vehicleFromJson(json::parse(vehicle_record->params));
+    checkTrackFitsCar(track, vehicle.car_width);
+    const JobOutcome outcome = job->type == "lto" ? runLto(jobs, *job, track, vehicle)
+                                                  : runSim(jobs, *job, track, vehicle);
+    return jobs.finish(job_id, attempt, outcome) ? kWorkerDone : kWorkerStale;
+  } catch (const std::exception& e) {
+    // Bad stored input is not worth a retry; the supervisor decides from the exit code, so
+    // record it as the job's failure here when we still can.
+    std::cerr << "pitwall-worker: job " << job_id << " attempt " << attempt << ": " << e.what()
+              << "\n";
+    try {
+      storage::Database db(db_path);
+      JobOutcome outcome;
+      outcome.state = "failed";
+      outcome.error = std::string("worker error: ") + e.what();
+      outcome.final_event_data = json{{"state", "failed"}, {"error", *outcome.error}}.dump(
+          -1, ' ', false, json::error_handler_t::replace);
+      if (storage::JobStore(db).finish(job_id, attempt, outcome)) return kWorkerDone;
+    } catch (const std::exception&) {
+    }
+    return kWorkerCrashed;
+  }
+}
+
+}  // namespace pitwall::server

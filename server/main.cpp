@@ -1,0 +1,97 @@
+#include <csignal>
+#include <filesystem>
+#include <iostream>
+#include <thread>
+
+#include "api/service_context.hpp"
+#include "server/child_process.hpp"
+#include "server/http_server.hpp"
+#include "server/job_supervisor.hpp"
+#include "server/job_worker.hpp"
+#include "server/server_config.hpp"
+#include "storage/content_hash.hpp"
+
+#ifndef PITWALL_DEFAULT_WEB_ROOT
+#define PITWALL_DEFAULT_WEB_ROOT ""
+#endif
+
+namespace {
+
+using namespace pitwall;
+
+int serve(server::ServerConfig config) {
+  // SIGTERM/SIGINT are taken by one thread with sigwait: blocked here, before any thread
+  // exists, so every thread inherits the mask and no handler runs inside a solve or a write.
+  sigset_t stop_signals;
+  sigemptyset(&stop_signals);
+  sigaddset(&stop_signals, SIGTERM);
+  sigaddset(&stop_signals, SIGINT);
+  pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
+  std::signal(SIGPIPE, SIG_IGN);
+
+  const std::filesystem::path db_dir = std::filesystem::path(config.db_path).parent_path();
+  if (!db_dir.empty()) std::filesystem::create_directories(db_dir);
+  if (config.http.web_root.empty() && std::filesystem::is_directory(PITWALL_DEFAULT_WEB_ROOT)) {
+    config.http.web_root = PITWALL_DEFAULT_WEB_ROOT;
+  }
+
+  api::ServiceContext ctx(config.db_path, config.limits);
+  server::JobSupervisor supervisor(ctx, config.supervisor, server::selfExecutable());
+  ctx.setJobQueuedHook([&supervisor] { supervisor.wake(); });
+  server::HttpServer http(ctx, config.http);
+  const int port = http.bind();
+  supervisor.start();
+
+  std::thread signal_thread([&] {
+    int sig = 0;
+    sigwait(&stop_signals, &sig);
+    std::cerr << "pitwall-server: signal " << sig << ", shutting down\n";
+    http.stop();
+  });
+  std::cout << "pitwall-server: listening on http://" << config.http.host << ":" << port
+            << " (database " << config.db_path << ", " << config.supervisor.workers << " workers"
+            << (config.http.token_sha256.empty() ? ", no tokens" : ", tokens on") << ")"
+            << std::endl;
+  http.serve();
+  supervisor.stop();  // drain, then hand back what is still running
+  // The signal thread may still wait if serve() ended by itself: wake it to join.
+  pthread_kill(signal_thread.native_handle(), SIGTERM);
+  signal_thread.join();
+  std::cerr << "pitwall-server: stopped\n";
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    const server::ServerCommand cmd =
+        server::parseServerCommand(std::vector<std::string>(argv + 1, argv + argc));
+    switch (cmd.kind) {
+      case server::ServerCommand::Kind::Help:
+        std::cout << server::serverUsage();
+        return 0;
+      case server::ServerCommand::Kind::HashToken: {
+        std::string token;
+        std::getline(std::cin, token);
+        if (token.empty()) {
+          std::cerr << "pitwall-server: --hash-token reads the token from stdin\n";
+          return 2;
+        }
+        std::cout << storage::sha256Hex(token) << "\n";
+        return 0;
+      }
+      case server::ServerCommand::Kind::Worker:
+        return server::runWorker(cmd.worker.db_path, cmd.worker.job_id, cmd.worker.attempt);
+      case server::ServerCommand::Kind::Serve:
+        return serve(cmd.config);
+    }
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "pitwall-server: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "pitwall-server: " << e.what() << "\n";
+    return 1;
+  }
+  return 1;
+}

@@ -1,0 +1,151 @@
+#include "server/server_config.hpp"
+
+#include <cstdlib>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+#include "server/request_auth.hpp"
+#include "storage/content_hash.hpp"
+
+namespace pitwall::server {
+
+namespace {
+
+std::optional<std::string> env(const char* name) {
+  const char* v = std::getenv(name);
+  if (!v || !*v) return std::nullopt;
+  return std::string(v);
+}
+
+long long integer(const std::string& flag, const std::string& text, long long min, long long max) {
+  char* end = nullptr;
+  errno = 0;
+  const long long v = std::strtoll(text.c_str(), &end, 10);
+  if (text.empty() || *end != '\0' || errno != 0 || v < min || v > max) {
+    throw std::invalid_argument(flag + " must be an integer from " + std::to_string(min) + " to " +
+                                std::to_string(max) + ", got '" + text + "'");
+  }
+  return v;
+}
+
+double number(const std::string& flag, const std::string& text, double min, double max) {
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || *end != '\0' || !(v >= min && v <= max)) {
+    std::ostringstream m;
+    m << flag << " must be a number from " << min << " to " << max << ", got '" << text << "'";
+    throw std::invalid_argument(m.str());
+  }
+  return v;
+}
+
+}  // namespace
+
+std::string defaultDataDir() {
+  if (auto d = env("PITWALL_DATA_DIR")) return *d;
+  if (auto d = env("XDG_DATA_HOME")) return *d + "/pitwall";
+  if (auto h = env("HOME")) return *h + "/.local/share/pitwall";
+  return "./pitwall-data";
+}
+
+std::string serverUsage() {
+  return R"(usage: pitwall-server [options]
+  --host ADDR            listen address (PITWALL_HOST, default 127.0.0.1)
+  --port N               port, 0 = any free port (PITWALL_PORT, default 8080)
+  --db PATH              SQLite database (PITWALL_DB, default <data dir>/pitwall.sqlite3)
+  --data-dir DIR         data folder (PITWALL_DATA_DIR, default ~/.local/share/pitwall)
+  --workers N            jobs run at once, one process each (PITWALL_WORKERS, default: cores)
+  --threads N            HTTP threads (PITWALL_HTTP_THREADS, default 16)
+  --token-file FILE      SHA-256 digests of accepted bearer tokens, one per line
+                         (PITWALL_TOKEN_FILE); PITWALL_TOKENS=a,b gives plain tokens by env
+  --reads-need-token     GET requests need a token too (PITWALL_READS_NEED_TOKEN=1)
+  --web-root DIR         static web page served at / (PITWALL_WEB_ROOT)
+  --job-time-limit S     wall-clock limit per job attempt (default 900)
+  --max-attempts N       attempts per job when workers die (default 3)
+  --max-body-mb N        request body limit (default 16)
+  --max-streams N        open event streams (default 32)
+  --drain S              on SIGTERM, seconds running jobs may finish (default 10)
+  --hash-token           read a token on stdin, print its SHA-256 for --token-file
+)";
+}
+
+ServerCommand parseServerCommand(const std::vector<std::string>& args) {
+  ServerCommand cmd;
+  ServerConfig& c = cmd.config;
+  c.http.host = env("PITWALL_HOST").value_or("127.0.0.1");
+  if (auto p = env("PITWALL_PORT"))
+    c.http.port = static_cast<int>(integer("PITWALL_PORT", *p, 0, 65535));
+  c.db_path = env("PITWALL_DB").value_or("");
+  c.data_dir = defaultDataDir();
+  const unsigned cores = std::thread::hardware_concurrency();
+  c.supervisor.workers = cores > 0 ? static_cast<int>(cores) : 2;
+  if (auto w = env("PITWALL_WORKERS"))
+    c.supervisor.workers = static_cast<int>(integer("PITWALL_WORKERS", *w, 1, 256));
+  if (auto t = env("PITWALL_HTTP_THREADS"))
+    c.http.threads = static_cast<int>(integer("PITWALL_HTTP_THREADS", *t, 2, 1024));
+  std::optional<std::string> token_file = env("PITWALL_TOKEN_FILE");
+  c.http.reads_need_token = env("PITWALL_READS_NEED_TOKEN").value_or("0") == "1";
+  c.http.web_root = env("PITWALL_WEB_ROOT").value_or("");
+
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= args.size()) throw std::invalid_argument(a + " needs a value");
+      return args[++i];
+    };
+    if (a == "--help" || a == "-h") {
+      cmd.kind = ServerCommand::Kind::Help;
+    } else if (a == "--host") {
+      c.http.host = value();
+    } else if (a == "--port") {
+      c.http.port = static_cast<int>(integer(a, value(), 0, 65535));
+    } else if (a == "--db") {
+      c.db_path = value();
+    } else if (a == "--data-dir") {
+      c.data_dir = value();
+    } else if (a == "--workers") {
+      c.supervisor.workers = static_cast<int>(integer(a, value(), 1, 256));
+    } else if (a == "--threads") {
+      c.http.threads = static_cast<int>(integer(a, value(), 2, 1024));
+    } else if (a == "--token-file") {
+      token_file = value();
+    } else if (a == "--reads-need-token") {
+      c.http.reads_need_token = true;
+    } else if (a == "--web-root") {
+      c.http.web_root = value();
+    } else if (a == "--job-time-limit") {
+      c.supervisor.job_time_limit_s = number(a, value(), 1, 86400);
+    } else if (a == "--max-attempts") {
+      c.limits.default_max_attempts = static_cast<int>(integer(a, value(), 1, 100));
+    } else if (a == "--max-body-mb") {
+      c.limits.max_body_bytes = static_cast<std::size_t>(integer(a, value(), 1, 1024)) << 20;
+    } else if (a == "--max-streams") {
+      c.limits.max_open_streams = static_cast<int>(integer(a, value(), 1, 10000));
+    } else if (a == "--drain") {
+      c.supervisor.drain_s = number(a, value(), 0, 3600);
+    } else if (a == "--hash-token") {
+      cmd.kind = ServerCommand::Kind::HashToken;
+    } else if (a == "--worker-job") {
+      cmd.kind = ServerCommand::Kind::Worker;
+      cmd.worker.job_id = integer(a, value(), 1, INT64_MAX);
+    } else if (a == "--worker-attempt") {
+      cmd.worker.attempt = static_cast<int>(integer(a, value(), 1, 1000000));
+    } else {
+      throw std::invalid_argument("unknown option '" + a + "' (see --help)");
+    }
+  }
+  if (c.db_path.empty()) c.db_path = c.data_dir + "/pitwall.sqlite3";
+  cmd.worker.db_path = c.db_path;
+  if (token_file) c.http.token_sha256 = loadTokenDigests(*token_file);
+  if (auto plain = env("PITWALL_TOKENS")) {
+    std::stringstream list(*plain);
+    std::string token;
+    while (std::getline(list, token, ',')) {
+      if (!token.empty()) c.http.token_sha256.insert(storage::sha256Hex(token));
+    }
+  }
+  return cmd;
+}
+
+}  // namespace pitwall::server

@@ -1,0 +1,43 @@
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "api/service_context.hpp"
+#include "server/http_server.hpp"
+#include "server/job_supervisor.hpp"
+
+namespace pitwall::server {
+
+struct ServerConfig {
+  HttpOptions http;
+  SupervisorOptions supervisor;
+  api::ServiceLimits limits;
+  std::string db_path;  // empty: <data dir>/pitwall.sqlite3
+  std::string data_dir;
+};
+
+struct WorkerInvocation {
+  std::string db_path;
+  std::int64_t job_id = 0;
+  int attempt = 0;
+};
+
+// What the command line asks for.
+struct ServerCommand {
+  enum class Kind { Serve, Worker, HashToken, Help } kind = Kind::Serve;
+  ServerConfig config;
+  WorkerInvocation worker;
+};
+
+// Flags override environment variables (PITWALL_HOST, PITWALL_PORT, PITWALL_DB,
+// PITWALL_DATA_DIR, PITWALL_WORKERS, PITWALL_TOKEN_FILE, PITWALL_TOKENS, ...), which override
+// the defaults; docs/server.md lists them. Throws std::invalid_argument naming the flag.
+ServerCommand parseServerCommand(const std::vector<std::string>& args);
+std::string serverUsage();
+
+// $PITWALL_DATA_DIR, else $XDG_DATA_HOME/pitwall, else ~/.local/share/pitwall.
+std::string defaultDataDir();
+
+}  // namespace pitwall::server

@@ -1,0 +1,319 @@
+#include "storage/job_store.hpp"
+
+#include <string>
+
+namespace pitwall::storage {
+
+namespace {
+
+constexpr const char* kJobColumns =
+    "id, type, state, track_id, vehicle_id, lto_job_id, options, idempotency_key, attempts, "
+    "max_attempts, cancel_requested, worker_pid, progress, error, result, created_at, started_at, "
+    "finished_at";
+
+JobRecord readJob(const Statement& st) {
+  JobRecord j;
+  j.id = st.columnInt(0);
+  j.type = st.columnText(1);
+  j.state = st.columnText(2);
+  j.track_id = st.columnInt(3);
+  j.vehicle_id = st.columnInt(4);
+  j.lto_job_id = st.columnOptionalInt(5);
+  j.options = st.columnText(6);
+  j.idempotency_key = st.columnOptionalText(7);
+  j.attempts = static_cast<int>(st.columnInt(8));
+  j.max_attempts = static_cast<int>(st.columnInt(9));
+  j.cancel_requested = st.columnInt(10) != 0;
+  j.worker_pid = st.columnOptionalInt(11);
+  j.progress = st.columnDouble(12);
+  j.error = st.columnOptionalText(13);
+  j.result = st.columnOptionalText(14);
+  j.created_at = st.columnText(15);
+  j.started_at = st.columnOptionalText(16);
+  j.finished_at = st.columnOptionalText(17);
+  return j;
+}
+
+std::string select(const std::string& where) {
+  return std::string("SELECT ") + kJobColumns + " FROM jobs " + where;
+}
+
+std::string quoteJson(const std::string& text) {
+  std::string out = "\"";
+  for (const char c : text) {
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (static_cast<unsigned char>(c) < 0x20) {
+      out += ' ';
+    } else {
+      out += c;
+    }
+  }
+  return out + "\"";
+}
+
+}  // namespace
+
+std::int64_t JobStore::appendEvent(std::int64_t id, const std::string& kind,
+                                   const std::string& data) {
+  Statement seq = db_.prepare(
+      "UPDATE jobs SET next_event_seq = next_event_seq + 1 WHERE id = ? "
+      "RETURNING next_event_seq - 1");
+  seq.bind(1, id);
+  if (!seq.step()) throw StorageError(0, "job " + std::to_string(id) + " vanished");
+  const std::int64_t n = seq.columnInt(0);
+  seq.run();
+  Statement st = db_.prepare(
+      std::string("INSERT INTO job_events (job_id, seq, kind, data, created_at) VALUES (?,?,?,?,") +
+      kSqlNow + ")");
+  st.bind(1, id).bind(2, n).bind(3, kind).bind(4, data);
+  st.run();
+  return n;
+}
+
+std::pair<JobRecord, bool> JobStore::create(const NewJob& job) {
+  WriteTransaction tx(db_);
+  if (job.idempotency_key) {
+    Statement st = db_.prepare("SELECT id, request_sha256 FROM jobs WHERE idempotency_key = ?");
+    st.bind(1, *job.idempotency_key);
+    if (st.step()) {
+      const std::int64_t id = st.columnInt(0);
+      if (st.columnText(1) != job.request_sha256) throw IdempotencyConflict(id);
+      return {*find(id), false};
+    }
+  }
+  Statement st = db_.prepare(
+      std::string("INSERT INTO jobs (type, state, track_id, vehicle_id, lto_job_id, options, "
+                  "idempotency_key, request_sha256, max_attempts, created_at) "
+                  "VALUES (?, 'queued', ?, ?, ?, ?, ?, ?, ?, ") +
+      kSqlNow + ")");
+  st.bind(1, job.type).bind(2, job.track_id).bind(3, job.vehicle_id).bind(4, job.lto_job_id);
+  st.bind(5, job.options).bind(6, job.idempotency_key).bind(7, job.request_sha256);
+  st.bind(8, job.max_attempts);
+  st.run();
+  const std::int64_t id = db_.lastInsertId();
+  appendEvent(id, "queued", "{\"state\":\"queued\"}");
+  tx.commit();
+  return {*find(id), true};
+}
+
+std::optional<JobRecord> JobStore::find(std::int64_t id) {
+  Statement st = db_.prepare(select("WHERE id = ?"));
+  st.bind(1, id);
+  if (!st.step()) return std::nullopt;
+  return readJob(st);
+}
+
+std::vector<JobRecord> JobStore::list(const JobFilter& filter,
+                                      std::optional<std::int64_t> before_id, int limit) {
+  Statement st =
+      db_.prepare(select("WHERE (?1 IS NULL OR state = ?1) AND (?2 IS NULL OR type = ?2) AND "
+                         "(?3 IS NULL OR track_id = ?3) AND (?4 IS NULL OR vehicle_id = ?4) AND "
+                         "(?5 IS NULL OR id < ?5) ORDER BY id DESC LIMIT ?6"));
+  st.bind(1, filter.state).bind(2, filter.type).bind(3, filter.track_id);
+  st.bind(4, filter.vehicle_id).bind(5, before_id).bind(6, limit);
+  std::vector<JobRecord> out;
+  while (st.step()) out.push_back(readJob(st));
+  return out;
+}
+
+std::optional<JobRecord> JobStore::claimNext() {
+  WriteTransaction tx(db_);
+  Statement st = db_.prepare(std::string("UPDATE jobs SET state = 'running', attempts = attempts "
+                                         "+ 1, worker_pid = NULL, progress = 0, started_at = ") +
+                             kSqlNow +
+                             " WHERE id = (SELECT id FROM jobs WHERE state = 'queued' AND "
+                             "cancel_requested = 0 ORDER BY id LIMIT 1) RETURNING id");
+  if (!st.step()) return std::nullopt;
+  const std::int64_t id = st.columnInt(0);
+  st.run();
+  JobRecord job = *find(id);
+  appendEvent(id, "started",
+              "{\"state\":\"running\",\"attempt\":" + std::to_string(job.attempts) + "}");
+  tx.commit();
+  return job;
+}
+
+void JobStore::setWorkerPid(std::int64_t id, std::int64_t pid) {
+  Statement st = db_.prepare("UPDATE jobs SET worker_pid = ? WHERE id = ?");
+  st.bind(1, pid).bind(2, id);
+  st.run();
+}
+
+bool JobStore::finish(std::int64_t id, int attempt, const JobOutcome& outcome) {
+  WriteTransaction tx(db_);
+  Statement st = db_.prepare(
+      std::string("UPDATE jobs SET state = ?, error = ?, result = ?, progress = CASE WHEN ? = "
+                  "'succeeded' THEN 1 ELSE progress END, finished_at = ") +
+      kSqlNow + " WHERE id = ? AND state = 'running' AND attempts = ?");
+  st.bind(1, outcome.state).bind(2, outcome.error).bind(3, outcome.result);
+  st.bind(4, outcome.state).bind(5, id).bind(6, attempt);
+  st.run();
+  if (db_.changes() == 0) return false;
+  for (const JobFile& f : outcome.files) {
+    Statement ins = db_.prepare(
+        "INSERT OR REPLACE INTO job_files (job_id, name, content_type, content, sha256) VALUES "
+        "(?, ?, ?, ?, ?)");
+    ins.bind(1, id).bind(2, f.name).bind(3, f.content_type).bindBlob(4, f.content);
+    ins.bind(5, f.sha256);
+    ins.run();
+  }
+  for (std::size_t lap = 0; lap < outcome.lap_times_s.size(); ++lap) {
+    Statement ins =
+        db_.prepare("INSERT OR REPLACE INTO lap_times (job_id, lap, lap_time_s) VALUES (?, ?, ?)");
+    ins.bind(1, id).bind(2, static_cast<std::int64_t>(lap + 1)).bind(3, outcome.lap_times_s[lap]);
+    ins.run();
+  }
+  appendEvent(id, outcome.state, outcome.final_event_data);
+  tx.commit();
+  return true;
+}
+
+bool JobStore::recordProgress(std::int64_t id, int attempt, double progress,
+                              const std::string& kind, const std::string& data) {
+  WriteTransaction tx(db_);
+  Statement st = db_.prepare(
+      "UPDATE jobs SET progress = ? WHERE id = ? AND state = 'running' AND attempts = ?");
+  st.bind(1, progress).bind(2, id).bind(3, attempt);
+  st.run();
+  if (db_.changes() == 0) return false;
+  appendEvent(id, kind, data);
+  tx.commit();
+  return true;
+}
+
+std::optional<JobRecord> JobStore::requestCancel(std::int64_t id) {
+  WriteTransaction tx(db_);
+  std::optional<JobRecord> job = find(id);
+  if (!job) return std::nullopt;
+  if (job->state == "queued") {
+    Statement st = db_.prepare(std::string("UPDATE jobs SET state = 'cancelled', "
+                                           "cancel_requested = 1, error = 'cancelled by request', "
+                                           "finished_at = ") +
+                               kSqlNow + " WHERE id = ?");
+    st.bind(1, id);
+    st.run();
+    appendEvent(id, "cancelled", "{\"state\":\"cancelled\",\"reason\":\"cancelled by request\"}");
+  } else if (job->state == "running") {
+    Statement st = db_.prepare("UPDATE jobs SET cancel_requested = 1 WHERE id = ?");
+    st.bind(1, id);
+    st.run();
+  }
+  tx.commit();
+  return find(id);
+}
+
+std::vector<JobRecord> JobStore::runningWithCancelRequest() {
+  Statement st = db_.prepare(select("WHERE state = 'running' AND cancel_requested = 1"));
+  std::vector<JobRecord> out;
+  while (st.step()) out.push_back(readJob(st));
+  return out;
+}
+
+void JobStore::requeueOrFail(std::int64_t id, int attempt, const std::string& reason) {
+  WriteTransaction tx(db_);
+  std::optional<JobRecord> job = find(id);
+  if (!job || job->state != "running" || job->attempts != attempt) return;
+  if (job->attempts < job->max_attempts) {
+    Statement st =
+        db_.prepare("UPDATE jobs SET state = 'queued', worker_pid = NULL, error = ? WHERE id = ?");
+    st.bind(1, reason).bind(2, id);
+    st.run();
+    appendEvent(id, "requeued",
+                "{\"state\":\"queued\",\"attempt\":" + std::to_string(attempt) +
+                    ",\"reason\":" + quoteJson(reason) + "}");
+  } else {
+    const std::string message = reason + " (attempt " + std::to_string(attempt) + " of " +
+                                std::to_string(job->max_attempts) + ", no retries left)";
+    Statement st = db_.prepare(std::string("UPDATE jobs SET state = 'failed', worker_pid = NULL, "
+                                           "error = ?, finished_at = ") +
+                               kSqlNow + " WHERE id = ?");
+    st.bind(1, message).bind(2, id);
+    st.run();
+    appendEvent(id, "failed", "{\"state\":\"failed\",\"error\":" + quoteJson(message) + "}");
+  }
+  tx.commit();
+}
+
+void JobStore::handBack(std::int64_t id, int attempt, const std::string& reason) {
+  WriteTransaction tx(db_);
+  Statement st = db_.prepare(
+      "UPDATE jobs SET state = 'queued', worker_pid = NULL, attempts = attempts - 1 WHERE id = ? "
+      "AND state = 'running' AND attempts = ?");
+  st.bind(1, id).bind(2, attempt);
+  st.run();
+  if (db_.changes() == 0) return;
+  appendEvent(id, "requeued", "{\"state\":\"queued\",\"reason\":" + quoteJson(reason) + "}");
+  tx.commit();
+}
+
+int JobStore::recoverInterrupted() {
+  std::vector<std::pair<std::int64_t, int>> running;
+  {
+    Statement st = db_.prepare("SELECT id, attempts FROM jobs WHERE state = 'running'");
+    while (st.step()) running.emplace_back(st.columnInt(0), static_cast<int>(st.columnInt(1)));
+  }
+  for (const auto& [id, attempt] : running) {
+    requeueOrFail(id, attempt, "the server stopped while the job was running");
+  }
+  return static_cast<int>(running.size());
+}
+
+std::map<std::string, int> JobStore::countByState() {
+  std::map<std::string, int> out{
+      {"queued", 0}, {"running", 0}, {"succeeded", 0}, {"failed", 0}, {"cancelled", 0}};
+  Statement st = db_.prepare("SELECT state, count(*) FROM jobs GROUP BY state");
+  while (st.step()) out[st.columnText(0)] = static_cast<int>(st.columnInt(1));
+  return out;
+}
+
+std::vector<JobEvent> JobStore::eventsAfter(std::int64_t id, std::int64_t after_seq, int limit) {
+  Statement st = db_.prepare(
+      "SELECT job_id, seq, kind, data, created_at FROM job_events WHERE job_id = ? AND seq > ? "
+      "ORDER BY seq LIMIT ?");
+  st.bind(1, id).bind(2, after_seq).bind(3, limit);
+  std::vector<JobEvent> out;
+  while (st.step()) {
+    out.push_back(
+        {st.columnInt(0), st.columnInt(1), st.columnText(2), st.columnText(3), st.columnText(4)});
+  }
+  return out;
+}
+
+std::optional<JobFile> JobStore::file(std::int64_t id, const std::string& name) {
+  Statement st = db_.prepare(
+      "SELECT name, content_type, content, sha256 FROM job_files WHERE job_id = ? AND name = ?");
+  st.bind(1, id).bind(2, name);
+  if (!st.step()) return std::nullopt;
+  return JobFile{st.columnText(0), st.columnText(1), st.columnText(2), st.columnText(3)};
+}
+
+std::optional<JobRecord> JobStore::latestSucceededLto(std::int64_t track_id,
+                                                      std::int64_t vehicle_id) {
+  Statement st = db_.prepare(
+      select("WHERE type = 'lto' AND state = 'succeeded' AND track_id = ? AND vehicle_id = ? "
+             "ORDER BY finished_at DESC, id DESC LIMIT 1"));
+  st.bind(1, track_id).bind(2, vehicle_id);
+  if (!st.step()) return std::nullopt;
+  return readJob(st);
+}
+
+std::vector<JobStore::LapTimeRow> JobStore::lapTimes(std::optional<std::int64_t> track_id,
+                                                     std::optional<std::int64_t> vehicle_id,
+                                                     int limit) {
+  Statement st = db_.prepare(
+      "SELECT j.id, j.type, j.track_id, j.vehicle_id, l.lap, l.lap_time_s, j.finished_at "
+      "FROM lap_times l JOIN jobs j ON j.id = l.job_id WHERE j.state = 'succeeded' AND "
+      "(?1 IS NULL OR j.track_id = ?1) AND (?2 IS NULL OR j.vehicle_id = ?2) "
+      "ORDER BY j.id DESC, l.lap LIMIT ?3");
+  st.bind(1, track_id).bind(2, vehicle_id).bind(3, limit);
+  std::vector<LapTimeRow> out;
+  while (st.step()) {
+    out.push_back({st.columnInt(0), st.columnText(1), st.columnInt(2), st.columnInt(3),
+                   static_cast<int>(st.columnInt(4)), st.columnDouble(5), st.columnText(6)});
+  }
+  return out;
+}
+
+}  // namespace pitwall::storage

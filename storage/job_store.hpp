@@ -1,0 +1,115 @@
+#pragma once
+
+#include <map>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "storage/records.hpp"
+#include "storage/sqlite_database.hpp"
+
+namespace pitwall::storage {
+
+struct NewJob {
+  std::string type;
+  std::int64_t track_id = 0;
+  std::int64_t vehicle_id = 0;
+  std::optional<std::int64_t> lto_job_id;
+  std::string options = "{}";
+  int max_attempts = 3;
+  std::optional<std::string> idempotency_key;
+  std::string request_sha256;  // fingerprint of the request, to tell a retry from a new request
+};
+
+// The Idempotency-Key was used before for a different request.
+class IdempotencyConflict : public std::runtime_error {
+ public:
+  IdempotencyConflict(std::int64_t job_id)
+      : std::runtime_error("idempotency key reused for a different request"), job_id_(job_id) {}
+  std::int64_t jobId() const { return job_id_; }
+
+ private:
+  std::int64_t job_id_;
+};
+
+struct JobFilter {
+  std::optional<std::string> state;
+  std::optional<std::string> type;
+  std::optional<std::int64_t> track_id;
+  std::optional<std::int64_t> vehicle_id;
+};
+
+// What a worker produces, written in one transaction with the final state.
+struct JobOutcome {
+  std::string state;  // "succeeded" | "failed" | "cancelled"
+  std::optional<std::string> error;
+  std::optional<std::string> result;  // JSON summary
+  std::vector<JobFile> files;
+  std::vector<double> lap_times_s;
+  std::string final_event_data = "{}";  // JSON object for the final SSE event
+};
+
+// Every state change of a job goes through here, each in one BEGIN IMMEDIATE transaction that
+// also appends the job's event, so the database and the event stream never disagree.
+class JobStore {
+ public:
+  explicit JobStore(Database& db) : db_(db) {}
+
+  // Returns the job and whether it was created now (false: an idempotent retry of an earlier
+  // request with the same key and fingerprint). Throws IdempotencyConflict.
+  std::pair<JobRecord, bool> create(const NewJob& job);
+  std::optional<JobRecord> find(std::int64_t id);
+  // Newest first; `before_id` is the cursor (the last id of the previous page).
+  std::vector<JobRecord> list(const JobFilter& filter, std::optional<std::int64_t> before_id,
+                              int limit);
+
+  // Takes the oldest queued job: state running, attempts + 1. The claim is one UPDATE ...
+  // RETURNING, so two supervisors (or two threads) can never take the same job.
+  std::optional<JobRecord> claimNext();
+  void setWorkerPid(std::int64_t id, std::int64_t pid);
+
+  // The guard (state running and this attempt) makes a late write of a worker whose job was
+  // requeued, cancelled or timed out a no-op: returns false then.
+  bool finish(std::int64_t id, int attempt, const JobOutcome& outcome);
+  bool recordProgress(std::int64_t id, int attempt, double progress, const std::string& kind,
+                      const std::string& data);
+
+  // Queued: cancelled at once. Running: flags it for the supervisor, which stops the worker.
+  // Finished: unchanged. Returns the job after the call, nullopt if unknown.
+  std::optional<JobRecord> requestCancel(std::int64_t id);
+  std::vector<JobRecord> runningWithCancelRequest();
+
+  // A worker died or the server restarted under a running attempt: back to queued while
+  // attempts remain, else failed with the reason. No-op when the attempt is no longer running.
+  void requeueOrFail(std::int64_t id, int attempt, const std::string& reason);
+  // Graceful shutdown: back to queued without spending the attempt.
+  void handBack(std::int64_t id, int attempt, const std::string& reason);
+  // At start-up: every job left running by a previous server process. Returns how many.
+  int recoverInterrupted();
+
+  std::map<std::string, int> countByState();
+  std::vector<JobEvent> eventsAfter(std::int64_t id, std::int64_t after_seq, int limit);
+  std::optional<JobFile> file(std::int64_t id, const std::string& name);
+  // The newest succeeded LTO job for a track and vehicle.
+  std::optional<JobRecord> latestSucceededLto(std::int64_t track_id, std::int64_t vehicle_id);
+
+  // Lap times of finished jobs (LTO: one "lap"; sim: every lap), for the nightly comparison.
+  struct LapTimeRow {
+    std::int64_t job_id;
+    std::string type;
+    std::int64_t track_id;
+    std::int64_t vehicle_id;
+    int lap;
+    double lap_time_s;
+    std::string finished_at;
+  };
+  std::vector<LapTimeRow> lapTimes(std::optional<std::int64_t> track_id,
+                                   std::optional<std::int64_t> vehicle_id, int limit);
+
+ private:
+  std::int64_t appendEvent(std::int64_t id, const std::string& kind, const std::string& data);
+  Database& db_;
+};
+
+}  // namespace pitwall::storage

@@ -1,0 +1,114 @@
+#include "storage/migrations.hpp"
+
+#include <sqlite3.h>
+
+#include <string>
+#include <vector>
+
+namespace pitwall::storage {
+
+namespace {
+
+// Append only: a released migration is never edited, a change is a new entry.
+const std::vector<const char*>& migrations() {
+  static const std::vector<const char*> list = {
+      // 1: tracks, vehicles, jobs and their events, results.
+      R"sql(
+CREATE TABLE tracks (
+  id INTEGER PRIMARY KEY,
+  name TEXT NOT NULL,
+  format TEXT NOT NULL,
+  filename TEXT NOT NULL,
+  source BLOB NOT NULL,
+  source_sha256 TEXT NOT NULL,
+  facts TEXT NOT NULL,
+  created_at TEXT NOT NULL
+);
+CREATE TABLE vehicles (
+  id INTEGER PRIMARY KEY,
+  name TEXT NOT NULL,
+  params TEXT NOT NULL,
+  is_default INTEGER NOT NULL DEFAULT 0,
+  created_at TEXT NOT NULL
+);
+CREATE TABLE jobs (
+  id INTEGER PRIMARY KEY,
+  type TEXT NOT NULL CHECK (type IN ('lto', 'sim')),
+  state TEXT NOT NULL CHECK (state IN ('queued', 'running', 'succeeded', 'failed', 'cancelled')),
+  track_id INTEGER NOT NULL REFERENCES tracks(id),
+  vehicle_id INTEGER NOT NULL REFERENCES vehicles(id),
+  lto_job_id INTEGER REFERENCES jobs(id),
+  options TEXT NOT NULL,
+  idempotency_key TEXT UNIQUE,
+  request_sha256 TEXT,
+  attempts INTEGER NOT NULL DEFAULT 0,
+  max_attempts INTEGER NOT NULL,
+  cancel_requested INTEGER NOT NULL DEFAULT 0,
+  worker_pid INTEGER,
+  progress REAL NOT NULL DEFAULT 0,
+  error TEXT,
+  result TEXT,
+  created_at TEXT NOT NULL,
+  started_at TEXT,
+  finished_at TEXT,
+  next_event_seq INTEGER NOT NULL DEFAULT 1
+);
+CREATE INDEX jobs_by_state ON jobs(state, id);
+CREATE INDEX jobs_by_track_vehicle ON jobs(track_id, vehicle_id, id);
+CREATE TABLE job_events (
+  job_id INTEGER NOT NULL REFERENCES jobs(id),
+  seq INTEGER NOT NULL,
+  kind TEXT NOT NULL,
+  data TEXT NOT NULL,
+  created_at TEXT NOT NULL,
+  PRIMARY KEY (job_id, seq)
+) WITHOUT ROWID;
+CREATE TABLE job_files (
+  job_id INTEGER NOT NULL REFERENCES jobs(id),
+  name TEXT NOT NULL,
+  content_type TEXT NOT NULL,
+  content BLOB NOT NULL,
+  sha256 TEXT NOT NULL,
+  PRIMARY KEY (job_id, name)
+) WITHOUT ROWID;
+CREATE TABLE lap_times (
+  job_id INTEGER NOT NULL REFERENCES jobs(id),
+  lap INTEGER NOT NULL,
+  lap_time_s REAL NOT NULL,
+  PRIMARY KEY (job_id, lap)
+) WITHOUT ROWID;
+)sql",
+  };
+  return list;
+}
+
+int userVersion(Database& db) {
+  Statement st = db.prepare("PRAGMA user_version");
+  st.step();
+  return static_cast<int>(st.columnInt(0));
+}
+
+}  // namespace
+
+int latestSchemaVersion() {
+  return static_cast<int>(migrations().size());
+}
+
+void migrate(Database& db) {
+  const int latest = latestSchemaVersion();
+  for (;;) {
+    WriteTransaction tx(db);
+    const int version = userVersion(db);
+    if (version > latest) {
+      throw StorageError(SQLITE_ERROR, "database " + db.path() + " has schema version " +
+                                           std::to_string(version) + ", newer than this build's " +
+                                           std::to_string(latest) + "; upgrade pitwall-server");
+    }
+    if (version == latest) return;
+    db.execute(migrations()[static_cast<std::size_t>(version)]);
+    db.execute("PRAGMA user_version=" + std::to_string(version + 1));
+    tx.commit();
+  }
+}
+
+}  // namespace pitwall::storage

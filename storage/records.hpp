@@ -1,0 +1,71 @@
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+namespace pitwall::storage {
+
+// Timestamps are ISO 8601 UTC with milliseconds, written by SQLite itself.
+inline constexpr const char* kSqlNow = "strftime('%Y-%m-%dT%H:%M:%fZ','now')";
+
+struct TrackRecord {
+  std::int64_t id = 0;
+  std::string name;
+  std::string format;    // solver TrackFormat name, e.g. "fssim_yaml"
+  std::string filename;  // as uploaded; the format detection's hint
+  std::string source;    // the uploaded bytes, kept verbatim so nothing uploaded is lost
+  std::string source_sha256;
+  std::string facts;  // JSON: length, widths, curvature, points
+  std::string created_at;
+};
+
+struct VehicleRecord {
+  std::int64_t id = 0;
+  std::string name;
+  std::string params;  // JSON in the docs/vehicle.md format, complete (every key)
+  bool is_default = false;
+  std::string created_at;
+};
+
+struct JobRecord {
+  std::int64_t id = 0;
+  std::string type;   // "lto" | "sim"
+  std::string state;  // "queued" | "running" | "succeeded" | "failed" | "cancelled"
+  std::int64_t track_id = 0;
+  std::int64_t vehicle_id = 0;
+  std::optional<std::int64_t> lto_job_id;  // the race line a sim job follows
+  std::string options;                     // JSON object
+  std::optional<std::string> idempotency_key;
+  int attempts = 0;
+  int max_attempts = 0;
+  bool cancel_requested = false;
+  std::optional<std::int64_t> worker_pid;
+  double progress = 0.0;  // 0..1
+  std::optional<std::string> error;
+  std::optional<std::string> result;  // JSON summary once finished
+  std::string created_at;
+  std::optional<std::string> started_at;
+  std::optional<std::string> finished_at;
+
+  bool terminal() const {
+    return state == "succeeded" || state == "failed" || state == "cancelled";
+  }
+};
+
+struct JobEvent {
+  std::int64_t job_id = 0;
+  std::int64_t seq = 0;  // 1, 2, ... per job, without gaps: the SSE id
+  std::string kind;      // "queued", "started", "iteration", "lap", "progress", "requeued", ...
+  std::string data;      // JSON object
+  std::string created_at;
+};
+
+struct JobFile {
+  std::string name;  // "raceline.tum", "raceline.csv", "raceline.json", "sim_log.csv"
+  std::string content_type;
+  std::string content;
+  std::string sha256;
+};
+
+}  // namespace pitwall::storage

@@ -1,0 +1,66 @@
+#include "storage/vehicle_store.hpp"
+
+#include <string>
+
+namespace pitwall::storage {
+
+namespace {
+
+VehicleRecord readVehicle(const Statement& st) {
+  VehicleRecord v;
+  v.id = st.columnInt(0);
+  v.name = st.columnText(1);
+  v.params = st.columnText(2);
+  v.is_default = st.columnInt(3) != 0;
+  v.created_at = st.columnText(4);
+  return v;
+}
+
+constexpr const char* kColumns = "id, name, params, is_default, created_at";
+
+}  // namespace
+
+VehicleRecord VehicleStore::insert(const VehicleRecord& vehicle) {
+  WriteTransaction tx(db_);
+  Statement st = db_.prepare(
+      std::string("INSERT INTO vehicles (name, params, is_default, created_at) VALUES (?, ?, 0, ") +
+      kSqlNow + ")");
+  st.bind(1, vehicle.name).bind(2, vehicle.params);
+  st.run();
+  const std::int64_t id = db_.lastInsertId();
+  tx.commit();
+  return *find(id);
+}
+
+std::int64_t VehicleStore::ensureDefault(const std::string& name, const std::string& params_json) {
+  WriteTransaction tx(db_);
+  Statement existing = db_.prepare("SELECT id FROM vehicles WHERE is_default = 1 LIMIT 1");
+  if (existing.step()) return existing.columnInt(0);
+  Statement st = db_.prepare(
+      std::string("INSERT INTO vehicles (name, params, is_default, created_at) VALUES (?, ?, 1, ") +
+      kSqlNow + ")");
+  st.bind(1, name).bind(2, params_json);
+  st.run();
+  const std::int64_t id = db_.lastInsertId();
+  tx.commit();
+  return id;
+}
+
+std::optional<VehicleRecord> VehicleStore::find(std::int64_t id) {
+  Statement st = db_.prepare(std::string("SELECT ") + kColumns + " FROM vehicles WHERE id = ?");
+  st.bind(1, id);
+  if (!st.step()) return std::nullopt;
+  return readVehicle(st);
+}
+
+std::vector<VehicleRecord> VehicleStore::list(std::optional<std::int64_t> before_id, int limit) {
+  Statement st = db_.prepare(std::string("SELECT ") + kColumns +
+                             " FROM vehicles WHERE (?1 IS NULL OR id < ?1) ORDER BY id DESC "
+                             "LIMIT ?2");
+  st.bind(1, before_id).bind(2, limit);
+  std::vector<VehicleRecord> out;
+  while (st.step()) out.push_back(readVehicle(st));
+  return out;
+}
+
+}  // namespace pitwall::storage

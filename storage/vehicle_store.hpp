@@ -1,0 +1,25 @@
+#pragma once
+
+#include <optional>
+#include <vector>
+
+#include "storage/records.hpp"
+#include "storage/sqlite_database.hpp"
+
+namespace pitwall::storage {
+
+class VehicleStore {
+ public:
+  explicit VehicleStore(Database& db) : db_(db) {}
+
+  VehicleRecord insert(const VehicleRecord& vehicle);
+  // Inserts the default car once (is_default = 1) if no default exists; returns its id.
+  std::int64_t ensureDefault(const std::string& name, const std::string& params_json);
+  std::optional<VehicleRecord> find(std::int64_t id);
+  std::vector<VehicleRecord> list(std::optional<std::int64_t> before_id, int limit);
+
+ private:
+  Database& db_;
+};
+
+}  // namespace pitwall::storage
