@@ -1,0 +1,155 @@
+#include "api/job_handlers.hpp"
+#include "api/result_handlers.hpp"
+#include "storage/job_store.hpp"
+#include "tests/service/api_test_fixture.hpp"
+
+namespace pitwall::testing {
+namespace {
+
+using nlohmann::json;
+
+class ApiJobsTest : public ApiTest {
+ protected:
+  json submit(const json& body, const std::string& key = "") {
+    api::ApiRequest r = jsonRequest(body);
+    if (!key.empty()) r.headers["idempotency-key"] = key;
+    const api::ApiResponse response = api::createJob(ctx_, r);
+    last_status_ = response.status;
+    return json::parse(response.body);
+  }
+  int last_status_ = 0;
+};
+
+TEST_F(ApiJobsTest, LtoJobIsQueuedWithEveryDefaultSpelledOut) {
+  const std::int64_t track = uploadFsg();
+  const json job = submit({{"type", "lto"}, {"track_id", track}});
+  EXPECT_EQ(last_status_, 202);
+  EXPECT_EQ(job.at("state"), "queued");
+  EXPECT_EQ(job.at("vehicle_id"), ctx_.defaultVehicleId());
+  EXPECT_EQ(job.at("options").at("max_iterations"), 1000);
+  EXPECT_TRUE(job.at("options").contains("nodes"));
+}
+
+TEST_F(ApiJobsTest, BadRequestsNameTheField) {
+  const std::int64_t track = uploadFsg();
+  auto fieldOf = [&](const json& body, int status) {
+    return problemOf([&] { submit(body); }, status).value("field", "<none>");
+  };
+  EXPECT_EQ(fieldOf({{"track_id", track}}, 400), "type");
+  EXPECT_EQ(fieldOf({{"type", "qp"}, {"track_id", track}}, 400), "type");
+  EXPECT_EQ(fieldOf({{"type", "lto"}, {"track_id", "1"}}, 400), "track_id");
+  EXPECT_EQ(fieldOf({{"type", "lto"}, {"track_id", track}, {"colour", "red"}}, 400), "colour");
+  EXPECT_EQ(fieldOf({{"type", "lto"}, {"track_id", track}, {"options", {{"node", 10}}}}, 400),
+            "options.node");
+  EXPECT_EQ(fieldOf({{"type", "lto"}, {"track_id", track}, {"options", {{"nodes", -5}}}}, 400),
+            "options.nodes");
+  EXPECT_EQ(fieldOf({{"type", "lto"}, {"track_id", 999}}, 422), "track_id");
+  EXPECT_EQ(fieldOf({{"type", "lto"}, {"track_id", track}, {"vehicle_id", 999}}, 422),
+            "vehicle_id");
+  EXPECT_EQ(fieldOf({{"type", "sim"}, {"track_id", track}}, 400), "lto_job_id");
+  EXPECT_EQ(fieldOf({{"type", "sim"}, {"lto_job_id", 999}}, 422), "lto_job_id");
+  api::ApiRequest list;
+  EXPECT_TRUE(json::parse(api::listJobs(ctx_, list).body).at("items").empty());
+}
+
+TEST_F(ApiJobsTest, SimNeedsASucceededLto) {
+  const std::int64_t track = uploadFsg();
+  const json lto = submit({{"type", "lto"}, {"track_id", track}});
+  const json p = problemOf([&] { submit({{"type", "sim"}, {"lto_job_id", lto.at("id")}}); }, 409);
+  EXPECT_EQ(p.at("state"), "queued");
+}
+
+TEST_F(ApiJobsTest, IdempotentRetryReturnsTheSameJob) {
+  const std::int64_t track = uploadFsg();
+  const json first = submit({{"type", "lto"}, {"track_id", track}}, "nightly-1");
+  // Same request spelled differently: defaults written out.
+  const json again = submit(
+      {{"type", "lto"}, {"track_id", track}, {"options", {{"max_iterations", 1000}}}}, "nightly-1");
+  EXPECT_EQ(last_status_, 200);
+  EXPECT_EQ(again.at("id"), first.at("id"));
+  const json p = problemOf(
+      [&] {
+        submit({{"type", "lto"}, {"track_id", track}, {"options", {{"nodes", 500}}}}, "nightly-1");
+      },
+      422);
+  EXPECT_EQ(p.at("type"), "/problems/idempotency_key_reused");
+}
+
+TEST_F(ApiJobsTest, ListFiltersAndCursor) {
+  const std::int64_t track = uploadFsg();
+  for (int i = 0; i < 5; ++i) submit({{"type", "lto"}, {"track_id", track}});
+  api::ApiRequest page;
+  page.query["limit"] = "2";
+  const json p1 = json::parse(api::listJobs(ctx_, page).body);
+  ASSERT_EQ(p1.at("items").size(), 2u);
+  page.query["cursor"] = p1.at("next_cursor").get<std::string>();
+  const json p2 = json::parse(api::listJobs(ctx_, page).body);
+  EXPECT_LT(p2.at("items")[0].at("id").get<int>(), p1.at("items")[1].at("id").get<int>());
+  page.query["cursor"] = p2.at("next_cursor").get<std::string>();
+  const json p3 = json::parse(api::listJobs(ctx_, page).body);
+  EXPECT_EQ(p3.at("items").size(), 1u);
+  EXPECT_TRUE(p3.at("next_cursor").is_null());
+
+  api::ApiRequest bad;
+  bad.query["state"] = "done";
+  EXPECT_EQ(problemOf([&] { api::listJobs(ctx_, bad); }, 400).at("parameter"), "state");
+  bad.query = {{"limit", "0"}};
+  EXPECT_EQ(problemOf([&] { api::listJobs(ctx_, bad); }, 400).at("parameter"), "limit");
+  bad.query = {{"cursor", "abc"}};
+  EXPECT_EQ(problemOf([&] { api::listJobs(ctx_, bad); }, 400).at("parameter"), "cursor");
+}
+
+TEST_F(ApiJobsTest, CancelQueuedJobAndRefuseFinished) {
+  const std::int64_t track = uploadFsg();
+  const json job = submit({{"type", "lto"}, {"track_id", track}});
+  api::ApiRequest r;
+  r.path_params["id"] = std::to_string(job.at("id").get<int>());
+  const api::ApiResponse cancelled = api::cancelJob(ctx_, r);
+  EXPECT_EQ(cancelled.status, 200);
+  EXPECT_EQ(json::parse(cancelled.body).at("state"), "cancelled");
+  EXPECT_EQ(problemOf([&] { api::cancelJob(ctx_, r); }, 409).at("state"), "cancelled");
+  r.path_params["id"] = "12345";
+  problemOf([&] { api::cancelJob(ctx_, r); }, 404);
+}
+
+TEST_F(ApiJobsTest, RaceLineOfAnUnfinishedJobSaysWhy) {
+  const std::int64_t track = uploadFsg();
+  const json job = submit({{"type", "lto"}, {"track_id", track}});
+  api::ApiRequest r;
+  r.path_params["id"] = std::to_string(job.at("id").get<int>());
+  const json p = problemOf([&] { api::getJobRaceLine(ctx_, r); }, 404);
+  EXPECT_NE(p.at("detail").get<std::string>().find("queued"), std::string::npos);
+  r.query["format"] = "pdf";
+  EXPECT_EQ(problemOf([&] { api::getJobRaceLine(ctx_, r); }, 400).at("parameter"), "format");
+}
+
+TEST_F(ApiJobsTest, RaceLineServesStoredBytesWithETag) {
+  const std::int64_t track = uploadFsg();
+  const json job = submit({{"type", "lto"}, {"track_id", track}});
+  storage::JobStore jobs(ctx_.db());
+  const auto claimed = jobs.claimNext();
+  storage::JobOutcome outcome;
+  outcome.state = "succeeded";
+  outcome.files.push_back({api::kRaceLineTumFile, "text/csv", "# tum\n1;2\n", "d1"});
+  outcome.files.push_back({api::kRaceLineJsonFile, "application/json", "{\"points\":[]}", "d2"});
+  ASSERT_TRUE(jobs.finish(claimed->id, claimed->attempts, outcome));
+
+  api::ApiRequest r;
+  r.path_params["id"] = std::to_string(job.at("id").get<int>());
+  const api::ApiResponse tum = api::getJobRaceLine(ctx_, r);
+  EXPECT_EQ(tum.body, "# tum\n1;2\n");
+  r.headers["accept"] = "application/json";
+  const api::ApiResponse js = api::getJobRaceLine(ctx_, r);
+  EXPECT_EQ(js.content_type, "application/json");
+  r.headers["if-none-match"] = "\"d2\"";
+  EXPECT_EQ(api::getJobRaceLine(ctx_, r).status, 304);
+
+  api::ApiRequest by_track;
+  by_track.path_params["id"] = std::to_string(track);
+  EXPECT_EQ(api::getTrackRaceLine(ctx_, by_track).body, "# tum\n1;2\n");
+  by_track.query["vehicle_id"] = "77";
+  problemOf([&] { api::getTrackRaceLine(ctx_, by_track); }, 404);
+}
+
+}  // namespace
+}  // namespace pitwall::testing
