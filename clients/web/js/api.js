@@ -1,0 +1,75 @@
+// Thin client for the Pitwall HTTP API. Every non-2xx answer becomes an ApiError carrying the
+// server's problem+json document, so the page can show the API's own words (its "detail")
+// instead of inventing messages of its own.
+
+const TOKEN_KEY = 'pitwall.token';
+
+export class ApiError extends Error {
+  constructor(problem, status) {
+    super(problem.detail || problem.title || `HTTP ${status}`);
+    this.problem = problem;
+    this.status = status;
+  }
+}
+
+export function token() {
+  return localStorage.getItem(TOKEN_KEY) || '';
+}
+
+export function setToken(value) {
+  if (value) localStorage.setItem(TOKEN_KEY, value);
+  else localStorage.removeItem(TOKEN_KEY);
+}
+
+async function problemOf(response) {
+  const text = await response.text();
+  try {
+    const doc = JSON.parse(text);
+    if (doc && typeof doc === 'object') return doc;
+  } catch (_) {
+    // Not JSON: a proxy or a crash answered, not the API. Show its text as the detail.
+  }
+  return { title: `HTTP ${response.status}`, status: response.status, detail: text.trim() };
+}
+
+// One request; `as` says how to read a successful body ('json' or 'text').
+export async function request(method, path, { body, contentType, as = 'json' } = {}) {
+  const headers = { Accept: as === 'json' ? 'application/json' : '*/*' };
+  if (contentType) headers['Content-Type'] = contentType;
+  if (token()) headers.Authorization = `Bearer ${token()}`;
+  const response = await fetch(path, { method, headers, body });
+  if (!response.ok) throw new ApiError(await problemOf(response), response.status);
+  return as === 'json' ? response.json() : response.text();
+}
+
+export const api = {
+  vehicles: () => request('GET', '/v1/vehicles?limit=100'),
+  tracks: () => request('GET', '/v1/tracks?limit=100'),
+  track: (id) => request('GET', `/v1/tracks/${id}`),
+  jobs: () => request('GET', '/v1/jobs?limit=50'),
+  job: (id) => request('GET', `/v1/jobs/${id}`),
+  raceLine: (id) => request('GET', `/v1/jobs/${id}/raceline?format=json`),
+  simLog: (id) => request('GET', `/v1/jobs/${id}/log`, { as: 'text' }),
+
+  // Multipart with the file's own name: the server tells the format partly by the extension.
+  uploadTrack(file, name) {
+    const form = new FormData();
+    form.append('file', file, file.name);
+    if (name) form.append('name', name);
+    return request('POST', '/v1/tracks', { body: form });
+  },
+
+  async uploadVehicle(file) {
+    return request('POST', '/v1/vehicles', {
+      body: await file.text(),
+      contentType: 'application/json',
+    });
+  },
+
+  createJob: (job) =>
+    request('POST', '/v1/jobs', { body: JSON.stringify(job), contentType: 'application/json' }),
+};
+
+export function raceLineUrl(jobId, format) {
+  return `/v1/jobs/${jobId}/raceline?format=${format}`;
+}
