@@ -32,6 +32,15 @@ find_package(yaml-cpp REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 
+# pitwall_version.hpp: "0.1.0+<git describe>", stamped into every result so a race line says
+# which build solved it.
+set(PITWALL_GENERATED_DIR ${CMAKE_BINARY_DIR}/generated)
+add_custom_target(pitwall_version ALL
+  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -DVERSION=${PROJECT_VERSION}
+          -DOUT=${PITWALL_GENERATED_DIR}/pitwall_version.hpp -P ${CMAKE_SOURCE_DIR}/cmake/write_version.cmake
+  BYPRODUCTS ${PITWALL_GENERATED_DIR}/pitwall_version.hpp
+  COMMENT "Stamping the version")
+
 add_subdirectory(solver)
 add_subdirectory(storage)
 add_subdirectory(api)

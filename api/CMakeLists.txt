@@ -13,6 +13,8 @@ add_library(pitwall_api STATIC
   result_handlers.cpp
   system_handlers.cpp
   routes.cpp
+  deployment_handlers.cpp
 )
-target_include_directories(pitwall_api PUBLIC ${CMAKE_SOURCE_DIR})
+target_include_directories(pitwall_api PUBLIC ${CMAKE_SOURCE_DIR} ${PITWALL_GENERATED_DIR})
+add_dependencies(pitwall_api pitwall_version)
 target_link_libraries(pitwall_api PUBLIC pitwall_storage pitwall_solver nlohmann_json::nlohmann_json)

@@ -2,6 +2,7 @@
 
 #include "api/pagination.hpp"
 #include "api/problem.hpp"
+#include "storage/deployment_store.hpp"
 #include "storage/job_store.hpp"
 #include "storage/track_store.hpp"
 
@@ -32,6 +33,12 @@ ApiResponse fileResponse(const ApiRequest& request, const storage::JobFile& file
   response.headers.emplace_back("X-Pitwall-Job-Id", std::to_string(job.id));
   response.headers.emplace_back("X-Content-SHA256", file.sha256);
   response.headers.emplace_back("Cache-Control", "no-cache");
+  const nlohmann::json result =
+      nlohmann::json::parse(job.result.value_or("{}"), nullptr, false, true);
+  if (result.is_object() && result.contains("solver_version")) {
+    response.headers.emplace_back("X-Pitwall-Solver-Version",
+                                  result.at("solver_version").get<std::string>());
+  }
   if (auto match = request.header("if-none-match")) {
     if (*match == etag || *match == "*" || *match == "W/" + etag) {
       response.status = 304;
@@ -81,7 +88,11 @@ ApiResponse getTrackRaceLine(ServiceContext& ctx, const ApiRequest& request) {
   }
   const std::int64_t vehicle_id = queryId(request, "vehicle_id").value_or(ctx.defaultVehicleId());
   storage::JobStore jobs(db);
-  const auto job = jobs.latestSucceededLto(track_id, vehicle_id);
+  // The pinned race line when there is one: the car drives what was deployed, not whatever
+  // finished last.
+  const auto pinned = storage::DeploymentStore(db).current(track_id, vehicle_id);
+  const auto job =
+      pinned ? jobs.find(pinned->job_id) : jobs.latestSucceededLto(track_id, vehicle_id);
   if (!job) {
     throw ApiError(404, "no_result", "No race line",
                    "no succeeded LTO job for track " + std::to_string(track_id) + " and vehicle " +
@@ -89,7 +100,9 @@ ApiResponse getTrackRaceLine(ServiceContext& ctx, const ApiRequest& request) {
   }
   const auto file = jobs.file(job->id, name);
   if (!file) throw notFound("race line", "job " + std::to_string(job->id) + " stored no race line");
-  return fileResponse(request, *file, *job);
+  ApiResponse response = fileResponse(request, *file, *job);
+  response.headers.emplace_back("X-Pitwall-Deployed", pinned ? "true" : "false");
+  return response;
 }
 
 ApiResponse getSimLog(ServiceContext& ctx, const ApiRequest& request) {

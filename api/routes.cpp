@@ -1,5 +1,6 @@
 #include "api/routes.hpp"
 
+#include "api/deployment_handlers.hpp"
 #include "api/job_handlers.hpp"
 #include "api/result_handlers.hpp"
 #include "api/track_handlers.hpp"
@@ -70,9 +71,29 @@ const std::vector<Route>& apiRoutes() {
        {"id"},
        getTrackRaceLine,
        false,
-       "Newest succeeded race line of the track for ?vehicle_id= (default car)",
+       "The race line a car drives on the track: the deployed (pinned) one for ?vehicle_id= "
+       "(default car), else the newest succeeded one; ETag, X-Pitwall-Job-Id, "
+       "X-Pitwall-Solver-Version, X-Content-SHA256, X-Pitwall-Deployed",
        "200",
        "text/csv"},
+      {"POST",
+       R"(/v1/tracks/(\d+)/deployment)",
+       "/v1/tracks/{id}/deployment",
+       {"id"},
+       pinDeployment,
+       true,
+       "Pin a succeeded LTO job of the track as deployed for its vehicle",
+       "201",
+       "application/json"},
+      {"GET",
+       R"(/v1/tracks/(\d+)/deployment)",
+       "/v1/tracks/{id}/deployment",
+       {"id"},
+       getDeployment,
+       false,
+       "The deployed race line of ?vehicle_id= and the pin history",
+       "200",
+       "application/json"},
       {"POST",
        "/v1/vehicles",
        "/v1/vehicles",

@@ -9,6 +9,7 @@
 
 #include "api/job_options.hpp"
 #include "api/result_handlers.hpp"
+#include "pitwall_version.hpp"
 #include "solver/lto/lto_solver.hpp"
 #include "solver/lto/race_line_export.hpp"
 #include "solver/mpc/mpc_curv.hpp"
@@ -79,6 +80,7 @@ JobOutcome runLto(storage::JobStore& jobs, const storage::JobRecord& job, const 
   JobOutcome outcome;
   json summary = ltoSummaryJson(result);
   summary["vehicle"] = vehicle.name;
+  summary["solver_version"] = PITWALL_VERSION;
   if (result.solved()) {
     std::ostringstream tum, csv;
     writeTumRaceLine(tum, result);
@@ -133,6 +135,7 @@ JobOutcome runSim(storage::JobStore& jobs, const storage::JobRecord& job, const 
   const SimResult result = runSimulation(track, vehicle, mpc, sim, progress);
   json summary = simSummaryJson(result, sim.control_period_s);
   summary["lto_lap_time_s"] = line.lap_time_s;
+  summary["solver_version"] = PITWALL_VERSION;
   JobOutcome outcome;
   std::ostringstream log;
   writeSimLogCsv(log, result);

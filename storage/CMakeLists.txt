@@ -8,6 +8,7 @@ add_library(pitwall_storage STATIC
   track_store.cpp
   vehicle_store.cpp
   job_store.cpp
+  deployment_store.cpp
 )
 target_include_directories(pitwall_storage PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(pitwall_storage PUBLIC PkgConfig::SQLITE3 PRIVATE OpenSSL::Crypto)

@@ -78,6 +78,18 @@ CREATE TABLE lap_times (
   PRIMARY KEY (job_id, lap)
 ) WITHOUT ROWID;
 )sql",
+      // 2: race lines pinned as deployed per track and vehicle; append-only, newest wins.
+      R"sql(
+CREATE TABLE deployments (
+  id INTEGER PRIMARY KEY,
+  track_id INTEGER NOT NULL REFERENCES tracks(id),
+  vehicle_id INTEGER NOT NULL REFERENCES vehicles(id),
+  job_id INTEGER NOT NULL REFERENCES jobs(id),
+  note TEXT,
+  pinned_at TEXT NOT NULL
+);
+CREATE INDEX deployments_by_track_vehicle ON deployments(track_id, vehicle_id, id);
+)sql",
   };
   return list;
 }

@@ -1,3 +1,4 @@
+#include "api/deployment_handlers.hpp"
 #include "api/job_handlers.hpp"
 #include "api/result_handlers.hpp"
 #include "storage/job_store.hpp"
@@ -149,6 +150,59 @@ TEST_F(ApiJobsTest, RaceLineServesStoredBytesWithETag) {
   EXPECT_EQ(api::getTrackRaceLine(ctx_, by_track).body, "# tum\n1;2\n");
   by_track.query["vehicle_id"] = "77";
   problemOf([&] { api::getTrackRaceLine(ctx_, by_track); }, 404);
+}
+
+TEST_F(ApiJobsTest, PinnedRaceLineIsWhatTheCarGetsUntilRepinned) {
+  const std::int64_t track = uploadFsg();
+  storage::JobStore jobs(ctx_.db());
+  auto solveFake = [&](const std::string& content) {
+    const json job = submit({{"type", "lto"}, {"track_id", track}});
+    const auto claimed = jobs.claimNext();
+    storage::JobOutcome outcome;
+    outcome.state = "succeeded";
+    outcome.result = "{\"solver_version\":\"test\"}";
+    outcome.files.push_back({api::kRaceLineTumFile, "text/csv", content, content + "-hash"});
+    EXPECT_TRUE(jobs.finish(claimed->id, claimed->attempts, outcome));
+    return job.at("id").get<std::int64_t>();
+  };
+  const std::int64_t first = solveFake("first");
+  const std::int64_t second = solveFake("second");
+  api::ApiRequest get;
+  get.path_params["id"] = std::to_string(track);
+  EXPECT_EQ(api::getTrackRaceLine(ctx_, get).body, "second");  // nothing pinned: newest
+
+  api::ApiRequest pin = jsonRequest({{"job_id", first}, {"note", "race day"}});
+  pin.path_params["id"] = std::to_string(track);
+  EXPECT_EQ(api::pinDeployment(ctx_, pin).status, 201);
+  solveFake("third");
+  const api::ApiResponse car = api::getTrackRaceLine(ctx_, get);
+  EXPECT_EQ(car.body, "first");
+  auto header = [&](const std::string& name) {
+    for (const auto& [k, v] : car.headers) {
+      if (k == name) return v;
+    }
+    return std::string("<missing>");
+  };
+  EXPECT_EQ(header("X-Pitwall-Job-Id"), std::to_string(first));
+  EXPECT_EQ(header("X-Pitwall-Deployed"), "true");
+  EXPECT_EQ(header("X-Pitwall-Solver-Version"), "test");
+  EXPECT_EQ(header("X-Content-SHA256"), "first-hash");
+
+  api::ApiRequest repin = jsonRequest({{"job_id", second}});
+  repin.path_params["id"] = std::to_string(track);
+  api::pinDeployment(ctx_, repin);
+  EXPECT_EQ(api::getTrackRaceLine(ctx_, get).body, "second");
+  const json d = json::parse(api::getDeployment(ctx_, get).body);
+  EXPECT_EQ(d.at("current").at("job_id"), second);
+  EXPECT_EQ(d.at("history").size(), 2u);
+
+  const json queued = submit({{"type", "lto"}, {"track_id", track}});
+  api::ApiRequest bad = jsonRequest({{"job_id", queued.at("id")}});
+  bad.path_params["id"] = std::to_string(track);
+  problemOf([&] { api::pinDeployment(ctx_, bad); }, 409);
+  bad = jsonRequest({{"job_id", 9999}});
+  bad.path_params["id"] = std::to_string(track);
+  EXPECT_EQ(problemOf([&] { api::pinDeployment(ctx_, bad); }, 422).at("field"), "job_id");
 }
 
 }  // namespace
