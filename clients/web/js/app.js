@@ -58,8 +58,9 @@ function redraw() {
     const driven = state.simLog ? { x: state.simLog.x, y: state.simLog.y } : null;
     drawTrackMap($('track-map'), { ...state, driven });
     drawProfile($('profile'), state);
-    const legend = $('speed-legend');
-    legend.hidden = !state.raceLine;
+    $('speed-legend').hidden = !state.raceLine;
+    for (const key of document.querySelectorAll('.key-lto')) key.hidden = !state.raceLine;
+    for (const key of document.querySelectorAll('.key-sim')) key.hidden = !state.simLog;
     if (state.speedRange) {
       $('legend-min').textContent = state.speedRange[0].toFixed(1);
       $('legend-max').textContent = state.speedRange[1].toFixed(1);
@@ -208,6 +209,9 @@ async function showSim(job) {
 
 async function startSim() {
   const lto = state.ltoJob;
+  state.simLog = null; // the last simulation's line would pass for this one's
+  $('sim-laps').textContent = '–';
+  redraw();
   const job = await runJob(
     { type: 'sim', lto_job_id: lto.id, vehicle_id: lto.vehicle_id },
     $('sim-progress'),

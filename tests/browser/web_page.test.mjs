@@ -1,0 +1,177 @@
+// End to end in real headless Chromium: the page served by a real pitwall-server uploads FSG,
+// solves its race line, draws it, and downloads exactly the bytes the API serves; a broken
+// upload shows the API's own error text. Every wait is for a condition, never a fixed sleep.
+//
+// PITWALL_SERVER    path of pitwall-server (required; tests/browser/run.sh sets it)
+// CHROMIUM          browser binary (default /usr/bin/chromium)
+// PITWALL_SHARED    the shared data folder (default: ../shared beside the repository)
+// PITWALL_SCREENSHOT where to save the screenshot after the LTO job (default: a temp file);
+//                   PITWALL_SCREENSHOT=docs/web-page.png refreshes the one in the docs
+import assert from 'node:assert/strict';
+import { readFile } from 'node:fs/promises';
+import { tmpdir } from 'node:os';
+import path from 'node:path';
+import { after, before, test } from 'node:test';
+import { fileURLToPath } from 'node:url';
+import { chromium } from 'playwright-core';
+import { startServer } from './server.mjs';
+
+const repo = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../..');
+const shared = process.env.PITWALL_SHARED || path.resolve(repo, '../shared');
+const fsgTrack = path.join(shared, 'data/tracks/amz_fssim/FSG.yaml');
+const screenshotPath = path.resolve(
+  process.env.PITWALL_SCREENSHOT || path.join(tmpdir(), 'pitwall-web-page.png'),
+);
+const SOLVE_TIMEOUT_MS = 300000; // ~2 s on an idle machine; CI shares two cores with builds
+
+let server;
+let browser;
+let page;
+const pageErrors = [];
+
+before(async () => {
+  assert.ok(process.env.PITWALL_SERVER, 'set PITWALL_SERVER to the pitwall-server binary');
+  server = await startServer(path.resolve(process.env.PITWALL_SERVER), path.join(repo, 'clients/web'));
+  browser = await chromium.launch({
+    executablePath: process.env.CHROMIUM || '/usr/bin/chromium',
+    // Chromium's sandbox refuses to start as root, which CI is.
+    args: process.getuid && process.getuid() === 0 ? ['--no-sandbox'] : [],
+  });
+  const context = await browser.newContext({ viewport: { width: 1280, height: 1000 } });
+  page = await context.newPage();
+  page.setDefaultTimeout(60000);
+  page.on('pageerror', (e) => pageErrors.push(e.message));
+  // Chromium logs every non-2xx response as a console error; the error test makes one on purpose.
+  page.on('console', (m) => {
+    if (m.type() === 'error' && !m.text().startsWith('Failed to load resource')) pageErrors.push(m.text());
+  });
+  await page.goto(server.baseUrl + '/');
+  await page.waitForSelector('body[data-ready="true"]');
+});
+
+after(async () => {
+  if (browser) await browser.close();
+  if (server) await server.stop();
+});
+
+async function apiBytes(urlPath) {
+  const response = await fetch(server.baseUrl + urlPath);
+  assert.equal(response.status, 200, `${urlPath}: ${response.status}`);
+  return Buffer.from(await response.arrayBuffer());
+}
+
+async function download(selector) {
+  const [file] = await Promise.all([page.waitForEvent('download'), page.click(selector)]);
+  return readFile(await file.path());
+}
+
+// Pixels far from grey: the race line's colours (the track itself is drawn in greys).
+function colouredPixels(canvasSelector) {
+  return page.$eval(canvasSelector, (canvas) => {
+    const { data } = canvas.getContext('2d').getImageData(0, 0, canvas.width, canvas.height);
+    let n = 0;
+    for (let i = 0; i < data.length; i += 4) {
+      const hi = Math.max(data[i], data[i + 1], data[i + 2]);
+      const lo = Math.min(data[i], data[i + 1], data[i + 2]);
+      if (data[i + 3] > 0 && hi - lo > 80) n++;
+    }
+    return n;
+  });
+}
+
+test('upload FSG, solve the race line, see it drawn, download what the API serves', {
+  timeout: SOLVE_TIMEOUT_MS + 120000,
+}, async () => {
+  await page.setInputFiles('#track-file', fsgTrack);
+  await page.waitForSelector('#track-map[data-layers~="track"]');
+  assert.match(await page.textContent('#track-facts'), /307\.\d m long/);
+  assert.equal(await colouredPixels('#track-map'), 0, 'no race line before the solve');
+
+  // Record every status line the event stream writes, to prove the bar was fed live.
+  await page.evaluate(() => {
+    window.statusSeen = [];
+    new MutationObserver(() => {
+      window.statusSeen.push(document.getElementById('lto-status').textContent);
+    }).observe(document.getElementById('lto-status'), { childList: true, characterData: true, subtree: true });
+  });
+  await page.click('#start-lto');
+  await page.waitForSelector('#track-map[data-layers~="raceline"]', { timeout: SOLVE_TIMEOUT_MS });
+
+  const statusSeen = await page.evaluate(() => window.statusSeen);
+  assert.ok(statusSeen.some((s) => /Ipopt iteration \d+/.test(s)), statusSeen.join('\n'));
+  assert.match(await page.textContent('#lto-status'), /job #\d+ succeeded/);
+  assert.equal(await page.$eval('#lto-progress', (p) => p.value), 1);
+
+  const lapTime = parseFloat(await page.textContent('#lap-time'));
+  assert.ok(Math.abs(lapTime - 19.3) < 0.3, `lap time ${lapTime} s, expected about 19.3 s`);
+  const drawn = await colouredPixels('#track-map');
+  assert.ok(drawn > 1000, `race line drawn with ${drawn} coloured pixels`);
+  assert.match(await page.getAttribute('#profile', 'data-layers'), /\bspeed\b/);
+  assert.ok(await page.isVisible('#speed-legend'));
+
+  const href = await page.getAttribute('#download-tum', 'href');
+  const jobId = href.match(/\/v1\/jobs\/(\d+)\/raceline/)[1];
+  const tum = await download('#download-tum');
+  assert.ok(tum.length > 1000);
+  assert.ok(tum.equals(await apiBytes(`/v1/jobs/${jobId}/raceline?format=tum`)),
+    'TUM download differs from the API race line');
+  const json = await download('#download-json');
+  assert.ok(json.equals(await apiBytes(`/v1/jobs/${jobId}/raceline?format=json`)),
+    'JSON download differs from the API race line');
+
+  // The job table lists the job with its lap time.
+  await page.waitForSelector(`#jobs-body tr[data-job-id="${jobId}"] .state-succeeded`);
+  assert.match(await page.textContent(`#jobs-body tr[data-job-id="${jobId}"]`), /19\.\d{3}/);
+
+  await page.screenshot({ path: screenshotPath, fullPage: true });
+  assert.deepEqual(pageErrors, []);
+});
+
+test('a broken track file dropped on the page shows the API\'s problem detail', async () => {
+  const broken = 'garbage,\n1,2\n';
+  // What the API itself says about this file, asked directly.
+  const form = new FormData();
+  form.append('file', new Blob([broken], { type: 'text/csv' }), 'broken.csv');
+  const response = await fetch(server.baseUrl + '/v1/tracks', { method: 'POST', body: form });
+  assert.equal(response.status, 422);
+  const problem = await response.json();
+  assert.ok(problem.detail);
+
+  // Drag and drop: a DataTransfer holding the file, dropped on the drop zone.
+  const dataTransfer = await page.evaluateHandle((text) => {
+    const dt = new DataTransfer();
+    dt.items.add(new File([text], 'broken.csv', { type: 'text/csv' }));
+    return dt;
+  }, broken);
+  await page.dispatchEvent('#drop-zone', 'drop', { dataTransfer });
+  await page.waitForSelector('#error:not([hidden])');
+  assert.equal(await page.textContent('#error-detail'), problem.detail);
+  assert.equal(await page.textContent('#error-title'), problem.title);
+  assert.deepEqual(pageErrors, []);
+});
+
+// The simulation's outcome is the solver's business (docs/mpc.md: the closed loop is not yet
+// robust on FSG); the page's is to show it: lap times or the API's reason, and the driven line
+// whenever the job stored a log.
+test('simulate on the race line: lap times or the reason it stopped, and the driven line', {
+  timeout: SOLVE_TIMEOUT_MS,
+}, async () => {
+  await page.click('#error-close');
+  await page.click('#start-sim');
+  await page.waitForFunction(
+    () => /job #\d+ (succeeded|failed|cancelled)/.test(document.getElementById('sim-status').textContent),
+    null,
+    { timeout: SOLVE_TIMEOUT_MS },
+  );
+  const status = await page.textContent('#sim-status');
+  const jobId = status.match(/job #(\d+)/)[1];
+  const job = await (await fetch(`${server.baseUrl}/v1/jobs/${jobId}`)).json();
+  assert.ok(status.includes(job.state));
+  if (job.error) assert.ok(status.includes(job.error), `${status} lacks ${job.error}`);
+  if (job.result) {
+    await page.waitForSelector('#track-map[data-layers~="driven"]');
+    assert.match(await page.getAttribute('#profile', 'data-layers'), /\bsim\b/);
+    assert.notEqual(await page.textContent('#sim-laps'), '–');
+  }
+  assert.deepEqual(pageErrors, []);
+});
