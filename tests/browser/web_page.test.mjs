@@ -150,6 +150,42 @@ test('a broken track file dropped on the page shows the API\'s problem detail', 
   assert.deepEqual(pageErrors, []);
 });
 
+test('a vehicle file is uploaded and selected; a rejected one shows the API\'s detail', async () => {
+  await page.click('#error-close');
+  const good = { name: 'browser-test car', mass_kg: 185 };
+  await page.setInputFiles('#vehicle-file', {
+    name: 'car.json',
+    mimeType: 'application/json',
+    buffer: Buffer.from(JSON.stringify(good)),
+  });
+  await page.waitForFunction(() => {
+    const select = document.getElementById('vehicle-select');
+    return select.selectedOptions[0]?.textContent.startsWith('browser-test car');
+  });
+
+  const bad = JSON.stringify({ name: 'bad car', mass_kg: -1 });
+  const response = await fetch(server.baseUrl + '/v1/vehicles', {
+    method: 'POST',
+    headers: { 'Content-Type': 'application/json' },
+    body: bad,
+  });
+  const problem = await response.json();
+  assert.equal(response.status, 422);
+  await page.setInputFiles('#vehicle-file', {
+    name: 'bad.json',
+    mimeType: 'application/json',
+    buffer: Buffer.from(bad),
+  });
+  await page.waitForSelector('#error:not([hidden])');
+  assert.equal(await page.textContent('#error-detail'), problem.detail);
+
+  // Back to the default car, for the simulation of the default car's race line below.
+  const defaultId = await page.$eval('#vehicle-select', (select) =>
+    [...select.options].find((o) => o.textContent.includes('(default)')).value);
+  await page.selectOption('#vehicle-select', defaultId);
+  assert.deepEqual(pageErrors, []);
+});
+
 // The simulation's outcome is the solver's business (docs/mpc.md: the closed loop is not yet
 // robust on FSG); the page's is to show it: lap times or the API's reason, and the driven line
 // whenever the job stored a log.
