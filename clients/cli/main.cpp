@@ -6,6 +6,7 @@
 
 #include "clients/cli/command_line.hpp"
 #include "clients/cli/commands.hpp"
+#include "clients/cli/remote_commands.hpp"
 
 namespace {
 
@@ -19,9 +20,22 @@ constexpr const char* kUsage = R"(usage:
               [--horizon N] [--no-terminal] [--laps K] [--start flying|rest] [--max-time S]
               [--out LOG.csv]
 
+against a pitwall-server (--server URL or $PITWALL_SERVER, default http://127.0.0.1:8080;
+--token T or $PITWALL_TOKEN):
+  pitwall submit (--track FILE [--name N] | --track-id N) [--vehicle FILE | --vehicle-id N]
+                 [--nodes N] [--vmax MPS] [--max-iter K] [--idempotency-key K] [--wait] [--timeout S]
+  pitwall submit --lto-job N [--vehicle-id N] [--horizon N] [--no-terminal] [--laps K]
+                 [--reference raceline|centerline] [--start flying|rest] [--wait]
+  pitwall status JOB
+  pitwall wait JOB [--timeout S] [--quiet]     progress bar on a terminal, plain lines otherwise
+  pitwall fetch (JOB | --track-id N [--vehicle-id N]) [--format tum|csv|json] --out FILE
+  pitwall jobs [--state S] [--type lto|sim] [--track-id N] [--vehicle-id N] [--limit N]
+
 TRACK: TUM/EPFL centre-line CSV, fssim cone YAML, FSDS/EUFS/EPFL cone CSV, MPCC or Pitwall JSON.
 The last stdout line of every command is one JSON object.
-exit codes: 0 ok, 1 not solved (lto) or not completed (sim), 2 usage, 3 bad track or vehicle input, 4 output not written
+exit codes: 0 ok, 1 not solved (lto) / not completed (sim) / job failed or cancelled, 2 usage,
+            3 bad track or vehicle input (or the server refused the request), 4 output not written,
+            5 server unreachable or server error, 6 wait timed out
 )";
 
 }  // namespace
@@ -40,6 +54,11 @@ int main(int argc, char** argv) {
     if (command == "vehicle") return runVehicleCommand(rest);
     if (command == "lto") return runLtoCommand(rest);
     if (command == "sim") return runSimCommand(rest);
+    if (command == "submit") return runSubmitCommand(rest);
+    if (command == "status") return runStatusCommand(rest);
+    if (command == "wait") return runWaitCommand(rest);
+    if (command == "fetch") return runFetchCommand(rest);
+    if (command == "jobs") return runJobsCommand(rest);
     throw UsageError("unknown command '" + command + "'");
   } catch (const UsageError& e) {
     std::cerr << "pitwall: " << e.what() << "\n\n" << kUsage;

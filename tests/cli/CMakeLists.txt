@@ -18,3 +18,7 @@ add_test(NAME cli.lto_json_export COMMAND sh -c "$<TARGET_FILE:pitwall> lto --tr
 # which; a race line it cannot read is exit 3.
 add_test(NAME cli.sim_reports_a_status COMMAND sh -c "$<TARGET_FILE:pitwall> lto --track ${FSG} --nodes 300 --out ${CMAKE_CURRENT_BINARY_DIR}/sim_line.csv >/dev/null && $<TARGET_FILE:pitwall> sim --track ${FSG} --raceline ${CMAKE_CURRENT_BINARY_DIR}/sim_line.csv --max-time 3 --out ${CMAKE_CURRENT_BINARY_DIR}/sim_log.csv > ${CMAKE_CURRENT_BINARY_DIR}/sim.json; rc=$?; test $rc -le 1 && grep -q '\"status\":\"' ${CMAKE_CURRENT_BINARY_DIR}/sim.json && grep -q '\"solve_ms\"' ${CMAKE_CURRENT_BINARY_DIR}/sim.json && head -1 ${CMAKE_CURRENT_BINARY_DIR}/sim_log.csv | grep -q time")
 add_test(NAME cli.sim_bad_raceline_exit_3 COMMAND sh -c "echo 'not a race line' > ${CMAKE_CURRENT_BINARY_DIR}/bad_line.csv && $<TARGET_FILE:pitwall> sim --track ${FSG} --raceline ${CMAKE_CURRENT_BINARY_DIR}/bad_line.csv; test $? -eq 3")
+# The commands that talk to a server, against a real pitwall-server on a free port.
+add_test(NAME cli.remote_commands COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/remote_commands_test.sh
+         $<TARGET_FILE:pitwall> $<TARGET_FILE:pitwall-server> ${FSG})
+set_tests_properties(cli.remote_commands PROPERTIES TIMEOUT 300)

@@ -1,0 +1,251 @@
+// The commands that talk to a pitwall-server: submit, status, wait, fetch, jobs.
+#include <cstdio>
+#include <fstream>
+#include <functional>
+#include <iostream>
+#include <sstream>
+
+#include "clients/cli/command_line.hpp"
+#include "clients/cli/job_progress.hpp"
+#include "clients/cli/remote_commands.hpp"
+#include "clients/cli/server_client.hpp"
+
+namespace pitwall::cli {
+
+namespace {
+
+std::string readFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw RemoteError(kExitIoError, "cannot read " + path);
+  std::ostringstream out;
+  out << in.rdbuf();
+  return out.str();
+}
+
+std::string baseName(const std::string& path) {
+  const std::size_t slash = path.find_last_of('/');
+  return slash == std::string::npos ? path : path.substr(slash + 1);
+}
+
+std::int64_t jobIdArgument(const CommandLine& cl, const char* command) {
+  if (cl.positional().size() != 1) throw UsageError(std::string(command) + " needs one JOB id");
+  const std::string& text = cl.positional()[0];
+  char* end = nullptr;
+  const long long id = std::strtoll(text.c_str(), &end, 10);
+  if (text.empty() || *end != '\0' || id <= 0) {
+    throw UsageError("JOB must be a positive job id, got '" + text + "'");
+  }
+  return id;
+}
+
+ServerClient connect(const CommandLine& cl) {
+  return ServerClient(serverUrl(cl.option("server")), serverToken(cl.option("token")));
+}
+
+// Runs a remote command; failures print their reason and a JSON line, like the local commands.
+int remote(const std::function<int()>& body) {
+  try {
+    return body();
+  } catch (const RemoteError& e) {
+    std::cerr << "pitwall: " << e.what() << "\n";
+    nlohmann::json line = {{"status", e.exitCode() == kExitTimeout ? "timeout" : "error"},
+                           {"error", e.what()}};
+    if (e.problem().is_object()) line["problem"] = e.problem();
+    std::cout << line.dump() << std::endl;
+    return e.exitCode();
+  }
+}
+
+void writeAtomically(const std::string& path, const std::string& bytes) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    out << bytes;
+    out.flush();
+    if (!out) {
+      std::remove(tmp.c_str());
+      throw RemoteError(kExitIoError, "cannot write " + path);
+    }
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    throw RemoteError(kExitIoError, "cannot write " + path);
+  }
+}
+
+int exitForState(const nlohmann::json& job) {
+  return job.at("state") == "succeeded" ? kExitOk : kExitNotSolved;
+}
+
+}  // namespace
+
+int runSubmitCommand(const std::vector<std::string>& args) {
+  const CommandLine cl(args,
+                       {"server", "token", "type", "track", "track-id", "vehicle", "vehicle-id",
+                        "lto-job", "nodes", "vmax", "max-iter", "horizon", "laps", "reference",
+                        "start", "idempotency-key", "timeout", "name"},
+                       {"wait", "no-terminal", "quiet"});
+  if (!cl.positional().empty())
+    throw UsageError("unexpected argument '" + cl.positional()[0] + "'");
+  const std::string type = cl.option("type").value_or(cl.option("lto-job") ? "sim" : "lto");
+  if (type != "lto" && type != "sim") throw UsageError("--type must be lto or sim");
+  nlohmann::json options = nlohmann::json::object();
+  if (type == "lto") {
+    if (auto v = cl.integer("nodes")) options["nodes"] = *v;
+    if (auto v = cl.number("vmax")) options["vx_max_mps"] = *v;
+    if (auto v = cl.integer("max-iter")) options["max_iterations"] = *v;
+  } else {
+    if (auto v = cl.integer("horizon")) options["horizon"] = *v;
+    if (auto v = cl.integer("laps")) options["laps"] = *v;
+    if (auto v = cl.option("reference")) options["reference"] = *v;
+    if (auto v = cl.option("start")) options["start"] = *v;
+    if (cl.flag("no-terminal")) options["terminal_constraint"] = false;
+  }
+  const std::optional<int> timeout = cl.integer("timeout");
+  return remote([&] {
+    ServerClient client = connect(cl);
+    nlohmann::json request = {{"type", type}, {"options", options}};
+    if (type == "lto") {
+      if (auto path = cl.option("track")) {
+        const nlohmann::json track = client.uploadTrack(
+            baseName(*path), readFile(*path), cl.option("name").value_or(baseName(*path)));
+        request["track_id"] = track.at("id");
+        std::cerr << "pitwall: uploaded " << *path << " as track " << track.at("id") << "\n";
+      } else if (auto id = cl.integer("track-id")) {
+        request["track_id"] = *id;
+      } else {
+        throw UsageError("submit needs --track FILE or --track-id N");
+      }
+    } else {
+      const std::optional<int> lto = cl.integer("lto-job");
+      if (!lto)
+        throw UsageError("a sim job needs --lto-job N (the LTO job whose race line it follows)");
+      request["lto_job_id"] = *lto;
+    }
+    if (auto path = cl.option("vehicle")) {
+      const nlohmann::json doc = nlohmann::json::parse(readFile(*path), nullptr, false);
+      if (doc.is_discarded()) throw RemoteError(kExitBadInput, *path + " is not valid JSON");
+      const nlohmann::json vehicle = client.postJson("/v1/vehicles", doc);
+      request["vehicle_id"] = vehicle.at("id");
+    } else if (auto id = cl.integer("vehicle-id")) {
+      request["vehicle_id"] = *id;
+    }
+    nlohmann::json job =
+        client.postJson("/v1/jobs", request, cl.option("idempotency-key").value_or(""));
+    std::cerr << "pitwall: job " << job.at("id") << " " << job.at("state").get<std::string>()
+              << " (" << client.baseUrl() << "/v1/jobs/" << job.at("id") << ")\n";
+    if (!cl.flag("wait")) {
+      std::cout << jobSummary(job).dump() << std::endl;
+      return static_cast<int>(kExitOk);
+    }
+    job = waitForJob(client, job.at("id").get<std::int64_t>(),
+                     timeout ? std::optional(std::chrono::seconds(*timeout)) : std::nullopt,
+                     cl.flag("quiet"));
+    std::cout << jobSummary(job).dump() << std::endl;
+    return exitForState(job);
+  });
+}
+
+int runStatusCommand(const std::vector<std::string>& args) {
+  const CommandLine cl(args, {"server", "token"});
+  const std::int64_t id = jobIdArgument(cl, "status");
+  return remote([&] {
+    ServerClient client = connect(cl);
+    const nlohmann::json job = client.getJson("/v1/jobs/" + std::to_string(id));
+    nlohmann::json summary = jobSummary(job);
+    summary["progress"] = job.at("progress");
+    summary["attempts"] = job.at("attempts");
+    std::cout << summary.dump() << std::endl;
+    return static_cast<int>(kExitOk);
+  });
+}
+
+int runWaitCommand(const std::vector<std::string>& args) {
+  const CommandLine cl(args, {"server", "token", "timeout"}, {"quiet"});
+  const std::int64_t id = jobIdArgument(cl, "wait");
+  const std::optional<int> timeout = cl.integer("timeout");
+  if (timeout && *timeout <= 0) throw UsageError("--timeout must be positive (s)");
+  return remote([&] {
+    ServerClient client = connect(cl);
+    const nlohmann::json job = waitForJob(
+        client, id, timeout ? std::optional(std::chrono::seconds(*timeout)) : std::nullopt,
+        cl.flag("quiet"));
+    std::cout << jobSummary(job).dump() << std::endl;
+    return exitForState(job);
+  });
+}
+
+int runFetchCommand(const std::vector<std::string>& args) {
+  const CommandLine cl(args, {"server", "token", "format", "out", "track-id", "vehicle-id"});
+  const std::string format = cl.option("format").value_or("tum");
+  if (format != "tum" && format != "csv" && format != "json") {
+    throw UsageError("--format must be tum, csv or json");
+  }
+  const std::string out = cl.required("out");
+  std::string path;
+  if (auto track = cl.integer("track-id")) {
+    if (!cl.positional().empty()) throw UsageError("give a JOB id or --track-id, not both");
+    path = "/v1/tracks/" + std::to_string(*track) + "/raceline?format=" + format;
+    if (auto vehicle = cl.integer("vehicle-id")) path += "&vehicle_id=" + std::to_string(*vehicle);
+  } else {
+    path = "/v1/jobs/" + std::to_string(jobIdArgument(cl, "fetch")) + "/raceline?format=" + format;
+  }
+  return remote([&] {
+    ServerClient client = connect(cl);
+    const HttpReply reply = client.get(path);
+    writeAtomically(out, reply.body);
+    nlohmann::json line = {
+        {"status", "ok"}, {"out", out}, {"format", format}, {"bytes", reply.body.size()}};
+    for (const auto& [header, key] : std::vector<std::pair<std::string, std::string>>{
+             {"X-Pitwall-Job-Id", "job_id"},
+             {"X-Content-SHA256", "sha256"},
+             {"X-Pitwall-Solver-Version", "solver_version"},
+             {"X-Pitwall-Deployed", "deployed"}}) {
+      const auto it = reply.headers.find(header);
+      if (it != reply.headers.end()) line[key] = it->second;
+    }
+    std::cout << line.dump() << std::endl;
+    return static_cast<int>(kExitOk);
+  });
+}
+
+int runJobsCommand(const std::vector<std::string>& args) {
+  const CommandLine cl(args,
+                       {"server", "token", "state", "type", "track-id", "vehicle-id", "limit"});
+  if (!cl.positional().empty())
+    throw UsageError("unexpected argument '" + cl.positional()[0] + "'");
+  std::string query = "?limit=" + std::to_string(cl.integer("limit").value_or(20));
+  if (auto v = cl.option("state")) query += "&state=" + *v;
+  if (auto v = cl.option("type")) query += "&type=" + *v;
+  if (auto v = cl.integer("track-id")) query += "&track_id=" + std::to_string(*v);
+  if (auto v = cl.integer("vehicle-id")) query += "&vehicle_id=" + std::to_string(*v);
+  return remote([&] {
+    ServerClient client = connect(cl);
+    const nlohmann::json page = client.getJson("/v1/jobs" + query);
+    nlohmann::json items = nlohmann::json::array();
+    std::fprintf(stderr, "%6s  %-4s  %-9s  %5s  %7s  %10s  %s\n", "id", "type", "state", "track",
+                 "vehicle", "lap s", "created");
+    for (const nlohmann::json& job : page.at("items")) {
+      const nlohmann::json s = jobSummary(job);
+      std::string lap = "-";
+      if (s.contains("lap_time_s")) {
+        lap = std::to_string(s.at("lap_time_s").get<double>()).substr(0, 8);
+      } else if (s.contains("lap_times_s") && !s.at("lap_times_s").empty()) {
+        lap = std::to_string(s.at("lap_times_s").back().get<double>()).substr(0, 8);
+      }
+      std::fprintf(stderr, "%6lld  %-4s  %-9s  %5lld  %7lld  %10s  %s\n",
+                   static_cast<long long>(job.at("id").get<std::int64_t>()),
+                   job.at("type").get<std::string>().c_str(),
+                   job.at("state").get<std::string>().c_str(),
+                   static_cast<long long>(job.at("track_id").get<std::int64_t>()),
+                   static_cast<long long>(job.at("vehicle_id").get<std::int64_t>()), lap.c_str(),
+                   job.at("created_at").get<std::string>().c_str());
+      items.push_back(s);
+    }
+    std::cout << nlohmann::json{{"items", items}, {"next_cursor", page.at("next_cursor")}}.dump()
+              << std::endl;
+    return static_cast<int>(kExitOk);
+  });
+}
+
+}  // namespace pitwall::cli

@@ -1,0 +1,15 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace pitwall::cli {
+
+// Commands against a pitwall-server (--server URL, --token; or PITWALL_SERVER, PITWALL_TOKEN).
+int runSubmitCommand(const std::vector<std::string>& args);
+int runStatusCommand(const std::vector<std::string>& args);
+int runWaitCommand(const std::vector<std::string>& args);
+int runFetchCommand(const std::vector<std::string>& args);
+int runJobsCommand(const std::vector<std::string>& args);
+
+}  // namespace pitwall::cli

@@ -1,0 +1,80 @@
+#pragma once
+
+#include <functional>
+#include <map>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace httplib {
+class Client;
+}
+
+namespace pitwall::cli {
+
+// Exit codes of the commands that talk to a server (in addition to command_line.hpp's).
+enum RemoteExitCode : int {
+  kExitRejected = 3,     // the server refused the request (4xx); its problem detail is printed
+  kExitUnreachable = 5,  // no server, a network error, or a 5xx
+  kExitTimeout = 6,      // `wait` ran out of time
+};
+
+// A failed request: the exit code, and the server's problem+json when it sent one.
+class RemoteError : public std::runtime_error {
+ public:
+  RemoteError(int exit_code, const std::string& message, nlohmann::json problem = nullptr)
+      : std::runtime_error(message), exit_code_(exit_code), problem_(std::move(problem)) {}
+  int exitCode() const { return exit_code_; }
+  const nlohmann::json& problem() const { return problem_; }
+
+ private:
+  int exit_code_;
+  nlohmann::json problem_;
+};
+
+struct HttpReply {
+  int status = 0;
+  std::string body;
+  std::string content_type;
+  std::map<std::string, std::string> headers;
+};
+
+// The Pitwall API from the client side: base URL and bearer token from --server/--token or
+// PITWALL_SERVER/PITWALL_TOKEN. Non-2xx replies become RemoteError naming what the server said.
+class ServerClient {
+ public:
+  ServerClient(const std::string& base_url, std::optional<std::string> token);
+  ~ServerClient();
+  ServerClient(const ServerClient&) = delete;
+  ServerClient& operator=(const ServerClient&) = delete;
+
+  nlohmann::json getJson(const std::string& path);
+  nlohmann::json postJson(const std::string& path, const nlohmann::json& body,
+                          const std::string& idempotency_key = "");
+  // Raw upload; the filename's extension is passed as the format hint.
+  nlohmann::json uploadTrack(const std::string& filename, const std::string& content,
+                             const std::string& name);
+  HttpReply get(const std::string& path, bool allow_not_modified = false);
+  // Streams GET `path` as Server-Sent Events until `on_event` returns false or the server
+  // ends the stream. `last_event_id` resumes. Returns false if the connection broke.
+  bool streamEvents(
+      const std::string& path, std::int64_t& last_event_id,
+      const std::function<bool(const std::string& event, const nlohmann::json& data)>& on_event);
+  const std::string& baseUrl() const { return base_url_; }
+
+ private:
+  HttpReply check(const std::string& what, int status, std::string body, std::string content_type,
+                  bool allow_not_modified);
+  std::string base_url_;
+  std::optional<std::string> token_;
+  std::unique_ptr<httplib::Client> client_;
+};
+
+// --server or $PITWALL_SERVER or http://127.0.0.1:8080; --token or $PITWALL_TOKEN.
+std::string serverUrl(const std::optional<std::string>& flag);
+std::optional<std::string> serverToken(const std::optional<std::string>& flag);
+
+}  // namespace pitwall::cli

@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# The CLI against a real pitwall-server: submit --wait, status, fetch (by job and by track),
+# jobs, and the exit codes scripts rely on. Usage: remote_commands_test.sh PITWALL PITWALL_SERVER FSG
+set -euo pipefail
+pitwall=$1 server=$2 fsg=$3
+work=$(mktemp -d)
+server_pid=""
+cleanup() { [ -n "$server_pid" ] && kill "$server_pid" 2>/dev/null; wait 2>/dev/null; rm -rf "$work"; }
+trap cleanup EXIT
+fail() { echo "FAIL: $*" >&2; exit 1; }
+
+"$server" --port 0 --data-dir "$work/data" --workers 1 > "$work/server.out" 2> "$work/server.err" &
+server_pid=$!
+for _ in $(seq 100); do grep -q "listening on" "$work/server.out" 2>/dev/null && break; sleep 0.1; done
+url=$(sed -n 's/.*listening on \(http:[^ ]*\).*/\1/p' "$work/server.out")
+[ -n "$url" ] || fail "server did not start: $(cat "$work/server.err")"
+export PITWALL_SERVER=$url
+
+out=$("$pitwall" submit --track "$fsg" --nodes 300 --wait 2> "$work/progress.txt") || fail "submit --wait exit $?"
+echo "$out" | grep -q '"state":"succeeded"' || fail "submit --wait: $out"
+grep -q "Ipopt iteration" "$work/progress.txt" || fail "no plain progress lines when not a TTY"
+job=$(echo "$out" | sed -n 's/.*"id":\([0-9]*\).*/\1/p')
+
+"$pitwall" status "$job" | grep -q '"progress":1' || fail "status"
+fetched=$("$pitwall" fetch "$job" --out "$work/line.csv") || fail "fetch exit $?"
+sha=$(sha256sum "$work/line.csv" | cut -d' ' -f1)
+echo "$fetched" | grep -q "\"sha256\":\"$sha\"" || fail "fetched bytes do not match the server's hash: $fetched"
+head -3 "$work/line.csv" | grep -q "s_m; x_m; y_m" || fail "not a TUM race line"
+"$pitwall" fetch --track-id 1 --vehicle-id 1 --format json --out "$work/line.json" | grep -q '"job_id":"'"$job"'"' || fail "fetch by track"
+"$pitwall" jobs --state succeeded 2>/dev/null | grep -q "\"id\":$job" || fail "jobs"
+
+set +e
+"$pitwall" status 999 > /dev/null 2>&1; [ $? -eq 3 ] || fail "unknown job must exit 3"
+"$pitwall" submit --track-id 1 --nodes -3 > "$work/bad.json" 2>&1; [ $? -eq 3 ] || fail "bad option must exit 3"
+grep -q "options.nodes" "$work/bad.json" || fail "the server's problem must name the field"
+PITWALL_SERVER=http://127.0.0.1:1 "$pitwall" jobs > /dev/null 2>&1; [ $? -eq 5 ] || fail "unreachable must exit 5"
+long=$("$pitwall" submit --track-id 1 --nodes 6000 2>/dev/null | sed -n 's/.*"id":\([0-9]*\).*/\1/p')
+"$pitwall" wait "$long" --timeout 1 --quiet > /dev/null 2>&1; [ $? -eq 6 ] || fail "wait --timeout must exit 6"
+"$pitwall" fetch "$long" --out "$work/none.csv" > /dev/null 2>&1; [ $? -eq 3 ] || fail "fetch of an unfinished job must exit 3"
+[ ! -e "$work/none.csv" ] || fail "a failed fetch must not leave a file"
+"$pitwall" wait > /dev/null 2>&1; [ $? -eq 2 ] || fail "usage must exit 2"
+set -e
+echo "remote commands: ok"
