@@ -14,6 +14,7 @@ add_library(pitwall_api STATIC
   system_handlers.cpp
   routes.cpp
   deployment_handlers.cpp
+  regress_handlers.cpp
 )
 target_include_directories(pitwall_api PUBLIC ${CMAKE_SOURCE_DIR} ${PITWALL_GENERATED_DIR})
 add_dependencies(pitwall_api pitwall_version)

@@ -130,6 +130,13 @@ std::optional<nlohmann::json> FieldReader::object(const std::string& key) {
   return *v;
 }
 
+std::optional<nlohmann::json> FieldReader::array(const std::string& key) {
+  const nlohmann::json* v = find(key);
+  if (!v) return std::nullopt;
+  if (!v->is_array()) throw invalidField(path(key), "must be an array, got " + typeName(*v));
+  return *v;
+}
+
 void FieldReader::rejectUnknown() const {
   for (auto it = object_.begin(); it != object_.end(); ++it) {
     if (!known_.count(it.key())) {

@@ -28,6 +28,7 @@ class FieldReader {
   std::optional<std::string> oneOf(const std::string& key, const std::vector<std::string>& values);
   // The member if it is an object (or absent): for nested readers.
   std::optional<nlohmann::json> object(const std::string& key);
+  std::optional<nlohmann::json> array(const std::string& key);
   void rejectUnknown() const;
   std::string path(const std::string& key) const;
 

@@ -48,6 +48,13 @@ ApiResponse fileResponse(const ApiRequest& request, const storage::JobFile& file
   }
   response.content_type = file.content_type;
   response.body = file.content;
+  // A name that says what the file is, for browsers and `curl -OJ`.
+  const std::string extension = file.content_type == "application/json" ? ".json" : ".csv";
+  std::string stem = file.name.substr(0, file.name.find('.'));
+  if (file.name == kRaceLineTumFile) stem = "raceline_tum";
+  response.headers.emplace_back(
+      "Content-Disposition",
+      "attachment; filename=\"job-" + std::to_string(job.id) + "-" + stem + extension + "\"");
   return response;
 }
 

@@ -2,6 +2,7 @@
 
 #include "api/deployment_handlers.hpp"
 #include "api/job_handlers.hpp"
+#include "api/regress_handlers.hpp"
 #include "api/result_handlers.hpp"
 #include "api/track_handlers.hpp"
 #include "api/vehicle_handlers.hpp"
@@ -191,6 +192,24 @@ const std::vector<Route>& apiRoutes() {
        listLapTimes,
        false,
        "Lap times of succeeded jobs by ?track_id= and ?vehicle_id=",
+       "200",
+       "application/json"},
+      {"POST",
+       "/v1/regress-runs",
+       "/v1/regress-runs",
+       {},
+       createRegressRun,
+       true,
+       "Record a `pitwall regress` run of a suite (per-case lap and solve times)",
+       "201",
+       "application/json"},
+      {"GET",
+       "/v1/regress-runs",
+       "/v1/regress-runs",
+       {},
+       listRegressRuns,
+       false,
+       "Past regression runs of ?suite=, newest first",
        "200",
        "application/json"},
   };

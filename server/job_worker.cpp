@@ -71,7 +71,8 @@ JobOutcome runLto(storage::JobStore& jobs, const storage::JobRecord& job, const 
     const json data = {{"iteration", p.iteration},
                        {"objective", std::isfinite(p.objective) ? json(p.objective) : json()},
                        {"inf_pr", p.primal_infeasibility},
-                       {"inf_du", p.dual_infeasibility}};
+                       {"inf_du", p.dual_infeasibility},
+                       {"progress", fraction}};
     if (!jobs.recordProgress(job.id, job.attempts, fraction, "iteration", data.dump()))
       return false;
     return !cancel.cancelled();
@@ -127,8 +128,9 @@ JobOutcome runSim(storage::JobStore& jobs, const storage::JobRecord& job, const 
     const json data = {{"sim_time_s", p.sim_time_s},
                        {"laps_completed", p.laps_completed},
                        {"s_m", p.s},
-                       {"last_lap_s", p.last_lap_s}};
-    const double fraction = std::min(0.99, p.sim_time_s / expected_s);
+                       {"last_lap_s", p.last_lap_s},
+                       {"progress", std::min(0.99, p.sim_time_s / expected_s)}};
+    const double fraction = data.at("progress").get<double>();
     if (!jobs.recordProgress(job.id, job.attempts, fraction, "progress", data.dump())) return false;
     return !cancel.cancelled();
   };

@@ -9,6 +9,7 @@ add_library(pitwall_storage STATIC
   vehicle_store.cpp
   job_store.cpp
   deployment_store.cpp
+  regress_store.cpp
 )
 target_include_directories(pitwall_storage PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(pitwall_storage PUBLIC PkgConfig::SQLITE3 PRIVATE OpenSSL::Crypto)

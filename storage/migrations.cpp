@@ -90,6 +90,18 @@ CREATE TABLE deployments (
 );
 CREATE INDEX deployments_by_track_vehicle ON deployments(track_id, vehicle_id, id);
 )sql",
+      // 3: nightly regression runs, so each night compares with the nights before.
+      R"sql(
+CREATE TABLE regress_runs (
+  id INTEGER PRIMARY KEY,
+  suite TEXT NOT NULL,
+  solver_version TEXT NOT NULL,
+  passed INTEGER NOT NULL,
+  results TEXT NOT NULL,
+  created_at TEXT NOT NULL
+);
+CREATE INDEX regress_runs_by_suite ON regress_runs(suite, id);
+)sql",
   };
   return list;
 }

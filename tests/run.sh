@@ -13,6 +13,8 @@ cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build -j"$jobs"
 echo "== Release tests"
 ctest --test-dir build --output-on-failure -j"$jobs"
+echo "== Browser test (headless Chromium, playwright-core)"
+tests/browser/run.sh build/bin/pitwall-server
 
 if [ "${PITWALL_SKIP_SANITIZERS:-0}" != "1" ]; then
   echo "== ASan+UBSan build"
