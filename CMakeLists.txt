@@ -31,6 +31,9 @@ find_package(nlohmann_json 3.11 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+# The Debian package is compiled with OpenSSL/zlib/brotli support: its CFLAGS must be used, or
+# the class layouts in httplib.h disagree with the library.
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET GLOBAL cpp-httplib)
 
 # pitwall_version.hpp: "0.1.0+<git describe>", stamped into every result so a race line says
 # which build solved it.

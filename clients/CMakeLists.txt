@@ -1,2 +1,3 @@
+add_subdirectory(regress)
 add_subdirectory(cli)
 add_subdirectory(car)

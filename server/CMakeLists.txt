@@ -1,5 +1,4 @@
 # pitwall-server: config, HTTP listener, job supervisor, worker processes.
-pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 add_library(pitwall_server_core STATIC
   child_process.cpp
   request_auth.cpp
@@ -9,8 +8,6 @@ add_library(pitwall_server_core STATIC
   server_config.cpp
 )
 target_include_directories(pitwall_server_core PUBLIC ${CMAKE_SOURCE_DIR})
-# The Debian package is compiled with OpenSSL/zlib/brotli support: its CFLAGS must be used, or
-# the class layouts in httplib.h disagree with the library.
 target_link_libraries(pitwall_server_core PUBLIC pitwall_api PkgConfig::HTTPLIB)
 add_executable(pitwall-server main.cpp)
 target_compile_definitions(pitwall-server PRIVATE

@@ -6,11 +6,17 @@ add_executable(pitwall
   vehicle_command.cpp
   lto_command.cpp
   sim_command.cpp
+  remote_commands.cpp
+  regress_command.cpp
+)
+target_include_directories(pitwall PRIVATE ${CMAKE_SOURCE_DIR})
+target_link_libraries(pitwall PRIVATE pitwall_solver pitwall_server_client pitwall_regress)
+
+# The client side of the HTTP API, shared by the remote commands and `pitwall regress`.
+add_library(pitwall_server_client STATIC
   server_client.cpp
   event_stream_parser.cpp
   job_progress.cpp
-  remote_commands.cpp
 )
-target_include_directories(pitwall PRIVATE ${CMAKE_SOURCE_DIR})
-pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
-target_link_libraries(pitwall PRIVATE pitwall_solver PkgConfig::HTTPLIB)
+target_include_directories(pitwall_server_client PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(pitwall_server_client PUBLIC PkgConfig::HTTPLIB nlohmann_json::nlohmann_json)

@@ -10,5 +10,6 @@ int runTrackCommand(const std::vector<std::string>& args);
 int runVehicleCommand(const std::vector<std::string>& args);
 int runLtoCommand(const std::vector<std::string>& args);
 int runSimCommand(const std::vector<std::string>& args);
+int runRegressCommand(const std::vector<std::string>& args);
 
 }  // namespace pitwall::cli

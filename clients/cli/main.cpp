@@ -30,6 +30,9 @@ against a pitwall-server (--server URL or $PITWALL_SERVER, default http://127.0.
   pitwall wait JOB [--timeout S] [--quiet]     progress bar on a terminal, plain lines otherwise
   pitwall fetch (JOB | --track-id N [--vehicle-id N]) [--format tum|csv|json] --out FILE
   pitwall jobs [--state S] [--type lto|sim] [--track-id N] [--vehicle-id N] [--limit N]
+  pitwall regress --suite SUITE.json (--local | --server URL) (--baseline FILE | --against-db)
+                  [--junit FILE] [--html FILE] [--data-dir DIR] [--write-baseline FILE]
+                  [--no-record]      exit 1 when a case regressed (docs/regress.md)
 
 TRACK: TUM/EPFL centre-line CSV, fssim cone YAML, FSDS/EUFS/EPFL cone CSV, MPCC or Pitwall JSON.
 The last stdout line of every command is one JSON object.
@@ -54,6 +57,7 @@ int main(int argc, char** argv) {
     if (command == "vehicle") return runVehicleCommand(rest);
     if (command == "lto") return runLtoCommand(rest);
     if (command == "sim") return runSimCommand(rest);
+    if (command == "regress") return runRegressCommand(rest);
     if (command == "submit") return runSubmitCommand(rest);
     if (command == "status") return runStatusCommand(rest);
     if (command == "wait") return runWaitCommand(rest);

@@ -22,3 +22,14 @@ add_test(NAME cli.sim_bad_raceline_exit_3 COMMAND sh -c "echo 'not a race line' 
 add_test(NAME cli.remote_commands COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/remote_commands_test.sh
          $<TARGET_FILE:pitwall> $<TARGET_FILE:pitwall-server> ${FSG})
 set_tests_properties(cli.remote_commands PROPERTIES TIMEOUT 300)
+# pitwall regress: the shipped CI suite passes against its baseline; a worsened car fails (exit 1)
+# naming the case and by how much; against a server, history and "since which run".
+set(REGRESS_DIR ${CMAKE_SOURCE_DIR}/tests/regress)
+add_test(NAME cli.regress_passes COMMAND pitwall regress --suite ${REGRESS_DIR}/ci_smoke.json --local
+         --data-dir ${PITWALL_DATA_DIR}/tracks --baseline ${REGRESS_DIR}/ci_smoke_baseline.json
+         --junit ${CMAKE_CURRENT_BINARY_DIR}/regress-junit.xml --html ${CMAKE_CURRENT_BINARY_DIR}/regress.html)
+add_test(NAME cli.regress_worsened_car_fails COMMAND sh -c "$<TARGET_FILE:pitwall> regress --suite ${REGRESS_DIR}/ci_smoke_worsened.json --local --data-dir ${PITWALL_DATA_DIR}/tracks --baseline ${REGRESS_DIR}/ci_smoke_baseline.json --junit ${CMAKE_CURRENT_BINARY_DIR}/worse-junit.xml --html ${CMAKE_CURRENT_BINARY_DIR}/worse.html > ${CMAKE_CURRENT_BINARY_DIR}/worse.json; test $? -eq 1 && grep -q 'FSG/gotthard' ${CMAKE_CURRENT_BINARY_DIR}/worse.json && grep -q 'lap time' ${CMAKE_CURRENT_BINARY_DIR}/worse-junit.xml")
+add_test(NAME cli.regress_bad_suite_exit_3 COMMAND sh -c "echo '{\"name\":\"x\",\"cases\":[{\"track\":\"nope.csv\"}]}' > ${CMAKE_CURRENT_BINARY_DIR}/bad_suite.json && $<TARGET_FILE:pitwall> regress --suite ${CMAKE_CURRENT_BINARY_DIR}/bad_suite.json --local --baseline ${REGRESS_DIR}/ci_smoke_baseline.json > ${CMAKE_CURRENT_BINARY_DIR}/bad_suite.out; test $? -eq 3 && grep -q 'no file' ${CMAKE_CURRENT_BINARY_DIR}/bad_suite.out")
+add_test(NAME cli.regress_against_server COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/regress_server_test.sh
+         $<TARGET_FILE:pitwall> $<TARGET_FILE:pitwall-server> ${REGRESS_DIR})
+set_tests_properties(cli.regress_against_server PROPERTIES TIMEOUT 300)
