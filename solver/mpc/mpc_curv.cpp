@@ -14,15 +14,25 @@ namespace {
 
 constexpr int kTrackRows = kTrackConstraints;
 constexpr int kFrictionRows = kFrictionConstraints;
-constexpr int kSlipRows = 2;
 constexpr int kBoxSteer = 0;  // positions in idxbx
 constexpr int kBoxThrottle = 1;
 constexpr int kBoxSpeed = 2;
 constexpr double kNoBound = std::numeric_limits<double>::infinity();
+// Keeps sqrt(e) differentiable at zero force; 1e-6 of the grip squared changes nothing else.
+constexpr double kEllipseFloor = 1e-6;
 
-// Slip angle at which sin(C atan(B alpha)) peaks.
-double peakSlipAngle(const TireParams& t) {
-  return std::tan(0.5 * 3.14159265358979323846 / std::abs(t.C)) / t.B;
+double frictionCapFront(const VehicleParams& p) {
+  return p.ellipse_scale * std::abs(p.tire_front.D) * p.normalLoadFront();
+}
+double frictionCapRear(const VehicleParams& p) {
+  return p.ellipse_scale * std::abs(p.tire_rear.D) * p.normalLoadRear();
+}
+
+// |T| at which the motor's share of one axle's ellipse alone uses all of its grip.
+double frictionThrottleLimit(const VehicleParams& p) {
+  const double share = 0.5 * p.ellipse_long_weight * p.motor_force;
+  if (share <= 0.0) return kNoBound;
+  return std::min(frictionCapFront(p), frictionCapRear(p)) / share;
 }
 
 double wrapAngle(double a) {
@@ -49,6 +59,7 @@ MpcCurv::MpcCurv(const VehicleParams& vehicle, const ReferencePath& reference,
 
 void MpcCurv::reset() {
   has_solution_ = false;
+  restart_ = false;
   failed_steps_ = 0;
   OcpQpSettings qp_settings = options_.qp;
   qp_settings.warm_start = false;
@@ -76,13 +87,28 @@ void MpcCurv::updateProgress(double s0) {
 }
 
 void MpcCurv::initialiseTrajectory(const State& x0) {
+  // A rollout of a plausible driver rather than of zero input: steer towards the path's
+  // kinematic angle and drive towards the speed profile with half the grip. With zero input a
+  // car at v_x,min rolls backwards within the horizon (drag and rolling resistance), which puts
+  // the first linearisation where the slip angles are meaningless and the cold QP fails.
+  const VehicleParams& p = vehicle_;
   const Track& path = reference_.path();
+  const double throttle = 0.5 * std::min(frictionThrottleLimit(p), p.throttle_max);
   double s = last_s_;
   x_bar_[0] = x0;
   for (int k = 0; k < options_.horizon; ++k) {
-    u_bar_[k] = Input{};
-    const auto step = rk4Step(vehicle_, x_bar_[k], u_bar_[k], path.curvature(s), options_.dt);
+    const State& xk = x_bar_[k];
+    const double kappa = path.curvature(s);
+    const double steer_target =
+        std::clamp(std::atan(p.wheelbase() * kappa), -p.steering_max, p.steering_max);
+    const double throttle_target = xk.vx < reference_.speedLimit(s) ? throttle : -throttle;
+    u_bar_[k] = {std::clamp((steer_target - xk.delta) / options_.dt, -p.steering_rate_max,
+                            p.steering_rate_max),
+                 std::clamp((throttle_target - xk.T) / options_.dt, -p.throttle_rate_max,
+                            p.throttle_rate_max)};
+    const auto step = rk4Step(p, xk, u_bar_[k], kappa, options_.dt);
     x_bar_[k + 1] = step.next;
+    x_bar_[k + 1].vx = std::max(x_bar_[k + 1].vx, p.vx_min);
     s += std::max(step.progress, 0.0);
   }
 }
@@ -106,6 +132,7 @@ void MpcCurv::buildQp(const State& x0) {
   const MpcWeights& w = p.mpc_weights;
   const Track& path = reference_.path();
   const int n = options_.horizon;
+  const double throttle_limit = frictionThrottleLimit(p);
   qp_.x0 = toVector(x0);
 
   for (int k = 0; k <= n; ++k) {
@@ -127,6 +154,10 @@ void MpcCurv::buildQp(const State& x0) {
     st.Q(1, 1) = 2.0 * w.heading_deviation;
     st.Q.noalias() += (2.0 * w.slip_angle) * beta.g * beta.g.transpose();
     st.Q.diagonal().array() += 2.0 * options_.state_proximal_weight;
+    if (k == n && options_.terminal_speed_constraint) {
+      st.Q(0, 0) += 2.0 * options_.terminal_lateral_weight;
+      st.Q(1, 1) += 2.0 * options_.terminal_heading_weight;
+    }
     st.q = -options_.dt * sdot.g + (2.0 * w.slip_angle * (beta.v - beta.g.dot(xv))) * beta.g -
            (2.0 * options_.state_proximal_weight) * xv;
 
@@ -138,26 +169,39 @@ void MpcCurv::buildQp(const State& x0) {
       st.idxbx = {5, 6, 2, 0, 0, 0, 0};
       st.lbx[kBoxSteer] = -p.steering_max;
       st.ubx[kBoxSteer] = p.steering_max;
-      st.lbx[kBoxThrottle] = p.throttle_min;
-      st.ubx[kBoxThrottle] = p.throttle_max;
+      // A driver command beyond the friction limit only spins or locks the wheels: plan within it.
+      st.lbx[kBoxThrottle] = std::max(p.throttle_min, -throttle_limit);
+      st.ubx[kBoxThrottle] = std::min(p.throttle_max, throttle_limit);
       st.lbx[kBoxSpeed] = p.vx_min;
-      st.ubx[kBoxSpeed] =
-          (k == n && options_.terminal_speed_constraint) ? reference_.speedLimit(s) : kNoBound;
+      st.ubx[kBoxSpeed] = (k == n && options_.terminal_speed_constraint)
+                              ? (1.0 - options_.terminal_speed_margin) * reference_.speedLimit(s)
+                              : kNoBound;
       // v_x >= v_x,min stays hard: below it the slip angles (atan(./v_x)) lose meaning and the
       // linearisation with them; the terminal upper bound is what the slack is for.
-      st.soft_bx = {false, false, k == n, false, false, false, false};
+      // The throttle box is soft because it is also a friction row: a measured T past the
+      // friction limit (noise, or the plant's own start) must not make the QP infeasible.
+      st.soft_bx = {false, true, k == n, false, false, false, false};
       st.z_bx.setZero();
       st.Z_bx.setZero();
+      st.z_bx[kBoxThrottle] = options_.friction_slack_l1;
+      st.Z_bx[kBoxThrottle] = options_.friction_slack_l2;
       st.z_bx[kBoxSpeed] = options_.speed_slack_l1;
       st.Z_bx[kBoxSpeed] = options_.speed_slack_l2;
 
-      const auto track = trackConstraints(p, xj);
-      const double widths[kTrackRows] = {path.widthLeft(s), path.widthLeft(s), path.widthRight(s),
-                                         path.widthRight(s)};
+      // The widths are distances to the edges across the track; a car on the race line at
+      // heading mu to it is at mu + offset to the edges, and a step n along the line's normal
+      // moves it n cos(offset) across the track.
+      const double edge_offset = reference_.edgeHeadingOffset(s);
+      ModelState<J7> across = xj;
+      across.n = xj.n * std::cos(edge_offset);
+      across.mu = xj.mu + edge_offset;
+      const auto track = trackConstraints(p, across);
+      const double w_left = path.widthLeft(s) - options_.track_margin_m;
+      const double w_right = path.widthRight(s) - options_.track_margin_m;
+      const double widths[kTrackRows] = {w_left, w_left, w_right, w_right};
       const auto forces = modelForces(p, xj);
-      const auto friction = frictionEllipse(p, forces);
-      const int slip_rows = options_.slip_angle_constraint ? kSlipRows : 0;
-      st.ng = kTrackRows + kFrictionRows + slip_rows;
+      const auto ellipse = frictionEllipse(p, forces);
+      st.ng = kTrackRows + 2 * kFrictionRows;
       st.C.setZero();
       st.D.setZero();
       for (int i = 0; i < kTrackRows; ++i) {
@@ -168,29 +212,30 @@ void MpcCurv::buildQp(const State& x0) {
         st.z_g[i] = options_.track_slack_l1;
         st.Z_g[i] = options_.track_slack_l2;
       }
+      // The ellipse as a norm, sqrt(e) <= 1: its linearisation is the tangent of the ellipse in
+      // the direction of the current force, exact where the plan uses all the grip. The squared
+      // form e <= 1 linearises to a cut (1 + e_bar) / (2 sqrt(e_bar)) times further out, which
+      // lets a real-time iteration plan several times the available grip at small forces.
+      // The lateral-force rows and the throttle box bound the two force components on their own
+      // (both exact or nearly linear in the state), so a cut pointing the wrong way cannot.
+      const J7 lateral[kFrictionRows] = {forces.fy_front / frictionCapFront(p),
+                                         forces.fy_rear / frictionCapRear(p)};
       for (int i = 0; i < kFrictionRows; ++i) {
-        const int row = kTrackRows + i;
-        st.C.row(row) = friction[i].g.transpose();
-        st.lg[row] = -kNoBound;
-        st.ug[row] = 1.0 - friction[i].v + friction[i].g.dot(xv);
-        st.soft_g[row] = true;
-        st.z_g[row] = options_.friction_slack_l1;
-        st.Z_g[row] = options_.friction_slack_l2;
-      }
-      // The ellipse bounds the force, and the Pacejka curve reaches each force below its peak
-      // twice: once on the stable side of the peak slip angle and once past it, where the car
-      // spins. Keeping both slip angles below the peak rules out the second branch.
-      const J7 alphas[kSlipRows] = {forces.alpha_front, forces.alpha_rear};
-      const double peaks[kSlipRows] = {peakSlipAngle(p.tire_front), peakSlipAngle(p.tire_rear)};
-      for (int i = 0; i < slip_rows; ++i) {
-        const int row = kTrackRows + kFrictionRows + i;
-        st.C.row(row) = alphas[i].g.transpose();
-        const double offset = alphas[i].g.dot(xv) - alphas[i].v;
-        st.lg[row] = -peaks[i] + offset;
-        st.ug[row] = peaks[i] + offset;
-        st.soft_g[row] = true;
-        st.z_g[row] = options_.friction_slack_l1;
-        st.Z_g[row] = options_.friction_slack_l2;
+        const J7 norm = sqrt(ellipse[i] + kEllipseFloor);
+        const int cut = kTrackRows + i;
+        st.C.row(cut) = norm.g.transpose();
+        st.lg[cut] = -kNoBound;
+        st.ug[cut] = 1.0 - norm.v + norm.g.dot(xv);
+        const int side = kTrackRows + kFrictionRows + i;
+        st.C.row(side) = lateral[i].g.transpose();
+        const double offset = lateral[i].g.dot(xv) - lateral[i].v;
+        st.lg[side] = -1.0 + offset;
+        st.ug[side] = 1.0 + offset;
+        for (int row : {cut, side}) {
+          st.soft_g[row] = true;
+          st.z_g[row] = options_.friction_slack_l1;
+          st.Z_g[row] = options_.friction_slack_l2;
+        }
       }
     }
     if (k == n) break;
@@ -240,9 +285,8 @@ bool MpcCurv::solveOnce(const State& x0, int& iterations) {
   return true;
 }
 
-Input MpcCurv::fallbackInput(const State& x0) const {
-  if (has_solution_) return u_bar_[0];
-  // No plan yet: centre the steering and brake, both at their maximum rates.
+Input MpcCurv::brakingInput(const State& x0) const {
+  // No plan to follow: centre the steering and brake, both at their maximum rates.
   const VehicleParams& p = vehicle_;
   const double steer =
       std::clamp(-x0.delta / options_.dt, -p.steering_rate_max, p.steering_rate_max);
@@ -258,11 +302,15 @@ ControlOutput MpcCurv::control(const CarState& state) {
   const State x0 = toPathState(state, s0);
   last_s_ = s0;
   int sqp_iterations = options_.sqp_iterations;
-  if (!has_solution_) {
+  // The fallback after a failure is the last good plan's next input, so shift it first.
+  if (has_solution_) shiftTrajectory();
+  const Input planned = u_bar_[0];
+  if (!has_solution_ || restart_) {
+    // After a failed QP the shifted plan is a poor linearisation point (in the FSG closed loop
+    // its tail had spun out, which is why the QP failed): start again from a rollout.
     initialiseTrajectory(x0);
     sqp_iterations = options_.cold_start_iterations;
-  } else {
-    shiftTrajectory();
+    restart_ = false;
   }
   x_bar_[0] = x0;
   updateProgress(s0);
@@ -290,8 +338,13 @@ ControlOutput MpcCurv::control(const CarState& state) {
     }
   } else {
     ++failed_steps_;
-    out.u = fallbackInput(x0);
+    out.u = has_solution_ ? planned : brakingInput(x0);
     out.ok = false;
+    restart_ = true;
+    // The failed iterate is no warm start: the next QP starts cold from the shifted plan.
+    OcpQpSettings qp_settings = options_.qp;
+    qp_settings.warm_start = false;
+    solver_.setSettings(qp_settings);
     if (failed_steps_ > options_.max_fallback_steps) reset();
   }
   out.s_reference = s0;

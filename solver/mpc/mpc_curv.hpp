@@ -50,7 +50,7 @@ class MpcCurv : public Controller {
   bool solveOnce(const State& x0, int& iterations);
   void shiftTrajectory();
   void updateProgress(double s0);
-  Input fallbackInput(const State& x0) const;
+  Input brakingInput(const State& x0) const;
 
   VehicleParams vehicle_;
   const ReferencePath& reference_;
@@ -61,6 +61,7 @@ class MpcCurv : public Controller {
   std::vector<Input> u_bar_;   // stages 0..T-1
   std::vector<double> s_bar_;  // fixed progress per stage (unwrapped)
   bool has_solution_ = false;
+  bool restart_ = false;  // the last QP failed: re-initialise the plan
   int failed_steps_ = 0;
   double last_s_ = 0.0;
 };

@@ -8,24 +8,33 @@ struct MpcOptions {
   int horizon = 40;                       // T steps (paper: 40 = 1 s)
   double dt = 0.025;                      // control period and discretisation step [s]
   bool terminal_speed_constraint = true;  // v_x,T <= V̄_x(s_T) from the LTO profile
-  int sqp_iterations = 1;                 // real-time iteration: one QP per control step
-  int cold_start_iterations = 8;          // SQP iterations on the first call / after reset()
+  // The terminal bound is (1 - terminal_speed_margin) V̄_x(s_T).
+  double terminal_speed_margin = 0.0;
+  // With the terminal bound, also a terminal cost q_n,T n_T^2 + q_mu,T mu_T^2: the LTO's speed
+  // profile is a safe continuation of the plan only from a state near the line. Without it
+  // (T = 40 on FSG) plans met the speed bound at the apex heading 17 degrees off the line, and the
+  // car ran wide at the exit (docs/mpc.md).
+  double terminal_lateral_weight = 100.0;
+  double terminal_heading_weight = 100.0;
+  // The MPC plans this far inside the track edges [m] (back-off): linearised soft rows, the
+  // model mismatch of the fixed kappa per stage and the plant's finer integration let the car
+  // drift a few centimetres past what the plan allowed.
+  double track_margin_m = 0.05;
+  int sqp_iterations = 1;         // real-time iteration: one QP per control step
+  int cold_start_iterations = 8;  // SQP iterations on the first call / after reset()
   // Proximal weights on the change from the linearisation point: keep each real-time iteration
   // inside the region where the linearisation holds.
-  double state_proximal_weight = 1e-2;
+  // 1e-2 let the T = 80 plans on the centre line oscillate into QP failures (docs/mpc.md).
+  double state_proximal_weight = 1e-1;
   double input_proximal_weight = 1e-3;
   // Soft constraints: L1 (exact) and L2 penalties per unit of violation.
-  double track_slack_l1 = 1e3;     // per m
-  double track_slack_l2 = 1e4;     // per m^2
-  // Ellipse (normalised) and slip-angle (rad) rows. At 1e2 / 1e3 plans overdrew the ellipse by
-  // 30-50% near the horizon's end; 1e3 / 1e4 was the best of the values tried (docs/mpc.md).
+  double track_slack_l1 = 1e3;  // per m
+  double track_slack_l2 = 1e4;  // per m^2
+  // Friction rows (ellipse norm, lateral force, throttle box; all normalised to the grip).
   double friction_slack_l1 = 1e3;
   double friction_slack_l2 = 1e4;
   double speed_slack_l1 = 10.0;  // terminal speed bound and v_x >= v_x,min, per m/s
   double speed_slack_l2 = 10.0;
-  // Keep both axles' slip angles below the tyre's peak (see mpc_curv.cpp). Off by default: in
-  // the FSG closed loop it made the car leave the track earlier (docs/mpc.md).
-  bool slip_angle_constraint = false;
   // Projection of the measured position onto the reference path searches this far around the
   // predicted progress [m].
   double projection_window_m = 10.0;

@@ -50,8 +50,12 @@ PeriodicProfile speedOn(const Track& path, const std::vector<Track::Frenet>& fre
 
 }  // namespace
 
-ReferencePath::ReferencePath(Track path, PeriodicProfile speed, Kind kind)
-    : path_(std::move(path)), speed_(std::move(speed)), kind_(kind) {}
+ReferencePath::ReferencePath(Track path, PeriodicProfile speed, PeriodicProfile edge_heading,
+                             Kind kind)
+    : path_(std::move(path)),
+      speed_(std::move(speed)),
+      edge_heading_(std::move(edge_heading)),
+      kind_(kind) {}
 
 ReferencePath ReferencePath::fromRaceLine(const RaceLine& line, const Track& track) {
   validateRaceLine(line);
@@ -80,7 +84,16 @@ ReferencePath ReferencePath::fromRaceLine(const RaceLine& line, const Track& tra
     const std::vector<Track::Frenet> on_path =
         projectAlong(line, path, path.length() / line.length_m);
     PeriodicProfile speed = speedOn(path, on_path, line);
-    return ReferencePath(std::move(path), std::move(speed), Kind::RaceLine);
+    std::vector<double> s(on_path.size());
+    std::vector<double> offset(on_path.size());
+    for (std::size_t i = 0; i < on_path.size(); ++i) {
+      s[i] = on_path[i].s;
+      const double d = path.heading(on_path[i].s) - track.heading(on_track[i].s);
+      offset[i] = std::atan2(std::sin(d), std::cos(d));
+    }
+    PeriodicProfile edge_heading(s, offset, path.length(), path.nodeSpacing());
+    return ReferencePath(std::move(path), std::move(speed), std::move(edge_heading),
+                         Kind::RaceLine);
   } catch (const TrackError& e) {
     throw RaceLineError(std::string("cannot build a reference path from the race line: ") +
                         e.what());
@@ -92,7 +105,8 @@ ReferencePath ReferencePath::fromCenterline(const Track& track, const RaceLine& 
   const std::vector<Track::Frenet> on_track =
       projectAlong(speed_source, track, track.length() / speed_source.length_m);
   PeriodicProfile speed = speedOn(track, on_track, speed_source);
-  return ReferencePath(track, std::move(speed), Kind::Centerline);
+  PeriodicProfile no_offset({0.0}, {0.0}, track.length(), track.length());
+  return ReferencePath(track, std::move(speed), std::move(no_offset), Kind::Centerline);
 }
 
 const char* toString(ReferencePath::Kind kind) {

@@ -28,14 +28,19 @@ class ReferencePath {
   const Track& path() const { return path_; }
   // V̄x(s) [m/s]: periodic, linear interpolation, O(1), no allocation; any real s.
   double speedLimit(double s) const { return speed_(s); }
+  // Heading of the path minus that of the track's centre line at the same place [rad]: a car
+  // at heading mu to the path sits at mu + offset to the track edges (zero on the centre line).
+  // Same lookup cost as speedLimit.
+  double edgeHeadingOffset(double s) const { return edge_heading_(s); }
   double length() const { return path_.length(); }
   Kind kind() const { return kind_; }
 
  private:
-  ReferencePath(Track path, PeriodicProfile speed, Kind kind);
+  ReferencePath(Track path, PeriodicProfile speed, PeriodicProfile edge_heading, Kind kind);
 
   Track path_;
   PeriodicProfile speed_;
+  PeriodicProfile edge_heading_;
   Kind kind_;
 };
 

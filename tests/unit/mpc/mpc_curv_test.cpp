@@ -12,28 +12,13 @@
 #include "solver/sim/plant.hpp"
 #include "solver/track/track.hpp"
 #include "solver/vehicle/default_vehicle.hpp"
+#include "tests/unit/mpc/fsg_fixture.hpp"
 
 namespace pitwall {
 namespace {
 
-struct FsgSetup {
-  Track track = Track::fromSource(
-      loadTrackFile(std::string(PITWALL_DATA_DIR) + "/tracks/amz_fssim/FSG.yaml"));
-  VehicleParams vehicle = defaultVehicle();
-  LtoResult lto;
-  RaceLine line;
-  FsgSetup() {
-    LtoOptions o;
-    o.nodes = 300;
-    lto = solveLto(track, vehicle, o);
-    line = raceLineFromResult(lto);
-  }
-};
-
-const FsgSetup& fsg() {
-  static const FsgSetup setup;
-  return setup;
-}
+using test::fsg;
+using test::FsgSetup;
 
 PlantState onRaceLine(const LtoResult& lto, int node) {
   const RaceLinePoint& p = lto.points[node];

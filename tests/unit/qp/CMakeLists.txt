@@ -1,4 +1,5 @@
 target_sources(pitwall_unit_tests PRIVATE
+  allocation_counter.cpp
   ocp_qp_allocation_test.cpp
   ocp_qp_constraints_test.cpp
   ocp_qp_lqr_test.cpp

@@ -1,0 +1,90 @@
+// MPC-Curv racing the simulator's plant on FSG (race line, T = 40, terminal bound, the paper's
+// controller (3)): a lap must complete without a corner past the simulator's tolerance, and the
+// control step must not touch the heap.
+#include <gtest/gtest.h>
+
+#include "solver/mpc/mpc_curv.hpp"
+#include "solver/raceline/reference_path.hpp"
+#include "solver/sim/plant.hpp"
+#include "solver/sim/simulator.hpp"
+#include "tests/unit/mpc/fsg_fixture.hpp"
+#include "tests/unit/qp/allocation_counter.hpp"
+
+namespace pitwall {
+namespace {
+
+using test::fsg;
+using test::FsgSetup;
+
+SimResult runLap(StartMode start) {
+  const FsgSetup& f = fsg();
+  const ReferencePath ref = ReferencePath::fromRaceLine(f.line, f.track);
+  MpcCurv mpc(f.vehicle, ref, MpcOptions{});
+  SimOptions o;
+  o.laps = 1;
+  o.max_time_s = 40.0;
+  o.start = start;
+  if (start == StartMode::Flying) o.initial_state = flyingStart(f.line, f.vehicle);
+  return runSimulation(f.track, f.vehicle, mpc, o);
+}
+
+// One completed lap, every corner of the car within the simulator's tolerance.
+void expectCleanLap(const SimResult& r) {
+  ASSERT_EQ(r.status, SimStatus::Completed) << r.message;
+  ASSERT_EQ(r.lap_times_s.size(), 1u);
+  EXPECT_LE(r.max_track_violation_m, SimOptions{}.off_track_tolerance_m);
+}
+
+TEST(MpcCurvClosedLoop, FlyingLapOnFsgStaysOnTrack) {
+  ASSERT_TRUE(fsg().lto.solved());
+  const SimResult r = runLap(StartMode::Flying);
+  expectCleanLap(r);
+  ASSERT_EQ(r.lap_times_s.size(), 1u);
+  // Simulated time, not wall time: a controller that crawls round is a regression too. The
+  // lap is 1.6% slower than the LTO's when this was written.
+  EXPECT_LT(r.lap_times_s[0], 1.05 * fsg().lto.lap_time_s);
+}
+
+TEST(MpcCurvClosedLoop, LapFromRestOnFsgStaysOnTrack) {
+  ASSERT_TRUE(fsg().lto.solved());
+  expectCleanLap(runLap(StartMode::Rest));
+}
+
+TEST(MpcCurvAllocation, ControlStepAllocatesNothing) {
+  const FsgSetup& f = fsg();
+  const ReferencePath ref = ReferencePath::fromRaceLine(f.line, f.track);
+  MpcCurv mpc(f.vehicle, ref, MpcOptions{});
+  PlantState ps = plantFromCarState(f.track, flyingStart(f.line, f.vehicle));
+  double t = 0.0;
+  // Warm-up: the cold start, then warm steps; afterwards every step is what the car runs.
+  for (int step = 0; step < 5; ++step) {
+    const ControlOutput out = mpc.control(carStateFromPlant(f.track, ps, t));
+    ps = stepPlant(f.track, f.vehicle, ps, out.u, 0.025, 10);
+    t += 0.025;
+  }
+  long allocations = 0;
+  int ok_steps = 0;
+  for (int step = 0; step < 40; ++step) {
+    const CarState state = carStateFromPlant(f.track, ps, t);
+    ControlOutput out;
+    {
+      test::AllocationWindow window;
+      out = mpc.control(state);
+      allocations += window.count();
+    }
+    ok_steps += out.ok ? 1 : 0;
+    ps = stepPlant(f.track, f.vehicle, ps, out.u, 0.025, 10);
+    t += 0.025;
+  }
+  EXPECT_EQ(ok_steps, 40);
+  EXPECT_EQ(allocations, 0);
+  // A cold restart (reset) must not allocate either: it is what a failed QP leads to.
+  mpc.reset();
+  const CarState state = carStateFromPlant(f.track, ps, t);
+  test::AllocationWindow window;
+  mpc.control(state);
+  EXPECT_EQ(window.count(), 0);
+}
+
+}  // namespace
+}  // namespace pitwall
