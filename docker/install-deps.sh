@@ -8,6 +8,11 @@ packages=(
   libsqlite3-dev libcpp-httplib-dev libssl-dev
   libgtest-dev libgmock-dev libbenchmark-dev
 )
+# --runtime: only what the built binaries need to run (the slim Docker image).
+runtime_packages=(
+  coinor-libipopt1v5 libyaml-cpp0.7 libsqlite3-0 libcpp-httplib0.11 libssl3 ca-certificates curl
+)
+if [ "${1:-}" = "--runtime" ]; then packages=("${runtime_packages[@]}"); shift; fi
 if [ "${1:-}" = "--print" ]; then printf '%s\n' "${packages[@]}"; exit 0; fi
 missing=()
 for p in "${packages[@]}"; do
@@ -18,3 +23,4 @@ SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO=sudo; fi
 $SUDO apt-get update -qq
 DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+if [ -n "${PITWALL_APT_CLEAN:-}" ]; then $SUDO rm -rf /var/lib/apt/lists/*; fi
