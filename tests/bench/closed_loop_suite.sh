@@ -1,0 +1,48 @@
+#!/usr/bin/env bash
+# MPC-Curv (race line + terminal bound, T = 40: the paper's controller (3)) in closed loop on every
+# closed track of the shared data set: the LTO race line first, then one flying lap in the
+# simulator. One tab-separated row per track on stdout (a track whose LTO fails says so).
+#   tests/bench/closed_loop_suite.sh [BUILD_DIR] [WORK_DIR]     (defaults: build, a temp dir)
+set -uo pipefail
+cd "$(dirname "$0")/../.."
+build=${1:-build}
+work=${2:-$(mktemp -d)}
+mkdir -p "$work"
+data=../shared/data/tracks
+pitwall="$build/bin/pitwall"
+
+# FS-sized tracks first, the F1 circuits (10-70 s of LTO each) last.
+tracks=(
+  amz_fssim/FSG.yaml amz_fssim/thin.yaml
+  epfl_track_database/*/*_center_line.csv epfl_track_database/*/*_cones.csv
+  eufs_sim_qut/small_track.csv eufs_sim_qut/FSDS_Training.csv fsds/track_droneport.csv
+  tumftm_global_racetrajectory_optimization/rounded_rectangle.csv
+  tumftm_global_racetrajectory_optimization/handling_track.csv
+  tumftm_global_racetrajectory_optimization/modena_2019.csv
+  tumftm_global_racetrajectory_optimization/berlin_2018.csv
+  mpcc_liniger/fullsize_track.json
+  tumftm_racetrack_database/tracks/*.csv
+)
+
+printf 'track\tlength_m\tlto_lap_s\tstatus\tlap_s\tgap_pct\tmax_violation_m\tsolve_median_ms\tsolve_p99_ms\tsolve_max_ms\n'
+for rel in "${tracks[@]}"; do
+  for track in $data/$rel; do
+    name=${track#"$data/"}
+    line="$work/$(echo "$name" | tr '/' '_').csv"
+    lto=$("$pitwall" lto --track "$track" --out "$line" | tail -1)
+    if [ "$(jq -r .status <<<"$lto")" != solved ]; then
+      printf '%s\t-\t-\tlto_%s\t-\t-\t-\t-\t-\t-\n' "$name" "$(jq -r .status <<<"$lto")"
+      continue
+    fi
+    sim=$("$pitwall" sim --track "$track" --raceline "$line" --laps 1 --max-time 600 | tail -1)
+    jq -r --argjson lto "$lto" --arg name "$name" '[$name,
+        ($lto.track_length_m | . * 10 | round / 10), ($lto.lap_time_s | . * 1000 | round / 1000),
+        .status,
+        (if (.lap_times_s | length) > 0 then (.lap_times_s[0] | . * 1000 | round / 1000) else "-" end),
+        (if (.lap_times_s | length) > 0
+         then ((.lap_times_s[0] / $lto.lap_time_s - 1) * 1000 | round / 10) else "-" end),
+        (.max_track_violation_m | . * 1000 | round / 1000),
+        (.solve_ms.median | . * 100 | round / 100), (.solve_ms.p99 | . * 100 | round / 100),
+        (.solve_ms.max | . * 100 | round / 100)] | @tsv' <<<"$sim"
+  done
+done
