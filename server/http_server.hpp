@@ -16,7 +16,9 @@ namespace pitwall::server {
 struct HttpOptions {
   std::string host = "127.0.0.1";
   int port = 8080;  // 0 = any free port (printed at start)
-  int threads = 16;
+  // cpp-httplib serves a keep-alive connection on one thread until it closes: this is the
+  // number of connections served at once.
+  int threads = 64;
   std::set<std::string> token_sha256;  // empty: no token needed
   bool reads_need_token = false;
   std::string web_root;  // static files served at /, empty = none

@@ -1,5 +1,6 @@
 #include "server/server_config.hpp"
 
+#include <algorithm>
 #include <cstdlib>
 #include <sstream>
 #include <stdexcept>
@@ -56,7 +57,7 @@ std::string serverUsage() {
   --db PATH              SQLite database (PITWALL_DB, default <data dir>/pitwall.sqlite3)
   --data-dir DIR         data folder (PITWALL_DATA_DIR, default ~/.local/share/pitwall)
   --workers N            jobs run at once, one process each (PITWALL_WORKERS, default: cores)
-  --threads N            HTTP threads (PITWALL_HTTP_THREADS, default 16)
+  --threads N            HTTP threads = connections served at once (PITWALL_HTTP_THREADS, default 64)
   --token-file FILE      SHA-256 digests of accepted bearer tokens, one per line
                          (PITWALL_TOKEN_FILE); PITWALL_TOKENS=a,b gives plain tokens by env
   --reads-need-token     GET requests need a token too (PITWALL_READS_NEED_TOKEN=1)
@@ -64,7 +65,7 @@ std::string serverUsage() {
   --job-time-limit S     wall-clock limit per job attempt (default 900)
   --max-attempts N       attempts per job when workers die (default 3)
   --max-body-mb N        request body limit (default 16)
-  --max-streams N        open event streams (default 32)
+  --max-streams N        open event streams, at most half the threads (default 32)
   --drain S              on SIGTERM, seconds running jobs may finish (default 10)
   --hash-token           read a token on stdin, print its SHA-256 for --token-file
 )";
@@ -88,6 +89,7 @@ ServerCommand parseServerCommand(const std::vector<std::string>& args) {
   c.http.reads_need_token = env("PITWALL_READS_NEED_TOKEN").value_or("0") == "1";
   c.http.web_root = env("PITWALL_WEB_ROOT").value_or("");
 
+  bool streams_given = false;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
     auto value = [&]() -> std::string {
@@ -122,6 +124,7 @@ ServerCommand parseServerCommand(const std::vector<std::string>& args) {
       c.limits.max_body_bytes = static_cast<std::size_t>(integer(a, value(), 1, 1024)) << 20;
     } else if (a == "--max-streams") {
       c.limits.max_open_streams = static_cast<int>(integer(a, value(), 1, 10000));
+      streams_given = true;
     } else if (a == "--drain") {
       c.supervisor.drain_s = number(a, value(), 0, 3600);
     } else if (a == "--hash-token") {
@@ -136,6 +139,15 @@ ServerCommand parseServerCommand(const std::vector<std::string>& args) {
     }
   }
   if (c.db_path.empty()) c.db_path = c.data_dir + "/pitwall.sqlite3";
+  // Each open event stream holds an HTTP thread: past half of them, ordinary requests would
+  // wait behind streams.
+  if (!streams_given)
+    c.limits.max_open_streams = std::min(c.limits.max_open_streams, c.http.threads / 2);
+  if (c.limits.max_open_streams > c.http.threads / 2) {
+    throw std::invalid_argument("--max-streams " + std::to_string(c.limits.max_open_streams) +
+                                " must be at most half of --threads " +
+                                std::to_string(c.http.threads) + " (each stream holds a thread)");
+  }
   cmd.worker.db_path = c.db_path;
   if (token_file) c.http.token_sha256 = loadTokenDigests(*token_file);
   if (auto plain = env("PITWALL_TOKENS")) {
