@@ -27,6 +27,13 @@ sha=$(sha256sum "$work/line.csv" | cut -d' ' -f1)
 echo "$fetched" | grep -q "\"sha256\":\"$sha\"" || fail "fetched bytes do not match the server's hash: $fetched"
 head -3 "$work/line.csv" | grep -q "s_m; x_m; y_m" || fail "not a TUM race line"
 "$pitwall" fetch --track-id 1 --vehicle-id 1 --format json --out "$work/line.json" | grep -q '"job_id":"'"$job"'"' || fail "fetch by track"
+# Deployment: pin the job, the car's fetch says so, and the car binary drives the fetched file.
+car_fetch=$("$pitwall" fetch --track-id 1 --out "$work/car.csv") || fail "car fetch"
+echo "$car_fetch" | grep -q '"deployed":"false"' || fail "nothing pinned yet: $car_fetch"
+mpc=$(dirname "$pitwall")/mpc-curv
+echo '{"t": 0.0, "x": 5.99, "y": 0.59, "psi": -1.47, "vx": 20.0, "vy": 0.0, "r": 0.0, "delta": 0.0, "T": 0.2}' |
+  "$mpc" --track "$fsg" --raceline "$work/car.csv" > "$work/cmd.ndjson" 2> "$work/mpc.err" || fail "mpc-curv on the fetched race line: $(cat "$work/mpc.err")"
+grep -q '"delta_cmd"' "$work/cmd.ndjson" || fail "mpc-curv answered nothing: $(cat "$work/mpc.err")"
 "$pitwall" jobs --state succeeded 2>/dev/null | grep -q "\"id\":$job" || fail "jobs"
 
 set +e
