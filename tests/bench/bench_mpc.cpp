@@ -1,6 +1,6 @@
 // MPC-Curv per-step solve time in closed loop on a track (default FSG, T = 40, race line with the
 // terminal bound). Prints one JSON line: solve-time median / p99 / max over the steps driven,
-// QP iterations, and how the run ended (the closed loop is not robust yet: docs/mpc.md).
+// QP iterations, and how the run ended (left the track, or all steps driven).
 //   build/bin/bench_mpc [--horizon N] [--steps K] [--reference raceline|centerline] [TRACK]
 #include <algorithm>
 #include <chrono>
