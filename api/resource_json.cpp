@@ -54,6 +54,7 @@ nlohmann::json jobJson(const storage::JobRecord& j) {
           {"options", nlohmann::json::parse(j.options, nullptr, false)},
           {"attempts", j.attempts},
           {"max_attempts", j.max_attempts},
+          {"worker_pid", orNull(j.worker_pid)},
           {"cancel_requested", j.cancel_requested},
           {"progress", j.progress},
           {"error", orNull(j.error)},

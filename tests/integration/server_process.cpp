@@ -1,0 +1,196 @@
+#include "tests/integration/server_process.hpp"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <stdexcept>
+#include <system_error>
+#include <thread>
+
+extern char** environ;
+
+namespace pitwall::testing {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::string tempRoot() {
+  const char* t = std::getenv("TMPDIR");
+  return t && *t ? t : "/tmp";
+}
+
+// Tells which start of a server in the same data dir a log file belongs to.
+int nextLaunchNumber(const std::string& dir) {
+  int n = 1;
+  while (std::filesystem::exists(dir + "/server-" + std::to_string(n) + ".stdout")) ++n;
+  return n;
+}
+
+// The environment of the child: ours without PITWALL_*, plus `extra`.
+std::vector<std::string> childEnvironment(
+    const std::vector<std::pair<std::string, std::string>>& extra) {
+  std::vector<std::string> out;
+  for (char** e = environ; *e; ++e) {
+    if (std::strncmp(*e, "PITWALL_", 8) != 0) out.emplace_back(*e);
+  }
+  for (const auto& [k, v] : extra) out.push_back(k + "=" + v);
+  return out;
+}
+
+std::vector<char*> pointers(std::vector<std::string>& strings) {
+  std::vector<char*> out;
+  for (std::string& s : strings) out.push_back(s.data());
+  out.push_back(nullptr);
+  return out;
+}
+
+// RAII for posix_spawn_file_actions_t.
+class FileActions {
+ public:
+  FileActions() { posix_spawn_file_actions_init(&actions_); }
+  ~FileActions() { posix_spawn_file_actions_destroy(&actions_); }
+  FileActions(const FileActions&) = delete;
+  FileActions& operator=(const FileActions&) = delete;
+  void open(int fd, const std::string& path) {
+    posix_spawn_file_actions_addopen(&actions_, fd, path.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
+                                     0644);
+  }
+  void devNull(int fd) {
+    posix_spawn_file_actions_addopen(&actions_, fd, "/dev/null", O_RDONLY, 0);
+  }
+  const posix_spawn_file_actions_t* get() const { return &actions_; }
+
+ private:
+  posix_spawn_file_actions_t actions_;
+};
+
+}  // namespace
+
+TempDir::TempDir() {
+  std::string pattern = tempRoot() + "/pitwall-it-XXXXXX";
+  if (!mkdtemp(pattern.data())) {
+    throw std::system_error(errno, std::generic_category(), "mkdtemp " + pattern);
+  }
+  path_ = pattern;
+}
+
+TempDir::~TempDir() {
+  std::error_code ignored;
+  std::filesystem::remove_all(path_, ignored);
+}
+
+ServerProcess::ServerProcess(const ServerLaunch& launch) {
+  const int n = nextLaunchNumber(launch.data_dir);
+  stdout_path_ = launch.data_dir + "/server-" + std::to_string(n) + ".stdout";
+  stderr_path_ = launch.data_dir + "/server-" + std::to_string(n) + ".stderr";
+  db_path_ = launch.data_dir + "/pitwall.sqlite3";
+
+  std::vector<std::string> argv = {launch.binary, "--host",        "127.0.0.1", "--port", "0",
+                                   "--data-dir",  launch.data_dir, "--db",      db_path_};
+  argv.insert(argv.end(), launch.args.begin(), launch.args.end());
+  std::vector<std::string> envp = childEnvironment(launch.env);
+  std::vector<char*> argv_p = pointers(argv);
+  std::vector<char*> envp_p = pointers(envp);
+
+  FileActions actions;
+  actions.devNull(0);
+  actions.open(1, stdout_path_);
+  actions.open(2, stderr_path_);
+  const int rc = posix_spawn(&pid_, launch.binary.c_str(), actions.get(), nullptr, argv_p.data(),
+                             envp_p.data());
+  if (rc != 0) {
+    pid_ = -1;
+    throw std::system_error(rc, std::generic_category(), "posix_spawn " + launch.binary);
+  }
+
+  static const std::regex listening(R"(listening on http://[^ ]*:(\d+) )");
+  const auto deadline = Clock::now() + launch.start_timeout;
+  while (Clock::now() < deadline) {
+    std::smatch match;
+    const std::string out = readTextFile(stdout_path_);
+    if (std::regex_search(out, match, listening)) {
+      port_ = std::stoi(match[1]);
+      return;
+    }
+    int status = 0;
+    if (waitpid(pid_, &status, WNOHANG) == pid_) {
+      pid_ = -1;
+      throw std::runtime_error("pitwall-server exited during start-up (status " +
+                               std::to_string(status) + "): " + stderrText());
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  kill9();
+  throw std::runtime_error("pitwall-server did not print its port in time: " + stderrText());
+}
+
+ServerProcess::~ServerProcess() {
+  if (running()) kill9();
+}
+
+std::string ServerProcess::baseUrl() const {
+  return "http://127.0.0.1:" + std::to_string(port_);
+}
+
+void ServerProcess::kill9() {
+  if (pid_ <= 0) return;
+  ::kill(pid_, SIGKILL);
+  int status = 0;
+  while (waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
+  }
+  pid_ = -1;
+}
+
+std::optional<int> ServerProcess::terminate(std::chrono::seconds timeout) {
+  if (pid_ <= 0) return std::nullopt;
+  ::kill(pid_, SIGTERM);
+  const auto deadline = Clock::now() + timeout;
+  while (Clock::now() < deadline) {
+    int status = 0;
+    if (waitpid(pid_, &status, WNOHANG) == pid_) {
+      pid_ = -1;
+      return status;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  kill9();
+  return std::nullopt;
+}
+
+std::string ServerProcess::stderrText() const {
+  return readTextFile(stderr_path_);
+}
+
+std::string readTextFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream out;
+  out << in.rdbuf();
+  return out.str();
+}
+
+bool waitForProcessGone(pid_t pid, std::chrono::seconds timeout) {
+  const auto deadline = Clock::now() + timeout;
+  while (Clock::now() < deadline) {
+    if (::kill(pid, 0) != 0 && errno == ESRCH) return true;
+    // A zombie nobody has reaped yet (PID 1 of a container may not reap) is gone too.
+    const std::string stat = readTextFile("/proc/" + std::to_string(pid) + "/stat");
+    const std::size_t paren = stat.rfind(')');
+    if (paren != std::string::npos && paren + 2 < stat.size() && stat[paren + 2] == 'Z')
+      return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return false;
+}
+
+}  // namespace pitwall::testing
