@@ -91,6 +91,7 @@ std::vector<CaseResult> runLocal(const Suite& suite, const CaseLog& log) {
     line << c.name << ": " << r.status;
     if (r.lap_time_s) line << ", lap " << *r.lap_time_s << " s";
     if (r.solve_time_s) line << ", solve " << *r.solve_time_s << " s";
+    if (r.sim_lap_time_s) line << ", closed-loop lap " << *r.sim_lap_time_s << " s";
     if (!r.error.empty()) line << " (" << r.error << ")";
     log(line.str());
   }
@@ -174,6 +175,8 @@ std::vector<CaseResult> runOnServer(cli::ServerClient& client, const Suite& suit
     line << r.name << ": " << r.status << " (job " << p.job_id << ")";
     if (r.lap_time_s) line << ", lap " << *r.lap_time_s << " s";
     if (r.solve_time_s) line << ", solve " << *r.solve_time_s << " s";
+    if (r.sim_lap_time_s) line << ", closed-loop lap " << *r.sim_lap_time_s << " s";
+    if (!r.error.empty()) line << " (" << r.error << ")";
     log(line.str());
     out.push_back(std::move(r));
   }
