@@ -110,6 +110,9 @@ HttpServer::HttpServer(api::ServiceContext& ctx, HttpOptions options)
   };
   server_->set_payload_max_length(ctx_.limits().max_body_bytes);
   server_->set_keep_alive_max_count(1000);
+  // cpp-httplib writes a response's headers and body separately; with Nagle on, the body waits
+  // for the client's delayed ACK (40 ms on Linux), so every small response took ~44 ms.
+  server_->set_tcp_nodelay(true);
   server_->set_read_timeout(30, 0);
   server_->set_write_timeout(30, 0);
 

@@ -7,3 +7,11 @@ add_executable(bench_mpc bench_mpc.cpp)
 target_include_directories(bench_mpc PRIVATE ${CMAKE_SOURCE_DIR})
 target_link_libraries(bench_mpc PRIVATE pitwall_solver)
 target_compile_definitions(bench_mpc PRIVATE PITWALL_DATA_DIR="${PITWALL_DATA_DIR}")
+
+add_executable(bench_server_load bench_server_load.cpp)
+target_link_libraries(bench_server_load PRIVATE
+  pitwall_test_server PkgConfig::HTTPLIB nlohmann_json::nlohmann_json)
+target_compile_definitions(bench_server_load PRIVATE
+  PITWALL_DATA_DIR="${PITWALL_DATA_DIR}"
+  PITWALL_SERVER_BINARY="$<TARGET_FILE:pitwall-server>")
+add_dependencies(bench_server_load pitwall-server)
