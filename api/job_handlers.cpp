@@ -145,13 +145,7 @@ ApiResponse listJobs(ServiceContext& ctx, const ApiRequest& request) {
   filter.track_id = queryId(request, "track_id");
   filter.vehicle_id = queryId(request, "vehicle_id");
   const auto jobs = storage::JobStore(ctx.db()).list(filter, page.before_id, page.limit);
-  nlohmann::json items = nlohmann::json::array();
-  for (const auto& j : jobs) items.push_back(jobJson(j));
-  ApiResponse response;
-  response.body =
-      dumpJson(pageJson(std::move(items), page,
-                        jobs.empty() ? std::nullopt : std::optional<std::int64_t>(jobs.back().id)));
-  return response;
+  return pageResponse(jobs, page, jobJson);
 }
 
 ApiResponse getJob(ServiceContext& ctx, const ApiRequest& request) {

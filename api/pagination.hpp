@@ -2,10 +2,12 @@
 
 #include <cstdint>
 #include <optional>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "api/api_types.hpp"
+#include "api/resource_json.hpp"
 
 namespace pitwall::api {
 
@@ -21,6 +23,18 @@ Page parsePage(const ApiRequest& request, int max_limit);
 // {"items": items, "next_cursor": id or null}
 nlohmann::json pageJson(nlohmann::json items, const Page& page,
                         std::optional<std::int64_t> last_id);
+
+// A list response: every record through `to_json`, the cursor from the last record's id.
+template <typename Record, typename ToJson>
+ApiResponse pageResponse(const std::vector<Record>& records, const Page& page, ToJson to_json) {
+  nlohmann::json items = nlohmann::json::array();
+  for (const Record& r : records) items.push_back(to_json(r));
+  ApiResponse response;
+  response.body = dumpJson(
+      pageJson(std::move(items), page,
+               records.empty() ? std::nullopt : std::optional<std::int64_t>(records.back().id)));
+  return response;
+}
 
 // ?key=<positive integer>, ApiError naming the parameter otherwise.
 std::optional<std::int64_t> queryId(const ApiRequest& request, const std::string& key);

@@ -151,13 +151,7 @@ ApiResponse createTrack(ServiceContext& ctx, const ApiRequest& request) {
 ApiResponse listTracks(ServiceContext& ctx, const ApiRequest& request) {
   const Page page = parsePage(request, ctx.limits().page_limit_max);
   const auto tracks = storage::TrackStore(ctx.db()).list(page.before_id, page.limit);
-  nlohmann::json items = nlohmann::json::array();
-  for (const auto& t : tracks) items.push_back(trackJson(t));
-  ApiResponse response;
-  response.body = dumpJson(
-      pageJson(std::move(items), page,
-               tracks.empty() ? std::nullopt : std::optional<std::int64_t>(tracks.back().id)));
-  return response;
+  return pageResponse(tracks, page, trackJson);
 }
 
 ApiResponse getTrack(ServiceContext& ctx, const ApiRequest& request) {

@@ -36,13 +36,7 @@ ApiResponse createVehicle(ServiceContext& ctx, const ApiRequest& request) {
 ApiResponse listVehicles(ServiceContext& ctx, const ApiRequest& request) {
   const Page page = parsePage(request, ctx.limits().page_limit_max);
   const auto vehicles = storage::VehicleStore(ctx.db()).list(page.before_id, page.limit);
-  nlohmann::json items = nlohmann::json::array();
-  for (const auto& v : vehicles) items.push_back(vehicleJson(v));
-  ApiResponse response;
-  response.body = dumpJson(
-      pageJson(std::move(items), page,
-               vehicles.empty() ? std::nullopt : std::optional<std::int64_t>(vehicles.back().id)));
-  return response;
+  return pageResponse(vehicles, page, vehicleJson);
 }
 
 ApiResponse getVehicle(ServiceContext& ctx, const ApiRequest& request) {

@@ -14,19 +14,6 @@ namespace pitwall::cli {
 
 namespace {
 
-std::string readFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw RemoteError(kExitIoError, "cannot read " + path);
-  std::ostringstream out;
-  out << in.rdbuf();
-  return out.str();
-}
-
-std::string baseName(const std::string& path) {
-  const std::size_t slash = path.find_last_of('/');
-  return slash == std::string::npos ? path : path.substr(slash + 1);
-}
-
 std::int64_t jobIdArgument(const CommandLine& cl, const char* command) {
   if (cl.positional().size() != 1) throw UsageError(std::string(command) + " needs one JOB id");
   const std::string& text = cl.positional()[0];
@@ -107,8 +94,7 @@ int runSubmitCommand(const std::vector<std::string>& args) {
     nlohmann::json request = {{"type", type}, {"options", options}};
     if (type == "lto") {
       if (auto path = cl.option("track")) {
-        const nlohmann::json track = client.uploadTrack(
-            baseName(*path), readFile(*path), cl.option("name").value_or(baseName(*path)));
+        const nlohmann::json track = client.uploadTrackFile(*path, cl.option("name").value_or(""));
         request["track_id"] = track.at("id");
         std::cerr << "pitwall: uploaded " << *path << " as track " << track.at("id") << "\n";
       } else if (auto id = cl.integer("track-id")) {
@@ -123,9 +109,7 @@ int runSubmitCommand(const std::vector<std::string>& args) {
       request["lto_job_id"] = *lto;
     }
     if (auto path = cl.option("vehicle")) {
-      const nlohmann::json doc = nlohmann::json::parse(readFile(*path), nullptr, false);
-      if (doc.is_discarded()) throw RemoteError(kExitBadInput, *path + " is not valid JSON");
-      const nlohmann::json vehicle = client.postJson("/v1/vehicles", doc);
+      const nlohmann::json vehicle = client.uploadVehicleFile(*path);
       request["vehicle_id"] = vehicle.at("id");
     } else if (auto id = cl.integer("vehicle-id")) {
       request["vehicle_id"] = *id;

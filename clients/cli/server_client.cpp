@@ -3,12 +3,19 @@
 #include <httplib.h>
 
 #include <cstdlib>
+#include <fstream>
+#include <sstream>
 
 #include "clients/cli/event_stream_parser.hpp"
 
 namespace pitwall::cli {
 
 namespace {
+
+std::string baseName(const std::string& path) {
+  const std::size_t slash = path.find_last_of('/');
+  return slash == std::string::npos ? path : path.substr(slash + 1);
+}
 
 httplib::Headers headersWith(const std::optional<std::string>& token) {
   httplib::Headers h;
@@ -17,6 +24,14 @@ httplib::Headers headersWith(const std::optional<std::string>& token) {
 }
 
 }  // namespace
+
+std::string readFileBytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw RemoteError(4, "cannot read " + path);  // kExitIoError
+  std::ostringstream out;
+  out << in.rdbuf();
+  return out.str();
+}
 
 std::string serverUrl(const std::optional<std::string>& flag) {
   if (flag) return *flag;
@@ -97,6 +112,16 @@ nlohmann::json ServerClient::uploadTrack(const std::string& filename, const std:
                       "POST " + base_url_ + "/v1/tracks: " + httplib::to_string(res.error()));
   }
   return nlohmann::json::parse(check("upload " + filename, res->status, res->body, "", false).body);
+}
+
+nlohmann::json ServerClient::uploadTrackFile(const std::string& path, const std::string& name) {
+  return uploadTrack(baseName(path), readFileBytes(path), name.empty() ? baseName(path) : name);
+}
+
+nlohmann::json ServerClient::uploadVehicleFile(const std::string& path) {
+  const nlohmann::json doc = nlohmann::json::parse(readFileBytes(path), nullptr, false);
+  if (doc.is_discarded()) throw RemoteError(kExitRejected, path + " is not valid JSON");
+  return postJson("/v1/vehicles", doc);
 }
 
 bool ServerClient::streamEvents(

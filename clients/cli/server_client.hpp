@@ -57,6 +57,11 @@ class ServerClient {
   // Raw upload; the filename's extension is passed as the format hint.
   nlohmann::json uploadTrack(const std::string& filename, const std::string& content,
                              const std::string& name);
+  // Reads the file (RemoteError kExitIoError if it cannot) and uploads it under its base name;
+  // an empty `name` means the base name.
+  nlohmann::json uploadTrackFile(const std::string& path, const std::string& name);
+  // Reads a vehicle JSON file (kExitIoError / kExitBadInput) and POSTs it to /v1/vehicles.
+  nlohmann::json uploadVehicleFile(const std::string& path);
   HttpReply get(const std::string& path, bool allow_not_modified = false);
   // Streams GET `path` as Server-Sent Events until `on_event` returns false or the server
   // ends the stream. `last_event_id` resumes. Returns false if the connection broke.
@@ -72,6 +77,9 @@ class ServerClient {
   std::optional<std::string> token_;
   std::unique_ptr<httplib::Client> client_;
 };
+
+// The bytes of a file to upload; RemoteError with the I/O exit code when it cannot be read.
+std::string readFileBytes(const std::string& path);
 
 // --server or $PITWALL_SERVER or http://127.0.0.1:8080; --token or $PITWALL_TOKEN.
 std::string serverUrl(const std::optional<std::string>& flag);

@@ -22,19 +22,6 @@ namespace pitwall::regress {
 
 namespace {
 
-std::string readFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error("cannot read " + path);
-  std::ostringstream out;
-  out << in.rdbuf();
-  return out.str();
-}
-
-std::string baseName(const std::string& path) {
-  const std::size_t slash = path.find_last_of('/');
-  return slash == std::string::npos ? path : path.substr(slash + 1);
-}
-
 std::optional<double> firstLap(const nlohmann::json& laps) {
   if (!laps.is_array() || laps.empty()) return std::nullopt;
   return laps[0].get<double>();
@@ -114,19 +101,18 @@ std::vector<CaseResult> runOnServer(cli::ServerClient& client, const Suite& suit
   };
   std::vector<Pending> pending;
   for (const RegressCase& c : suite.cases) {
-    const std::string content = readFile(c.track_path);
+    const std::string content = cli::readFileBytes(c.track_path);
     const std::string hash = storage::sha256Hex(content);
     if (!tracks_by_hash.count(hash)) {
-      const nlohmann::json t = client.uploadTrack(baseName(c.track_path), content, c.name);
+      const nlohmann::json t = client.uploadTrackFile(c.track_path, c.name);
       tracks_by_hash[hash] = t.at("id").get<std::int64_t>();
     }
     nlohmann::json request = {
         {"type", "lto"}, {"track_id", tracks_by_hash[hash]}, {"options", c.lto_options}};
     if (c.vehicle_path) {
       if (!vehicles_by_path.count(*c.vehicle_path)) {
-        const nlohmann::json doc = nlohmann::json::parse(readFile(*c.vehicle_path));
         vehicles_by_path[*c.vehicle_path] =
-            client.postJson("/v1/vehicles", doc).at("id").get<std::int64_t>();
+            client.uploadVehicleFile(*c.vehicle_path).at("id").get<std::int64_t>();
       }
       request["vehicle_id"] = vehicles_by_path[*c.vehicle_path];
     }
