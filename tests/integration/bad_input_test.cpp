@@ -234,6 +234,15 @@ TEST_F(BadInputTest, ChunkedBodyIs411) {
   expectNothingNew();
 }
 
+TEST_F(BadInputTest, PostWithoutContentLengthIsRoutedNotABare400) {
+  // `curl -X POST .../cancel` sends no Content-Length; cpp-httplib alone would answer 400.
+  RawConnection c(port());
+  c.send("POST /v1/jobs/999/cancel HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n");
+  const auto [status, body] = c.response();
+  EXPECT_EQ(status, 404) << body;
+  EXPECT_EQ(json::parse(body, nullptr, false).value("type", ""), "/problems/not_found") << body;
+}
+
 TEST_F(BadInputTest, CompressedBodyIs415) {
   auto c = makeClient(port());
   c->set_compress(true);  // gzip, Content-Encoding: gzip

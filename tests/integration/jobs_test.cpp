@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <iostream>
 #include <thread>
 #include <vector>
 
@@ -173,7 +174,7 @@ TEST_F(JobsTest, TrackRaceLineForAVehicleIsTheNewestSucceededLine) {
 TEST_F(JobsTest, SimJobOnTheRaceLineStoresItsLogAndResult) {
   const json lto = succeededLto();
   const auto r = postJob(
-      client(), {{"type", "sim"}, {"lto_job_id", lto["id"]}, {"options", {{"max_time_s", 8.0}}}});
+      client(), {{"type", "sim"}, {"lto_job_id", lto["id"]}, {"options", {{"max_time_s", 30.0}}}});
   ASSERT_TRUE(r && r->status == 202) << describe(r);
   const json created = bodyJson(r);
   EXPECT_EQ(created["type"], "sim");
@@ -184,12 +185,22 @@ TEST_F(JobsTest, SimJobOnTheRaceLineStoresItsLogAndResult) {
   // The closed loop is not robust on FSG yet (docs/mpc.md): the car may leave the track. The
   // job must still end with an honest outcome, a result summary and the log.
   const std::string state = job.value("state", "");
+  std::cout << "sim job outcome: " << state << ", " << job["error"].dump() << "\n";
   ASSERT_TRUE(state == "succeeded" || state == "failed") << job.dump();
   if (state == "failed") {
     ASSERT_TRUE(job["error"].is_string()) << job.dump();
     EXPECT_EQ(job["error"].get<std::string>().rfind("simulation ", 0), 0u) << job.dump();
   }
   ASSERT_TRUE(job["result"].is_object()) << job.dump();
+  if (state == "succeeded") {
+    // One simulated lap, listed with the LTO lap for the nightly comparison.
+    ASSERT_EQ(job["result"]["lap_times_s"].size(), 1u) << job.dump();
+    EXPECT_GT(job["result"]["lap_times_s"][0].get<double>(), 10.0);
+    const json laps = listItems(client(), "/v1/lap-times?track_id=" + std::to_string(track_id_));
+    ASSERT_EQ(laps.size(), 2u) << laps.dump();
+    EXPECT_EQ(laps[0]["type"], "sim");
+    EXPECT_EQ(laps[1]["type"], "lto");
+  }
   EXPECT_TRUE(job["result"].contains("status")) << job.dump();
   EXPECT_TRUE(job["result"].contains("solve_ms")) << job.dump();
 
