@@ -173,9 +173,12 @@ void MpcCurv::buildQp(const State& x0) {
       st.lbx[kBoxThrottle] = std::max(p.throttle_min, -throttle_limit);
       st.ubx[kBoxThrottle] = std::min(p.throttle_max, throttle_limit);
       st.lbx[kBoxSpeed] = p.vx_min;
-      st.ubx[kBoxSpeed] = (k == n && options_.terminal_speed_constraint)
-                              ? (1.0 - options_.terminal_speed_margin) * reference_.speedLimit(s)
-                              : kNoBound;
+      // The car's own speed limit holds along the whole plan, as in the LTO whose profile the
+      // terminal bound comes from: without it the closed loop outran the LTO on IMS's straights.
+      st.ubx[kBoxSpeed] =
+          (k == n && options_.terminal_speed_constraint)
+              ? std::min(p.vx_max, (1.0 - options_.terminal_speed_margin) * reference_.speedLimit(s))
+              : p.vx_max;
       // v_x >= v_x,min stays hard: below it the slip angles (atan(./v_x)) lose meaning and the
       // linearisation with them; the terminal upper bound is what the slack is for.
       // The throttle box is soft because it is also a friction row: a measured T past the
