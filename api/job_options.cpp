@@ -49,7 +49,6 @@ SimJobOptions simOptionsFromJson(const nlohmann::json& normalized) {
   o.mpc.terminal_speed_constraint = normalized.at("terminal_constraint").get<bool>();
   o.sim.laps = normalized.at("laps").get<int>();
   o.sim.max_time_s = normalized.at("max_time_s").get<double>();
-  o.sim.start = o.flying_start ? StartMode::Flying : StartMode::Rest;
   return o;
 }
 

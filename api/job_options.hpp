@@ -3,8 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include "solver/lto/lto_options.hpp"
-#include "solver/mpc/mpc_options.hpp"
-#include "solver/sim/sim_options.hpp"
+#include "solver/mpc/closed_loop.hpp"
 
 namespace pitwall::api {
 
@@ -17,12 +16,7 @@ nlohmann::json normalizeSimOptions(const nlohmann::json& options);
 // From normalized options. nodes = 0 means the default for the track length.
 LtoOptions ltoOptionsFromJson(const nlohmann::json& normalized, double track_length_m);
 
-struct SimJobOptions {
-  bool centerline_reference = false;
-  bool flying_start = true;
-  MpcOptions mpc;
-  SimOptions sim;
-};
+using SimJobOptions = ClosedLoopOptions;
 SimJobOptions simOptionsFromJson(const nlohmann::json& normalized);
 
 }  // namespace pitwall::api

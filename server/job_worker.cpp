@@ -12,11 +12,8 @@
 #include "pitwall_version.hpp"
 #include "solver/lto/lto_solver.hpp"
 #include "solver/lto/race_line_export.hpp"
-#include "solver/mpc/mpc_curv.hpp"
 #include "solver/raceline/race_line_file.hpp"
-#include "solver/raceline/reference_path.hpp"
 #include "solver/sim/sim_report.hpp"
-#include "solver/sim/simulator.hpp"
 #include "solver/track/track.hpp"
 #include "solver/track/track_source.hpp"
 #include "solver/vehicle/vehicle_json.hpp"
@@ -116,13 +113,7 @@ JobOutcome runSim(storage::JobStore& jobs, const storage::JobRecord& job, const 
     throw std::runtime_error("LTO job " + std::to_string(*job.lto_job_id) +
                              " has no stored race line");
   const RaceLine line = parseRaceLine(line_file->content, "raceline.json");
-  const ReferencePath reference = o.centerline_reference
-                                      ? ReferencePath::fromCenterline(track, line)
-                                      : ReferencePath::fromRaceLine(line, track);
-  MpcCurv mpc(vehicle, reference, o.mpc);
-  SimOptions sim = o.sim;
-  if (o.flying_start) sim.initial_state = flyingStart(line, vehicle);
-  const double expected_s = std::max(1.0, sim.laps * line.lap_time_s * 1.1);
+  const double expected_s = std::max(1.0, o.sim.laps * line.lap_time_s * 1.1);
   CancelPoll cancel(jobs, job.id);
   const SimProgressCallback progress = [&](const SimProgress& p) {
     const json data = {{"sim_time_s", p.sim_time_s},
@@ -134,8 +125,8 @@ JobOutcome runSim(storage::JobStore& jobs, const storage::JobRecord& job, const 
     if (!jobs.recordProgress(job.id, job.attempts, fraction, "progress", data.dump())) return false;
     return !cancel.cancelled();
   };
-  const SimResult result = runSimulation(track, vehicle, mpc, sim, progress);
-  json summary = simSummaryJson(result, sim.control_period_s);
+  const SimResult result = runClosedLoop(track, vehicle, line, o, progress);
+  json summary = simSummaryJson(result, o.sim.control_period_s);
   summary["lto_lap_time_s"] = line.lap_time_s;
   summary["solver_version"] = PITWALL_VERSION;
   JobOutcome outcome;

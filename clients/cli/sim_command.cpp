@@ -6,12 +6,10 @@
 #include "clients/cli/command_line.hpp"
 #include "clients/cli/commands.hpp"
 #include "clients/cli/input_error.hpp"
-#include "solver/mpc/mpc_curv.hpp"
+#include "solver/mpc/closed_loop.hpp"
 #include "solver/raceline/race_line_error.hpp"
 #include "solver/raceline/race_line_file.hpp"
-#include "solver/raceline/reference_path.hpp"
 #include "solver/sim/sim_report.hpp"
-#include "solver/sim/simulator.hpp"
 #include "solver/track/track.hpp"
 #include "solver/track/track_source.hpp"
 #include "solver/vehicle/default_vehicle.hpp"
@@ -66,15 +64,12 @@ int runSimCommand(const std::vector<std::string>& args) {
                 << std::endl;
       return static_cast<int>(kExitBadInput);
     }
-    const ReferencePath reference = reference_kind == "raceline"
-                                        ? ReferencePath::fromRaceLine(line, track)
-                                        : ReferencePath::fromCenterline(track, line);
-    MpcCurv mpc(vehicle, reference, mpc_options);
-    if (start == "flying") {
-      sim_options.start = StartMode::Flying;
-      sim_options.initial_state = flyingStart(line, vehicle);
-    }
-    const SimResult result = runSimulation(track, vehicle, mpc, sim_options);
+    ClosedLoopOptions closed_loop;
+    closed_loop.centerline_reference = reference_kind == "centerline";
+    closed_loop.flying_start = start == "flying";
+    closed_loop.mpc = mpc_options;
+    closed_loop.sim = sim_options;
+    const SimResult result = runClosedLoop(track, vehicle, line, closed_loop);
     nlohmann::json summary = simSummaryJson(result, sim_options.control_period_s);
     summary["track"] = track_path;
     summary["raceline"] = raceline_path;

@@ -8,10 +8,8 @@
 #include "api/job_options.hpp"
 #include "clients/cli/server_client.hpp"
 #include "solver/lto/lto_solver.hpp"
-#include "solver/mpc/mpc_curv.hpp"
+#include "solver/mpc/closed_loop.hpp"
 #include "solver/raceline/race_line.hpp"
-#include "solver/raceline/reference_path.hpp"
-#include "solver/sim/simulator.hpp"
 #include "solver/track/track.hpp"
 #include "solver/track/track_source.hpp"
 #include "solver/vehicle/default_vehicle.hpp"
@@ -49,14 +47,7 @@ CaseResult solveLocally(const RegressCase& c) {
     if (c.sim_options) {
       const api::SimJobOptions o =
           api::simOptionsFromJson(api::normalizeSimOptions(*c.sim_options));
-      const RaceLine line = raceLineFromResult(lto);
-      const ReferencePath reference = o.centerline_reference
-                                          ? ReferencePath::fromCenterline(track, line)
-                                          : ReferencePath::fromRaceLine(line, track);
-      MpcCurv mpc(vehicle, reference, o.mpc);
-      SimOptions sim = o.sim;
-      if (o.flying_start) sim.initial_state = flyingStart(line, vehicle);
-      const SimResult result = runSimulation(track, vehicle, mpc, sim);
+      const SimResult result = runClosedLoop(track, vehicle, raceLineFromResult(lto), o);
       if (!result.lap_times_s.empty()) r.sim_lap_time_s = result.lap_times_s.front();
       if (result.status != SimStatus::Completed) r.error = "sim " + result.message;
     }

@@ -1,0 +1,25 @@
+#include "solver/mpc/closed_loop.hpp"
+
+#include "solver/mpc/mpc_curv.hpp"
+#include "solver/raceline/reference_path.hpp"
+#include "solver/sim/simulator.hpp"
+
+namespace pitwall {
+
+SimResult runClosedLoop(const Track& track, const VehicleParams& vehicle, const RaceLine& line,
+                        const ClosedLoopOptions& options, const SimProgressCallback& progress) {
+  const ReferencePath reference = options.centerline_reference
+                                      ? ReferencePath::fromCenterline(track, line)
+                                      : ReferencePath::fromRaceLine(line, track);
+  MpcCurv mpc(vehicle, reference, options.mpc);
+  SimOptions sim = options.sim;
+  if (options.flying_start) {
+    sim.start = StartMode::Flying;
+    sim.initial_state = flyingStart(line, vehicle);
+  } else {
+    sim.start = StartMode::Rest;
+  }
+  return runSimulation(track, vehicle, mpc, sim, progress);
+}
+
+}  // namespace pitwall

@@ -1,0 +1,26 @@
+#pragma once
+
+#include "solver/mpc/mpc_options.hpp"
+#include "solver/raceline/race_line.hpp"
+#include "solver/sim/sim_options.hpp"
+#include "solver/sim/sim_result.hpp"
+#include "solver/track/track.hpp"
+#include "solver/vehicle/vehicle_params.hpp"
+
+namespace pitwall {
+
+// How to race a race line in the simulator: which reference MPC-Curv follows, how the car
+// starts, and the controller's and simulator's own options.
+struct ClosedLoopOptions {
+  bool centerline_reference = false;  // else the race line itself (paper's controllers 2, 3)
+  bool flying_start = true;           // on the race line's first point at its speed; else rest
+  MpcOptions mpc;
+  SimOptions sim;
+};
+
+// MPC-Curv on the simulator along `line`: the one place that sets this up, for `pitwall sim`,
+// sim jobs of the service and `pitwall regress`. The plant uses `vehicle` too (no mismatch).
+SimResult runClosedLoop(const Track& track, const VehicleParams& vehicle, const RaceLine& line,
+                        const ClosedLoopOptions& options, const SimProgressCallback& progress = {});
+
+}  // namespace pitwall
