@@ -13,3 +13,8 @@ add_executable(pitwall-server main.cpp)
 target_compile_definitions(pitwall-server PRIVATE
   PITWALL_DEFAULT_WEB_ROOT="${CMAKE_SOURCE_DIR}/clients/web")
 target_link_libraries(pitwall-server PRIVATE pitwall_server_core)
+if(PITWALL_SANITIZE)
+  # GCC 12 at -O1 with the sanitizers reports a false -Wmaybe-uninitialized inside libstdc++'s
+  # std::regex compiler (GCC bug 105562); the route patterns are compiled here.
+  set_source_files_properties(http_server.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+endif()

@@ -11,7 +11,6 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <sstream>
 #include <stdexcept>
 #include <system_error>
@@ -75,6 +74,21 @@ class FileActions {
   posix_spawn_file_actions_t actions_;
 };
 
+// The port of "pitwall-server: listening on http://HOST:PORT (...)" once that line is complete.
+std::optional<int> listeningPort(const std::string& out) {
+  const std::string marker = "listening on http://";
+  const std::size_t at = out.find(marker);
+  if (at == std::string::npos) return std::nullopt;
+  const std::size_t end = out.find(' ', at + marker.size());
+  const std::size_t colon = out.rfind(':', end);
+  if (end == std::string::npos || colon == std::string::npos || colon < at) return std::nullopt;
+  const std::string digits = out.substr(colon + 1, end - colon - 1);
+  if (digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos) {
+    return std::nullopt;
+  }
+  return std::stoi(digits);
+}
+
 }  // namespace
 
 TempDir::TempDir() {
@@ -114,13 +128,10 @@ ServerProcess::ServerProcess(const ServerLaunch& launch) {
     throw std::system_error(rc, std::generic_category(), "posix_spawn " + launch.binary);
   }
 
-  static const std::regex listening(R"(listening on http://[^ ]*:(\d+) )");
   const auto deadline = Clock::now() + launch.start_timeout;
   while (Clock::now() < deadline) {
-    std::smatch match;
-    const std::string out = readTextFile(stdout_path_);
-    if (std::regex_search(out, match, listening)) {
-      port_ = std::stoi(match[1]);
+    if (const std::optional<int> port = listeningPort(readTextFile(stdout_path_))) {
+      port_ = *port;
       return;
     }
     int status = 0;
