@@ -7,10 +7,6 @@ target_compile_definitions(pitwall_unit_tests PRIVATE PITWALL_DATA_DIR="${PITWAL
 add_subdirectory(unit)
 gtest_discover_tests(pitwall_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
-# cpp-httplib for the integration tests and the server load benchmark (see server/CMakeLists.txt).
-if(NOT TARGET PkgConfig::HTTPLIB)
-  pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
-endif()
 add_subdirectory(integration)
 if(PITWALL_BUILD_BENCHMARKS)
   add_subdirectory(bench)
