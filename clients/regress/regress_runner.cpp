@@ -80,7 +80,9 @@ std::vector<CaseResult> runOnServer(cli::ServerClient& client, const Suite& suit
                                     const std::string& run_key, const CaseLog& log) {
   // Tracks already on the server are found by content hash instead of uploaded again.
   std::map<std::string, std::int64_t> tracks_by_hash;
-  for (const nlohmann::json& t : client.getJson("/v1/tracks?limit=200").at("items")) {
+  // Held in a variable: a range-for over a member of the temporary would dangle.
+  const nlohmann::json known_tracks = client.getJson("/v1/tracks?limit=200");
+  for (const nlohmann::json& t : known_tracks.at("items")) {
     tracks_by_hash.emplace(t.at("source_sha256").get<std::string>(),
                            t.at("id").get<std::int64_t>());
   }
