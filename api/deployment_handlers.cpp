@@ -57,13 +57,9 @@ ApiResponse pinDeployment(ServiceContext& ctx, const ApiRequest& request) {
   }
   const storage::Deployment d =
       storage::DeploymentStore(ctx.db()).pin(track_id, job->vehicle_id, job->id, note);
-  ApiResponse response;
-  response.status = 201;
-  response.body = dumpJson(deploymentJson(d));
-  response.headers.emplace_back("Location",
-                                "/v1/tracks/" + std::to_string(track_id) +
-                                    "/deployment?vehicle_id=" + std::to_string(job->vehicle_id));
-  return response;
+  return createdResponse(deploymentJson(d),
+                         "/v1/tracks/" + std::to_string(track_id) +
+                             "/deployment?vehicle_id=" + std::to_string(job->vehicle_id));
 }
 
 ApiResponse getDeployment(ServiceContext& ctx, const ApiRequest& request) {

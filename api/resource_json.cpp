@@ -65,6 +65,14 @@ nlohmann::json jobJson(const storage::JobRecord& j) {
           {"links", links}};
 }
 
+ApiResponse createdResponse(const nlohmann::json& body, const std::string& location) {
+  ApiResponse response;
+  response.status = 201;
+  response.body = dumpJson(body);
+  response.headers.emplace_back("Location", location);
+  return response;
+}
+
 std::string dumpJson(const nlohmann::json& value) {
   return value.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }

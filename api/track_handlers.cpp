@@ -141,11 +141,7 @@ ApiResponse createTrack(ServiceContext& ctx, const ApiRequest& request) {
   record.facts = dumpJson(trackFacts(track, source));
   const storage::TrackRecord stored = storage::TrackStore(ctx.db()).insert(record);
 
-  ApiResponse response;
-  response.status = 201;
-  response.body = dumpJson(trackJson(stored));
-  response.headers.emplace_back("Location", "/v1/tracks/" + std::to_string(stored.id));
-  return response;
+  return createdResponse(trackJson(stored), "/v1/tracks/" + std::to_string(stored.id));
 }
 
 ApiResponse listTracks(ServiceContext& ctx, const ApiRequest& request) {

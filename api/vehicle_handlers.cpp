@@ -26,11 +26,7 @@ ApiResponse createVehicle(ServiceContext& ctx, const ApiRequest& request) {
   record.name = params.name;
   record.params = dumpJson(vehicleToJson(params));
   const storage::VehicleRecord stored = storage::VehicleStore(ctx.db()).insert(record);
-  ApiResponse response;
-  response.status = 201;
-  response.body = dumpJson(vehicleJson(stored));
-  response.headers.emplace_back("Location", "/v1/vehicles/" + std::to_string(stored.id));
-  return response;
+  return createdResponse(vehicleJson(stored), "/v1/vehicles/" + std::to_string(stored.id));
 }
 
 ApiResponse listVehicles(ServiceContext& ctx, const ApiRequest& request) {

@@ -4,17 +4,7 @@
 # report plots the runs. Usage: regress_server_test.sh PITWALL PITWALL_SERVER SUITE_DIR
 set -euo pipefail
 pitwall=$1 server=$2 suites=$3
-work=$(mktemp -d)
-server_pid=""
-cleanup() { [ -n "$server_pid" ] && kill "$server_pid" 2>/dev/null; wait 2>/dev/null; rm -rf "$work"; }
-trap cleanup EXIT
-fail() { echo "FAIL: $*" >&2; exit 1; }
-
-"$server" --port 0 --data-dir "$work/data" > "$work/server.out" 2> "$work/server.err" &
-server_pid=$!
-for _ in $(seq 100); do grep -q "listening on" "$work/server.out" 2>/dev/null && break; sleep 0.1; done
-url=$(sed -n 's/.*listening on \(http:[^ ]*\).*/\1/p' "$work/server.out")
-[ -n "$url" ] || fail "server did not start: $(cat "$work/server.err")"
+. "$(dirname "$0")/test_server.sh"
 
 run() { "$pitwall" regress --server "$url" --against-db --junit "$work/junit.xml" --html "$work/report.html" "$@"; }
 run --suite "$suites/ci_smoke.json" > "$work/first.json" 2> "$work/first.err" || fail "first run: $(cat "$work/first.err")"

@@ -3,18 +3,8 @@
 # jobs, and the exit codes scripts rely on. Usage: remote_commands_test.sh PITWALL PITWALL_SERVER FSG
 set -euo pipefail
 pitwall=$1 server=$2 fsg=$3
-work=$(mktemp -d)
-server_pid=""
-cleanup() { [ -n "$server_pid" ] && kill "$server_pid" 2>/dev/null; wait 2>/dev/null; rm -rf "$work"; }
-trap cleanup EXIT
-fail() { echo "FAIL: $*" >&2; exit 1; }
-
-"$server" --port 0 --data-dir "$work/data" --workers 1 > "$work/server.out" 2> "$work/server.err" &
-server_pid=$!
-for _ in $(seq 100); do grep -q "listening on" "$work/server.out" 2>/dev/null && break; sleep 0.1; done
-url=$(sed -n 's/.*listening on \(http:[^ ]*\).*/\1/p' "$work/server.out")
-[ -n "$url" ] || fail "server did not start: $(cat "$work/server.err")"
-export PITWALL_SERVER=$url
+server_flags="--workers 1"
+. "$(dirname "$0")/test_server.sh"
 
 out=$("$pitwall" submit --track "$fsg" --nodes 300 --wait 2> "$work/progress.txt") || fail "submit --wait exit $?"
 echo "$out" | grep -q '"state":"succeeded"' || fail "submit --wait: $out"
