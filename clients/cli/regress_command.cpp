@@ -36,7 +36,8 @@ std::vector<regress::RunRecord> historyFromServer(ServerClient& client, const st
       r.results[cr.name] = cr;
     }
     out.push_back(std::move(r));
-    out.back().label += run.at("passed").get<bool>() ? "" : " (regressed)";
+    out.back().passed = run.at("passed").get<bool>();
+    if (!out.back().passed) out.back().label += " (regressed)";
   }
   return out;
 }
@@ -105,10 +106,8 @@ int runRegressCommand(const std::vector<std::string>& args) {
     if (cl.flag("against-db")) {
       // The newest run that passed: a regression stays visible until it is fixed, instead of
       // becoming tomorrow's baseline.
-      const auto good =
-          std::find_if(history.begin(), history.end(), [](const regress::RunRecord& r) {
-            return r.label.find("regressed") == std::string::npos;
-          });
+      const auto good = std::find_if(history.begin(), history.end(),
+                                     [](const regress::RunRecord& r) { return r.passed; });
       if (good == history.end()) {
         log("no passing run of suite '" + suite.name +
             "' in the database: this run becomes the first");

@@ -1,11 +1,10 @@
 #include "clients/regress/regress_runner.hpp"
 
-#include <chrono>
 #include <fstream>
 #include <sstream>
-#include <thread>
 
 #include "api/job_options.hpp"
+#include "clients/cli/job_progress.hpp"
 #include "clients/cli/server_client.hpp"
 #include "solver/lto/lto_solver.hpp"
 #include "solver/mpc/closed_loop.hpp"
@@ -113,17 +112,9 @@ std::vector<CaseResult> runOnServer(cli::ServerClient& client, const Suite& suit
         client.postJson("/v1/jobs", request, "regress/" + run_key + "/" + c.name);
     pending.push_back({&c, job.at("id").get<std::int64_t>(), std::nullopt});
   }
-  auto waitFor = [&](std::int64_t id) {
-    for (;;) {
-      const nlohmann::json job = client.getJson("/v1/jobs/" + std::to_string(id));
-      const std::string state = job.at("state").get<std::string>();
-      if (state == "succeeded" || state == "failed" || state == "cancelled") return job;
-      std::this_thread::sleep_for(std::chrono::milliseconds(500));
-    }
-  };
   std::vector<CaseResult> out;
   for (Pending& p : pending) {
-    const nlohmann::json job = waitFor(p.job_id);
+    const nlohmann::json job = cli::waitForJob(client, p.job_id, std::nullopt, true);
     CaseResult r;
     r.name = p.c->name;
     r.job_id = p.job_id;
@@ -140,7 +131,8 @@ std::vector<CaseResult> runOnServer(cli::ServerClient& client, const Suite& suit
         const nlohmann::json sim = client.postJson(
             "/v1/jobs", {{"type", "sim"}, {"lto_job_id", p.job_id}, {"options", *p.c->sim_options}},
             "regress/" + run_key + "/" + p.c->name + "/sim");
-        const nlohmann::json done = waitFor(sim.at("id").get<std::int64_t>());
+        const nlohmann::json done =
+            cli::waitForJob(client, sim.at("id").get<std::int64_t>(), std::nullopt, true);
         if (done.at("result").is_object()) {
           r.sim_lap_time_s = firstLap(done.at("result").value("lap_times_s", nlohmann::json()));
         }

@@ -59,6 +59,7 @@ struct RunRecord {
   std::string label;  // "baseline FILE" or "run #12"
   std::string created_at;
   std::string solver_version;
+  bool passed = true;  // as recorded by the run itself
   std::map<std::string, CaseResult> results;
 };
 
