@@ -1,12 +1,15 @@
 #include "api/job_options.hpp"
 
 #include "api/json_body.hpp"
+#include "solver/lto/lto_grid.hpp"
 
 namespace pitwall::api {
 
 nlohmann::json normalizeLtoOptions(const nlohmann::json& options) {
   FieldReader in(options, "options");
   nlohmann::json out;
+  out["scheme"] = in.oneOf("scheme", {"hermite-simpson", "euler"}).value_or("hermite-simpson");
+  out["refine"] = in.boolean("refine").value_or(true);
   out["nodes"] = in.integer("nodes", 0, 20000).value_or(0);
   const std::optional<double> vmax = in.number("vx_max_mps", 1.0, 100.0);
   out["vx_max_mps"] = vmax ? nlohmann::json(*vmax) : nlohmann::json(nullptr);
@@ -30,10 +33,13 @@ nlohmann::json normalizeSimOptions(const nlohmann::json& options) {
   return out;
 }
 
-LtoOptions ltoOptionsFromJson(const nlohmann::json& normalized, double track_length_m) {
+LtoOptions ltoOptionsFromJson(const nlohmann::json& normalized, const Track& track) {
   LtoOptions o;
+  // Jobs stored before the option existed were solved with the paper's Euler.
+  o.scheme = parseLtoScheme(normalized.value("scheme", std::string("euler")));
+  o.refine = normalized.value("refine", true);
   const int nodes = normalized.at("nodes").get<int>();
-  o.nodes = nodes > 0 ? nodes : defaultLtoNodes(track_length_m);
+  o.nodes = nodes > 0 ? nodes : defaultLtoNodes(track, o.scheme);
   if (!normalized.at("vx_max_mps").is_null()) o.vx_max = normalized.at("vx_max_mps").get<double>();
   o.max_iterations = normalized.at("max_iterations").get<int>();
   o.tolerance = normalized.at("tolerance").get<double>();

@@ -4,6 +4,7 @@
 
 #include "solver/lto/lto_options.hpp"
 #include "solver/mpc/closed_loop.hpp"
+#include "solver/track/track.hpp"
 
 namespace pitwall::api {
 
@@ -13,8 +14,8 @@ namespace pitwall::api {
 nlohmann::json normalizeLtoOptions(const nlohmann::json& options);
 nlohmann::json normalizeSimOptions(const nlohmann::json& options);
 
-// From normalized options. nodes = 0 means the default for the track length.
-LtoOptions ltoOptionsFromJson(const nlohmann::json& normalized, double track_length_m);
+// From normalized options. nodes = 0 means the default grid for the track and scheme.
+LtoOptions ltoOptionsFromJson(const nlohmann::json& normalized, const Track& track);
 
 using SimJobOptions = ClosedLoopOptions;
 SimJobOptions simOptionsFromJson(const nlohmann::json& normalized);

@@ -33,6 +33,9 @@ nlohmann::json caseResult(const nlohmann::json& item, std::size_t index) {
     const auto v = in.number(key, 0.0, 1e6);
     out[key] = v ? nlohmann::json(*v) : nlohmann::json(nullptr);
   }
+  // Negative when the line asks for less than the model gives everywhere (never on a real lap).
+  const auto excess = in.number("max_path_accel_excess", -10.0, 1e6);
+  out["max_path_accel_excess"] = excess ? nlohmann::json(*excess) : nlohmann::json(nullptr);
   const auto iterations = in.integer("iterations", 0, 1000000);
   out["iterations"] = iterations ? nlohmann::json(*iterations) : nlohmann::json(nullptr);
   const auto job = in.integer("job_id", 1, INT64_MAX);

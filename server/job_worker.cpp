@@ -60,7 +60,7 @@ class CancelPoll {
 
 JobOutcome runLto(storage::JobStore& jobs, const storage::JobRecord& job, const Track& track,
                   const VehicleParams& vehicle) {
-  const LtoOptions options = api::ltoOptionsFromJson(json::parse(job.options), track.length());
+  const LtoOptions options = api::ltoOptionsFromJson(json::parse(job.options), track);
   CancelPoll cancel(jobs, job.id);
   const LtoProgressCallback progress = [&](const LtoProgress& p) {
     // Ipopt does not know how many iterations it will need; most FS tracks take 25-60.

@@ -18,8 +18,9 @@
 namespace pitwall::cli {
 
 int runLtoCommand(const std::vector<std::string>& args) {
-  const CommandLine cl(args, {"track", "vehicle", "nodes", "vmax", "out", "format", "max-iter"},
-                       {"progress"});
+  const CommandLine cl(args,
+                       {"track", "vehicle", "nodes", "vmax", "out", "format", "max-iter", "scheme"},
+                       {"progress", "no-refine"});
   if (!cl.positional().empty())
     throw UsageError("unexpected argument '" + cl.positional()[0] + "'");
   const std::string track_path = cl.required("track");
@@ -31,6 +32,11 @@ int runLtoCommand(const std::vector<std::string>& args) {
     throw UsageError(e.what());
   }
   LtoOptions options;
+  try {
+    options.scheme = parseLtoScheme(cl.option("scheme").value_or("hermite-simpson"));
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
   const std::optional<int> nodes = cl.integer("nodes");
   if (nodes && (*nodes < 10 || *nodes > 100000)) {
     throw UsageError("--nodes must be between 10 and 100000");
@@ -44,6 +50,7 @@ int runLtoCommand(const std::vector<std::string>& args) {
     options.vx_max = *v;
   }
   const bool show_progress = cl.flag("progress");
+  options.refine = !cl.flag("no-refine");
 
   return withInputErrors([&] {
     const VehicleParams vehicle =
@@ -54,12 +61,12 @@ int runLtoCommand(const std::vector<std::string>& args) {
     const TrackSource source = loadTrackFile(track_path);
     const Track track = Track::fromSource(source);
     checkTrackFitsCar(track, vehicle.car_width);
-    options.nodes = nodes ? *nodes : defaultLtoNodes(track.length());
+    options.nodes = nodes ? *nodes : defaultLtoNodes(track, options.scheme);
     const double ds = track.length() / (options.nodes + 1);
-    if (ds > 2.0 * kMaxDefaultNodeSpacing) {
+    if (options.scheme == LtoScheme::Euler && ds > 2.0 * kMaxEulerNodeSpacing) {
       std::cerr << "pitwall: warning: Delta s = " << ds << " m; forward Euler may be unstable at "
                 << "speed beyond ~2 m, and Ipopt may not converge (use --nodes "
-                << defaultLtoNodes(track.length()) << ")\n";
+                << defaultLtoNodes(track, options.scheme) << ")\n";
     }
 
     LtoProgressCallback progress;

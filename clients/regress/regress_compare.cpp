@@ -42,6 +42,19 @@ std::vector<std::string> failuresOf(const CaseResult& cur, const CaseResult& bas
                            *cur.solve_time_s / std::max(1e-9, *base.solve_time_s), allowed));
     }
   }
+  if (cur.max_path_accel_excess) {
+    const double limit =
+        base.max_path_accel_excess
+            ? std::min(*base.max_path_accel_excess + tol.path_accel_excess_abs,
+                       std::max(*base.max_path_accel_excess, tol.path_accel_excess_max))
+            : tol.path_accel_excess_max;
+    if (*cur.max_path_accel_excess > limit) {
+      out.push_back(
+          format("race line asks for %.1f%% of the grip more than the model gives "
+                 "(max_path_accel_excess %.4f, limit %.4f)",
+                 100.0 * *cur.max_path_accel_excess, *cur.max_path_accel_excess, limit));
+    }
+  }
   if (base.sim_lap_time_s) {
     if (!cur.sim_lap_time_s) {
       out.push_back(

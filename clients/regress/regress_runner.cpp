@@ -33,7 +33,7 @@ CaseResult solveLocally(const RegressCase& c) {
     const Track track = Track::fromSource(loadTrackFile(c.track_path));
     checkTrackFitsCar(track, vehicle.car_width);
     const LtoOptions options =
-        api::ltoOptionsFromJson(api::normalizeLtoOptions(c.lto_options), track.length());
+        api::ltoOptionsFromJson(api::normalizeLtoOptions(c.lto_options), track);
     const LtoResult lto = solveLto(track, vehicle, options);
     r.status = toString(lto.status);
     r.solve_time_s = lto.solve_time_s;
@@ -43,6 +43,7 @@ CaseResult solveLocally(const RegressCase& c) {
       return r;
     }
     r.lap_time_s = lto.lap_time_s;
+    r.max_path_accel_excess = lto.max_path_accel_excess;
     if (c.sim_options) {
       const api::SimJobOptions o =
           api::simOptionsFromJson(api::normalizeSimOptions(*c.sim_options));
@@ -124,6 +125,10 @@ std::vector<CaseResult> runOnServer(cli::ServerClient& client, const Suite& suit
     if (result.is_object()) {
       if (result.contains("solve_time_s")) r.solve_time_s = result.at("solve_time_s").get<double>();
       if (result.contains("iterations")) r.iterations = result.at("iterations").get<int>();
+      if (result.contains("max_path_accel_excess") &&
+          result.at("max_path_accel_excess").is_number()) {
+        r.max_path_accel_excess = result.at("max_path_accel_excess").get<double>();
+      }
     }
     if (job.at("state") == "succeeded") {
       r.lap_time_s = result.at("lap_time_s").get<double>();

@@ -49,10 +49,15 @@ Tolerances readTolerances(const nlohmann::json& j, Tolerances base, const std::s
       base.solve_time_factor = v;
     else if (k == "solve_time_abs_s")
       base.solve_time_abs_s = v;
+    else if (k == "path_accel_excess_abs")
+      base.path_accel_excess_abs = v;
+    else if (k == "path_accel_excess_max")
+      base.path_accel_excess_max = v;
     else
       throw std::runtime_error(where + "." + k +
                                ": unknown tolerance (lap_time_rel, lap_time_abs_s, "
-                               "solve_time_factor, solve_time_abs_s)");
+                               "solve_time_factor, solve_time_abs_s, path_accel_excess_abs, "
+                               "path_accel_excess_max)");
   }
   return base;
 }
@@ -122,6 +127,7 @@ nlohmann::json toJson(const CaseResult& r) {
           {"lap_time_s", orNull(r.lap_time_s)},
           {"solve_time_s", orNull(r.solve_time_s)},
           {"iterations", orNull(r.iterations)},
+          {"max_path_accel_excess", orNull(r.max_path_accel_excess)},
           {"sim_lap_time_s", orNull(r.sim_lap_time_s)},
           {"job_id", orNull(r.job_id)},
           {"error", r.error}};
@@ -134,6 +140,7 @@ CaseResult caseResultFromJson(const nlohmann::json& j) {
   r.lap_time_s = optional<double>(j, "lap_time_s");
   r.solve_time_s = optional<double>(j, "solve_time_s");
   r.iterations = optional<int>(j, "iterations");
+  r.max_path_accel_excess = optional<double>(j, "max_path_accel_excess");
   r.sim_lap_time_s = optional<double>(j, "sim_lap_time_s");
   r.job_id = optional<std::int64_t>(j, "job_id");
   r.error = j.value("error", "");

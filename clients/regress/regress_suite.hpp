@@ -12,11 +12,15 @@ namespace pitwall::regress {
 // When a case counts as regressed (docs/regress.md). A lap time may grow by lap_time_rel of the
 // baseline or lap_time_abs_s, whichever is larger; a solve may take solve_time_factor times the
 // baseline plus solve_time_abs_s (solve times are noisy on shared machines: keep this loose).
+// The race line's consistency figure (max_path_accel_excess, docs/lto.md) may grow by
+// path_accel_excess_abs over the baseline, and never past path_accel_excess_max.
 struct Tolerances {
   double lap_time_rel = 0.002;
   double lap_time_abs_s = 0.01;
   double solve_time_factor = 3.0;
   double solve_time_abs_s = 5.0;
+  double path_accel_excess_abs = 0.01;
+  double path_accel_excess_max = 0.02;
 };
 
 struct RegressCase {
@@ -46,6 +50,7 @@ struct CaseResult {
   std::optional<double> lap_time_s;
   std::optional<double> solve_time_s;
   std::optional<int> iterations;
+  std::optional<double> max_path_accel_excess;
   std::optional<double> sim_lap_time_s;
   std::optional<std::int64_t> job_id;
   std::string error;

@@ -2,6 +2,9 @@ target_sources(pitwall_solver PRIVATE
   lto_grid.cpp
   lto_initial_guess.cpp
   lto_nlp.cpp
+  lto_scheme.cpp
+  path_consistency.cpp
+  race_line_sampling.cpp
   stage_sparsity.cpp
   lto_solver.cpp
   race_line_export.cpp

@@ -10,27 +10,79 @@
 
 namespace pitwall {
 
-int defaultLtoNodes(double track_length_m) {
-  const int needed = static_cast<int>(std::ceil(track_length_m / kMaxDefaultNodeSpacing)) - 1;
-  return std::max(1000, needed);
+int defaultLtoNodes(const Track& track, LtoScheme scheme) {
+  const double track_length_m = track.length();
+  if (scheme == LtoScheme::Euler) {
+    const int needed = static_cast<int>(std::ceil(track_length_m / kMaxEulerNodeSpacing)) - 1;
+    return std::max(1000, needed);
+  }
+  const double radius = 1.0 / std::max(track.maxAbsCurvature(), 1e-6);
+  const double spacing = std::clamp(0.3 * radius, 0.5, 3.0);
+  return std::max(50, static_cast<int>(std::ceil(track_length_m / spacing)) - 1);
 }
 
-LtoGrid makeLtoGrid(const Track& track, int nodes) {
+LtoGrid makeLtoGridAt(const Track& track, const std::vector<double>& node_s, LtoScheme scheme) {
+  return makeLtoGridAt(node_s, track.length(), scheme, [&track](double s) {
+    return StageData{track.curvature(s), track.widthLeft(s), track.widthRight(s)};
+  });
+}
+
+LtoGrid makeLtoGridAt(const std::vector<double>& node_s, double length, LtoScheme scheme,
+                      const std::function<StageData(double)>& path) {
+  const SchemeTable& table = schemeTable(scheme);
+  LtoGrid grid;
+  grid.scheme = scheme;
+  grid.points_per_interval = table.points_per_interval;
+  grid.length = length;
+  const int intervals = static_cast<int>(node_s.size());
+  const int ppi = grid.points_per_interval;
+  const int count = intervals * ppi;
+  grid.interval_ds.resize(intervals);
+  grid.s.resize(count);
+  grid.stages.resize(count);
+  grid.time_weight.assign(count, 0.0);
+  grid.regularization_weight.assign(count, 0.0);
+  for (int k = 0; k < intervals; ++k) {
+    const double end = k + 1 < intervals ? node_s[k + 1] : grid.length;
+    const double ds = end - node_s[k];
+    if (!(ds > 0.0)) throw std::invalid_argument("LTO grid nodes must increase in s");
+    grid.interval_ds[k] = ds;
+    for (int j = 0; j < ppi; ++j) {
+      const int p = k * ppi + j;
+      const double s = node_s[k] + ds * j / ppi;
+      grid.s[p] = s;
+      grid.stages[p] = path(s);
+    }
+    for (int j = 0; j <= ppi; ++j) {
+      const int p = (k * ppi + j) % count;
+      grid.time_weight[p] += table.quadrature[j] * ds;
+      grid.regularization_weight[p] +=
+          table.per_node_regularization ? table.quadrature[j] : table.quadrature[j] * ds;
+    }
+  }
+  return grid;
+}
+
+LtoGrid makeLtoGrid(const Track& track, int nodes, LtoScheme scheme) {
   if (nodes < 10) {
     throw std::invalid_argument("nodes must be at least 10, got " + std::to_string(nodes));
   }
-  LtoGrid grid;
-  const int count = nodes + 1;
-  grid.length = track.length();
-  grid.ds = grid.length / count;
-  grid.s.resize(count);
-  grid.stages.resize(count);
-  for (int k = 0; k < count; ++k) {
-    const double s = k * grid.ds;
-    grid.s[k] = s;
-    grid.stages[k] = {track.curvature(s), track.widthLeft(s), track.widthRight(s)};
+  const int intervals = nodes + 1;
+  std::vector<double> node_s(intervals);
+  const double ds = track.length() / intervals;
+  for (int k = 0; k < intervals; ++k) node_s[k] = k * ds;
+  return makeLtoGridAt(track, node_s, scheme);
+}
+
+LtoGrid refineLtoGrid(const Track& track, const LtoGrid& grid, const std::vector<int>& pieces) {
+  std::vector<double> node_s;
+  node_s.reserve(grid.interval_ds.size() * 2);
+  for (int k = 0; k < grid.intervalCount(); ++k) {
+    const double start = grid.s[k * grid.points_per_interval];
+    for (int j = 0; j < pieces[k]; ++j)
+      node_s.push_back(start + grid.interval_ds[k] * j / pieces[k]);
   }
-  return grid;
+  return makeLtoGridAt(track, node_s, grid.scheme);
 }
 
 }  // namespace pitwall

@@ -69,7 +69,7 @@ std::optional<Eigen::Matrix<double, 5, 1>> quasiSteadyState(const VehicleParams&
 
 std::vector<double> curvatureLimitedSpeed(const VehicleParams& p, const LtoGrid& grid,
                                           double vx_max, double grip_fraction) {
-  const int count = grid.stageCount();
+  const int count = grid.pointCount();
   const double mu_grip =
       grip_fraction * p.ellipse_scale * std::min(std::abs(p.tire_front.D), std::abs(p.tire_rear.D));
   const double a_max = mu_grip * p.gravity;
@@ -85,18 +85,18 @@ std::vector<double> curvatureLimitedSpeed(const VehicleParams& p, const LtoGrid&
   for (int sweep = 0; sweep < 2; ++sweep) {
     for (int k = 0; k < count; ++k) {
       const int next = (k + 1) % count;
-      v[next] = std::min(v[next], std::sqrt(v[k] * v[k] + 2.0 * a_drive * grid.ds));
+      v[next] = std::min(v[next], std::sqrt(v[k] * v[k] + 2.0 * a_drive * grid.pointGap(k)));
     }
     for (int k = count - 1; k >= 0; --k) {
       const int prev = (k + count - 1) % count;
-      v[prev] = std::min(v[prev], std::sqrt(v[k] * v[k] + 2.0 * a_max * grid.ds));
+      v[prev] = std::min(v[prev], std::sqrt(v[k] * v[k] + 2.0 * a_max * grid.pointGap(prev)));
     }
   }
   return v;
 }
 
 std::vector<double> ltoInitialGuess(const VehicleParams& p, const LtoGrid& grid, double vx_max) {
-  const int count = grid.stageCount();
+  const int count = grid.pointCount();
   // 60% of the grip: fast enough to be near the optimum, far enough from the limit that the
   // quasi-steady states exist everywhere.
   const std::vector<double> v = curvatureLimitedSpeed(p, grid, vx_max, 0.6);
@@ -105,7 +105,7 @@ std::vector<double> ltoInitialGuess(const VehicleParams& p, const LtoGrid& grid,
   for (int k = 0; k < count; ++k) {
     const int next = (k + 1) % count;
     const double kappa = grid.stages[k].kappa;
-    const double accel = (v[next] * v[next] - v[k] * v[k]) / (2.0 * grid.ds);
+    const double accel = (v[next] * v[next] - v[k] * v[k]) / (2.0 * grid.pointGap(k));
     at(k, 2) = v[k];
     if (const auto y = quasiSteadyState(p, kappa, v[k], accel)) {
       at(k, 1) = (*y)[0];
@@ -127,10 +127,10 @@ std::vector<double> ltoInitialGuess(const VehicleParams& p, const LtoGrid& grid,
     at(k, 5) = std::clamp(at(k, 5), -p.steering_max, p.steering_max);
     at(k, 6) = std::clamp(at(k, 6), p.throttle_min, p.throttle_max);
   }
-  // Input rates that reproduce the next node's delta and T under the forward-Euler step.
+  // Input rates that reproduce the next point's delta and T over one point spacing.
   for (int k = 0; k < count; ++k) {
     const int next = (k + 1) % count;
-    const double dt = grid.ds / v[k];
+    const double dt = grid.pointGap(k) / v[k];
     at(k, 7) = std::clamp((at(next, 5) - at(k, 5)) / dt, -p.steering_rate_max, p.steering_rate_max);
     at(k, 8) = std::clamp((at(next, 6) - at(k, 6)) / dt, -p.throttle_rate_max, p.throttle_rate_max);
   }

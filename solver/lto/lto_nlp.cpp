@@ -1,9 +1,12 @@
 #include "solver/lto/lto_nlp.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstddef>
 #include <utility>
 
+#include "solver/lto/lto_defects.hpp"
 #include "solver/model/jet.hpp"
 
 namespace pitwall {
@@ -12,14 +15,14 @@ namespace {
 constexpr double kHugeBound = 1e19;  // Ipopt's "no bound"
 
 template <typename S>
-std::array<S, kStageVars> stageVariables(const double* z, int k) {
+std::array<S, kStageVars> stageVariables(const double* z, int p) {
   std::array<S, kStageVars> out;
-  const double* zk = z + static_cast<std::ptrdiff_t>(k) * kStageVars;
+  const double* zp = z + static_cast<std::ptrdiff_t>(p) * kStageVars;
   for (int i = 0; i < kStageVars; ++i) {
     if constexpr (std::is_same_v<S, double>) {
-      out[i] = zk[i];
+      out[i] = zp[i];
     } else {
-      out[i] = S::variable(zk[i], i);
+      out[i] = S::variable(zp[i], i);
     }
   }
   return out;
@@ -32,6 +35,11 @@ bool allFinite(const double* v, int count) {
   return true;
 }
 
+std::size_t at(int p, int row, int rows) {
+  return static_cast<std::size_t>(p) * static_cast<std::size_t>(rows) +
+         static_cast<std::size_t>(row);
+}
+
 }  // namespace
 
 LtoNlp::LtoNlp(const VehicleParams& vehicle, const LtoGrid& grid, double vx_max,
@@ -39,26 +47,77 @@ LtoNlp::LtoNlp(const VehicleParams& vehicle, const LtoGrid& grid, double vx_max,
     : vehicle_(vehicle),
       sparsity_(detectStageSparsity(vehicle)),
       grid_(grid),
+      table_(schemeTable(grid.scheme)),
       vx_max_(vx_max),
       initial_guess_(std::move(initial_guess)),
-      progress_(std::move(progress)) {}
+      progress_(std::move(progress)) {
+  rows_per_interval_ =
+      table_.defect_blocks * State::kSize + table_.points_per_interval * kStageInequalities;
+  int entries = 0;
+  for (int d = 0; d < table_.defect_blocks; ++d) {
+    const DefectBlock& block = table_.block[d];
+    for (int i = 0; i < State::kSize; ++i) {
+      for (int t = 0; t < block.terms; ++t) {
+        entries += block.term[t].rate_coeff == 0.0
+                       ? 1
+                       : static_cast<int>(sparsity_.rate_columns[i].size());
+      }
+    }
+  }
+  entries += table_.points_per_interval * static_cast<int>(sparsity_.inequality.size());
+  jacobian_entries_per_interval_ = entries;
+
+  const auto n = static_cast<std::size_t>(points());
+  rates_.resize(n * State::kSize);
+  ineq_.resize(n * kStageInequalities);
+  rate_grad_.resize(n * State::kSize * kStageVars);
+  ineq_grad_.resize(n * kStageInequalities * kStageVars);
+  rate_weight_.resize(n * State::kSize);
+}
+
+void LtoNlp::evaluatePoints(const Number* z) {
+  for (int p = 0; p < points(); ++p) {
+    const auto out = evaluateStage(vehicle_, stageVariables<double>(z, p), grid_.stages[p]);
+    for (int i = 0; i < State::kSize; ++i) rates_[at(p, i, State::kSize)] = out.rate[i];
+    for (int i = 0; i < kStageInequalities; ++i) {
+      ineq_[at(p, i, kStageInequalities)] = out.inequalities[i];
+    }
+  }
+}
+
+void LtoNlp::evaluatePointGradients(const Number* z) {
+  for (int p = 0; p < points(); ++p) {
+    const auto out =
+        evaluateStage(vehicle_, stageVariables<Jet<kStageVars>>(z, p), grid_.stages[p]);
+    for (int i = 0; i < State::kSize; ++i) {
+      for (int c = 0; c < kStageVars; ++c) {
+        rate_grad_[at(p, i, State::kSize) * kStageVars + c] = out.rate[i].g[c];
+      }
+    }
+    for (int i = 0; i < kStageInequalities; ++i) {
+      for (int c = 0; c < kStageVars; ++c) {
+        ineq_grad_[at(p, i, kStageInequalities) * kStageVars + c] = out.inequalities[i].g[c];
+      }
+    }
+  }
+}
 
 bool LtoNlp::get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag,
                           IndexStyleEnum& index_style) {
-  n = stages() * kStageVars;
-  m = stages() * kStageRows;
-  nnz_jac_g = stages() * jacobianEntriesPerStage();
-  nnz_h_lag = stages() * hessianEntriesPerStage();
+  n = points() * kStageVars;
+  m = intervals() * rows_per_interval_;
+  nnz_jac_g = intervals() * jacobian_entries_per_interval_;
+  nnz_h_lag = points() * hessianEntriesPerPoint();
   index_style = C_STYLE;
   return true;
 }
 
 bool LtoNlp::get_bounds_info(Index, Number* x_l, Number* x_u, Index, Number* g_l, Number* g_u) {
   const VehicleParams& p = vehicle_;
-  for (int k = 0; k < stages(); ++k) {
-    const StageData& d = grid_.stages[k];
-    Number* lo = x_l + k * kStageVars;
-    Number* hi = x_u + k * kStageVars;
+  for (int q = 0; q < points(); ++q) {
+    const StageData& d = grid_.stages[q];
+    Number* lo = x_l + q * kStageVars;
+    Number* hi = x_u + q * kStageVars;
     // The track constraints bound n sharply; these boxes only keep Ipopt's iterates sane.
     lo[0] = -d.width_right;
     hi[0] = d.width_left;
@@ -78,14 +137,19 @@ bool LtoNlp::get_bounds_info(Index, Number* x_l, Number* x_u, Index, Number* g_l
     hi[7] = p.steering_rate_max;
     lo[8] = -p.throttle_rate_max;
     hi[8] = p.throttle_rate_max;
-
-    Number* gl = g_l + k * kStageRows;
-    Number* gu = g_u + k * kStageRows;
-    for (int i = 0; i < State::kSize; ++i) gl[i] = gu[i] = 0.0;
-    const auto upper = stageInequalityUpperBounds(d);
-    for (int i = 0; i < kStageInequalities; ++i) {
-      gl[State::kSize + i] = -kHugeBound;
-      gu[State::kSize + i] = upper[i];
+  }
+  const int defect_rows = table_.defect_blocks * State::kSize;
+  for (int k = 0; k < intervals(); ++k) {
+    Number* gl = g_l + k * rows_per_interval_;
+    Number* gu = g_u + k * rows_per_interval_;
+    for (int i = 0; i < defect_rows; ++i) gl[i] = gu[i] = 0.0;
+    for (int j = 0; j < table_.points_per_interval; ++j) {
+      const auto upper =
+          stageInequalityUpperBounds(grid_.stages[k * table_.points_per_interval + j]);
+      for (int i = 0; i < kStageInequalities; ++i) {
+        gl[defect_rows + j * kStageInequalities + i] = -kHugeBound;
+        gu[defect_rows + j * kStageInequalities + i] = upper[i];
+      }
     }
   }
   return true;
@@ -101,79 +165,108 @@ bool LtoNlp::get_starting_point(Index n, bool init_x, Number* x, bool, Number*, 
 
 bool LtoNlp::eval_f(Index, const Number* z, bool, Number& obj_value) {
   double total = 0.0;
-  for (int k = 0; k < stages(); ++k) {
-    total += evaluateStage(vehicle_, stageVariables<double>(z, k), grid_.stages[k], grid_.ds).cost;
+  for (int p = 0; p < points(); ++p) {
+    total += pointCost(evaluateStage(vehicle_, stageVariables<double>(z, p), grid_.stages[p]),
+                       grid_.time_weight[p], grid_.regularization_weight[p]);
   }
   obj_value = total;
   return std::isfinite(total);
 }
 
 bool LtoNlp::eval_grad_f(Index n, const Number* z, bool, Number* grad_f) {
-  for (int k = 0; k < stages(); ++k) {
-    const auto out =
-        evaluateStage(vehicle_, stageVariables<Jet<kStageVars>>(z, k), grid_.stages[k], grid_.ds);
-    for (int i = 0; i < kStageVars; ++i) grad_f[k * kStageVars + i] = out.cost.g[i];
+  for (int p = 0; p < points(); ++p) {
+    const auto cost =
+        pointCost(evaluateStage(vehicle_, stageVariables<Jet<kStageVars>>(z, p), grid_.stages[p]),
+                  grid_.time_weight[p], grid_.regularization_weight[p]);
+    for (int i = 0; i < kStageVars; ++i) grad_f[p * kStageVars + i] = cost.g[i];
   }
   return allFinite(grad_f, n);
 }
 
 bool LtoNlp::eval_g(Index, const Number* z, bool, Index m, Number* g) {
-  const int count = stages();
-  for (int k = 0; k < count; ++k) {
-    const auto out =
-        evaluateStage(vehicle_, stageVariables<double>(z, k), grid_.stages[k], grid_.ds);
-    const double* xk = z + k * kStageVars;
-    const double* xnext = z + ((k + 1) % count) * kStageVars;
-    Number* gk = g + k * kStageRows;
-    for (int i = 0; i < State::kSize; ++i) gk[i] = xnext[i] - xk[i] - out.step[i];
-    for (int i = 0; i < kStageInequalities; ++i) gk[State::kSize + i] = out.inequalities[i];
+  evaluatePoints(z);
+  const int ppi = table_.points_per_interval;
+  for (int k = 0; k < intervals(); ++k) {
+    Number* gk = g + k * rows_per_interval_;
+    int row = 0;
+    for (int d = 0; d < table_.defect_blocks; ++d) {
+      for (int i = 0; i < State::kSize; ++i) {
+        gk[row++] = defectValue(grid_, table_.block[d], k, i, z, rates_.data());
+      }
+    }
+    for (int j = 0; j < ppi; ++j) {
+      for (int i = 0; i < kStageInequalities; ++i) {
+        gk[row++] = ineq_[at(k * ppi + j, i, kStageInequalities)];
+      }
+    }
   }
   return allFinite(g, m);
 }
 
 bool LtoNlp::eval_jac_g(Index, const Number* z, bool, Index, Index nele_jac, Index* iRow,
                         Index* jCol, Number* values) {
-  const int count = stages();
-  if (values == nullptr) {
-    Index e = 0;
-    for (int k = 0; k < count; ++k) {
-      const Index row0 = k * kStageRows;
-      const Index col0 = k * kStageVars;
-      const Index next0 = ((k + 1) % count) * kStageVars;
-      for (const auto& [row, col] : sparsity_.jacobian) {
-        iRow[e] = row0 + row;
-        jCol[e++] = col0 + col;
-      }
-      for (int i = 0; i < State::kSize; ++i) {
-        iRow[e] = row0 + i;
-        jCol[e++] = next0 + i;
-      }
-    }
-    return e == nele_jac;
-  }
+  const int ppi = table_.points_per_interval;
+  const bool structure = values == nullptr;
+  if (!structure) evaluatePointGradients(z);
   Index e = 0;
-  for (int k = 0; k < count; ++k) {
-    const auto out =
-        evaluateStage(vehicle_, stageVariables<Jet<kStageVars>>(z, k), grid_.stages[k], grid_.ds);
-    for (const auto& [row, col] : sparsity_.jacobian) {
-      if (row < State::kSize) {
-        values[e++] = -out.step[row].g[col] - (row == col ? 1.0 : 0.0);
-      } else {
-        values[e++] = out.inequalities[row - State::kSize].g[col];
+  for (int k = 0; k < intervals(); ++k) {
+    const Index row0 = k * rows_per_interval_;
+    for (int d = 0; d < table_.defect_blocks; ++d) {
+      const DefectBlock& block = table_.block[d];
+      for (int i = 0; i < State::kSize; ++i) {
+        const Index row = row0 + d * State::kSize + i;
+        for (int t = 0; t < block.terms; ++t) {
+          const DefectTerm& term = block.term[t];
+          const int p = termPoint(grid_, k, term);
+          const Index col0 = p * kStageVars;
+          if (term.rate_coeff == 0.0) {
+            if (structure) {
+              iRow[e] = row;
+              jCol[e] = col0 + i;
+            } else {
+              values[e] = term.state_coeff;
+            }
+            ++e;
+            continue;
+          }
+          const double b = term.rate_coeff * grid_.interval_ds[k];
+          const double* grad = rate_grad_.data() + at(p, i, State::kSize) * kStageVars;
+          for (int c : sparsity_.rate_columns[i]) {
+            if (structure) {
+              iRow[e] = row;
+              jCol[e] = col0 + c;
+            } else {
+              values[e] = b * grad[c] + (c == i ? term.state_coeff : 0.0);
+            }
+            ++e;
+          }
+        }
       }
     }
-    for (int i = 0; i < State::kSize; ++i) values[e++] = 1.0;
+    const Index ineq_row0 = row0 + table_.defect_blocks * State::kSize;
+    for (int j = 0; j < ppi; ++j) {
+      const int p = k * ppi + j;
+      for (const auto& [r, c] : sparsity_.inequality) {
+        if (structure) {
+          iRow[e] = ineq_row0 + j * kStageInequalities + r;
+          jCol[e] = p * kStageVars + c;
+        } else {
+          values[e] = ineq_grad_[at(p, r, kStageInequalities) * kStageVars + c];
+        }
+        ++e;
+      }
+    }
   }
-  return allFinite(values, nele_jac);
+  return e == nele_jac && (structure || allFinite(values, nele_jac));
 }
 
 bool LtoNlp::eval_h(Index, const Number* z, bool, Number obj_factor, Index, const Number* lambda,
                     bool, Index nele_hess, Index* iRow, Index* jCol, Number* values) {
-  const int count = stages();
+  const int ppi = table_.points_per_interval;
   if (values == nullptr) {
     Index e = 0;
-    for (int k = 0; k < count; ++k) {
-      const Index col0 = k * kStageVars;
+    for (int p = 0; p < points(); ++p) {
+      const Index col0 = p * kStageVars;
       for (const auto& [i, j] : sparsity_.hessian) {
         iRow[e] = col0 + i;
         jCol[e++] = col0 + j;
@@ -181,18 +274,40 @@ bool LtoNlp::eval_h(Index, const Number* z, bool, Number obj_factor, Index, cons
     }
     return e == nele_hess;
   }
+  // Each point's rates enter the defects of its own interval and of the one before; gather the
+  // weight b_t Delta s lambda_row of every rate first.
+  std::fill(rate_weight_.begin(), rate_weight_.end(), 0.0);
+  for (int k = 0; k < intervals(); ++k) {
+    const Number* lk = lambda + k * rows_per_interval_;
+    for (int d = 0; d < table_.defect_blocks; ++d) {
+      const DefectBlock& block = table_.block[d];
+      for (int t = 0; t < block.terms; ++t) {
+        const DefectTerm& term = block.term[t];
+        if (term.rate_coeff == 0.0) continue;
+        const int p = termPoint(grid_, k, term);
+        const double b = term.rate_coeff * grid_.interval_ds[k];
+        for (int i = 0; i < State::kSize; ++i) {
+          rate_weight_[at(p, i, State::kSize)] += b * lk[d * State::kSize + i];
+        }
+      }
+    }
+  }
   using H = HessianJet<kStageVars>;
   Index e = 0;
-  for (int k = 0; k < count; ++k) {
-    const auto out = evaluateStage(vehicle_, stageVariables<H>(z, k), grid_.stages[k], grid_.ds);
-    const Number* lk = lambda + k * kStageRows;
-    // Lagrangian of stage k: sigma cost + lambda^T g; the defect's linear part has no curvature.
-    H::Hessian hess = obj_factor * out.cost.h;
-    for (int i = 0; i < State::kSize; ++i) hess.noalias() -= lk[i] * out.step[i].h;
-    for (int i = 0; i < kStageInequalities; ++i) {
-      hess.noalias() += lk[State::kSize + i] * out.inequalities[i].h;
+  for (int p = 0; p < points(); ++p) {
+    const auto out = evaluateStage(vehicle_, stageVariables<H>(z, p), grid_.stages[p]);
+    const int k = p / ppi;
+    const int j = p % ppi;
+    const Number* lg = lambda + k * rows_per_interval_ + table_.defect_blocks * State::kSize +
+                       j * kStageInequalities;
+    // The defects' a_t x terms are linear: only the rates, the cost and the inequalities curve.
+    H::Hessian hess =
+        obj_factor * pointCost(out, grid_.time_weight[p], grid_.regularization_weight[p]).h;
+    for (int i = 0; i < State::kSize; ++i) {
+      hess.noalias() += rate_weight_[at(p, i, State::kSize)] * out.rate[i].h;
     }
-    for (const auto& [i, j] : sparsity_.hessian) values[e++] = hess(i, j);
+    for (int i = 0; i < kStageInequalities; ++i) hess.noalias() += lg[i] * out.inequalities[i].h;
+    for (const auto& [a, b] : sparsity_.hessian) values[e++] = hess(a, b);
   }
   return allFinite(values, nele_hess);
 }

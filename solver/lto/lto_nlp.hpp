@@ -1,9 +1,10 @@
 #pragma once
 
-// The LTO as an Ipopt TNLP: variables z = [x_0, u_0, ..., x_N, u_N], and per stage k the rows
-// [7 defects x_{k+1} - x_k - Delta s f_s(x_k, u_k) (x_{N+1} = x_0: periodicity), 4 track, 2
-// friction]. Every Jacobian and Hessian block is stage-local, so the KKT matrix is banded plus the
-// one periodic coupling.
+// The LTO as an Ipopt TNLP: variables z = [x_p, u_p] for every collocation point p of the grid,
+// and per interval k the rows [the scheme's defect blocks (7 rows each, lto_scheme.hpp; the
+// interval after the last wraps to node 0: periodicity), then 4 track and 2 friction rows for
+// each of the interval's points]. Every Hessian block is point-local and every Jacobian row
+// touches one interval, so the KKT matrix is banded plus the one periodic coupling.
 
 #include <vector>
 
@@ -15,8 +16,6 @@
 #include "solver/vehicle/vehicle_params.hpp"
 
 namespace pitwall {
-
-constexpr int kStageRows = State::kSize + kStageInequalities;  // 13
 
 class LtoNlp : public Ipopt::TNLP {
  public:
@@ -55,19 +54,32 @@ class LtoNlp : public Ipopt::TNLP {
   bool finalized() const { return finalized_; }
   int lastIteration() const { return last_iteration_; }
 
-  // Structural entries per stage, as detected from the model (stage_sparsity.hpp); the
-  // Jacobian also has the +I on x_{k+1} of each defect.
-  int jacobianEntriesPerStage() const {
-    return static_cast<int>(sparsity_.jacobian.size()) + State::kSize;
-  }
-  int hessianEntriesPerStage() const { return static_cast<int>(sparsity_.hessian.size()); }
+  // Structural entries, as detected from the model (stage_sparsity.hpp).
+  int jacobianEntriesPerInterval() const { return jacobian_entries_per_interval_; }
+  int hessianEntriesPerPoint() const { return static_cast<int>(sparsity_.hessian.size()); }
+  int rowsPerInterval() const { return rows_per_interval_; }
 
  private:
-  int stages() const { return grid_.stageCount(); }
+  int points() const { return grid_.pointCount(); }
+  int intervals() const { return grid_.intervalCount(); }
+  // Rates f(z_p) (and their gradients with `Jet`) of every point into rates_ / rate_grad_, the
+  // inequalities into ineq_ / ineq_grad_.
+  void evaluatePoints(const Number* z);
+  void evaluatePointGradients(const Number* z);
 
   VehicleParams vehicle_;
   StageSparsity sparsity_;
   LtoGrid grid_;
+  SchemeTable table_;
+  int rows_per_interval_ = 0;
+  int jacobian_entries_per_interval_ = 0;
+  // Workspace, sized once: per point State::kSize rates and kStageInequalities values, with a
+  // kStageVars gradient each; per point and state the Hessian weight of that rate.
+  std::vector<double> rates_;
+  std::vector<double> ineq_;
+  std::vector<double> rate_grad_;
+  std::vector<double> ineq_grad_;
+  std::vector<double> rate_weight_;
   double vx_max_;
   std::vector<double> initial_guess_;
   LtoProgressCallback progress_;

@@ -3,20 +3,24 @@
 #include <functional>
 #include <optional>
 
+#include "solver/lto/lto_scheme.hpp"
+
 namespace pitwall {
 
 // Forward Euler in s is unstable for the lateral/yaw dynamics once a step lasts longer than
 // about 2/lambda (lambda ~ C_alpha/(m v_x), ~9/s for the FS car at 30 m/s): keep Delta s <= 1 m.
-constexpr double kMaxDefaultNodeSpacing = 1.0;
-
-// The paper's N = 1000, raised for long tracks so that Delta s <= kMaxDefaultNodeSpacing.
-int defaultLtoNodes(double track_length_m);
+constexpr double kMaxEulerNodeSpacing = 1.0;
 
 struct LtoOptions {
+  LtoScheme scheme = LtoScheme::HermiteSimpson;
   // The paper's N: the loop has N + 1 nodes k = 0..N, (N + 1) Delta s = track length.
   int nodes = 1000;
   // Upper bound on v_x [m/s], tighter than the vehicle's own (the paper used 17 m/s for safety).
   std::optional<double> vx_max;
+  // Halve the intervals where the exported line is not consistent with the model (path
+  // acceleration vs the model's) and solve again, up to max_refinements times. Euler: never.
+  bool refine = true;
+  int max_refinements = 4;
   int max_iterations = 1000;
   double tolerance = 1e-6;  // Ipopt tol (scaled NLP error)
   // Ipopt 3.11 has max_cpu_time only (no wall-time limit). The service also kills the worker.

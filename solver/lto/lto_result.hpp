@@ -1,7 +1,10 @@
 #pragma once
 
+#include <cmath>
 #include <string>
 #include <vector>
+
+#include "solver/lto/lto_scheme.hpp"
 
 namespace pitwall {
 
@@ -16,8 +19,10 @@ enum class LtoStatus {
 
 const char* toString(LtoStatus status);
 
-// One node of the race line. s, n, mu refer to the track's centre line (the LTO's reference
-// path); x, y, psi, kappa describe the driven line itself.
+// One exported point of the race line: a collocation point or a sample of the scheme's own
+// interpolant between them (lto/race_line_sampling.hpp). s, n, mu refer to the track's centre
+// line (the LTO's reference path); x, y, psi, kappa describe the driven line itself and follow
+// from the states, not from differences of neighbouring points.
 struct RaceLinePoint {
   double s = 0.0;              // centre-line arc length of the node [m]
   double n = 0.0;              // lateral offset, positive left [m]
@@ -32,11 +37,17 @@ struct RaceLinePoint {
   double time = 0.0;           // time since the start line [s]
   double x = 0.0;              // position [m]
   double y = 0.0;
-  double psi = 0.0;     // heading of the driven line, atan2 convention (0 = +x) [rad]
-  double kappa = 0.0;   // curvature of the driven line [1/m]
-  double s_line = 0.0;  // arc length along the driven line [m]
+  double psi = 0.0;    // direction of travel: centre-line heading + mu + atan(vy/vx) (0 = +x) [rad]
+  double kappa = 0.0;  // curvature of the driven line, a_n / v^2 from the model [1/m]
+  double s_line = 0.0;  // arc length along the exported points [m]
   double ax = 0.0;      // body-frame accelerations [m/s^2]
   double ay = 0.0;
+  int interval = 0;  // the LTO grid interval the point lies in
+
+  double speed() const { return std::hypot(vx, vy); }
+  // Acceleration along and across the direction of travel [m/s^2] (left positive).
+  double tangentialAcceleration() const { return (vx * ax + vy * ay) / speed(); }
+  double normalAcceleration() const { return (vx * ay - vy * ax) / speed(); }
 };
 
 struct LtoResult {
@@ -47,9 +58,20 @@ struct LtoResult {
   double objective = 0.0;
   int iterations = 0;
   double solve_time_s = 0.0;  // wall time of the Ipopt solve
-  int nodes = 0;              // the paper's N (N + 1 points)
+  int nodes = 0;              // the paper's N (N + 1 intervals), after refinement
   double track_length_m = 0.0;
-  double ds_m = 0.0;
+  double ds_m = 0.0;  // mean interval length; min and max differ after refinement
+  double ds_min_m = 0.0;
+  double ds_max_m = 0.0;
+  int refinements = 0;  // mesh refinement rounds that were solved
+  LtoScheme scheme = LtoScheme::HermiteSimpson;
+  int collocation_points = 0;
+  // How far the exported line asks for more than the model gives: max over the exported points
+  // of (v^2 |kappa| - |a_n|) / (lambda D g), kappa from the points' x, y alone (three-point
+  // circles), a_n the model's normal acceleration there (path_consistency.hpp).
+  double max_path_accel_excess = 0.0;
+  double max_path_accel_mps2 = 0.0;  // max v^2 |kappa| from the x, y of the exported points
+  double grip_accel_mps2 = 0.0;      // lambda D g of the car, the model's cornering limit
   double max_track_violation_m = 0.0;
   double max_friction_violation = 0.0;  // max over nodes of (ellipse value - 1), >= 0
   double max_periodicity_error = 0.0;   // max |x_0 - f_s^d(x_N, u_N)| over the state

@@ -5,14 +5,18 @@
 #include <cmath>
 #include <cstdlib>
 #include <mutex>
+#include <numeric>
 #include <stdexcept>
 #include <string>
 
 #include <IpIpoptApplication.hpp>
 #include <IpSolveStatistics.hpp>
 
+#include "solver/lto/lto_defects.hpp"
 #include "solver/lto/lto_initial_guess.hpp"
 #include "solver/lto/lto_nlp.hpp"
+#include "solver/lto/path_consistency.hpp"
+#include "solver/lto/race_line_sampling.hpp"
 #include "solver/track/track.hpp"
 
 namespace pitwall {
@@ -105,79 +109,76 @@ std::string messageFor(LtoStatus status, const std::string& ipopt_name, const Lt
   return ipopt_name;
 }
 
-double wrapAngle(double a) {
-  return std::atan2(std::sin(a), std::cos(a));
+// Race lines are exported at most this far apart in s: at 0.5 m a consumer's linear
+// interpolation (or three-point curvature) of the file stays within a fraction of a percent of
+// the sampled polynomial on the tightest FS hairpins (R ~ 4 m).
+constexpr double kMaxExportSpacing = 0.5;
+
+// How far the car's farthest corner is past an edge [m], 0 when inside.
+double trackExcess(const VehicleParams& p, const State& x, const StageData& d) {
+  const auto track_rows = trackConstraints(p, x);
+  const auto upper = stageInequalityUpperBounds(d);
+  double worst = 0.0;
+  for (int i = 0; i < kTrackConstraints; ++i) worst = std::max(worst, track_rows[i] - upper[i]);
+  return worst;
 }
 
-// Fills the per-node race line and the quality figures from the solution vector.
+// The line between collocation points may cut a corner the constraints only see at the points;
+// a few millimetres is interpolation, more means the grid is too coarse for the track.
+constexpr double kMaxTrackViolationBetweenPoints = 0.01;
+
+// What the car drives between collocation points counts too.
+void maxTrackViolationOfSamples(const Track& track, const VehicleParams& p, LtoResult& result) {
+  for (const RaceLinePoint& pt : result.points) {
+    const State x{pt.n, pt.mu, pt.vx, pt.vy, pt.r, pt.delta, pt.T};
+    const StageData d{track.curvature(pt.s), track.widthLeft(pt.s), track.widthRight(pt.s)};
+    result.max_track_violation_m = std::max(result.max_track_violation_m, trackExcess(p, x, d));
+  }
+}
+
+// Fills the race line and the quality figures from the solution vector.
 void describeSolution(const Track& track, const VehicleParams& p, const LtoGrid& grid,
                       const std::vector<double>& z, LtoResult& result) {
-  const int count = grid.stageCount();
-  result.points.assign(count, RaceLinePoint{});
-  double time = 0.0;
+  const SchemeTable& table = schemeTable(grid.scheme);
+  const int count = grid.pointCount();
+  std::vector<double> rates(static_cast<std::size_t>(count) * State::kSize);
   double objective = 0.0;
   for (int k = 0; k < count; ++k) {
     std::array<double, kStageVars> zk;
     for (int i = 0; i < kStageVars; ++i) zk[i] = z[k * kStageVars + i];
     const StageData& d = grid.stages[k];
-    const auto out = evaluateStage(p, zk, d, grid.ds);
-    const State x = stageState(zk);
-    const Input u = stageInput(zk);
-    RaceLinePoint& pt = result.points[k];
-    pt.s = grid.s[k];
-    pt.n = x.n;
-    pt.mu = x.mu;
-    pt.vx = x.vx;
-    pt.vy = x.vy;
-    pt.r = x.r;
-    pt.delta = x.delta;
-    pt.T = x.T;
-    pt.steer_rate = u.steer_rate;
-    pt.throttle_rate = u.throttle_rate;
-    pt.time = time;
-    time += grid.ds / progressRate(x, d.kappa);
-    objective += out.cost;
-    const Eigen::Vector2d xy = track.toCartesian(pt.s, x.n);
-    pt.x = xy.x();
-    pt.y = xy.y();
-    bodyAccelerations(p, x, pt.ax, pt.ay);
-
+    const auto out = evaluateStage(p, zk, d);
+    for (int i = 0; i < State::kSize; ++i) rates[k * State::kSize + i] = out.rate[i];
+    objective += pointCost(out, grid.time_weight[k], grid.regularization_weight[k]);
+    result.max_track_violation_m =
+        std::max(result.max_track_violation_m, trackExcess(p, stageState(zk), d));
     const auto upper = stageInequalityUpperBounds(d);
-    for (int i = 0; i < kTrackConstraints; ++i) {
-      result.max_track_violation_m =
-          std::max(result.max_track_violation_m, out.inequalities[i] - upper[i]);
-    }
     for (int i = kTrackConstraints; i < kStageInequalities; ++i) {
       result.max_friction_violation =
           std::max(result.max_friction_violation, out.inequalities[i] - upper[i]);
     }
-    const int next = (k + 1) % count;
-    for (int i = 0; i < State::kSize; ++i) {
-      const double defect = std::abs(z[next * kStageVars + i] - zk[i] - out.step[i]);
-      result.max_defect = std::max(result.max_defect, defect);
-      if (next == 0) result.max_periodicity_error = std::max(result.max_periodicity_error, defect);
+  }
+  const int intervals = grid.intervalCount();
+  for (int k = 0; k < intervals; ++k) {
+    for (int b = 0; b < table.defect_blocks; ++b) {
+      for (int i = 0; i < State::kSize; ++i) {
+        const double defect =
+            std::abs(defectValue(grid, table.block[b], k, i, z.data(), rates.data()));
+        result.max_defect = std::max(result.max_defect, defect);
+        if (k == intervals - 1) {
+          result.max_periodicity_error = std::max(result.max_periodicity_error, defect);
+        }
+      }
     }
   }
-  result.lap_time_s = time;
   result.objective = objective;
-
-  // Geometry of the driven line from its own points (periodic central differences).
-  double s_line = 0.0;
-  for (int k = 0; k < count; ++k) {
-    RaceLinePoint& pt = result.points[k];
-    const RaceLinePoint& prev = result.points[(k + count - 1) % count];
-    const RaceLinePoint& next = result.points[(k + 1) % count];
-    const double dx = next.x - prev.x;
-    const double dy = next.y - prev.y;
-    pt.psi = std::atan2(dy, dx);
-    const double h1 = std::hypot(pt.x - prev.x, pt.y - prev.y);
-    const double h2 = std::hypot(next.x - pt.x, next.y - pt.y);
-    const double turn = wrapAngle(std::atan2(next.y - pt.y, next.x - pt.x) -
-                                  std::atan2(pt.y - prev.y, pt.x - prev.x));
-    pt.kappa = (h1 + h2) > 0.0 ? 2.0 * turn / (h1 + h2) : 0.0;
-    pt.s_line = s_line;
-    s_line += h2;
-  }
+  SampledRaceLine line = sampleRaceLine(track, p, grid, z, kMaxExportSpacing);
+  result.lap_time_s = line.lap_time_s;
+  result.points = std::move(line.points);
+  const PathConsistency consistency = measurePathConsistency(result.points, p);
+  result.max_path_accel_excess = consistency.max_excess;
+  result.max_path_accel_mps2 = consistency.max_path_accel;
+  result.grip_accel_mps2 = consistency.grip_accel;
 }
 
 }  // namespace
@@ -258,15 +259,15 @@ IpoptRun runIpopt(const VehicleParams& vehicle, const LtoGrid& grid, double vx_m
   return run;
 }
 
-// Periodic linear interpolation of stage variables from a coarse grid onto a fine one.
+// Periodic linear interpolation in s of the point variables from a coarse grid onto a fine one.
 std::vector<double> interpolateStages(const LtoGrid& coarse, const std::vector<double>& zc,
                                       const LtoGrid& fine) {
-  const int nc = coarse.stageCount();
-  std::vector<double> z(static_cast<size_t>(fine.stageCount()) * kStageVars);
-  for (int k = 0; k < fine.stageCount(); ++k) {
-    const double pos = fine.s[k] / coarse.ds;
-    const int j = std::min(static_cast<int>(pos), nc - 1);
-    const double t = pos - j;
+  const int nc = coarse.pointCount();
+  std::vector<double> z(static_cast<size_t>(fine.pointCount()) * kStageVars);
+  for (int k = 0; k < fine.pointCount(); ++k) {
+    const auto after = std::upper_bound(coarse.s.begin(), coarse.s.end(), fine.s[k]);
+    const int j = std::max(0, static_cast<int>(after - coarse.s.begin()) - 1);
+    const double t = std::clamp((fine.s[k] - coarse.s[j]) / coarse.pointGap(j), 0.0, 1.0);
     const int next = (j + 1) % nc;
     for (int i = 0; i < kStageVars; ++i) {
       z[k * kStageVars + i] = (1.0 - t) * zc[j * kStageVars + i] + t * zc[next * kStageVars + i];
@@ -284,14 +285,44 @@ bool converged(Ipopt::ApplicationReturnStatus s) {
 }
 
 constexpr int kCoarseNodes = 250;
-// The coarse grid must still be a stable forward-Euler discretisation (lto_options.hpp):
-// steps of at most 2.5 m, so an F1 circuit's coarse grid has ~1600 nodes, not 250.
-constexpr double kMaxCoarseNodeSpacing = 2.5;
+// The coarse grid must still be a stable discretisation: forward Euler needs steps of at most
+// 2.5 m (lto_options.hpp), so an F1 circuit's coarse grid has ~1600 nodes, not 250;
+// Hermite-Simpson takes twice its largest default step.
+double maxCoarseNodeSpacing(LtoScheme scheme) {
+  return scheme == LtoScheme::Euler ? 2.5 : 6.0;
+}
 
-int coarseNodes(double length) {
-  return std::max(kCoarseNodes, static_cast<int>(std::ceil(length / kMaxCoarseNodeSpacing)) - 1);
+int coarseNodes(double length, LtoScheme scheme) {
+  return std::max(kCoarseNodes,
+                  static_cast<int>(std::ceil(length / maxCoarseNodeSpacing(scheme))) - 1);
 }
 constexpr int kDirectIterationBudget = 100;
+
+// Refinement targets: an exported point whose path acceleration exceeds the model's by more
+// than 1% of the grip, or a car corner more than 2 mm past an edge, splits its interval (both
+// intervals when the point is a node: its three-point circle spans them). Halving beats cutting
+// into as many pieces as an h^2 error model predicts: measured on FSG, the excess where the
+// steering rate turns does not shrink with h^2, and the extra points are spent elsewhere.
+constexpr double kRefineExcess = 0.01;
+constexpr double kRefineTrackViolation = 0.002;
+constexpr int kMaxIntervals = 40000;
+
+std::vector<int> intervalsToRefine(const Track& track, const VehicleParams& p, const LtoGrid& grid,
+                                   const std::vector<RaceLinePoint>& pts) {
+  const std::vector<double> excess = pathAccelExcess(pts, p);
+  const int intervals = grid.intervalCount();
+  std::vector<int> pieces(intervals, 1);
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const RaceLinePoint& pt = pts[i];
+    const State x{pt.n, pt.mu, pt.vx, pt.vy, pt.r, pt.delta, pt.T};
+    const StageData d{track.curvature(pt.s), track.widthLeft(pt.s), track.widthRight(pt.s)};
+    if (excess[i] <= kRefineExcess && trackExcess(p, x, d) <= kRefineTrackViolation) continue;
+    pieces[pt.interval] = 2;
+    const bool node = i == 0 || pts[i - 1].interval != pt.interval;
+    if (node) pieces[(pt.interval + intervals - 1) % intervals] = 2;
+  }
+  return pieces;
+}
 
 }  // namespace
 
@@ -302,13 +333,12 @@ LtoResult solveLto(const Track& track, const VehicleParams& vehicle, const LtoOp
                                 std::to_string(vehicle.vx_min) + " m/s");
   }
   if (options.max_iterations < 1) throw std::invalid_argument("max_iterations must be >= 1");
-  const LtoGrid grid = makeLtoGrid(track, options.nodes);
+  LtoGrid grid = makeLtoGrid(track, options.nodes, options.scheme);
   const double vx_max = ltoSpeedLimit(vehicle, options);
 
   LtoResult result;
-  result.nodes = options.nodes;
   result.track_length_m = grid.length;
-  result.ds_m = grid.ds;
+  result.scheme = options.scheme;
 
   std::lock_guard<std::mutex> lock(ipoptMutex());
   const auto start = std::chrono::steady_clock::now();
@@ -325,15 +355,15 @@ LtoResult solveLto(const Track& track, const VehicleParams& vehicle, const LtoOp
   // Direct solve from the quasi-steady-state guess: enough for most tracks. When it does not
   // converge within a short budget (Ipopt sometimes strays on fine grids: an early long step
   // into high infeasibility), solve a coarse grid first and start the fine grid from it.
-  const int coarse_nodes = coarseNodes(grid.length);
-  const bool can_refine = options.nodes > 2 * coarse_nodes;
-  const int direct_budget = can_refine ? std::min(options.max_iterations, kDirectIterationBudget)
-                                       : options.max_iterations;
+  const int coarse_nodes = coarseNodes(grid.length, options.scheme);
+  const bool can_coarsen = options.nodes > 2 * coarse_nodes;
+  const int direct_budget = can_coarsen ? std::min(options.max_iterations, kDirectIterationBudget)
+                                        : options.max_iterations;
   run = attempt(grid, ltoInitialGuess(vehicle, grid, vx_max), direct_budget);
-  const bool retry = can_refine && !converged(run.status) && !stopped(run.status) &&
+  const bool retry = can_coarsen && !converged(run.status) && !stopped(run.status) &&
                      options.max_iterations > direct_budget;
   if (retry) {
-    const LtoGrid coarse = makeLtoGrid(track, coarse_nodes);
+    const LtoGrid coarse = makeLtoGrid(track, coarse_nodes, options.scheme);
     const IpoptRun first =
         attempt(coarse, ltoInitialGuess(vehicle, coarse, vx_max), options.max_iterations);
     if (converged(first.status)) {
@@ -344,6 +374,34 @@ LtoResult solveLto(const Track& track, const VehicleParams& vehicle, const LtoOp
       run = attempt(grid, ltoInitialGuess(vehicle, grid, vx_max), options.max_iterations);
     }
   }
+  // Mesh refinement: halve the intervals where the line between the collocation points asks
+  // for more than the model gives, and solve again from the interpolated solution.
+  for (int round = 0; options.refine && options.scheme != LtoScheme::Euler &&
+                      round < options.max_refinements && converged(run.status);
+       ++round) {
+    LtoResult trial;
+    describeSolution(track, vehicle, grid, run.solution, trial);
+    const std::vector<int> pieces = intervalsToRefine(track, vehicle, grid, trial.points);
+    const int total = std::accumulate(pieces.begin(), pieces.end(), 0);
+    if (total == grid.intervalCount() || total > kMaxIntervals) break;
+    LtoGrid fine = refineLtoGrid(track, grid, pieces);
+    IpoptRun refined =
+        attempt(fine, interpolateStages(grid, run.solution, fine), options.max_iterations);
+    if (stopped(refined.status)) {
+      run = std::move(refined);
+      grid = std::move(fine);
+      break;
+    }
+    if (!converged(refined.status)) break;  // keep the last converged grid
+    run = std::move(refined);
+    grid = std::move(fine);
+    ++result.refinements;
+  }
+  result.nodes = grid.intervalCount() - 1;
+  result.collocation_points = grid.pointCount();
+  result.ds_m = grid.meanIntervalLength();
+  result.ds_min_m = *std::min_element(grid.interval_ds.begin(), grid.interval_ds.end());
+  result.ds_max_m = *std::max_element(grid.interval_ds.begin(), grid.interval_ds.end());
   result.solve_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   result.iterations = iterations;
@@ -351,20 +409,29 @@ LtoResult solveLto(const Track& track, const VehicleParams& vehicle, const LtoOp
   result.status = statusFor(run.status);
   result.message = messageFor(result.status, result.ipopt_status, options);
 
+  double collocation_track_violation = 0.0;
   if (run.solution.size() == grid.s.size() * kStageVars) {
     describeSolution(track, vehicle, grid, run.solution, result);
+    collocation_track_violation = result.max_track_violation_m;
+    maxTrackViolationOfSamples(track, vehicle, result);
   }
   if (result.status == LtoStatus::Solved) {
     // Ipopt's acceptable level is a looser test; never hand out a line that breaks the model.
     bool finite = std::isfinite(result.lap_time_s);
     for (const RaceLinePoint& pt : result.points) finite = finite && std::isfinite(pt.x + pt.vx);
-    if (!finite || result.max_track_violation_m > 1e-3 || result.max_defect > 1e-3 ||
+    if (!finite || collocation_track_violation > 1e-3 || result.max_defect > 1e-3 ||
         result.max_friction_violation > 1e-3) {
       result.status = LtoStatus::Failed;
       result.message = "the solution Ipopt returned violates the model (track " +
-                       std::to_string(result.max_track_violation_m) + " m, defect " +
+                       std::to_string(collocation_track_violation) + " m, defect " +
                        std::to_string(result.max_defect) + ", friction " +
                        std::to_string(result.max_friction_violation) + ")";
+    } else if (result.max_track_violation_m > kMaxTrackViolationBetweenPoints) {
+      result.status = LtoStatus::Failed;
+      result.message = "the race line leaves the track by " +
+                       std::to_string(result.max_track_violation_m) +
+                       " m between collocation points: the grid is too coarse for this track (" +
+                       std::to_string(result.ds_m) + " m steps); use more nodes";
     }
   }
   return result;

@@ -1,7 +1,8 @@
 #pragma once
 
-// One stage k of the LTO NLP (paper eq. LTO), over the stage variables z_k = [x_k (7), u_k (2)].
-// Templated so the same code yields values (double), Jacobians (Jet) and Hessians (HessianJet).
+// One collocation point of the LTO NLP (paper eq. LTO), over its variables z_p = [x_p (7), u_p
+// (2)]. Templated so the same code yields values (double), Jacobians (Jet) and Hessians
+// (HessianJet).
 
 #include <array>
 
@@ -22,10 +23,18 @@ struct StageData {
 
 template <typename S>
 struct StageOutputs {
-  std::array<S, State::kSize> step;  // Delta s * f_s(x_k, u_k); defect is x_{k+1} - x_k - step
-  S cost;                            // Delta s / s-dot + u^T R u + q_beta (beta_dyn - beta_kin)^2
+  std::array<S, State::kSize> rate;                // f_s(x, u) = dx/ds at this point
+  S time_rate;                                     // dt/ds = 1 / s-dot
+  S regularization;                                // u^T R u + q_beta (beta_dyn - beta_kin)^2
   std::array<S, kStageInequalities> inequalities;  // track (<= widths), friction (<= 1)
 };
+
+// The objective's share of one point, with the grid's weights on time and regulariser
+// (LtoGrid::time_weight, regularization_weight).
+template <typename S>
+S pointCost(const StageOutputs<S>& out, double time_weight, double regularization_weight) {
+  return time_weight * out.time_rate + regularization_weight * out.regularization;
+}
 
 template <typename S>
 ModelState<S> stageState(const std::array<S, kStageVars>& z) {
@@ -36,9 +45,11 @@ ModelInput<S> stageInput(const std::array<S, kStageVars>& z) {
   return {z[7], z[8]};
 }
 
+// The model at one collocation point; the scheme (lto_scheme.hpp) combines the points' rates
+// and costs into defects and the objective.
 template <typename S>
 StageOutputs<S> evaluateStage(const VehicleParams& p, const std::array<S, kStageVars>& z,
-                              const StageData& data, double ds) {
+                              const StageData& data) {
   const ModelState<S> x = stageState(z);
   const ModelInput<S> u = stageInput(z);
   StageOutputs<S> out;
@@ -46,26 +57,27 @@ StageOutputs<S> evaluateStage(const VehicleParams& p, const std::array<S, kStage
   const ModelForces<S> forces = modelForces(p, x);
   const S sdot = progressRate(x, data.kappa);
   const S inv_sdot = 1.0 / sdot;
-  // f_t inline (not via timeDerivative) so the forces are computed once per stage.
+  // f_t inline (not via timeDerivative) so the forces are computed once per point.
   using std::cos;
   using std::sin;
   const S sin_d = sin(x.delta);
   const S cos_d = cos(x.delta);
-  const S ds_over_sdot = ds * inv_sdot;
-  out.step[0] = ds_over_sdot * (x.vx * sin(x.mu) + x.vy * cos(x.mu));
-  out.step[1] = ds_over_sdot * x.r - ds * data.kappa;
-  out.step[2] = ds_over_sdot * ((forces.fx - forces.fy_front * sin_d) / p.mass + x.vy * x.r);
-  out.step[3] = ds_over_sdot * ((forces.fy_rear + forces.fy_front * cos_d) / p.mass - x.vx * x.r);
-  out.step[4] =
-      ds_over_sdot *
+  out.rate[0] = inv_sdot * (x.vx * sin(x.mu) + x.vy * cos(x.mu));
+  out.rate[1] = inv_sdot * x.r - data.kappa;
+  out.rate[2] = inv_sdot * ((forces.fx - forces.fy_front * sin_d) / p.mass + x.vy * x.r);
+  out.rate[3] = inv_sdot * ((forces.fy_rear + forces.fy_front * cos_d) / p.mass - x.vx * x.r);
+  out.rate[4] =
+      inv_sdot *
       ((forces.fy_front * p.lf * cos_d - forces.fy_rear * p.lr + forces.tv_moment) / p.yaw_inertia);
-  out.step[5] = ds_over_sdot * u.steer_rate;
-  out.step[6] = ds_over_sdot * u.throttle_rate;
+  out.rate[5] = inv_sdot * u.steer_rate;
+  out.rate[6] = inv_sdot * u.throttle_rate;
 
   const LtoWeights& w = p.lto_weights;
   const S beta = sideslipMismatch(p, x);
-  out.cost = ds_over_sdot + w.steering_rate * u.steer_rate * u.steer_rate +
-             w.throttle_rate * u.throttle_rate * u.throttle_rate + w.slip_angle * beta * beta;
+  out.time_rate = inv_sdot;
+  out.regularization = w.steering_rate * u.steer_rate * u.steer_rate +
+                       w.throttle_rate * u.throttle_rate * u.throttle_rate +
+                       w.slip_angle * beta * beta;
 
   const std::array<S, kTrackConstraints> track = trackConstraints(p, x);
   const std::array<S, kFrictionConstraints> friction = frictionEllipse(p, forces);

@@ -48,16 +48,14 @@ void writeTumRaceLine(std::ostream& out, const LtoResult& result) {
   const auto& pts = result.points;
   out << "# pitwall LTO race line, lap time " << std::setprecision(6) << result.lap_time_s
       << " s\n# s_m; x_m; y_m; psi_rad; kappa_radpm; vx_mps; ax_mps2\n";
-  out << std::setprecision(9);
+  out << std::setprecision(12);
   const size_t count = pts.size();
   if (count == 0) return;
   const double length =
       pts.back().s_line + std::hypot(pts.front().x - pts.back().x, pts.front().y - pts.back().y);
   for (size_t i = 0; i <= count; ++i) {
     const RaceLinePoint& p = pts[i % count];
-    const RaceLinePoint& next = pts[(i + 1) % count];
-    const double h = std::hypot(next.x - p.x, next.y - p.y);
-    const double ax = h > 0.0 ? (next.vx * next.vx - p.vx * p.vx) / (2.0 * h) : 0.0;
+    const double ax = p.tangentialAcceleration();
     const double s = i == count ? length : p.s_line;
     out << requireFinite(s, "s", i) << "; " << requireFinite(p.x, "x", i) << "; "
         << requireFinite(p.y, "y", i) << "; " << tumHeading(p.psi) << "; "
@@ -69,7 +67,7 @@ void writeTumRaceLine(std::ostream& out, const LtoResult& result) {
 void writeFullCsvRaceLine(std::ostream& out, const LtoResult& result) {
   out << "s_m,n_m,mu_rad,vx_mps,vy_mps,r_radps,delta_rad,T,steer_rate_radps,throttle_rate_ps,"
          "time_s,x_m,y_m,psi_rad,kappa_radpm,s_line_m,ax_mps2,ay_mps2\n";
-  out << std::setprecision(9);
+  out << std::setprecision(12);
   size_t i = 0;
   for (const RaceLinePoint& p : result.points) {
     const double fields[] = {
@@ -101,6 +99,15 @@ nlohmann::json ltoSummaryJson(const LtoResult& r) {
   j["nodes"] = r.nodes;
   j["track_length_m"] = r.track_length_m;
   j["ds_m"] = r.ds_m;
+  j["ds_min_m"] = r.ds_min_m;
+  j["ds_max_m"] = r.ds_max_m;
+  j["refinements"] = r.refinements;
+  j["scheme"] = toString(r.scheme);
+  j["collocation_points"] = r.collocation_points;
+  j["exported_points"] = r.points.size();
+  j["max_path_accel_excess"] = finiteOrNull(r.max_path_accel_excess);
+  j["max_path_accel_mps2"] = finiteOrNull(r.max_path_accel_mps2);
+  j["grip_accel_mps2"] = finiteOrNull(r.grip_accel_mps2);
   j["max_track_violation_m"] = finiteOrNull(r.max_track_violation_m);
   j["max_friction_violation"] = finiteOrNull(r.max_friction_violation);
   j["max_periodicity_error"] = finiteOrNull(r.max_periodicity_error);

@@ -1,17 +1,15 @@
 #include "solver/lto/stage_sparsity.hpp"
 
-#include <array>
 #include <random>
 
-#include "solver/lto/lto_stage.hpp"
 #include "solver/model/jet.hpp"
 
 namespace pitwall {
 
 StageSparsity detectStageSparsity(const VehicleParams& vehicle) {
   using H = HessianJet<kStageVars>;
-  constexpr int kRows = State::kSize + kStageInequalities;
-  std::array<std::array<bool, kStageVars>, kRows> jac{};
+  std::array<std::array<bool, kStageVars>, State::kSize> rate{};
+  std::array<std::array<bool, kStageVars>, kStageInequalities> ineq{};
   std::array<std::array<bool, kStageVars>, kStageVars> hess{};
   std::mt19937 rng(20261212);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
@@ -22,25 +20,31 @@ StageSparsity detectStageSparsity(const VehicleParams& vehicle) {
       z[i] = H::variable((i == 2 ? 10.0 : 0.0) + scale[i] * unit(rng), i);
     }
     const StageData data{0.1 * unit(rng), 2.0, 2.0};
-    const StageOutputs<H> out = evaluateStage(vehicle, z, data, 0.3);
-    auto mark = [&](const H& value, int row) {
+    const StageOutputs<H> out = evaluateStage(vehicle, z, data);
+    auto mark = [&](const H& value, std::array<bool, kStageVars>* row) {
       for (int j = 0; j < kStageVars; ++j) {
-        if (row >= 0 && value.g[j] != 0.0) jac[row][j] = true;
+        if (row != nullptr && value.g[j] != 0.0) (*row)[j] = true;
         for (int i = 0; i < kStageVars; ++i) {
           if (value.h(i, j) != 0.0) hess[i][j] = true;
         }
       }
     };
-    for (int i = 0; i < State::kSize; ++i) mark(out.step[i], i);
-    mark(out.cost, -1);
-    for (int i = 0; i < kStageInequalities; ++i) mark(out.inequalities[i], State::kSize + i);
+    for (int i = 0; i < State::kSize; ++i) mark(out.rate[i], &rate[i]);
+    mark(out.time_rate, nullptr);
+    mark(out.regularization, nullptr);
+    for (int i = 0; i < kStageInequalities; ++i) mark(out.inequalities[i], &ineq[i]);
   }
-  for (int i = 0; i < State::kSize; ++i) jac[i][i] = true;  // the -x_k of the defect
 
   StageSparsity s;
-  for (int row = 0; row < kRows; ++row) {
+  for (int row = 0; row < State::kSize; ++row) {
+    rate[row][row] = true;
     for (int col = 0; col < kStageVars; ++col) {
-      if (jac[row][col]) s.jacobian.emplace_back(row, col);
+      if (rate[row][col]) s.rate_columns[row].push_back(col);
+    }
+  }
+  for (int row = 0; row < kStageInequalities; ++row) {
+    for (int col = 0; col < kStageVars; ++col) {
+      if (ineq[row][col]) s.inequality.emplace_back(row, col);
     }
   }
   for (int i = 0; i < kStageVars; ++i) {

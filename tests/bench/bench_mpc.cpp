@@ -42,7 +42,7 @@ int main(int argc, char** argv) {
   const VehicleParams vehicle = defaultVehicle();
   const Track track = Track::fromSource(loadTrackFile(path));
   LtoOptions lto_options;
-  lto_options.nodes = defaultLtoNodes(track.length());
+  lto_options.nodes = defaultLtoNodes(track, lto_options.scheme);
   const LtoResult lto = solveLto(track, vehicle, lto_options);
   if (!lto.solved()) {
     std::cerr << "LTO not solved: " << lto.message << "\n";

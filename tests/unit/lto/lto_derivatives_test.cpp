@@ -1,6 +1,8 @@
 // The LTO NLP's sparse Jacobian and Hessian of the Lagrangian against finite differences of its
-// own eval_g / eval_grad_f, on a small periodic grid (so the wrap-around coupling is covered).
+// own eval_g / eval_grad_f, on a small periodic grid with unequal intervals (as refinement makes
+// them; the wrap-around coupling is covered too), for every scheme.
 #include <random>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -12,26 +14,23 @@
 namespace pitwall {
 namespace {
 
-LtoGrid smallGrid() {
-  LtoGrid g;
-  const int count = 12;
-  g.ds = 0.5;
-  g.length = count * g.ds;
-  for (int k = 0; k < count; ++k) {
-    g.s.push_back(k * g.ds);
-    g.stages.push_back({0.1 * std::sin(0.7 * k), 1.6, 1.4});
-  }
-  return g;
+LtoGrid smallGrid(LtoScheme scheme) {
+  const std::vector<double> node_s = {0.0, 0.5, 1.0, 1.25, 1.5, 2.0, 2.5, 3.0, 3.5, 4.5, 5.0, 5.5};
+  return makeLtoGridAt(node_s, 6.0, scheme, [](double s) {
+    return StageData{0.1 * std::sin(1.4 * s), 1.6, 1.4};
+  });
 }
+
+class LtoDerivatives : public ::testing::TestWithParam<LtoScheme> {};
 
 struct Problem {
   Ipopt::SmartPtr<LtoNlp> nlp;
   int n = 0, m = 0, nnz_jac = 0, nnz_h = 0;
 };
 
-Problem makeProblem() {
+Problem makeProblem(LtoScheme scheme) {
   const VehicleParams p = defaultVehicle();
-  const LtoGrid grid = smallGrid();
+  const LtoGrid grid = smallGrid(scheme);
   Problem pr;
   // Ipopt's SmartPtr takes ownership of a new'd TNLP; that is its only construction idiom.
   pr.nlp = new LtoNlp(p, grid, 25.0, ltoInitialGuess(p, grid, 25.0), {});
@@ -52,8 +51,8 @@ std::vector<double> perturbedPoint(int n, unsigned seed) {
   return z;
 }
 
-TEST(LtoDerivatives, SparseJacobianMatchesFiniteDifferences) {
-  Problem pr = makeProblem();
+TEST_P(LtoDerivatives, SparseJacobianMatchesFiniteDifferences) {
+  Problem pr = makeProblem(GetParam());
   const auto z = perturbedPoint(pr.n, 3);
   std::vector<int> rows(pr.nnz_jac), cols(pr.nnz_jac);
   ASSERT_TRUE(pr.nlp->eval_jac_g(pr.n, z.data(), true, pr.m, pr.nnz_jac, rows.data(), cols.data(),
@@ -80,8 +79,8 @@ TEST(LtoDerivatives, SparseJacobianMatchesFiniteDifferences) {
   }
 }
 
-TEST(LtoDerivatives, HessianOfLagrangianMatchesFiniteDifferences) {
-  Problem pr = makeProblem();
+TEST_P(LtoDerivatives, HessianOfLagrangianMatchesFiniteDifferences) {
+  Problem pr = makeProblem(GetParam());
   const auto z = perturbedPoint(pr.n, 5);
   std::mt19937 rng(9);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
@@ -128,8 +127,8 @@ TEST(LtoDerivatives, HessianOfLagrangianMatchesFiniteDifferences) {
   }
 }
 
-TEST(LtoDerivatives, ObjectiveGradientMatchesFiniteDifferences) {
-  Problem pr = makeProblem();
+TEST_P(LtoDerivatives, ObjectiveGradientMatchesFiniteDifferences) {
+  Problem pr = makeProblem(GetParam());
   const auto z = perturbedPoint(pr.n, 13);
   std::vector<double> grad(pr.n);
   ASSERT_TRUE(pr.nlp->eval_grad_f(pr.n, z.data(), true, grad.data()));
@@ -144,6 +143,14 @@ TEST(LtoDerivatives, ObjectiveGradientMatchesFiniteDifferences) {
     EXPECT_NEAR(grad[j], (fp - fm) / (2 * h), 1e-6);
   }
 }
+
+std::string schemeName(const ::testing::TestParamInfo<LtoScheme>& param) {
+  return param.param == LtoScheme::Euler ? "Euler" : "HermiteSimpson";
+}
+
+INSTANTIATE_TEST_SUITE_P(Schemes, LtoDerivatives,
+                         ::testing::Values(LtoScheme::Euler, LtoScheme::HermiteSimpson),
+                         schemeName);
 
 }  // namespace
 }  // namespace pitwall

@@ -1,5 +1,6 @@
-// LTO on a real FS track: every constraint holds at every node, the loop closes, the exports
-// carry what they promise, and solver failures come back as statuses.
+// LTO on a real FS track: every constraint holds at every collocation point and (to the
+// refinement tolerance) between them, the loop closes, the exports carry what they promise, and
+// solver failures come back as statuses.
 #include <cmath>
 #include <sstream>
 #include <string>
@@ -34,16 +35,23 @@ const LtoResult& fsgSolution() {
 TEST(LtoTrack, FsgSolvesWithEveryConstraintHolding) {
   const LtoResult& r = fsgSolution();
   ASSERT_TRUE(r.solved()) << r.message;
+  EXPECT_EQ(r.scheme, LtoScheme::HermiteSimpson);
   const VehicleParams p = defaultVehicle();
-  ASSERT_EQ(r.points.size(), 401u);
+  // Dense export: never more than 0.5 m of centre line between rows.
+  ASSERT_GT(r.points.size(), static_cast<std::size_t>(fsg().length() / 0.5));
+  for (std::size_t i = 1; i < r.points.size(); ++i) {
+    EXPECT_LE(r.points[i].s - r.points[i - 1].s, 0.5 + 1e-9);
+  }
+  // Between collocation points the constraints are not imposed: the interpolated line may
+  // cross by the refinement tolerance (2 mm), never by the rejection limit (1 cm).
   for (const RaceLinePoint& pt : r.points) {
     const State x{pt.n, pt.mu, pt.vx, pt.vy, pt.r, pt.delta, pt.T};
     const auto track = trackConstraints(p, x);
-    EXPECT_LE(track[0], fsg().widthLeft(pt.s) + 1e-6) << "s = " << pt.s;
-    EXPECT_LE(track[1], fsg().widthLeft(pt.s) + 1e-6) << "s = " << pt.s;
-    EXPECT_LE(track[2], fsg().widthRight(pt.s) + 1e-6) << "s = " << pt.s;
-    EXPECT_LE(track[3], fsg().widthRight(pt.s) + 1e-6) << "s = " << pt.s;
-    for (double fe : frictionEllipse(p, modelForces(p, x))) EXPECT_LE(fe, 1.0 + 1e-6);
+    EXPECT_LE(track[0], fsg().widthLeft(pt.s) + 0.01) << "s = " << pt.s;
+    EXPECT_LE(track[1], fsg().widthLeft(pt.s) + 0.01) << "s = " << pt.s;
+    EXPECT_LE(track[2], fsg().widthRight(pt.s) + 0.01) << "s = " << pt.s;
+    EXPECT_LE(track[3], fsg().widthRight(pt.s) + 0.01) << "s = " << pt.s;
+    for (double fe : frictionEllipse(p, modelForces(p, x))) EXPECT_LE(fe, 1.02);
     EXPECT_LE(std::abs(pt.delta), p.steering_max + 1e-9);
     EXPECT_LE(std::abs(pt.steer_rate), p.steering_rate_max + 1e-9);
     EXPECT_LE(std::abs(pt.throttle_rate), p.throttle_rate_max + 1e-9);
@@ -53,17 +61,18 @@ TEST(LtoTrack, FsgSolvesWithEveryConstraintHolding) {
   }
   EXPECT_LT(r.max_periodicity_error, 1e-6);
   EXPECT_LT(r.max_defect, 1e-6);
-  EXPECT_LT(r.max_track_violation_m, 1e-6);
+  EXPECT_LT(r.max_track_violation_m, 0.01);
 }
 
 TEST(LtoTrack, FsgIsFasterThanTheCentreLineProfileAndPhysicallyBounded) {
   const LtoResult& r = fsgSolution();
   ASSERT_TRUE(r.solved()) << r.message;
   const VehicleParams p = defaultVehicle();
-  const LtoGrid grid = makeLtoGrid(fsg(), 400);
+  const LtoGrid grid = makeLtoGrid(fsg(), 400, LtoScheme::Euler);
   // A looser bound: the centre line at a friction-limited profile with the full grip budget.
   double centre_time = 0.0;
-  for (double v : curvatureLimitedSpeed(p, grid, p.vx_max, 0.8)) centre_time += grid.ds / v;
+  const std::vector<double> v = curvatureLimitedSpeed(p, grid, p.vx_max, 0.8);
+  for (int k = 0; k < grid.pointCount(); ++k) centre_time += grid.pointGap(k) / v[k];
   EXPECT_LT(r.lap_time_s, centre_time);
   // Lateral acceleration never exceeds what the friction ellipse allows (lambda D g).
   const double a_cap = p.ellipse_scale * p.tire_front.D * p.gravity;

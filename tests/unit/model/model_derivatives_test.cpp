@@ -21,15 +21,16 @@ std::array<double, kStageVars> randomStage(std::mt19937& rng) {
 // Flattens every stage output into one vector of values.
 template <typename S>
 std::vector<S> flatOutputs(const StageOutputs<S>& o) {
-  std::vector<S> v(o.step.begin(), o.step.end());
-  v.push_back(o.cost);
+  std::vector<S> v(o.rate.begin(), o.rate.end());
+  v.push_back(o.time_rate);
+  v.push_back(o.regularization);
   v.insert(v.end(), o.inequalities.begin(), o.inequalities.end());
   return v;
 }
 
 std::vector<double> outputsAt(const VehicleParams& p, const std::array<double, kStageVars>& z,
                               const StageData& d) {
-  return flatOutputs(evaluateStage(p, z, d, 0.3));
+  return flatOutputs(evaluateStage(p, z, d));
 }
 
 TEST(ModelDerivatives, JetGradientMatchesFiniteDifferences) {
@@ -40,7 +41,7 @@ TEST(ModelDerivatives, JetGradientMatchesFiniteDifferences) {
     const auto z = randomStage(rng);
     std::array<Jet<kStageVars>, kStageVars> zj;
     for (int i = 0; i < kStageVars; ++i) zj[i] = Jet<kStageVars>::variable(z[i], i);
-    const auto jets = flatOutputs(evaluateStage(p, zj, d, 0.3));
+    const auto jets = flatOutputs(evaluateStage(p, zj, d));
     for (int j = 0; j < kStageVars; ++j) {
       const double h = 1e-6 * std::max(1.0, std::abs(z[j]));
       auto zp = z, zm = z;
@@ -66,13 +67,13 @@ TEST(ModelDerivatives, HessianJetMatchesFiniteDifferencesOfJetGradient) {
   auto gradients = [&](const std::array<double, kStageVars>& z) {
     std::array<J, kStageVars> zj;
     for (int i = 0; i < kStageVars; ++i) zj[i] = J::variable(z[i], i);
-    return flatOutputs(evaluateStage(p, zj, d, 0.3));
+    return flatOutputs(evaluateStage(p, zj, d));
   };
   for (int trial = 0; trial < 10; ++trial) {
     const auto z = randomStage(rng);
     std::array<H, kStageVars> zh;
     for (int i = 0; i < kStageVars; ++i) zh[i] = H::variable(z[i], i);
-    const auto hess = flatOutputs(evaluateStage(p, zh, d, 0.3));
+    const auto hess = flatOutputs(evaluateStage(p, zh, d));
     const auto first = gradients(z);
     for (int j = 0; j < kStageVars; ++j) {
       const double h = 1e-6 * std::max(1.0, std::abs(z[j]));

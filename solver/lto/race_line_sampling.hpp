@@ -1,0 +1,32 @@
+#pragma once
+
+// The exported race line is the trajectory the scheme describes, sampled densely enough that a
+// consumer can interpolate linearly between rows. On a Hermite-Simpson interval the states follow
+// the quintic that matches the collocated states and the model's rates f = dx/ds at the node,
+// the midpoint and the next node (exact at all three, and accurate to O(h^4) in the second
+// derivative that sets the line's curvature; the cubic Hermite-Simpson collocates is only O(h)
+// there), the inputs the quadratic through their three values. Forward Euler has no interpolant
+// beyond its nodes, which are exported as they are.
+
+#include <vector>
+
+#include "solver/lto/lto_grid.hpp"
+#include "solver/lto/lto_result.hpp"
+#include "solver/vehicle/vehicle_params.hpp"
+
+namespace pitwall {
+
+class Track;
+
+struct SampledRaceLine {
+  std::vector<RaceLinePoint> points;
+  double lap_time_s = 0.0;  // the scheme's quadrature of 1 / s-dot over the lap
+};
+
+// Samples at most max_spacing_m apart in s (collocation points always among them), with time,
+// position, direction of travel, curvature and accelerations from the model at each sample.
+SampledRaceLine sampleRaceLine(const Track& track, const VehicleParams& vehicle,
+                               const LtoGrid& grid, const std::vector<double>& z,
+                               double max_spacing_m);
+
+}  // namespace pitwall
