@@ -1,6 +1,8 @@
 // LTO benchmark: solve time, iterations and lap time per track, repeated; prints one JSON line
-// per track with the median and worst solve time, and where the time went.
-//   build/bin/bench_lto [--repeat K] [--nodes N] [TRACK ...]   (default: FSG, N = 1000, K = 5)
+// per track with the median and worst solve time, the grid and the consistency figure.
+//   build/bin/bench_lto [--repeat K] [--nodes N] [--scheme S] [--no-refine] [TRACK ...]
+// (default: FSG, the scheme's default grid, K = 5). Where the time goes inside Ipopt:
+// PITWALL_IPOPT_OPTIONS_FILE with "print_timing_statistics yes" (docs/lto.md).
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -17,7 +19,9 @@
 int main(int argc, char** argv) {
   using namespace pitwall;
   int repeat = 5;
-  int nodes = 1000;
+  int nodes = 0;  // 0: the scheme's default for each track
+  LtoScheme scheme = LtoScheme::HermiteSimpson;
+  bool refine = true;
   std::vector<std::string> tracks;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -25,6 +29,10 @@ int main(int argc, char** argv) {
       repeat = std::atoi(argv[++i]);
     } else if (a == "--nodes" && i + 1 < argc) {
       nodes = std::atoi(argv[++i]);
+    } else if (a == "--scheme" && i + 1 < argc) {
+      scheme = parseLtoScheme(argv[++i]);
+    } else if (a == "--no-refine") {
+      refine = false;
     } else {
       tracks.push_back(a);
     }
@@ -34,11 +42,14 @@ int main(int argc, char** argv) {
   const VehicleParams vehicle = defaultVehicle();
   int failures = 0;
   for (const std::string& path : tracks) {
-    nlohmann::json row = {{"track", path}, {"nodes", nodes}, {"repeat", repeat}};
+    nlohmann::json row = {{"track", path}, {"scheme", toString(scheme)}, {"repeat", repeat}};
     try {
       const Track track = Track::fromSource(loadTrackFile(path));
       LtoOptions opt;
-      opt.nodes = nodes;
+      opt.scheme = scheme;
+      opt.refine = refine;
+      opt.nodes = nodes > 0 ? nodes : defaultLtoNodes(track, scheme);
+      row["initial_nodes"] = opt.nodes;
       std::vector<double> times;
       LtoResult last;
       for (int r = 0; r < repeat; ++r) {
@@ -48,6 +59,11 @@ int main(int argc, char** argv) {
       std::sort(times.begin(), times.end());
       row["status"] = toString(last.status);
       row["lap_time_s"] = last.lap_time_s;
+      row["nodes"] = last.nodes;
+      row["refinements"] = last.refinements;
+      row["collocation_points"] = last.collocation_points;
+      row["max_path_accel_excess"] = last.max_path_accel_excess;
+      row["max_path_accel_mps2"] = last.max_path_accel_mps2;
       row["iterations"] = last.iterations;
       row["solve_time_median_s"] = times[times.size() / 2];
       row["solve_time_max_s"] = times.back();
