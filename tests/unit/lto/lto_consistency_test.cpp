@@ -15,15 +15,12 @@
 #include "solver/lto/race_line_export.hpp"
 #include "solver/track/track.hpp"
 #include "solver/vehicle/default_vehicle.hpp"
+#include "tests/unit/raceline/fsg_race_line.hpp"
 
 namespace pitwall {
 namespace {
 
-const Track& fsg() {
-  static const Track track = Track::fromSource(
-      loadTrackFile(std::string(PITWALL_DATA_DIR) + "/tracks/amz_fssim/FSG.yaml"));
-  return track;
-}
+const Track& fsg() { return test::fsgTrack(); }
 
 LtoResult solveFsg(LtoScheme scheme, int nodes, bool refine = true) {
   LtoOptions opt;

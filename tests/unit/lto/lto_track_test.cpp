@@ -13,15 +13,12 @@
 #include "solver/model/constraints.hpp"
 #include "solver/track/track.hpp"
 #include "solver/vehicle/default_vehicle.hpp"
+#include "tests/unit/raceline/fsg_race_line.hpp"
 
 namespace pitwall {
 namespace {
 
-const Track& fsg() {
-  static const Track track = Track::fromSource(
-      loadTrackFile(std::string(PITWALL_DATA_DIR) + "/tracks/amz_fssim/FSG.yaml"));
-  return track;
-}
+const Track& fsg() { return test::fsgTrack(); }
 
 const LtoResult& fsgSolution() {
   static const LtoResult result = [] {
