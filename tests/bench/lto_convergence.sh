@@ -25,7 +25,7 @@ trap 'rm -rf "$out"' EXIT
 printf 'track\tscheme\tspacing_m\tnodes\tstatus\tlap_time_s\tmax_path_accel_excess\tmax_path_accel_mps2\tsolve_time_s\titerations\n'
 for track in "$@"; do
   length=$("$pitwall" track info "$track" | jq -r .length_m)
-  default_nodes=$("$pitwall" lto --track "$track" --scheme "$scheme" --max-iter 1 --out "$out/x.csv" 2>/dev/null | tail -1 | jq -r .nodes)
+  default_nodes=$({ "$pitwall" lto --track "$track" --scheme "$scheme" --max-iter 1 --out "$out/x.csv" 2>/dev/null || true; } | tail -1 | jq -r .nodes)
   for h in $spacings; do
     case "$h" in
       default) nodes=$default_nodes ;;
