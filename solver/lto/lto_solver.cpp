@@ -299,8 +299,8 @@ int coarseNodes(double length, LtoScheme scheme) {
 constexpr int kDirectIterationBudget = 100;
 
 // Refinement targets: an exported point whose path acceleration exceeds the model's by more
-// than 1% of the grip, or a car corner more than 2 mm past an edge, splits its interval (both
-// intervals when the point is a node: its three-point circle spans them). Halving beats cutting
+// than 1% of the grip, or a car corner more than 2 mm past an edge, splits its interval and
+// those of its two neighbouring rows (its three-point circle spans them). Halving beats cutting
 // into as many pieces as an h^2 error model predicts: measured on FSG, the excess where the
 // steering rate turns does not shrink with h^2, and the extra points are spent elsewhere.
 constexpr double kRefineExcess = 0.01;
@@ -317,9 +317,9 @@ std::vector<int> intervalsToRefine(const Track& track, const VehicleParams& p, c
     const State x{pt.n, pt.mu, pt.vx, pt.vy, pt.r, pt.delta, pt.T};
     const StageData d{track.curvature(pt.s), track.widthLeft(pt.s), track.widthRight(pt.s)};
     if (excess[i] <= kRefineExcess && trackExcess(p, x, d) <= kRefineTrackViolation) continue;
-    pieces[pt.interval] = 2;
-    const bool node = i == 0 || pts[i - 1].interval != pt.interval;
-    if (node) pieces[(pt.interval + intervals - 1) % intervals] = 2;
+    // The row's three-point circle reaches into its neighbours' intervals.
+    const std::size_t n = pts.size();
+    for (std::size_t j : {(i + n - 1) % n, i, (i + 1) % n}) pieces[pts[j].interval] = 2;
   }
   return pieces;
 }

@@ -94,45 +94,56 @@ SampledRaceLine sampleRaceLine(const Track& track, const VehicleParams& vehicle,
     time_rate[p] = o.time_rate;
   }
 
-  double time = 0.0;
-  for (int k = 0; k < intervals; ++k) {
-    const int p0 = k * ppi;
-    const int p1 = (p0 + ppi) % points;
-    const PointVars z0 = pointVars(z, p0);
-    const PointVars z1 = pointVars(z, p1);
-    const PointVars zm = euler ? z0 : pointVars(z, p0 + 1);
-    const double c0 = time_rate[p0];
-    const double c1 = time_rate[p1];
-    const double cm = euler ? c0 : time_rate[p0 + 1];
-    const double h = grid.interval_ds[k];
-    int per_interval = euler ? 1 : std::max(1, static_cast<int>(std::ceil(h / max_spacing_m)));
-    if (!euler && per_interval % 2 == 1) ++per_interval;  // the midpoint is one of the samples
-    for (int j = 0; j < per_interval; ++j) {
-      const double t = static_cast<double>(j) / per_interval;
-      const double s = grid.s[p0] + t * h;
-      PointVars zs;
-      if (j == 0) {
-        zs = z0;
-      } else if (2 * j == per_interval) {
-        zs = zm;
-      } else {
-        const std::array<double, 6> w = quinticWeights(t);
-        for (int i = 0; i < State::kSize; ++i) {
-          zs[i] = w[0] * z0[i] + w[2] * zm[i] + w[4] * z1[i] +
-                  h * (w[1] * rate[p0][i] + w[3] * rate[p0 + 1][i] + w[5] * rate[p1][i]);
-        }
-        for (int i = State::kSize; i < kStageVars; ++i) {
-          const double a = z0[i], b = zm[i], c = z1[i];
-          zs[i] = a + t * (-3 * a + 4 * b - c) + t * t * (2 * a - 4 * b + 2 * c);
-        }
-      }
-      RaceLinePoint pt = describePoint(track, vehicle, s, zs);
-      pt.time = time + h * (euler ? 0.0 : quadraticIntegral(c0, cm, c1, t));
-      pt.interval = k;
-      out.push_back(pt);
+  // Rows on a uniform grid in s, independent of the mesh: refinement makes intervals of a few
+  // centimetres, and rows that close would turn micrometre interpolation noise into curvature.
+  const int rows = euler ? points : static_cast<int>(std::ceil(grid.length / max_spacing_m));
+  const double row_ds = grid.length / rows;
+  double time = 0.0;  // at the start of interval k
+  int k = -1;
+  int p0 = 0, p1 = 0;
+  PointVars z0{}, z1{}, zm{};
+  double c0 = 0.0, c1 = 0.0, cm = 0.0, h = 0.0;
+  for (int row = 0; row < rows; ++row) {
+    const double s = euler ? grid.s[row] : row * row_ds;
+    while (k + 1 < intervals && grid.s[(k + 1) * ppi] <= s) {
+      if (k >= 0) time += h * (euler ? c0 : (c0 + 4 * cm + c1) / 6.0);
+      ++k;
+      p0 = k * ppi;
+      p1 = (p0 + ppi) % points;
+      z0 = pointVars(z, p0);
+      z1 = pointVars(z, p1);
+      zm = euler ? z0 : pointVars(z, p0 + 1);
+      c0 = time_rate[p0];
+      c1 = time_rate[p1];
+      cm = euler ? c0 : time_rate[p0 + 1];
+      h = grid.interval_ds[k];
     }
-    // Lap time by the scheme's own quadrature of 1 / s-dot (the objective without regularisers).
-    time += h * (euler ? c0 : (c0 + 4 * cm + c1) / 6.0);
+    const double t = std::clamp((s - grid.s[p0]) / h, 0.0, 1.0);
+    PointVars zs = z0;
+    if (!euler && t > 0.0) {
+      const std::array<double, 6> w = quinticWeights(t);
+      for (int i = 0; i < State::kSize; ++i) {
+        zs[i] = w[0] * z0[i] + w[2] * zm[i] + w[4] * z1[i] +
+                h * (w[1] * rate[p0][i] + w[3] * rate[p0 + 1][i] + w[5] * rate[p1][i]);
+      }
+      for (int i = State::kSize; i < kStageVars; ++i) {
+        const double a = z0[i], b = zm[i], c = z1[i];
+        zs[i] = a + t * (-3 * a + 4 * b - c) + t * t * (2 * a - 4 * b + 2 * c);
+      }
+    }
+    RaceLinePoint pt = describePoint(track, vehicle, s, zs);
+    pt.time = time + h * (euler ? 0.0 : quadraticIntegral(c0, cm, c1, t));
+    pt.interval = k;
+    out.push_back(pt);
+  }
+  // Lap time by the scheme's own quadrature of 1 / s-dot (the objective without regularisers).
+  line.lap_time_s = 0.0;
+  for (int q = 0; q < intervals; ++q) {
+    const int a0 = q * ppi;
+    const int a1 = (a0 + ppi) % points;
+    line.lap_time_s +=
+        grid.interval_ds[q] *
+        (euler ? time_rate[a0] : (time_rate[a0] + 4 * time_rate[a0 + 1] + time_rate[a1]) / 6.0);
   }
   double s_line = 0.0;
   for (std::size_t i = 0; i < out.size(); ++i) {
@@ -140,7 +151,6 @@ SampledRaceLine sampleRaceLine(const Track& track, const VehicleParams& vehicle,
     const RaceLinePoint& next = out[(i + 1) % out.size()];
     s_line += std::hypot(next.x - out[i].x, next.y - out[i].y);
   }
-  line.lap_time_s = time;
   return line;
 }
 

@@ -23,8 +23,8 @@ struct SampledRaceLine {
   double lap_time_s = 0.0;  // the scheme's quadrature of 1 / s-dot over the lap
 };
 
-// Samples at most max_spacing_m apart in s (collocation points always among them), with time,
-// position, direction of travel, curvature and accelerations from the model at each sample.
+// Rows equally spaced in s, at most max_spacing_m apart, whatever the mesh (Euler: its nodes),
+// with time, position, direction of travel, curvature and accelerations from the model.
 SampledRaceLine sampleRaceLine(const Track& track, const VehicleParams& vehicle,
                                const LtoGrid& grid, const std::vector<double>& z,
                                double max_spacing_m);

@@ -223,6 +223,8 @@ void Track::clipInnerWidths(double max_normal_overlap) {
       ++clipped_nodes_;
     }
   }
+  width_left_ = PeriodicCubicSpline(node_width_left_, spacing_);
+  width_right_ = PeriodicCubicSpline(node_width_right_, spacing_);
   min_width_ = std::numeric_limits<double>::infinity();
   max_width_ = 0.0;
   for (std::size_t k = 0; k < node_s_.size(); ++k) {
@@ -246,20 +248,11 @@ double Track::curvature(double s) const {
   return (x.first * y.second - y.first * x.second) / (speed_sq * std::sqrt(speed_sq));
 }
 
-double Track::interpolateNodes(const std::vector<double>& values, double s) const {
-  const double u = wrapPeriodic(s, length_) / spacing_;
-  std::size_t i = static_cast<std::size_t>(u);
-  if (i >= values.size()) i = values.size() - 1;
-  const std::size_t next = i + 1 == values.size() ? 0 : i + 1;
-  const double t = u - static_cast<double>(i);
-  return values[i] + t * (values[next] - values[i]);
-}
-
 double Track::widthLeft(double s) const {
-  return interpolateNodes(node_width_left_, s);
+  return width_left_.value(s);
 }
 double Track::widthRight(double s) const {
-  return interpolateNodes(node_width_right_, s);
+  return width_right_.value(s);
 }
 
 Eigen::Vector2d Track::toCartesian(double s, double n) const {

@@ -83,10 +83,13 @@ class Track {
                     const std::vector<double>& sample_s, double window);
   void clipInnerWidths(double max_normal_overlap);
   Frenet refine(const Eigen::Vector2d& p, double s) const;
-  double interpolateNodes(const std::vector<double>& values, double s) const;
 
   PeriodicCubicSpline x_;
   PeriodicCubicSpline y_;
+  // The widths between nodes: C2 like the centre line, so a race line that rides an edge has
+  // no kinks (with linear interpolation its curvature spiked at every node it passed).
+  PeriodicCubicSpline width_left_;
+  PeriodicCubicSpline width_right_;
   double length_ = 0.0;
   double spacing_ = 0.0;
   double smoothing_wavelength_ = 0.0;
