@@ -11,6 +11,7 @@ endif()
 
 option(PITWALL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(PITWALL_WERROR "Treat warnings as errors" ON)
+option(PITWALL_BUILD_TESTS "Build the tests and benchmarks under tests/ (the Docker image turns them off)" ON)
 option(PITWALL_BUILD_BENCHMARKS "Build the benchmarks under tests/bench" ON)
 set(PITWALL_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH
     "Folder with the shared tracks and vehicles used by tests and benchmarks")
@@ -50,5 +51,7 @@ add_subdirectory(api)
 add_subdirectory(server)
 add_subdirectory(clients)
 
-enable_testing()
-add_subdirectory(tests)
+if(PITWALL_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -2,9 +2,13 @@
 # Installs every Debian 12 package Pitwall needs to build, test and run.
 # Used by the README, by .ci/run and by docker/Dockerfile, so all three agree.
 set -euo pipefail
+# Checked on a pristine `debootstrap --variant=minbase bookworm` root by docker/check-pristine.sh:
+# coinor-libipopt-dev does not depend on liblapack-dev/libblas-dev although `pkg-config --libs
+# ipopt` names -llapack -lblas; curl (the README's examples, the health check) and
+# ca-certificates (https for git and npm) are not in such a root either.
 packages=(
-  build-essential cmake pkg-config git
-  coinor-libipopt-dev libeigen3-dev nlohmann-json3-dev libyaml-cpp-dev
+  build-essential cmake pkg-config git ca-certificates curl
+  coinor-libipopt-dev liblapack-dev libblas-dev libeigen3-dev nlohmann-json3-dev libyaml-cpp-dev
   libsqlite3-dev libcpp-httplib-dev libssl-dev
   libgtest-dev libgmock-dev libbenchmark-dev jq
 )
