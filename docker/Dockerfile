@@ -1,6 +1,7 @@
 # Pitwall: build stage, then a slim runtime image with pitwall-server, pitwall, mpc-curv and the
 # web page. The build steps are the ones CI runs (tests/run.sh, Release half): the same install
-# script, the same configure and build commands; tests/docker/dockerfile_matches_ci.sh checks it.
+# script and configure command, with the tests switched off, and a build of only the three
+# targets the image ships; tests/docker/dockerfile_matches_ci.sh checks it.
 #   docker build -f docker/Dockerfile -t pitwall .
 #   docker run -p 8080:8080 -v pitwall-data:/var/lib/pitwall pitwall
 
@@ -9,8 +10,8 @@ WORKDIR /src
 COPY docker/install-deps.sh docker/install-deps.sh
 RUN docker/install-deps.sh
 COPY . .
-RUN cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
-RUN cmake --build build -j"$(nproc)"
+RUN cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DPITWALL_BUILD_TESTS=OFF >/dev/null
+RUN cmake --build build -j"$(nproc)" --target pitwall-server pitwall mpc-curv
 
 FROM debian:12-slim AS runtime
 COPY docker/install-deps.sh /tmp/install-deps.sh
