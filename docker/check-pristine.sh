@@ -9,18 +9,21 @@
 #
 #   sudo docker/check-pristine.sh           # the shipped targets (see README for the time)
 #   sudo docker/check-pristine.sh --full    # the README's commands literally: full build, then tests/run.sh
+#   sudo docker/check-pristine.sh --cache-only   # only make the cached root tarball (docker/check-image.sh)
 #
 # Needs root (debootstrap, chroot, mounts) and Debian's mirror. Everything runs in its own mount
 # and PID namespace, so no mount and no process outlives the run; the root is deleted at the end
 # (PITWALL_PRISTINE_KEEP=1 keeps it). PITWALL_PRISTINE_CACHE (default /var/cache/pitwall) holds
 # the root tarball; PITWALL_PRISTINE_REFRESH=1 makes it again. Exit 0 only if every step passed.
 set -euo pipefail
+{ # the whole script is read before it runs: editing it during a run cannot change that run
 repo=$(cd "$(dirname "$0")/.." && pwd)
 mode=shipped
 case "${1:-}" in
   "") ;;
   --full) mode=full ;;
-  *) echo "usage: $0 [--full]" >&2; exit 2 ;;
+  --cache-only) mode=cache ;;
+  *) echo "usage: $0 [--full|--cache-only]" >&2; exit 2 ;;
 esac
 [ "$(id -u)" -eq 0 ] || { echo "check-pristine: needs root (debootstrap, chroot)" >&2; exit 2; }
 cache=${PITWALL_PRISTINE_CACHE:-/var/cache/pitwall}
@@ -66,6 +69,8 @@ if [ ! -s "$tarball" ] || [ "${PITWALL_PRISTINE_REFRESH:-0}" = "1" ]; then
   mv "$tarball.tmp" "$tarball"
   rm -rf --one-file-system "$work/boot"
 fi
+
+if [ "$mode" = cache ]; then echo "$tarball"; exit 0; fi
 
 step "unpacking the pristine root"
 mkdir "$root"
@@ -135,3 +140,5 @@ unshare --mount --propagation private --pid --fork /bin/bash -euo pipefail -c '
   exec chroot "$root" /work/check.sh
 ' check-pristine "$root"
 step "passed: the README's set-up commands work on a pristine Debian 12 ($mode)"
+exit
+}
