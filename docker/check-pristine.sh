@@ -81,7 +81,8 @@ cp -a "$shared" "$root/work/shared/data"
 cp -L /etc/resolv.conf "$root/etc/resolv.conf"
 echo "source: $(git -C "$repo" rev-parse --short HEAD) (committed tree only; local changes are not in it)"
 
-# What runs inside the chroot: the README's commands, nothing the root does not bring itself.
+# What runs inside the chroot: the README's commands, nothing the root does not bring itself,
+# with an empty environment (none of the host's PITWALL_* or PATH).
 if [ "$mode" = full ]; then
   build='cmake --build build -j"$(nproc)"'
 else
@@ -137,7 +138,7 @@ unshare --mount --propagation private --pid --fork /bin/bash -euo pipefail -c '
   mount -t devpts -o newinstance,ptmxmode=0666 devpts "$root/dev/pts"
   mount -t tmpfs tmpfs "$root/dev/shm"
   mount -t tmpfs tmpfs "$root/tmp"
-  exec chroot "$root" /work/check.sh
+  exec chroot "$root" /usr/bin/env -i TERM=dumb /work/check.sh
 ' check-pristine "$root"
 step "passed: the README's set-up commands work on a pristine Debian 12 ($mode)"
 exit
