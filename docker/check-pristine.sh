@@ -65,8 +65,10 @@ if [ ! -s "$tarball" ] || [ "${PITWALL_PRISTINE_REFRESH:-0}" = "1" ]; then
   mkdir -p "$cache"
   debootstrap --variant=minbase bookworm "$work/boot" "$mirror" > "$work/debootstrap.log" 2>&1 ||
     { tail -20 "$work/debootstrap.log" >&2; exit 1; }
-  tar -C "$work/boot" --numeric-owner -cf "$tarball.tmp" .
-  mv "$tarball.tmp" "$tarball"
+  tmp=$(mktemp "$tarball.XXXXXX")
+  tar -C "$work/boot" --numeric-owner -cf "$tmp" .
+  chmod 644 "$tmp"
+  mv "$tmp" "$tarball"
   rm -rf --one-file-system "$work/boot"
 fi
 
