@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The project's test command (README, .ci/run): installs the Debian packages, builds Release
 # (warnings as errors) and runs every test, then builds with ASan+UBSan and runs the unit tests
-# again under the sanitizers.
+# again under the sanitizers. PITWALL_CHECK_PRISTINE=1 / PITWALL_CHECK_IMAGE=1 add the checks on
+# a pristine Debian 12 (docker/check-pristine.sh, docker/check-image.sh) at the end.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs=$(nproc)
@@ -27,4 +28,15 @@ if [ "${PITWALL_SKIP_SANITIZERS:-0}" != "1" ]; then
   # MUMPS/gfortran allocate at start-up in ways LeakSanitizer reports but we do not own.
   ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     ctest --test-dir build-asan --output-on-failure -j"$jobs"
+fi
+
+# Opt-in, as root, before a release (10-19 min each on the 2-core CI machine; README):
+# the README's set-up commands in a pristine Debian 12 chroot, and the Docker image built on it.
+if [ "${PITWALL_CHECK_PRISTINE:-0}" = "1" ]; then
+  echo "== Pristine Debian 12: README set-up commands in a debootstrap chroot"
+  docker/check-pristine.sh
+fi
+if [ "${PITWALL_CHECK_IMAGE:-0}" = "1" ]; then
+  echo "== Pristine Debian 12: docker/Dockerfile built with podman, its binaries run"
+  docker/check-image.sh
 fi
