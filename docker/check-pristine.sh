@@ -80,11 +80,19 @@ tar -C "$root" --numeric-owner -xf "$tarball"
 mkdir -p "$root/work/pitwall" "$root/work/shared"
 git -C "$repo" archive --format=tar HEAD | tar -C "$root/work/pitwall" -xf -
 cp -a "$shared" "$root/work/shared/data"
+# The host's way out to Debian's mirror and npm, nothing of Pitwall's: its resolver and the local
+# CA certificates it trusts (e.g. a TLS-intercepting proxy's), which update-ca-certificates adds
+# to the root's bundle when install-deps.sh installs ca-certificates.
 cp -L /etc/resolv.conf "$root/etc/resolv.conf"
+if compgen -G '/usr/local/share/ca-certificates/*.crt' >/dev/null; then
+  mkdir -p "$root/usr/local/share/ca-certificates"
+  cp /usr/local/share/ca-certificates/*.crt "$root/usr/local/share/ca-certificates/"
+fi
 echo "source: $(git -C "$repo" rev-parse --short HEAD) (committed tree only; local changes are not in it)"
 
 # What runs inside the chroot: the README's commands, nothing the root does not bring itself,
-# with an empty environment (none of the host's PITWALL_* or PATH).
+# with an empty environment (none of the host's PITWALL_* or PATH; only NODE_EXTRA_CA_CERTS, if
+# set, for npm behind the same proxy).
 if [ "$mode" = full ]; then
   build='cmake --build build -j"$(nproc)"'
 else
@@ -140,7 +148,7 @@ unshare --mount --propagation private --pid --fork /bin/bash -euo pipefail -c '
   mount -t devpts -o newinstance,ptmxmode=0666 devpts "$root/dev/pts"
   mount -t tmpfs tmpfs "$root/dev/shm"
   mount -t tmpfs tmpfs "$root/tmp"
-  exec chroot "$root" /usr/bin/env -i TERM=dumb /work/check.sh
+  exec chroot "$root" /usr/bin/env -i TERM=dumb ${NODE_EXTRA_CA_CERTS:+NODE_EXTRA_CA_CERTS=$NODE_EXTRA_CA_CERTS} /work/check.sh
 ' check-pristine "$root"
 step "passed: the README's set-up commands work on a pristine Debian 12 ($mode)"
 exit
