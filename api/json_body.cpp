@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "api/problem.hpp"
+#include "solver/json/json_depth.hpp"
 
 namespace pitwall::api {
 
@@ -18,7 +19,14 @@ std::string typeName(const nlohmann::json& v) {
 nlohmann::json parseJsonObject(const std::string& body) {
   nlohmann::json doc;
   try {
-    doc = nlohmann::json::parse(body);
+    doc = parseJsonWithinDepth(body);
+  } catch (const JsonTooDeep& e) {
+    throw ApiError(
+        400, "json_too_deep", "JSON nested too deep",
+        std::string("request body is ") + e.what() + " (arrays and objects may nest " +
+            std::to_string(kMaxJsonDepth) + " levels)",
+        nlohmann::json{
+            {"line", e.where().line}, {"column", e.where().column}, {"max_depth", kMaxJsonDepth}});
   } catch (const nlohmann::json::parse_error& e) {
     // e.byte is 1-based, pointing just past the offending character.
     const std::size_t byte = e.byte > 0 ? e.byte - 1 : 0;

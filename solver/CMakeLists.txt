@@ -8,6 +8,7 @@ target_link_libraries(pitwall_solver PUBLIC Eigen3::Eigen PkgConfig::IPOPT nlohm
 get_target_property(_ipopt_inc PkgConfig::IPOPT INTERFACE_INCLUDE_DIRECTORIES)
 target_include_directories(pitwall_solver SYSTEM PUBLIC ${_ipopt_inc})
 
+add_subdirectory(json)
 add_subdirectory(track)
 add_subdirectory(vehicle)
 add_subdirectory(model)

@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "solver/json/json_depth.hpp"
 #include "solver/raceline/race_line_error.hpp"
 #include "solver/raceline/race_line_formats.hpp"
 
@@ -33,7 +34,9 @@ double numberField(const nlohmann::json& point, const char* key, std::size_t ind
 RaceLine parseJsonRaceLine(std::string_view content) {
   nlohmann::json doc;
   try {
-    doc = nlohmann::json::parse(content.begin(), content.end());
+    doc = parseJsonWithinDepth(content);
+  } catch (const JsonTooDeep& e) {
+    throw RaceLineError(std::string("race line ") + e.what());
   } catch (const nlohmann::json::parse_error& e) {
     throw RaceLineError(std::string("race line JSON does not parse (byte ") +
                         std::to_string(e.byte) + "): " + e.what());

@@ -2,6 +2,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "solver/json/json_depth.hpp"
 #include "solver/track/closed_polyline.hpp"
 #include "solver/track/format_parsers.hpp"
 #include "solver/track/track_error.hpp"
@@ -12,7 +13,9 @@ namespace {
 
 nlohmann::json parseJson(std::string_view content) {
   try {
-    return nlohmann::json::parse(content.begin(), content.end());
+    return parseJsonWithinDepth(content);
+  } catch (const JsonTooDeep& e) {
+    throw TrackError("parse_error", e.what(), e.where().line);
   } catch (const nlohmann::json::parse_error& e) {
     throw TrackError("parse_error", std::string("invalid JSON: ") + e.what());
   }

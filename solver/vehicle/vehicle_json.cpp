@@ -7,6 +7,7 @@
 #include <sstream>
 #include <vector>
 
+#include "solver/json/json_depth.hpp"
 #include "solver/vehicle/default_vehicle.hpp"
 #include "solver/vehicle/nearest_key.hpp"
 #include "solver/vehicle/vehicle_error.hpp"
@@ -139,7 +140,9 @@ VehicleParams vehicleFromJson(const json& document) {
 VehicleParams parseVehicleJson(std::string_view text) {
   json document;
   try {
-    document = json::parse(text.begin(), text.end());
+    document = parseJsonWithinDepth(text);
+  } catch (const JsonTooDeep& e) {
+    throw VehicleError("", e.what());
   } catch (const json::parse_error& e) {
     // e.byte is the 1-based index of the last character read, i.e. the offending one.
     const std::size_t offset = e.byte == 0 ? 0 : e.byte - 1;

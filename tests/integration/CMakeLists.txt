@@ -5,6 +5,7 @@ target_include_directories(pitwall_test_server PUBLIC ${CMAKE_SOURCE_DIR})
 add_executable(pitwall_integration_tests
   api_client.cpp
   bad_input_test.cpp
+  hostile_json_test.cpp
   jobs_test.cpp
   recovery_test.cpp
   system_test.cpp

@@ -2,75 +2,14 @@
 // and nothing is half-written: the lists are unchanged afterwards.
 #include <gtest/gtest.h>
 
-#include <arpa/inet.h>
-#include <netinet/in.h>
-#include <sys/socket.h>
-#include <unistd.h>
-
 #include <sstream>
 
+#include "tests/integration/raw_connection.hpp"
 #include "tests/integration/server_fixture.hpp"
 #include "tests/integration/track_csv.hpp"
 
 namespace pitwall::testing {
 namespace {
-
-// A TCP connection to the server (RAII), for requests httplib::Client will not send as we want.
-class RawConnection {
- public:
-  explicit RawConnection(int port) : fd_(::socket(AF_INET, SOCK_STREAM, 0)) {
-    if (fd_ < 0) throw std::runtime_error("socket failed");
-    timeval timeout{30, 0};
-    setsockopt(fd_, SOL_SOCKET, SO_RCVTIMEO, &timeout, sizeof timeout);
-    sockaddr_in addr{};
-    addr.sin_family = AF_INET;
-    addr.sin_port = htons(static_cast<std::uint16_t>(port));
-    addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    if (::connect(fd_, reinterpret_cast<const sockaddr*>(&addr), sizeof addr) != 0) {
-      throw std::runtime_error("connect failed");
-    }
-  }
-  ~RawConnection() { ::close(fd_); }
-  RawConnection(const RawConnection&) = delete;
-  RawConnection& operator=(const RawConnection&) = delete;
-
-  void send(const std::string& bytes) {
-    std::size_t sent = 0;
-    while (sent < bytes.size()) {
-      const ssize_t n = ::send(fd_, bytes.data() + sent, bytes.size() - sent, MSG_NOSIGNAL);
-      if (n <= 0) return;  // the server may close early: what it answered is still readable
-      sent += static_cast<std::size_t>(n);
-    }
-  }
-
-  // Reads one response: status and body (by Content-Length).
-  std::pair<int, std::string> response() {
-    std::string data;
-    char buffer[4096];
-    std::size_t head_end = std::string::npos;
-    std::size_t length = 0;
-    for (;;) {
-      if (head_end == std::string::npos) {
-        head_end = data.find("\r\n\r\n");
-        if (head_end != std::string::npos) {
-          const std::string head = data.substr(0, head_end);
-          const std::size_t cl = head.find("Content-Length: ");
-          if (cl != std::string::npos) length = std::stoul(head.substr(cl + 16));
-        }
-      }
-      if (head_end != std::string::npos && data.size() >= head_end + 4 + length) break;
-      const ssize_t n = ::recv(fd_, buffer, sizeof buffer, 0);
-      if (n <= 0) break;
-      data.append(buffer, static_cast<std::size_t>(n));
-    }
-    if (data.rfind("HTTP/1.1 ", 0) != 0) return {0, data};
-    const int status = std::stoi(data.substr(9, 3));
-    return {status, head_end == std::string::npos ? "" : data.substr(head_end + 4, length)};
-  }
-
- private:
-  int fd_;
-};
 
 class BadInputTest : public FsgServerTest {
  protected:

@@ -1,3 +1,4 @@
+add_subdirectory(json)
 add_subdirectory(track)
 add_subdirectory(vehicle)
 add_subdirectory(model)

@@ -1,0 +1,2 @@
+# tests of solver/json
+target_sources(pitwall_unit_tests PRIVATE json_depth_test.cpp)
