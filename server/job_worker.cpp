@@ -17,8 +17,10 @@
 #include "solver/track/track.hpp"
 #include "solver/track/track_source.hpp"
 #include "solver/vehicle/vehicle_json.hpp"
+#include "storage/busy_retry.hpp"
 #include "storage/content_hash.hpp"
 #include "storage/job_store.hpp"
+#include "storage/progress_writer.hpp"
 #include "storage/track_store.hpp"
 #include "storage/vehicle_store.hpp"
 
@@ -39,29 +41,12 @@ JobFile makeFile(const std::string& name, const std::string& type, std::string c
   return f;
 }
 
-// Checks the cancel flag now and then: a cancelled solve stops at its next iteration and
-// stores "cancelled" itself; the supervisor's kill is the fallback for a hung worker.
-class CancelPoll {
- public:
-  CancelPoll(storage::JobStore& jobs, std::int64_t id) : jobs_(jobs), id_(id) {}
-  bool cancelled() {
-    const auto now = std::chrono::steady_clock::now();
-    if (now - last_ < std::chrono::milliseconds(200)) return false;
-    last_ = now;
-    const auto job = jobs_.find(id_);
-    return !job || job->cancel_requested;
-  }
-
- private:
-  storage::JobStore& jobs_;
-  std::int64_t id_;
-  std::chrono::steady_clock::time_point last_{};
-};
-
 JobOutcome runLto(storage::JobStore& jobs, const storage::JobRecord& job, const Track& track,
                   const VehicleParams& vehicle) {
   const LtoOptions options = api::ltoOptionsFromJson(json::parse(job.options), track.length());
-  CancelPoll cancel(jobs, job.id);
+  // A cancelled solve stops at its next iteration and stores "cancelled" itself; the
+  // supervisor's kill is the fallback for a hung worker.
+  storage::ProgressWriter writer(jobs, job.id, job.attempts);
   const LtoProgressCallback progress = [&](const LtoProgress& p) {
     // Ipopt does not know how many iterations it will need; most FS tracks take 25-60.
     const double fraction = std::min(0.99, 1.0 - std::exp(-p.iteration / 30.0));
@@ -70,9 +55,8 @@ JobOutcome runLto(storage::JobStore& jobs, const storage::JobRecord& job, const 
                        {"inf_pr", p.primal_infeasibility},
                        {"inf_du", p.dual_infeasibility},
                        {"progress", fraction}};
-    if (!jobs.recordProgress(job.id, job.attempts, fraction, "iteration", data.dump()))
-      return false;
-    return !cancel.cancelled();
+    if (!writer.write(fraction, "iteration", data.dump())) return false;
+    return !writer.cancelRequested();
   };
   const LtoResult result = solveLto(track, vehicle, options, progress);
   JobOutcome outcome;
@@ -114,7 +98,7 @@ JobOutcome runSim(storage::JobStore& jobs, const storage::JobRecord& job, const 
                              " has no stored race line");
   const RaceLine line = parseRaceLine(line_file->content, "raceline.json");
   const double expected_s = std::max(1.0, o.sim.laps * line.lap_time_s * 1.1);
-  CancelPoll cancel(jobs, job.id);
+  storage::ProgressWriter writer(jobs, job.id, job.attempts);
   const SimProgressCallback progress = [&](const SimProgress& p) {
     const json data = {{"sim_time_s", p.sim_time_s},
                        {"laps_completed", p.laps_completed},
@@ -122,8 +106,8 @@ JobOutcome runSim(storage::JobStore& jobs, const storage::JobRecord& job, const 
                        {"last_lap_s", p.last_lap_s},
                        {"progress", std::min(0.99, p.sim_time_s / expected_s)}};
     const double fraction = data.at("progress").get<double>();
-    if (!jobs.recordProgress(job.id, job.attempts, fraction, "progress", data.dump())) return false;
-    return !cancel.cancelled();
+    if (!writer.write(fraction, "progress", data.dump())) return false;
+    return !writer.cancelRequested();
   };
   const SimResult result = runClosedLoop(track, vehicle, line, o, progress);
   json summary = simSummaryJson(result, o.sim.control_period_s);
@@ -164,7 +148,11 @@ int runWorker(const std::string& db_path, std::int64_t job_id, int attempt) {
     checkTrackFitsCar(track, vehicle.car_width);
     const JobOutcome outcome = job->type == "lto" ? runLto(jobs, *job, track, vehicle)
                                                   : runSim(jobs, *job, track, vehicle);
-    return jobs.finish(job_id, attempt, outcome) ? kWorkerDone : kWorkerStale;
+    // The outcome is the work of the whole attempt: a lock held past the busy timeout must not
+    // throw it away.
+    const bool stored = storage::retryOnBusy([&] { return jobs.finish(job_id, attempt, outcome); },
+                                             5, std::chrono::milliseconds(200));
+    return stored ? kWorkerDone : kWorkerStale;
   } catch (const std::exception& e) {
     // Bad stored input is not worth a retry; the supervisor decides from the exit code, so
     // record it as the job's failure here when we still can.

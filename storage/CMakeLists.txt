@@ -8,6 +8,7 @@ add_library(pitwall_storage STATIC
   track_store.cpp
   vehicle_store.cpp
   job_store.cpp
+  progress_writer.cpp
   deployment_store.cpp
   regress_store.cpp
 )

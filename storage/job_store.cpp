@@ -72,6 +72,16 @@ std::int64_t JobStore::appendEvent(std::int64_t id, const std::string& kind,
   return n;
 }
 
+void JobStore::markCancelled(std::int64_t id, const std::string& reason) {
+  Statement st =
+      db_.prepare(std::string("UPDATE jobs SET state = 'cancelled', cancel_requested = 1, "
+                              "worker_pid = NULL, error = ?, finished_at = ") +
+                  kSqlNow + " WHERE id = ?");
+  st.bind(1, reason).bind(2, id);
+  st.run();
+  appendEvent(id, "cancelled", "{\"state\":\"cancelled\",\"reason\":" + quoteJson(reason) + "}");
+}
+
 std::pair<JobRecord, bool> JobStore::create(const NewJob& job) {
   WriteTransaction tx(db_);
   if (job.idempotency_key) {
@@ -188,13 +198,7 @@ std::optional<JobRecord> JobStore::requestCancel(std::int64_t id) {
   std::optional<JobRecord> job = find(id);
   if (!job) return std::nullopt;
   if (job->state == "queued") {
-    Statement st = db_.prepare(std::string("UPDATE jobs SET state = 'cancelled', "
-                                           "cancel_requested = 1, error = 'cancelled by request', "
-                                           "finished_at = ") +
-                               kSqlNow + " WHERE id = ?");
-    st.bind(1, id);
-    st.run();
-    appendEvent(id, "cancelled", "{\"state\":\"cancelled\",\"reason\":\"cancelled by request\"}");
+    markCancelled(id, "cancelled by request");
   } else if (job->state == "running") {
     Statement st = db_.prepare("UPDATE jobs SET cancel_requested = 1 WHERE id = ?");
     st.bind(1, id);
@@ -215,7 +219,11 @@ void JobStore::requeueOrFail(std::int64_t id, int attempt, const std::string& re
   WriteTransaction tx(db_);
   std::optional<JobRecord> job = find(id);
   if (!job || job->state != "running" || job->attempts != attempt) return;
-  if (job->attempts < job->max_attempts) {
+  if (job->cancel_requested) {
+    // Cancelled before the attempt ended: the cancel wins over a retry, or claimNext (which
+    // skips cancel_requested) would leave the job queued for ever.
+    markCancelled(id, "cancelled by request (" + reason + ")");
+  } else if (job->attempts < job->max_attempts) {
     Statement st =
         db_.prepare("UPDATE jobs SET state = 'queued', worker_pid = NULL, error = ? WHERE id = ?");
     st.bind(1, reason).bind(2, id);
@@ -238,6 +246,12 @@ void JobStore::requeueOrFail(std::int64_t id, int attempt, const std::string& re
 
 void JobStore::handBack(std::int64_t id, int attempt, const std::string& reason) {
   WriteTransaction tx(db_);
+  const std::optional<JobRecord> job = find(id);
+  if (job && job->state == "running" && job->attempts == attempt && job->cancel_requested) {
+    markCancelled(id, "cancelled by request (" + reason + ")");
+    tx.commit();
+    return;
+  }
   Statement st = db_.prepare(
       "UPDATE jobs SET state = 'queued', worker_pid = NULL, attempts = attempts - 1 WHERE id = ? "
       "AND state = 'running' AND attempts = ?");
@@ -256,6 +270,19 @@ int JobStore::recoverInterrupted() {
   }
   for (const auto& [id, attempt] : running) {
     requeueOrFail(id, attempt, "the server stopped while the job was running");
+  }
+  // Rows a build before this fix left queued with the cancel flag set: claimNext never takes
+  // them, so they would stay queued for ever.
+  std::vector<std::int64_t> stranded;
+  {
+    Statement st =
+        db_.prepare("SELECT id FROM jobs WHERE state = 'queued' AND cancel_requested = 1");
+    while (st.step()) stranded.push_back(st.columnInt(0));
+  }
+  for (const std::int64_t id : stranded) {
+    WriteTransaction tx(db_);
+    markCancelled(id, "cancelled by request (before the server restarted)");
+    tx.commit();
   }
   return static_cast<int>(running.size());
 }

@@ -80,12 +80,14 @@ class JobStore {
   std::optional<JobRecord> requestCancel(std::int64_t id);
   std::vector<JobRecord> runningWithCancelRequest();
 
-  // A worker died or the server restarted under a running attempt: back to queued while
-  // attempts remain, else failed with the reason. No-op when the attempt is no longer running.
+  // A worker died or the server restarted under a running attempt: cancelled when a cancel was
+  // requested, else back to queued while attempts remain, else failed with the reason. No-op when
+  // the attempt is no longer running.
   void requeueOrFail(std::int64_t id, int attempt, const std::string& reason);
-  // Graceful shutdown: back to queued without spending the attempt.
+  // Graceful shutdown: back to queued without spending the attempt (cancelled when requested).
   void handBack(std::int64_t id, int attempt, const std::string& reason);
-  // At start-up: every job left running by a previous server process. Returns how many.
+  // At start-up: every job left running by a previous server process (and any queued job with
+  // the cancel flag, which claimNext would never take). Returns how many were running.
   int recoverInterrupted();
 
   std::map<std::string, int> countByState();
@@ -108,6 +110,8 @@ class JobStore {
                                    std::optional<std::int64_t> vehicle_id, int limit);
 
  private:
+  // In the caller's transaction: state cancelled with the reason, and the final event.
+  void markCancelled(std::int64_t id, const std::string& reason);
   std::int64_t appendEvent(std::int64_t id, const std::string& kind, const std::string& data);
   Database& db_;
 };

@@ -7,6 +7,7 @@
 #include <atomic>
 #include <thread>
 
+#include "storage/sqlite_database.hpp"
 #include "tests/integration/server_fixture.hpp"
 
 namespace pitwall::testing {
@@ -115,6 +116,45 @@ TEST_F(RecoveryTest, WorkerKilledOnEveryAttemptFailsTheJobWithTheReason) {
   ASSERT_TRUE(job["error"].is_string()) << job.dump();
   EXPECT_NE(job["error"].get<std::string>().find("no retries left"), std::string::npos)
       << job.dump();
+}
+
+TEST_F(RecoveryTest, CancelTheWorkerNeverSawEndsCancelledAfterTheRestart) {
+  // Issue 14 #8. The worker is stopped (SIGSTOP) so it cannot see the flag, the cancel is
+  // accepted, and the server dies before its 2 s kill fallback.
+  const std::int64_t id = submitRunning();
+  const json running =
+      waitForJob(client(), id, [](const json& j) { return j["worker_pid"].is_number(); });
+  const pid_t worker = static_cast<pid_t>(running["worker_pid"].get<int>());
+  ASSERT_EQ(::kill(worker, SIGSTOP), 0);
+  const auto cancel = client().Post("/v1/jobs/" + std::to_string(id) + "/cancel");
+  ASSERT_TRUE(cancel && cancel->status < 300) << describe(cancel);
+  server().kill9();
+  EXPECT_TRUE(waitForProcessGone(worker, std::chrono::seconds(20))) << "worker " << worker;
+
+  start();
+  const json job = waitForTerminal(client(), id, std::chrono::seconds(30));
+  EXPECT_EQ(job["state"], "cancelled") << job.dump();
+  // The event stream ends (it would hang on a job stranded in the queue) with the cancel.
+  const std::vector<std::string> kinds = eventKinds(id);
+  ASSERT_FALSE(kinds.empty());
+  EXPECT_EQ(kinds.back(), "cancelled");
+  const auto metrics = client().Get("/metrics");
+  ASSERT_TRUE(metrics && metrics->status == 200) << describe(metrics);
+  EXPECT_NE(metrics->body.find("pitwall_queue_depth 0\n"), std::string::npos) << metrics->body;
+}
+
+TEST_F(RecoveryTest, DatabaseLockedPastTheBusyTimeoutDoesNotFailTheJob) {
+  // Issue 14 #9: another process holds the write lock for 12 s, longer than the worker's 10 s
+  // busy timeout, while the solve is writing progress events.
+  const std::int64_t id = submitRunning();
+  {
+    storage::Database other(server().dbPath());
+    storage::WriteTransaction lock(other);
+    std::this_thread::sleep_for(std::chrono::seconds(12));
+  }
+  const json job = waitForTerminal(client(), id);
+  EXPECT_EQ(job["state"], "succeeded") << job.dump();
+  EXPECT_EQ(job["attempts"], 1) << job.dump();
 }
 
 TEST_F(RecoveryTest, SigtermExitsCleanlyAndHandsTheRunningJobBack) {

@@ -6,6 +6,7 @@
 
 #include "storage/job_store.hpp"
 #include "storage/migrations.hpp"
+#include "storage/progress_writer.hpp"
 #include "storage/track_store.hpp"
 #include "storage/vehicle_store.hpp"
 #include "tests/service/temp_dir.hpp"
@@ -154,6 +155,65 @@ TEST_F(JobStoreTest, CancelQueuedAtOnceRunningByFlag) {
   EXPECT_EQ(jobs_.find(claimed.id)->state, "running");
   ASSERT_EQ(jobs_.runningWithCancelRequest().size(), 1u);
   EXPECT_FALSE(jobs_.requestCancel(9999));
+}
+
+TEST_F(JobStoreTest, CancelRequestedBeforeALostAttemptEndsCancelledNotQueued) {
+  // Issue 14 #8: a running job whose cancel the worker never saw (server kill -9) must not be
+  // re-queued: claimNext skips cancel_requested, so it would stay queued for ever.
+  const std::int64_t id = jobs_.create(newJob()).first.id;
+  ASSERT_TRUE(jobs_.claimNext());
+  jobs_.requestCancel(id);
+  EXPECT_EQ(jobs_.recoverInterrupted(), 1);
+  const auto job = jobs_.find(id);
+  EXPECT_EQ(job->state, "cancelled");
+  EXPECT_TRUE(job->finished_at);
+  EXPECT_EQ(eventKinds(id), (std::vector<std::string>{"queued", "started", "cancelled"}));
+  EXPECT_EQ(jobs_.countByState()["queued"], 0);
+
+  // The same through a worker crash and through a graceful hand-back.
+  const std::int64_t crashed = jobs_.create(newJob()).first.id;
+  ASSERT_TRUE(jobs_.claimNext());
+  jobs_.requestCancel(crashed);
+  jobs_.requeueOrFail(crashed, 1, "worker process killed by signal 9");
+  EXPECT_EQ(jobs_.find(crashed)->state, "cancelled");
+  const std::int64_t handed = jobs_.create(newJob()).first.id;
+  ASSERT_TRUE(jobs_.claimNext());
+  jobs_.requestCancel(handed);
+  jobs_.handBack(handed, 1, "shutdown");
+  EXPECT_EQ(jobs_.find(handed)->state, "cancelled");
+}
+
+TEST_F(JobStoreTest, StrandedQueuedCancelledRowsAreCancelledAtStartUp) {
+  const std::int64_t id = jobs_.create(newJob()).first.id;
+  db_.execute("UPDATE jobs SET cancel_requested = 1 WHERE id = " + std::to_string(id));
+  EXPECT_EQ(jobs_.recoverInterrupted(), 0);
+  EXPECT_EQ(jobs_.find(id)->state, "cancelled");
+}
+
+TEST_F(JobStoreTest, ProgressWriterSurvivesALockAndSkipsNotFails) {
+  // Issue 14 #9: the worker's own connection with a short busy timeout; another connection
+  // holds the write lock past all retries, then lets go.
+  const std::int64_t id = jobs_.create(newJob()).first.id;
+  ASSERT_TRUE(jobs_.claimNext());
+  Database worker_db(dir_.file("jobs.db"), 20);
+  JobStore worker_jobs(worker_db);
+  ProgressWriter writer(worker_jobs, id, 1, 2);
+  {
+    Database other(dir_.file("jobs.db"));
+    WriteTransaction lock(other);
+    EXPECT_TRUE(writer.write(0.1, "iteration", "{}"));  // no throw: skipped
+    EXPECT_EQ(writer.skipped(), 1);
+    EXPECT_FALSE(writer.cancelRequested());  // WAL readers are not blocked; flag not set
+  }
+  EXPECT_TRUE(writer.write(0.2, "iteration", "{}"));
+  EXPECT_EQ(writer.skipped(), 1);
+  EXPECT_DOUBLE_EQ(jobs_.find(id)->progress, 0.2);
+  jobs_.requestCancel(id);
+  std::this_thread::sleep_for(std::chrono::milliseconds(210));
+  EXPECT_TRUE(writer.cancelRequested());
+  // A stale attempt still stops the worker.
+  ProgressWriter stale(worker_jobs, id, 7);
+  EXPECT_FALSE(stale.write(0.3, "iteration", "{}"));
 }
 
 TEST_F(JobStoreTest, UnknownTrackIsAConstraintError) {
