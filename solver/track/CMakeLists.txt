@@ -10,10 +10,12 @@ target_sources(pitwall_solver PRIVATE
   delimited_text.cpp
   json_track.cpp
   loop_crossing.cpp
+  segment_grid.cpp
   periodic_smoother.cpp
   periodic_spline.cpp
   track.cpp
   track_error.cpp
   track_fit.cpp
+  track_limits.cpp
   track_source.cpp
 )

@@ -8,6 +8,7 @@
 #include "solver/track/closed_polyline.hpp"
 #include "solver/track/loop_crossing.hpp"
 #include "solver/track/track_error.hpp"
+#include "solver/track/track_limits.hpp"
 
 namespace pitwall {
 namespace {
@@ -66,6 +67,11 @@ void validateCenterline(const std::vector<CenterlinePoint>& points, const std::v
                                                   : nullptr;
     if (bad)
       throw pointError("not_finite", points, lines, i, std::string(bad) + " is NaN or infinite");
+  }
+  checkPointCount("the centre line", n);
+  for (std::size_t i = 0; i < n; ++i) {
+    checkCoordinate(describePoint(points, lines, i), {points[i].x, points[i].y}, lineOf(lines, i),
+                    static_cast<int>(i));
   }
   for (std::size_t i = 0; i < n; ++i) {
     const CenterlinePoint& p = points[i];

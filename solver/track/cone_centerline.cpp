@@ -6,7 +6,9 @@
 
 #include "solver/track/closed_polyline.hpp"
 #include "solver/track/cone_loop.hpp"
+#include "solver/track/segment_grid.hpp"
 #include "solver/track/track_error.hpp"
+#include "solver/track/track_limits.hpp"
 
 namespace pitwall {
 namespace {
@@ -63,8 +65,15 @@ Boundary makeBoundary(const std::vector<Cone>& cones, const std::string& name) {
     throw TrackError("cones_unpaired", "only " + std::to_string(cones.size()) + " " + name +
                                            " cones; a closed course needs at least 3 on each side");
   }
+  // Before the O(n^2) ordering and the dense resampling: bounded count, plausible coordinates.
+  checkConeCount(name, cones.size());
   std::vector<Eigen::Vector2d> positions;
-  for (const Cone& cone : cones) positions.push_back(cone.position);
+  for (std::size_t k = 0; k < cones.size(); ++k) {
+    checkCoordinate(describe(boundary, k), cones[k].position,
+                    cones[k].line > 0 ? std::optional<int>(cones[k].line) : std::nullopt,
+                    cones[k].index);
+    positions.push_back(cones[k].position);
+  }
   boundary.order = orderConeLoop(positions);
   for (std::size_t k : boundary.order) boundary.loop.push_back(positions[k]);
 
@@ -87,6 +96,7 @@ Boundary makeBoundary(const std::vector<Cone>& cones, const std::string& name) {
                      std::nullopt, (*boundary.cones)[boundary.order[k]].index);
   }
   const double length = perimeter(boundary.loop);
+  checkConeCourseLength(name, length);  // the dense loop has length / 0.25 m points
   boundary.dense =
       resampleLoop(boundary.loop, static_cast<std::size_t>(std::ceil(length / kDenseSpacing)));
   return boundary;
@@ -158,11 +168,14 @@ TrackSource centerlineFromCones(const ConeMap& cones, TrackFormat format) {
   // Driving from the outer side keeps the midpoints in order through hairpins, where the inner
   // boundary's closest points would jump across the apex.
   const bool left_inside = std::abs(signedArea(left.loop)) < std::abs(signedArea(right.loop));
-  const Boundary& inner = left_inside ? left : right;
   const Boundary& outer = left_inside ? right : left;
+  // Near-linear closest points on the dense boundaries (brute force was O(n·m) per pass).
+  const SegmentGrid left_grid(left.dense);
+  const SegmentGrid right_grid(right.dense);
+  const SegmentGrid& inner_grid = left_inside ? left_grid : right_grid;
   Loop midpoints;
   for (const Eigen::Vector2d& p : outer.dense) {
-    const Eigen::Vector2d m = 0.5 * (p + closestPoint(inner.dense, p).point);
+    const Eigen::Vector2d m = 0.5 * (p + inner_grid.closest(p).point);
     if (midpoints.empty() || (m - midpoints.back()).norm() > 1e-3) midpoints.push_back(m);
   }
   // Blue (left) on the inner side means the course runs counter-clockwise.
@@ -179,8 +192,8 @@ TrackSource centerlineFromCones(const ConeMap& cones, TrackFormat format) {
   for (int iteration = 0; iteration < 3; ++iteration) {
     const Loop normals = leftNormals(center);
     for (std::size_t i = 0; i < center.size(); ++i) {
-      const double to_left = closestPoint(left.dense, center[i]).distance;
-      const double to_right = closestPoint(right.dense, center[i]).distance;
+      const double to_left = left_grid.closest(center[i]).distance;
+      const double to_right = right_grid.closest(center[i]).distance;
       center[i] += 0.5 * (to_left - to_right) * normals[i];
     }
     center = resampleLoop(center, count(center));
@@ -197,8 +210,8 @@ TrackSource centerlineFromCones(const ConeMap& cones, TrackFormat format) {
 
   TrackSource source{format, {}, {}, true, 0.0};
   for (const Eigen::Vector2d& p : center) {
-    source.points.push_back({p.x(), p.y(), closestPoint(right.dense, p).distance,
-                             closestPoint(left.dense, p).distance});
+    source.points.push_back(
+        {p.x(), p.y(), right_grid.closest(p).distance, left_grid.closest(p).distance});
   }
   std::vector<double> edges;
   for (const Boundary* side : {&left, &right}) {

@@ -28,7 +28,11 @@ std::vector<std::size_t> orderConeLoop(const std::vector<Eigen::Vector2d>& cones
   const auto dist = [&](std::size_t a, std::size_t b) { return (cones[a] - cones[b]).norm(); };
   bool improved = true;
   // Bounded number of sweeps; each improving move shortens the tour, so this terminates anyway.
-  for (int sweep = 0; improved && sweep < 1000; ++sweep) {
+  // A sweep costs n^2/2 pair tests: about 4·10^7 in all at most (ordinary maps converge in a
+  // handful of sweeps).
+  const double pairs = 0.5 * static_cast<double>(n) * static_cast<double>(n);
+  const int max_sweeps = static_cast<int>(std::clamp(4e7 / std::max(pairs, 1.0), 20.0, 1000.0));
+  for (int sweep = 0; improved && sweep < max_sweeps; ++sweep) {
     improved = false;
     for (std::size_t i = 0; i + 2 < n; ++i) {
       for (std::size_t j = i + 2; j < n; ++j) {

@@ -5,7 +5,9 @@
 #include "solver/json/json_depth.hpp"
 #include "solver/track/closed_polyline.hpp"
 #include "solver/track/format_parsers.hpp"
+#include "solver/track/segment_grid.hpp"
 #include "solver/track/track_error.hpp"
+#include "solver/track/track_limits.hpp"
 
 // Both JSON formats: alexliniger/MPCC and our own Pitwall JSON.
 namespace pitwall {
@@ -28,6 +30,7 @@ std::vector<double> numberArray(const nlohmann::json& root, const char* key) {
     throw TrackError("parse_error", std::string("key \"") + key +
                                         "\" must be an array of numbers, got " + it->type_name());
   }
+  checkPointCount(std::string("\"") + key + "\"", it->size());
   std::vector<double> values;
   values.reserve(it->size());
   for (std::size_t i = 0; i < it->size(); ++i) {
@@ -36,6 +39,12 @@ std::vector<double> numberArray(const nlohmann::json& root, const char* key) {
       throw TrackError("parse_error",
                        std::string("\"") + key + "\"[" + std::to_string(i) +
                            "] must be a number, got " + value.type_name() + " " + value.dump(),
+                       std::nullopt, static_cast<int>(i));
+    }
+    if (!std::isfinite(value.get<double>()) || std::abs(value.get<double>()) > kMaxCoordinate) {
+      throw TrackError("implausible_units",
+                       std::string("\"") + key + "\"[" + std::to_string(i) + "] = " + value.dump() +
+                           " is not a finite number within ±10^6 m",
                        std::nullopt, static_cast<int>(i));
     }
     values.push_back(value.get<double>());
@@ -77,12 +86,14 @@ TrackSource parseMpccJson(std::string_view content) {
   const Loop inner = makeLoop(xi, yi);
   const Loop outer = makeLoop(xo, yo);
   TrackSource source{TrackFormat::MpccJson, {}, {}, false, 0.0};
+  const SegmentGrid inner_grid(inner);
+  const SegmentGrid outer_grid(outer);
   const std::size_t n = center.size();
   for (std::size_t i = 0; i < n; ++i) {
     const Eigen::Vector2d& p = center[i];
     const Eigen::Vector2d tangent = center[(i + 1) % n] - center[(i + n - 1) % n];
-    const PolylinePoint to_inner = closestPoint(inner, p);
-    const PolylinePoint to_outer = closestPoint(outer, p);
+    const PolylinePoint to_inner = inner_grid.closest(p);
+    const PolylinePoint to_outer = outer_grid.closest(p);
     const auto side = [&](const Eigen::Vector2d& q) {
       const Eigen::Vector2d d = q - p;
       return tangent.x() * d.y() - tangent.y() * d.x();  // > 0: q is on the left

@@ -13,8 +13,8 @@ struct LoopCrossing {
 };
 
 // First crossing of two non-adjacent segments of a closed polyline, if any. Segments are binned
-// into a uniform grid so that only nearby pairs are tested: O(n) for tracks with bounded
-// segment length instead of the O(n^2) of testing all pairs.
+// into a uniform grid (SegmentGrid: O(n) cells and entries whatever the spacing) so that only
+// nearby pairs are tested: O(n) for ordinary tracks instead of the O(n^2) of all pairs.
 std::optional<LoopCrossing> findSelfCrossing(const Loop& loop);
 
 }  // namespace pitwall

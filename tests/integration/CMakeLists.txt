@@ -6,6 +6,7 @@ add_executable(pitwall_integration_tests
   api_client.cpp
   bad_input_test.cpp
   hostile_json_test.cpp
+  hostile_track_test.cpp
   jobs_test.cpp
   recovery_test.cpp
   system_test.cpp
