@@ -1,5 +1,7 @@
 #include "api/routes.hpp"
 
+#include <set>
+
 #include "api/deployment_handlers.hpp"
 #include "api/job_handlers.hpp"
 #include "api/regress_handlers.hpp"
@@ -214,6 +216,12 @@ const std::vector<Route>& apiRoutes() {
        "application/json"},
   };
   return routes;
+}
+
+bool takesJsonBody(const Route& route) {
+  static const std::set<std::string> json_routes = {
+      "/v1/jobs", "/v1/vehicles", "/v1/tracks/{id}/deployment", "/v1/regress-runs"};
+  return std::string(route.method) == "POST" && json_routes.count(route.openapi_path) > 0;
 }
 
 }  // namespace pitwall::api

@@ -25,6 +25,9 @@ struct Route {
 };
 
 const std::vector<Route>& apiRoutes();
+// Routes whose body is a JSON document (jobs, vehicles, deployments, regress runs): they take
+// only Content-Type: application/json.
+bool takesJsonBody(const Route& route);
 
 ApiResponse health(ServiceContext& ctx, const ApiRequest& request);
 ApiResponse metrics(ServiceContext& ctx, const ApiRequest& request);

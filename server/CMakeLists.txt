@@ -1,6 +1,7 @@
 # pitwall-server: config, HTTP listener, job supervisor, worker processes.
 add_library(pitwall_server_core STATIC
   child_process.cpp
+  connection_closer.cpp
   request_auth.cpp
   http_server.cpp
   job_supervisor.cpp

@@ -33,6 +33,9 @@ ChildProcess::ChildProcess(const std::string& executable, const std::vector<std:
     sigprocmask(SIG_SETMASK, &none, nullptr);
     prctl(PR_SET_PDEATHSIG, SIGKILL);
     if (getppid() != parent) _exit(126);  // the parent died before prctl took effect
+    // cpp-httplib 0.11.4 accepts client sockets without SOCK_CLOEXEC: a worker would hold
+    // them open (a client's connection outliving the server's close of it). Keep 0-2 only.
+    close_range(3, ~0U, 0);
     execv(argv[0], argv.data());
     _exit(127);
   }

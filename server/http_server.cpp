@@ -1,6 +1,8 @@
 #include "server/http_server.hpp"
 
+#include <fcntl.h>
 #include <httplib.h>
+#include <sys/socket.h>
 
 #include <chrono>
 #include <iostream>
@@ -8,7 +10,9 @@
 #include <thread>
 
 #include "api/problem.hpp"
+#include "api/request_guard.hpp"
 #include "api/routes.hpp"
+#include "server/connection_closer.hpp"
 #include "server/request_auth.hpp"
 #include "storage/job_store.hpp"
 
@@ -58,6 +62,20 @@ void apply(const api::ApiResponse& response, httplib::Response& res) {
 
 void applyProblem(const api::ApiError& error, const httplib::Request& req, httplib::Response& res) {
   apply(api::problemResponse(error, req.path), res);
+}
+
+// A request refused before its body was read: the body is still on the connection, so the
+// connection must not carry another request (behind a shared proxy the unread body would be
+// taken for the next request; issue 14 #10). The header tells the client; the logger, which
+// runs once the response is written, shuts the socket down.
+void rejectEarly(const api::ApiError& error, const httplib::Request& req, httplib::Response& res) {
+  applyProblem(error, req, res);
+  res.set_header("Connection", "close");
+}
+
+std::optional<std::string> headerOf(const httplib::Request& req, const char* name) {
+  if (!req.has_header(name)) return std::nullopt;
+  return req.get_header_value(name);
 }
 
 // Runs a handler; every exception becomes a problem response here, so nothing a request does
@@ -113,36 +131,60 @@ HttpServer::HttpServer(api::ServiceContext& ctx, HttpOptions options)
   // cpp-httplib writes a response's headers and body separately; with Nagle on, the body waits
   // for the client's delayed ACK (40 ms on Linux), so every small response took ~44 ms.
   server_->set_tcp_nodelay(true);
+  // The listening socket: not inherited by worker processes, reusable after a restart, and
+  // remembered so that bind() can raise the library's backlog of 5.
+  server_->set_socket_options([this](socket_t sock) {
+    const int yes = 1;
+    setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+    fcntl(sock, F_SETFD, fcntl(sock, F_GETFD) | FD_CLOEXEC);
+    listen_fd_ = sock;
+  });
   server_->set_read_timeout(30, 0);
   server_->set_write_timeout(30, 0);
 
-  server_->set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
+  const api::OriginPolicy policy =
+      api::makeOriginPolicy(options_.host, options_.allowed_hosts, options_.allowed_origins);
+  server_->set_pre_routing_handler([this, policy](const httplib::Request& req,
+                                                  httplib::Response& res) {
+    // Range is ignored, as RFC 9110 allows: cpp-httplib 0.11.4 answers many parts with a
+    // multipart body built in memory, one copy of the response per part (issue 14 #5: 8 KB of
+    // header, 254 MB of answer), and cuts one range out of any response, errors included,
+    // under status 200. Every response here is small enough to send whole. The Request is the
+    // library's own non-const object.
+    const_cast<httplib::Request&>(req).ranges.clear();
+    try {
+      api::checkHost(policy, headerOf(req, "Host"));
+      api::checkOrigin(policy, req.method, headerOf(req, "Origin"), headerOf(req, "Host"));
+    } catch (const api::ApiError& e) {
+      rejectEarly(e, req, res);
+      return httplib::Server::HandlerResponse::Handled;
+    }
     // cpp-httplib 0.11.4 checks the size limit against Content-Length only: a chunked or
     // compressed body would pass it (CVE-2025-46728), so such bodies are refused before any
     // byte of them is read.
     if (req.has_header("Transfer-Encoding")) {
-      applyProblem(api::ApiError(411, "length_required", "Length required",
-                                 "chunked request bodies are not accepted; send Content-Length"),
-                   req, res);
+      rejectEarly(api::ApiError(411, "length_required", "Length required",
+                                "chunked request bodies are not accepted; send Content-Length"),
+                  req, res);
       return httplib::Server::HandlerResponse::Handled;
     }
     if (req.has_header("Content-Encoding") &&
         lower(req.get_header_value("Content-Encoding")) != "identity") {
-      applyProblem(api::ApiError(415, "unsupported_encoding", "Unsupported content encoding",
-                                 "compressed request bodies (Content-Encoding: " +
-                                     req.get_header_value("Content-Encoding") +
-                                     ") are not accepted; send the file uncompressed"),
-                   req, res);
+      rejectEarly(api::ApiError(415, "unsupported_encoding", "Unsupported content encoding",
+                                "compressed request bodies (Content-Encoding: " +
+                                    req.get_header_value("Content-Encoding") +
+                                    ") are not accepted; send the file uncompressed"),
+                  req, res);
       return httplib::Server::HandlerResponse::Handled;
     }
     if (req.has_header("Content-Length")) {
       const std::string length = req.get_header_value("Content-Length");
       const unsigned long long n = std::strtoull(length.c_str(), nullptr, 10);
       if (n > ctx_.limits().max_body_bytes) {
-        applyProblem(api::ApiError(413, "payload_too_large", "Payload too large",
-                                   "request body of " + length + " bytes exceeds the limit of " +
-                                       std::to_string(ctx_.limits().max_body_bytes) + " bytes"),
-                     req, res);
+        rejectEarly(api::ApiError(413, "payload_too_large", "Payload too large",
+                                  "request body of " + length + " bytes exceeds the limit of " +
+                                      std::to_string(ctx_.limits().max_body_bytes) + " bytes"),
+                    req, res);
         return httplib::Server::HandlerResponse::Handled;
       }
     }
@@ -150,25 +192,33 @@ HttpServer::HttpServer(api::ServiceContext& ctx, HttpOptions options)
     // 413; curl --data-binary sends exactly that type, so say what to send instead.
     if (req.method == "POST" &&
         req.get_header_value("Content-Type").rfind("application/x-www-form-urlencoded", 0) == 0) {
-      applyProblem(api::ApiError(415, "unsupported_media_type", "Unsupported media type",
-                                 "request bodies must not be application/x-www-form-urlencoded: "
-                                 "upload a file as multipart (curl -F file=@track.yaml) or as the "
-                                 "raw body with its type (curl --data-binary @track.csv -H "
-                                 "'Content-Type: text/csv'); JSON bodies need "
-                                 "'Content-Type: application/json'"),
-                   req, res);
+      rejectEarly(api::ApiError(415, "unsupported_media_type", "Unsupported media type",
+                                "request bodies must not be application/x-www-form-urlencoded: "
+                                "upload a file as multipart (curl -F file=@track.yaml) or as the "
+                                "raw body with its type (curl --data-binary @track.csv -H "
+                                "'Content-Type: text/csv'); JSON bodies need "
+                                "'Content-Type: application/json'"),
+                  req, res);
       return httplib::Server::HandlerResponse::Handled;
     }
     const api::Route* route = findRoute(req.method, req.path);
+    if (route && api::takesJsonBody(*route)) {
+      try {
+        api::checkJsonContentType(req.method, route->openapi_path, headerOf(req, "Content-Type"));
+      } catch (const api::ApiError& e) {
+        rejectEarly(e, req, res);
+        return httplib::Server::HandlerResponse::Handled;
+      }
+    }
     const bool needs_token = route ? route->write || options_.reads_need_token
                                    : req.method != "GET" || options_.reads_need_token;
     if (needs_token && !options_.token_sha256.empty() &&
         !bearerTokenAccepted(req.get_header_value("Authorization"), options_.token_sha256)) {
-      applyProblem(api::ApiError(401, "unauthorized", "Unauthorized",
-                                 "this request needs 'Authorization: Bearer <token>' with a "
-                                 "configured token")
-                       .withHeader("WWW-Authenticate", "Bearer realm=\"pitwall\""),
-                   req, res);
+      rejectEarly(api::ApiError(401, "unauthorized", "Unauthorized",
+                                "this request needs 'Authorization: Bearer <token>' with a "
+                                "configured token")
+                      .withHeader("WWW-Authenticate", "Bearer realm=\"pitwall\""),
+                  req, res);
       return httplib::Server::HandlerResponse::Handled;
     }
     // cpp-httplib answers a POST without Content-Length with a bare 400 before routing; `curl
@@ -178,6 +228,12 @@ HttpServer::HttpServer(api::ServiceContext& ctx, HttpOptions options)
       return httplib::Server::HandlerResponse::Handled;
     }
     return httplib::Server::HandlerResponse::Unhandled;
+  });
+
+  server_->set_logger([](const httplib::Request& req, const httplib::Response& res) {
+    if (res.get_header_value("Connection") == "close" && req.remote_port > 0) {
+      shutdownConnection(req.remote_addr, req.remote_port, req.local_port);
+    }
   });
 
   server_->set_error_handler(
@@ -236,7 +292,11 @@ void HttpServer::installEventStream() {
     std::int64_t job_id = 0;
     std::int64_t after = 0;
     try {
-      job_id = std::stoll(req.matches[1]);
+      // (\d+) matched: at most 18 digits fit an id; more is no job, not a std::out_of_range 500.
+      const std::string id_text = req.matches[1];
+      if (id_text.size() > 18)
+        throw api::notFound("job", "no job with id " + id_text.substr(0, 40));
+      job_id = std::stoll(id_text);
       if (!storage::JobStore(ctx_.db()).find(job_id)) {
         throw api::notFound("job", "no job with id " + std::to_string(job_id));
       }
@@ -325,6 +385,13 @@ int HttpServer::bind() {
   if (port < 0) {
     throw std::runtime_error("cannot listen on " + options_.host + ":" +
                              std::to_string(options_.port) + " (in use or not allowed)");
+  }
+  // listen(2) again on a listening socket only changes its backlog (Linux). The library's 5
+  // made new connections wait for SYN retransmissions under load: p99 736 ms at 64
+  // connections. CPPHTTPLIB_LISTEN_BACKLOG is read where the library was compiled, not here.
+  if (listen_fd_ >= 0 && ::listen(listen_fd_, options_.listen_backlog) != 0) {
+    throw std::runtime_error("cannot raise the listen backlog to " +
+                             std::to_string(options_.listen_backlog));
   }
   return port;
 }

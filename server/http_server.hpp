@@ -22,6 +22,12 @@ struct HttpOptions {
   std::set<std::string> token_sha256;  // empty: no token needed
   bool reads_need_token = false;
   std::string web_root;  // static files served at /, empty = none
+  // Host names (besides loopback) and page origins accepted by the Host/Origin checks
+  // (api/request_guard.hpp); needed when a proxy serves the API under its own name.
+  std::set<std::string> allowed_hosts;
+  std::set<std::string> allowed_origins;
+  // listen(2) backlog; cpp-httplib 0.11.4's compiled library listens with 5 (issue 14 #12).
+  int listen_backlog = 1024;
 };
 
 // The HTTP boundary: translates requests to api:: handlers, and every failure to
@@ -43,6 +49,7 @@ class HttpServer {
   api::ServiceContext& ctx_;
   HttpOptions options_;
   std::unique_ptr<httplib::Server> server_;
+  int listen_fd_ = -1;  // the library's listening socket, seen through set_socket_options
 };
 
 }  // namespace pitwall::server

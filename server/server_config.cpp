@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
@@ -41,6 +42,18 @@ double number(const std::string& flag, const std::string& text, double min, doub
   return v;
 }
 
+// "a,b, c" -> {"a", "b", "c"}
+std::set<std::string> commaList(const std::string& text) {
+  std::set<std::string> out;
+  std::stringstream list(text);
+  std::string item;
+  while (std::getline(list, item, ',')) {
+    const std::size_t a = item.find_first_not_of(' ');
+    if (a != std::string::npos) out.insert(item.substr(a, item.find_last_not_of(' ') - a + 1));
+  }
+  return out;
+}
+
 }  // namespace
 
 std::string defaultDataDir() {
@@ -62,6 +75,10 @@ std::string serverUsage() {
                          (PITWALL_TOKEN_FILE); PITWALL_TOKENS=a,b gives plain tokens by env
   --reads-need-token     GET requests need a token too (PITWALL_READS_NEED_TOKEN=1)
   --web-root DIR         static web page served at / (PITWALL_WEB_ROOT)
+  --allowed-hosts LIST   host names besides loopback accepted in Host, comma-separated
+                         (PITWALL_ALLOWED_HOSTS; needed behind a proxy that passes its name)
+  --allowed-origins LIST page origins besides the server's own that may POST, e.g.
+                         https://pitwall.example.org (PITWALL_ALLOWED_ORIGINS)
   --job-time-limit S     wall-clock limit per job attempt (default 900)
   --max-attempts N       attempts per job when workers die (default 3)
   --max-body-mb N        request body limit (default 16)
@@ -88,6 +105,8 @@ ServerCommand parseServerCommand(const std::vector<std::string>& args) {
   std::optional<std::string> token_file = env("PITWALL_TOKEN_FILE");
   c.http.reads_need_token = env("PITWALL_READS_NEED_TOKEN").value_or("0") == "1";
   c.http.web_root = env("PITWALL_WEB_ROOT").value_or("");
+  c.http.allowed_hosts = commaList(env("PITWALL_ALLOWED_HOSTS").value_or(""));
+  c.http.allowed_origins = commaList(env("PITWALL_ALLOWED_ORIGINS").value_or(""));
 
   bool streams_given = false;
   for (std::size_t i = 0; i < args.size(); ++i) {
@@ -116,6 +135,10 @@ ServerCommand parseServerCommand(const std::vector<std::string>& args) {
       c.http.reads_need_token = true;
     } else if (a == "--web-root") {
       c.http.web_root = value();
+    } else if (a == "--allowed-hosts") {
+      c.http.allowed_hosts = commaList(value());
+    } else if (a == "--allowed-origins") {
+      c.http.allowed_origins = commaList(value());
     } else if (a == "--job-time-limit") {
       c.supervisor.job_time_limit_s = number(a, value(), 1, 86400);
     } else if (a == "--max-attempts") {

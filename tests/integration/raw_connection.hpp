@@ -64,7 +64,7 @@ class RawConnection {
     }
   }
 
-  // Reads one response: status and body (by Content-Length).
+  // Reads one response: status and body (by Content-Length); lastHead() has its headers.
   std::pair<int, std::string> response() {
     std::string data;
     char buffer[4096];
@@ -75,6 +75,7 @@ class RawConnection {
         head_end = data.find("\r\n\r\n");
         if (head_end != std::string::npos) {
           const std::string head = data.substr(0, head_end);
+          last_head_ = head;
           const std::size_t cl = head.find("Content-Length: ");
           if (cl != std::string::npos) length = std::stoul(head.substr(cl + 16));
         }
@@ -89,8 +90,12 @@ class RawConnection {
     return {status, head_end == std::string::npos ? "" : data.substr(head_end + 4, length)};
   }
 
+  // Status line and headers of the last response() read.
+  const std::string& lastHead() const { return last_head_; }
+
  private:
   int fd_;
+  std::string last_head_;
 };
 
 }  // namespace pitwall::testing
