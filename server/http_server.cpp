@@ -221,6 +221,15 @@ HttpServer::HttpServer(api::ServiceContext& ctx, HttpOptions options)
                   req, res);
       return httplib::Server::HandlerResponse::Handled;
     }
+    // A body-carrying method to no route, without Content-Length: cpp-httplib 0.11.4 would
+    // read the connection until EOF or the read timeout (issue 14 #4). Nothing can be here.
+    if (!route && req.method != "GET" && req.method != "HEAD" && req.method != "OPTIONS" &&
+        !req.has_header("Content-Length")) {
+      rejectEarly(api::ApiError(404, "not_found", "Not found",
+                                "no route " + req.method + " " + req.path + " (see /openapi.json)"),
+                  req, res);
+      return httplib::Server::HandlerResponse::Handled;
+    }
     // cpp-httplib answers a POST without Content-Length with a bare 400 before routing; `curl
     // -X POST .../cancel` sends exactly that. Such a request has no body: run it here.
     if (route && route->handler && req.method == "POST" && !req.has_header("Content-Length")) {

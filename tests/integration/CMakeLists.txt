@@ -1,5 +1,5 @@
 # Integration tests: the real pitwall-server on a free loopback port with a temporary database.
-add_library(pitwall_test_server STATIC server_process.cpp)
+add_library(pitwall_test_server STATIC server_process.cpp nginx_process.cpp)
 target_include_directories(pitwall_test_server PUBLIC ${CMAKE_SOURCE_DIR})
 
 add_executable(pitwall_integration_tests
@@ -8,6 +8,7 @@ add_executable(pitwall_integration_tests
   hostile_json_test.cpp
   hostile_track_test.cpp
   jobs_test.cpp
+  nginx_proxy_test.cpp
   recovery_test.cpp
   request_guard_test.cpp
   system_test.cpp
@@ -17,6 +18,7 @@ target_link_libraries(pitwall_integration_tests PRIVATE
   pitwall_test_server pitwall_api PkgConfig::HTTPLIB nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(pitwall_integration_tests PRIVATE
   PITWALL_DATA_DIR="${PITWALL_DATA_DIR}"
+  PITWALL_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   PITWALL_SERVER_BINARY="$<TARGET_FILE:pitwall-server>")
 add_dependencies(pitwall_integration_tests pitwall-server)
 # Each test starts its own server in its own temporary directory, so they can run in parallel.

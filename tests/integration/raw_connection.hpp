@@ -5,6 +5,7 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
@@ -61,6 +62,17 @@ class RawConnection {
       const ssize_t n = ::recv(fd_, buffer, sizeof buffer, 0);
       if (n == 0) return true;
       if (n < 0) return false;
+    }
+  }
+
+  // Without waiting: true once the server has closed (or reset) the connection. Data that
+  // arrived meanwhile is read and dropped.
+  bool peerClosed() {
+    char buffer[4096];
+    for (;;) {
+      const ssize_t n = ::recv(fd_, buffer, sizeof buffer, MSG_DONTWAIT);
+      if (n == 0) return true;
+      if (n < 0) return errno != EAGAIN && errno != EWOULDBLOCK;
     }
   }
 

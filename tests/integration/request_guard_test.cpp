@@ -135,6 +135,14 @@ TEST_F(RequestGuardTest, EarlyRefusalsCloseTheConnection) {
                            401);
 }
 
+TEST_F(RequestGuardTest, BodylessPostToNoRouteIsAnsweredAtOnce) {
+  // Issue 14 #4 (third part): 0.11.4 read such a request's connection until EOF.
+  RawConnection c(port());
+  c.send("POST /nowhere HTTP/1.1\r\nHost: " + self() + "\r\n\r\n");
+  EXPECT_EQ(c.response().first, 404);
+  EXPECT_NE(c.lastHead().find("Connection: close"), std::string::npos) << c.lastHead();
+}
+
 TEST_F(RequestGuardTest, HugeIdsAreNotFoundNot500) {
   for (const char* path :
        {"/v1/jobs/99999999999999999999/events", "/v1/jobs/99999999999999999999",
