@@ -98,6 +98,14 @@ ApiResponse createJob(ServiceContext& ctx, const ApiRequest& request) {
     throw badRequest("invalid_header", "Idempotency-Key must be 1 to 200 characters",
                      nlohmann::json{{"header", "Idempotency-Key"}});
   }
+  // Keys are scoped per credential (issue 14 #11): one token's client can neither replay nor
+  // block another's job by guessing its key. Stored as "<sha256 of Authorization>:<key>".
+  if (job.idempotency_key) {
+    const auto authorization = request.header("authorization");
+    if (authorization) {
+      job.idempotency_key = storage::sha256Hex(*authorization) + ":" + *job.idempotency_key;
+    }
+  }
   // The fingerprint covers what the job will do, so equal requests written differently
   // (key order, defaults spelled out) are the same request.
   job.request_sha256 = storage::sha256Hex(

@@ -139,6 +139,7 @@ ApiResponse createTrack(ServiceContext& ctx, const ApiRequest& request) {
   record.source = content;
   record.source_sha256 = storage::sha256Hex(content);
   record.facts = dumpJson(trackFacts(track, source));
+  record.geometry = dumpJson(geometryJson(track));
   const storage::TrackRecord stored = storage::TrackStore(ctx.db()).insert(record);
 
   return createdResponse(trackJson(stored), "/v1/tracks/" + std::to_string(stored.id));
@@ -155,7 +156,9 @@ ApiResponse getTrack(ServiceContext& ctx, const ApiRequest& request) {
   const auto track = storage::TrackStore(ctx.db()).find(id);
   if (!track) throw notFound("track", "no track with id " + std::to_string(id));
   nlohmann::json body = trackJson(*track);
-  body["geometry"] = geometryJson(buildTrack(track->source, track->filename));
+  // Stored at upload; only tracks from before migration 4 are rebuilt here.
+  body["geometry"] = track->geometry ? nlohmann::json::parse(*track->geometry, nullptr, false)
+                                     : geometryJson(buildTrack(track->source, track->filename));
   ApiResponse response;
   response.body = dumpJson(body);
   return response;

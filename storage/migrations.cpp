@@ -102,6 +102,11 @@ CREATE TABLE regress_runs (
 );
 CREATE INDEX regress_runs_by_suite ON regress_runs(suite, id);
 )sql",
+      // 4: the track's drawing (JSON, computed at upload), so GET /v1/tracks/{id} does not
+      // rebuild the track; NULL for tracks uploaded before, which are rebuilt on GET.
+      R"sql(
+ALTER TABLE tracks ADD COLUMN geometry TEXT;
+)sql",
   };
   return list;
 }

@@ -18,6 +18,8 @@ struct TrackRecord {
   std::string source_sha256;
   std::string facts;  // JSON: length, widths, curvature, points
   std::string created_at;
+  // JSON drawing (centre line, edges, curvature) computed at upload; only find() reads it.
+  std::optional<std::string> geometry;
 };
 
 struct VehicleRecord {

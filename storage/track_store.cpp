@@ -15,7 +15,10 @@ TrackRecord readTrack(const Statement& st, bool with_source) {
   t.source_sha256 = st.columnText(4);
   t.facts = st.columnText(5);
   t.created_at = st.columnText(6);
-  if (with_source) t.source = st.columnText(7);
+  if (with_source) {
+    t.source = st.columnText(7);
+    t.geometry = st.columnOptionalText(8);
+  }
   return t;
 }
 
@@ -25,10 +28,11 @@ TrackRecord TrackStore::insert(const TrackRecord& track) {
   WriteTransaction tx(db_);
   Statement st = db_.prepare(
       std::string("INSERT INTO tracks (name, format, filename, source, source_sha256, facts, "
-                  "created_at) VALUES (?, ?, ?, ?, ?, ?, ") +
+                  "geometry, created_at) VALUES (?, ?, ?, ?, ?, ?, ?, ") +
       kSqlNow + ")");
   st.bind(1, track.name).bind(2, track.format).bind(3, track.filename);
   st.bindBlob(4, track.source).bind(5, track.source_sha256).bind(6, track.facts);
+  st.bind(7, track.geometry);
   st.run();
   const std::int64_t id = db_.lastInsertId();
   tx.commit();
@@ -37,8 +41,8 @@ TrackRecord TrackStore::insert(const TrackRecord& track) {
 
 std::optional<TrackRecord> TrackStore::find(std::int64_t id) {
   Statement st = db_.prepare(
-      "SELECT id, name, format, filename, source_sha256, facts, created_at, source FROM tracks "
-      "WHERE id = ?");
+      "SELECT id, name, format, filename, source_sha256, facts, created_at, source, geometry "
+      "FROM tracks WHERE id = ?");
   st.bind(1, id);
   if (!st.step()) return std::nullopt;
   return readTrack(st, true);

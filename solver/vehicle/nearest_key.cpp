@@ -34,8 +34,10 @@ std::size_t editDistance(const std::string& a, const std::string& b) {
 }  // namespace
 
 std::optional<std::string> nearestKey(std::string_view typed, const std::vector<KnownKey>& known) {
+  // Keys are short: a long "key" is no typo of one, and Levenshtein of a 4 MB key against every
+  // known key took seconds (issue 14 #11).
+  if (typed.empty() || typed.size() > kMaxTypedKeyLength) return std::nullopt;
   const std::string t = lowered(typed);
-  if (t.empty()) return std::nullopt;
 
   // An alias or a key without its unit suffix ("mass" for "mass_kg") is an unambiguous intent.
   for (const KnownKey& k : known) {
@@ -53,8 +55,11 @@ std::optional<std::string> nearestKey(std::string_view typed, const std::vector<
   std::size_t bestDistance = 0;
   for (const KnownKey& k : known) {
     const std::string key = lowered(k.key);
-    const std::size_t d = editDistance(t, key);
     const std::size_t allowed = std::max<std::size_t>(2, key.size() / 3);
+    const std::size_t length_gap =
+        t.size() > key.size() ? t.size() - key.size() : key.size() - t.size();
+    if (length_gap > allowed) continue;  // the distance is at least the length difference
+    const std::size_t d = editDistance(t, key);
     if (d <= allowed && (!best || d < bestDistance)) {
       best = k.key;
       bestDistance = d;

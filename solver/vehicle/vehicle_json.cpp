@@ -66,7 +66,10 @@ std::string typeName(const json& value) {
     detail += "; did you mean \"" + joinPath(group, *hint) + "\"?";
   }
   detail += " (see docs/vehicle.md for the accepted keys)";
-  throw VehicleError(joinPath(group, key), detail);
+  // The error names the key, not all of a megabyte of it.
+  const std::string shown =
+      key.size() > kMaxTypedKeyLength ? key.substr(0, kMaxTypedKeyLength) + "..." : key;
+  throw VehicleError(joinPath(group, shown), detail);
 }
 
 void readNumber(const std::string& path, const json& value, VehicleParams& params) {

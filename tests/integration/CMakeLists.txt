@@ -11,6 +11,7 @@ add_executable(pitwall_integration_tests
   nginx_proxy_test.cpp
   recovery_test.cpp
   request_guard_test.cpp
+  small_findings_test.cpp
   system_test.cpp
   tracks_test.cpp
 )
