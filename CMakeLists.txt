@@ -12,6 +12,7 @@ endif()
 option(PITWALL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(PITWALL_WERROR "Treat warnings as errors" ON)
 option(PITWALL_BUILD_BENCHMARKS "Build the benchmarks under tests/bench" ON)
+option(PITWALL_FUZZ "Build only the libFuzzer harnesses of tests/fuzz (clang)" OFF)
 set(PITWALL_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH
     "Folder with the shared tracks and vehicles used by tests and benchmarks")
 
@@ -43,6 +44,16 @@ add_custom_target(pitwall_version ALL
           -DOUT=${PITWALL_GENERATED_DIR}/pitwall_version.hpp -P ${CMAKE_SOURCE_DIR}/cmake/write_version.cmake
   BYPRODUCTS ${PITWALL_GENERATED_DIR}/pitwall_version.hpp
   COMMENT "Stamping the version")
+
+if(PITWALL_FUZZ)
+  # A fuzz build (tests/fuzz/run.sh): the parsers and their harnesses, nothing else.
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "PITWALL_FUZZ needs clang: CXX=clang++ cmake -DPITWALL_FUZZ=ON ...")
+  endif()
+  enable_testing()
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
 
 add_subdirectory(solver)
 add_subdirectory(storage)

@@ -32,7 +32,9 @@ std::string hostName(const std::string& host_port) {
 }
 
 bool isLoopbackName(const std::string& name) {
-  return name == "localhost" || name == "[::1]" || name == "::1" || name.rfind("127.", 0) == 0;
+  if (name == "localhost" || name == "[::1]" || name == "::1") return true;
+  // 127.0.0.0/8 as a numeric address only: "127.0.0.1.evil.example" is a DNS name.
+  return name.rfind("127.", 0) == 0 && name.find_first_not_of("0123456789.") == std::string::npos;
 }
 
 // What is shown of a header value in a message: printable, at most 100 characters.

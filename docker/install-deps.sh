@@ -6,7 +6,7 @@ packages=(
   build-essential cmake pkg-config git
   coinor-libipopt-dev libeigen3-dev nlohmann-json3-dev libyaml-cpp-dev
   libsqlite3-dev libcpp-httplib-dev libssl-dev
-  libgtest-dev libgmock-dev libbenchmark-dev jq nginx-light
+  libgtest-dev libgmock-dev libbenchmark-dev jq nginx-light clang libclang-rt-dev
 )
 # --runtime: only what the built binaries need to run (the slim Docker image).
 runtime_packages=(

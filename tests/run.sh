@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The project's test command (README, .ci/run): installs the Debian packages, builds Release
 # (warnings as errors) and runs every test, then builds with ASan+UBSan and runs the unit tests
-# again under the sanitizers.
+# again under the sanitizers, then a short libFuzzer run of the parsers (tests/fuzz).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs=$(nproc)
@@ -27,4 +27,11 @@ if [ "${PITWALL_SKIP_SANITIZERS:-0}" != "1" ]; then
   # MUMPS/gfortran allocate at start-up in ways LeakSanitizer reports but we do not own.
   ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     ctest --test-dir build-asan --output-on-failure -j"$jobs"
+fi
+
+if [ "${PITWALL_SKIP_FUZZ:-0}" != "1" ]; then
+  echo "== Fuzz (libFuzzer + ASan/UBSan, clang; 20 000 runs per parser, tests/fuzz/README.md)"
+  CXX=clang++ cmake -S . -B build-fuzz -DPITWALL_FUZZ=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
+  cmake --build build-fuzz -j"$jobs"
+  ctest --test-dir build-fuzz --output-on-failure
 fi
