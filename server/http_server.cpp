@@ -68,9 +68,13 @@ void applyProblem(const api::ApiError& error, const httplib::Request& req, httpl
 // connection must not carry another request (behind a shared proxy the unread body would be
 // taken for the next request; issue 14 #10). The header tells the client; the logger, which
 // runs once the response is written, shuts the socket down.
+// cpp-httplib serves a request and logs it on the same pool thread.
+thread_local bool shut_down_after_response = false;
+
 void rejectEarly(const api::ApiError& error, const httplib::Request& req, httplib::Response& res) {
   applyProblem(error, req, res);
   res.set_header("Connection", "close");
+  shut_down_after_response = true;
 }
 
 std::optional<std::string> headerOf(const httplib::Request& req, const char* name) {
@@ -146,6 +150,7 @@ HttpServer::HttpServer(api::ServiceContext& ctx, HttpOptions options)
       api::makeOriginPolicy(options_.host, options_.allowed_hosts, options_.allowed_origins);
   server_->set_pre_routing_handler([this, policy](const httplib::Request& req,
                                                   httplib::Response& res) {
+    shut_down_after_response = false;  // a request whose logging was skipped leaves no flag
     // Range is ignored, as RFC 9110 allows: cpp-httplib 0.11.4 answers many parts with a
     // multipart body built in memory, one copy of the response per part (issue 14 #5: 8 KB of
     // header, 254 MB of answer), and cuts one range out of any response, errors included,
@@ -239,10 +244,11 @@ HttpServer::HttpServer(api::ServiceContext& ctx, HttpOptions options)
     return httplib::Server::HandlerResponse::Unhandled;
   });
 
-  server_->set_logger([](const httplib::Request& req, const httplib::Response& res) {
-    if (res.get_header_value("Connection") == "close" && req.remote_port > 0) {
+  server_->set_logger([](const httplib::Request& req, const httplib::Response&) {
+    if (shut_down_after_response && req.remote_port > 0) {
       shutdownConnection(req.remote_addr, req.remote_port, req.local_port);
     }
+    shut_down_after_response = false;
   });
 
   server_->set_error_handler(
