@@ -56,7 +56,25 @@ JsonTooDeep::JsonTooDeep(const JsonDepthExcess& where, int max_depth)
 nlohmann::json parseJsonWithinDepth(std::string_view text, int max_depth) {
   if (const auto excess = findJsonDepthExcess(text, max_depth))
     throw JsonTooDeep(*excess, max_depth);
-  return nlohmann::json::parse(text.begin(), text.end());
+  try {
+    return nlohmann::json::parse(text.begin(), text.end());
+  } catch (const nlohmann::json::out_of_range& e) {
+    // A number beyond double (1e400) is out_of_range 406, not a parse_error: found by
+    // fuzzing, it reached the handlers as a 500. Report it as a parse error at the number,
+    // which the message quotes ("number overflow parsing '1e400'").
+    const std::string what = e.what();
+    const std::size_t open = what.find('\'');
+    const std::size_t close = what.rfind('\'');
+    std::size_t byte = 0;
+    if (open != std::string::npos && close > open) {
+      const std::size_t at = text.find(what.substr(open + 1, close - open - 1));
+      if (at != std::string_view::npos) byte = at + 1;
+    }
+    throw nlohmann::json::parse_error::create(
+        101, byte,
+        "number out of range" + (open != std::string::npos ? ": " + what.substr(open) : ""),
+        nullptr);
+  }
 }
 
 }  // namespace pitwall

@@ -36,7 +36,8 @@ class JsonTooDeep : public std::runtime_error {
 };
 
 // nlohmann::json::parse after the depth scan: throws JsonTooDeep before any value is built,
-// nlohmann::json::parse_error for invalid JSON.
+// nlohmann::json::parse_error for invalid JSON, including a number out of the double range
+// (which nlohmann reports as out_of_range; `byte` then is 1-based at the number's start).
 nlohmann::json parseJsonWithinDepth(std::string_view text, int max_depth = kMaxJsonDepth);
 
 }  // namespace pitwall

@@ -75,5 +75,18 @@ TEST_F(HostileJsonTest, DeeplyNestedTrackJsonIsRejectedWithItsLine) {
            "track_rejected");
 }
 
+TEST_F(HostileJsonTest, NumbersBeyondDoubleAre400Not500) {
+  // Found by fuzzing the vehicle reader: 1e400 escaped as a 500.
+  const json p = rejected(client().Post("/v1/jobs", "{\"type\":\n 1e400}", "application/json"), 400,
+                          "malformed_json");
+  EXPECT_EQ(p["line"], 2);
+  rejected(client().Post("/v1/vehicles", "{\"mass_kg\": -3e999}", "application/json"), 400,
+           "malformed_json");
+  const json t =
+      rejected(client().Post("/v1/tracks?filename=t.json", "{\"x\":[1e400]}", "application/json"),
+               422, "track_rejected");
+  EXPECT_EQ(t["code"], "parse_error");
+}
+
 }  // namespace
 }  // namespace pitwall::testing

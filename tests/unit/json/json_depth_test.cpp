@@ -41,5 +41,16 @@ TEST(JsonDepth, ParseRefusesBeforeBuildingAnything) {
   EXPECT_THROW(parseJsonWithinDepth("{\"a\":"), nlohmann::json::parse_error);
 }
 
+TEST(JsonDepth, NumberOutOfRangeIsAParseErrorAtTheNumber) {
+  // Found by fuzz_vehicle: nlohmann throws out_of_range (not parse_error) for 1e400.
+  try {
+    parseJsonWithinDepth("{\"a\":\n 1e400}");
+    FAIL() << "no parse_error";
+  } catch (const nlohmann::json::parse_error& e) {
+    EXPECT_EQ(e.byte, 8u);  // 1-based, like nlohmann's own: the '1' is at offset 7
+    EXPECT_NE(std::string(e.what()).find("number out of range"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace pitwall
