@@ -30,7 +30,7 @@ if [ "${PITWALL_SKIP_SANITIZERS:-0}" != "1" ]; then
 fi
 
 if [ "${PITWALL_SKIP_FUZZ:-0}" != "1" ]; then
-  echo "== Fuzz (libFuzzer + ASan/UBSan, clang; 20 000 runs per parser, tests/fuzz/README.md)"
+  echo "== Fuzz (libFuzzer + ASan/UBSan, clang; a short run per parser, tests/fuzz/README.md)"
   CXX=clang++ cmake -S . -B build-fuzz -DPITWALL_FUZZ=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
   cmake --build build-fuzz -j"$jobs"
   ctest --test-dir build-fuzz --output-on-failure

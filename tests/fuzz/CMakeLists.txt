@@ -41,9 +41,13 @@ foreach(harness fuzz_track fuzz_vehicle fuzz_json_depth)
   target_compile_options(${harness} PRIVATE ${_fuzz_flags})
   target_link_options(${harness} PRIVATE ${_fuzz_flags})
 endforeach()
-# The short run CI does (the long runs of the issue: tests/fuzz/run.sh with more executions).
-foreach(harness fuzz_track fuzz_vehicle fuzz_json_depth)
+# The short run CI does (long runs: tests/fuzz/run.sh with more executions). fuzz_track builds
+# and smooths every input: about 40 inputs/s under the sanitizers, so fewer runs.
+foreach(run fuzz_track:2000 fuzz_vehicle:20000 fuzz_json_depth:20000)
+  string(REPLACE ":" ";" run ${run})
+  list(GET run 0 harness)
+  list(GET run 1 count)
   add_test(NAME fuzz.${harness}
-           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run.sh $<TARGET_FILE:${harness}> 20000)
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run.sh $<TARGET_FILE:${harness}> ${count})
   set_tests_properties(fuzz.${harness} PROPERTIES LABELS fuzz TIMEOUT 900)
 endforeach()
