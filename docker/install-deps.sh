@@ -10,7 +10,7 @@ packages=(
   build-essential cmake pkg-config git ca-certificates curl
   coinor-libipopt-dev liblapack-dev libblas-dev libeigen3-dev nlohmann-json3-dev libyaml-cpp-dev
   libsqlite3-dev libcpp-httplib-dev libssl-dev
-  libgtest-dev libgmock-dev libbenchmark-dev jq
+  libgtest-dev libgmock-dev libbenchmark-dev jq nginx-light clang libclang-rt-dev
 )
 # --runtime: only what the built binaries need to run (the slim Docker image).
 runtime_packages=(

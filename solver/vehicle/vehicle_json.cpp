@@ -7,6 +7,7 @@
 #include <sstream>
 #include <vector>
 
+#include "solver/json/json_depth.hpp"
 #include "solver/vehicle/default_vehicle.hpp"
 #include "solver/vehicle/nearest_key.hpp"
 #include "solver/vehicle/vehicle_error.hpp"
@@ -65,7 +66,10 @@ std::string typeName(const json& value) {
     detail += "; did you mean \"" + joinPath(group, *hint) + "\"?";
   }
   detail += " (see docs/vehicle.md for the accepted keys)";
-  throw VehicleError(joinPath(group, key), detail);
+  // The error names the key, not all of a megabyte of it.
+  const std::string shown =
+      key.size() > kMaxTypedKeyLength ? key.substr(0, kMaxTypedKeyLength) + "..." : key;
+  throw VehicleError(joinPath(group, shown), detail);
 }
 
 void readNumber(const std::string& path, const json& value, VehicleParams& params) {
@@ -139,7 +143,9 @@ VehicleParams vehicleFromJson(const json& document) {
 VehicleParams parseVehicleJson(std::string_view text) {
   json document;
   try {
-    document = json::parse(text.begin(), text.end());
+    document = parseJsonWithinDepth(text);
+  } catch (const JsonTooDeep& e) {
+    throw VehicleError("", e.what());
   } catch (const json::parse_error& e) {
     // e.byte is the 1-based index of the last character read, i.e. the offending one.
     const std::size_t offset = e.byte == 0 ? 0 : e.byte - 1;
