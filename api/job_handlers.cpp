@@ -77,7 +77,14 @@ ApiResponse createJob(ServiceContext& ctx, const ApiRequest& request) {
     track_id = lto->track_id;
     if (!vehicle_id) vehicle_id = lto->vehicle_id;
     job.lto_job_id = lto->id;
-    job.options = dumpJson(normalizeSimOptions(raw_options));
+    const nlohmann::json sim_options = normalizeSimOptions(raw_options);
+    if (!sim_options.at("plant_vehicle_id").is_null()) {
+      const std::int64_t id = sim_options.at("plant_vehicle_id").get<std::int64_t>();
+      if (!storage::VehicleStore(db).find(id)) {
+        throw unknownReference("options.plant_vehicle_id", id);
+      }
+    }
+    job.options = dumpJson(sim_options);
   } else {
     if (lto_job_id) throw invalidField("lto_job_id", "only for sim jobs");
     if (!track_id) throw invalidField("track_id", "required");

@@ -1,5 +1,9 @@
 #include "api/job_options.hpp"
 
+#include <cstdint>
+
+#include "solver/mpc/inputs_in_flight.hpp"
+
 #include "api/json_body.hpp"
 
 namespace pitwall::api {
@@ -26,6 +30,12 @@ nlohmann::json normalizeSimOptions(const nlohmann::json& options) {
   out["laps"] = in.integer("laps", 1, 20).value_or(1);
   out["start"] = in.oneOf("start", {"flying", "rest"}).value_or("flying");
   out["max_time_s"] = in.number("max_time_s", 1.0, 3600.0).value_or(300.0);
+  out["plant"] = in.oneOf("plant", {"full", "model"}).value_or("full");
+  // The full plant's dead time and latency want the controller's delay compensation (docs/mpc.md).
+  out["delay_steps"] = in.integer("delay_steps", 0, InputsInFlight::kMaxSteps)
+                           .value_or(out["plant"] == "full" ? kFullPlantDelaySteps : 0);
+  const auto plant_vehicle = in.integer("plant_vehicle_id", 1, INT64_MAX);
+  out["plant_vehicle_id"] = plant_vehicle ? nlohmann::json(*plant_vehicle) : nlohmann::json();
   in.rejectUnknown();
   return out;
 }
@@ -49,6 +59,9 @@ SimJobOptions simOptionsFromJson(const nlohmann::json& normalized) {
   o.mpc.terminal_speed_constraint = normalized.at("terminal_constraint").get<bool>();
   o.sim.laps = normalized.at("laps").get<int>();
   o.sim.max_time_s = normalized.at("max_time_s").get<double>();
+  // Jobs stored before the plant option existed ran on the model.
+  o.sim.plant = *parsePlantKind(normalized.value("plant", "model"));
+  o.mpc.delay_steps = normalized.value("delay_steps", 0);
   return o;
 }
 

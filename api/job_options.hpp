@@ -16,6 +16,7 @@ nlohmann::json normalizeSimOptions(const nlohmann::json& options);
 // From normalized options. nodes = 0 means the default for the track length.
 LtoOptions ltoOptionsFromJson(const nlohmann::json& normalized, double track_length_m);
 
+// The plant vehicle (options.plant_vehicle_id) is a stored resource: the worker loads it.
 using SimJobOptions = ClosedLoopOptions;
 SimJobOptions simOptionsFromJson(const nlohmann::json& normalized);
 

@@ -105,9 +105,16 @@ JobOutcome runLto(storage::JobStore& jobs, const storage::JobRecord& job, const 
   return outcome;
 }
 
-JobOutcome runSim(storage::JobStore& jobs, const storage::JobRecord& job, const Track& track,
-                  const VehicleParams& vehicle) {
-  const api::SimJobOptions o = api::simOptionsFromJson(json::parse(job.options));
+JobOutcome runSim(storage::Database& db, storage::JobStore& jobs, const storage::JobRecord& job,
+                  const Track& track, const VehicleParams& vehicle) {
+  const json options = json::parse(job.options);
+  api::SimJobOptions o = api::simOptionsFromJson(options);
+  const json plant_vehicle_id = options.value("plant_vehicle_id", json());
+  if (!plant_vehicle_id.is_null()) {
+    const auto record = storage::VehicleStore(db).find(plant_vehicle_id.get<std::int64_t>());
+    if (!record) throw std::runtime_error("plant vehicle missing");
+    o.plant_vehicle = vehicleFromJson(json::parse(record->params));
+  }
   const auto line_file = jobs.file(*job.lto_job_id, api::kRaceLineJsonFile);
   if (!line_file)
     throw std::runtime_error("LTO job " + std::to_string(*job.lto_job_id) +
@@ -128,6 +135,7 @@ JobOutcome runSim(storage::JobStore& jobs, const storage::JobRecord& job, const 
   const SimResult result = runClosedLoop(track, vehicle, line, o, progress);
   json summary = simSummaryJson(result, o.sim.control_period_s);
   summary["lto_lap_time_s"] = line.lap_time_s;
+  summary["plant_vehicle_id"] = plant_vehicle_id;
   summary["solver_version"] = PITWALL_VERSION;
   JobOutcome outcome;
   std::ostringstream log;
@@ -163,7 +171,7 @@ int runWorker(const std::string& db_path, std::int64_t job_id, int attempt) {
     const VehicleParams vehicle = vehicleFromJson(json::parse(vehicle_record->params));
     checkTrackFitsCar(track, vehicle.car_width);
     const JobOutcome outcome = job->type == "lto" ? runLto(jobs, *job, track, vehicle)
-                                                  : runSim(jobs, *job, track, vehicle);
+                                                  : runSim(db, jobs, *job, track, vehicle);
     return jobs.finish(job_id, attempt, outcome) ? kWorkerDone : kWorkerStale;
   } catch (const std::exception& e) {
     // Bad stored input is not worth a retry; the supervisor decides from the exit code, so

@@ -7,8 +7,10 @@
 #include "clients/cli/commands.hpp"
 #include "clients/cli/input_error.hpp"
 #include "solver/mpc/closed_loop.hpp"
+#include "solver/mpc/inputs_in_flight.hpp"
 #include "solver/raceline/race_line_error.hpp"
 #include "solver/raceline/race_line_file.hpp"
+#include "solver/sim/plant_kind.hpp"
 #include "solver/sim/sim_report.hpp"
 #include "solver/track/track.hpp"
 #include "solver/track/track_source.hpp"
@@ -20,7 +22,8 @@ namespace pitwall::cli {
 int runSimCommand(const std::vector<std::string>& args) {
   const CommandLine cl(
       args,
-      {"track", "raceline", "vehicle", "reference", "horizon", "laps", "out", "start", "max-time"},
+      {"track", "raceline", "vehicle", "plant", "plant-vehicle", "reference", "horizon", "laps",
+       "out", "start", "max-time", "track-margin", "delay-steps"},
       {"no-terminal"});
   if (!cl.positional().empty())
     throw UsageError("unexpected argument '" + cl.positional()[0] + "'");
@@ -36,7 +39,20 @@ int runSimCommand(const std::vector<std::string>& args) {
     mpc_options.horizon = *h;
   }
   mpc_options.terminal_speed_constraint = !cl.flag("no-terminal");
+  const auto plant = parsePlantKind(cl.option("plant").value_or("full"));
+  if (!plant) throw UsageError("--plant must be full or model");
+  mpc_options.delay_steps = *plant == PlantKind::Full ? kFullPlantDelaySteps : 0;
+  if (auto d = cl.integer("delay-steps")) {
+    if (*d < 0 || *d > InputsInFlight::kMaxSteps)
+      throw UsageError("--delay-steps must be in [0, 16]");
+    mpc_options.delay_steps = *d;
+  }
+  if (auto m = cl.number("track-margin")) {
+    if (*m < 0.0 || *m > 2.0) throw UsageError("--track-margin must be in [0, 2] m");
+    mpc_options.track_margin_m = *m;
+  }
   SimOptions sim_options;
+  sim_options.plant = *plant;
   if (auto laps = cl.integer("laps")) {
     if (*laps < 1 || *laps > 100) throw UsageError("--laps must be between 1 and 100");
     sim_options.laps = *laps;
@@ -69,6 +85,9 @@ int runSimCommand(const std::vector<std::string>& args) {
     closed_loop.flying_start = start == "flying";
     closed_loop.mpc = mpc_options;
     closed_loop.sim = sim_options;
+    if (auto plant_vehicle = cl.option("plant-vehicle")) {
+      closed_loop.plant_vehicle = loadVehicleFile(*plant_vehicle);
+    }
     const SimResult result = runClosedLoop(track, vehicle, line, closed_loop);
     nlohmann::json summary = simSummaryJson(result, sim_options.control_period_s);
     summary["track"] = track_path;
@@ -76,7 +95,11 @@ int runSimCommand(const std::vector<std::string>& args) {
     summary["reference"] = reference_kind;
     summary["horizon"] = mpc_options.horizon;
     summary["terminal_constraint"] = mpc_options.terminal_speed_constraint;
+    summary["delay_steps"] = mpc_options.delay_steps;
+    summary["track_margin_m"] = mpc_options.track_margin_m;
     summary["lto_lap_time_s"] = line.lap_time_s;
+    summary["plant_vehicle"] =
+        closed_loop.plant_vehicle ? nlohmann::json(*cl.option("plant-vehicle")) : nlohmann::json();
     if (auto out_path = cl.option("out")) {
       std::ofstream out(*out_path, std::ios::trunc);
       if (out) writeSimLogCsv(out, result);

@@ -1,1 +1,1 @@
-target_sources(pitwall_solver PRIVATE mpc_curv.cpp closed_loop.cpp)
+target_sources(pitwall_solver PRIVATE closed_loop.cpp inputs_in_flight.cpp mpc_curv.cpp)

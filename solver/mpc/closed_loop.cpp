@@ -19,7 +19,8 @@ SimResult runClosedLoop(const Track& track, const VehicleParams& vehicle, const 
   } else {
     sim.start = StartMode::Rest;
   }
-  return runSimulation(track, vehicle, mpc, sim, progress);
+  const VehicleParams& plant = options.plant_vehicle ? *options.plant_vehicle : vehicle;
+  return runSimulation(track, plant, mpc, sim, progress);
 }
 
 }  // namespace pitwall

@@ -1,5 +1,7 @@
 #pragma once
 
+#include <optional>
+
 #include "solver/mpc/mpc_options.hpp"
 #include "solver/raceline/race_line.hpp"
 #include "solver/sim/sim_options.hpp"
@@ -15,11 +17,15 @@ struct ClosedLoopOptions {
   bool centerline_reference = false;  // else the race line itself (paper's controllers 2, 3)
   bool flying_start = true;           // on the race line's first point at its speed; else rest
   MpcOptions mpc;
-  SimOptions sim;
+  SimOptions sim;  // sim.plant: which plant (model | full)
+  // The car the plant simulates when it is not the controller's (model mismatch); else the
+  // controller's vehicle.
+  std::optional<VehicleParams> plant_vehicle;
 };
 
 // MPC-Curv on the simulator along `line`: the one place that sets this up, for `pitwall sim`,
-// sim jobs of the service and `pitwall regress`. The plant uses `vehicle` too (no mismatch).
+// sim jobs of the service and `pitwall regress`. The controller plans with `vehicle`; the plant
+// simulates options.plant_vehicle if set, else `vehicle` too.
 SimResult runClosedLoop(const Track& track, const VehicleParams& vehicle, const RaceLine& line,
                         const ClosedLoopOptions& options, const SimProgressCallback& progress = {});
 

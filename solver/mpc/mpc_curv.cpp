@@ -55,9 +55,11 @@ MpcCurv::MpcCurv(const VehicleParams& vehicle, const ReferencePath& reference,
       solver_(options.horizon, options.qp),
       x_bar_(static_cast<size_t>(options.horizon + 1)),
       u_bar_(static_cast<size_t>(options.horizon)),
-      s_bar_(static_cast<size_t>(options.horizon + 1)) {}
+      s_bar_(static_cast<size_t>(options.horizon + 1)),
+      in_flight_(options.delay_steps) {}
 
 void MpcCurv::reset() {
+  in_flight_.clear();
   has_solution_ = false;
   restart_ = false;
   failed_steps_ = 0;
@@ -175,10 +177,10 @@ void MpcCurv::buildQp(const State& x0) {
       st.lbx[kBoxSpeed] = p.vx_min;
       // The car's own speed limit holds along the whole plan, as in the LTO whose profile the
       // terminal bound comes from: without it the closed loop outran the LTO on IMS's straights.
-      st.ubx[kBoxSpeed] =
-          (k == n && options_.terminal_speed_constraint)
-              ? std::min(p.vx_max, (1.0 - options_.terminal_speed_margin) * reference_.speedLimit(s))
-              : p.vx_max;
+      st.ubx[kBoxSpeed] = (k == n && options_.terminal_speed_constraint)
+                              ? std::min(p.vx_max, (1.0 - options_.terminal_speed_margin) *
+                                                       reference_.speedLimit(s))
+                              : p.vx_max;
       // v_x >= v_x,min stays hard: below it the slip angles (atan(./v_x)) lose meaning and the
       // linearisation with them; the terminal upper bound is what the slack is for.
       // The throttle box is soft because it is also a friction row: a measured T past the
@@ -302,7 +304,8 @@ ControlOutput MpcCurv::control(const CarState& state) {
   const auto start = std::chrono::steady_clock::now();
   ControlOutput out;
   double s0 = 0.0;
-  const State x0 = toPathState(state, s0);
+  const State measured = toPathState(state, s0);
+  const State x0 = in_flight_.predict(vehicle_, reference_.path(), measured, s0, options_.dt);
   last_s_ = s0;
   int sqp_iterations = options_.sqp_iterations;
   // The fallback after a failure is the last good plan's next input, so shift it first.
@@ -350,6 +353,7 @@ ControlOutput MpcCurv::control(const CarState& state) {
     solver_.setSettings(qp_settings);
     if (failed_steps_ > options_.max_fallback_steps) reset();
   }
+  in_flight_.push(out.u);
   out.s_reference = s0;
   out.solve_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "solver/model/model_state.hpp"
+#include "solver/mpc/inputs_in_flight.hpp"
 #include "solver/mpc/mpc_options.hpp"
 #include "solver/qp/ocp_qp.hpp"
 #include "solver/qp/ocp_qp_solver.hpp"
@@ -64,6 +65,7 @@ class MpcCurv : public Controller {
   bool restart_ = false;  // the last QP failed: re-initialise the plan
   int failed_steps_ = 0;
   double last_s_ = 0.0;
+  InputsInFlight in_flight_;  // options.delay_steps of sent commands
 };
 
 }  // namespace pitwall

@@ -4,6 +4,9 @@
 
 namespace pitwall {
 
+// delay_steps for the `full` plant's default car, the default of `pitwall sim` and sim jobs there.
+inline constexpr int kFullPlantDelaySteps = 2;
+
 struct MpcOptions {
   int horizon = 40;                       // T steps (paper: 40 = 1 s)
   double dt = 0.025;                      // control period and discretisation step [s]
@@ -20,6 +23,11 @@ struct MpcOptions {
   // model mismatch of the fixed kappa per stage and the plant's finer integration let the car
   // drift a few centimetres past what the plan allowed.
   double track_margin_m = 0.05;
+  // The car's dead time plus estimation latency in control periods
+  // (solver/mpc/inputs_in_flight.hpp): the plan starts from the measured state rolled forward
+  // through the commands in flight. 0 = the paper (no delay). The `full` plant's defaults (25 ms
+  // dead time, 30 ms steering lag, 10 ms latency) want 2 (docs/mpc.md).
+  int delay_steps = 0;
   int sqp_iterations = 1;         // real-time iteration: one QP per control step
   int cold_start_iterations = 8;  // SQP iterations on the first call / after reset()
   // Proximal weights on the change from the linearisation point: keep each real-time iteration

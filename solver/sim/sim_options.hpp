@@ -5,6 +5,7 @@
 #include <optional>
 
 #include "solver/sim/car_state.hpp"
+#include "solver/sim/plant_kind.hpp"
 
 namespace pitwall {
 
@@ -20,6 +21,10 @@ enum class StartMode {
 };
 
 struct SimOptions {
+  // The plant (docs/sim.md). The library default is the paper's model; `pitwall sim` and sim jobs
+  // default to `full`. With `full` the vehicle's `plant` section adds its estimation noise (root
+  // sum of squares with `noise`) and latency.
+  PlantKind plant = PlantKind::Model;
   double control_period_s = 0.025;  // the paper's 25 ms (40 Hz)
   int substeps = 10;                // RK4 steps of the plant per control period
   int laps = 1;                     // stop as `completed` after this many timed laps

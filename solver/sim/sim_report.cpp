@@ -47,6 +47,7 @@ nlohmann::json simSummaryJson(const SimResult& result, double control_period_s) 
   const SolveTimeStats stats = solveTimeStats(result.log);
   nlohmann::json j;
   j["status"] = toString(result.status);
+  j["plant"] = toString(result.plant);
   j["message"] = result.message;
   nlohmann::json laps = nlohmann::json::array();
   for (double lap : result.lap_times_s) laps.push_back(finiteOrNull(lap));

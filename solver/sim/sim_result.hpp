@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "solver/sim/plant_kind.hpp"
+
 namespace pitwall {
 
 enum class SimStatus {
@@ -40,6 +42,7 @@ struct OffTrackEvent {
 
 struct SimResult {
   SimStatus status = SimStatus::TimeLimit;
+  PlantKind plant = PlantKind::Model;  // the plant that was simulated
   std::string message;
   std::vector<double> lap_times_s;
   std::vector<SimLogRow> log;

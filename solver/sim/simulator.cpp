@@ -3,12 +3,15 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <memory>
 #include <stdexcept>
 #include <string>
 
 #include "solver/sim/lap_timer.hpp"
+#include "solver/sim/measurement_delay.hpp"
 #include "solver/sim/measurement_noise_source.hpp"
 #include "solver/sim/plant.hpp"
+#include "solver/sim/sim_plant.hpp"
 
 namespace pitwall {
 namespace {
@@ -75,6 +78,26 @@ SimLogRow logRow(const Track& track, const PlantState& state, const CarState& tr
   return row;
 }
 
+// The noise the controller's measurements carry: the options' plus, on the full plant, the
+// vehicle's estimation noise (independent sources: root sum of squares).
+MeasurementNoise effectiveNoise(const SimOptions& o, const VehicleParams& plant) {
+  MeasurementNoise n = o.noise;
+  if (o.plant != PlantKind::Full) return n;
+  const PlantParams& e = plant.plant;
+  const auto add = [](double& a, double b) { a = std::hypot(a, b); };
+  add(n.x, e.position_noise);
+  add(n.y, e.position_noise);
+  add(n.psi, e.heading_noise);
+  add(n.vx, e.speed_noise);
+  add(n.vy, e.speed_noise);
+  add(n.r, e.yaw_rate_noise);
+  return n;
+}
+
+double effectiveLatency(const SimOptions& o, const VehicleParams& plant) {
+  return o.plant == PlantKind::Full ? plant.plant.estimation_latency : 0.0;
+}
+
 // The run state that the checks after each substep update.
 class Run {
  public:
@@ -83,37 +106,41 @@ class Run {
       : track_(track),
         plant_(plant),
         options_(options),
-        state_(start),
-        laps_(track.length(), start.s, 0.0) {}
+        h_(options.control_period_s / options.substeps),
+        car_(makeSimPlant(options.plant, track, plant, start, h_)),
+        delay_(effectiveLatency(options, plant), h_),
+        laps_(track.length(), start.s, 0.0) {
+    delay_.reset(car_->sensed(0.0));
+  }
 
   // Integrates one control period; false when the run ended (result_.status set).
   bool advance(const Input& u, SimResult& result) {
     const Input held = saturateInputRates(plant_, u);
-    const double h = options_.control_period_s / options_.substeps;
     for (int k = 0; k < options_.substeps; ++k) {
-      const PlantState before = state_;
+      const PlantState before = car_->state();
       const double t0 = time_;
-      state_ = rk4PlantStep(track_, plant_, state_, held, h);
+      car_->substep(held);
+      const PlantState& state = car_->state();
       // Counted, not accumulated, so 40 periods of 25 ms end at exactly 1 s.
       ++substeps_done_;
-      time_ = static_cast<double>(substeps_done_) * h;
-      if (!isFinite(state_)) {
+      time_ = static_cast<double>(substeps_done_) * h_;
+      delay_.push(car_->sensed(time_));
+      if (!isFinite(state)) {
         return end(result, SimStatus::SolverFailed,
                    "the plant state became non-finite at t = " + std::to_string(time_) + " s");
       }
-      if (state_.x.vx < options_.min_speed_mps) {
+      if (state.x.vx < options_.min_speed_mps) {
         return end(result, SimStatus::SolverFailed,
-                   "the car stopped (v_x = " + std::to_string(state_.x.vx) +
-                       " m/s at s = " + std::to_string(wrap(state_.s, track_.length())) +
+                   "the car stopped (v_x = " + std::to_string(state.x.vx) +
+                       " m/s at s = " + std::to_string(wrap(state.s, track_.length())) +
                        " m): the model is singular at standstill");
       }
       bool left = false;
-      const double violation = trackViolation(track_, plant_, state_, &left);
+      const double violation = trackViolation(track_, plant_, state, &left);
       result.max_track_violation_m = std::max(result.max_track_violation_m, violation);
       if (violation > options_.off_track_tolerance_m) {
-        const CarState pose = carStateFromPlant(track_, state_, time_);
-        OffTrackEvent event{time_, wrap(state_.s, track_.length()), pose.x, pose.y, violation,
-                            left};
+        const CarState pose = carStateFromPlant(track_, state, time_);
+        OffTrackEvent event{time_, wrap(state.s, track_.length()), pose.x, pose.y, violation, left};
         result.off_track = event;
         return end(result, SimStatus::OffTrack,
                    "off track at t = " + std::to_string(time_) + " s, s = " +
@@ -121,7 +148,7 @@ class Run {
                        std::to_string(pose.y) + "): a corner is " + std::to_string(violation) +
                        " m beyond the " + (left ? "left" : "right") + " edge");
       }
-      if (const auto lap = laps_.update(t0, before.s, time_, state_.s)) {
+      if (const auto lap = laps_.update(t0, before.s, time_, state.s)) {
         result.lap_times_s.push_back(*lap);
         lap_completed_ = true;
         if (laps_.lapsCompleted() >= options_.laps) {
@@ -148,7 +175,11 @@ class Run {
     return due;
   }
 
-  const PlantState& state() const { return state_; }
+  const PlantState& state() const { return car_->state(); }
+  // What the state estimator hands the controller now (before noise).
+  const CarState& estimate() const { return delay_.delayed(); }
+  // The car's true state as its sensors see it (for the log).
+  CarState truth() const { return car_->sensed(time_); }
   double time() const { return time_; }
   int lapsCompleted() const { return laps_.lapsCompleted(); }
 
@@ -156,7 +187,9 @@ class Run {
   const Track& track_;
   const VehicleParams& plant_;
   const SimOptions& options_;
-  PlantState state_;
+  double h_;
+  std::unique_ptr<SimPlant> car_;
+  MeasurementDelay delay_;
   LapTimer laps_;
   double time_ = 0.0;
   long substeps_done_ = 0;
@@ -187,6 +220,7 @@ SimResult runSimulation(const Track& track, const VehicleParams& plant, Controll
   checkOptions(options);
   const Clock::time_point wall_start = Clock::now();
   SimResult result;
+  result.plant = options.plant;
   const auto max_steps =
       static_cast<std::size_t>(std::ceil(options.max_time_s / options.control_period_s)) + 1;
   result.log.reserve(std::min(max_steps, kMaxReservedRows));
@@ -194,7 +228,7 @@ SimResult runSimulation(const Track& track, const VehicleParams& plant, Controll
 
   const PlantState start = initialState(track, plant, options);
   Run run(track, plant, options, start);
-  MeasurementNoiseSource noise(options.noise, options.seed);
+  MeasurementNoiseSource noise(effectiveNoise(options, plant), options.seed);
   controller.reset();
   int consecutive_failures = 0;
   bool running = true;
@@ -215,8 +249,8 @@ SimResult runSimulation(const Track& track, const VehicleParams& plant, Controll
                             " s exhausted at t = " + std::to_string(run.time()) + " s");
       break;
     }
-    const CarState truth = carStateFromPlant(track, run.state(), run.time());
-    const CarState measured = noise.apply(truth);
+    const CarState truth = run.truth();
+    const CarState measured = noise.apply(run.estimate());
     const Clock::time_point solve_start = Clock::now();
     const ControlOutput out = controller.control(measured);
     const double solve_s = seconds(Clock::now() - solve_start);

@@ -2,6 +2,7 @@
 target_sources(pitwall_solver PRIVATE
   default_vehicle.cpp
   nearest_key.cpp
+  plant_fields.cpp
   vehicle_error.cpp
   vehicle_json.cpp
   vehicle_schema.cpp

@@ -52,6 +52,32 @@ VehicleParams defaultVehicle() {
   // Placeholders until the solver engineers tune them.
   v.lto_weights = {1e-3, 1e-4, 1e-2};
   v.mpc_weights = {0.1, 0.1, 1e-3, 1e-4, 1e-2};
+
+  // The `full` plant (docs/sim.md). gotthard car.yaml: C_Down = 1.22*2.6*0.6, C_drag = 0.7*1*1,
+  // h_cg = 0.262 m, E = -0.58, wheel inertia 0.4 kg m^2, r_dyn = 0.231 m, 4 wheels;
+  // distances.yaml: wheels at y = +-0.6 m, a 1.2 m track width.
+  PlantParams& plant = v.plant;
+  plant.downforce_coefficient = 1.22 * 2.6 * 0.6;
+  plant.drag_coefficient = 0.7;
+  plant.aero_balance_front = 0.5;  // ours: the files give no centre of pressure; at the CoG
+  plant.cog_height = 0.262;
+  plant.track_width = 1.2;
+  plant.tire_E = -0.58;
+  // Ours (no source gives them): an FS steering motor as fast as the controller's rate box, 30 ms
+  // lag and one control period of dead time; a 20 ms motor-force lag.
+  plant.steering_rate_limit = 3.0;
+  plant.steering_time_constant = 0.03;
+  plant.steering_dead_time = 0.025;
+  plant.motor_time_constant = 0.02;
+  plant.wheel_inertia = 0.4;
+  plant.wheel_radius = 0.231;
+  plant.wheel_count = 4.0;
+  // Ours: a 10 ms estimator delay and the noise of a GNSS/INS + visual odometry fusion.
+  plant.estimation_latency = 0.01;
+  plant.position_noise = 0.02;
+  plant.heading_noise = 0.005;
+  plant.speed_noise = 0.05;
+  plant.yaw_rate_noise = 0.01;
   return v;
 }
 

@@ -2,6 +2,8 @@
 
 #include <string>
 
+#include "solver/vehicle/plant_params.hpp"
+
 namespace pitwall {
 
 // Simplified Pacejka coefficients of one axle: F_y = F_N * D * sin(C * atan(B * alpha)).
@@ -69,6 +71,9 @@ struct VehicleParams {
 
   LtoWeights lto_weights;
   MpcWeights mpc_weights;
+
+  // The `full` simulator plant only (solver/sim/full_plant.hpp).
+  PlantParams plant;
 
   double wheelbase() const { return lf + lr; }
   double normalLoadFront() const { return lr / (lf + lr) * mass * gravity; }

@@ -2,6 +2,8 @@
 
 #include <limits>
 
+#include "solver/vehicle/plant_fields.hpp"
+
 namespace pitwall {
 namespace {
 
@@ -190,6 +192,8 @@ std::vector<VehicleField> buildFields() {
        {"q_beta"}},
   };
   f.insert(f.end(), rest.begin(), rest.end());
+  const std::vector<VehicleField> plant = plantFields();
+  f.insert(f.end(), plant.begin(), plant.end());
   return f;
 }
 

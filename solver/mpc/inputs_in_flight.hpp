@@ -1,0 +1,42 @@
+#pragma once
+
+// Delay compensation for MPC-Curv: a car's steering acts a dead time after the command and its
+// state estimate arrives late, so the controller plans from where the car will be when this
+// step's command takes effect. The commands already sent but not yet acting are kept here (a
+// fixed ring buffer, no allocation) and the measured state is rolled forward through them with
+// the controller's own model.
+//
+// What is rolled forward: the steering rates (the measured delta is the angle at the wheels,
+// which the rates in flight will still move). The throttle is measured as the ECU's command T,
+// which already contains every rate sent, so its rate is 0 over the delay.
+
+#include <array>
+
+#include "solver/model/model_state.hpp"
+#include "solver/track/track.hpp"
+#include "solver/vehicle/vehicle_params.hpp"
+
+namespace pitwall {
+
+class InputsInFlight {
+ public:
+  static constexpr int kMaxSteps = 16;
+
+  // steps: the delay in control periods, clamped to [0, kMaxSteps].
+  explicit InputsInFlight(int steps);
+
+  void clear();                  // nothing in flight (after a reset)
+  void push(const Input& sent);  // the command sent this step
+  int steps() const { return steps_; }
+
+  // x (at progress s on `path`) advanced through the inputs in flight, oldest first; s too.
+  State predict(const VehicleParams& p, const Track& path, const State& x, double& s,
+                double dt) const;
+
+ private:
+  int steps_;
+  std::array<Input, kMaxSteps> sent_{};
+  int head_ = 0;  // the oldest entry, overwritten by the next push
+};
+
+}  // namespace pitwall
