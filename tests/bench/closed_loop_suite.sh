@@ -2,12 +2,19 @@
 # MPC-Curv (race line + terminal bound, T = 40: the paper's controller (3)) in closed loop on every
 # closed track of the shared data set: the LTO race line first, then one flying lap in the
 # simulator. One tab-separated row per track on stdout (a track whose LTO fails says so).
-#   tests/bench/closed_loop_suite.sh [BUILD_DIR] [WORK_DIR]     (defaults: build, a temp dir)
+#   tests/bench/closed_loop_suite.sh [BUILD_DIR] [WORK_DIR] [PLANT] [PLANT_VEHICLE]
+# defaults: build, a temp dir, plant full (or model), the controller's own car. A WORK_DIR that
+# already holds a track's race line (and its LTO summary) is reused: the LTO is not solved again.
+# SUITE_TRACKS="amz_fssim/FSG.yaml ..." replaces the track list.
 set -uo pipefail
 cd "$(dirname "$0")/../.."
 build=${1:-build}
 work=${2:-$(mktemp -d)}
+plant=${3:-full}
+plant_vehicle=${4:-}
 mkdir -p "$work"
+sim_args=(--plant "$plant")
+[ -n "$plant_vehicle" ] && sim_args+=(--plant-vehicle "$plant_vehicle")
 data=../shared/data/tracks
 pitwall="$build/bin/pitwall"
 
@@ -23,18 +30,25 @@ tracks=(
   mpcc_liniger/fullsize_track.json
   tumftm_racetrack_database/tracks/*.csv
 )
+if [ -n "${SUITE_TRACKS:-}" ]; then read -r -a tracks <<<"$SUITE_TRACKS"; fi
 
 printf 'track\tlength_m\tlto_lap_s\tstatus\tlap_s\tgap_pct\tmax_violation_m\tsolve_median_ms\tsolve_p99_ms\tsolve_max_ms\n'
 for rel in "${tracks[@]}"; do
   for track in $data/$rel; do
     name=${track#"$data/"}
     line="$work/$(echo "$name" | tr '/' '_').csv"
-    lto=$("$pitwall" lto --track "$track" --out "$line" | tail -1)
+    if [ -s "$line" ] && [ -s "$line.lto.json" ]; then
+      lto=$(cat "$line.lto.json")
+    else
+      lto=$("$pitwall" lto --track "$track" --out "$line" | tail -1)
+      echo "$lto" >"$line.lto.json"
+    fi
     if [ "$(jq -r .status <<<"$lto")" != solved ]; then
       printf '%s\t-\t-\tlto_%s\t-\t-\t-\t-\t-\t-\n' "$name" "$(jq -r .status <<<"$lto")"
       continue
     fi
-    sim=$("$pitwall" sim --track "$track" --raceline "$line" --laps 1 --max-time 600 | tail -1)
+    sim=$("$pitwall" sim --track "$track" --raceline "$line" "${sim_args[@]}" --laps 1 --max-time 600 |
+      tail -1)
     jq -r --argjson lto "$lto" --arg name "$name" '[$name,
         ($lto.track_length_m | . * 10 | round / 10), ($lto.lap_time_s | . * 1000 | round / 1000),
         .status,

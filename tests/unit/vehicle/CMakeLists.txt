@@ -2,4 +2,5 @@
 target_sources(pitwall_unit_tests PRIVATE
   vehicle_default_test.cpp
   vehicle_json_test.cpp
+  vehicle_plant_section_test.cpp
   vehicle_validation_test.cpp)
