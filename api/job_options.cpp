@@ -31,6 +31,7 @@ nlohmann::json normalizeSimOptions(const nlohmann::json& options) {
   out["start"] = in.oneOf("start", {"flying", "rest"}).value_or("flying");
   out["max_time_s"] = in.number("max_time_s", 1.0, 3600.0).value_or(300.0);
   out["plant"] = in.oneOf("plant", {"full", "model"}).value_or("full");
+  out["grip_scale"] = in.number("grip_scale", 0.05, 1.5).value_or(1.0);
   // The full plant's dead time and latency want the controller's delay compensation (docs/mpc.md).
   out["delay_steps"] = in.integer("delay_steps", 0, InputsInFlight::kMaxSteps)
                            .value_or(out["plant"] == "full" ? kFullPlantDelaySteps : 0);
@@ -62,6 +63,7 @@ SimJobOptions simOptionsFromJson(const nlohmann::json& normalized) {
   // Jobs stored before the plant option existed ran on the model.
   o.sim.plant = *parsePlantKind(normalized.value("plant", "model"));
   o.mpc.delay_steps = normalized.value("delay_steps", 0);
+  o.mpc.grip_scale = normalized.value("grip_scale", 1.0);
   return o;
 }
 

@@ -18,8 +18,8 @@ constexpr const char* kUsage = R"(usage:
               [--format tum|csv|json] [--max-iter K] [--progress]
   pitwall sim --track TRACK --raceline FILE [--vehicle FILE] [--plant full|model]
               [--plant-vehicle FILE] [--reference raceline|centerline] [--horizon N]
-              [--no-terminal] [--delay-steps D] [--track-margin M] [--laps K]
-              [--start flying|rest] [--max-time S] [--out LOG.csv]
+              [--no-terminal] [--delay-steps D] [--grip-scale G] [--track-margin M]
+              [--laps K] [--start flying|rest] [--max-time S] [--out LOG.csv]
 
 against a pitwall-server (--server URL or $PITWALL_SERVER, default http://127.0.0.1:8080;
 --token T or $PITWALL_TOKEN):

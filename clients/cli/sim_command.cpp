@@ -23,7 +23,7 @@ int runSimCommand(const std::vector<std::string>& args) {
   const CommandLine cl(
       args,
       {"track", "raceline", "vehicle", "plant", "plant-vehicle", "reference", "horizon", "laps",
-       "out", "start", "max-time", "track-margin", "delay-steps"},
+       "out", "start", "max-time", "track-margin", "delay-steps", "grip-scale"},
       {"no-terminal"});
   if (!cl.positional().empty())
     throw UsageError("unexpected argument '" + cl.positional()[0] + "'");
@@ -46,6 +46,10 @@ int runSimCommand(const std::vector<std::string>& args) {
     if (*d < 0 || *d > InputsInFlight::kMaxSteps)
       throw UsageError("--delay-steps must be in [0, 16]");
     mpc_options.delay_steps = *d;
+  }
+  if (auto g = cl.number("grip-scale")) {
+    if (!(*g > 0.0) || *g > 1.5) throw UsageError("--grip-scale must be in (0, 1.5]");
+    mpc_options.grip_scale = *g;
   }
   if (auto m = cl.number("track-margin")) {
     if (*m < 0.0 || *m > 2.0) throw UsageError("--track-margin must be in [0, 2] m");
@@ -96,6 +100,7 @@ int runSimCommand(const std::vector<std::string>& args) {
     summary["horizon"] = mpc_options.horizon;
     summary["terminal_constraint"] = mpc_options.terminal_speed_constraint;
     summary["delay_steps"] = mpc_options.delay_steps;
+    summary["grip_scale"] = mpc_options.grip_scale;
     summary["track_margin_m"] = mpc_options.track_margin_m;
     summary["lto_lap_time_s"] = line.lap_time_s;
     summary["plant_vehicle"] =

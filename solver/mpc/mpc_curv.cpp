@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include "solver/model/constraints.hpp"
 #include "solver/model/jet.hpp"
@@ -44,11 +45,21 @@ State stateFrom(const Vec& v) {
   return {v[0], v[1], v[2], v[3], v[4], v[5], v[6]};
 }
 
+VehicleParams withGripScale(VehicleParams v, double grip_scale) {
+  if (!(grip_scale > 0.0 && grip_scale <= 1.5)) {
+    throw std::invalid_argument("MpcOptions::grip_scale must be in (0, 1.5]");
+  }
+  v.tire_front.D *= grip_scale;
+  v.tire_rear.D *= grip_scale;
+  return v;
+}
+
 }  // namespace
 
 MpcCurv::MpcCurv(const VehicleParams& vehicle, const ReferencePath& reference,
                  const MpcOptions& options)
-    : vehicle_(vehicle),
+    : vehicle_(withGripScale(vehicle, options.grip_scale)),
+      speed_scale_(std::sqrt(options.grip_scale)),
       reference_(reference),
       options_(options),
       qp_(options.horizon),
@@ -179,7 +190,7 @@ void MpcCurv::buildQp(const State& x0) {
       // terminal bound comes from: without it the closed loop outran the LTO on IMS's straights.
       st.ubx[kBoxSpeed] = (k == n && options_.terminal_speed_constraint)
                               ? std::min(p.vx_max, (1.0 - options_.terminal_speed_margin) *
-                                                       reference_.speedLimit(s))
+                                                       speed_scale_ * reference_.speedLimit(s))
                               : p.vx_max;
       // v_x >= v_x,min stays hard: below it the slip angles (atan(./v_x)) lose meaning and the
       // linearisation with them; the terminal upper bound is what the slack is for.
@@ -311,18 +322,28 @@ ControlOutput MpcCurv::control(const CarState& state) {
   // The fallback after a failure is the last good plan's next input, so shift it first.
   if (has_solution_) shiftTrajectory();
   const Input planned = u_bar_[0];
-  if (!has_solution_ || restart_) {
+  if (!has_solution_ || (restart_ && !options_.recover_from_shifted_plan)) {
     // After a failed QP the shifted plan is a poor linearisation point (in the FSG closed loop
     // its tail had spun out, which is why the QP failed): start again from a rollout.
     initialiseTrajectory(x0);
     sqp_iterations = options_.cold_start_iterations;
-    restart_ = false;
+  } else if (restart_) {
+    // Bounded recovery: the shifted plan (already in x_bar_, u_bar_), the QP started cold.
+    sqp_iterations = options_.recovery_sqp_iterations;
   }
+  restart_ = false;
   x_bar_[0] = x0;
   updateProgress(s0);
 
   bool solved = true;
   for (int it = 0; it < sqp_iterations && solved; ++it) {
+    if (options_.qp_iterations_per_step > 0) {
+      const int left = options_.qp_iterations_per_step - out.iterations;
+      if (left <= 0) break;
+      OcpQpSettings capped = solver_.settings();
+      capped.max_iterations = std::min(options_.qp.max_iterations, left);
+      solver_.setSettings(capped);
+    }
     solved = solveOnce(x0, out.iterations);
     if (solved) {
       x_bar_[0] = x0;

@@ -53,7 +53,8 @@ class MpcCurv : public Controller {
   void updateProgress(double s0);
   Input brakingInput(const State& x0) const;
 
-  VehicleParams vehicle_;
+  VehicleParams vehicle_;  // the vehicle with MpcOptions::grip_scale applied
+  double speed_scale_;     // sqrt(grip_scale) on the terminal speed bound
   const ReferencePath& reference_;
   MpcOptions options_;
   Qp qp_;

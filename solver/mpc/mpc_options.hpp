@@ -13,6 +13,11 @@ struct MpcOptions {
   bool terminal_speed_constraint = true;  // v_x,T <= V̄_x(s_T) from the LTO profile
   // The terminal bound is (1 - terminal_speed_margin) V̄_x(s_T).
   double terminal_speed_margin = 0.0;
+  // The grip the car is believed to have relative to its vehicle file (e.g. 0.9 on a wet or cold
+  // track): the controller plans with D g on both axles and bounds the terminal speed by
+  // sqrt(g) V̄_x (at a given curvature the cornering speed scales with the square root of the
+  // grip), so a race line computed for the nominal car can be raced by a weaker one (docs/mpc.md).
+  double grip_scale = 1.0;
   // With the terminal bound, also a terminal cost q_n,T n_T^2 + q_mu,T mu_T^2: the LTO's speed
   // profile is a safe continuation of the plan only from a state near the line. Without it
   // (T = 40 on FSG) plans met the speed bound at the apex heading 17 degrees off the line, and the
@@ -30,6 +35,15 @@ struct MpcOptions {
   int delay_steps = 0;
   int sqp_iterations = 1;         // real-time iteration: one QP per control step
   int cold_start_iterations = 8;  // SQP iterations on the first call / after reset()
+  // After a failed QP: true = re-linearise on the shifted previous plan (QP started cold) for
+  // recovery_sqp_iterations, bounded work; false = a fresh rollout with cold_start_iterations
+  // (the paper setup's choice, docs/mpc.md). After max_fallback_steps failures in a row the
+  // controller resets either way.
+  bool recover_from_shifted_plan = false;
+  int recovery_sqp_iterations = 1;
+  // Cap on the QP iterations of one control step summed over its SQP iterations (0 = none):
+  // each QP gets what is left, so no step does more than this much interior-point work.
+  int qp_iterations_per_step = 0;
   // Proximal weights on the change from the linearisation point: keep each real-time iteration
   // inside the region where the linearisation holds.
   // 1e-2 let the T = 80 plans on the centre line oscillate into QP failures (docs/mpc.md).

@@ -1,9 +1,13 @@
 // MPC-Curv per-step solve time in closed loop on a track (default FSG, T = 40, race line with the
-// terminal bound). Prints one JSON line: solve-time median / p99 / max over the steps driven,
-// QP iterations, and how the run ended (left the track, or all steps driven).
-//   build/bin/bench_mpc [--horizon N] [--steps K] [--reference raceline|centerline] [TRACK]
+// terminal bound, plant `full`). Prints one JSON line: solve-time median / p99 / max over the
+// steps driven, QP iterations per step (median / p99 / max and a histogram in bins of 5), and how
+// the run ended (the simulator's status: completed after --laps, time_limit after --steps).
+//   build/bin/bench_mpc [--horizon N] [--steps K] [--laps L] [--plant full|model]
+//                       [--delay-steps D] [--recovery rollout|shifted] [--qp-cap N]
+//                       [--reference raceline|centerline] [TRACK]
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <iostream>
 #include <string>
@@ -16,6 +20,7 @@
 #include "solver/raceline/race_line.hpp"
 #include "solver/raceline/reference_path.hpp"
 #include "solver/sim/plant.hpp"
+#include "solver/sim/plant_kind.hpp"
 #include "solver/sim/simulator.hpp"
 #include "solver/sim/solve_time_stats.hpp"
 #include "solver/track/track.hpp"
@@ -26,6 +31,11 @@ int main(int argc, char** argv) {
   int horizon = 40;
   int steps = 800;
   std::string reference_kind = "raceline";
+  PlantKind plant = PlantKind::Full;
+  int laps = 100;
+  int delay_steps = -1;  // the plant's default
+  bool shifted_recovery = false;
+  int qp_cap = 0;
   std::string path = std::string(PITWALL_DATA_DIR) + "/tracks/amz_fssim/FSG.yaml";
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -35,6 +45,21 @@ int main(int argc, char** argv) {
       steps = std::atoi(argv[++i]);
     } else if (a == "--reference" && i + 1 < argc) {
       reference_kind = argv[++i];
+    } else if (a == "--plant" && i + 1 < argc) {
+      const auto kind = parsePlantKind(argv[++i]);
+      if (!kind) {
+        std::cerr << "--plant must be full or model\n";
+        return 2;
+      }
+      plant = *kind;
+    } else if (a == "--laps" && i + 1 < argc) {
+      laps = std::atoi(argv[++i]);
+    } else if (a == "--recovery" && i + 1 < argc) {
+      shifted_recovery = std::string(argv[++i]) == "shifted";
+    } else if (a == "--qp-cap" && i + 1 < argc) {
+      qp_cap = std::atoi(argv[++i]);
+    } else if (a == "--delay-steps" && i + 1 < argc) {
+      delay_steps = std::atoi(argv[++i]);
     } else {
       path = a;
     }
@@ -54,43 +79,62 @@ int main(int argc, char** argv) {
                                       : ReferencePath::fromRaceLine(line, track);
   MpcOptions options;
   options.horizon = horizon;
+  options.delay_steps =
+      delay_steps >= 0 ? delay_steps : (plant == PlantKind::Full ? kFullPlantDelaySteps : 0);
+  options.recover_from_shifted_plan = shifted_recovery;
+  options.qp_iterations_per_step = qp_cap;
   MpcCurv mpc(vehicle, reference, options);
 
-  const CarState start = flyingStart(line, vehicle);
-  PlantState plant = plantFromCarState(track, start);
+  SimOptions sim;
+  sim.plant = plant;
+  sim.laps = laps;
+  sim.max_time_s = options.dt * steps;
+  sim.start = StartMode::Flying;
+  sim.initial_state = flyingStart(line, vehicle);
+  const SimResult result = runSimulation(track, vehicle, mpc, sim);
+
+  // The first step is a cold start (several SQP iterations); it is left out of the statistics.
   std::vector<double> solve_ms;
   std::vector<int> qp_iterations;
-  std::string ended = "steps_done";
-  double t = 0.0;
-  for (int k = 0; k < steps; ++k) {
-    const ControlOutput out = mpc.control(carStateFromPlant(track, plant, t));
-    // The first step is a cold start (several SQP iterations); report it separately.
-    if (k > 0) {
-      solve_ms.push_back(out.solve_time_s * 1e3);
-      qp_iterations.push_back(out.iterations);
-    }
-    plant = stepPlant(track, vehicle, plant, out.u, options.dt, 10);
-    t += options.dt;
-    if (trackViolation(track, vehicle, plant) > 0.1 || !isFinite(plant) || plant.x.vx < 0.1) {
-      ended = "left_track_or_stopped";
-      break;
-    }
+  for (std::size_t k = 1; k < result.log.size(); ++k) {
+    solve_ms.push_back(result.log[k].solve_time_ms);
+    qp_iterations.push_back(result.log[k].qp_iterations);
   }
-  std::vector<double> sorted = solve_ms;
-  std::sort(sorted.begin(), sorted.end());
   nlohmann::json row = {{"track", path},
+                        {"plant", toString(plant)},
                         {"horizon", horizon},
+                        {"delay_steps", options.delay_steps},
+                        {"recovery", shifted_recovery ? "shifted" : "rollout"},
+                        {"qp_iterations_per_step", qp_cap},
                         {"reference", reference_kind},
-                        {"steps_measured", sorted.size()},
-                        {"ended", ended},
-                        {"sim_time_s", t}};
-  if (!sorted.empty()) {
+                        {"steps_measured", solve_ms.size()},
+                        {"status", toString(result.status)},
+                        {"lap_times_s", result.lap_times_s},
+                        {"sim_time_s", result.sim_time_s}};
+  if (!solve_ms.empty()) {
+    std::vector<double> sorted = solve_ms;
+    std::sort(sorted.begin(), sorted.end());
     const SolveTimeStats stats = summarizeSolveTimes(sorted);
     row["solve_ms"] = {{"median", stats.median_ms}, {"p99", stats.p99_ms}, {"max", stats.max_ms}};
     row["deadline_misses"] = std::count_if(sorted.begin(), sorted.end(),
                                            [&](double ms) { return ms > 1e3 * options.dt; });
     std::sort(qp_iterations.begin(), qp_iterations.end());
-    row["qp_iterations_median"] = qp_iterations[qp_iterations.size() / 2];
+    const auto rank = [&](double q) {
+      const auto i =
+          static_cast<std::size_t>(std::ceil(q * static_cast<double>(qp_iterations.size())));
+      return qp_iterations[std::min(qp_iterations.size() - 1, i == 0 ? 0 : i - 1)];
+    };
+    row["qp_iterations"] = {
+        {"median", rank(0.5)}, {"p99", rank(0.99)}, {"max", qp_iterations.back()}};
+    // Steps per bin of 5 QP iterations (summed over the step's SQP iterations).
+    nlohmann::json histogram = nlohmann::json::object();
+    for (int bin = 0; bin <= qp_iterations.back() / 5; ++bin) {
+      const int lo = 5 * bin, hi = lo + 4;
+      const auto count = std::count_if(qp_iterations.begin(), qp_iterations.end(),
+                                       [&](int it) { return it >= lo && it <= hi; });
+      if (count > 0) histogram[std::to_string(lo) + "-" + std::to_string(hi)] = count;
+    }
+    row["qp_iterations_histogram"] = histogram;
   }
   std::cout << row.dump() << std::endl;
   return 0;

@@ -5,7 +5,8 @@
 #   tests/bench/closed_loop_suite.sh [BUILD_DIR] [WORK_DIR] [PLANT] [PLANT_VEHICLE]
 # defaults: build, a temp dir, plant full (or model), the controller's own car. A WORK_DIR that
 # already holds a track's race line (and its LTO summary) is reused: the LTO is not solved again.
-# SUITE_TRACKS="amz_fssim/FSG.yaml ..." replaces the track list.
+# SUITE_TRACKS="amz_fssim/FSG.yaml ..." replaces the track list; SIM_ARGS="--grip-scale 0.9" adds
+# options to every `pitwall sim`.
 set -uo pipefail
 cd "$(dirname "$0")/../.."
 build=${1:-build}
@@ -15,6 +16,10 @@ plant_vehicle=${4:-}
 mkdir -p "$work"
 sim_args=(--plant "$plant")
 [ -n "$plant_vehicle" ] && sim_args+=(--plant-vehicle "$plant_vehicle")
+if [ -n "${SIM_ARGS:-}" ]; then
+  read -r -a extra <<<"$SIM_ARGS"
+  sim_args+=("${extra[@]}")
+fi
 data=../shared/data/tracks
 pitwall="$build/bin/pitwall"
 

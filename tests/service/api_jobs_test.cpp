@@ -1,5 +1,6 @@
 #include "api/deployment_handlers.hpp"
 #include "api/job_handlers.hpp"
+#include "api/job_options.hpp"
 #include "api/result_handlers.hpp"
 #include "storage/job_store.hpp"
 #include "tests/service/api_test_fixture.hpp"
@@ -203,6 +204,54 @@ TEST_F(ApiJobsTest, PinnedRaceLineIsWhatTheCarGetsUntilRepinned) {
   bad = jsonRequest({{"job_id", 9999}});
   bad.path_params["id"] = std::to_string(track);
   EXPECT_EQ(problemOf([&] { api::pinDeployment(ctx_, bad); }, 422).at("field"), "job_id");
+}
+
+}  // namespace
+}  // namespace pitwall::testing
+
+namespace pitwall::testing {
+namespace {
+
+TEST_F(ApiJobsTest, SimOptionsDefaultToTheFullPlantWithDelayCompensation) {
+  const json defaults = api::normalizeSimOptions(json::object());
+  EXPECT_EQ(defaults.at("plant"), "full");
+  EXPECT_EQ(defaults.at("delay_steps"), kFullPlantDelaySteps);
+  EXPECT_TRUE(defaults.at("plant_vehicle_id").is_null());
+  EXPECT_EQ(defaults.at("grip_scale"), 1.0);
+  EXPECT_EQ(api::simOptionsFromJson(api::normalizeSimOptions({{"grip_scale", 0.9}})).mpc.grip_scale,
+            0.9);
+  const api::SimJobOptions full = api::simOptionsFromJson(defaults);
+  EXPECT_EQ(full.sim.plant, PlantKind::Full);
+  EXPECT_EQ(full.mpc.delay_steps, kFullPlantDelaySteps);
+  const json model = api::normalizeSimOptions({{"plant", "model"}});
+  EXPECT_EQ(model.at("delay_steps"), 0);
+  EXPECT_EQ(api::simOptionsFromJson(model).sim.plant, PlantKind::Model);
+  // A job stored before the option existed ran on the model and says so.
+  json old = defaults;
+  old.erase("plant");
+  old.erase("delay_steps");
+  EXPECT_EQ(api::simOptionsFromJson(old).sim.plant, PlantKind::Model);
+  EXPECT_EQ(problemOf(
+                [] {
+                  api::normalizeSimOptions({{"plant", "car"}});
+                },
+                400)
+                .at("field"),
+            "options.plant");
+  EXPECT_EQ(problemOf(
+                [] {
+                  api::normalizeSimOptions({{"plant_vehicle_id", 0}});
+                },
+                400)
+                .at("field"),
+            "options.plant_vehicle_id");
+  EXPECT_EQ(problemOf(
+                [] {
+                  api::normalizeSimOptions({{"delay_steps", 17}});
+                },
+                400)
+                .at("field"),
+            "options.delay_steps");
 }
 
 }  // namespace
