@@ -70,7 +70,12 @@ MpcCurv::MpcCurv(const VehicleParams& vehicle, const ReferencePath& reference,
       in_flight_(options.delay_steps) {}
 
 void MpcCurv::reset() {
+  initialised_ = false;
   in_flight_.clear();
+  restartPlan();
+}
+
+void MpcCurv::restartPlan() {
   has_solution_ = false;
   restart_ = false;
   failed_steps_ = 0;
@@ -322,6 +327,9 @@ ControlOutput MpcCurv::control(const CarState& state) {
   // The fallback after a failure is the last good plan's next input, so shift it first.
   if (has_solution_) shiftTrajectory();
   const Input planned = u_bar_[0];
+  // The first call (or the one after reset()) initialises the plan before the car drives off: it
+  // is not bounded by the per-step cap. A restart after failures while driving is.
+  const bool bounded = options_.qp_iterations_per_step > 0 && initialised_;
   if (!has_solution_ || (restart_ && !options_.recover_from_shifted_plan)) {
     // After a failed QP the shifted plan is a poor linearisation point (in the FSG closed loop
     // its tail had spun out, which is why the QP failed): start again from a rollout.
@@ -337,7 +345,7 @@ ControlOutput MpcCurv::control(const CarState& state) {
 
   bool solved = true;
   for (int it = 0; it < sqp_iterations && solved; ++it) {
-    if (options_.qp_iterations_per_step > 0) {
+    if (bounded) {
       const int left = options_.qp_iterations_per_step - out.iterations;
       if (left <= 0) break;
       OcpQpSettings capped = solver_.settings();
@@ -353,6 +361,7 @@ ControlOutput MpcCurv::control(const CarState& state) {
   if (solved) {
     out.u = u_bar_[0];
     has_solution_ = true;
+    initialised_ = true;
     failed_steps_ = 0;
     OcpQpSettings qp_settings = options_.qp;
     qp_settings.warm_start = true;
@@ -372,7 +381,7 @@ ControlOutput MpcCurv::control(const CarState& state) {
     OcpQpSettings qp_settings = options_.qp;
     qp_settings.warm_start = false;
     solver_.setSettings(qp_settings);
-    if (failed_steps_ > options_.max_fallback_steps) reset();
+    if (failed_steps_ > options_.max_fallback_steps) restartPlan();
   }
   in_flight_.push(out.u);
   out.s_reference = s0;

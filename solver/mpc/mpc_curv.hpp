@@ -50,6 +50,7 @@ class MpcCurv : public Controller {
   void buildQp(const State& x0);
   bool solveOnce(const State& x0, int& iterations);
   void shiftTrajectory();
+  void restartPlan();  // forget the plan (after too many failed QPs), stay initialised
   void updateProgress(double s0);
   Input brakingInput(const State& x0) const;
 
@@ -63,7 +64,9 @@ class MpcCurv : public Controller {
   std::vector<Input> u_bar_;   // stages 0..T-1
   std::vector<double> s_bar_;  // fixed progress per stage (unwrapped)
   bool has_solution_ = false;
-  bool restart_ = false;  // the last QP failed: re-initialise the plan
+  bool restart_ = false;
+  bool initialised_ = false;  // a plan was solved since construction / reset(): steps are capped //
+                              // the last QP failed: re-initialise the plan
   int failed_steps_ = 0;
   double last_s_ = 0.0;
   InputsInFlight in_flight_;  // options.delay_steps of sent commands

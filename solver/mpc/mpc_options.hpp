@@ -37,13 +37,15 @@ struct MpcOptions {
   int cold_start_iterations = 8;  // SQP iterations on the first call / after reset()
   // After a failed QP: true = re-linearise on the shifted previous plan (QP started cold) for
   // recovery_sqp_iterations, bounded work; false = a fresh rollout with cold_start_iterations
-  // (the paper setup's choice, docs/mpc.md). After max_fallback_steps failures in a row the
-  // controller resets either way.
-  bool recover_from_shifted_plan = false;
+  // (the choice before bounded work, docs/mpc.md). After max_fallback_steps failures in a row
+  // the controller resets either way.
+  bool recover_from_shifted_plan = true;
   int recovery_sqp_iterations = 1;
   // Cap on the QP iterations of one control step summed over its SQP iterations (0 = none):
-  // each QP gets what is left, so no step does more than this much interior-point work.
-  int qp_iterations_per_step = 0;
+  // each QP gets what is left, so no step does more than this much interior-point work. The
+  // first call (and the one after a reset) initialises the plan and is not capped.
+  // 40: above the most any step of FSG used (34 on the full plant, 22 on the model; bench_mpc).
+  int qp_iterations_per_step = 40;
   // Proximal weights on the change from the linearisation point: keep each real-time iteration
   // inside the region where the linearisation holds.
   // 1e-2 let the T = 80 plans on the centre line oscillate into QP failures (docs/mpc.md).

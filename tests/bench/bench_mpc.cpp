@@ -34,8 +34,8 @@ int main(int argc, char** argv) {
   PlantKind plant = PlantKind::Full;
   int laps = 100;
   int delay_steps = -1;  // the plant's default
-  bool shifted_recovery = false;
-  int qp_cap = 0;
+  bool shifted_recovery = MpcOptions{}.recover_from_shifted_plan;
+  int qp_cap = MpcOptions{}.qp_iterations_per_step;
   std::string path = std::string(PITWALL_DATA_DIR) + "/tracks/amz_fssim/FSG.yaml";
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];

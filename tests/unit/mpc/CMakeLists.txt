@@ -1,1 +1,1 @@
-target_sources(pitwall_unit_tests PRIVATE mpc_closed_loop_test.cpp mpc_curv_test.cpp mpc_tracking_test.cpp)
+target_sources(pitwall_unit_tests PRIVATE mpc_bounded_work_test.cpp mpc_closed_loop_test.cpp mpc_curv_test.cpp mpc_tracking_test.cpp)

@@ -68,7 +68,8 @@ TEST(MpcCurvTracking, CircleAtTheSteadyCorneringSpeed) {
   const RaceRun run = raceIt(track, defaultVehicle(), 3);
   ASSERT_FALSE(run.sim.log.empty());
   double lto_v = 0.0;
-  for (const RaceLinePoint& p : run.lto.points) lto_v += p.vx / static_cast<double>(run.lto.points.size());
+  for (const RaceLinePoint& p : run.lto.points)
+    lto_v += p.vx / static_cast<double>(run.lto.points.size());
   // The last lap: the start transient is over.
   const double t_last = run.sim.sim_time_s - run.sim.lap_times_s.back();
   double v = 0.0, n_dev = 0.0;

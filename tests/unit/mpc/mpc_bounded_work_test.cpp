@@ -1,0 +1,71 @@
+// Bounded work per control step and delay compensation: no step after the first uses more QP
+// iterations than the cap; the plan starts from the measured state rolled forward through the
+// commands in flight, exactly as the controller's own RK4 step would move it.
+#include <gtest/gtest.h>
+
+#include "solver/mpc/inputs_in_flight.hpp"
+#include "solver/mpc/mpc_curv.hpp"
+#include "solver/mpc/rk4_step.hpp"
+#include "solver/raceline/reference_path.hpp"
+#include "solver/sim/plant.hpp"
+#include "solver/sim/simulator.hpp"
+#include "tests/unit/mpc/fsg_fixture.hpp"
+
+namespace pitwall {
+namespace {
+
+using test::fsg;
+using test::FsgSetup;
+
+TEST(MpcBoundedWork, NoStepAfterTheFirstExceedsTheQpIterationCap) {
+  const FsgSetup& f = fsg();
+  const ReferencePath ref = ReferencePath::fromRaceLine(f.line, f.track);
+  MpcOptions options;
+  options.qp_iterations_per_step = 6;  // far below what the steps want (12 median)
+  MpcCurv mpc(f.vehicle, ref, options);
+  PlantState ps = plantFromCarState(f.track, flyingStart(f.line, f.vehicle));
+  double t = 0.0;
+  int capped_steps = 0;
+  for (int step = 0; step < 40; ++step) {
+    const ControlOutput out = mpc.control(carStateFromPlant(f.track, ps, t));
+    if (step > 0) {
+      EXPECT_LE(out.iterations, 6) << "step " << step;
+      capped_steps += out.iterations == 6 ? 1 : 0;
+    }
+    ps = stepPlant(f.track, f.vehicle, ps, out.u, 0.025, 10);
+    t += 0.025;
+  }
+  EXPECT_GT(capped_steps, 0);  // the cap was what stopped them
+}
+
+TEST(MpcBoundedWork, InputsInFlightRollTheStateForwardWithTheModel) {
+  const FsgSetup& f = fsg();
+  const VehicleParams& p = f.vehicle;
+  InputsInFlight in_flight(2);
+  const Input older{0.4, 3.0}, newer{-0.2, -1.0};
+  in_flight.push({9.0, 9.0});  // pushed out by the next two
+  in_flight.push(older);
+  in_flight.push(newer);
+  const State x{0.2, 0.03, 12.0, 0.1, 0.3, 0.05, 0.2};
+  const double s0 = 20.0;
+  double s = s0;
+  const State predicted = in_flight.predict(p, f.track, x, s, 0.025);
+  // By hand: oldest first; the throttle rate is 0 (the measured T already contains it).
+  const auto first = rk4Step(p, x, Input{older.steer_rate, 0.0}, f.track.curvature(s0), 0.025);
+  const double s1 = s0 + first.progress;
+  const auto second =
+      rk4Step(p, first.next, Input{newer.steer_rate, 0.0}, f.track.curvature(s1), 0.025);
+  EXPECT_NEAR(predicted.n, second.next.n, 1e-12);
+  EXPECT_NEAR(predicted.vx, second.next.vx, 1e-12);
+  EXPECT_NEAR(predicted.delta, x.delta + 0.025 * (older.steer_rate + newer.steer_rate), 1e-12);
+  EXPECT_EQ(predicted.T, x.T);
+  EXPECT_NEAR(s, s1 + second.progress, 1e-12);
+  InputsInFlight none(0);
+  double s_none = s0;
+  const State same = none.predict(p, f.track, x, s_none, 0.025);
+  EXPECT_EQ(same.n, x.n);
+  EXPECT_EQ(s_none, s0);
+}
+
+}  // namespace
+}  // namespace pitwall
