@@ -36,10 +36,11 @@ struct MpcOptions {
   int sqp_iterations = 1;         // real-time iteration: one QP per control step
   int cold_start_iterations = 8;  // SQP iterations on the first call / after reset()
   // After a failed QP: true = re-linearise on the shifted previous plan (QP started cold) for
-  // recovery_sqp_iterations, bounded work; false = a fresh rollout with cold_start_iterations
-  // (the choice before bounded work, docs/mpc.md). After max_fallback_steps failures in a row
-  // the controller resets either way.
-  bool recover_from_shifted_plan = true;
+  // recovery_sqp_iterations; false = a fresh rollout with cold_start_iterations, whose work the
+  // per-step cap below bounds. The shifted plan failed: on the full plant 4 of 16 FS tracks ended
+  // solver_failed with it, and T = 80 on FSG too (its tail has spun out, which is why the QP
+  // failed; docs/mpc.md). After max_fallback_steps failures in a row the plan restarts anyway.
+  bool recover_from_shifted_plan = false;
   int recovery_sqp_iterations = 1;
   // Cap on the QP iterations of one control step summed over its SQP iterations (0 = none):
   // each QP gets what is left, so no step does more than this much interior-point work. The
