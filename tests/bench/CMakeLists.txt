@@ -15,3 +15,8 @@ target_compile_definitions(bench_server_load PRIVATE
   PITWALL_DATA_DIR="${PITWALL_DATA_DIR}"
   PITWALL_SERVER_BINARY="$<TARGET_FILE:pitwall-server>")
 add_dependencies(bench_server_load pitwall-server)
+
+add_executable(bench_car_latency bench_car_latency.cpp)
+target_include_directories(bench_car_latency PRIVATE ${CMAKE_SOURCE_DIR})
+target_link_libraries(bench_car_latency PRIVATE pitwall_solver nlohmann_json::nlohmann_json)
+add_dependencies(bench_car_latency mpc-curv)
