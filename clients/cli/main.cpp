@@ -18,7 +18,7 @@ constexpr const char* kUsage = R"(usage:
               [--format tum|csv|json] [--max-iter K] [--progress]
   pitwall sim --track TRACK --raceline FILE [--vehicle FILE] [--plant full|model]
               [--plant-vehicle FILE] [--reference raceline|centerline] [--horizon N]
-              [--no-terminal] [--delay-steps D] [--grip-scale G] [--track-margin M]
+              [--no-terminal] [--delay-steps D] [--grip-scale G] [--qp-cap N] [--track-margin M]
               [--laps K] [--start flying|rest] [--max-time S] [--out LOG.csv]
 
 against a pitwall-server (--server URL or $PITWALL_SERVER, default http://127.0.0.1:8080;

@@ -23,7 +23,7 @@ int runSimCommand(const std::vector<std::string>& args) {
   const CommandLine cl(
       args,
       {"track", "raceline", "vehicle", "plant", "plant-vehicle", "reference", "horizon", "laps",
-       "out", "start", "max-time", "track-margin", "delay-steps", "grip-scale"},
+       "out", "start", "max-time", "track-margin", "delay-steps", "grip-scale", "qp-cap"},
       {"no-terminal"});
   if (!cl.positional().empty())
     throw UsageError("unexpected argument '" + cl.positional()[0] + "'");
@@ -46,6 +46,10 @@ int runSimCommand(const std::vector<std::string>& args) {
     if (*d < 0 || *d > InputsInFlight::kMaxSteps)
       throw UsageError("--delay-steps must be in [0, 16]");
     mpc_options.delay_steps = *d;
+  }
+  if (auto cap = cl.integer("qp-cap")) {
+    if (*cap < 0 || *cap > 100000) throw UsageError("--qp-cap must be in [0, 100000] (0 = none)");
+    mpc_options.qp_iterations_per_step = *cap;
   }
   if (auto g = cl.number("grip-scale")) {
     if (!(*g > 0.0) || *g > 1.5) throw UsageError("--grip-scale must be in (0, 1.5]");
@@ -101,6 +105,7 @@ int runSimCommand(const std::vector<std::string>& args) {
     summary["terminal_constraint"] = mpc_options.terminal_speed_constraint;
     summary["delay_steps"] = mpc_options.delay_steps;
     summary["grip_scale"] = mpc_options.grip_scale;
+    summary["qp_iterations_per_step"] = mpc_options.qp_iterations_per_step;
     summary["track_margin_m"] = mpc_options.track_margin_m;
     summary["lto_lap_time_s"] = line.lap_time_s;
     summary["plant_vehicle"] =

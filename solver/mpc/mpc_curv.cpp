@@ -344,7 +344,10 @@ ControlOutput MpcCurv::control(const CarState& state) {
   updateProgress(s0);
 
   bool solved = true;
-  for (int it = 0; it < sqp_iterations && solved; ++it) {
+  // A later SQP iteration whose QP the budget cut off leaves the previous iterate's plan (still in
+  // x_bar_, u_bar_): the step counts as solved, but the cut QP is no warm start.
+  bool truncated = false;
+  for (int it = 0; it < sqp_iterations; ++it) {
     if (bounded) {
       const int left = options_.qp_iterations_per_step - out.iterations;
       if (left <= 0) break;
@@ -352,11 +355,13 @@ ControlOutput MpcCurv::control(const CarState& state) {
       capped.max_iterations = std::min(options_.qp.max_iterations, left);
       solver_.setSettings(capped);
     }
-    solved = solveOnce(x0, out.iterations);
-    if (solved) {
-      x_bar_[0] = x0;
-      updateProgress(s0);
+    if (!solveOnce(x0, out.iterations)) {
+      solved = it > 0;
+      truncated = it > 0;
+      break;
     }
+    x_bar_[0] = x0;
+    updateProgress(s0);
   }
   if (solved) {
     out.u = u_bar_[0];
@@ -364,10 +369,10 @@ ControlOutput MpcCurv::control(const CarState& state) {
     initialised_ = true;
     failed_steps_ = 0;
     OcpQpSettings qp_settings = options_.qp;
-    qp_settings.warm_start = true;
+    qp_settings.warm_start = !truncated;
     solver_.setSettings(qp_settings);
     const auto& sol = solver_.solution();
-    for (int k = 1; k <= options_.horizon; ++k) {
+    for (int k = 1; k <= options_.horizon && !truncated; ++k) {
       const auto& sk = sol.stages[k];
       out.max_slack = std::max({out.max_slack, sk.slack_ubx.maxCoeff(), sk.slack_lbx.maxCoeff(),
                                 sk.slack_ug.maxCoeff(), sk.slack_lg.maxCoeff()});

@@ -9,8 +9,9 @@
 
 namespace pitwall {
 
-// Closed loop: every control period the controller gets the (noisy) CarState, its command is
-// held over the period while the plant (solver/sim/plant.hpp, parameters `plant`, which may
+// Closed loop: every control period the controller gets the (noisy, on the full plant also late)
+// CarState, its command is held over the period while the plant (options.plant: the model of
+// solver/sim/plant.hpp or the full car of solver/sim/sim_plant.hpp; parameters `plant`, which may
 // differ from the controller's own to model mismatch) is integrated in RK4 substeps. Laps,
 // track limits and failures are checked after every substep. The log is reserved up front.
 // Throws std::invalid_argument for bad options (non-positive period, Flying without a state).
