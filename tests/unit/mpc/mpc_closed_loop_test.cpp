@@ -1,6 +1,8 @@
 // MPC-Curv racing the simulator's plant on FSG (race line, T = 40, terminal bound, the paper's
 // controller (3)): a lap must complete without a corner past the simulator's tolerance, and the
 // control step must not touch the heap.
+#include <string>
+
 #include <gtest/gtest.h>
 
 #include "solver/mpc/mpc_curv.hpp"
@@ -51,39 +53,47 @@ TEST(MpcCurvClosedLoop, LapFromRestOnFsgStaysOnTrack) {
 }
 
 TEST(MpcCurvAllocation, ControlStepAllocatesNothing) {
-  const FsgSetup& f = fsg();
-  const ReferencePath ref = ReferencePath::fromRaceLine(f.line, f.track);
-  MpcCurv mpc(f.vehicle, ref, MpcOptions{});
-  PlantState ps = plantFromCarState(f.track, flyingStart(f.line, f.vehicle));
-  double t = 0.0;
-  // Warm-up: the cold start, then warm steps; afterwards every step is what the car runs.
-  for (int step = 0; step < 5; ++step) {
-    const ControlOutput out = mpc.control(carStateFromPlant(f.track, ps, t));
-    ps = stepPlant(f.track, f.vehicle, ps, out.u, 0.025, 10);
-    t += 0.025;
-  }
-  long allocations = 0;
-  int ok_steps = 0;
-  for (int step = 0; step < 40; ++step) {
-    const CarState state = carStateFromPlant(f.track, ps, t);
-    ControlOutput out;
-    {
-      test::AllocationWindow window;
-      out = mpc.control(state);
-      allocations += window.count();
+  // The paper's setup and the full plant's (delay compensation through the commands in flight).
+  for (const int delay_steps : {0, kFullPlantDelaySteps}) {
+    SCOPED_TRACE("delay_steps " + std::to_string(delay_steps));
+    const FsgSetup& f = fsg();
+    const ReferencePath ref = ReferencePath::fromRaceLine(f.line, f.track);
+    MpcOptions options;
+    options.delay_steps = delay_steps;
+    MpcCurv mpc(f.vehicle, ref, options);
+    PlantState ps = plantFromCarState(f.track, flyingStart(f.line, f.vehicle));
+    double t = 0.0;
+    // Warm-up: the cold start, then warm steps; afterwards every step is what the car runs.
+    for (int step = 0; step < 5; ++step) {
+      const ControlOutput out = mpc.control(carStateFromPlant(f.track, ps, t));
+      ps = stepPlant(f.track, f.vehicle, ps, out.u, 0.025, 10);
+      t += 0.025;
     }
-    ok_steps += out.ok ? 1 : 0;
-    ps = stepPlant(f.track, f.vehicle, ps, out.u, 0.025, 10);
-    t += 0.025;
+    long allocations = 0;
+    int ok_steps = 0;
+    for (int step = 0; step < 40; ++step) {
+      const CarState state = carStateFromPlant(f.track, ps, t);
+      ControlOutput out;
+      {
+        test::AllocationWindow window;
+        out = mpc.control(state);
+        allocations += window.count();
+      }
+      ok_steps += out.ok ? 1 : 0;
+      ps = stepPlant(f.track, f.vehicle, ps, out.u, 0.025, 10);
+      t += 0.025;
+    }
+    // With delay compensation on this delay-free plant the plan starts from a mispredicted
+    // state and an occasional QP fails (1 of 40 here): the fallback must not allocate either.
+    EXPECT_GE(ok_steps, delay_steps == 0 ? 40 : 35);
+    EXPECT_EQ(allocations, 0);
+    // A cold restart (reset) must not allocate either: it is what a failed QP leads to.
+    mpc.reset();
+    const CarState state = carStateFromPlant(f.track, ps, t);
+    test::AllocationWindow window;
+    mpc.control(state);
+    EXPECT_EQ(window.count(), 0);
   }
-  EXPECT_EQ(ok_steps, 40);
-  EXPECT_EQ(allocations, 0);
-  // A cold restart (reset) must not allocate either: it is what a failed QP leads to.
-  mpc.reset();
-  const CarState state = carStateFromPlant(f.track, ps, t);
-  test::AllocationWindow window;
-  mpc.control(state);
-  EXPECT_EQ(window.count(), 0);
 }
 
 }  // namespace
