@@ -17,6 +17,7 @@ nlohmann::json normalizeSimOptions(const nlohmann::json& options);
 // From normalized options. nodes = 0 means the default grid for the track and scheme.
 LtoOptions ltoOptionsFromJson(const nlohmann::json& normalized, const Track& track);
 
+// The plant vehicle (options.plant_vehicle_id) is a stored resource: the worker loads it.
 using SimJobOptions = ClosedLoopOptions;
 SimJobOptions simOptionsFromJson(const nlohmann::json& normalized);
 

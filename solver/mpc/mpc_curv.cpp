@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include "solver/model/constraints.hpp"
 #include "solver/model/jet.hpp"
@@ -44,20 +45,37 @@ State stateFrom(const Vec& v) {
   return {v[0], v[1], v[2], v[3], v[4], v[5], v[6]};
 }
 
+VehicleParams withGripScale(VehicleParams v, double grip_scale) {
+  if (!(grip_scale > 0.0 && grip_scale <= 1.5)) {
+    throw std::invalid_argument("MpcOptions::grip_scale must be in (0, 1.5]");
+  }
+  v.tire_front.D *= grip_scale;
+  v.tire_rear.D *= grip_scale;
+  return v;
+}
+
 }  // namespace
 
 MpcCurv::MpcCurv(const VehicleParams& vehicle, const ReferencePath& reference,
                  const MpcOptions& options)
-    : vehicle_(vehicle),
+    : vehicle_(withGripScale(vehicle, options.grip_scale)),
+      speed_scale_(std::sqrt(options.grip_scale)),
       reference_(reference),
       options_(options),
       qp_(options.horizon),
       solver_(options.horizon, options.qp),
       x_bar_(static_cast<size_t>(options.horizon + 1)),
       u_bar_(static_cast<size_t>(options.horizon)),
-      s_bar_(static_cast<size_t>(options.horizon + 1)) {}
+      s_bar_(static_cast<size_t>(options.horizon + 1)),
+      in_flight_(options.delay_steps) {}
 
 void MpcCurv::reset() {
+  initialised_ = false;
+  in_flight_.clear();
+  restartPlan();
+}
+
+void MpcCurv::restartPlan() {
   has_solution_ = false;
   restart_ = false;
   failed_steps_ = 0;
@@ -175,10 +193,10 @@ void MpcCurv::buildQp(const State& x0) {
       st.lbx[kBoxSpeed] = p.vx_min;
       // The car's own speed limit holds along the whole plan, as in the LTO whose profile the
       // terminal bound comes from: without it the closed loop outran the LTO on IMS's straights.
-      st.ubx[kBoxSpeed] =
-          (k == n && options_.terminal_speed_constraint)
-              ? std::min(p.vx_max, (1.0 - options_.terminal_speed_margin) * reference_.speedLimit(s))
-              : p.vx_max;
+      st.ubx[kBoxSpeed] = (k == n && options_.terminal_speed_constraint)
+                              ? std::min(p.vx_max, (1.0 - options_.terminal_speed_margin) *
+                                                       speed_scale_ * reference_.speedLimit(s))
+                              : p.vx_max;
       // v_x >= v_x,min stays hard: below it the slip angles (atan(./v_x)) lose meaning and the
       // linearisation with them; the terminal upper bound is what the slack is for.
       // The throttle box is soft because it is also a friction row: a measured T past the
@@ -302,39 +320,59 @@ ControlOutput MpcCurv::control(const CarState& state) {
   const auto start = std::chrono::steady_clock::now();
   ControlOutput out;
   double s0 = 0.0;
-  const State x0 = toPathState(state, s0);
+  const State measured = toPathState(state, s0);
+  const State x0 = in_flight_.predict(vehicle_, reference_.path(), measured, s0, options_.dt);
   last_s_ = s0;
   int sqp_iterations = options_.sqp_iterations;
   // The fallback after a failure is the last good plan's next input, so shift it first.
   if (has_solution_) shiftTrajectory();
   const Input planned = u_bar_[0];
-  if (!has_solution_ || restart_) {
+  // The first call (or the one after reset()) initialises the plan before the car drives off: it
+  // is not bounded by the per-step cap. A restart after failures while driving is.
+  const bool bounded = options_.qp_iterations_per_step > 0 && initialised_;
+  if (!has_solution_ || (restart_ && !options_.recover_from_shifted_plan)) {
     // After a failed QP the shifted plan is a poor linearisation point (in the FSG closed loop
     // its tail had spun out, which is why the QP failed): start again from a rollout.
     initialiseTrajectory(x0);
     sqp_iterations = options_.cold_start_iterations;
-    restart_ = false;
+  } else if (restart_) {
+    // Bounded recovery: the shifted plan (already in x_bar_, u_bar_), the QP started cold.
+    sqp_iterations = options_.recovery_sqp_iterations;
   }
+  restart_ = false;
   x_bar_[0] = x0;
   updateProgress(s0);
 
   bool solved = true;
-  for (int it = 0; it < sqp_iterations && solved; ++it) {
-    solved = solveOnce(x0, out.iterations);
-    if (solved) {
-      x_bar_[0] = x0;
-      updateProgress(s0);
+  // A later SQP iteration whose QP the budget cut off leaves the previous iterate's plan (still in
+  // x_bar_, u_bar_): the step counts as solved, but the cut QP is no warm start.
+  bool truncated = false;
+  for (int it = 0; it < sqp_iterations; ++it) {
+    if (bounded) {
+      const int left = options_.qp_iterations_per_step - out.iterations;
+      if (left <= 0) break;
+      OcpQpSettings capped = solver_.settings();
+      capped.max_iterations = std::min(options_.qp.max_iterations, left);
+      solver_.setSettings(capped);
     }
+    if (!solveOnce(x0, out.iterations)) {
+      solved = it > 0;
+      truncated = it > 0;
+      break;
+    }
+    x_bar_[0] = x0;
+    updateProgress(s0);
   }
   if (solved) {
     out.u = u_bar_[0];
     has_solution_ = true;
+    initialised_ = true;
     failed_steps_ = 0;
     OcpQpSettings qp_settings = options_.qp;
-    qp_settings.warm_start = true;
+    qp_settings.warm_start = !truncated;
     solver_.setSettings(qp_settings);
     const auto& sol = solver_.solution();
-    for (int k = 1; k <= options_.horizon; ++k) {
+    for (int k = 1; k <= options_.horizon && !truncated; ++k) {
       const auto& sk = sol.stages[k];
       out.max_slack = std::max({out.max_slack, sk.slack_ubx.maxCoeff(), sk.slack_lbx.maxCoeff(),
                                 sk.slack_ug.maxCoeff(), sk.slack_lg.maxCoeff()});
@@ -348,8 +386,9 @@ ControlOutput MpcCurv::control(const CarState& state) {
     OcpQpSettings qp_settings = options_.qp;
     qp_settings.warm_start = false;
     solver_.setSettings(qp_settings);
-    if (failed_steps_ > options_.max_fallback_steps) reset();
+    if (failed_steps_ > options_.max_fallback_steps) restartPlan();
   }
+  in_flight_.push(out.u);
   out.s_reference = s0;
   out.solve_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -4,12 +4,20 @@
 
 namespace pitwall {
 
+// delay_steps for the `full` plant's default car, the default of `pitwall sim` and sim jobs there.
+inline constexpr int kFullPlantDelaySteps = 2;
+
 struct MpcOptions {
   int horizon = 40;                       // T steps (paper: 40 = 1 s)
   double dt = 0.025;                      // control period and discretisation step [s]
   bool terminal_speed_constraint = true;  // v_x,T <= V̄_x(s_T) from the LTO profile
   // The terminal bound is (1 - terminal_speed_margin) V̄_x(s_T).
   double terminal_speed_margin = 0.0;
+  // The grip the car is believed to have relative to its vehicle file (e.g. 0.9 on a wet or cold
+  // track): the controller plans with D g on both axles and bounds the terminal speed by
+  // sqrt(g) V̄_x (at a given curvature the cornering speed scales with the square root of the
+  // grip), so a race line computed for the nominal car can be raced by a weaker one (docs/mpc.md).
+  double grip_scale = 1.0;
   // With the terminal bound, also a terminal cost q_n,T n_T^2 + q_mu,T mu_T^2: the LTO's speed
   // profile is a safe continuation of the plan only from a state near the line. Without it
   // (T = 40 on FSG) plans met the speed bound at the apex heading 17 degrees off the line, and the
@@ -20,8 +28,25 @@ struct MpcOptions {
   // model mismatch of the fixed kappa per stage and the plant's finer integration let the car
   // drift a few centimetres past what the plan allowed.
   double track_margin_m = 0.05;
+  // The car's dead time plus estimation latency in control periods
+  // (solver/mpc/inputs_in_flight.hpp): the plan starts from the measured state rolled forward
+  // through the commands in flight. 0 = the paper (no delay). The `full` plant's defaults (25 ms
+  // dead time, 30 ms steering lag, 10 ms latency) want 2 (docs/mpc.md).
+  int delay_steps = 0;
   int sqp_iterations = 1;         // real-time iteration: one QP per control step
   int cold_start_iterations = 8;  // SQP iterations on the first call / after reset()
+  // After a failed QP: true = re-linearise on the shifted previous plan (QP started cold) for
+  // recovery_sqp_iterations; false = a fresh rollout with cold_start_iterations, whose work the
+  // per-step cap below bounds. The shifted plan failed: on the full plant 4 of 16 FS tracks ended
+  // solver_failed with it, and T = 80 on FSG too (its tail has spun out, which is why the QP
+  // failed; docs/mpc.md). After max_fallback_steps failures in a row the plan restarts anyway.
+  bool recover_from_shifted_plan = false;
+  int recovery_sqp_iterations = 1;
+  // Cap on the QP iterations of one control step summed over its SQP iterations (0 = none):
+  // each QP gets what is left, so no step does more than this much interior-point work. The
+  // first call (and the one after a reset) initialises the plan and is not capped.
+  // 40: above the most any step of FSG used (34 on the full plant, 22 on the model; bench_mpc).
+  int qp_iterations_per_step = 40;
   // Proximal weights on the change from the linearisation point: keep each real-time iteration
   // inside the region where the linearisation holds.
   // 1e-2 let the T = 80 plans on the centre line oscillate into QP failures (docs/mpc.md).
