@@ -106,7 +106,15 @@ TEST_F(SmallFindingsTest, WorkersHoldNoSocketsOfTheServer) {
                                   [](const json& j) { return j["worker_pid"].is_number(); });
   ASSERT_TRUE(running["worker_pid"].is_number()) << running;
   EXPECT_GT(socketCount(server().pid()), 1);  // the listener and the clients
-  EXPECT_EQ(socketCount(static_cast<pid_t>(running["worker_pid"].get<int>())), 0);
+  // The worker closes what it inherited first thing after it starts; worker_pid is visible from
+  // the fork on, so give a loaded machine a moment to get there.
+  const auto worker = static_cast<pid_t>(running["worker_pid"].get<int>());
+  int sockets = socketCount(worker);
+  for (int i = 0; i < 30 && sockets > 0; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    sockets = socketCount(worker);
+  }
+  EXPECT_EQ(sockets, 0);
 }
 
 }  // namespace
