@@ -55,9 +55,7 @@ class LtoNlp : public Ipopt::TNLP {
   int lastIteration() const { return last_iteration_; }
 
   // Structural entries, as detected from the model (stage_sparsity.hpp).
-  int jacobianEntriesPerInterval() const { return jacobian_entries_per_interval_; }
   int hessianEntriesPerPoint() const { return static_cast<int>(sparsity_.hessian.size()); }
-  int rowsPerInterval() const { return rows_per_interval_; }
 
  private:
   int points() const { return grid_.pointCount(); }

@@ -70,6 +70,7 @@ struct LtoResult {
   // of (v^2 |kappa| - |a_n|) / (lambda D g), kappa from the points' x, y alone (three-point
   // circles), a_n the model's normal acceleration there (path_consistency.hpp).
   double max_path_accel_excess = 0.0;
+  double max_path_accel_excess_s_m = 0.0;  // where: centre-line s of that row
   double max_path_accel_mps2 = 0.0;  // max v^2 |kappa| from the x, y of the exported points
   double grip_accel_mps2 = 0.0;      // lambda D g of the car, the model's cornering limit
   double max_track_violation_m = 0.0;

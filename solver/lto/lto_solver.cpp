@@ -177,6 +177,7 @@ void describeSolution(const Track& track, const VehicleParams& p, const LtoGrid&
   result.points = std::move(line.points);
   const PathConsistency consistency = measurePathConsistency(result.points, p);
   result.max_path_accel_excess = consistency.max_excess;
+  result.max_path_accel_excess_s_m = consistency.worst_s;
   result.max_path_accel_mps2 = consistency.max_path_accel;
   result.grip_accel_mps2 = consistency.grip_accel;
 }

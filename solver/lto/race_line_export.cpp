@@ -106,6 +106,7 @@ nlohmann::json ltoSummaryJson(const LtoResult& r) {
   j["collocation_points"] = r.collocation_points;
   j["exported_points"] = r.points.size();
   j["max_path_accel_excess"] = finiteOrNull(r.max_path_accel_excess);
+  j["max_path_accel_excess_s_m"] = finiteOrNull(r.max_path_accel_excess_s_m);
   j["max_path_accel_mps2"] = finiteOrNull(r.max_path_accel_mps2);
   j["grip_accel_mps2"] = finiteOrNull(r.grip_accel_mps2);
   j["max_track_violation_m"] = finiteOrNull(r.max_track_violation_m);
