@@ -25,6 +25,7 @@ add_library(pitwall_fuzz_parsers STATIC
   ${CMAKE_SOURCE_DIR}/solver/track/track_source.cpp
   ${CMAKE_SOURCE_DIR}/solver/vehicle/default_vehicle.cpp
   ${CMAKE_SOURCE_DIR}/solver/vehicle/nearest_key.cpp
+  ${CMAKE_SOURCE_DIR}/solver/vehicle/plant_fields.cpp
   ${CMAKE_SOURCE_DIR}/solver/vehicle/vehicle_error.cpp
   ${CMAKE_SOURCE_DIR}/solver/vehicle/vehicle_json.cpp
   ${CMAKE_SOURCE_DIR}/solver/vehicle/vehicle_schema.cpp
