@@ -95,11 +95,12 @@ std::vector<double> curvatureLimitedSpeed(const VehicleParams& p, const LtoGrid&
   return v;
 }
 
-std::vector<double> ltoInitialGuess(const VehicleParams& p, const LtoGrid& grid, double vx_max) {
+std::vector<double> ltoInitialGuess(const VehicleParams& p, const LtoGrid& grid, double vx_max,
+                                    double grip_fraction) {
   const int count = grid.pointCount();
   // 60% of the grip: fast enough to be near the optimum, far enough from the limit that the
   // quasi-steady states exist everywhere.
-  const std::vector<double> v = curvatureLimitedSpeed(p, grid, vx_max, 0.6);
+  const std::vector<double> v = curvatureLimitedSpeed(p, grid, vx_max, grip_fraction);
   std::vector<double> z(static_cast<size_t>(count) * kStageVars, 0.0);
   auto at = [&](int k, int i) -> double& { return z[static_cast<size_t>(k) * kStageVars + i]; };
   for (int k = 0; k < count; ++k) {

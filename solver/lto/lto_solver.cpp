@@ -298,6 +298,7 @@ int coarseNodes(double length, LtoScheme scheme) {
                   static_cast<int>(std::ceil(length / maxCoarseNodeSpacing(scheme))) - 1);
 }
 constexpr int kDirectIterationBudget = 100;
+constexpr double kCautiousGuessGrip = 0.35;
 
 // Refinement targets: an exported point whose path acceleration exceeds the model's by more
 // than 1% of the grip, or a car corner more than 2 mm past an edge, splits its interval and
@@ -374,6 +375,13 @@ LtoResult solveLto(const Track& track, const VehicleParams& vehicle, const LtoOp
     } else {
       run = attempt(grid, ltoInitialGuess(vehicle, grid, vx_max), options.max_iterations);
     }
+  }
+  // Ipopt can end "infeasible" at a local point from a fast guess (track_1_cones with D = 1.8,
+  // m = 150 kg, a car with more grip than the default); a slower guess starts further from the
+  // friction limit.
+  if (!converged(run.status) && !stopped(run.status)) {
+    run = attempt(grid, ltoInitialGuess(vehicle, grid, vx_max, kCautiousGuessGrip),
+                  options.max_iterations);
   }
   // Mesh refinement: halve the intervals where the line between the collocation points asks
   // for more than the model gives, and solve again from the interpolated solution.
