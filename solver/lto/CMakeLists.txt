@@ -1,4 +1,5 @@
 target_sources(pitwall_solver PRIVATE
+  collocation_interpolant.cpp
   lto_grid.cpp
   lto_initial_guess.cpp
   lto_nlp.cpp

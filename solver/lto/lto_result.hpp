@@ -71,8 +71,8 @@ struct LtoResult {
   // circles), a_n the model's normal acceleration there (path_consistency.hpp).
   double max_path_accel_excess = 0.0;
   double max_path_accel_excess_s_m = 0.0;  // where: centre-line s of that row
-  double max_path_accel_mps2 = 0.0;  // max v^2 |kappa| from the x, y of the exported points
-  double grip_accel_mps2 = 0.0;      // lambda D g of the car, the model's cornering limit
+  double max_path_accel_mps2 = 0.0;        // max v^2 |kappa| from the x, y of the exported points
+  double grip_accel_mps2 = 0.0;            // lambda D g of the car, the model's cornering limit
   double max_track_violation_m = 0.0;
   double max_friction_violation = 0.0;  // max over nodes of (ellipse value - 1), >= 0
   double max_periodicity_error = 0.0;   // max |x_0 - f_s^d(x_N, u_N)| over the state

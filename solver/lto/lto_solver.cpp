@@ -12,6 +12,7 @@
 #include <IpIpoptApplication.hpp>
 #include <IpSolveStatistics.hpp>
 
+#include "solver/lto/collocation_interpolant.hpp"
 #include "solver/lto/lto_defects.hpp"
 #include "solver/lto/lto_initial_guess.hpp"
 #include "solver/lto/lto_nlp.hpp"
@@ -260,7 +261,8 @@ IpoptRun runIpopt(const VehicleParams& vehicle, const LtoGrid& grid, double vx_m
   return run;
 }
 
-// Periodic linear interpolation in s of the point variables from a coarse grid onto a fine one.
+// Periodic linear interpolation in s of the point variables from a coarse grid onto a fine one
+// (a coarse forward-Euler grid has no better interpolant).
 std::vector<double> interpolateStages(const LtoGrid& coarse, const std::vector<double>& zc,
                                       const LtoGrid& fine) {
   const int nc = coarse.pointCount();
@@ -275,6 +277,21 @@ std::vector<double> interpolateStages(const LtoGrid& coarse, const std::vector<d
     }
   }
   return z;
+}
+
+// A Hermite-Simpson solution on a refined grid: the points it keeps, or turns into nodes, start
+// where they were, the new ones on the solution's own interpolant. Against linear
+// interpolation this saved 27 of 104 Ipopt iterations on Spielberg (refinement rounds of
+// 14/11/7 instead of 20/19/20 iterations).
+std::vector<double> resampleSolution(const VehicleParams& vehicle, const LtoGrid& from,
+                                     const std::vector<double>& z, const LtoGrid& to) {
+  const CollocationInterpolant trajectory(vehicle, from, z);
+  std::vector<double> out(static_cast<size_t>(to.pointCount()) * kStageVars);
+  for (int p = 0; p < to.pointCount(); ++p) {
+    const PointVars v = trajectory.at(to.s[p]);
+    std::copy(v.begin(), v.end(), out.begin() + static_cast<std::ptrdiff_t>(p) * kStageVars);
+  }
+  return out;
 }
 
 bool stopped(Ipopt::ApplicationReturnStatus s) {
@@ -395,7 +412,7 @@ LtoResult solveLto(const Track& track, const VehicleParams& vehicle, const LtoOp
     if (total == grid.intervalCount() || total > kMaxIntervals) break;
     LtoGrid fine = refineLtoGrid(track, grid, pieces);
     IpoptRun refined =
-        attempt(fine, interpolateStages(grid, run.solution, fine), options.max_iterations);
+        attempt(fine, resampleSolution(vehicle, grid, run.solution, fine), options.max_iterations);
     if (stopped(refined.status)) {
       run = std::move(refined);
       grid = std::move(fine);

@@ -1,12 +1,8 @@
 #pragma once
 
 // The exported race line is the trajectory the scheme describes, sampled densely enough that a
-// consumer can interpolate linearly between rows. On a Hermite-Simpson interval the states follow
-// the quintic that matches the collocated states and the model's rates f = dx/ds at the node,
-// the midpoint and the next node (exact at all three, and accurate to O(h^4) in the second
-// derivative that sets the line's curvature; the cubic Hermite-Simpson collocates is only O(h)
-// there), the inputs the quadratic through their three values. Forward Euler has no interpolant
-// beyond its nodes, which are exported as they are.
+// consumer can interpolate linearly between rows, along the scheme's own interpolant
+// (collocation_interpolant.hpp). Forward Euler's nodes are exported as they are.
 
 #include <vector>
 

@@ -1,4 +1,5 @@
 target_sources(pitwall_unit_tests PRIVATE
+  collocation_interpolant_test.cpp
   lto_derivatives_test.cpp
   lto_circle_test.cpp
   lto_track_test.cpp
