@@ -3,6 +3,7 @@
 #include <cstdint>
 
 #include "solver/mpc/inputs_in_flight.hpp"
+#include "solver/mpc/mpc_options.hpp"
 
 #include "api/json_body.hpp"
 #include "solver/lto/lto_grid.hpp"
@@ -38,6 +39,9 @@ nlohmann::json normalizeSimOptions(const nlohmann::json& options) {
   // The full plant's dead time and latency want the controller's delay compensation (docs/mpc.md).
   out["delay_steps"] = in.integer("delay_steps", 0, InputsInFlight::kMaxSteps)
                            .value_or(out["plant"] == "full" ? kFullPlantDelaySteps : 0);
+  out["track_margin_m"] =
+      in.number("track_margin_m", 0.0, 2.0)
+          .value_or(out["plant"] == "full" ? kFullPlantTrackMarginM : MpcOptions{}.track_margin_m);
   const auto plant_vehicle = in.integer("plant_vehicle_id", 1, INT64_MAX);
   out["plant_vehicle_id"] = plant_vehicle ? nlohmann::json(*plant_vehicle) : nlohmann::json();
   in.rejectUnknown();
@@ -70,6 +74,8 @@ SimJobOptions simOptionsFromJson(const nlohmann::json& normalized) {
   o.sim.plant = *parsePlantKind(normalized.value("plant", "model"));
   o.mpc.delay_steps = normalized.value("delay_steps", 0);
   o.mpc.grip_scale = normalized.value("grip_scale", 1.0);
+  // Jobs stored before the option existed planned with the controller's own default.
+  o.mpc.track_margin_m = normalized.value("track_margin_m", MpcOptions{}.track_margin_m);
   return o;
 }
 

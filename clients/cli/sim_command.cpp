@@ -42,6 +42,7 @@ int runSimCommand(const std::vector<std::string>& args) {
   const auto plant = parsePlantKind(cl.option("plant").value_or("full"));
   if (!plant) throw UsageError("--plant must be full or model");
   mpc_options.delay_steps = *plant == PlantKind::Full ? kFullPlantDelaySteps : 0;
+  if (*plant == PlantKind::Full) mpc_options.track_margin_m = kFullPlantTrackMarginM;
   if (auto d = cl.integer("delay-steps")) {
     if (*d < 0 || *d > InputsInFlight::kMaxSteps)
       throw UsageError("--delay-steps must be in [0, 16]");

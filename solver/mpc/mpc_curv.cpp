@@ -184,7 +184,7 @@ void MpcCurv::buildQp(const State& x0) {
     st.ng = 0;
     if (k > 0) {
       st.nbx = 3;
-      st.idxbx = {5, 6, 2, 0, 0, 0, 0};
+      st.idxbx = {5, 6, 2};
       st.lbx[kBoxSteer] = -p.steering_max;
       st.ubx[kBoxSteer] = p.steering_max;
       // A driver command beyond the friction limit only spins or locks the wheels: plan within it.
@@ -201,7 +201,7 @@ void MpcCurv::buildQp(const State& x0) {
       // linearisation with them; the terminal upper bound is what the slack is for.
       // The throttle box is soft because it is also a friction row: a measured T past the
       // friction limit (noise, or the plant's own start) must not make the QP infeasible.
-      st.soft_bx = {false, true, k == n, false, false, false, false};
+      st.soft_bx = {false, true, k == n};
       st.z_bx.setZero();
       st.Z_bx.setZero();
       st.z_bx[kBoxThrottle] = options_.friction_slack_l1;

@@ -25,8 +25,9 @@ class MpcCurv : public Controller {
   static constexpr int kNx = State::kSize;
   static constexpr int kNu = Input::kSize;
   static constexpr int kNg = 8;
-  using Qp = OcpQp<kNx, kNu, kNg>;
-  using QpSolver = OcpQpSolver<kNx, kNu, kNg>;
+  static constexpr int kNbx = 3;  // steering, throttle, v_x
+  using Qp = OcpQp<kNx, kNu, kNg, kNbx>;
+  using QpSolver = OcpQpSolver<kNx, kNu, kNg, kNbx>;
 
   // The reference path must outlive the controller.
   MpcCurv(const VehicleParams& vehicle, const ReferencePath& reference, const MpcOptions& options);

@@ -6,6 +6,10 @@ namespace pitwall {
 
 // delay_steps for the `full` plant's default car, the default of `pitwall sim` and sim jobs there.
 inline constexpr int kFullPlantDelaySteps = 2;
+// track_margin_m on the `full` plant. With the default 5 cm, 2 of 7 FS tracks went off (FSG,
+// fsds_competition_1: 0.102 and 0.101 m past an edge) once the Hermite-Simpson race lines rode
+// the edges to within 2 mm; with 10 cm all 7 lap, the largest excess 0.017 m (docs/mpc.md).
+inline constexpr double kFullPlantTrackMarginM = 0.10;
 
 struct MpcOptions {
   int horizon = 40;                       // T steps (paper: 40 = 1 s)

@@ -7,14 +7,14 @@
 namespace pitwall::ocp_qp_detail {
 
 // Every inequality of a stage is a "row", a linear function of (x, u) with lb <= row <= ub. Rows
-// are laid out as [input box (NU) | state box (NX, first nbx used) | general (NG, first ng used)]
+// are laid out as [input box (NU) | state box (NBX, first nbx used) | general (NG, first ng used)]
 // so every per-row interior-point quantity is a fixed-size array and a solve allocates nothing.
-template <int NX, int NU, int NG>
+template <int NX, int NU, int NG, int NBX>
 struct RowLayout {
   static constexpr int kInput = 0;
   static constexpr int kState = NU;
-  static constexpr int kGeneral = NU + NX;
-  static constexpr int kRows = NU + NX + NG;
+  static constexpr int kGeneral = NU + NBX;
+  static constexpr int kRows = NU + NBX + NG;
   // Each row has four one-sided inequalities ("sides"), each with an interior-point slack t >= 0
   // and a multiplier lam >= 0, stored blockwise:
   //   [row + sl - lb >= 0 | ub + su - row >= 0 | sl >= 0 | su >= 0].
@@ -29,12 +29,12 @@ struct RowLayout {
 };
 
 // Row values at (x, u).
-template <int NX, int NU, int NG>
-typename RowLayout<NX, NU, NG>::RowArray evaluateRows(const OcpQpStage<NX, NU, NG>& stage,
-                                                      bool terminal,
-                                                      const Eigen::Matrix<double, NX, 1>& x,
-                                                      const Eigen::Matrix<double, NU, 1>& u) {
-  using Layout = RowLayout<NX, NU, NG>;
+template <int NX, int NU, int NG, int NBX>
+typename RowLayout<NX, NU, NG, NBX>::RowArray evaluateRows(const OcpQpStage<NX, NU, NG, NBX>& stage,
+                                                           bool terminal,
+                                                           const Eigen::Matrix<double, NX, 1>& x,
+                                                           const Eigen::Matrix<double, NU, 1>& u) {
+  using Layout = RowLayout<NX, NU, NG, NBX>;
   typename Layout::RowArray rows = Layout::RowArray::Zero();
   if (!terminal) rows.template segment<NU>(Layout::kInput) = u.array();
   for (int i = 0; i < stage.nbx; ++i) rows(Layout::kState + i) = x(stage.idxbx[i]);
@@ -46,11 +46,11 @@ typename RowLayout<NX, NU, NG>::RowArray evaluateRows(const OcpQpStage<NX, NU, N
 }
 
 // grad_x += (d rows / dx)' v,  grad_u += (d rows / du)' v.
-template <int NX, int NU, int NG>
-void addRowsTransposed(const OcpQpStage<NX, NU, NG>& stage, bool terminal,
-                       const typename RowLayout<NX, NU, NG>::RowArray& v,
+template <int NX, int NU, int NG, int NBX>
+void addRowsTransposed(const OcpQpStage<NX, NU, NG, NBX>& stage, bool terminal,
+                       const typename RowLayout<NX, NU, NG, NBX>::RowArray& v,
                        Eigen::Matrix<double, NX, 1>& grad_x, Eigen::Matrix<double, NU, 1>& grad_u) {
-  using Layout = RowLayout<NX, NU, NG>;
+  using Layout = RowLayout<NX, NU, NG, NBX>;
   for (int i = 0; i < stage.nbx; ++i) grad_x(stage.idxbx[i]) += v(Layout::kState + i);
   const Eigen::Matrix<double, NG, 1> general = v.template segment<NG>(Layout::kGeneral).matrix();
   grad_x.noalias() += stage.C.transpose() * general;
@@ -61,12 +61,12 @@ void addRowsTransposed(const OcpQpStage<NX, NU, NG>& stage, bool terminal,
 }
 
 // Hessian blocks += (d rows / d(x, u))' diag(w) (d rows / d(x, u)).
-template <int NX, int NU, int NG>
-void addRowsGram(const OcpQpStage<NX, NU, NG>& stage, bool terminal,
-                 const typename RowLayout<NX, NU, NG>::RowArray& w,
+template <int NX, int NU, int NG, int NBX>
+void addRowsGram(const OcpQpStage<NX, NU, NG, NBX>& stage, bool terminal,
+                 const typename RowLayout<NX, NU, NG, NBX>::RowArray& w,
                  Eigen::Matrix<double, NX, NX>& Q, Eigen::Matrix<double, NU, NX>& S,
                  Eigen::Matrix<double, NU, NU>& R) {
-  using Layout = RowLayout<NX, NU, NG>;
+  using Layout = RowLayout<NX, NU, NG, NBX>;
   for (int i = 0; i < stage.nbx; ++i) {
     Q(stage.idxbx[i], stage.idxbx[i]) += w(Layout::kState + i);
   }

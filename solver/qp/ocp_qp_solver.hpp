@@ -20,12 +20,12 @@ namespace pitwall {
 // Primal-dual interior-point solver (Mehrotra predictor-corrector) for OcpQp. Each Newton system
 // is solved by a Riccati recursion over the stages, so one iteration costs O(N (nx + nu)^3).
 // Everything is sized in the constructor: solve() performs no heap allocation.
-template <int NX, int NU, int NG = 8>
+template <int NX, int NU, int NG = 8, int NBX = NX>
 class OcpQpSolver {
  public:
-  using Qp = OcpQp<NX, NU, NG>;
-  using Stage = OcpQpStage<NX, NU, NG>;
-  using Solution = OcpQpSolution<NX, NU, NG>;
+  using Qp = OcpQp<NX, NU, NG, NBX>;
+  using Stage = OcpQpStage<NX, NU, NG, NBX>;
+  using Solution = OcpQpSolution<NX, NU, NG, NBX>;
 
   explicit OcpQpSolver(int horizon_steps, const OcpQpSettings& settings = {})
       : horizon_(checkedHorizon(horizon_steps)),
@@ -98,7 +98,7 @@ class OcpQpSolver {
   }
 
  private:
-  using Layout = ocp_qp_detail::RowLayout<NX, NU, NG>;
+  using Layout = ocp_qp_detail::RowLayout<NX, NU, NG, NBX>;
   using RowArray = typename Layout::RowArray;
   using SideArray = typename Layout::SideArray;
   using Riccati = ocp_qp_detail::RiccatiRecursion<NX, NU>;
@@ -173,7 +173,7 @@ class OcpQpSolver {
     if (qp.horizon() != horizon_ || !qp.x0.allFinite()) return false;
     for (std::size_t k = 0; k < stageCount(); ++k) {
       const Stage& s = qp.stages[k];
-      if (s.nbx < 0 || s.nbx > NX || s.ng < 0 || s.ng > NG) return false;
+      if (s.nbx < 0 || s.nbx > NBX || s.ng < 0 || s.ng > NG) return false;
       if (!s.Q.allFinite() || !s.q.allFinite() || !s.C.allFinite()) return false;
       if (hasNan(s.lbx) || hasNan(s.ubx) || hasNan(s.lg) || hasNan(s.ug)) return false;
       if (!isTerminal(k)) {
@@ -548,12 +548,12 @@ class OcpQpSolver {
       out.pi = v.pi;
       out.lam_lbu = v.lam.template segment<NU>(Layout::kLower + Layout::kInput).matrix();
       out.lam_ubu = v.lam.template segment<NU>(Layout::kUpper + Layout::kInput).matrix();
-      out.lam_lbx = v.lam.template segment<NX>(Layout::kLower + Layout::kState).matrix();
-      out.lam_ubx = v.lam.template segment<NX>(Layout::kUpper + Layout::kState).matrix();
+      out.lam_lbx = v.lam.template segment<NBX>(Layout::kLower + Layout::kState).matrix();
+      out.lam_ubx = v.lam.template segment<NBX>(Layout::kUpper + Layout::kState).matrix();
       out.lam_lg = v.lam.template segment<NG>(Layout::kLower + Layout::kGeneral).matrix();
       out.lam_ug = v.lam.template segment<NG>(Layout::kUpper + Layout::kGeneral).matrix();
-      out.slack_lbx = v.sl.template segment<NX>(Layout::kState).matrix();
-      out.slack_ubx = v.su.template segment<NX>(Layout::kState).matrix();
+      out.slack_lbx = v.sl.template segment<NBX>(Layout::kState).matrix();
+      out.slack_ubx = v.su.template segment<NBX>(Layout::kState).matrix();
       out.slack_lg = v.sl.template segment<NG>(Layout::kGeneral).matrix();
       out.slack_ug = v.su.template segment<NG>(Layout::kGeneral).matrix();
     }

@@ -223,14 +223,21 @@ TEST_F(ApiJobsTest, SimOptionsDefaultToTheFullPlantWithDelayCompensation) {
   const api::SimJobOptions full = api::simOptionsFromJson(defaults);
   EXPECT_EQ(full.sim.plant, PlantKind::Full);
   EXPECT_EQ(full.mpc.delay_steps, kFullPlantDelaySteps);
+  EXPECT_EQ(full.mpc.track_margin_m, kFullPlantTrackMarginM);
   const json model = api::normalizeSimOptions({{"plant", "model"}});
   EXPECT_EQ(model.at("delay_steps"), 0);
+  EXPECT_EQ(api::simOptionsFromJson(model).mpc.track_margin_m, MpcOptions{}.track_margin_m);
+  EXPECT_EQ(api::simOptionsFromJson(api::normalizeSimOptions({{"track_margin_m", 0.2}}))
+                .mpc.track_margin_m,
+            0.2);
   EXPECT_EQ(api::simOptionsFromJson(model).sim.plant, PlantKind::Model);
   // A job stored before the option existed ran on the model and says so.
   json old = defaults;
   old.erase("plant");
   old.erase("delay_steps");
+  old.erase("track_margin_m");
   EXPECT_EQ(api::simOptionsFromJson(old).sim.plant, PlantKind::Model);
+  EXPECT_EQ(api::simOptionsFromJson(old).mpc.track_margin_m, MpcOptions{}.track_margin_m);
   EXPECT_EQ(problemOf(
                 [] {
                   api::normalizeSimOptions({{"plant", "car"}});
@@ -252,6 +259,13 @@ TEST_F(ApiJobsTest, SimOptionsDefaultToTheFullPlantWithDelayCompensation) {
                 400)
                 .at("field"),
             "options.delay_steps");
+  EXPECT_EQ(problemOf(
+                [] {
+                  api::normalizeSimOptions({{"track_margin_m", -0.1}});
+                },
+                400)
+                .at("field"),
+            "options.track_margin_m");
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "solver/mpc/closed_loop.hpp"
 #include "solver/mpc/mpc_curv.hpp"
 #include "solver/raceline/reference_path.hpp"
 #include "solver/sim/plant.hpp"
@@ -45,6 +46,30 @@ TEST(MpcCurvClosedLoop, FlyingLapOnFsgStaysOnTrack) {
   // Simulated time, not wall time: a controller that crawls round is a regression too. The
   // lap is 1.6% slower than the LTO's when this was written.
   EXPECT_LT(r.lap_times_s[0], 1.05 * fsg().lto.lap_time_s);
+}
+
+// What `pitwall sim` and a sim job run by default (runClosedLoop, as they do): the full plant
+// (lags, dead time, load transfer, combined slip), its delay compensation and track margin. With
+// the model's 5 cm margin the car left FSG at s = 42 m (0.102 m past the left edge) on the
+// default Hermite-Simpson line.
+TEST(MpcCurvClosedLoop, FlyingLapOnFsgOnTheFullPlantStaysOnTrack) {
+  const FsgSetup& f = fsg();
+  // The user's default line (the fixture's N = 300 line stays on with 5 cm as well).
+  LtoOptions lto_options;
+  lto_options.nodes = defaultLtoNodes(f.track, lto_options.scheme);
+  const LtoResult lto = solveLto(f.track, f.vehicle, lto_options);
+  ASSERT_TRUE(lto.solved()) << lto.message;
+  ClosedLoopOptions o;
+  o.mpc.delay_steps = kFullPlantDelaySteps;
+  o.mpc.track_margin_m = kFullPlantTrackMarginM;
+  o.sim.plant = PlantKind::Full;
+  o.sim.laps = 1;
+  o.sim.max_time_s = 40.0;
+  const SimResult r = runClosedLoop(f.track, f.vehicle, raceLineFromResult(lto), o);
+  expectCleanLap(r);
+  // The paper's car lost 4.4% to its simulation. Here 6-13% when this was written: the lap on
+  // this plant moves by a second with small changes of the line (docs/mpc.md).
+  EXPECT_LT(r.lap_times_s[0], 1.15 * lto.lap_time_s);
 }
 
 TEST(MpcCurvClosedLoop, LapFromRestOnFsgStaysOnTrack) {
