@@ -1,5 +1,6 @@
 add_executable(pitwall
   main.cpp
+  command_usage.cpp
   command_line.cpp
   input_error.cpp
   track_command.cpp

@@ -38,3 +38,6 @@ add_test(NAME cli.regress_bad_suite_exit_3 COMMAND sh -c "echo '{\"name\":\"x\",
 add_test(NAME cli.regress_against_server COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/regress_server_test.sh
          $<TARGET_FILE:pitwall> $<TARGET_FILE:pitwall-server> ${REGRESS_DIR})
 set_tests_properties(cli.regress_against_server PROPERTIES TIMEOUT 300)
+# --help / -h on every subcommand (stdout, exit 0), --version, and the two other binaries' --help.
+add_test(NAME cli.help_and_version COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/help_test.sh
+         $<TARGET_FILE:pitwall> $<TARGET_FILE:pitwall-server> $<TARGET_FILE:mpc-curv>)

@@ -16,6 +16,8 @@ fetched=$("$pitwall" fetch "$job" --out "$work/line.csv") || fail "fetch exit $?
 sha=$(sha256sum "$work/line.csv" | cut -d' ' -f1)
 echo "$fetched" | grep -q "\"sha256\":\"$sha\"" || fail "fetched bytes do not match the server's hash: $fetched"
 head -3 "$work/line.csv" | grep -q "s_m; x_m; y_m" || fail "not a TUM race line"
+# --version is the solver version the server stamps on the race line it serves.
+echo "$fetched" | grep -q "\"solver_version\":\"$("$pitwall" --version)\"" || fail "pitwall --version $("$pitwall" --version) is not the race line's: $fetched"
 "$pitwall" fetch --track-id 1 --vehicle-id 1 --format json --out "$work/line.json" | grep -q '"job_id":"'"$job"'"' || fail "fetch by track"
 # Deployment: pin the job, the car's fetch says so, and the car binary drives the fetched file.
 car_fetch=$("$pitwall" fetch --track-id 1 --out "$work/car.csv") || fail "car fetch"

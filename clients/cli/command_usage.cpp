@@ -1,0 +1,128 @@
+#include "clients/cli/command_usage.hpp"
+
+#include <algorithm>
+#include <vector>
+
+namespace pitwall::cli {
+
+namespace {
+
+struct CommandText {
+  const char* name;
+  const char* synopsis;  // the lines `pitwall --help` lists for the command
+  const char* details;   // what `pitwall CMD --help` adds below them
+};
+
+// One table for both the full and the per-command usage, so the two cannot disagree.
+const std::vector<CommandText>& commandTexts() {
+  static const std::vector<CommandText> texts = {
+      {"track", "  pitwall track info TRACK\n",
+       "Prints the track's facts as JSON: format, points, length_m, min/max width, max |kappa|.\n"},
+      {"vehicle", "  pitwall vehicle default\n  pitwall vehicle check FILE\n",
+       "default: the default car's JSON (edit it, pass it with --vehicle).\n"
+       "check:   validates a vehicle file; a bad key is exit 3 naming it.\n"},
+      {"lto",
+       "  pitwall lto --track TRACK [--vehicle FILE] [--scheme hermite-simpson|euler] [--nodes N]\n"
+       "              [--no-refine] [--vmax MPS] --out FILE [--format tum|csv|json] [--max-iter "
+       "K]\n"
+       "              [--progress]\n",
+       "Solves the minimum-lap-time race line and writes it to --out (only when solved).\n"
+       "  --scheme     hermite-simpson (default) or euler (the paper's)\n"
+       "  --nodes      the paper's N; 0 or omitted = the scheme's default grid\n"
+       "  --no-refine  no grid refinement where the line asks for more grip than the model gives\n"
+       "  --vmax       upper bound on v_x [m/s]\n"
+       "  --format     tum (traj_race_cl.csv, default), csv (every state), json (summary + nodes)\n"
+       "  --max-iter   Ipopt iteration limit (default 1000)\n"
+       "  --progress   one line per Ipopt iteration on stderr\n"},
+      {"sim",
+       "  pitwall sim --track TRACK --raceline FILE [--vehicle FILE] [--plant full|model]\n"
+       "              [--plant-vehicle FILE] [--reference raceline|centerline] [--horizon N]\n"
+       "              [--no-terminal] [--delay-steps D] [--grip-scale G] [--qp-cap N]\n"
+       "              [--track-margin M] [--laps K] [--start flying|rest] [--max-time S]\n"
+       "              [--out LOG.csv]\n",
+       "Runs MPC-Curv in closed loop on the simulator; exit 0 only when the laps completed.\n"
+       "  --plant          full (default: aero, load transfer, lags, noise) or model\n"
+       "  --plant-vehicle  simulate another car than the controller plans with\n"
+       "  --horizon        MPC horizon in steps of 25 ms (default 40)\n"
+       "  --no-terminal    drop the terminal speed bound\n"
+       "  --delay-steps    delay compensation in control periods (2 on full, 0 on model)\n"
+       "  --grip-scale     grip the controller believes the car has (1)\n"
+       "  --qp-cap         QP iterations per step (40, 0 = no cap)\n"
+       "  --track-margin   back-off from the edges [m] (0.05)\n"},
+      {"submit",
+       "  pitwall submit (--track FILE [--name N] | --track-id N) [--vehicle FILE | --vehicle-id "
+       "N]\n"
+       "                 [--nodes N] [--vmax MPS] [--max-iter K] [--idempotency-key K] [--wait]\n"
+       "                 [--timeout S]\n"
+       "  pitwall submit --lto-job N [--vehicle-id N] [--horizon N] [--no-terminal] [--laps K]\n"
+       "                 [--reference raceline|centerline] [--start flying|rest] [--wait]\n",
+       "Queues an LTO job (uploading the track or vehicle file first when given) or, with\n"
+       "--lto-job, a sim job on that job's race line. --wait follows it to its end.\n"},
+      {"status", "  pitwall status JOB\n",
+       "Prints the job's state, progress and result summary.\n"},
+      {"wait", "  pitwall wait JOB [--timeout S] [--quiet]\n",
+       "Follows the job's event stream: a progress bar on a terminal, plain lines otherwise.\n"
+       "exit 0 succeeded, 1 failed or cancelled, 6 timed out.\n"},
+      {"fetch",
+       "  pitwall fetch (JOB | --track-id N [--vehicle-id N]) [--format tum|csv|json] --out FILE\n",
+       "Downloads a job's race line, or the one deployed for a track and car.\n"},
+      {"jobs",
+       "  pitwall jobs [--state S] [--type lto|sim] [--track-id N] [--vehicle-id N] [--limit N]\n",
+       "Lists jobs, newest first (a table on stderr, JSON on stdout).\n"},
+      {"regress",
+       "  pitwall regress --suite SUITE.json (--local | --server URL) (--baseline FILE | "
+       "--against-db)\n"
+       "                  [--junit FILE] [--html FILE] [--data-dir DIR] [--write-baseline FILE]\n"
+       "                  [--no-record]      exit 1 when a case regressed (docs/regress.md)\n",
+       "Solves every case of the suite and compares lap and solve times with the baseline.\n"},
+  };
+  return texts;
+}
+
+bool isRemote(const std::string& name) {
+  static const std::vector<std::string> remote = {"submit", "status", "wait", "fetch", "jobs"};
+  return std::find(remote.begin(), remote.end(), name) != remote.end();
+}
+
+constexpr const char* kServerNote =
+    "against a pitwall-server (--server URL or $PITWALL_SERVER, default http://127.0.0.1:8080;\n"
+    "--token T or $PITWALL_TOKEN):\n";
+
+constexpr const char* kCommonNotes =
+    "TRACK: TUM/EPFL centre-line CSV, fssim cone YAML, FSDS/EUFS/EPFL cone CSV, MPCC or Pitwall "
+    "JSON.\n"
+    "The last stdout line of every command is one JSON object.\n"
+    "exit codes: 0 ok, 1 not solved (lto) / not completed (sim) / job failed or cancelled, 2 "
+    "usage,\n"
+    "            3 bad track or vehicle input (or the server refused the request), 4 output not "
+    "written,\n"
+    "            5 server unreachable or server error, 6 wait timed out\n";
+
+}  // namespace
+
+std::string commandUsage(const std::string& command) {
+  for (const CommandText& t : commandTexts()) {
+    if (command != t.name) continue;
+    std::string text = std::string("usage:\n") + t.synopsis + "\n" + t.details;
+    if (isRemote(command)) text += std::string("\n") + kServerNote;
+    return text + "\n" + kCommonNotes;
+  }
+  return "";
+}
+
+std::string fullUsage() {
+  std::string local = "usage:\n";
+  std::string remote = std::string("\n") + kServerNote;
+  for (const CommandText& t : commandTexts()) (isRemote(t.name) ? remote : local) += t.synopsis;
+  return local + remote +
+         "  pitwall --version                             the solver version race lines carry\n"
+         "  pitwall CMD --help                            one command's options\n\n" +
+         kCommonNotes;
+}
+
+bool asksForHelp(const std::vector<std::string>& args) {
+  return std::any_of(args.begin(), args.end(),
+                     [](const std::string& a) { return a == "--help" || a == "-h"; });
+}
+
+}  // namespace pitwall::cli
