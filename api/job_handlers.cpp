@@ -187,6 +187,14 @@ ApiResponse cancelJob(ServiceContext& ctx, const ApiRequest& request) {
   return jobResponse(after->state == "cancelled" ? 200 : 202, *after);
 }
 
+ApiResponse jobOptionDefaults(ServiceContext&, const ApiRequest&) {
+  // The validators themselves, given nothing: the defaults cannot drift from what a job stores.
+  ApiResponse response;
+  response.body = dumpJson({{"lto", normalizeLtoOptions(nlohmann::json::object())},
+                            {"sim", normalizeSimOptions(nlohmann::json::object())}});
+  return response;
+}
+
 ApiResponse listLapTimes(ServiceContext& ctx, const ApiRequest& request) {
   const Page page = parsePage(request, 10000);
   const auto rows = storage::JobStore(ctx.db()).lapTimes(

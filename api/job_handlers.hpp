@@ -11,6 +11,8 @@ ApiResponse createJob(ServiceContext& ctx, const ApiRequest& request);
 ApiResponse listJobs(ServiceContext& ctx, const ApiRequest& request);
 ApiResponse getJob(ServiceContext& ctx, const ApiRequest& request);
 ApiResponse cancelJob(ServiceContext& ctx, const ApiRequest& request);
+// GET /v1/job-options: every job option's default, as a job without "options" stores them.
+ApiResponse jobOptionDefaults(ServiceContext& ctx, const ApiRequest& request);
 // GET /v1/lap-times?track_id=&vehicle_id=&limit=
 ApiResponse listLapTimes(ServiceContext& ctx, const ApiRequest& request);
 

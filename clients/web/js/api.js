@@ -32,22 +32,33 @@ async function problemOf(response) {
   return { title: `HTTP ${response.status}`, status: response.status, detail: text.trim() };
 }
 
-// One request; `as` says how to read a successful body ('json' or 'text').
+// One request; `as` says how to read a successful body ('json', 'text' or 'blob').
 export async function request(method, path, { body, contentType, as = 'json' } = {}) {
   const headers = { Accept: as === 'json' ? 'application/json' : '*/*' };
   if (contentType) headers['Content-Type'] = contentType;
   if (token()) headers.Authorization = `Bearer ${token()}`;
   const response = await fetch(path, { method, headers, body });
   if (!response.ok) throw new ApiError(await problemOf(response), response.status);
-  return as === 'json' ? response.json() : response.text();
+  if (as === 'json') return response.json();
+  return as === 'blob' ? response.blob() : response.text();
 }
 
 export const api = {
   vehicles: () => request('GET', '/v1/vehicles?limit=100'),
   tracks: () => request('GET', '/v1/tracks?limit=100'),
   track: (id) => request('GET', `/v1/tracks/${id}`),
-  jobs: () => request('GET', '/v1/jobs?limit=50'),
+  // filter: {state, type, track_id, limit, cursor}; empty values are left out.
+  jobs(filter = {}) {
+    const query = new URLSearchParams({ limit: '50' });
+    for (const [key, value] of Object.entries(filter)) {
+      if (value !== '' && value != null) query.set(key, String(value));
+    }
+    return request('GET', `/v1/jobs?${query}`);
+  },
   job: (id) => request('GET', `/v1/jobs/${id}`),
+  jobOptions: () => request('GET', '/v1/job-options'),
+  cancelJob: (id) => request('POST', `/v1/jobs/${id}/cancel`),
+  compare: (a, b) => request('GET', `/v1/compare?a=${a}&b=${b}`),
   raceLine: (id) => request('GET', `/v1/jobs/${id}/raceline?format=json`),
   simLog: (id) => request('GET', `/v1/jobs/${id}/log`, { as: 'text' }),
 
@@ -72,4 +83,19 @@ export const api = {
 
 export function raceLineUrl(jobId, format) {
   return `/v1/jobs/${jobId}/raceline?format=${format}`;
+}
+
+// A plain link cannot send the Authorization header (servers with --reads-need-token refuse
+// it): fetch the file with the header, then hand the bytes to the browser as a download.
+export async function downloadFile(path, filename) {
+  const blob = await request('GET', path, { as: 'blob' });
+  const url = URL.createObjectURL(blob);
+  const link = document.createElement('a');
+  link.href = url;
+  link.download = filename;
+  document.body.append(link);
+  link.click();
+  link.remove();
+  // The download has started from the link's click; the object URL is freed a while later.
+  setTimeout(() => URL.revokeObjectURL(url), 10000);
 }

@@ -1,8 +1,10 @@
 // The page's wiring: what the user does → API calls → state → redraw. Drawing lives in
 // track_map.js / profile_plot.js, the HTTP details in api.js, the event stream in job_watch.js.
-import { api, ApiError, raceLineUrl, setToken, token } from './api.js';
+import { addressOf, parseAddress, showAddress } from './address.js';
+import { api, ApiError, downloadFile, raceLineUrl, setToken, token } from './api.js';
 import { rampGradientCss } from './colormap.js';
 import { extent } from './canvas.js';
+import { clearFieldErrors, fillDefaults, placeFieldError, readOptions } from './job_options_form.js';
 import { renderJobsTable } from './jobs_table.js';
 import { watchJob } from './job_watch.js';
 import { drawProfile } from './profile_plot.js';
@@ -18,7 +20,6 @@ const state = {
   raceLine: null, // its points (GET /v1/jobs/{id}/raceline?format=json)
   speedRange: null,
   simLog: null, // {s, vx, x, y} of the simulation drawn
-  busy: false, // a job started here is running
 };
 
 // ---- messages -------------------------------------------------------------------------------
@@ -82,8 +83,14 @@ async function loadTracks(selectedId) {
 async function selectTrack(id) {
   state.track = null;
   state.ltoJob = state.raceLine = state.speedRange = state.simLog = null;
+  for (const section of Object.values(sections)) {
+    releaseSection(section);
+    $(section.status).textContent = '';
+    $(section.bar).value = 0;
+  }
   showLapTime(null);
-  $('start-sim').disabled = true;
+  $('downloads').hidden = true;
+  $('sim-laps').textContent = '–';
   $('track-facts').textContent = '';
   if (id) {
     state.track = await api.track(id);
@@ -93,7 +100,7 @@ async function selectTrack(id) {
       `wide, tightest radius ${f.min_radius_m ? f.min_radius_m.toFixed(1) + ' m' : '–'}`;
     $('track-select').value = String(id);
   }
-  $('start-lto').disabled = !state.track || state.busy;
+  updateButtons();
   redraw();
 }
 
@@ -108,9 +115,15 @@ async function loadVehicles(selectedId) {
   const { items } = await api.vehicles();
   const select = $('vehicle-select');
   select.replaceChildren();
+  const plant = $('plant-vehicle');
+  const plantChosen = plant.value;
+  plant.replaceChildren(new Option("the job's car", ''));
   for (const v of items) {
-    select.append(new Option(`${v.name}${v.is_default ? ' (default)' : ''} #${v.id}`, v.id));
+    const name = `${v.name}${v.is_default ? ' (default)' : ''} #${v.id}`;
+    select.append(new Option(name, v.id));
+    plant.append(new Option(name, v.id));
   }
+  plant.value = plantChosen;
   const chosen = selectedId || (items.find((v) => v.is_default) || items[0] || {}).id;
   if (chosen) select.value = String(chosen);
 }
@@ -140,36 +153,97 @@ function progressText(kind, d) {
   }
 }
 
-// Starts a job and follows it; resolves with the final job JSON.
-async function runJob(request, bar, status, estimate) {
-  state.busy = true;
-  $('start-lto').disabled = $('start-sim').disabled = true;
-  bar.value = 0;
-  status.textContent = 'submitting…';
+// The LTO and the sim section each show one job: its bar, status line and cancel button.
+const sections = {
+  lto: { bar: 'lto-progress', status: 'lto-status', cancel: 'cancel-lto', job: null, watch: null },
+  sim: { bar: 'sim-progress', status: 'sim-status', cancel: 'cancel-sim', job: null, watch: null },
+};
+
+function finishedText(job) {
+  return `job #${job.id} ${job.state}` + (job.error ? `: ${job.error}` : '');
+}
+
+function updateButtons() {
+  const following = sections.lto.watch || sections.sim.watch;
+  $('start-lto').disabled = !state.track || Boolean(following);
+  $('start-sim').disabled = !state.ltoJob || Boolean(following);
+  for (const section of Object.values(sections)) {
+    const job = section.job;
+    $(section.cancel).hidden = !job || !['queued', 'running'].includes(job.state);
+  }
+}
+
+// Stops following the job a section showed (the user moved on), without touching the job.
+function releaseSection(section) {
+  if (section.watch) section.watch.abort();
+  section.watch = null;
+  section.job = null;
+}
+
+// Follows a queued or running job in its section; resolves with the final job, or null when
+// the user moved to another job first.
+async function follow(kind, job, estimate) {
+  const section = sections[kind];
+  releaseSection(section);
+  const watch = new AbortController();
+  section.job = job;
+  section.watch = watch;
+  updateButtons();
+  const bar = $(section.bar);
+  const status = $(section.status);
+  bar.value = job.progress || 0;
+  status.textContent = `job #${job.id} ${job.state}`;
   try {
-    const job = await api.createJob(request);
-    refreshJobs();
-    status.textContent = `job #${job.id} queued`;
     const done = await watchJob(
       job.id,
-      (kind, data, fraction) => {
+      (event, data, fraction) => {
+        if (watch.signal.aborted) return;
         if (fraction != null) bar.value = fraction;
-        status.textContent = `job #${job.id}: ${progressText(kind, data)}`;
+        if (['queued', 'started', 'running'].includes(event)) {
+          section.job = { ...section.job, state: event === 'queued' ? 'queued' : 'running' };
+          updateButtons();
+        }
+        status.textContent = `job #${job.id}: ${progressText(event, data)}`;
       },
       estimate,
+      watch.signal,
     );
-    status.textContent = `job #${done.id} ${done.state}` + (done.error ? `: ${done.error}` : '');
+    if (!done || watch.signal.aborted) return null;
+    section.job = done;
+    status.textContent = finishedText(done);
     return done;
   } finally {
-    state.busy = false;
-    $('start-lto').disabled = !state.track;
-    $('start-sim').disabled = !state.ltoJob;
+    if (section.watch === watch) section.watch = null;
+    updateButtons();
     refreshJobs();
   }
 }
 
+// Submits a job with the options of its form; the API's complaint about an option is shown at
+// that option's field.
+async function submitJob(kind, request, estimate) {
+  const fieldset = $(`${kind}-options`);
+  clearFieldErrors(fieldset);
+  let job;
+  try {
+    job = await api.createJob({ ...request, options: readOptions(fieldset) });
+  } catch (e) {
+    if (e instanceof ApiError && placeFieldError(fieldset, e.problem)) return null;
+    throw e;
+  }
+  showAddress({ view: 'job', job: job.id });
+  route = addressOf({ view: 'job', job: job.id });
+  refreshJobs();
+  return follow(kind, job, estimate);
+}
+
 function showLapTime(seconds) {
   $('lap-time').textContent = seconds == null ? '–' : `${seconds.toFixed(3)} s`;
+}
+
+function setDownload(link, jobId, format, filename) {
+  link.href = raceLineUrl(jobId, format);
+  link.download = filename;
 }
 
 async function showLto(job) {
@@ -180,22 +254,38 @@ async function showLto(job) {
   state.simLog = null;
   $('sim-laps').textContent = '–';
   showLapTime(line.lap_time_s);
-  $('download-tum').href = raceLineUrl(job.id, 'tum');
-  $('download-tum').download = `pitwall-job-${job.id}-raceline.csv`;
-  $('download-json').href = raceLineUrl(job.id, 'json');
-  $('download-json').download = `pitwall-job-${job.id}-raceline.json`;
+  setDownload($('download-tum'), job.id, 'tum', `pitwall-job-${job.id}-raceline.csv`);
+  setDownload($('download-json'), job.id, 'json', `pitwall-job-${job.id}-raceline.json`);
   $('downloads').hidden = false;
-  $('start-sim').disabled = state.busy;
+  updateButtons();
   redraw();
 }
 
+// An LTO job in its section: drawn when it has a race line, followed while it runs.
+async function showLtoJob(job) {
+  const section = sections.lto;
+  releaseSection(section);
+  section.job = job;
+  $('lto-progress').value = job.state === 'succeeded' ? 1 : job.progress || 0;
+  $('lto-status').textContent = finishedText(job);
+  if (job.state === 'succeeded') {
+    await showLto(job);
+  } else if (job.state === 'queued' || job.state === 'running') {
+    // Followed in the background: opening a job does not wait for it to finish.
+    follow('lto', job)
+      .then((done) => (done && done.state === 'succeeded' ? showLto(done) : null))
+      .catch(showError);
+  }
+  updateButtons();
+}
+
 async function startLto() {
-  const job = await runJob(
-    { type: 'lto', track_id: state.track.id, vehicle_id: Number($('vehicle-select').value) },
-    $('lto-progress'),
-    $('lto-status'),
-  );
-  if (job.state === 'succeeded') await showLto(job);
+  const job = await submitJob('lto', {
+    type: 'lto',
+    track_id: state.track.id,
+    vehicle_id: Number($('vehicle-select').value),
+  });
+  if (job && job.state === 'succeeded') await showLto(job);
 }
 
 // A failed simulation (the car left the track) still has a log: it is drawn as far as it got.
@@ -207,40 +297,101 @@ async function showSim(job) {
   redraw();
 }
 
+async function showSimJob(job, lto) {
+  const section = sections.sim;
+  releaseSection(section);
+  section.job = job;
+  $('sim-progress').value = job.progress || 0;
+  $('sim-status').textContent = finishedText(job);
+  if (job.state === 'queued' || job.state === 'running') {
+    follow('sim', job, { expectedSimTime: 1.1 * lto.result.lap_time_s })
+      .then((done) => (done && done.result ? showSim(done) : null))
+      .catch(showError);
+  } else if (job.result) {
+    await showSim(job);
+  }
+  updateButtons();
+}
+
 async function startSim() {
   const lto = state.ltoJob;
+  releaseSection(sections.sim);
   state.simLog = null; // the last simulation's line would pass for this one's
   $('sim-laps').textContent = '–';
   redraw();
-  const job = await runJob(
+  const job = await submitJob(
+    'sim',
     { type: 'sim', lto_job_id: lto.id, vehicle_id: lto.vehicle_id },
-    $('sim-progress'),
-    $('sim-status'),
     { expectedSimTime: 1.1 * lto.result.lap_time_s }, // one lap, as the worker estimates it
   );
-  if (job.result) await showSim(job);
+  if (job && job.result) await showSim(job);
 }
 
-// Re-opens a finished job from the table on its own track.
-async function openJob(job) {
+async function cancelJob(job) {
+  const after = await api.cancelJob(job.id);
+  for (const section of Object.values(sections)) {
+    if (section.job && section.job.id === job.id && !section.watch) {
+      section.job = after;
+      $(section.status).textContent = finishedText(after);
+    }
+  }
+  updateButtons();
+  refreshJobs();
+}
+
+// Opens any job on its own track: an LTO job in the LTO section, a sim job in the sim section
+// over its LTO job's race line. Running jobs are followed live.
+async function openJob(id) {
+  const job = await api.job(id);
   const lto = job.type === 'lto' ? job : await api.job(job.lto_job_id);
   if (!state.track || state.track.id !== job.track_id) await selectTrack(job.track_id);
-  await showLto(lto);
-  $('lto-progress').value = 1;
-  $('lto-status').textContent = `job #${lto.id} ${lto.state}`;
-  if (job.type === 'sim') {
-    $('sim-progress').value = job.progress;
-    $('sim-status').textContent = `job #${job.id} ${job.state}` + (job.error ? `: ${job.error}` : '');
-    await showSim(job);
-  }
+  releaseSection(sections.sim);
+  $('sim-status').textContent = '';
+  $('sim-progress').value = 0;
+  await showLtoJob(lto);
+  if (job.type === 'sim') await showSimJob(job, lto);
 }
 
+// ---- the past-jobs list: filters and pages of 50 ---------------------------------------------
+
 let trackNames = new Map();
+const jobsList = { cursor: null, generation: 0 };
+
+function jobsFilter() {
+  return { track_id: $('jobs-track').value, state: $('jobs-state').value };
+}
+
+function fillTrackFilter(tracks) {
+  const select = $('jobs-track');
+  const chosen = select.value;
+  select.replaceChildren(new Option('any', ''));
+  for (const t of tracks) select.append(new Option(`${t.name} (#${t.id})`, t.id));
+  select.value = chosen;
+}
+
+async function loadJobsPage(append) {
+  const generation = append ? jobsList.generation : ++jobsList.generation;
+  const filter = jobsFilter();
+  const [page, tracks] = await Promise.all([
+    api.jobs({ ...filter, cursor: append ? jobsList.cursor : '' }),
+    append ? null : api.tracks(),
+  ]);
+  if (generation !== jobsList.generation) return; // a newer filter's answer is on screen
+  if (tracks) {
+    trackNames = new Map(tracks.items.map((t) => [t.id, t.name]));
+    fillTrackFilter(tracks.items);
+  }
+  jobsList.cursor = page.next_cursor;
+  renderJobsTable($('jobs-body'), page.items, trackNames, guarded(cancelJob), { append });
+  $('jobs-more').hidden = !page.next_cursor;
+  const shown = $('jobs-body').querySelectorAll('tr[data-job-id]').length;
+  $('jobs-count').textContent = `${shown} shown${page.next_cursor ? ', older ones below' : ''}`;
+  $('jobs-body').dataset.loaded = String(jobsList.generation);
+}
+
 async function refreshJobs() {
   try {
-    const [{ items: jobs }, { items: tracks }] = await Promise.all([api.jobs(), api.tracks()]);
-    trackNames = new Map(tracks.map((t) => [t.id, t.name]));
-    renderJobsTable($('jobs-body'), jobs, trackNames, guarded(openJob));
+    await loadJobsPage(false);
   } catch (e) {
     showError(e);
   }
@@ -262,6 +413,39 @@ function wireDropZone(zone, onFile) {
   // A file dropped beside the zone would make the browser leave the page to show it.
   window.addEventListener('dragover', (ev) => ev.preventDefault());
   window.addEventListener('drop', (ev) => ev.preventDefault());
+}
+
+// ---- where the page is: #job=ID, #compare=A,B, or the newest job ---------------------------
+
+let route = null; // the address last acted on, so a history move to it does not reload it
+
+async function openNewest() {
+  const { items } = await api.jobs({ limit: 1 });
+  if (items.length) {
+    showAddress({ view: 'job', job: items[0].id }, { replace: true });
+    route = location.hash;
+    await openJob(items[0].id);
+  }
+}
+
+async function followAddress() {
+  if (location.hash === route && route !== null) return;
+  route = location.hash;
+  const where = parseAddress();
+  if (where.view === 'job') await openJob(where.job);
+  else await openNewest();
+}
+
+function wireDownload(link) {
+  // The link keeps its href (copyable, and enough where reads are open); the click fetches
+  // with the token instead, which a plain link cannot send.
+  link.addEventListener(
+    'click',
+    guarded(async (ev) => {
+      ev.preventDefault();
+      await downloadFile(link.getAttribute('href'), link.download);
+    }),
+  );
 }
 
 function init() {
@@ -286,13 +470,28 @@ function init() {
   );
   $('start-lto').addEventListener('click', guarded(startLto));
   $('start-sim').addEventListener('click', guarded(startSim));
+  $('cancel-lto').addEventListener('click', guarded(() => cancelJob(sections.lto.job)));
+  $('cancel-sim').addEventListener('click', guarded(() => cancelJob(sections.sim.job)));
   $('refresh-jobs').addEventListener('click', refreshJobs);
+  $('jobs-track').addEventListener('change', refreshJobs);
+  $('jobs-state').addEventListener('change', refreshJobs);
+  $('jobs-more').addEventListener('click', guarded(() => loadJobsPage(true)));
+  wireDownload($('download-tum'));
+  wireDownload($('download-json'));
+  window.addEventListener('hashchange', guarded(followAddress));
+  window.addEventListener('popstate', guarded(followAddress));
 
   new ResizeObserver(redraw).observe($('track-map'));
   guarded(async () => {
-    await Promise.all([loadTracks(), loadVehicles()]);
+    const [defaults] = await Promise.all([api.jobOptions(), loadTracks(), loadVehicles()]);
+    fillDefaults($('lto-options'), defaults.lto);
+    fillDefaults($('sim-options'), defaults.sim);
     await refreshJobs();
-    document.body.dataset.ready = 'true'; // tests wait for this instead of sleeping
+    try {
+      await followAddress();
+    } finally {
+      document.body.dataset.ready = 'true'; // tests wait for this instead of sleeping
+    }
   })();
 }
 

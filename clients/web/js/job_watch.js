@@ -17,8 +17,9 @@ function fractionOf(kind, data, estimate) {
 }
 
 // Resolves with the final job JSON. onEvent(kind, data, fraction|null) is called per event.
-// `estimate.expectedSimTime` (s) lets a sim job's bar advance with simulated time.
-export function watchJob(jobId, onEvent, estimate = {}) {
+// `estimate.expectedSimTime` (s) lets a sim job's bar advance with simulated time. Aborting
+// `signal` (the user moved to another job) stops following and resolves with null.
+export function watchJob(jobId, onEvent, estimate = {}, signal = null) {
   return new Promise((resolve, reject) => {
     let finished = false;
     const finish = async (source) => {
@@ -33,6 +34,7 @@ export function watchJob(jobId, onEvent, estimate = {}) {
     };
 
     const poll = async () => {
+      if (finished) return;
       try {
         const job = await api.job(jobId);
         onEvent(job.state, {}, job.progress);
@@ -61,5 +63,12 @@ export function watchJob(jobId, onEvent, estimate = {}) {
     source.onerror = () => {
       if (!finished && source.readyState === EventSource.CLOSED) poll();
     };
+    if (signal) {
+      signal.addEventListener('abort', () => {
+        finished = true;
+        source.close();
+        resolve(null);
+      });
+    }
   });
 }

@@ -1,5 +1,5 @@
-// The table of past jobs (GET /v1/jobs, newest first) with their lap times. A finished job's
-// row can be opened: its race line (LTO) or its driven line (sim) is drawn again.
+// The table of past jobs (GET /v1/jobs, newest first) with their lap times. Each row links to
+// the job's own address (#job=ID), which opens it; queued and running jobs can be cancelled.
 
 function lapTimes(job) {
   const r = job.result;
@@ -15,39 +15,49 @@ function cell(text, className) {
   return td;
 }
 
-// tracks: Map id → name; onOpen(job) is called when a row's "show" button is pressed.
-export function renderJobsTable(tbody, jobs, tracks, onOpen) {
-  tbody.replaceChildren();
-  for (const job of jobs) {
-    const tr = document.createElement('tr');
-    tr.dataset.jobId = job.id;
-    tr.append(
-      cell(String(job.id)),
-      cell(job.type === 'lto' ? 'LTO' : `sim of #${job.lto_job_id}`),
-      cell(tracks.get(job.track_id) || `#${job.track_id}`),
-      cell(String(job.vehicle_id)),
-      cell(job.state, `state state-${job.state}`),
-      cell(lapTimes(job), 'num'),
-      cell((job.created_at || '').replace('T', ' ').replace(/\.\d+Z$/, 'Z')),
-    );
-    const action = document.createElement('td');
-    const canOpen = job.type === 'lto' ? job.state === 'succeeded' : job.result != null;
-    if (canOpen) {
-      const button = document.createElement('button');
-      button.type = 'button';
-      button.textContent = 'show';
-      button.addEventListener('click', () => onOpen(job));
-      action.append(button);
-    } else if (job.error) {
-      action.textContent = job.error;
-      action.className = 'error-text';
-    }
-    tr.append(action);
-    tbody.append(tr);
+function row(job, tracks, onCancel) {
+  const tr = document.createElement('tr');
+  tr.dataset.jobId = job.id;
+  tr.dataset.state = job.state;
+  tr.append(
+    cell(String(job.id)),
+    cell(job.type === 'lto' ? 'LTO' : `sim of #${job.lto_job_id}`),
+    cell(tracks.get(job.track_id) || `#${job.track_id}`),
+    cell(String(job.vehicle_id)),
+    cell(job.state, `state state-${job.state}`),
+    cell(lapTimes(job), 'num'),
+    cell((job.created_at || '').replace('T', ' ').replace(/\.\d+Z$/, 'Z')),
+  );
+  const action = document.createElement('td');
+  const open = document.createElement('a');
+  open.href = `#job=${job.id}`;
+  open.className = 'open-job';
+  open.textContent = 'open';
+  action.append(open);
+  if (job.state === 'queued' || job.state === 'running') {
+    const cancel = document.createElement('button');
+    cancel.type = 'button';
+    cancel.className = 'cancel-job';
+    cancel.textContent = 'cancel';
+    cancel.addEventListener('click', () => onCancel(job));
+    action.append(' ', cancel);
+  } else if (job.error) {
+    const why = document.createElement('span');
+    why.className = 'error-text';
+    why.textContent = ` ${job.error}`;
+    action.append(why);
   }
-  if (!jobs.length) {
+  tr.append(action);
+  return tr;
+}
+
+// tracks: Map id → name. append: add the rows below the ones shown (the next page).
+export function renderJobsTable(tbody, jobs, tracks, onCancel, { append = false } = {}) {
+  if (!append) tbody.replaceChildren();
+  for (const job of jobs) tbody.append(row(job, tracks, onCancel));
+  if (!tbody.children.length) {
     const tr = document.createElement('tr');
-    const td = cell('no jobs yet');
+    const td = cell('no jobs');
     td.colSpan = 8;
     tr.append(td);
     tbody.append(tr);
