@@ -5,13 +5,18 @@ import { mkdtemp, rm } from 'node:fs/promises';
 import { tmpdir } from 'node:os';
 import path from 'node:path';
 
-export async function startServer(binary, webRoot, { startTimeoutMs = 30000 } = {}) {
+// extraArgs / env: e.g. ['--reads-need-token'] and { PITWALL_TOKENS: 'a,b' }.
+export async function startServer(
+  binary,
+  webRoot,
+  { startTimeoutMs = 30000, extraArgs = [], env = {} } = {},
+) {
   const dataDir = await mkdtemp(path.join(tmpdir(), 'pitwall-browser-'));
   const child = spawn(
     binary,
     ['--host', '127.0.0.1', '--port', '0', '--data-dir', dataDir, '--web-root', webRoot,
-      '--workers', '1'],
-    { stdio: ['ignore', 'pipe', 'pipe'] },
+      '--workers', '1', ...extraArgs],
+    { stdio: ['ignore', 'pipe', 'pipe'], env: { ...process.env, ...env } },
   );
   let log = '';
   child.stderr.on('data', (chunk) => (log += chunk));

@@ -211,3 +211,146 @@ test('simulate on the race line: lap times or the reason it stopped, and the dri
   }
   assert.deepEqual(pageErrors, []);
 });
+
+async function apiJson(method, urlPath, body, headers = {}) {
+  const response = await fetch(server.baseUrl + urlPath, {
+    method,
+    headers: body ? { 'Content-Type': 'application/json', ...headers } : headers,
+    body: body ? JSON.stringify(body) : undefined,
+  });
+  return { status: response.status, body: await response.json() };
+}
+
+test('the job options are fields holding the API\'s defaults; its error is shown at the field', async () => {
+  const defaults = (await apiJson('GET', '/v1/job-options')).body;
+  for (const [kind, options] of Object.entries(defaults)) {
+    for (const [key, value] of Object.entries(options)) {
+      const selector = `#${kind}-options [data-option="${key}"]`;
+      if (!(await page.$(selector))) continue; // not every option is a field (tolerance, …)
+      const shown = await page.$eval(selector, (e) => (e.type === 'checkbox' ? e.checked : e.value));
+      const expected = typeof value === 'boolean' ? value : value === null ? '' : String(value);
+      assert.equal(shown, expected, `${kind}.${key}: field ${shown}, API default ${value}`);
+    }
+  }
+  assert.equal(await page.inputValue('#lto-options [data-option="max_iterations"]'), '1000');
+
+  // What the API says about nodes = -5, asked directly; the page must show exactly that there.
+  const trackId = Number(await page.inputValue('#track-select'));
+  const refused = await apiJson('POST', '/v1/jobs', { type: 'lto', track_id: trackId, options: { nodes: -5 } });
+  assert.equal(refused.status, 400);
+  assert.equal(refused.body.field, 'options.nodes');
+  await page.fill('#lto-options [data-option="nodes"]', '-5');
+  await page.click('#start-lto');
+  const nodesField = '.field:has([data-option="nodes"])';
+  await page.waitForSelector(`#lto-options ${nodesField}.invalid`);
+  assert.equal(await page.textContent(`#lto-options ${nodesField} .field-error`), refused.body.detail);
+  assert.equal(await page.isVisible('#error'), false, 'a field error is shown at the field only');
+
+  // A sim option too: the horizon the API refuses.
+  await page.click('details:has(#sim-options) > summary'); // opens the sim options
+  await page.fill('#sim-options [data-option="horizon"]', '1');
+  await page.click('#start-sim');
+  await page.waitForSelector('#sim-options .field:has([data-option="horizon"]).invalid');
+  assert.match(await page.textContent('#sim-options .field:has([data-option="horizon"]) .field-error'), /horizon/);
+  await page.fill('#sim-options [data-option="horizon"]', String(defaults.sim.horizon));
+  await page.fill('#lto-options [data-option="nodes"]', String(defaults.lto.nodes));
+  assert.deepEqual(pageErrors, []);
+});
+
+test('cancel a running job; page through more than 50 jobs, filtered by state and track', {
+  timeout: SOLVE_TIMEOUT_MS,
+}, async () => {
+  // A solve long enough to be running while the rest happens (cancelled below).
+  await page.fill('#lto-options [data-option="nodes"]', '6000');
+  await page.click('#start-lto');
+  await page.waitForSelector('#cancel-lto:not([hidden])');
+  const longId = Number((await page.textContent('#lto-status')).match(/job #(\d+)/)[1]);
+  assert.equal(await page.evaluate(() => location.hash), `#job=${longId}`);
+
+  // 54 more jobs on this track and one on a second track, each cancelled while queued (the
+  // one worker is busy with the long solve).
+  const trackA = Number(await page.inputValue('#track-select'));
+  const form = new FormData();
+  form.append('file', new Blob([await readFile(fsgTrack)]), 'FSG.yaml');
+  form.append('name', 'FSG second copy');
+  const trackB = (await (await fetch(server.baseUrl + '/v1/tracks', { method: 'POST', body: form })).json()).id;
+  const made = [];
+  for (let i = 0; i < 55; i++) {
+    const job = await apiJson('POST', '/v1/jobs', { type: 'lto', track_id: i === 54 ? trackB : trackA });
+    assert.equal(job.status, 202);
+    const cancelled = await apiJson('POST', `/v1/jobs/${job.body.id}/cancel`);
+    assert.equal(cancelled.body.state, 'cancelled');
+    made.push(job.body.id);
+  }
+
+  const rows = () => page.$$eval('#jobs-body tr[data-job-id]', (trs) => trs.map((tr) => ({
+    id: Number(tr.dataset.jobId), state: tr.dataset.state, track: tr.children[2].textContent,
+  })));
+  await page.selectOption('#jobs-state', 'cancelled');
+  await page.waitForFunction(() => document.querySelectorAll('#jobs-body tr[data-job-id]').length === 50 &&
+    [...document.querySelectorAll('#jobs-body tr[data-job-id]')].every((tr) => tr.dataset.state === 'cancelled'));
+  assert.ok(await page.isVisible('#jobs-more'), 'a 51st job means an "older jobs" button');
+  await page.click('#jobs-more');
+  await page.waitForFunction(() => document.querySelectorAll('#jobs-body tr[data-job-id]').length === 55);
+  const all = await rows();
+  assert.deepEqual(all.map((r) => r.id), [...made].reverse(), 'newest first, no job twice or missing');
+  assert.equal(await page.isVisible('#jobs-more'), false);
+
+  await page.selectOption('#jobs-track', String(trackB));
+  await page.waitForFunction(() => document.querySelectorAll('#jobs-body tr[data-job-id]').length === 1);
+  assert.deepEqual((await rows()).map((r) => r.id), [made[54]]);
+  assert.equal((await rows())[0].track, 'FSG second copy');
+  await page.selectOption('#jobs-track', '');
+  await page.selectOption('#jobs-state', '');
+
+  // The running job's cancel button: the job ends cancelled, as the API says too.
+  await page.click('#cancel-lto');
+  await page.waitForFunction((id) => document.getElementById('lto-status').textContent.startsWith(`job #${id} cancelled`),
+    longId, { timeout: 60000 }).catch(async (e) => {
+    throw new Error(`${e.message}; status: ${await page.textContent('#lto-status')}; rows ${JSON.stringify(await rows())}`);
+  });
+  assert.equal((await apiJson('GET', `/v1/jobs/${longId}`)).body.state, 'cancelled');
+  assert.equal(await page.isVisible('#cancel-lto'), false);
+  await page.fill('#lto-options [data-option="nodes"]', '0');
+  assert.deepEqual(pageErrors, []);
+});
+
+async function newPage(url) {
+  const p = await browser.newPage({ viewport: { width: 1280, height: 1000 } });
+  p.setDefaultTimeout(60000);
+  p.on('pageerror', (e) => pageErrors.push(e.message));
+  p.on('console', (m) => {
+    if (m.type() === 'error' && !m.text().startsWith('Failed to load resource')) pageErrors.push(m.text());
+  });
+  await p.goto(url);
+  await p.waitForSelector('body[data-ready="true"]');
+  return p;
+}
+
+test('a link opens its job (#job=N); the page opens on the newest job; the address follows', async () => {
+  const succeeded = (await apiJson('GET', '/v1/jobs?type=lto&state=succeeded&limit=200')).body.items;
+  const firstLto = succeeded[succeeded.length - 1];
+  const linked = await newPage(`${server.baseUrl}/#job=${firstLto.id}`);
+  await linked.waitForSelector('#track-map[data-layers~="raceline"]');
+  assert.equal(await linked.textContent('#lto-status'), `job #${firstLto.id} succeeded`);
+  assert.equal(await linked.textContent('#lap-time'), `${firstLto.result.lap_time_s.toFixed(3)} s`);
+  await linked.close();
+
+  const newest = (await apiJson('GET', '/v1/jobs?limit=1')).body.items[0];
+  const plain = await newPage(`${server.baseUrl}/`);
+  await plain.waitForFunction((id) => location.hash === `#job=${id}`, newest.id);
+  await plain.waitForFunction((id) => document.getElementById('lto-status').textContent.startsWith(`job #${id} `), newest.id);
+
+  // Moving to another job through the table puts it in the address; back returns.
+  await plain.selectOption('#jobs-state', 'succeeded');
+  await plain.waitForSelector(`#jobs-body tr[data-job-id="${firstLto.id}"] a.open-job`);
+  await plain.click(`#jobs-body tr[data-job-id="${firstLto.id}"] a.open-job`);
+  await plain.waitForSelector('#track-map[data-layers~="raceline"]');
+  assert.equal(await plain.evaluate(() => location.hash), `#job=${firstLto.id}`);
+  assert.equal(await plain.textContent('#lto-status'), `job #${firstLto.id} succeeded`);
+  await plain.goBack();
+  await plain.waitForFunction((id) => document.getElementById('lto-status').textContent.startsWith(`job #${id} `), newest.id);
+  assert.equal(await plain.evaluate(() => location.hash), `#job=${newest.id}`);
+  await plain.close();
+  assert.deepEqual(pageErrors, []);
+});
