@@ -2,6 +2,7 @@
 target_sources(pitwall_solver PRIVATE
   periodic_profile.cpp
   race_line.cpp
+  race_line_comparison.cpp
   race_line_error.cpp
   race_line_file.cpp
   race_line_json.cpp
