@@ -15,6 +15,8 @@ add_library(pitwall_api STATIC
   routes.cpp
   deployment_handlers.cpp
   regress_handlers.cpp
+  comparison_json.cpp
+  compare_handlers.cpp
   request_guard.cpp
 )
 target_include_directories(pitwall_api PUBLIC ${CMAKE_SOURCE_DIR} ${PITWALL_GENERATED_DIR})

@@ -65,6 +65,20 @@ std::optional<std::int64_t> queryId(const ApiRequest& request, const std::string
   return id;
 }
 
+std::optional<std::int64_t> queryInteger(const ApiRequest& request, const std::string& key,
+                                         std::int64_t min, std::int64_t max) {
+  const std::optional<std::string> text = request.queryValue(key);
+  if (!text) return std::nullopt;
+  const std::optional<std::int64_t> value = parsePositive(*text);
+  if (!value || *value < min || *value > max) {
+    throw ApiError(400, "invalid_parameter", "Invalid query parameter",
+                   key + " must be an integer from " + std::to_string(min) + " to " +
+                       std::to_string(max) + ", got '" + *text + "'",
+                   nlohmann::json{{"parameter", key}});
+  }
+  return value;
+}
+
 std::int64_t pathId(const ApiRequest& request, const std::string& key) {
   const auto it = request.path_params.find(key);
   const std::optional<std::int64_t> id =

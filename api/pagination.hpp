@@ -38,6 +38,9 @@ ApiResponse pageResponse(const std::vector<Record>& records, const Page& page, T
 
 // ?key=<positive integer>, ApiError naming the parameter otherwise.
 std::optional<std::int64_t> queryId(const ApiRequest& request, const std::string& key);
+// ?key=<integer in [min, max]>, ApiError naming the parameter and the range otherwise.
+std::optional<std::int64_t> queryInteger(const ApiRequest& request, const std::string& key,
+                                         std::int64_t min, std::int64_t max);
 // The {id} path parameter.
 std::int64_t pathId(const ApiRequest& request, const std::string& key = "id");
 

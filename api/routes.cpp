@@ -2,6 +2,7 @@
 
 #include <set>
 
+#include "api/compare_handlers.hpp"
 #include "api/deployment_handlers.hpp"
 #include "api/job_handlers.hpp"
 #include "api/regress_handlers.hpp"
@@ -196,6 +197,17 @@ const std::vector<Route>& apiRoutes() {
        "The per-step CSV log of a sim job",
        "200",
        "text/csv"},
+      {"GET",
+       "/v1/compare",
+       "/v1/compare",
+       {},
+       compareJobs,
+       false,
+       "Two succeeded LTO jobs of one track (?a=&b=, ?sectors=3..100, ?samples=10..5000): lap "
+       "times, delta, v_x(s) of both and t_b(s) - t_a(s) on one centre-line s grid, the sectors "
+       "that differ most",
+       "200",
+       "application/json"},
       {"GET",
        "/v1/lap-times",
        "/v1/lap-times",

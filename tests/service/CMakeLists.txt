@@ -4,6 +4,7 @@ add_executable(pitwall_service_tests
   job_store_test.cpp
   api_handlers_test.cpp
   api_jobs_test.cpp
+  api_compare_test.cpp
   request_guard_test.cpp
 )
 target_link_libraries(pitwall_service_tests PRIVATE pitwall_api GTest::gtest_main)
