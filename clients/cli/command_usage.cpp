@@ -69,6 +69,10 @@ const std::vector<CommandText>& commandTexts() {
       {"jobs",
        "  pitwall jobs [--state S] [--type lto|sim] [--track-id N] [--vehicle-id N] [--limit N]\n",
        "Lists jobs, newest first (a table on stderr, JSON on stdout).\n"},
+      {"compare", "  pitwall compare JOB_A JOB_B [--sectors K]\n",
+       "Compares the race lines of two succeeded LTO jobs on the same track (GET /v1/compare):\n"
+       "both lap times, the delta (B - A) and the three sectors (of K equal-length sectors of the\n"
+       "centre line, default 10) where the time difference changes most.\n"},
       {"regress",
        "  pitwall regress --suite SUITE.json (--local | --server URL) (--baseline FILE | "
        "--against-db)\n"

@@ -40,6 +40,7 @@ int main(int argc, char** argv) {
     if (command == "wait") return runWaitCommand(rest);
     if (command == "fetch") return runFetchCommand(rest);
     if (command == "jobs") return runJobsCommand(rest);
+    if (command == "compare") return runCompareCommand(rest);
     throw UsageError("unknown command '" + command + "' (pitwall --help lists them)");
   } catch (const UsageError& e) {
     std::cerr << "pitwall: " << e.what() << "\n\n" << (usage.empty() ? fullUsage() : usage);

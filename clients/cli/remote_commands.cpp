@@ -1,4 +1,4 @@
-// The commands that talk to a pitwall-server: submit, status, wait, fetch, jobs.
+// The commands that talk to a pitwall-server: submit, status, wait, fetch, jobs, compare.
 #include <cstdio>
 #include <fstream>
 #include <functional>
@@ -14,15 +14,18 @@ namespace pitwall::cli {
 
 namespace {
 
-std::int64_t jobIdArgument(const CommandLine& cl, const char* command) {
-  if (cl.positional().size() != 1) throw UsageError(std::string(command) + " needs one JOB id");
-  const std::string& text = cl.positional()[0];
+std::int64_t jobId(const std::string& text) {
   char* end = nullptr;
   const long long id = std::strtoll(text.c_str(), &end, 10);
   if (text.empty() || *end != '\0' || id <= 0) {
     throw UsageError("JOB must be a positive job id, got '" + text + "'");
   }
   return id;
+}
+
+std::int64_t jobIdArgument(const CommandLine& cl, const char* command) {
+  if (cl.positional().size() != 1) throw UsageError(std::string(command) + " needs one JOB id");
+  return jobId(cl.positional()[0]);
 }
 
 ServerClient connect(const CommandLine& cl) {
@@ -227,6 +230,44 @@ int runJobsCommand(const std::vector<std::string>& args) {
       items.push_back(s);
     }
     std::cout << nlohmann::json{{"items", items}, {"next_cursor", page.at("next_cursor")}}.dump()
+              << std::endl;
+    return static_cast<int>(kExitOk);
+  });
+}
+
+int runCompareCommand(const std::vector<std::string>& args) {
+  const CommandLine cl(args, {"server", "token", "sectors"});
+  if (cl.positional().size() != 2) throw UsageError("compare needs two LTO job ids: JOB_A JOB_B");
+  const std::int64_t a = jobId(cl.positional()[0]);
+  const std::int64_t b = jobId(cl.positional()[1]);
+  std::string query = "/v1/compare?a=" + std::to_string(a) + "&b=" + std::to_string(b);
+  if (auto sectors = cl.integer("sectors")) query += "&sectors=" + std::to_string(*sectors);
+  return remote([&] {
+    ServerClient client = connect(cl);
+    const nlohmann::json c = client.getJson(query);
+    const double delta = c.at("delta_s").get<double>();
+    std::fprintf(stderr, "A  job %lld: %.3f s\nB  job %lld: %.3f s\ndelta B - A: %+.3f s (%s)\n",
+                 static_cast<long long>(a), c.at("a").at("lap_time_s").get<double>(),
+                 static_cast<long long>(b), c.at("b").at("lap_time_s").get<double>(), delta,
+                 delta < 0   ? "B faster"
+                 : delta > 0 ? "A faster"
+                             : "equal");
+    std::fprintf(stderr, "sectors that differ most (of %d equal-length ones):\n",
+                 c.at("sector_count").get<int>());
+    nlohmann::json sectors = nlohmann::json::array();
+    for (const nlohmann::json& d : c.at("largest_sectors")) {
+      std::fprintf(stderr, "  sector %2d  s %7.1f-%7.1f m  A %.3f s  B %.3f s  B - A %+.3f s\n",
+                   d.at("index").get<int>() + 1, d.at("s_start_m").get<double>(),
+                   d.at("s_end_m").get<double>(), d.at("time_a_s").get<double>(),
+                   d.at("time_b_s").get<double>(), d.at("delta_s").get<double>());
+      sectors.push_back(d);
+    }
+    std::cout << nlohmann::json{{"status", "ok"},
+                                {"a", c.at("a")},
+                                {"b", c.at("b")},
+                                {"delta_s", delta},
+                                {"largest_sectors", sectors}}
+                     .dump()
               << std::endl;
     return static_cast<int>(kExitOk);
   });

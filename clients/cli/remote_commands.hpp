@@ -11,5 +11,7 @@ int runStatusCommand(const std::vector<std::string>& args);
 int runWaitCommand(const std::vector<std::string>& args);
 int runFetchCommand(const std::vector<std::string>& args);
 int runJobsCommand(const std::vector<std::string>& args);
+// Two LTO jobs' race lines (GET /v1/compare): lap times, delta, the sectors that differ most.
+int runCompareCommand(const std::vector<std::string>& args);
 
 }  // namespace pitwall::cli

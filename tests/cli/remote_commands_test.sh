@@ -27,6 +27,21 @@ echo '{"t": 0.0, "x": 5.99, "y": 0.59, "psi": -1.47, "vx": 20.0, "vy": 0.0, "r":
   "$mpc" --track "$fsg" --raceline "$work/car.csv" > "$work/cmd.ndjson" 2> "$work/mpc.err" || fail "mpc-curv on the fetched race line: $(cat "$work/mpc.err")"
 grep -q '"delta_cmd"' "$work/cmd.ndjson" || fail "mpc-curv answered nothing: $(cat "$work/mpc.err")"
 "$pitwall" jobs --state succeeded 2>/dev/null | grep -q "\"id\":$job" || fail "jobs"
+# compare: a second line of the same track on a coarser grid; lap times as the jobs say, the
+# delta their difference, three sectors.
+out2=$("$pitwall" submit --track-id 1 --nodes 200 --wait 2>/dev/null) || fail "second submit exit $?"
+job2=$(echo "$out2" | sed -n 's/.*"id":\([0-9]*\).*/\1/p')
+cmp=$("$pitwall" compare "$job" "$job2" 2> "$work/compare.txt") || fail "compare exit $?"
+python3 - "$cmp" "$out" "$out2" <<'PY' || fail "compare: $cmp"
+import json, sys
+c, a, b = (json.loads(x.strip().splitlines()[-1]) for x in sys.argv[1:])
+assert abs(c["a"]["lap_time_s"] - a["lap_time_s"]) < 1e-9, (c["a"], a)
+assert abs(c["b"]["lap_time_s"] - b["lap_time_s"]) < 1e-9, (c["b"], b)
+assert abs(c["delta_s"] - (b["lap_time_s"] - a["lap_time_s"])) < 1e-9
+assert len(c["largest_sectors"]) == 3
+PY
+grep -q "delta B - A" "$work/compare.txt" || fail "compare prints no summary: $(cat "$work/compare.txt")"
+[ "$(grep -c '^  sector' "$work/compare.txt")" -eq 3 ] || fail "compare does not list three sectors"
 
 set +e
 "$pitwall" status 999 > /dev/null 2>&1; [ $? -eq 3 ] || fail "unknown job must exit 3"
@@ -38,5 +53,8 @@ long=$("$pitwall" submit --track-id 1 --nodes 6000 2>/dev/null | sed -n 's/.*"id
 "$pitwall" fetch "$long" --out "$work/none.csv" > /dev/null 2>&1; [ $? -eq 3 ] || fail "fetch of an unfinished job must exit 3"
 [ ! -e "$work/none.csv" ] || fail "a failed fetch must not leave a file"
 "$pitwall" wait > /dev/null 2>&1; [ $? -eq 2 ] || fail "usage must exit 2"
+"$pitwall" compare "$job" "$long" > "$work/cmp_bad.json" 2>&1; [ $? -eq 3 ] || fail "compare with an unfinished job must exit 3"
+grep -q '"parameter":"b"' "$work/cmp_bad.json" || fail "compare must say which job: $(cat "$work/cmp_bad.json")"
+"$pitwall" compare "$job" > /dev/null 2>&1; [ $? -eq 2 ] || fail "compare with one id must exit 2"
 set -e
 echo "remote commands: ok"
