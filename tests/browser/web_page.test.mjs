@@ -7,6 +7,7 @@
 // PITWALL_SHARED    the shared data folder (default: ../shared beside the repository)
 // PITWALL_SCREENSHOT where to save the screenshot after the LTO job (default: a temp file);
 //                   PITWALL_SCREENSHOT=docs/web-page.png refreshes the one in the docs
+// PITWALL_COMPARE_SCREENSHOT the same for the comparison view (docs/web-compare.png)
 import assert from 'node:assert/strict';
 import { readFile } from 'node:fs/promises';
 import { tmpdir } from 'node:os';
@@ -21,6 +22,9 @@ const shared = process.env.PITWALL_SHARED || path.resolve(repo, '../shared');
 const fsgTrack = path.join(shared, 'data/tracks/amz_fssim/FSG.yaml');
 const screenshotPath = path.resolve(
   process.env.PITWALL_SCREENSHOT || path.join(tmpdir(), 'pitwall-web-page.png'),
+);
+const compareScreenshotPath = path.resolve(
+  process.env.PITWALL_COMPARE_SCREENSHOT || path.join(tmpdir(), 'pitwall-web-compare.png'),
 );
 const SOLVE_TIMEOUT_MS = 300000; // ~2 s on an idle machine; CI shares two cores with builds
 
@@ -254,6 +258,7 @@ test('the job options are fields holding the API\'s defaults; its error is shown
   assert.match(await page.textContent('#sim-options .field:has([data-option="horizon"]) .field-error'), /horizon/);
   await page.fill('#sim-options [data-option="horizon"]', String(defaults.sim.horizon));
   await page.fill('#lto-options [data-option="nodes"]', String(defaults.lto.nodes));
+  assert.equal(await page.$$eval('.field.invalid', (f) => f.length), 0, 'an edited field drops its error');
   assert.deepEqual(pageErrors, []);
 });
 
@@ -352,5 +357,94 @@ test('a link opens its job (#job=N); the page opens on the newest job; the addre
   await plain.waitForFunction((id) => document.getElementById('lto-status').textContent.startsWith(`job #${id} `), newest.id);
   assert.equal(await plain.evaluate(() => location.hash), `#job=${newest.id}`);
   await plain.close();
+  assert.deepEqual(pageErrors, []);
+});
+
+// Polls the API until the job has ended (the test's own view, independent of the page).
+async function jobEnded(id, headers = {}) {
+  const deadline = Date.now() + SOLVE_TIMEOUT_MS;
+  for (;;) {
+    const job = await (await fetch(`${server.baseUrl}/v1/jobs/${id}`, { headers })).json();
+    if (['succeeded', 'failed', 'cancelled'].includes(job.state)) return job;
+    assert.ok(Date.now() < deadline, `job ${id} still ${job.state}`);
+    await new Promise((resolve) => setTimeout(resolve, 250));
+  }
+}
+
+function pixelsNear(p, selector, [r, g, b]) {
+  return p.$eval(selector, (canvas, rgb) => {
+    const { data } = canvas.getContext('2d').getImageData(0, 0, canvas.width, canvas.height);
+    let n = 0;
+    for (let i = 0; i < data.length; i += 4) {
+      const d = Math.abs(data[i] - rgb[0]) + Math.abs(data[i + 1] - rgb[1]) + Math.abs(data[i + 2] - rgb[2]);
+      if (data[i + 3] > 200 && d < 60) n++;
+    }
+    return n;
+  }, [r, g, b]);
+}
+
+test('compare two race lines: both on the map, both speeds, where time is won and lost', {
+  timeout: SOLVE_TIMEOUT_MS + 60000,
+}, async () => {
+  const succeeded = (await apiJson('GET', '/v1/jobs?type=lto&state=succeeded&limit=200')).body.items;
+  const a = succeeded[succeeded.length - 1];
+  // The paper's scheme on the same track: a second line that differs from the first.
+  const created = await apiJson('POST', '/v1/jobs', { type: 'lto', track_id: a.track_id, options: { scheme: 'euler' } });
+  assert.equal(created.status, 202);
+  const b = await jobEnded(created.body.id);
+  assert.equal(b.state, 'succeeded', b.error);
+  const expected = (await apiJson('GET', `/v1/compare?a=${a.id}&b=${b.id}`)).body;
+
+  // Chosen in the page: the selects offer the track's succeeded LTO jobs.
+  await page.goto(`${server.baseUrl}/#job=${a.id}`);
+  await page.waitForSelector('body[data-ready="true"]');
+  await page.waitForSelector(`#compare-b option[value="${b.id}"]`, { state: 'attached' });
+  await page.selectOption('#compare-a', String(a.id));
+  await page.selectOption('#compare-b', String(b.id));
+  await page.click('#start-compare');
+  await page.waitForSelector('#compare-plot[data-layers~="delta"]');
+  assert.equal(await page.evaluate(() => location.hash), `#compare=${a.id},${b.id}`);
+  assert.match(await page.getAttribute('#track-map', 'data-layers'), /compare-a compare-b/);
+  assert.equal(await page.isVisible('#profile'), false, 'the comparison replaces the single profile');
+
+  const sign = expected.delta_s > 0 ? '+' : '';
+  assert.match(await page.textContent('#compare-delta'), new RegExp(`B − A = \\${sign}?${expected.delta_s.toFixed(3).replace('-', '\\-')} s`));
+  assert.match(await page.textContent('#compare-summary'), new RegExp(`${a.result.lap_time_s.toFixed(3)} s`));
+  assert.match(await page.textContent('#compare-summary'), new RegExp(`${b.result.lap_time_s.toFixed(3)} s`));
+  const rows = await page.$$eval('#compare-sectors tr', (trs) => trs.map((tr) => tr.lastChild.textContent));
+  assert.deepEqual(rows, expected.largest_sectors.map((d) => `${d.delta_s > 0 ? '+' : ''}${d.delta_s.toFixed(3)}`));
+
+  // Pixels: line A blue and line B orange on the map; won (green) or lost (red) shading.
+  assert.ok(await pixelsNear(page, '#track-map', [0x15, 0x65, 0xc0]) > 300, 'line A drawn');
+  assert.ok(await pixelsNear(page, '#track-map', [0xef, 0x6c, 0x00]) > 300, 'line B drawn');
+  assert.ok(await pixelsNear(page, '#compare-plot', [0xef, 0x6c, 0x00]) > 100, 'v_x of B drawn');
+  const shaded = await page.$eval('#compare-plot', (canvas) => {
+    const { data } = canvas.getContext('2d').getImageData(0, 0, canvas.width, canvas.height);
+    let won = 0;
+    let lost = 0;
+    for (let i = 0; i < data.length; i += 4) {
+      const [r, g, b] = [data[i], data[i + 1], data[i + 2]];
+      if (g > r + 40 && g > b + 40) won++;
+      if (r > g + 60 && r > b + 60 && r < 250) lost++;
+    }
+    return { won, lost };
+  });
+  assert.ok(shaded.won + shaded.lost > 500, `time won/lost shaded: ${JSON.stringify(shaded)}`);
+  await page.selectOption('#jobs-state', 'succeeded'); // a short table for the picture
+  await page.waitForFunction(() => [...document.querySelectorAll('#jobs-body tr[data-job-id]')]
+    .every((tr) => tr.dataset.state === 'succeeded'));
+  await page.screenshot({ path: compareScreenshotPath, fullPage: true });
+
+  // The same view from a link, and the API's words for a pair it refuses.
+  const linked = await newPage(`${server.baseUrl}/#compare=${a.id},${b.id}`);
+  await linked.waitForSelector('#compare-plot[data-layers~="delta"]');
+  assert.equal(await linked.textContent('#compare-delta'), await page.textContent('#compare-delta'));
+  const sim = (await apiJson('GET', '/v1/jobs?type=sim&limit=1')).body.items[0];
+  const refused = await apiJson('GET', `/v1/compare?a=${a.id}&b=${sim.id}`);
+  assert.equal(refused.status, 422);
+  await linked.evaluate((hash) => { location.hash = hash; }, `#compare=${a.id},${sim.id}`);
+  await linked.waitForSelector('#error:not([hidden])');
+  assert.equal(await linked.textContent('#error-detail'), refused.body.detail);
+  await linked.close();
   assert.deepEqual(pageErrors, []);
 });

@@ -4,7 +4,14 @@ import { addressOf, parseAddress, showAddress } from './address.js';
 import { api, ApiError, downloadFile, raceLineUrl, setToken, token } from './api.js';
 import { rampGradientCss } from './colormap.js';
 import { extent } from './canvas.js';
-import { clearFieldErrors, fillDefaults, placeFieldError, readOptions } from './job_options_form.js';
+import {
+  clearErrorsOnEdit,
+  clearFieldErrors,
+  fillDefaults,
+  placeFieldError,
+  readOptions,
+} from './job_options_form.js';
+import { drawComparePlot, LINE_COLORS } from './compare_plot.js';
 import { renderJobsTable } from './jobs_table.js';
 import { watchJob } from './job_watch.js';
 import { drawProfile } from './profile_plot.js';
@@ -20,6 +27,7 @@ const state = {
   raceLine: null, // its points (GET /v1/jobs/{id}/raceline?format=json)
   speedRange: null,
   simLog: null, // {s, vx, x, y} of the simulation drawn
+  compare: null, // {data (GET /v1/compare), lineA, lineB (points)} while comparing
 };
 
 // ---- messages -------------------------------------------------------------------------------
@@ -57,11 +65,25 @@ function redraw() {
   requestAnimationFrame(() => {
     redrawQueued = false;
     const driven = state.simLog ? { x: state.simLog.x, y: state.simLog.y } : null;
-    drawTrackMap($('track-map'), { ...state, driven });
-    drawProfile($('profile'), state);
-    $('speed-legend').hidden = !state.raceLine;
+    const c = state.compare;
+    const compared = c
+      ? {
+        lines: [
+          { points: c.lineA, color: LINE_COLORS.a },
+          { points: c.lineB, color: LINE_COLORS.b },
+        ],
+        sectors: c.data.largest_sectors,
+      }
+      : null;
+    drawTrackMap($('track-map'), { ...state, driven, compared });
+    $('compare-view').hidden = !c;
+    $('profile-view').hidden = Boolean(c);
+    if (c) drawComparePlot($('compare-plot'), c.data);
+    else drawProfile($('profile'), state);
+    $('speed-legend').hidden = !state.raceLine || Boolean(c);
     for (const key of document.querySelectorAll('.key-lto')) key.hidden = !state.raceLine;
-    for (const key of document.querySelectorAll('.key-sim')) key.hidden = !state.simLog;
+    for (const key of document.querySelectorAll('.key-sim')) key.hidden = !state.simLog || Boolean(c);
+    for (const key of document.querySelectorAll('.key-compare')) key.hidden = !c;
     if (state.speedRange) {
       $('legend-min').textContent = state.speedRange[0].toFixed(1);
       $('legend-max').textContent = state.speedRange[1].toFixed(1);
@@ -100,6 +122,7 @@ async function selectTrack(id) {
       `wide, tightest radius ${f.min_radius_m ? f.min_radius_m.toFixed(1) + ' m' : '–'}`;
     $('track-select').value = String(id);
   }
+  await loadCompareChoices();
   updateButtons();
   redraw();
 }
@@ -167,6 +190,8 @@ function updateButtons() {
   const following = sections.lto.watch || sections.sim.watch;
   $('start-lto').disabled = !state.track || Boolean(following);
   $('start-sim').disabled = !state.ltoJob || Boolean(following);
+  $('start-compare').disabled = !$('compare-a').value || !$('compare-b').value ||
+    $('compare-a').value === $('compare-b').value;
   for (const section of Object.values(sections)) {
     const job = section.job;
     $(section.cancel).hidden = !job || !['queued', 'running'].includes(job.state);
@@ -257,6 +282,7 @@ async function showLto(job) {
   setDownload($('download-tum'), job.id, 'tum', `pitwall-job-${job.id}-raceline.csv`);
   setDownload($('download-json'), job.id, 'json', `pitwall-job-${job.id}-raceline.json`);
   $('downloads').hidden = false;
+  await loadCompareChoices();
   updateButtons();
   redraw();
 }
@@ -342,6 +368,7 @@ async function cancelJob(job) {
 // Opens any job on its own track: an LTO job in the LTO section, a sim job in the sim section
 // over its LTO job's race line. Running jobs are followed live.
 async function openJob(id) {
+  hideCompare();
   const job = await api.job(id);
   const lto = job.type === 'lto' ? job : await api.job(job.lto_job_id);
   if (!state.track || state.track.id !== job.track_id) await selectTrack(job.track_id);
@@ -350,6 +377,98 @@ async function openJob(id) {
   $('sim-progress').value = 0;
   await showLtoJob(lto);
   if (job.type === 'sim') await showSimJob(job, lto);
+}
+
+// ---- comparing two race lines of one track ------------------------------------------------
+
+function ltoLabel(job) {
+  const r = job.result || {};
+  const lap = typeof r.lap_time_s === 'number' ? `${r.lap_time_s.toFixed(3)} s` : '';
+  return `#${job.id} ${lap} ${r.scheme || ''}, vehicle ${job.vehicle_id}`;
+}
+
+// The succeeded LTO jobs of the selected track, newest first: A defaults to the second newest,
+// B to the newest, the usual question being "what did the last change do".
+async function loadCompareChoices(chosen = {}) {
+  const a = $('compare-a');
+  const b = $('compare-b');
+  const keepA = chosen.a ? String(chosen.a) : a.value;
+  const keepB = chosen.b ? String(chosen.b) : b.value;
+  a.replaceChildren();
+  b.replaceChildren();
+  if (state.track) {
+    const { items } = await api.jobs({ type: 'lto', state: 'succeeded', track_id: state.track.id, limit: 200 });
+    for (const job of items) {
+      a.append(new Option(ltoLabel(job), job.id));
+      b.append(new Option(ltoLabel(job), job.id));
+    }
+    const ids = items.map((j) => String(j.id));
+    a.value = ids.includes(keepA) ? keepA : ids[1] || ids[0] || '';
+    b.value = ids.includes(keepB) ? keepB : ids[0] || '';
+  }
+  updateButtons();
+}
+
+function hideCompare() {
+  if (!state.compare) return;
+  state.compare = null;
+  redraw();
+}
+
+function sectorRow(sector) {
+  const tr = document.createElement('tr');
+  const cells = [
+    `S${sector.index + 1}`,
+    `${sector.s_start_m.toFixed(0)}–${sector.s_end_m.toFixed(0)}`,
+    sector.time_a_s.toFixed(3),
+    sector.time_b_s.toFixed(3),
+    `${sector.delta_s > 0 ? '+' : ''}${sector.delta_s.toFixed(3)}`,
+  ];
+  for (const text of cells) {
+    const td = document.createElement('td');
+    td.textContent = text;
+    tr.append(td);
+  }
+  tr.lastChild.className = sector.delta_s < 0 ? 'gain' : 'loss';
+  return tr;
+}
+
+function showCompareSummary(data) {
+  const summary = $('compare-summary');
+  const side = (label, d) => `${label} = job #${d.job_id} (vehicle ${d.vehicle_id}` +
+    `${d.scheme ? ', ' + d.scheme : ''}): ${d.lap_time_s.toFixed(3)} s`;
+  const verdict = data.delta_s < 0 ? 'B is faster' : data.delta_s > 0 ? 'A is faster' : 'equal';
+  summary.replaceChildren();
+  for (const text of [side('A', data.a), side('B', data.b)]) {
+    const line = document.createElement('div');
+    line.textContent = text;
+    summary.append(line);
+  }
+  const delta = document.createElement('div');
+  delta.className = 'delta';
+  delta.id = 'compare-delta';
+  delta.textContent = `B − A = ${data.delta_s > 0 ? '+' : ''}${data.delta_s.toFixed(3)} s (${verdict})`;
+  summary.append(delta);
+  $('compare-sectors').replaceChildren(...data.largest_sectors.map(sectorRow));
+}
+
+// Both lines on the map, both v_x(s) and t_B − t_A over s; the API refuses pairs that cannot
+// be compared (a sim job, an unfinished job, two tracks) in its own words.
+async function openCompare(a, b) {
+  const data = await api.compare(a, b);
+  const [lineA, lineB] = await Promise.all([api.raceLine(a), api.raceLine(b)]);
+  if (!state.track || state.track.id !== data.track_id) await selectTrack(data.track_id);
+  await loadCompareChoices({ a, b });
+  state.compare = { data, lineA: lineA.points, lineB: lineB.points };
+  showCompareSummary(data);
+  redraw();
+}
+
+function startCompare() {
+  const where = { view: 'compare', a: Number($('compare-a').value), b: Number($('compare-b').value) };
+  showAddress(where);
+  route = location.hash;
+  return openCompare(where.a, where.b);
 }
 
 // ---- the past-jobs list: filters and pages of 50 ---------------------------------------------
@@ -433,6 +552,7 @@ async function followAddress() {
   route = location.hash;
   const where = parseAddress();
   if (where.view === 'job') await openJob(where.job);
+  else if (where.view === 'compare') await openCompare(where.a, where.b);
   else await openNewest();
 }
 
@@ -473,15 +593,21 @@ function init() {
   $('cancel-lto').addEventListener('click', guarded(() => cancelJob(sections.lto.job)));
   $('cancel-sim').addEventListener('click', guarded(() => cancelJob(sections.sim.job)));
   $('refresh-jobs').addEventListener('click', refreshJobs);
+  $('start-compare').addEventListener('click', guarded(startCompare));
+  $('compare-a').addEventListener('change', updateButtons);
+  $('compare-b').addEventListener('change', updateButtons);
   $('jobs-track').addEventListener('change', refreshJobs);
   $('jobs-state').addEventListener('change', refreshJobs);
   $('jobs-more').addEventListener('click', guarded(() => loadJobsPage(true)));
+  clearErrorsOnEdit($('lto-options'));
+  clearErrorsOnEdit($('sim-options'));
   wireDownload($('download-tum'));
   wireDownload($('download-json'));
   window.addEventListener('hashchange', guarded(followAddress));
   window.addEventListener('popstate', guarded(followAddress));
 
   new ResizeObserver(redraw).observe($('track-map'));
+  new ResizeObserver(redraw).observe($('compare-plot'));
   guarded(async () => {
     const [defaults] = await Promise.all([api.jobOptions(), loadTracks(), loadVehicles()]);
     fillDefaults($('lto-options'), defaults.lto);

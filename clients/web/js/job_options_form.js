@@ -43,6 +43,18 @@ export function readOptions(fieldset) {
   return options;
 }
 
+// Editing a field the API complained about takes its complaint away.
+export function clearErrorsOnEdit(fieldset) {
+  const clear = (ev) => {
+    const field = ev.target.closest('.field');
+    if (!field) return;
+    field.classList.remove('invalid');
+    field.querySelector('.field-error').textContent = '';
+  };
+  fieldset.addEventListener('input', clear);
+  fieldset.addEventListener('change', clear);
+}
+
 export function clearFieldErrors(fieldset) {
   for (const field of fieldset.querySelectorAll('.field')) {
     field.classList.remove('invalid');

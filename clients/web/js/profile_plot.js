@@ -5,7 +5,9 @@ import { extent, formatTick, prepare, ticks } from './canvas.js';
 
 const MARGIN = { left: 52, right: 12, top: 10, bottom: 28, gap: 26 };
 
-function panel(ctx, box, xRange, yRange, series, yLabel, xLabel) {
+// One panel of curves over s with its grid and axis labels; returns its scales, so a caller can
+// draw more into it (the comparison shades where time is won and lost).
+export function panel(ctx, box, xRange, yRange, series, yLabel, xLabel) {
   const sx = (v) => box.x + ((v - xRange[0]) / (xRange[1] - xRange[0])) * box.w;
   const sy = (v) => box.y + box.h - ((v - yRange[0]) / (yRange[1] - yRange[0] || 1)) * box.h;
   ctx.lineWidth = 1;
@@ -55,6 +57,7 @@ function panel(ctx, box, xRange, yRange, series, yLabel, xLabel) {
     ctx.setLineDash([]);
   }
   ctx.restore();
+  return { sx, sy };
 }
 
 // scene: { track, raceLine (points) | null, simLog ({s, vx}) | null }

@@ -103,7 +103,31 @@ function drawRaceLine(ctx, points, view, speedRange) {
   ctx.lineCap = 'butt';
 }
 
-// scene: { track (GET /v1/tracks/{id}), raceLine (its points) | null, speedRange, driven | null }
+// The lines of a comparison, each in its own colour, and a label at the centre line's middle
+// of each sector that differs most.
+function drawComparedLines(ctx, g, view, compared) {
+  // Two lines of one track often lie on top of each other: the first is drawn wider, so both
+  // stay visible where they coincide.
+  compared.lines.forEach(({ points, color }, i) => {
+    strokePath(ctx, points.map((p) => view.px(p.x)), points.map((p) => view.py(p.y)), {
+      color,
+      width: i === 0 ? 5 : 2,
+      closed: true,
+    });
+  });
+  ctx.font = 'bold 12px system-ui, sans-serif';
+  ctx.textAlign = 'center';
+  for (const sector of compared.sectors) {
+    const middle = (sector.s_start_m + sector.s_end_m) / 2;
+    let i = g.s.findIndex((s) => s >= middle);
+    if (i < 0) i = g.s.length - 1;
+    ctx.fillStyle = sector.delta_s < 0 ? '#2e7d32' : '#c62828';
+    ctx.fillText(`S${sector.index + 1}`, view.px(g.x[i]), view.py(g.y[i]) - 6);
+  }
+}
+
+// scene: { track (GET /v1/tracks/{id}), raceLine (its points) | null, speedRange, driven | null,
+// compared: { lines: [{points, color}], sectors } | null (then the race line is not drawn) }
 export function drawTrackMap(canvas, scene) {
   const { ctx, width, height } = prepare(canvas);
   const layers = [];
@@ -113,11 +137,14 @@ export function drawTrackMap(canvas, scene) {
     drawGrid(ctx, view, width, height);
     drawSurface(ctx, g, view);
     layers.push('track');
-    if (scene.raceLine) {
+    if (scene.compared) {
+      drawComparedLines(ctx, g, view, scene.compared);
+      layers.push('compare-a', 'compare-b');
+    } else if (scene.raceLine) {
       drawRaceLine(ctx, scene.raceLine, view, scene.speedRange);
       layers.push('raceline');
     }
-    if (scene.driven && scene.driven.x.length > 1) {
+    if (!scene.compared && scene.driven && scene.driven.x.length > 1) {
       strokePath(ctx, scene.driven.x.map(view.px), scene.driven.y.map(view.py), {
         color: '#d0108a',
         width: 1.5,
