@@ -215,8 +215,13 @@ HttpServer::HttpServer(api::ServiceContext& ctx, HttpOptions options)
         return httplib::Server::HandlerResponse::Handled;
       }
     }
-    const bool needs_token = route ? route->write || options_.reads_need_token
-                                   : req.method != "GET" || options_.reads_need_token;
+    // The page's own static files hold no data and cannot send a token before they are loaded:
+    // with --reads-need-token they stay open so that the page can start and send the token
+    // with every API request (docs/web.md). Everything under /v1/ stays closed.
+    const bool page_file = !route && !options_.web_root.empty() && req.path.rfind("/v1/", 0) != 0;
+    const bool needs_token = route
+                                 ? route->write || options_.reads_need_token
+                                 : req.method != "GET" || (options_.reads_need_token && !page_file);
     if (needs_token && !options_.token_sha256.empty() &&
         !bearerTokenAccepted(req.get_header_value("Authorization"), options_.token_sha256)) {
       rejectEarly(api::ApiError(401, "unauthorized", "Unauthorized",

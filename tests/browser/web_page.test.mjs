@@ -361,10 +361,10 @@ test('a link opens its job (#job=N); the page opens on the newest job; the addre
 });
 
 // Polls the API until the job has ended (the test's own view, independent of the page).
-async function jobEnded(id, headers = {}) {
+async function jobEnded(id, headers = {}, baseUrl = server.baseUrl) {
   const deadline = Date.now() + SOLVE_TIMEOUT_MS;
   for (;;) {
-    const job = await (await fetch(`${server.baseUrl}/v1/jobs/${id}`, { headers })).json();
+    const job = await (await fetch(`${baseUrl}/v1/jobs/${id}`, { headers })).json();
     if (['succeeded', 'failed', 'cancelled'].includes(job.state)) return job;
     assert.ok(Date.now() < deadline, `job ${id} still ${job.state}`);
     await new Promise((resolve) => setTimeout(resolve, 250));
@@ -446,5 +446,53 @@ test('compare two race lines: both on the map, both speeds, where time is won an
   await linked.waitForSelector('#error:not([hidden])');
   assert.equal(await linked.textContent('#error-detail'), refused.body.detail);
   await linked.close();
+  assert.deepEqual(pageErrors, []);
+});
+
+test('with --reads-need-token the download links send the token and save what the API serves', {
+  timeout: SOLVE_TIMEOUT_MS + 60000,
+}, async () => {
+  const secret = 'browser-test-token';
+  const guardedServer = await startServer(path.resolve(process.env.PITWALL_SERVER),
+    path.join(repo, 'clients/web'), { extraArgs: ['--reads-need-token'], env: { PITWALL_TOKENS: secret } });
+  const context = await browser.newContext({ viewport: { width: 1280, height: 1000 } });
+  try {
+    const base = guardedServer.baseUrl;
+    const auth = { Authorization: `Bearer ${secret}` };
+    const form = new FormData();
+    form.append('file', new Blob([await readFile(fsgTrack)]), 'FSG.yaml');
+    const track = await (await fetch(`${base}/v1/tracks`, { method: 'POST', body: form, headers: auth })).json();
+    const created = await (await fetch(`${base}/v1/jobs`, {
+      method: 'POST',
+      headers: { ...auth, 'Content-Type': 'application/json' },
+      body: JSON.stringify({ type: 'lto', track_id: track.id }),
+    })).json();
+    const job = await jobEnded(created.id, auth, base);
+    assert.equal(job.state, 'succeeded', job.error);
+    const tumPath = `/v1/jobs/${job.id}/raceline?format=tum`;
+    assert.equal((await fetch(base + tumPath)).status, 401, 'a plain link would be refused');
+
+    // The token as the page keeps it (typed once under "API token", kept in localStorage).
+    await context.addInitScript((t) => localStorage.setItem('pitwall.token', t), secret);
+    const p = await context.newPage();
+    p.setDefaultTimeout(60000);
+    p.on('pageerror', (e) => pageErrors.push(e.message));
+    await p.goto(`${base}/#job=${job.id}`);
+    await p.waitForSelector('body[data-ready="true"]');
+    await p.waitForSelector('#track-map[data-layers~="raceline"]');
+    for (const [selector, format] of [['#download-tum', 'tum'], ['#download-json', 'json']]) {
+      const [file] = await Promise.all([p.waitForEvent('download'), p.click(selector)]);
+      assert.equal(file.suggestedFilename(), `pitwall-job-${job.id}-raceline.${format === 'tum' ? 'csv' : 'json'}`);
+      const saved = await readFile(await file.path());
+      const served = Buffer.from(await (await fetch(`${base}/v1/jobs/${job.id}/raceline?format=${format}`,
+        { headers: auth })).arrayBuffer());
+      assert.ok(served.length > 1000);
+      assert.ok(saved.equals(served), `${format} download differs from what the API serves`);
+    }
+    assert.equal(await p.isVisible('#error'), false);
+  } finally {
+    await context.close();
+    await guardedServer.stop();
+  }
   assert.deepEqual(pageErrors, []);
 });

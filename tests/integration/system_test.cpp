@@ -46,8 +46,16 @@ TEST_F(SystemTest, WritesNeedTheBearerTokenReadsStayOpen) {
 TEST_F(SystemTest, ReadsNeedATokenWhenConfigured) {
   start({"--reads-need-token"}, {{"PITWALL_TOKENS", "a,b"}});
   EXPECT_TRUE(isProblem(client().Get("/v1/tracks"), 401, "unauthorized"));
+  EXPECT_TRUE(isProblem(client().Get("/v1/compare?a=1&b=2"), 401, "unauthorized"));
+  EXPECT_TRUE(isProblem(client().Get("/openapi.json"), 401, "unauthorized"));
   const auto r = client().Get("/v1/tracks", {{"Authorization", "Bearer b"}});
   EXPECT_TRUE(r && r->status == 200) << describe(r);
+  // The page's static files load without one (they then send it with every API call).
+  const auto page = client().Get("/");
+  ASSERT_TRUE(page && page->status == 200) << describe(page);
+  EXPECT_NE(page->body.find("<title>Pitwall</title>"), std::string::npos);
+  const auto script = client().Get("/js/app.js");
+  EXPECT_TRUE(script && script->status == 200) << describe(script);
 }
 
 TEST_F(SystemTest, EventStreamsPastTheCapGet503WithRetryAfter) {
