@@ -131,7 +131,8 @@ int runRegressCommand(const std::vector<std::string>& args) {
       }
     }
     regress::writeJUnit(junit, suite, verdicts, results);
-    regress::writeHtmlReport(html, suite, verdicts, results, baseline, history);
+    regress::writeHtmlReport(html, suite, verdicts, results, baseline, history,
+                             client ? std::optional(client->baseUrl()) : std::nullopt);
     if (client && !cl.flag("no-record")) {
       nlohmann::json items = nlohmann::json::array();
       for (const regress::CaseResult& r : results) items.push_back(regress::toJson(r));

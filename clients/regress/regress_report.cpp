@@ -137,9 +137,17 @@ void writeJUnit(const std::string& path, const Suite& suite, const std::vector<V
   writeFile(path, xml.str());
 }
 
+std::string compareLink(const std::string& server_url, std::int64_t baseline_job,
+                        std::int64_t new_job) {
+  std::string base = server_url;
+  while (!base.empty() && base.back() == '/') base.pop_back();
+  return base + "/#compare=" + std::to_string(baseline_job) + "," + std::to_string(new_job);
+}
+
 void writeHtmlReport(const std::string& path, const Suite& suite,
                      const std::vector<Verdict>& verdicts, const std::vector<CaseResult>& current,
-                     const RunRecord& baseline, const std::vector<RunRecord>& history) {
+                     const RunRecord& baseline, const std::vector<RunRecord>& history,
+                     const std::optional<std::string>& server_url) {
   int failures = 0;
   for (const Verdict& v : verdicts) failures += v.passed ? 0 : 1;
   std::ostringstream html;
@@ -174,6 +182,13 @@ void writeHtmlReport(const std::string& path, const Suite& suite,
          << "</td><td>" << (r && r->solve_time_s ? number(*r->solve_time_s, 2) : "–")
          << "</td><td>";
     for (const std::string& f : v.failures) html << escape(f) << "<br>";
+    if (!v.passed && server_url && r && r->job_id && base != baseline.results.end() &&
+        base->second.job_id && *base->second.job_id != *r->job_id) {
+      html << "<a class='compare' href='"
+           << escape(compareLink(*server_url, *base->second.job_id, *r->job_id))
+           << "'>compare race lines: baseline job " << *base->second.job_id << " vs job "
+           << *r->job_id << "</a><br>";
+    }
     for (const std::string& n : v.notes) html << "<i>" << escape(n) << "</i><br>";
     html << "</td><td>" << escape(v.since) << "</td></tr>";
   }

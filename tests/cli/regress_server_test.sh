@@ -20,6 +20,14 @@ grep -q 'REGRESSION FSG/gotthard: lap time' "$work/worse.err" || fail "no clear 
 grep -q '<failure message="lap time' "$work/junit.xml" || fail "JUnit has no failure"
 grep -q '<svg' "$work/report.html" || fail "report has no plot"
 grep -q 'REGRESSED' "$work/report.html" || fail "report does not say what regressed"
+# The regressed case links to the page's comparison of the baseline's line and the new one,
+# and the server compares exactly those two jobs.
+link=$(grep -o "href='[^']*#compare=[0-9]*,[0-9]*'" "$work/report.html" | head -1)
+[ -n "$link" ] || fail "report does not link the regressed case to a comparison"
+case "$link" in "href='$url/#compare="*) ;; *) fail "comparison link not on the server: $link" ;; esac
+pair=${link##*#compare=}; pair=${pair%\'}
+"$pitwall" compare "${pair%,*}" "${pair#*,}" --server "$url" > "$work/cmp.json" 2>/dev/null || fail "the linked pair does not compare: $(cat "$work/cmp.json")"
+grep -q '"delta_s"' "$work/cmp.json" || fail "compare: $(cat "$work/cmp.json")"
 # The regressed run is history now: the next run with the worse car says since when.
 set +e
 run --suite "$suites/ci_smoke_worsened.json" > "$work/again.json" 2>/dev/null
