@@ -33,10 +33,9 @@ if [ "$node_major" -lt 20 ]; then
 fi
 
 # A relative screenshot path means one relative to where the script was called from.
-if [ -n "${PITWALL_SCREENSHOT:-}" ]; then
-  PITWALL_SCREENSHOT="$(realpath -m "$PITWALL_SCREENSHOT")"
-  export PITWALL_SCREENSHOT
-fi
+for var in PITWALL_SCREENSHOT PITWALL_COMPARE_SCREENSHOT; do
+  if [ -n "${!var:-}" ]; then export "$var=$(realpath -m "${!var}")"; fi
+done
 
 cd "$here"
 npm ci --no-audit --no-fund --loglevel=error
