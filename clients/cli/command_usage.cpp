@@ -84,7 +84,8 @@ const std::vector<CommandText>& commandTexts() {
 }
 
 bool isRemote(const std::string& name) {
-  static const std::vector<std::string> remote = {"submit", "status", "wait", "fetch", "jobs"};
+  static const std::vector<std::string> remote = {"submit", "status", "wait",
+                                                  "fetch",  "jobs",   "compare"};
   return std::find(remote.begin(), remote.end(), name) != remote.end();
 }
 

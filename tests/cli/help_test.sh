@@ -19,6 +19,11 @@ for c in $commands; do
   other=$([ "$c" = lto ] && echo sim || echo lto)
   if "$pitwall" "$c" --help | grep -q "pitwall $other --track"; then fail "pitwall $c --help shows $other"; fi
 done
+# The commands that talk to a server say how to name it; the local ones do not.
+for c in submit status wait fetch jobs compare; do
+  "$pitwall" "$c" --help | grep -q 'PITWALL_SERVER' || fail "pitwall $c --help does not say how to reach the server"
+done
+if "$pitwall" lto --help | grep -q 'PITWALL_SERVER'; then fail "pitwall lto --help talks of a server"; fi
 # --help wins over other arguments, even ones that would be a usage error.
 "$pitwall" lto --nodes x --help > /dev/null || fail "lto --nodes x --help must print help"
 # An unknown option still is a usage error, and names the option.
