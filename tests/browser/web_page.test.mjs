@@ -7,6 +7,7 @@
 // PITWALL_SHARED    the shared data folder (default: ../shared beside the repository)
 // PITWALL_SCREENSHOT where to save the screenshot after the LTO job (default: a temp file);
 //                   PITWALL_SCREENSHOT=docs/web-page.png refreshes the one in the docs
+// PITWALL_COMPARE_SCREENSHOT the same for the comparison view (docs/web-compare.png)
 import assert from 'node:assert/strict';
 import { readFile } from 'node:fs/promises';
 import { tmpdir } from 'node:os';
@@ -21,6 +22,9 @@ const shared = process.env.PITWALL_SHARED || path.resolve(repo, '../shared');
 const fsgTrack = path.join(shared, 'data/tracks/amz_fssim/FSG.yaml');
 const screenshotPath = path.resolve(
   process.env.PITWALL_SCREENSHOT || path.join(tmpdir(), 'pitwall-web-page.png'),
+);
+const compareScreenshotPath = path.resolve(
+  process.env.PITWALL_COMPARE_SCREENSHOT || path.join(tmpdir(), 'pitwall-web-compare.png'),
 );
 const SOLVE_TIMEOUT_MS = 300000; // ~2 s on an idle machine; CI shares two cores with builds
 
@@ -208,6 +212,287 @@ test('simulate on the race line: lap times or the reason it stopped, and the dri
     await page.waitForSelector('#track-map[data-layers~="driven"]');
     assert.match(await page.getAttribute('#profile', 'data-layers'), /\bsim\b/);
     assert.notEqual(await page.textContent('#sim-laps'), '–');
+  }
+  assert.deepEqual(pageErrors, []);
+});
+
+async function apiJson(method, urlPath, body, headers = {}) {
+  const response = await fetch(server.baseUrl + urlPath, {
+    method,
+    headers: body ? { 'Content-Type': 'application/json', ...headers } : headers,
+    body: body ? JSON.stringify(body) : undefined,
+  });
+  return { status: response.status, body: await response.json() };
+}
+
+test('the job options are fields holding the API\'s defaults; its error is shown at the field', async () => {
+  const defaults = (await apiJson('GET', '/v1/job-options')).body;
+  for (const [kind, options] of Object.entries(defaults)) {
+    for (const [key, value] of Object.entries(options)) {
+      const selector = `#${kind}-options [data-option="${key}"]`;
+      if (!(await page.$(selector))) continue; // not every option is a field (tolerance, …)
+      const shown = await page.$eval(selector, (e) => (e.type === 'checkbox' ? e.checked : e.value));
+      const expected = typeof value === 'boolean' ? value : value === null ? '' : String(value);
+      assert.equal(shown, expected, `${kind}.${key}: field ${shown}, API default ${value}`);
+    }
+  }
+  assert.equal(await page.inputValue('#lto-options [data-option="max_iterations"]'), '1000');
+
+  // What the API says about nodes = -5, asked directly; the page must show exactly that there.
+  const trackId = Number(await page.inputValue('#track-select'));
+  const refused = await apiJson('POST', '/v1/jobs', { type: 'lto', track_id: trackId, options: { nodes: -5 } });
+  assert.equal(refused.status, 400);
+  assert.equal(refused.body.field, 'options.nodes');
+  await page.fill('#lto-options [data-option="nodes"]', '-5');
+  await page.click('#start-lto');
+  const nodesField = '.field:has([data-option="nodes"])';
+  await page.waitForSelector(`#lto-options ${nodesField}.invalid`);
+  assert.equal(await page.textContent(`#lto-options ${nodesField} .field-error`), refused.body.detail);
+  assert.equal(await page.isVisible('#error'), false, 'a field error is shown at the field only');
+
+  // A sim option too: the horizon the API refuses.
+  await page.click('details:has(#sim-options) > summary'); // opens the sim options
+  await page.fill('#sim-options [data-option="horizon"]', '1');
+  await page.click('#start-sim');
+  await page.waitForSelector('#sim-options .field:has([data-option="horizon"]).invalid');
+  assert.match(await page.textContent('#sim-options .field:has([data-option="horizon"]) .field-error'), /horizon/);
+  await page.fill('#sim-options [data-option="horizon"]', String(defaults.sim.horizon));
+  await page.fill('#lto-options [data-option="nodes"]', String(defaults.lto.nodes));
+  assert.equal(await page.$$eval('.field.invalid', (f) => f.length), 0, 'an edited field drops its error');
+  assert.deepEqual(pageErrors, []);
+});
+
+test('cancel a running job; page through more than 50 jobs, filtered by state and track', {
+  timeout: SOLVE_TIMEOUT_MS,
+}, async () => {
+  // A solve long enough to be running while the rest happens (cancelled below).
+  await page.fill('#lto-options [data-option="nodes"]', '6000');
+  await page.click('#start-lto');
+  await page.waitForSelector('#cancel-lto:not([hidden])');
+  const longId = Number((await page.textContent('#lto-status')).match(/job #(\d+)/)[1]);
+  assert.equal(await page.evaluate(() => location.hash), `#job=${longId}`);
+
+  // 54 more jobs on this track and one on a second track, each cancelled while queued (the
+  // one worker is busy with the long solve).
+  const trackA = Number(await page.inputValue('#track-select'));
+  const form = new FormData();
+  form.append('file', new Blob([await readFile(fsgTrack)]), 'FSG.yaml');
+  form.append('name', 'FSG second copy');
+  const trackB = (await (await fetch(server.baseUrl + '/v1/tracks', { method: 'POST', body: form })).json()).id;
+  const made = [];
+  for (let i = 0; i < 55; i++) {
+    const job = await apiJson('POST', '/v1/jobs', { type: 'lto', track_id: i === 54 ? trackB : trackA });
+    assert.equal(job.status, 202);
+    const cancelled = await apiJson('POST', `/v1/jobs/${job.body.id}/cancel`);
+    assert.equal(cancelled.body.state, 'cancelled');
+    made.push(job.body.id);
+  }
+
+  const rows = () => page.$$eval('#jobs-body tr[data-job-id]', (trs) => trs.map((tr) => ({
+    id: Number(tr.dataset.jobId), state: tr.dataset.state, track: tr.children[2].textContent,
+  })));
+  await page.selectOption('#jobs-state', 'cancelled');
+  await page.waitForFunction(() => document.querySelectorAll('#jobs-body tr[data-job-id]').length === 50 &&
+    [...document.querySelectorAll('#jobs-body tr[data-job-id]')].every((tr) => tr.dataset.state === 'cancelled'));
+  assert.ok(await page.isVisible('#jobs-more'), 'a 51st job means an "older jobs" button');
+  await page.click('#jobs-more');
+  await page.waitForFunction(() => document.querySelectorAll('#jobs-body tr[data-job-id]').length === 55);
+  const all = await rows();
+  assert.deepEqual(all.map((r) => r.id), [...made].reverse(), 'newest first, no job twice or missing');
+  assert.equal(await page.isVisible('#jobs-more'), false);
+
+  await page.selectOption('#jobs-track', String(trackB));
+  await page.waitForFunction(() => document.querySelectorAll('#jobs-body tr[data-job-id]').length === 1);
+  assert.deepEqual((await rows()).map((r) => r.id), [made[54]]);
+  assert.equal((await rows())[0].track, 'FSG second copy');
+  await page.selectOption('#jobs-track', '');
+  await page.selectOption('#jobs-state', '');
+
+  // The running job's cancel button: the job ends cancelled, as the API says too.
+  await page.click('#cancel-lto');
+  await page.waitForFunction((id) => document.getElementById('lto-status').textContent.startsWith(`job #${id} cancelled`),
+    longId, { timeout: 60000 }).catch(async (e) => {
+    throw new Error(`${e.message}; status: ${await page.textContent('#lto-status')}; rows ${JSON.stringify(await rows())}`);
+  });
+  assert.equal((await apiJson('GET', `/v1/jobs/${longId}`)).body.state, 'cancelled');
+  assert.equal(await page.isVisible('#cancel-lto'), false);
+  await page.fill('#lto-options [data-option="nodes"]', '0');
+  assert.deepEqual(pageErrors, []);
+});
+
+async function newPage(url) {
+  const p = await browser.newPage({ viewport: { width: 1280, height: 1000 } });
+  p.setDefaultTimeout(60000);
+  p.on('pageerror', (e) => pageErrors.push(e.message));
+  p.on('console', (m) => {
+    if (m.type() === 'error' && !m.text().startsWith('Failed to load resource')) pageErrors.push(m.text());
+  });
+  await p.goto(url);
+  await p.waitForSelector('body[data-ready="true"]');
+  return p;
+}
+
+test('a link opens its job (#job=N); the page opens on the newest job; the address follows', async () => {
+  const succeeded = (await apiJson('GET', '/v1/jobs?type=lto&state=succeeded&limit=200')).body.items;
+  const firstLto = succeeded[succeeded.length - 1];
+  const linked = await newPage(`${server.baseUrl}/#job=${firstLto.id}`);
+  await linked.waitForSelector('#track-map[data-layers~="raceline"]');
+  assert.equal(await linked.textContent('#lto-status'), `job #${firstLto.id} succeeded`);
+  assert.equal(await linked.textContent('#lap-time'), `${firstLto.result.lap_time_s.toFixed(3)} s`);
+  await linked.close();
+
+  const newest = (await apiJson('GET', '/v1/jobs?limit=1')).body.items[0];
+  const plain = await newPage(`${server.baseUrl}/`);
+  await plain.waitForFunction((id) => location.hash === `#job=${id}`, newest.id);
+  await plain.waitForFunction((id) => document.getElementById('lto-status').textContent.startsWith(`job #${id} `), newest.id);
+
+  // Moving to another job through the table puts it in the address; back returns.
+  await plain.selectOption('#jobs-state', 'succeeded');
+  await plain.waitForSelector(`#jobs-body tr[data-job-id="${firstLto.id}"] a.open-job`);
+  await plain.click(`#jobs-body tr[data-job-id="${firstLto.id}"] a.open-job`);
+  await plain.waitForSelector('#track-map[data-layers~="raceline"]');
+  assert.equal(await plain.evaluate(() => location.hash), `#job=${firstLto.id}`);
+  assert.equal(await plain.textContent('#lto-status'), `job #${firstLto.id} succeeded`);
+  await plain.goBack();
+  await plain.waitForFunction((id) => document.getElementById('lto-status').textContent.startsWith(`job #${id} `), newest.id);
+  assert.equal(await plain.evaluate(() => location.hash), `#job=${newest.id}`);
+  await plain.close();
+  assert.deepEqual(pageErrors, []);
+});
+
+// Polls the API until the job has ended (the test's own view, independent of the page).
+async function jobEnded(id, headers = {}, baseUrl = server.baseUrl) {
+  const deadline = Date.now() + SOLVE_TIMEOUT_MS;
+  for (;;) {
+    const job = await (await fetch(`${baseUrl}/v1/jobs/${id}`, { headers })).json();
+    if (['succeeded', 'failed', 'cancelled'].includes(job.state)) return job;
+    assert.ok(Date.now() < deadline, `job ${id} still ${job.state}`);
+    await new Promise((resolve) => setTimeout(resolve, 250));
+  }
+}
+
+function pixelsNear(p, selector, [r, g, b]) {
+  return p.$eval(selector, (canvas, rgb) => {
+    const { data } = canvas.getContext('2d').getImageData(0, 0, canvas.width, canvas.height);
+    let n = 0;
+    for (let i = 0; i < data.length; i += 4) {
+      const d = Math.abs(data[i] - rgb[0]) + Math.abs(data[i + 1] - rgb[1]) + Math.abs(data[i + 2] - rgb[2]);
+      if (data[i + 3] > 200 && d < 60) n++;
+    }
+    return n;
+  }, [r, g, b]);
+}
+
+test('compare two race lines: both on the map, both speeds, where time is won and lost', {
+  timeout: SOLVE_TIMEOUT_MS + 60000,
+}, async () => {
+  const succeeded = (await apiJson('GET', '/v1/jobs?type=lto&state=succeeded&limit=200')).body.items;
+  const a = succeeded[succeeded.length - 1];
+  // The paper's scheme on the same track: a second line that differs from the first.
+  const created = await apiJson('POST', '/v1/jobs', { type: 'lto', track_id: a.track_id, options: { scheme: 'euler' } });
+  assert.equal(created.status, 202);
+  const b = await jobEnded(created.body.id);
+  assert.equal(b.state, 'succeeded', b.error);
+  const expected = (await apiJson('GET', `/v1/compare?a=${a.id}&b=${b.id}`)).body;
+
+  // Chosen in the page: the selects offer the track's succeeded LTO jobs.
+  await page.goto(`${server.baseUrl}/#job=${a.id}`);
+  await page.waitForSelector('body[data-ready="true"]');
+  await page.waitForSelector(`#compare-b option[value="${b.id}"]`, { state: 'attached' });
+  await page.selectOption('#compare-a', String(a.id));
+  await page.selectOption('#compare-b', String(b.id));
+  await page.click('#start-compare');
+  await page.waitForSelector('#compare-plot[data-layers~="delta"]');
+  assert.equal(await page.evaluate(() => location.hash), `#compare=${a.id},${b.id}`);
+  assert.match(await page.getAttribute('#track-map', 'data-layers'), /compare-a compare-b/);
+  assert.equal(await page.isVisible('#profile'), false, 'the comparison replaces the single profile');
+
+  const sign = expected.delta_s > 0 ? '+' : '';
+  assert.match(await page.textContent('#compare-delta'), new RegExp(`B − A = \\${sign}?${expected.delta_s.toFixed(3).replace('-', '\\-')} s`));
+  assert.match(await page.textContent('#compare-summary'), new RegExp(`${a.result.lap_time_s.toFixed(3)} s`));
+  assert.match(await page.textContent('#compare-summary'), new RegExp(`${b.result.lap_time_s.toFixed(3)} s`));
+  const rows = await page.$$eval('#compare-sectors tr', (trs) => trs.map((tr) => tr.lastChild.textContent));
+  assert.deepEqual(rows, expected.largest_sectors.map((d) => `${d.delta_s > 0 ? '+' : ''}${d.delta_s.toFixed(3)}`));
+
+  // Pixels: line A blue and line B orange on the map; won (green) or lost (red) shading.
+  assert.ok(await pixelsNear(page, '#track-map', [0x15, 0x65, 0xc0]) > 300, 'line A drawn');
+  assert.ok(await pixelsNear(page, '#track-map', [0xef, 0x6c, 0x00]) > 300, 'line B drawn');
+  assert.ok(await pixelsNear(page, '#compare-plot', [0xef, 0x6c, 0x00]) > 100, 'v_x of B drawn');
+  const shaded = await page.$eval('#compare-plot', (canvas) => {
+    const { data } = canvas.getContext('2d').getImageData(0, 0, canvas.width, canvas.height);
+    let won = 0;
+    let lost = 0;
+    for (let i = 0; i < data.length; i += 4) {
+      const [r, g, b] = [data[i], data[i + 1], data[i + 2]];
+      if (g > r + 40 && g > b + 40) won++;
+      if (r > g + 60 && r > b + 60 && r < 250) lost++;
+    }
+    return { won, lost };
+  });
+  assert.ok(shaded.won + shaded.lost > 500, `time won/lost shaded: ${JSON.stringify(shaded)}`);
+  await page.selectOption('#jobs-state', 'succeeded'); // a short table for the picture
+  await page.waitForFunction(() => [...document.querySelectorAll('#jobs-body tr[data-job-id]')]
+    .every((tr) => tr.dataset.state === 'succeeded'));
+  await page.screenshot({ path: compareScreenshotPath, fullPage: true });
+
+  // The same view from a link, and the API's words for a pair it refuses.
+  const linked = await newPage(`${server.baseUrl}/#compare=${a.id},${b.id}`);
+  await linked.waitForSelector('#compare-plot[data-layers~="delta"]');
+  assert.equal(await linked.textContent('#compare-delta'), await page.textContent('#compare-delta'));
+  const sim = (await apiJson('GET', '/v1/jobs?type=sim&limit=1')).body.items[0];
+  const refused = await apiJson('GET', `/v1/compare?a=${a.id}&b=${sim.id}`);
+  assert.equal(refused.status, 422);
+  await linked.evaluate((hash) => { location.hash = hash; }, `#compare=${a.id},${sim.id}`);
+  await linked.waitForSelector('#error:not([hidden])');
+  assert.equal(await linked.textContent('#error-detail'), refused.body.detail);
+  await linked.close();
+  assert.deepEqual(pageErrors, []);
+});
+
+test('with --reads-need-token the download links send the token and save what the API serves', {
+  timeout: SOLVE_TIMEOUT_MS + 60000,
+}, async () => {
+  const secret = 'browser-test-token';
+  const guardedServer = await startServer(path.resolve(process.env.PITWALL_SERVER),
+    path.join(repo, 'clients/web'), { extraArgs: ['--reads-need-token'], env: { PITWALL_TOKENS: secret } });
+  const context = await browser.newContext({ viewport: { width: 1280, height: 1000 } });
+  try {
+    const base = guardedServer.baseUrl;
+    const auth = { Authorization: `Bearer ${secret}` };
+    const form = new FormData();
+    form.append('file', new Blob([await readFile(fsgTrack)]), 'FSG.yaml');
+    const track = await (await fetch(`${base}/v1/tracks`, { method: 'POST', body: form, headers: auth })).json();
+    const created = await (await fetch(`${base}/v1/jobs`, {
+      method: 'POST',
+      headers: { ...auth, 'Content-Type': 'application/json' },
+      body: JSON.stringify({ type: 'lto', track_id: track.id }),
+    })).json();
+    const job = await jobEnded(created.id, auth, base);
+    assert.equal(job.state, 'succeeded', job.error);
+    const tumPath = `/v1/jobs/${job.id}/raceline?format=tum`;
+    assert.equal((await fetch(base + tumPath)).status, 401, 'a plain link would be refused');
+
+    // The token as the page keeps it (typed once under "API token", kept in localStorage).
+    await context.addInitScript((t) => localStorage.setItem('pitwall.token', t), secret);
+    const p = await context.newPage();
+    p.setDefaultTimeout(60000);
+    p.on('pageerror', (e) => pageErrors.push(e.message));
+    await p.goto(`${base}/#job=${job.id}`);
+    await p.waitForSelector('body[data-ready="true"]');
+    await p.waitForSelector('#track-map[data-layers~="raceline"]');
+    for (const [selector, format] of [['#download-tum', 'tum'], ['#download-json', 'json']]) {
+      const [file] = await Promise.all([p.waitForEvent('download'), p.click(selector)]);
+      assert.equal(file.suggestedFilename(), `pitwall-job-${job.id}-raceline.${format === 'tum' ? 'csv' : 'json'}`);
+      const saved = await readFile(await file.path());
+      const served = Buffer.from(await (await fetch(`${base}/v1/jobs/${job.id}/raceline?format=${format}`,
+        { headers: auth })).arrayBuffer());
+      assert.ok(served.length > 1000);
+      assert.ok(saved.equals(served), `${format} download differs from what the API serves`);
+    }
+    assert.equal(await p.isVisible('#error'), false);
+  } finally {
+    await context.close();
+    await guardedServer.stop();
   }
   assert.deepEqual(pageErrors, []);
 });
