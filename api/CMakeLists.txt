@@ -3,11 +3,14 @@ add_library(pitwall_api STATIC
   api_types.cpp
   problem.cpp
   json_body.cpp
+  decimal_id.cpp
+  last_event_id.cpp
   pagination.cpp
   resource_json.cpp
   service_context.cpp
   job_options.cpp
   track_handlers.cpp
+  track_summary.cpp
   vehicle_handlers.cpp
   job_handlers.cpp
   result_handlers.cpp

@@ -2,29 +2,15 @@
 
 #include <string>
 
+#include "api/decimal_id.hpp"
 #include "api/problem.hpp"
 
 namespace pitwall::api {
 
-namespace {
-
-std::optional<std::int64_t> parsePositive(const std::string& text) {
-  if (text.empty() || text.size() > 18) return std::nullopt;
-  std::int64_t value = 0;
-  for (const char c : text) {
-    if (c < '0' || c > '9') return std::nullopt;
-    value = value * 10 + (c - '0');
-  }
-  if (value <= 0) return std::nullopt;
-  return value;
-}
-
-}  // namespace
-
 Page parsePage(const ApiRequest& request, int max_limit) {
   Page page;
   if (auto limit = request.queryValue("limit")) {
-    const std::optional<std::int64_t> v = parsePositive(*limit);
+    const std::optional<std::int64_t> v = parseDecimalId(*limit);
     if (!v || *v > max_limit) {
       throw ApiError(400, "invalid_parameter", "Invalid query parameter",
                      "limit must be an integer from 1 to " + std::to_string(max_limit) + ", got '" +
@@ -34,7 +20,7 @@ Page parsePage(const ApiRequest& request, int max_limit) {
     page.limit = static_cast<int>(*v);
   }
   if (auto cursor = request.queryValue("cursor")) {
-    page.before_id = parsePositive(*cursor);
+    page.before_id = parseDecimalId(*cursor);
     if (!page.before_id) {
       throw ApiError(
           400, "invalid_parameter", "Invalid query parameter",
@@ -56,7 +42,7 @@ nlohmann::json pageJson(nlohmann::json items, const Page& page,
 std::optional<std::int64_t> queryId(const ApiRequest& request, const std::string& key) {
   const std::optional<std::string> text = request.queryValue(key);
   if (!text) return std::nullopt;
-  const std::optional<std::int64_t> id = parsePositive(*text);
+  const std::optional<std::int64_t> id = parseDecimalId(*text);
   if (!id) {
     throw ApiError(400, "invalid_parameter", "Invalid query parameter",
                    key + " must be a positive integer id, got '" + *text + "'",
@@ -68,7 +54,7 @@ std::optional<std::int64_t> queryId(const ApiRequest& request, const std::string
 std::int64_t pathId(const ApiRequest& request, const std::string& key) {
   const auto it = request.path_params.find(key);
   const std::optional<std::int64_t> id =
-      it == request.path_params.end() ? std::nullopt : parsePositive(it->second);
+      it == request.path_params.end() ? std::nullopt : parseDecimalId(it->second);
   if (!id) throw notFound("resource", "no such resource: " + request.path);
   return *id;
 }

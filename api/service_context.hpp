@@ -5,6 +5,7 @@
 #include <functional>
 #include <string>
 
+#include "api/track_summary.hpp"
 #include "storage/sqlite_database.hpp"
 
 namespace pitwall::api {
@@ -31,6 +32,12 @@ class ServiceContext {
   void jobQueued() const {
     if (job_queued_) job_queued_();
   }
+  // Uploads are parsed and smoothed by the summarizer the server installs (a child process
+  // under a budget); without one, in this thread.
+  void setTrackSummarizer(TrackSummarizer summarizer) { summarizer_ = std::move(summarizer); }
+  TrackSummary summarizeTrack(const std::string& content, const std::string& filename) const {
+    return summarizer_ ? summarizer_(content, filename) : api::summarizeTrack(content, filename);
+  }
   std::atomic<int>& openStreams() { return open_streams_; }
   std::atomic<int>& runningWorkers() { return running_workers_; }
   int workerCount() const { return worker_count_; }
@@ -41,6 +48,7 @@ class ServiceContext {
   ServiceLimits limits_;
   std::int64_t default_vehicle_id_ = 0;
   std::function<void()> job_queued_;
+  TrackSummarizer summarizer_;
   std::atomic<int> open_streams_{0};
   std::atomic<int> running_workers_{0};
   int worker_count_ = 0;

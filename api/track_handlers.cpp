@@ -1,37 +1,15 @@
 #include "api/track_handlers.hpp"
 
-#include <algorithm>
-#include <cmath>
-
 #include "api/pagination.hpp"
 #include "api/problem.hpp"
 #include "api/resource_json.hpp"
-#include "solver/track/track.hpp"
-#include "solver/track/track_error.hpp"
-#include "solver/track/track_source.hpp"
+#include "api/track_summary.hpp"
 #include "storage/content_hash.hpp"
 #include "storage/track_store.hpp"
 
 namespace pitwall::api {
 
 namespace {
-
-constexpr std::size_t kMaxGeometryPoints = 2000;
-
-ApiError trackRejected(const TrackError& e) {
-  nlohmann::json extra = {{"code", e.code()}};
-  if (e.line()) extra["line"] = *e.line();
-  if (e.index()) extra["index"] = *e.index();
-  return ApiError(422, "track_rejected", "Track rejected", e.what(), extra);
-}
-
-Track buildTrack(const std::string& content, const std::string& filename) {
-  try {
-    return Track::fromSource(parseTrack(content, filename));
-  } catch (const TrackError& e) {
-    throw trackRejected(e);
-  }
-}
 
 std::string defaultFilename(const ApiRequest& request) {
   const std::string type = request.header("content-type").value_or("");
@@ -55,42 +33,6 @@ void checkName(const std::string& name, const std::string& field) {
       throw invalidField(field, "must not contain control characters");
     }
   }
-}
-
-nlohmann::json trackFacts(const Track& track, const TrackSource& source) {
-  const double kmax = track.maxAbsCurvature();
-  return {{"length_m", track.length()},
-          {"points", source.points.size()},
-          {"from_cones", source.from_cones},
-          {"min_width_m", track.minWidth()},
-          {"max_width_m", track.maxWidth()},
-          {"max_abs_curvature_per_m", kmax},
-          {"min_radius_m", kmax > 0 ? nlohmann::json(1.0 / kmax) : nlohmann::json(nullptr)},
-          {"node_spacing_m", track.nodeSpacing()},
-          {"clipped_nodes", track.clippedNodes()}};
-}
-
-nlohmann::json geometryJson(const Track& track) {
-  const std::vector<double>& s = track.nodeS();
-  const std::size_t stride =
-      std::max<std::size_t>(1, (s.size() + kMaxGeometryPoints - 1) / kMaxGeometryPoints);
-  nlohmann::json g = {{"s", nlohmann::json::array()},       {"x", nlohmann::json::array()},
-                      {"y", nlohmann::json::array()},       {"left_x", nlohmann::json::array()},
-                      {"left_y", nlohmann::json::array()},  {"right_x", nlohmann::json::array()},
-                      {"right_y", nlohmann::json::array()}, {"curvature", nlohmann::json::array()}};
-  for (std::size_t i = 0; i < s.size(); i += stride) {
-    const Eigen::Vector2d left = track.toCartesian(s[i], track.nodeWidthLeft()[i]);
-    const Eigen::Vector2d right = track.toCartesian(s[i], -track.nodeWidthRight()[i]);
-    g["s"].push_back(s[i]);
-    g["x"].push_back(track.nodeX()[i]);
-    g["y"].push_back(track.nodeY()[i]);
-    g["left_x"].push_back(left.x());
-    g["left_y"].push_back(left.y());
-    g["right_x"].push_back(right.x());
-    g["right_y"].push_back(right.y());
-    g["curvature"].push_back(track.nodeCurvature()[i]);
-  }
-  return g;
 }
 
 }  // namespace
@@ -118,28 +60,17 @@ ApiResponse createTrack(ServiceContext& ctx, const ApiRequest& request) {
                      "the upload is empty: send the track file as the body or "
                      "as the multipart part \"file\"");
   }
-  TrackSource source;
-  try {
-    source = parseTrack(content, filename);
-  } catch (const TrackError& e) {
-    throw trackRejected(e);
-  }
-  Track track = [&] {
-    try {
-      return Track::fromSource(source);
-    } catch (const TrackError& e) {
-      throw trackRejected(e);
-    }
-  }();
+  // Parsing and smoothing run where the server says (a child process under a budget).
+  const TrackSummary summary = ctx.summarizeTrack(content, filename);
 
   storage::TrackRecord record;
   record.name = name;
-  record.format = toString(source.format);
+  record.format = summary.format;
   record.filename = filename;
   record.source = content;
   record.source_sha256 = storage::sha256Hex(content);
-  record.facts = dumpJson(trackFacts(track, source));
-  record.geometry = dumpJson(geometryJson(track));
+  record.facts = dumpJson(summary.facts);
+  record.geometry = dumpJson(summary.geometry);
   const storage::TrackRecord stored = storage::TrackStore(ctx.db()).insert(record);
 
   return createdResponse(trackJson(stored), "/v1/tracks/" + std::to_string(stored.id));
@@ -158,7 +89,7 @@ ApiResponse getTrack(ServiceContext& ctx, const ApiRequest& request) {
   nlohmann::json body = trackJson(*track);
   // Stored at upload; only tracks from before migration 4 are rebuilt here.
   body["geometry"] = track->geometry ? nlohmann::json::parse(*track->geometry, nullptr, false)
-                                     : geometryJson(buildTrack(track->source, track->filename));
+                                     : ctx.summarizeTrack(track->source, track->filename).geometry;
   ApiResponse response;
   response.body = dumpJson(body);
   return response;

@@ -1,12 +1,16 @@
 # pitwall-server: config, HTTP listener, job supervisor, worker processes.
 add_library(pitwall_server_core STATIC
+  budgeted_track_parser.cpp
   child_process.cpp
   connection_closer.cpp
+  file_descriptor.cpp
   request_auth.cpp
   http_server.cpp
   job_supervisor.cpp
   job_worker.cpp
   server_config.cpp
+  track_parse_protocol.cpp
+  track_parser_process.cpp
 )
 target_include_directories(pitwall_server_core PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(pitwall_server_core PUBLIC pitwall_api PkgConfig::HTTPLIB)

@@ -11,7 +11,8 @@
 
 namespace pitwall::server {
 
-ChildProcess::ChildProcess(const std::string& executable, const std::vector<std::string>& args) {
+ChildProcess::ChildProcess(const std::string& executable, const std::vector<std::string>& args,
+                           const ChildSetup& setup) {
   // Everything the child needs is built before fork: between fork and exec a multi-threaded
   // parent's child may only make async-signal-safe calls.
   std::vector<std::string> storage;
@@ -33,6 +34,19 @@ ChildProcess::ChildProcess(const std::string& executable, const std::vector<std:
     sigprocmask(SIG_SETMASK, &none, nullptr);
     prctl(PR_SET_PDEATHSIG, SIGKILL);
     if (getppid() != parent) _exit(126);  // the parent died before prctl took effect
+    if (setup.stdin_fd >= 0 && dup2(setup.stdin_fd, STDIN_FILENO) < 0) _exit(126);
+    if (setup.stdout_fd >= 0 && dup2(setup.stdout_fd, STDOUT_FILENO) < 0) _exit(126);
+    if (setup.address_space_bytes) {
+      const rlimit as{*setup.address_space_bytes, *setup.address_space_bytes};
+      if (setrlimit(RLIMIT_AS, &as) != 0) _exit(126);
+    }
+    if (setup.cpu_seconds) {
+      const rlimit cpu{*setup.cpu_seconds, *setup.cpu_seconds + 1};
+      if (setrlimit(RLIMIT_CPU, &cpu) != 0) _exit(126);
+      // SIGXCPU dumps core by default: a child stopped by its budget leaves no core file.
+      const rlimit no_core{0, 0};
+      setrlimit(RLIMIT_CORE, &no_core);
+    }
     // cpp-httplib 0.11.4 accepts client sockets without SOCK_CLOEXEC: a worker would hold
     // them open (a client's connection outliving the server's close of it). Keep 0-2 only.
     close_range(3, ~0U, 0);

@@ -1,11 +1,22 @@
 #pragma once
 
+#include <sys/resource.h>
 #include <sys/types.h>
 #include <optional>
 #include <string>
 #include <vector>
 
 namespace pitwall::server {
+
+// What the child gets besides its arguments: descriptors for its stdin/stdout (dup2'd in the
+// child; -1 keeps the server's) and resource limits, set between fork and exec so that they
+// hold from the child's first instruction.
+struct ChildSetup {
+  int stdin_fd = -1;
+  int stdout_fd = -1;
+  std::optional<rlim_t> address_space_bytes;  // RLIMIT_AS
+  std::optional<rlim_t> cpu_seconds;          // RLIMIT_CPU: SIGXCPU at this, SIGKILL 1 s later
+};
 
 // A child process (RAII): started with fork + execv, killed and reaped in the destructor so a
 // worker never outlives the object that owns it. The child also gets PR_SET_PDEATHSIG(SIGKILL):
@@ -14,7 +25,8 @@ namespace pitwall::server {
 class ChildProcess {
  public:
   // Throws std::system_error when fork fails; an exec failure shows as exit code 127.
-  ChildProcess(const std::string& executable, const std::vector<std::string>& args);
+  ChildProcess(const std::string& executable, const std::vector<std::string>& args,
+               const ChildSetup& setup = {});
   ~ChildProcess();
   ChildProcess(const ChildProcess&) = delete;
   ChildProcess& operator=(const ChildProcess&) = delete;

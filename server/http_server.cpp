@@ -9,6 +9,7 @@
 #include <regex>
 #include <thread>
 
+#include "api/last_event_id.hpp"
 #include "api/problem.hpp"
 #include "api/request_guard.hpp"
 #include "api/routes.hpp"
@@ -318,16 +319,7 @@ void HttpServer::installEventStream() {
       std::string last = req.get_header_value("Last-Event-ID");
       if (last.empty() && req.has_param("last_event_id"))
         last = req.get_param_value("last_event_id");
-      if (!last.empty()) {
-        char* end = nullptr;
-        after = std::strtoll(last.c_str(), &end, 10);
-        if (*end != '\0' || after < 0) {
-          throw api::ApiError(
-              400, "invalid_header", "Invalid Last-Event-ID",
-              "Last-Event-ID must be an event id (a non-negative integer), got '" + last + "'",
-              nlohmann::json{{"header", "Last-Event-ID"}});
-        }
-      }
+      after = api::parseLastEventId(last);
       if (++ctx_.openStreams() > ctx_.limits().max_open_streams) {
         --ctx_.openStreams();
         throw api::ApiError(503, "too_many_streams", "Too many event streams",

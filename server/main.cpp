@@ -4,11 +4,14 @@
 #include <thread>
 
 #include "api/service_context.hpp"
+#include "server/budgeted_track_parser.hpp"
 #include "server/child_process.hpp"
 #include "server/http_server.hpp"
 #include "server/job_supervisor.hpp"
 #include "server/job_worker.hpp"
 #include "server/server_config.hpp"
+#include "server/track_parse_protocol.hpp"
+#include "server/track_parser_process.hpp"
 #include "storage/content_hash.hpp"
 
 #ifndef PITWALL_DEFAULT_WEB_ROOT
@@ -36,6 +39,10 @@ int serve(server::ServerConfig config) {
   }
 
   api::ServiceContext ctx(config.db_path, config.limits);
+  server::BudgetedTrackParser track_parser(server::selfExecutable(), config.track_parse);
+  ctx.setTrackSummarizer([&track_parser](const std::string& content, const std::string& filename) {
+    return track_parser(content, filename);
+  });
   server::JobSupervisor supervisor(ctx, config.supervisor, server::selfExecutable());
   ctx.setJobQueuedHook([&supervisor] { supervisor.wake(); });
   server::HttpServer http(ctx, config.http);
@@ -64,6 +71,10 @@ int serve(server::ServerConfig config) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // The track parser process the server starts per upload: no configuration, no database.
+  if (argc == 2 && std::string(argv[1]) == server::kParseTrackFlag) {
+    return server::runTrackParserProcess();
+  }
   try {
     const server::ServerCommand cmd =
         server::parseServerCommand(std::vector<std::string>(argv + 1, argv + argc));

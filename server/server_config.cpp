@@ -84,6 +84,11 @@ std::string serverUsage() {
   --max-body-mb N        request body limit (default 16)
   --max-streams N        open event streams, at most half the threads (default 32)
   --drain S              on SIGTERM, seconds running jobs may finish (default 10)
+  --parse-time-limit S   wall-clock (and CPU) limit for parsing and smoothing one track
+                         upload, in its own process (PITWALL_PARSE_TIME_LIMIT, default 20)
+  --parse-memory-mb N    memory limit of that process, MiB (PITWALL_PARSE_MEMORY_MB,
+                         default 1024; it counts the process's libraries, about 60 MiB)
+  --parse-processes N    uploads parsed at once (PITWALL_PARSE_PROCESSES, default: cores)
   --hash-token           read a token on stdin, print its SHA-256 for --token-file
 )";
 }
@@ -107,6 +112,14 @@ ServerCommand parseServerCommand(const std::vector<std::string>& args) {
   c.http.web_root = env("PITWALL_WEB_ROOT").value_or("");
   c.http.allowed_hosts = commaList(env("PITWALL_ALLOWED_HOSTS").value_or(""));
   c.http.allowed_origins = commaList(env("PITWALL_ALLOWED_ORIGINS").value_or(""));
+  c.track_parse.processes = cores > 0 ? static_cast<int>(cores) : 2;
+  if (auto t = env("PITWALL_PARSE_TIME_LIMIT"))
+    c.track_parse.time_limit_s = number("PITWALL_PARSE_TIME_LIMIT", *t, 0.01, 3600);
+  if (auto m = env("PITWALL_PARSE_MEMORY_MB"))
+    c.track_parse.memory_mib =
+        static_cast<std::size_t>(integer("PITWALL_PARSE_MEMORY_MB", *m, 64, 1 << 20));
+  if (auto p = env("PITWALL_PARSE_PROCESSES"))
+    c.track_parse.processes = static_cast<int>(integer("PITWALL_PARSE_PROCESSES", *p, 1, 256));
 
   bool streams_given = false;
   for (std::size_t i = 0; i < args.size(); ++i) {
@@ -150,6 +163,12 @@ ServerCommand parseServerCommand(const std::vector<std::string>& args) {
       streams_given = true;
     } else if (a == "--drain") {
       c.supervisor.drain_s = number(a, value(), 0, 3600);
+    } else if (a == "--parse-time-limit") {
+      c.track_parse.time_limit_s = number(a, value(), 0.01, 3600);
+    } else if (a == "--parse-memory-mb") {
+      c.track_parse.memory_mib = static_cast<std::size_t>(integer(a, value(), 64, 1 << 20));
+    } else if (a == "--parse-processes") {
+      c.track_parse.processes = static_cast<int>(integer(a, value(), 1, 256));
     } else if (a == "--hash-token") {
       cmd.kind = ServerCommand::Kind::HashToken;
     } else if (a == "--worker-job") {

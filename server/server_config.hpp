@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "api/service_context.hpp"
+#include "server/budgeted_track_parser.hpp"
 #include "server/http_server.hpp"
 #include "server/job_supervisor.hpp"
 
@@ -14,6 +15,7 @@ struct ServerConfig {
   HttpOptions http;
   SupervisorOptions supervisor;
   api::ServiceLimits limits;
+  TrackParseBudget track_parse;
   std::string db_path;  // empty: <data dir>/pitwall.sqlite3
   std::string data_dir;
 };

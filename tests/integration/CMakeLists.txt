@@ -13,6 +13,7 @@ add_executable(pitwall_integration_tests
   request_guard_test.cpp
   small_findings_test.cpp
   system_test.cpp
+  track_parse_budget_test.cpp
   tracks_test.cpp
 )
 target_link_libraries(pitwall_integration_tests PRIVATE

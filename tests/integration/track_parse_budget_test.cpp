@@ -1,0 +1,89 @@
+// Issue 14 #3, defence in depth: uploads are parsed and smoothed in a child process under a
+// time and a memory budget (--parse-time-limit, --parse-memory-mb). A track that is legal by
+// every size limit but costs more than the budget gets a 422 naming the limit; the server
+// stays healthy, stores nothing, and the next upload works.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <string>
+
+#include "tests/integration/server_fixture.hpp"
+#include "tests/integration/track_csv.hpp"
+
+namespace pitwall::testing {
+namespace {
+
+// 99 000 points (the limit is 100 000) on a 4 km circle: legal, and about 2.5 s and 90 MB to
+// smooth in a Release build, far more under the sanitizers.
+std::string costlyCircleCsv() {
+  const int n = 99000;
+  return centerlineCsv(n, [n](int i, double& x, double& y) {
+    const double a = 2 * kPi * i / n;
+    x = 4000 * std::cos(a);
+    y = 4000 * std::sin(a);
+  });
+}
+
+class TrackParseBudgetTest : public ServerTest {
+ protected:
+  // The costly upload: a 422 parse_budget_exceeded naming `limit`, nothing stored, the server
+  // healthy and able to take an ordinary track right after.
+  json exceeded(const std::string& limit) {
+    const auto r = client().Post("/v1/tracks?filename=costly.csv", costlyCircleCsv(), "text/csv");
+    EXPECT_TRUE(isProblem(r, 422, "parse_budget_exceeded")) << describe(r);
+    const json problem = r ? json::parse(r->body, nullptr, false) : json();
+    EXPECT_EQ(problem.value("limit", ""), limit) << problem;
+    const auto health = client().Get("/healthz");
+    EXPECT_TRUE(health && health->status == 200) << describe(health);
+    EXPECT_TRUE(listItems(client(), "/v1/tracks").empty());
+    const auto next = client().Post("/v1/tracks?filename=circle.csv", circleCsv(), "text/csv");
+    EXPECT_TRUE(next && next->status == 201) << describe(next);
+    EXPECT_EQ(listItems(client(), "/v1/tracks").size(), 1u);
+    return problem;
+  }
+};
+
+TEST_F(TrackParseBudgetTest, ATrackOverTheTimeLimitIsA422NamingTheLimitAndIsKilledInTime) {
+  start({"--parse-time-limit", "1"});
+  const auto t0 = std::chrono::steady_clock::now();
+  const json problem = exceeded("time");
+  const double elapsed_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_EQ(problem.value("limit_s", 0.0), 1.0) << problem;
+  const std::string detail = problem.value("detail", "");
+  EXPECT_NE(detail.find("more than 1 s"), std::string::npos) << detail;
+  EXPECT_NE(detail.find("--parse-time-limit"), std::string::npos) << detail;
+  EXPECT_NE(detail.find("resample"), std::string::npos) << detail;
+  // The parser was stopped at the limit, not left to finish (the 201 after it included).
+  EXPECT_LT(elapsed_s, 6.0);
+}
+
+TEST_F(TrackParseBudgetTest, ATrackOverTheMemoryLimitIsA422NamingTheLimit) {
+  start({"--parse-memory-mb", "64"});
+  const json problem = exceeded("memory");
+  EXPECT_EQ(problem.value("limit_mib", 0), 64) << problem;
+  const std::string detail = problem.value("detail", "");
+  EXPECT_NE(detail.find("more than 64 MiB"), std::string::npos) << detail;
+  EXPECT_NE(detail.find("--parse-memory-mb"), std::string::npos) << detail;
+}
+
+TEST_F(TrackParseBudgetTest, TheSameTrackWithinABudgetItFitsIsStored) {
+  start({"--parse-time-limit", "120", "--parse-memory-mb", "2048"});  // room for the sanitizers
+  const auto r = client().Post("/v1/tracks?filename=costly.csv", costlyCircleCsv(), "text/csv");
+  ASSERT_TRUE(r && r->status == 201) << describe(r);
+  const json facts = json::parse(r->body)["facts"];
+  EXPECT_EQ(facts["points"], 99000);
+  EXPECT_NEAR(facts["length_m"].get<double>(), 2 * kPi * 4000, 1.0);
+}
+
+TEST_F(TrackParseBudgetTest, ARejectedTrackIsNamedAsBeforeThroughTheParserProcess) {
+  start();
+  const auto r = client().Post("/v1/tracks?filename=arc.csv", openArcCsv(), "text/csv");
+  EXPECT_TRUE(isProblem(r, 422, "track_rejected")) << describe(r);
+  const json problem = r ? json::parse(r->body, nullptr, false) : json();
+  EXPECT_TRUE(problem.contains("code")) << problem;
+  EXPECT_TRUE(listItems(client(), "/v1/tracks").empty());
+}
+
+}  // namespace
+}  // namespace pitwall::testing
