@@ -89,9 +89,15 @@ TEST_F(JobsTest, LtoJobStreamsIterationEventsToTheFinalEventAndResumesFromLastEv
 TEST_F(JobsTest, BadLastEventIdIs400) {
   const json job = submitJob(
       client(), {{"type", "lto"}, {"track_id", track_id_}, {"options", {{"nodes", 300}}}});
-  const auto r = client().Get("/v1/jobs/" + std::to_string(job["id"].get<int>()) + "/events",
-                              {{"Last-Event-ID", "abc"}});
-  EXPECT_TRUE(isProblem(r, 400, "invalid_header"));
+  const std::string events = "/v1/jobs/" + std::to_string(job["id"].get<int>()) + "/events";
+  EXPECT_TRUE(isProblem(client().Get(events, {{"Last-Event-ID", "abc"}}), 400, "invalid_header"));
+  // strtoll took these: a sign, and 20 digits clamped to INT64_MAX (a stream resumed after an
+  // event that cannot exist).
+  for (const char* bad : {"+5", "99999999999999999999"}) {
+    EXPECT_TRUE(isProblem(client().Get(events, {{"Last-Event-ID", bad}}), 400, "invalid_header"))
+        << bad;
+  }
+  EXPECT_TRUE(isProblem(client().Get(events + "?last_event_id=-1"), 400, "invalid_header"));
   EXPECT_TRUE(isProblem(client().Get("/v1/jobs/999/events"), 404, "not_found"));
 }
 
