@@ -7,6 +7,8 @@
 #include <chrono>
 #include <string>
 
+#include "api/problem.hpp"
+#include "api/track_summary.hpp"
 #include "tests/integration/server_fixture.hpp"
 #include "tests/integration/track_csv.hpp"
 
@@ -76,12 +78,32 @@ TEST_F(TrackParseBudgetTest, TheSameTrackWithinABudgetItFitsIsStored) {
   EXPECT_NEAR(facts["length_m"].get<double>(), 2 * kPi * 4000, 1.0);
 }
 
-TEST_F(TrackParseBudgetTest, ARejectedTrackIsNamedAsBeforeThroughTheParserProcess) {
+TEST_F(TrackParseBudgetTest, TheParserProcessStoresWhatParsingInProcessGives) {
+  start();
+  const auto r = client().Post("/v1/tracks?filename=FSG.yaml", readFsg(), "application/x-yaml");
+  ASSERT_TRUE(r && r->status == 201) << describe(r);
+  const auto stored = client().Get("/v1/tracks/" + std::to_string(bodyJson(r)["id"].get<int>()));
+  ASSERT_TRUE(stored && stored->status == 200) << describe(stored);
+  const json track = bodyJson(stored);
+  // The same code in this process: the child's answer survives the pipe exactly.
+  const api::TrackSummary here = api::summarizeTrack(readFsg(), "FSG.yaml");
+  EXPECT_EQ(track["format"], here.format);
+  EXPECT_EQ(track["facts"], here.facts);
+  EXPECT_EQ(track["geometry"], here.geometry);
+}
+
+TEST_F(TrackParseBudgetTest, ARejectedTrackIsNamedAsInProcessThroughTheParserProcess) {
   start();
   const auto r = client().Post("/v1/tracks?filename=arc.csv", openArcCsv(), "text/csv");
   EXPECT_TRUE(isProblem(r, 422, "track_rejected")) << describe(r);
   const json problem = r ? json::parse(r->body, nullptr, false) : json();
-  EXPECT_TRUE(problem.contains("code")) << problem;
+  try {
+    (void)api::summarizeTrack(openArcCsv(), "arc.csv");
+    ADD_FAILURE() << "the open arc was accepted in process";
+  } catch (const api::ApiError& e) {
+    EXPECT_EQ(problem.value("detail", ""), e.what());
+    EXPECT_EQ(problem["code"], e.extra()["code"]) << problem;
+  }
   EXPECT_TRUE(listItems(client(), "/v1/tracks").empty());
 }
 
