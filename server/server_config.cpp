@@ -86,8 +86,9 @@ std::string serverUsage() {
   --drain S              on SIGTERM, seconds running jobs may finish (default 10)
   --parse-time-limit S   wall-clock (and CPU) limit for parsing and smoothing one track
                          upload, in its own process (PITWALL_PARSE_TIME_LIMIT, default 20)
-  --parse-memory-mb N    memory limit of that process, MiB (PITWALL_PARSE_MEMORY_MB,
-                         default 1024; it counts the process's libraries, about 60 MiB)
+  --parse-memory-mb N    memory limit of that process in MiB, at least 64; it counts the
+                         whole process, about 50 MiB of it libraries (PITWALL_PARSE_MEMORY_MB,
+                         default 1024)
   --parse-processes N    uploads parsed at once (PITWALL_PARSE_PROCESSES, default: cores)
   --hash-token           read a token on stdin, print its SHA-256 for --token-file
 )";
