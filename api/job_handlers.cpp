@@ -22,11 +22,20 @@ ApiError unknownReference(const std::string& field, std::int64_t id) {
                   field + ": no such id " + std::to_string(id), nlohmann::json{{"field", field}});
 }
 
-// The car must fit between the edges: found now, not by a worker minutes later.
+// The car must fit between the edges: found now, not by a worker minutes later. The stored
+// facts hold the narrowest width (min of N_L + N_R over the nodes, what checkTrackFitsCar
+// compares), so a track the car fits is not rebuilt in the request; one it does not fit is,
+// to name where it is too narrow.
 void checkFits(const storage::TrackRecord& track, const storage::VehicleRecord& vehicle) {
+  const double car_width = vehicleFromJson(nlohmann::json::parse(vehicle.params)).car_width;
+  const nlohmann::json facts = nlohmann::json::parse(track.facts, nullptr, false);
+  if (facts.is_object() && facts.contains("min_width_m") && facts["min_width_m"].is_number() &&
+      facts["min_width_m"].get<double>() >= car_width) {
+    return;
+  }
   try {
     const Track built = Track::fromSource(parseTrack(track.source, track.filename));
-    checkTrackFitsCar(built, vehicleFromJson(nlohmann::json::parse(vehicle.params)).car_width);
+    checkTrackFitsCar(built, car_width);
   } catch (const TrackError& e) {
     throw ApiError(422, "track_too_narrow", "Track too narrow for the car", e.what(),
                    nlohmann::json{{"code", e.code()}, {"field", "vehicle_id"}});

@@ -1,3 +1,6 @@
+#include <cmath>
+#include <string>
+
 #include "api/deployment_handlers.hpp"
 #include "api/job_handlers.hpp"
 #include "api/job_options.hpp"
@@ -52,6 +55,29 @@ TEST_F(ApiJobsTest, BadRequestsNameTheField) {
   EXPECT_EQ(fieldOf({{"type", "sim"}, {"lto_job_id", 999}}, 422), "lto_job_id");
   api::ApiRequest list;
   EXPECT_TRUE(json::parse(api::listJobs(ctx_, list).body).at("items").empty());
+}
+
+TEST_F(ApiJobsTest, ATrackNarrowerThanTheCarIsRefusedNamingWhere) {
+  // A 30 m circle 1.2 m wide; the default car is 1.5 m wide. FSG (3.3 m at its narrowest) is
+  // accepted without a rebuild (its stored min_width_m), this one is rebuilt to name the spot.
+  std::string csv = "# x_m,y_m,w_tr_right_m,w_tr_left_m\n";
+  for (int i = 0; i < 80; ++i) {
+    const double a = 2 * 3.14159265358979 * i / 80;
+    csv += std::to_string(30 * std::cos(a)) + "," + std::to_string(30 * std::sin(a)) + ",0.6,0.6\n";
+  }
+  api::ApiRequest upload;
+  upload.method = "POST";
+  upload.body = csv;
+  upload.query["filename"] = "narrow.csv";
+  const api::ApiResponse created = createTrackCall(upload);
+  ASSERT_EQ(created.status, 201) << created.body;
+  const std::int64_t narrow = json::parse(created.body).at("id").get<std::int64_t>();
+  const json p = problemOf([&] { submit({{"type", "lto"}, {"track_id", narrow}}); }, 422);
+  EXPECT_EQ(p.value("type", ""), "/problems/track_too_narrow") << p;
+  EXPECT_EQ(p.value("field", ""), "vehicle_id") << p;
+  EXPECT_NE(p.value("detail", "").find("narrower than the car (1.50 m)"), std::string::npos) << p;
+  submit({{"type", "lto"}, {"track_id", uploadFsg()}});
+  EXPECT_EQ(last_status_, 202);
 }
 
 TEST_F(ApiJobsTest, SimNeedsASucceededLto) {
