@@ -55,7 +55,7 @@ std::optional<std::int64_t> queryInteger(const ApiRequest& request, const std::s
                                          std::int64_t min, std::int64_t max) {
   const std::optional<std::string> text = request.queryValue(key);
   if (!text) return std::nullopt;
-  const std::optional<std::int64_t> value = parsePositive(*text);
+  const std::optional<std::int64_t> value = parseDecimalId(*text);
   if (!value || *value < min || *value > max) {
     throw ApiError(400, "invalid_parameter", "Invalid query parameter",
                    key + " must be an integer from " + std::to_string(min) + " to " +
