@@ -250,6 +250,18 @@ test('the job options are fields holding the API\'s defaults; its error is shown
   assert.equal(await page.textContent(`#lto-options ${nodesField} .field-error`), refused.body.detail);
   assert.equal(await page.isVisible('#error'), false, 'a field error is shown at the field only');
 
+  // Text a number field cannot read ("1e": the browser reports an empty value) is named at the
+  // field, not sent as the API's default.
+  await page.fill('#lto-options [data-option="nodes"]', '');
+  await page.focus('#lto-options [data-option="nodes"]');
+  await page.keyboard.type('1e');
+  const jobsBefore = (await apiJson('GET', '/v1/jobs?limit=1')).body.items[0]?.id;
+  await page.click('#start-lto');
+  await page.waitForSelector(`#lto-options ${nodesField}.invalid`);
+  assert.match(await page.textContent(`#lto-options ${nodesField} .field-error`), /not a number/);
+  assert.equal((await apiJson('GET', '/v1/jobs?limit=1')).body.items[0]?.id, jobsBefore,
+    'nothing was submitted');
+
   // A sim option too: the horizon the API refuses.
   await page.click('details:has(#sim-options) > summary'); // opens the sim options
   await page.fill('#sim-options [data-option="horizon"]', '1');

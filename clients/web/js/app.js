@@ -10,6 +10,7 @@ import {
   fillDefaults,
   placeFieldError,
   readOptions,
+  placeUnreadableNumbers,
 } from './job_options_form.js';
 import { drawComparePlot, LINE_COLORS } from './compare_plot.js';
 import { renderJobsTable } from './jobs_table.js';
@@ -249,6 +250,7 @@ async function follow(kind, job, estimate) {
 async function submitJob(kind, request, estimate) {
   const fieldset = $(`${kind}-options`);
   clearFieldErrors(fieldset);
+  if (placeUnreadableNumbers(fieldset)) return null;
   let job;
   try {
     job = await api.createJob({ ...request, options: readOptions(fieldset) });

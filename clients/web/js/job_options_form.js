@@ -62,6 +62,25 @@ export function clearFieldErrors(fieldset) {
   }
 }
 
+// A number field holding text that is not a number reads as empty (the browser's badInput), which
+// would silently send the API's default: say so at the field instead. True when any was found.
+export function placeUnreadableNumbers(fieldset) {
+  let found = false;
+  for (const input of fields(fieldset)) {
+    if (!input.validity || !input.validity.badInput) continue;
+    const field = input.closest('.field');
+    field.classList.add('invalid');
+    field.querySelector('.field-error').textContent =
+      'not a number: enter a number, or leave the field empty for the API default';
+    if (!found) {
+      fieldset.closest('details').open = true;
+      input.focus();
+    }
+    found = true;
+  }
+  return found;
+}
+
 // Puts the problem's detail under the field it names; false when it names none of these.
 export function placeFieldError(fieldset, problem) {
   const match = /^options\.(\w+)$/.exec(problem && problem.field ? problem.field : '');
