@@ -6,6 +6,7 @@
 #include "solver/vehicle/default_vehicle.hpp"
 #include "solver/vehicle/vehicle_json.hpp"
 #include "storage/migrations.hpp"
+#include "storage/open_database.hpp"
 #include "storage/vehicle_store.hpp"
 
 namespace pitwall::api {
@@ -23,7 +24,7 @@ storage::Database& ServiceContext::db() {
   // Keyed by path so that two contexts (tests) in one thread never share a connection.
   thread_local std::map<std::string, std::unique_ptr<storage::Database>> connections;
   std::unique_ptr<storage::Database>& slot = connections[db_path_];
-  if (!slot) slot = std::make_unique<storage::Database>(db_path_);
+  if (!slot) slot = storage::openDatabase(db_path_);
   return *slot;
 }
 

@@ -5,7 +5,7 @@
 #include <functional>
 #include <string>
 
-#include "storage/sqlite_database.hpp"
+#include "storage/database.hpp"
 
 namespace pitwall::api {
 
@@ -17,7 +17,7 @@ struct ServiceLimits {
 };
 
 // What the handlers share: where the database is, limits, and how to wake the job supervisor.
-// Each thread gets its own SQLite connection, opened on first use.
+// Each thread gets its own connection (SQLite file or PostgreSQL URL), opened on first use.
 class ServiceContext {
  public:
   ServiceContext(std::string db_path, ServiceLimits limits);

@@ -11,11 +11,10 @@
 namespace pitwall::api {
 
 ApiResponse health(ServiceContext& ctx, const ApiRequest&) {
-  storage::Statement st = ctx.db().prepare("PRAGMA user_version");
-  st.step();
+  const int schema_version = ctx.db().schemaVersion();
   ApiResponse response;
   response.body = dumpJson({{"status", "ok"},
-                            {"schema_version", st.columnInt(0)},
+                            {"schema_version", schema_version},
                             {"workers", ctx.workerCount()},
                             {"running", ctx.runningWorkers().load()}});
   return response;
@@ -38,18 +37,12 @@ ApiResponse metrics(ServiceContext& ctx, const ApiRequest&) {
       << "# HELP pitwall_open_event_streams Open SSE streams.\n"
       << "# TYPE pitwall_open_event_streams gauge\n"
       << "pitwall_open_event_streams " << ctx.openStreams().load() << "\n";
-  // Wall time of finished jobs, from the timestamps SQLite wrote.
+  // Wall time of finished jobs, from the timestamps the database wrote.
   static const double buckets[] = {0.5, 1, 2, 5, 10, 30, 60, 120, 300, 600};
   out << "# HELP pitwall_job_duration_seconds Wall time from start to finish of finished jobs.\n"
       << "# TYPE pitwall_job_duration_seconds histogram\n";
   for (const char* type : {"lto", "sim"}) {
-    storage::Statement st = db.prepare(
-        "SELECT (julianday(finished_at) - julianday(started_at)) * 86400.0 FROM jobs WHERE "
-        "type = ? AND state IN ('succeeded', 'failed') AND started_at IS NOT NULL AND "
-        "finished_at IS NOT NULL");
-    st.bind(1, type);
-    std::vector<double> durations;
-    while (st.step()) durations.push_back(st.columnDouble(0));
+    const std::vector<double> durations = storage::JobStore(db).finishedDurations(type);
     double sum = 0;
     for (const double d : durations) sum += d;
     for (const double b : buckets) {

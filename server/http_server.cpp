@@ -97,6 +97,11 @@ void run(api::ServiceContext& ctx, const api::Route& route, const httplib::Reque
                                  "the database is busy; retry shortly")
                        .withHeader("Retry-After", "1"),
                    req, res);
+    } else if (e.isUnavailable()) {
+      applyProblem(api::ApiError(503, "database_unavailable", "Database unavailable",
+                                 "the database server cannot be reached; retry shortly")
+                       .withHeader("Retry-After", "5"),
+                   req, res);
     } else {
       applyProblem(api::ApiError(500, "internal_error", "Internal error",
                                  "storage error; the server log has the details"),

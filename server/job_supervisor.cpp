@@ -9,6 +9,7 @@
 
 #include "server/job_worker.hpp"
 #include "storage/job_store.hpp"
+#include "storage/open_database.hpp"
 
 namespace pitwall::server {
 
@@ -145,12 +146,14 @@ void JobSupervisor::fill() {
   while (static_cast<int>(running_.size()) < options_.workers) {
     std::optional<storage::JobRecord> job = jobs.claimNext();
     if (!job) break;
-    std::vector<std::string> args = {"--worker-job",
-                                     std::to_string(job->id),
-                                     "--worker-attempt",
-                                     std::to_string(job->attempts),
-                                     "--db",
-                                     ctx_.dbPath()};
+    std::vector<std::string> args = {"--worker-job", std::to_string(job->id), "--worker-attempt",
+                                     std::to_string(job->attempts)};
+    // A PostgreSQL URL may hold a password, which a command line shows to every user of the
+    // machine (ps): the worker finds it in PITWALL_DB, which serve() set.
+    if (!storage::isPostgresUrl(ctx_.dbPath())) {
+      args.push_back("--db");
+      args.push_back(ctx_.dbPath());
+    }
     try {
       ChildProcess process(executable_, args);
       jobs.setWorkerPid(job->id, process.pid());

@@ -20,6 +20,7 @@
 #include "storage/busy_retry.hpp"
 #include "storage/content_hash.hpp"
 #include "storage/job_store.hpp"
+#include "storage/open_database.hpp"
 #include "storage/progress_writer.hpp"
 #include "storage/track_store.hpp"
 #include "storage/vehicle_store.hpp"
@@ -144,7 +145,8 @@ JobOutcome runSim(storage::Database& db, storage::JobStore& jobs, const storage:
 
 int runWorker(const std::string& db_path, std::int64_t job_id, int attempt) {
   try {
-    storage::Database db(db_path);
+    const std::unique_ptr<storage::Database> connection = storage::openDatabase(db_path);
+    storage::Database& db = *connection;
     storage::JobStore jobs(db);
     const auto job = jobs.find(job_id);
     if (!job || job->state != "running" || job->attempts != attempt) return kWorkerStale;
@@ -167,13 +169,13 @@ int runWorker(const std::string& db_path, std::int64_t job_id, int attempt) {
     std::cerr << "pitwall-worker: job " << job_id << " attempt " << attempt << ": " << e.what()
               << "\n";
     try {
-      storage::Database db(db_path);
+      const std::unique_ptr<storage::Database> db = storage::openDatabase(db_path);
       JobOutcome outcome;
       outcome.state = "failed";
       outcome.error = std::string("worker error: ") + e.what();
       outcome.final_event_data = json{{"state", "failed"}, {"error", *outcome.error}}.dump(
           -1, ' ', false, json::error_handler_t::replace);
-      if (storage::JobStore(db).finish(job_id, attempt, outcome)) return kWorkerDone;
+      if (storage::JobStore(*db).finish(job_id, attempt, outcome)) return kWorkerDone;
     } catch (const std::exception&) {
     }
     return kWorkerCrashed;

@@ -10,6 +10,7 @@
 #include "server/job_worker.hpp"
 #include "server/server_config.hpp"
 #include "storage/content_hash.hpp"
+#include "storage/open_database.hpp"
 
 #ifndef PITWALL_DEFAULT_WEB_ROOT
 #define PITWALL_DEFAULT_WEB_ROOT ""
@@ -29,8 +30,13 @@ int serve(server::ServerConfig config) {
   pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
   std::signal(SIGPIPE, SIG_IGN);
 
-  const std::filesystem::path db_dir = std::filesystem::path(config.db_path).parent_path();
-  if (!db_dir.empty()) std::filesystem::create_directories(db_dir);
+  if (storage::isPostgresUrl(config.db_path)) {
+    // Before any thread exists (setenv is not thread-safe); the worker processes inherit it.
+    setenv("PITWALL_DB", config.db_path.c_str(), 1);
+  } else {
+    const std::filesystem::path db_dir = std::filesystem::path(config.db_path).parent_path();
+    if (!db_dir.empty()) std::filesystem::create_directories(db_dir);
+  }
   if (config.http.web_root.empty() && std::filesystem::is_directory(PITWALL_DEFAULT_WEB_ROOT)) {
     config.http.web_root = PITWALL_DEFAULT_WEB_ROOT;
   }
@@ -49,7 +55,8 @@ int serve(server::ServerConfig config) {
     http.stop();
   });
   std::cout << "pitwall-server: listening on http://" << config.http.host << ":" << port
-            << " (database " << config.db_path << ", " << config.supervisor.workers << " workers"
+            << " (database " << storage::withoutPassword(config.db_path) << ", "
+            << config.supervisor.workers << " workers"
             << (config.http.token_sha256.empty() ? ", no tokens" : ", tokens on") << ")"
             << std::endl;
   http.serve();

@@ -67,7 +67,9 @@ std::string serverUsage() {
   return R"(usage: pitwall-server [options]
   --host ADDR            listen address (PITWALL_HOST, default 127.0.0.1)
   --port N               port, 0 = any free port (PITWALL_PORT, default 8080)
-  --db PATH              SQLite database (PITWALL_DB, default <data dir>/pitwall.sqlite3)
+  --db PATH|URL          SQLite database file, or a PostgreSQL server as
+                         postgresql://user:password@host:port/db (PITWALL_DB,
+                         default <data dir>/pitwall.sqlite3)
   --data-dir DIR         data folder (PITWALL_DATA_DIR, default ~/.local/share/pitwall)
   --workers N            jobs run at once, one process each (PITWALL_WORKERS, default: cores)
   --threads N            HTTP threads = connections served at once (PITWALL_HTTP_THREADS, default 64)

@@ -1,8 +1,16 @@
-# SQLite storage: schema, migrations, stores. Knows nothing of HTTP.
+# Storage: one interface (database.hpp), two engines (SQLite file, PostgreSQL server), schema,
+# migrations, stores. Knows nothing of HTTP.
 pkg_check_modules(SQLITE3 REQUIRED IMPORTED_TARGET sqlite3)
+pkg_check_modules(LIBPQ REQUIRED IMPORTED_TARGET libpq)
 find_package(OpenSSL REQUIRED)
 add_library(pitwall_storage STATIC
+  write_transaction.cpp
   sqlite_database.cpp
+  postgres_placeholders.cpp
+  postgres_database.cpp
+  open_database.cpp
+  sqlite_migrations.cpp
+  postgres_migrations.cpp
   migrations.cpp
   content_hash.cpp
   track_store.cpp
@@ -13,4 +21,5 @@ add_library(pitwall_storage STATIC
   regress_store.cpp
 )
 target_include_directories(pitwall_storage PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(pitwall_storage PUBLIC PkgConfig::SQLITE3 PRIVATE OpenSSL::Crypto)
+target_link_libraries(pitwall_storage PUBLIC PkgConfig::SQLITE3 PRIVATE PkgConfig::LIBPQ
+  OpenSSL::Crypto)

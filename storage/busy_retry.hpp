@@ -3,7 +3,7 @@
 #include <chrono>
 #include <thread>
 
-#include "storage/sqlite_database.hpp"
+#include "storage/database.hpp"
 
 namespace pitwall::storage {
 

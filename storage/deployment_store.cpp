@@ -23,7 +23,7 @@ Deployment DeploymentStore::pin(std::int64_t track_id, std::int64_t vehicle_id, 
   Statement st = db_.prepare(
       std::string("INSERT INTO deployments (track_id, vehicle_id, job_id, note, pinned_at) "
                   "VALUES (?, ?, ?, ?, ") +
-      kSqlNow + ")");
+      db_.nowSql() + ")");
   st.bind(1, track_id).bind(2, vehicle_id).bind(3, job_id).bind(4, note);
   st.run();
   tx.commit();

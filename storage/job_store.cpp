@@ -61,12 +61,12 @@ std::int64_t JobStore::appendEvent(std::int64_t id, const std::string& kind,
       "UPDATE jobs SET next_event_seq = next_event_seq + 1 WHERE id = ? "
       "RETURNING next_event_seq - 1");
   seq.bind(1, id);
-  if (!seq.step()) throw StorageError(0, "job " + std::to_string(id) + " vanished");
+  if (!seq.step()) throw StorageError(Failure::Other, "job " + std::to_string(id) + " vanished");
   const std::int64_t n = seq.columnInt(0);
   seq.run();
   Statement st = db_.prepare(
       std::string("INSERT INTO job_events (job_id, seq, kind, data, created_at) VALUES (?,?,?,?,") +
-      kSqlNow + ")");
+      db_.nowSql() + ")");
   st.bind(1, id).bind(2, n).bind(3, kind).bind(4, data);
   st.run();
   return n;
@@ -76,7 +76,7 @@ void JobStore::markCancelled(std::int64_t id, const std::string& reason) {
   Statement st =
       db_.prepare(std::string("UPDATE jobs SET state = 'cancelled', cancel_requested = 1, "
                               "worker_pid = NULL, error = ?, finished_at = ") +
-                  kSqlNow + " WHERE id = ?");
+                  db_.nowSql() + " WHERE id = ?");
   st.bind(1, reason).bind(2, id);
   st.run();
   appendEvent(id, "cancelled", "{\"state\":\"cancelled\",\"reason\":" + quoteJson(reason) + "}");
@@ -97,12 +97,13 @@ std::pair<JobRecord, bool> JobStore::create(const NewJob& job) {
       std::string("INSERT INTO jobs (type, state, track_id, vehicle_id, lto_job_id, options, "
                   "idempotency_key, request_sha256, max_attempts, created_at) "
                   "VALUES (?, 'queued', ?, ?, ?, ?, ?, ?, ?, ") +
-      kSqlNow + ")");
+      db_.nowSql() + ") RETURNING id");
   st.bind(1, job.type).bind(2, job.track_id).bind(3, job.vehicle_id).bind(4, job.lto_job_id);
   st.bind(5, job.options).bind(6, job.idempotency_key).bind(7, job.request_sha256);
   st.bind(8, job.max_attempts);
+  st.step();
+  const std::int64_t id = st.columnInt(0);
   st.run();
-  const std::int64_t id = db_.lastInsertId();
   appendEvent(id, "queued", "{\"state\":\"queued\"}");
   tx.commit();
   return {*find(id), true};
@@ -110,6 +111,13 @@ std::pair<JobRecord, bool> JobStore::create(const NewJob& job) {
 
 std::optional<JobRecord> JobStore::find(std::int64_t id) {
   Statement st = db_.prepare(select("WHERE id = ?"));
+  st.bind(1, id);
+  if (!st.step()) return std::nullopt;
+  return readJob(st);
+}
+
+std::optional<JobRecord> JobStore::findLocked(std::int64_t id) {
+  Statement st = db_.prepare(select("WHERE id = ?") + db_.lockRowsSql());
   st.bind(1, id);
   if (!st.step()) return std::nullopt;
   return readJob(st);
@@ -132,9 +140,10 @@ std::optional<JobRecord> JobStore::claimNext() {
   WriteTransaction tx(db_);
   Statement st = db_.prepare(std::string("UPDATE jobs SET state = 'running', attempts = attempts "
                                          "+ 1, worker_pid = NULL, progress = 0, started_at = ") +
-                             kSqlNow +
+                             db_.nowSql() +
                              " WHERE id = (SELECT id FROM jobs WHERE state = 'queued' AND "
-                             "cancel_requested = 0 ORDER BY id LIMIT 1) RETURNING id");
+                             "cancel_requested = 0 ORDER BY id LIMIT 1" +
+                             db_.lockRowsSkipLockedSql() + ") RETURNING id");
   if (!st.step()) return std::nullopt;
   const std::int64_t id = st.columnInt(0);
   st.run();
@@ -156,22 +165,24 @@ bool JobStore::finish(std::int64_t id, int attempt, const JobOutcome& outcome) {
   Statement st = db_.prepare(
       std::string("UPDATE jobs SET state = ?, error = ?, result = ?, progress = CASE WHEN ? = "
                   "'succeeded' THEN 1 ELSE progress END, finished_at = ") +
-      kSqlNow + " WHERE id = ? AND state = 'running' AND attempts = ?");
+      db_.nowSql() + " WHERE id = ? AND state = 'running' AND attempts = ?");
   st.bind(1, outcome.state).bind(2, outcome.error).bind(3, outcome.result);
   st.bind(4, outcome.state).bind(5, id).bind(6, attempt);
   st.run();
   if (db_.changes() == 0) return false;
   for (const JobFile& f : outcome.files) {
     Statement ins = db_.prepare(
-        "INSERT OR REPLACE INTO job_files (job_id, name, content_type, content, sha256) VALUES "
-        "(?, ?, ?, ?, ?)");
+        "INSERT INTO job_files (job_id, name, content_type, content, sha256) VALUES (?, ?, ?, ?, "
+        "?) ON CONFLICT (job_id, name) DO UPDATE SET content_type = excluded.content_type, "
+        "content = excluded.content, sha256 = excluded.sha256");
     ins.bind(1, id).bind(2, f.name).bind(3, f.content_type).bindBlob(4, f.content);
     ins.bind(5, f.sha256);
     ins.run();
   }
   for (std::size_t lap = 0; lap < outcome.lap_times_s.size(); ++lap) {
-    Statement ins =
-        db_.prepare("INSERT OR REPLACE INTO lap_times (job_id, lap, lap_time_s) VALUES (?, ?, ?)");
+    Statement ins = db_.prepare(
+        "INSERT INTO lap_times (job_id, lap, lap_time_s) VALUES (?, ?, ?) ON CONFLICT "
+        "(job_id, lap) DO UPDATE SET lap_time_s = excluded.lap_time_s");
     ins.bind(1, id).bind(2, static_cast<std::int64_t>(lap + 1)).bind(3, outcome.lap_times_s[lap]);
     ins.run();
   }
@@ -195,7 +206,7 @@ bool JobStore::recordProgress(std::int64_t id, int attempt, double progress,
 
 std::optional<JobRecord> JobStore::requestCancel(std::int64_t id) {
   WriteTransaction tx(db_);
-  std::optional<JobRecord> job = find(id);
+  std::optional<JobRecord> job = findLocked(id);
   if (!job) return std::nullopt;
   if (job->state == "queued") {
     markCancelled(id, "cancelled by request");
@@ -217,7 +228,7 @@ std::vector<JobRecord> JobStore::runningWithCancelRequest() {
 
 void JobStore::requeueOrFail(std::int64_t id, int attempt, const std::string& reason) {
   WriteTransaction tx(db_);
-  std::optional<JobRecord> job = find(id);
+  std::optional<JobRecord> job = findLocked(id);
   if (!job || job->state != "running" || job->attempts != attempt) return;
   if (job->cancel_requested) {
     // Cancelled before the attempt ended: the cancel wins over a retry, or claimNext (which
@@ -236,7 +247,7 @@ void JobStore::requeueOrFail(std::int64_t id, int attempt, const std::string& re
                                 std::to_string(job->max_attempts) + ", no retries left)";
     Statement st = db_.prepare(std::string("UPDATE jobs SET state = 'failed', worker_pid = NULL, "
                                            "error = ?, finished_at = ") +
-                               kSqlNow + " WHERE id = ?");
+                               db_.nowSql() + " WHERE id = ?");
     st.bind(1, message).bind(2, id);
     st.run();
     appendEvent(id, "failed", "{\"state\":\"failed\",\"error\":" + quoteJson(message) + "}");
@@ -246,7 +257,7 @@ void JobStore::requeueOrFail(std::int64_t id, int attempt, const std::string& re
 
 void JobStore::handBack(std::int64_t id, int attempt, const std::string& reason) {
   WriteTransaction tx(db_);
-  const std::optional<JobRecord> job = find(id);
+  const std::optional<JobRecord> job = findLocked(id);
   if (job && job->state == "running" && job->attempts == attempt && job->cancel_requested) {
     markCancelled(id, "cancelled by request (" + reason + ")");
     tx.commit();
@@ -305,6 +316,16 @@ std::vector<JobEvent> JobStore::eventsAfter(std::int64_t id, std::int64_t after_
     out.push_back(
         {st.columnInt(0), st.columnInt(1), st.columnText(2), st.columnText(3), st.columnText(4)});
   }
+  return out;
+}
+
+std::vector<double> JobStore::finishedDurations(const std::string& type) {
+  Statement st = db_.prepare("SELECT " + db_.secondsBetweenSql("started_at", "finished_at") +
+                             " FROM jobs WHERE type = ? AND state IN ('succeeded', 'failed') AND "
+                             "started_at IS NOT NULL AND finished_at IS NOT NULL");
+  st.bind(1, type);
+  std::vector<double> out;
+  while (st.step()) out.push_back(st.columnDouble(0));
   return out;
 }
 

@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "storage/database.hpp"
 #include "storage/records.hpp"
-#include "storage/sqlite_database.hpp"
 
 namespace pitwall::storage {
 
@@ -50,8 +50,8 @@ struct JobOutcome {
   std::string final_event_data = "{}";  // JSON object for the final SSE event
 };
 
-// Every state change of a job goes through here, each in one BEGIN IMMEDIATE transaction that
-// also appends the job's event, so the database and the event stream never disagree.
+// Every state change of a job goes through here, each in one write transaction that also
+// appends the job's event, so the database and the event stream never disagree.
 class JobStore {
  public:
   explicit JobStore(Database& db) : db_(db) {}
@@ -65,7 +65,9 @@ class JobStore {
                               int limit);
 
   // Takes the oldest queued job: state running, attempts + 1. The claim is one UPDATE ...
-  // RETURNING, so two supervisors (or two threads) can never take the same job.
+  // RETURNING (on PostgreSQL over a SELECT ... FOR UPDATE SKIP LOCKED, so claimers on many
+  // nodes pass over each other's rows instead of queueing on them): no two supervisors or
+  // threads can ever take the same job.
   std::optional<JobRecord> claimNext();
   void setWorkerPid(std::int64_t id, std::int64_t pid);
 
@@ -91,6 +93,8 @@ class JobStore {
   int recoverInterrupted();
 
   std::map<std::string, int> countByState();
+  // Wall time from start to finish of the succeeded and failed jobs of a type, in seconds.
+  std::vector<double> finishedDurations(const std::string& type);
   std::vector<JobEvent> eventsAfter(std::int64_t id, std::int64_t after_seq, int limit);
   std::optional<JobFile> file(std::int64_t id, const std::string& name);
   // The newest succeeded LTO job for a track and vehicle.
@@ -110,6 +114,9 @@ class JobStore {
                                    std::optional<std::int64_t> vehicle_id, int limit);
 
  private:
+  // In the caller's write transaction: the job, its row locked until the transaction ends (on
+  // PostgreSQL; SQLite's write lock already covers the whole file).
+  std::optional<JobRecord> findLocked(std::int64_t id);
   // In the caller's transaction: state cancelled with the reason, and the final event.
   void markCancelled(std::int64_t id, const std::string& reason);
   std::int64_t appendEvent(std::int64_t id, const std::string& kind, const std::string& data);

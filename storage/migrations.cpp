@@ -1,141 +1,39 @@
 #include "storage/migrations.hpp"
 
-#include <sqlite3.h>
-
 #include <string>
-#include <vector>
+
+#include "storage/migration_list.hpp"
 
 namespace pitwall::storage {
 
 namespace {
 
-// Append only: a released migration is never edited, a change is a new entry.
-const std::vector<const char*>& migrations() {
-  static const std::vector<const char*> list = {
-      // 1: tracks, vehicles, jobs and their events, results.
-      R"sql(
-CREATE TABLE tracks (
-  id INTEGER PRIMARY KEY,
-  name TEXT NOT NULL,
-  format TEXT NOT NULL,
-  filename TEXT NOT NULL,
-  source BLOB NOT NULL,
-  source_sha256 TEXT NOT NULL,
-  facts TEXT NOT NULL,
-  created_at TEXT NOT NULL
-);
-CREATE TABLE vehicles (
-  id INTEGER PRIMARY KEY,
-  name TEXT NOT NULL,
-  params TEXT NOT NULL,
-  is_default INTEGER NOT NULL DEFAULT 0,
-  created_at TEXT NOT NULL
-);
-CREATE TABLE jobs (
-  id INTEGER PRIMARY KEY,
-  type TEXT NOT NULL CHECK (type IN ('lto', 'sim')),
-  state TEXT NOT NULL CHECK (state IN ('queued', 'running', 'succeeded', 'failed', 'cancelled')),
-  track_id INTEGER NOT NULL REFERENCES tracks(id),
-  vehicle_id INTEGER NOT NULL REFERENCES vehicles(id),
-  lto_job_id INTEGER REFERENCES jobs(id),
-  options TEXT NOT NULL,
-  idempotency_key TEXT UNIQUE,
-  request_sha256 TEXT,
-  attempts INTEGER NOT NULL DEFAULT 0,
-  max_attempts INTEGER NOT NULL,
-  cancel_requested INTEGER NOT NULL DEFAULT 0,
-  worker_pid INTEGER,
-  progress REAL NOT NULL DEFAULT 0,
-  error TEXT,
-  result TEXT,
-  created_at TEXT NOT NULL,
-  started_at TEXT,
-  finished_at TEXT,
-  next_event_seq INTEGER NOT NULL DEFAULT 1
-);
-CREATE INDEX jobs_by_state ON jobs(state, id);
-CREATE INDEX jobs_by_track_vehicle ON jobs(track_id, vehicle_id, id);
-CREATE TABLE job_events (
-  job_id INTEGER NOT NULL REFERENCES jobs(id),
-  seq INTEGER NOT NULL,
-  kind TEXT NOT NULL,
-  data TEXT NOT NULL,
-  created_at TEXT NOT NULL,
-  PRIMARY KEY (job_id, seq)
-) WITHOUT ROWID;
-CREATE TABLE job_files (
-  job_id INTEGER NOT NULL REFERENCES jobs(id),
-  name TEXT NOT NULL,
-  content_type TEXT NOT NULL,
-  content BLOB NOT NULL,
-  sha256 TEXT NOT NULL,
-  PRIMARY KEY (job_id, name)
-) WITHOUT ROWID;
-CREATE TABLE lap_times (
-  job_id INTEGER NOT NULL REFERENCES jobs(id),
-  lap INTEGER NOT NULL,
-  lap_time_s REAL NOT NULL,
-  PRIMARY KEY (job_id, lap)
-) WITHOUT ROWID;
-)sql",
-      // 2: race lines pinned as deployed per track and vehicle; append-only, newest wins.
-      R"sql(
-CREATE TABLE deployments (
-  id INTEGER PRIMARY KEY,
-  track_id INTEGER NOT NULL REFERENCES tracks(id),
-  vehicle_id INTEGER NOT NULL REFERENCES vehicles(id),
-  job_id INTEGER NOT NULL REFERENCES jobs(id),
-  note TEXT,
-  pinned_at TEXT NOT NULL
-);
-CREATE INDEX deployments_by_track_vehicle ON deployments(track_id, vehicle_id, id);
-)sql",
-      // 3: nightly regression runs, so each night compares with the nights before.
-      R"sql(
-CREATE TABLE regress_runs (
-  id INTEGER PRIMARY KEY,
-  suite TEXT NOT NULL,
-  solver_version TEXT NOT NULL,
-  passed INTEGER NOT NULL,
-  results TEXT NOT NULL,
-  created_at TEXT NOT NULL
-);
-CREATE INDEX regress_runs_by_suite ON regress_runs(suite, id);
-)sql",
-      // 4: the track's drawing (JSON, computed at upload), so GET /v1/tracks/{id} does not
-      // rebuild the track; NULL for tracks uploaded before, which are rebuilt on GET.
-      R"sql(
-ALTER TABLE tracks ADD COLUMN geometry TEXT;
-)sql",
-  };
-  return list;
-}
-
-int userVersion(Database& db) {
-  Statement st = db.prepare("PRAGMA user_version");
-  st.step();
-  return static_cast<int>(st.columnInt(0));
+const std::vector<const char*>& migrationsFor(Dialect dialect) {
+  return dialect == Dialect::Postgres ? postgresMigrations() : sqliteMigrations();
 }
 
 }  // namespace
 
 int latestSchemaVersion() {
-  return static_cast<int>(migrations().size());
+  return static_cast<int>(sqliteMigrations().size());
 }
 
 void migrate(Database& db) {
-  const int latest = latestSchemaVersion();
+  const std::vector<const char*>& steps = migrationsFor(db.dialect());
+  const int latest = static_cast<int>(steps.size());
   for (;;) {
     WriteTransaction tx(db);
-    const int version = userVersion(db);
+    db.lockSchema();
+    const int version = db.schemaVersion();
     if (version > latest) {
-      throw StorageError(SQLITE_ERROR, "database " + db.path() + " has schema version " +
-                                           std::to_string(version) + ", newer than this build's " +
-                                           std::to_string(latest) + "; upgrade pitwall-server");
+      throw StorageError(Failure::Other, "database " + db.path() + " has schema version " +
+                                             std::to_string(version) +
+                                             ", newer than this build's " + std::to_string(latest) +
+                                             "; upgrade pitwall-server");
     }
     if (version == latest) return;
-    db.execute(migrations()[static_cast<std::size_t>(version)]);
-    db.execute("PRAGMA user_version=" + std::to_string(version + 1));
+    db.execute(steps[static_cast<std::size_t>(version)]);
+    db.setSchemaVersion(version + 1);
     tx.commit();
   }
 }

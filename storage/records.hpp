@@ -6,8 +6,8 @@
 
 namespace pitwall::storage {
 
-// Timestamps are ISO 8601 UTC with milliseconds, written by SQLite itself.
-inline constexpr const char* kSqlNow = "strftime('%Y-%m-%dT%H:%M:%fZ','now')";
+// Timestamps are ISO 8601 UTC with milliseconds, written by the database itself
+// (Database::nowSql).
 
 struct TrackRecord {
   std::int64_t id = 0;

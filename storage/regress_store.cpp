@@ -9,7 +9,7 @@ RegressRun RegressStore::insert(const RegressRun& run) {
   Statement st = db_.prepare(
       std::string("INSERT INTO regress_runs (suite, solver_version, passed, results, created_at) "
                   "VALUES (?, ?, ?, ?, ") +
-      kSqlNow + ") RETURNING id, created_at");
+      db_.nowSql() + ") RETURNING id, created_at");
   st.bind(1, run.suite).bind(2, run.solver_version).bind(3, run.passed ? 1 : 0);
   st.bind(4, run.results);
   st.step();

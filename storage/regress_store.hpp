@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "storage/sqlite_database.hpp"
+#include "storage/database.hpp"
 
 namespace pitwall::storage {
 

@@ -29,12 +29,13 @@ TrackRecord TrackStore::insert(const TrackRecord& track) {
   Statement st = db_.prepare(
       std::string("INSERT INTO tracks (name, format, filename, source, source_sha256, facts, "
                   "geometry, created_at) VALUES (?, ?, ?, ?, ?, ?, ?, ") +
-      kSqlNow + ")");
+      db_.nowSql() + ") RETURNING id");
   st.bind(1, track.name).bind(2, track.format).bind(3, track.filename);
   st.bindBlob(4, track.source).bind(5, track.source_sha256).bind(6, track.facts);
   st.bind(7, track.geometry);
+  st.step();
+  const std::int64_t id = st.columnInt(0);
   st.run();
-  const std::int64_t id = db_.lastInsertId();
   tx.commit();
   return *find(id);
 }

@@ -24,10 +24,11 @@ VehicleRecord VehicleStore::insert(const VehicleRecord& vehicle) {
   WriteTransaction tx(db_);
   Statement st = db_.prepare(
       std::string("INSERT INTO vehicles (name, params, is_default, created_at) VALUES (?, ?, 0, ") +
-      kSqlNow + ")");
+      db_.nowSql() + ") RETURNING id");
   st.bind(1, vehicle.name).bind(2, vehicle.params);
+  st.step();
+  const std::int64_t id = st.columnInt(0);
   st.run();
-  const std::int64_t id = db_.lastInsertId();
   tx.commit();
   return *find(id);
 }
@@ -38,10 +39,11 @@ std::int64_t VehicleStore::ensureDefault(const std::string& name, const std::str
   if (existing.step()) return existing.columnInt(0);
   Statement st = db_.prepare(
       std::string("INSERT INTO vehicles (name, params, is_default, created_at) VALUES (?, ?, 1, ") +
-      kSqlNow + ")");
+      db_.nowSql() + ") RETURNING id");
   st.bind(1, name).bind(2, params_json);
+  st.step();
+  const std::int64_t id = st.columnInt(0);
   st.run();
-  const std::int64_t id = db_.lastInsertId();
   tx.commit();
   return id;
 }

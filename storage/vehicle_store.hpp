@@ -3,8 +3,8 @@
 #include <optional>
 #include <vector>
 
+#include "storage/database.hpp"
 #include "storage/records.hpp"
-#include "storage/sqlite_database.hpp"
 
 namespace pitwall::storage {
 

@@ -8,9 +8,9 @@
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 fail() { echo "FAIL: $*" >&2; exit 1; }
-modules=$(sed -n 's/^pkg_check_modules([A-Z_]* REQUIRED IMPORTED_TARGET \(GLOBAL \)\{0,1\}\([a-z0-9_-]*\))$/\2/p' \
-            "$root/CMakeLists.txt")
-[ -n "$modules" ] || fail "no pkg_check_modules(...) found in CMakeLists.txt"
+modules=$(sed -n 's/^pkg_check_modules([A-Z_0-9]* REQUIRED IMPORTED_TARGET \(GLOBAL \)\{0,1\}\([a-z0-9_-]*\))$/\2/p' \
+            "$root/CMakeLists.txt" "$root"/*/CMakeLists.txt)
+[ -n "$modules" ] || fail "no pkg_check_modules(...) found in the CMakeLists.txt files"
 packages=$("$root/docker/install-deps.sh" --print)
 closure=$(apt-cache depends --recurse --no-recommends --no-suggests --no-conflicts --no-breaks \
             --no-replaces --no-enhances $packages 2>/dev/null | grep -v '^ ' | sed 's/:.*//' | sort -u)

@@ -9,6 +9,7 @@ add_executable(pitwall_integration_tests
   hostile_track_test.cpp
   jobs_test.cpp
   nginx_proxy_test.cpp
+  postgres_server_test.cpp
   recovery_test.cpp
   request_guard_test.cpp
   small_findings_test.cpp
@@ -16,7 +17,7 @@ add_executable(pitwall_integration_tests
   tracks_test.cpp
 )
 target_link_libraries(pitwall_integration_tests PRIVATE
-  pitwall_test_server pitwall_api PkgConfig::HTTPLIB nlohmann_json::nlohmann_json GTest::gtest_main)
+  pitwall_test_server pitwall_test_postgres pitwall_api PkgConfig::HTTPLIB nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(pitwall_integration_tests PRIVATE
   PITWALL_DATA_DIR="${PITWALL_DATA_DIR}"
   PITWALL_SOURCE_DIR="${CMAKE_SOURCE_DIR}"

@@ -148,7 +148,7 @@ TEST_F(RecoveryTest, DatabaseLockedPastTheBusyTimeoutDoesNotFailTheJob) {
   // busy timeout, while the solve is writing progress events.
   const std::int64_t id = submitRunning();
   {
-    storage::Database other(server().dbPath());
+    storage::SqliteDatabase other(server().dbPath());
     storage::WriteTransaction lock(other);
     std::this_thread::sleep_for(std::chrono::seconds(12));
   }

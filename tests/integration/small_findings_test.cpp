@@ -31,7 +31,7 @@ TEST_F(SmallFindingsTest, TrackGeometryIsStoredAtUploadNotRebuiltOnGet) {
   ASSERT_TRUE(before && before->status == 200) << describe(before);
   {
     // Were GET to rebuild the track from its source, this source would fail it.
-    storage::Database db(server().dbPath());
+    storage::SqliteDatabase db(server().dbPath());
     db.execute("UPDATE tracks SET source = 'not a track'");
   }
   const auto after = client().Get(path);

@@ -1,11 +1,19 @@
-# Storage and API handlers, tested without sockets.
+# Storage and API handlers, tested without sockets. The storage contract runs on SQLite and on a
+# throwaway PostgreSQL server that the tests start themselves (postgres_test_server.hpp).
+# The throwaway PostgreSQL server of the storage contract and the integration tests.
+add_library(pitwall_test_postgres STATIC postgres_test_server.cpp)
+target_include_directories(pitwall_test_postgres PUBLIC ${CMAKE_SOURCE_DIR})
+
 add_executable(pitwall_service_tests
   storage_database_test.cpp
+  storage_contract_test.cpp
+  postgres_database_test.cpp
   job_store_test.cpp
   api_handlers_test.cpp
   api_jobs_test.cpp
   request_guard_test.cpp
 )
-target_link_libraries(pitwall_service_tests PRIVATE pitwall_api GTest::gtest_main)
+target_link_libraries(pitwall_service_tests PRIVATE pitwall_api pitwall_test_postgres
+  GTest::gtest_main)
 target_compile_definitions(pitwall_service_tests PRIVATE PITWALL_DATA_DIR="${PITWALL_DATA_DIR}")
 gtest_discover_tests(pitwall_service_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)

@@ -4,7 +4,6 @@
 
 #include "storage/migrations.hpp"
 #include "storage/sqlite_database.hpp"
-#include "storage/track_store.hpp"
 #include "tests/service/temp_dir.hpp"
 
 namespace pitwall::storage {
@@ -14,7 +13,7 @@ using pitwall::testing::TempDir;
 
 TEST(Database, OpensInWalModeWithForeignKeys) {
   TempDir dir;
-  Database db(dir.file("a.db"));
+  SqliteDatabase db(dir.file("a.db"));
   Statement mode = db.prepare("PRAGMA journal_mode");
   ASSERT_TRUE(mode.step());
   EXPECT_EQ(mode.columnText(0), "wal");
@@ -25,7 +24,7 @@ TEST(Database, OpensInWalModeWithForeignKeys) {
 
 TEST(Database, OpenFailureNamesThePath) {
   try {
-    Database db("/nonexistent-dir/for/sure/x.db");
+    SqliteDatabase db("/nonexistent-dir/for/sure/x.db");
     FAIL() << "opened";
   } catch (const StorageError& e) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent-dir/for/sure/x.db"), std::string::npos);
@@ -39,7 +38,7 @@ TEST(Database, GarbageFileIsRefusedNotOverwritten) {
   std::ofstream(path, std::ios::binary) << junk;
   EXPECT_THROW(
       {
-        Database db(path);
+        SqliteDatabase db(path);
         migrate(db);
       },
       StorageError);
@@ -50,7 +49,7 @@ TEST(Database, GarbageFileIsRefusedNotOverwritten) {
 
 TEST(Database, BadSqlNamesTheStatement) {
   TempDir dir;
-  Database db(dir.file("a.db"));
+  SqliteDatabase db(dir.file("a.db"));
   try {
     db.prepare("SELEC nonsense");
     FAIL();
@@ -59,82 +58,13 @@ TEST(Database, BadSqlNamesTheStatement) {
   }
 }
 
-TEST(Migrations, FreshDatabaseReachesLatestAndReRunIsANoOp) {
+TEST(Migrations, SqliteKeepsTheVersionInUserVersion) {
   TempDir dir;
-  Database db(dir.file("a.db"));
-  migrate(db);
+  SqliteDatabase db(dir.file("a.db"));
   migrate(db);
   Statement v = db.prepare("PRAGMA user_version");
   ASSERT_TRUE(v.step());
   EXPECT_EQ(v.columnInt(0), latestSchemaVersion());
-}
-
-TEST(Migrations, NewerSchemaIsRefused) {
-  TempDir dir;
-  Database db(dir.file("a.db"));
-  migrate(db);
-  db.execute("PRAGMA user_version=" + std::to_string(latestSchemaVersion() + 1));
-  try {
-    migrate(db);
-    FAIL();
-  } catch (const StorageError& e) {
-    EXPECT_NE(std::string(e.what()).find("newer"), std::string::npos);
-  }
-}
-
-TEST(WriteTransaction, RollsBackWhenNotCommitted) {
-  TempDir dir;
-  Database db(dir.file("a.db"));
-  migrate(db);
-  try {
-    WriteTransaction tx(db);
-    db.execute(
-        "INSERT INTO tracks (name, format, filename, source, source_sha256, facts, created_at) "
-        "VALUES ('t', 'f', 'x', 'b', 'h', '{}', 'now')");
-    throw std::runtime_error("failure between two writes");
-  } catch (const std::runtime_error&) {
-  }
-  EXPECT_TRUE(TrackStore(db).list(std::nullopt, 10).empty());
-}
-
-TEST(TrackStore, KeepsTheUploadedBytesVerbatim) {
-  TempDir dir;
-  Database db(dir.file("a.db"));
-  migrate(db);
-  TrackRecord t;
-  t.name = "binary";
-  t.format = "tum_csv";
-  t.filename = "x.csv";
-  t.source = std::string("a\0b\r\n\xff", 6);
-  t.source_sha256 = "h";
-  t.facts = "{}";
-  const TrackRecord stored = TrackStore(db).insert(t);
-  EXPECT_EQ(TrackStore(db).find(stored.id)->source, t.source);
-  EXPECT_FALSE(TrackStore(db).find(stored.id + 1));
-}
-
-TEST(TrackStore, ListPagesNewestFirst) {
-  TempDir dir;
-  Database db(dir.file("a.db"));
-  migrate(db);
-  TrackStore store(db);
-  for (int i = 0; i < 5; ++i) {
-    TrackRecord t;
-    t.name = "t" + std::to_string(i);
-    t.format = "f";
-    t.filename = "x";
-    t.source = "s";
-    t.source_sha256 = "h";
-    t.facts = "{}";
-    store.insert(t);
-  }
-  const auto first = store.list(std::nullopt, 2);
-  ASSERT_EQ(first.size(), 2u);
-  EXPECT_EQ(first[0].name, "t4");
-  const auto second = store.list(first.back().id, 10);
-  ASSERT_EQ(second.size(), 3u);
-  EXPECT_EQ(second[0].name, "t2");
-  EXPECT_TRUE(second[0].source.empty());  // lists leave the bytes out
 }
 
 }  // namespace
