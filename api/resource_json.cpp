@@ -55,6 +55,7 @@ nlohmann::json jobJson(const storage::JobRecord& j) {
           {"attempts", j.attempts},
           {"max_attempts", j.max_attempts},
           {"worker_pid", orNull(j.worker_pid)},
+          {"worker_node", orNull(j.worker_node)},
           {"cancel_requested", j.cancel_requested},
           {"progress", j.progress},
           {"error", orNull(j.error)},

@@ -1,5 +1,6 @@
 #include "server/job_supervisor.hpp"
 
+#include <algorithm>
 #include <csignal>
 #include <iostream>
 
@@ -24,7 +25,7 @@ JobSupervisor::~JobSupervisor() {
 }
 
 void JobSupervisor::start() {
-  const int recovered = storage::JobStore(ctx_.db()).recoverInterrupted();
+  const int recovered = storage::JobStore(ctx_.db()).recoverInterrupted(options_.node_name);
   if (recovered > 0) {
     std::cerr << "pitwall-server: " << recovered
               << " job(s) were running when the server last stopped: re-queued or failed\n";
@@ -54,12 +55,23 @@ void JobSupervisor::loop() {
   for (;;) {
     {
       std::unique_lock<std::mutex> lock(mutex_);
-      cv_.wait_for(lock, options_.poll, [this] { return stopping_ || woken_; });
+      cv_.wait_for(lock, std::max(options_.poll, backoff_), [this] { return stopping_ || woken_; });
       woken_ = false;
       if (stopping_) break;
     }
     try {
       tick();
+      backoff_ = std::chrono::milliseconds(0);
+    } catch (const storage::StorageError& e) {
+      if (!e.isUnavailable()) {
+        std::cerr << "pitwall-server: supervisor: " << e.what() << "\n";
+        continue;
+      }
+      // Reconnects on the next statement; not every 100 ms against a server that is down.
+      backoff_ = std::min(std::max(2 * backoff_, std::chrono::milliseconds(200)),
+                          std::chrono::milliseconds(5000));
+      std::cerr << "pitwall-server: supervisor: database unreachable, next try in "
+                << backoff_.count() << " ms: " << e.what() << "\n";
     } catch (const std::exception& e) {
       // A busy database or a failed fork must not end the supervisor: try again next tick.
       std::cerr << "pitwall-server: supervisor: " << e.what() << "\n";
@@ -83,7 +95,41 @@ void JobSupervisor::loop() {
 void JobSupervisor::tick() {
   reap();
   enforceCancelAndLimits();
-  fill();
+  renewLeases();
+  sweepExpiredLeases();
+  if (options_.claim) fill();
+}
+
+void JobSupervisor::renewLeases() {
+  const auto now = std::chrono::steady_clock::now();
+  if (now - last_renewal_ < options_.lease / 3) return;
+  storage::JobStore jobs(ctx_.db());
+  for (auto it = running_.begin(); it != running_.end();) {
+    if (jobs.renewLease(it->first, it->second.attempt, options_.lease)) {
+      ++it;
+      continue;
+    }
+    // Another node re-queued the attempt (our lease ran out while we could not reach the
+    // database): the attempt guard already refuses this worker's writes; stop it.
+    std::cerr << "pitwall-server: job " << it->first << " attempt " << it->second.attempt
+              << " was taken from this node (lease ran out); stopping its worker\n";
+    it->second.process.signal(SIGKILL);
+    it->second.process.wait();
+    it = running_.erase(it);
+    ctx_.runningWorkers() = static_cast<int>(running_.size());
+  }
+  last_renewal_ = now;
+}
+
+void JobSupervisor::sweepExpiredLeases() {
+  const auto now = std::chrono::steady_clock::now();
+  if (now - last_sweep_ < std::chrono::seconds(1)) return;
+  last_sweep_ = now;
+  const int requeued = storage::JobStore(ctx_.db()).requeueExpiredLeases();
+  if (requeued > 0) {
+    std::cerr << "pitwall-server: " << requeued
+              << " job(s) whose worker node stopped renewing the lease: re-queued or failed\n";
+  }
 }
 
 void JobSupervisor::reap() {
@@ -144,7 +190,7 @@ void JobSupervisor::enforceCancelAndLimits() {
 void JobSupervisor::fill() {
   storage::JobStore jobs(ctx_.db());
   while (static_cast<int>(running_.size()) < options_.workers) {
-    std::optional<storage::JobRecord> job = jobs.claimNext();
+    std::optional<storage::JobRecord> job = jobs.claimNext(options_.node_name, options_.lease);
     if (!job) break;
     std::vector<std::string> args = {"--worker-job", std::to_string(job->id), "--worker-attempt",
                                      std::to_string(job->attempts)};

@@ -19,12 +19,17 @@ struct SupervisorOptions {
   double job_time_limit_s = 900;  // wall clock per attempt; then killed and failed
   double drain_s = 10;            // on shutdown: how long running jobs may finish
   std::chrono::milliseconds poll{100};
+  std::string node_name;                   // worker_node of the jobs this node claims
+  std::chrono::milliseconds lease{30000};  // renewed every third of it while the job runs
+  bool claim = true;                       // false on an API node: it only re-queues lost jobs
 };
 
 // Runs queued jobs, each attempt in its own worker process (`<self> --worker ...`), at most
 // `workers` at a time. Reaps workers, re-queues the job of a worker that died, kills a worker
-// whose job was cancelled or ran out of time. All state lives in SQLite; this object only
-// remembers which process runs which attempt.
+// whose job was cancelled or ran out of time, renews the leases of its running jobs and
+// re-queues jobs whose lease ran out (their node died). All state lives in the database; this
+// object only remembers which process runs which attempt. While the database is unreachable it
+// retries with a backoff (0.2 s doubling to 5 s).
 class JobSupervisor {
  public:
   JobSupervisor(api::ServiceContext& ctx, SupervisorOptions options, std::string executable);
@@ -52,12 +57,17 @@ class JobSupervisor {
   void reap();
   void enforceCancelAndLimits();
   void fill();
+  void renewLeases();
+  void sweepExpiredLeases();
   void handBackAll();
 
   api::ServiceContext& ctx_;
   SupervisorOptions options_;
   std::string executable_;
   std::map<std::int64_t, Running> running_;  // by job id; touched by the loop thread only
+  std::chrono::steady_clock::time_point last_renewal_{};
+  std::chrono::steady_clock::time_point last_sweep_{};
+  std::chrono::milliseconds backoff_{0};  // while the database is unreachable
   std::mutex mutex_;
   std::condition_variable cv_;
   bool stopping_ = false;

@@ -158,10 +158,10 @@ int runWorker(const std::string& db_path, std::int64_t job_id, int attempt) {
     checkTrackFitsCar(track, vehicle.car_width);
     const JobOutcome outcome = job->type == "lto" ? runLto(jobs, *job, track, vehicle)
                                                   : runSim(db, jobs, *job, track, vehicle);
-    // The outcome is the work of the whole attempt: a lock held past the busy timeout must not
-    // throw it away.
+    // The outcome is the work of the whole attempt: a lock held past the busy timeout, or a
+    // database restart (about 13 s of retries), must not throw it away.
     const bool stored = storage::retryOnBusy([&] { return jobs.finish(job_id, attempt, outcome); },
-                                             5, std::chrono::milliseconds(200));
+                                             10, std::chrono::milliseconds(200));
     return stored ? kWorkerDone : kWorkerStale;
   } catch (const std::exception& e) {
     // Bad stored input is not worth a retry; the supervisor decides from the exit code, so

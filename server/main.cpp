@@ -43,7 +43,20 @@ int serve(server::ServerConfig config) {
 
   api::ServiceContext ctx(config.db_path, config.limits);
   server::JobSupervisor supervisor(ctx, config.supervisor, server::selfExecutable());
-  ctx.setJobQueuedHook([&supervisor] { supervisor.wake(); });
+  if (config.role == server::NodeRole::Worker) {
+    // Jobs only: no listener. Queued jobs are found by polling the database.
+    supervisor.start();
+    std::cout << "pitwall-server: worker node " << config.supervisor.node_name
+              << " running jobs (database " << storage::withoutPassword(config.db_path) << ", "
+              << config.supervisor.workers << " workers)" << std::endl;
+    int sig = 0;
+    sigwait(&stop_signals, &sig);
+    std::cerr << "pitwall-server: signal " << sig << ", shutting down\n";
+    supervisor.stop();
+    std::cerr << "pitwall-server: stopped\n";
+    return 0;
+  }
+  if (config.supervisor.claim) ctx.setJobQueuedHook([&supervisor] { supervisor.wake(); });
   server::HttpServer http(ctx, config.http);
   const int port = http.bind();
   supervisor.start();
@@ -57,8 +70,9 @@ int serve(server::ServerConfig config) {
   std::cout << "pitwall-server: listening on http://" << config.http.host << ":" << port
             << " (database " << storage::withoutPassword(config.db_path) << ", "
             << config.supervisor.workers << " workers"
-            << (config.http.token_sha256.empty() ? ", no tokens" : ", tokens on") << ")"
-            << std::endl;
+            << (config.http.token_sha256.empty() ? ", no tokens" : ", tokens on")
+            << (config.role == server::NodeRole::Api ? ", api node " : ", node ")
+            << config.supervisor.node_name << ")" << std::endl;
   http.serve();
   supervisor.stop();  // drain, then hand back what is still running
   // The signal thread may still wait if serve() ended by itself: wake it to join.

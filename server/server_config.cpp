@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <thread>
 
+#include <unistd.h>
+
 #include "server/request_auth.hpp"
 #include "storage/content_hash.hpp"
 
@@ -42,6 +44,19 @@ double number(const std::string& flag, const std::string& text, double min, doub
   return v;
 }
 
+NodeRole role(const std::string& flag, const std::string& text) {
+  if (text == "all") return NodeRole::All;
+  if (text == "api") return NodeRole::Api;
+  if (text == "worker") return NodeRole::Worker;
+  throw std::invalid_argument(flag + " must be all, api or worker, got '" + text + "'");
+}
+
+std::string hostName() {
+  char name[256] = {};
+  if (gethostname(name, sizeof name - 1) != 0 || name[0] == '\0') return "localhost";
+  return name;
+}
+
 // "a,b, c" -> {"a", "b", "c"}
 std::set<std::string> commaList(const std::string& text) {
   std::set<std::string> out;
@@ -71,6 +86,12 @@ std::string serverUsage() {
                          postgresql://user:password@host:port/db (PITWALL_DB,
                          default <data dir>/pitwall.sqlite3)
   --data-dir DIR         data folder (PITWALL_DATA_DIR, default ~/.local/share/pitwall)
+  --role all|api|worker  serve HTTP and run jobs (all), HTTP only (api), jobs only (worker)
+                         (PITWALL_ROLE, default all)
+  --node-name NAME       this node in the jobs' worker_node (PITWALL_NODE_NAME, default the
+                         host name)
+  --lease S              a running job's lease, renewed every S/3; a job whose node stops
+                         renewing is re-queued by any node after S (PITWALL_LEASE_S, default 30)
   --workers N            jobs run at once, one process each (PITWALL_WORKERS, default: cores)
   --threads N            HTTP threads = connections served at once (PITWALL_HTTP_THREADS, default 64)
   --token-file FILE      SHA-256 digests of accepted bearer tokens, one per line
@@ -97,6 +118,10 @@ ServerCommand parseServerCommand(const std::vector<std::string>& args) {
   if (auto p = env("PITWALL_PORT"))
     c.http.port = static_cast<int>(integer("PITWALL_PORT", *p, 0, 65535));
   c.db_path = env("PITWALL_DB").value_or("");
+  if (auto r = env("PITWALL_ROLE")) c.role = role("PITWALL_ROLE", *r);
+  c.supervisor.node_name = env("PITWALL_NODE_NAME").value_or(hostName());
+  double lease_s = 30;
+  if (auto l = env("PITWALL_LEASE_S")) lease_s = number("PITWALL_LEASE_S", *l, 1, 3600);
   c.data_dir = defaultDataDir();
   const unsigned cores = std::thread::hardware_concurrency();
   c.supervisor.workers = cores > 0 ? static_cast<int>(cores) : 2;
@@ -125,6 +150,13 @@ ServerCommand parseServerCommand(const std::vector<std::string>& args) {
       c.http.port = static_cast<int>(integer(a, value(), 0, 65535));
     } else if (a == "--db") {
       c.db_path = value();
+    } else if (a == "--role") {
+      c.role = role(a, value());
+    } else if (a == "--node-name") {
+      c.supervisor.node_name = value();
+      if (c.supervisor.node_name.empty()) throw std::invalid_argument("--node-name is empty");
+    } else if (a == "--lease") {
+      lease_s = number(a, value(), 1, 3600);
     } else if (a == "--data-dir") {
       c.data_dir = value();
     } else if (a == "--workers") {
@@ -164,6 +196,9 @@ ServerCommand parseServerCommand(const std::vector<std::string>& args) {
     }
   }
   if (c.db_path.empty()) c.db_path = c.data_dir + "/pitwall.sqlite3";
+  c.supervisor.lease = std::chrono::milliseconds(static_cast<long long>(lease_s * 1000));
+  c.supervisor.claim = c.role != NodeRole::Api;
+  if (c.role == NodeRole::Api) c.supervisor.workers = 0;  // runs no jobs; says so in /healthz
   // Each open event stream holds an HTTP thread: past half of them, ordinary requests would
   // wait behind streams.
   if (!streams_given)

@@ -10,7 +10,12 @@
 
 namespace pitwall::server {
 
+// What a node does: `all` serves HTTP and runs jobs (one machine, as before); `api` serves HTTP
+// only; `worker` runs jobs only. API and worker nodes share a PostgreSQL database.
+enum class NodeRole { All, Api, Worker };
+
 struct ServerConfig {
+  NodeRole role = NodeRole::All;
   HttpOptions http;
   SupervisorOptions supervisor;
   api::ServiceLimits limits;

@@ -157,6 +157,8 @@ class Database {
   virtual const char* nowSql() const = 0;
   virtual const char* lockRowsSql() const = 0;
   virtual const char* lockRowsSkipLockedSql() const = 0;
+  // Milliseconds since 1970 now, as an integer: lease deadlines compare as numbers.
+  virtual const char* epochMsSql() const = 0;
   // Seconds between two ISO 8601 timestamp columns.
   virtual std::string secondsBetweenSql(const std::string& from, const std::string& to) const = 0;
 };

@@ -9,7 +9,7 @@ namespace {
 constexpr const char* kJobColumns =
     "id, type, state, track_id, vehicle_id, lto_job_id, options, idempotency_key, attempts, "
     "max_attempts, cancel_requested, worker_pid, progress, error, result, created_at, started_at, "
-    "finished_at";
+    "finished_at, worker_node";
 
 JobRecord readJob(const Statement& st) {
   JobRecord j;
@@ -31,6 +31,7 @@ JobRecord readJob(const Statement& st) {
   j.created_at = st.columnText(15);
   j.started_at = st.columnOptionalText(16);
   j.finished_at = st.columnOptionalText(17);
+  j.worker_node = st.columnOptionalText(18);
   return j;
 }
 
@@ -136,14 +137,17 @@ std::vector<JobRecord> JobStore::list(const JobFilter& filter,
   return out;
 }
 
-std::optional<JobRecord> JobStore::claimNext() {
+std::optional<JobRecord> JobStore::claimNext(const std::string& node,
+                                             std::chrono::milliseconds lease) {
   WriteTransaction tx(db_);
   Statement st = db_.prepare(std::string("UPDATE jobs SET state = 'running', attempts = attempts "
-                                         "+ 1, worker_pid = NULL, progress = 0, started_at = ") +
-                             db_.nowSql() +
+                                         "+ 1, worker_pid = NULL, progress = 0, worker_node = ?, "
+                                         "lease_until_ms = ") +
+                             db_.epochMsSql() + " + ?, started_at = " + db_.nowSql() +
                              " WHERE id = (SELECT id FROM jobs WHERE state = 'queued' AND "
                              "cancel_requested = 0 ORDER BY id LIMIT 1" +
                              db_.lockRowsSkipLockedSql() + ") RETURNING id");
+  st.bind(1, node).bind(2, static_cast<std::int64_t>(lease.count()));
   if (!st.step()) return std::nullopt;
   const std::int64_t id = st.columnInt(0);
   st.run();
@@ -152,6 +156,41 @@ std::optional<JobRecord> JobStore::claimNext() {
               "{\"state\":\"running\",\"attempt\":" + std::to_string(job.attempts) + "}");
   tx.commit();
   return job;
+}
+
+bool JobStore::renewLease(std::int64_t id, int attempt, std::chrono::milliseconds lease) {
+  Statement st = db_.prepare(std::string("UPDATE jobs SET lease_until_ms = ") + db_.epochMsSql() +
+                             " + ? WHERE id = ? AND state = 'running' AND attempts = ?");
+  st.bind(1, static_cast<std::int64_t>(lease.count())).bind(2, id).bind(3, attempt);
+  st.run();
+  return db_.changes() > 0;
+}
+
+int JobStore::requeueExpiredLeases() {
+  struct Expired {
+    std::int64_t id;
+    int attempt;
+    std::string node;
+  };
+  std::vector<Expired> expired;
+  {
+    Statement st = db_.prepare(std::string("SELECT id, attempts, worker_node FROM jobs WHERE "
+                                           "state = 'running' AND lease_until_ms < ") +
+                               db_.epochMsSql());
+    while (st.step()) {
+      expired.push_back({st.columnInt(0), static_cast<int>(st.columnInt(1)),
+                         st.columnOptionalText(2).value_or("?")});
+    }
+  }
+  int requeued = 0;
+  for (const Expired& e : expired) {
+    // requeueOrFail re-reads the row under its lock: a lease renewed meanwhile is left alone.
+    if (requeueOrFail(e.id, e.attempt,
+                      "the lease of worker node " + e.node + " ran out (the node stopped)", true)) {
+      ++requeued;
+    }
+  }
+  return requeued;
 }
 
 void JobStore::setWorkerPid(std::int64_t id, std::int64_t pid) {
@@ -226,10 +265,17 @@ std::vector<JobRecord> JobStore::runningWithCancelRequest() {
   return out;
 }
 
-void JobStore::requeueOrFail(std::int64_t id, int attempt, const std::string& reason) {
+bool JobStore::requeueOrFail(std::int64_t id, int attempt, const std::string& reason,
+                             bool only_if_lease_expired) {
   WriteTransaction tx(db_);
   std::optional<JobRecord> job = findLocked(id);
-  if (!job || job->state != "running" || job->attempts != attempt) return;
+  if (!job || job->state != "running" || job->attempts != attempt) return false;
+  if (only_if_lease_expired) {
+    Statement st = db_.prepare(std::string("SELECT CASE WHEN lease_until_ms < ") +
+                               db_.epochMsSql() + " THEN 1 ELSE 0 END FROM jobs WHERE id = ?");
+    st.bind(1, id);
+    if (!st.step() || st.columnInt(0) == 0) return false;
+  }
   if (job->cancel_requested) {
     // Cancelled before the attempt ended: the cancel wins over a retry, or claimNext (which
     // skips cancel_requested) would leave the job queued for ever.
@@ -253,6 +299,7 @@ void JobStore::requeueOrFail(std::int64_t id, int attempt, const std::string& re
     appendEvent(id, "failed", "{\"state\":\"failed\",\"error\":" + quoteJson(message) + "}");
   }
   tx.commit();
+  return true;
 }
 
 void JobStore::handBack(std::int64_t id, int attempt, const std::string& reason) {
@@ -273,10 +320,13 @@ void JobStore::handBack(std::int64_t id, int attempt, const std::string& reason)
   tx.commit();
 }
 
-int JobStore::recoverInterrupted() {
+int JobStore::recoverInterrupted(const std::string& node) {
   std::vector<std::pair<std::int64_t, int>> running;
   {
-    Statement st = db_.prepare("SELECT id, attempts FROM jobs WHERE state = 'running'");
+    Statement st = db_.prepare(
+        "SELECT id, attempts FROM jobs WHERE state = 'running' AND (worker_node = ? OR "
+        "worker_node IS NULL)");
+    st.bind(1, node);
     while (st.step()) running.emplace_back(st.columnInt(0), static_cast<int>(st.columnInt(1)));
   }
   for (const auto& [id, attempt] : running) {

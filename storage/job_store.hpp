@@ -1,5 +1,6 @@
 #pragma once
 
+#include <chrono>
 #include <map>
 #include <optional>
 #include <stdexcept>
@@ -68,7 +69,15 @@ class JobStore {
   // RETURNING (on PostgreSQL over a SELECT ... FOR UPDATE SKIP LOCKED, so claimers on many
   // nodes pass over each other's rows instead of queueing on them): no two supervisors or
   // threads can ever take the same job.
-  std::optional<JobRecord> claimNext();
+  // `node` becomes the job's worker_node; the lease holds for `lease` unless renewed.
+  std::optional<JobRecord> claimNext(const std::string& node = "",
+                                     std::chrono::milliseconds lease = std::chrono::seconds(30));
+  // Extends the lease of a running attempt; false when the attempt is no longer running (another
+  // node re-queued it after the lease ran out): its worker must stop.
+  bool renewLease(std::int64_t id, int attempt, std::chrono::milliseconds lease);
+  // Every running job whose lease has passed goes through requeueOrFail (its node died or lost
+  // the database for longer than the lease). Any node may call this. Returns how many.
+  int requeueExpiredLeases();
   void setWorkerPid(std::int64_t id, std::int64_t pid);
 
   // The guard (state running and this attempt) makes a late write of a worker whose job was
@@ -83,14 +92,17 @@ class JobStore {
   std::vector<JobRecord> runningWithCancelRequest();
 
   // A worker died or the server restarted under a running attempt: cancelled when a cancel was
-  // requested, else back to queued while attempts remain, else failed with the reason. No-op when
-  // the attempt is no longer running.
-  void requeueOrFail(std::int64_t id, int attempt, const std::string& reason);
+  // requested, else back to queued while attempts remain, else failed with the reason. No-op
+  // (false) when the attempt is no longer running, or, with `only_if_lease_expired`, when its
+  // lease was renewed in the meantime.
+  bool requeueOrFail(std::int64_t id, int attempt, const std::string& reason,
+                     bool only_if_lease_expired = false);
   // Graceful shutdown: back to queued without spending the attempt (cancelled when requested).
   void handBack(std::int64_t id, int attempt, const std::string& reason);
-  // At start-up: every job left running by a previous server process (and any queued job with
-  // the cancel flag, which claimNext would never take). Returns how many were running.
-  int recoverInterrupted();
+  // At start-up: every job left running by this node's previous process (worker_node = `node`,
+  // or none recorded), and any queued job with the cancel flag, which claimNext would never take.
+  // Other nodes' jobs are theirs until their leases run out. Returns how many were running.
+  int recoverInterrupted(const std::string& node = "");
 
   std::map<std::string, int> countByState();
   // Wall time from start to finish of the succeeded and failed jobs of a type, in seconds.

@@ -246,6 +246,10 @@ const char* PostgresDatabase::nowSql() const {
   return "to_char(clock_timestamp() AT TIME ZONE 'UTC', 'YYYY-MM-DD\"T\"HH24:MI:SS.MS\"Z\"')";
 }
 
+const char* PostgresDatabase::epochMsSql() const {
+  return "CAST(EXTRACT(EPOCH FROM clock_timestamp()) * 1000 AS BIGINT)";
+}
+
 std::string PostgresDatabase::secondsBetweenSql(const std::string& from,
                                                 const std::string& to) const {
   return "EXTRACT(EPOCH FROM (CAST(" + to + " AS timestamptz) - CAST(" + from +

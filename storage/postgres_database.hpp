@@ -38,6 +38,7 @@ class PostgresDatabase : public Database {
   int schemaVersion() override;
   void setSchemaVersion(int version) override;
   const char* nowSql() const override;
+  const char* epochMsSql() const override;
   const char* lockRowsSql() const override { return " FOR UPDATE"; }
   const char* lockRowsSkipLockedSql() const override { return " FOR UPDATE SKIP LOCKED"; }
   std::string secondsBetweenSql(const std::string& from, const std::string& to) const override;

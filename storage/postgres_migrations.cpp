@@ -101,6 +101,11 @@ CREATE INDEX regress_runs_by_suite ON regress_runs(suite, id);
       R"sql(
 ALTER TABLE tracks ADD COLUMN geometry TEXT;
 )sql",
+      // 5: the job's node and lease (ms since 1970).
+      R"sql(
+ALTER TABLE jobs ADD COLUMN worker_node TEXT;
+ALTER TABLE jobs ADD COLUMN lease_until_ms BIGINT;
+)sql",
   };
   return list;
 }

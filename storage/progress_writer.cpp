@@ -15,10 +15,10 @@ bool ProgressWriter::write(double fraction, const std::string& kind, const std::
         [&] { return jobs_.recordProgress(job_id_, attempt_, fraction, kind, data); }, tries_,
         std::chrono::milliseconds(100));
   } catch (const StorageError& e) {
-    if (!e.isBusy()) throw;
+    if (!isTransient(e)) throw;
     ++skipped_;
-    std::cerr << "pitwall-worker: job " << job_id_ << ": progress event skipped, database busy ("
-              << e.what() << ")\n";
+    std::cerr << "pitwall-worker: job " << job_id_
+              << ": progress event skipped, database busy or unreachable (" << e.what() << ")\n";
     return true;
   }
 }
@@ -31,7 +31,7 @@ bool ProgressWriter::cancelRequested() {
     const auto job = jobs_.find(job_id_);
     return !job || job->cancel_requested;
   } catch (const StorageError& e) {
-    if (!e.isBusy()) throw;
+    if (!isTransient(e)) throw;
     return false;  // asked again at the next poll
   }
 }

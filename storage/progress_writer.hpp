@@ -9,8 +9,9 @@
 namespace pitwall::storage {
 
 // What a worker's progress callback writes, and its cancel poll. Neither may fail the job on a
-// transient lock: a progress event is retried a bounded number of times and then skipped (the
-// next one carries the newer state), a cancel poll that meets a lock reports "not yet".
+// transient lock or a database restart: a progress event is retried a bounded number of times and
+// then skipped (the next one carries the newer state), a cancel poll that meets a lock reports "not
+// yet".
 class ProgressWriter {
  public:
   ProgressWriter(JobStore& jobs, std::int64_t job_id, int attempt, int tries = 3);

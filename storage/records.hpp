@@ -43,7 +43,8 @@ struct JobRecord {
   int max_attempts = 0;
   bool cancel_requested = false;
   std::optional<std::int64_t> worker_pid;
-  double progress = 0.0;  // 0..1
+  std::optional<std::string> worker_node;  // the node of the latest attempt (--node-name)
+  double progress = 0.0;                   // 0..1
   std::optional<std::string> error;
   std::optional<std::string> result;  // JSON summary once finished
   std::string created_at;

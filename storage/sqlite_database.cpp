@@ -149,6 +149,10 @@ const char* SqliteDatabase::nowSql() const {
   return "strftime('%Y-%m-%dT%H:%M:%fZ','now')";
 }
 
+const char* SqliteDatabase::epochMsSql() const {
+  return "CAST((julianday('now') - 2440587.5) * 86400000.0 AS INTEGER)";
+}
+
 std::string SqliteDatabase::secondsBetweenSql(const std::string& from,
                                               const std::string& to) const {
   return "(julianday(" + to + ") - julianday(" + from + ")) * 86400.0";

@@ -27,6 +27,7 @@ class SqliteDatabase : public Database {
   int schemaVersion() override;
   void setSchemaVersion(int version) override;
   const char* nowSql() const override;
+  const char* epochMsSql() const override;
   const char* lockRowsSql() const override { return ""; }
   const char* lockRowsSkipLockedSql() const override { return ""; }
   std::string secondsBetweenSql(const std::string& from, const std::string& to) const override;

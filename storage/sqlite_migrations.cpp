@@ -100,6 +100,12 @@ CREATE INDEX regress_runs_by_suite ON regress_runs(suite, id);
       R"sql(
 ALTER TABLE tracks ADD COLUMN geometry TEXT;
 )sql",
+      // 5: which node runs (ran) a job, and until when its lease holds (ms since 1970): a
+      // running job whose lease passed belongs to a node that died, and any node re-queues it.
+      R"sql(
+ALTER TABLE jobs ADD COLUMN worker_node TEXT;
+ALTER TABLE jobs ADD COLUMN lease_until_ms INTEGER;
+)sql",
   };
   return list;
 }

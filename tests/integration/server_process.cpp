@@ -130,7 +130,9 @@ ServerProcess::ServerProcess(const ServerLaunch& launch) {
 
   const auto deadline = Clock::now() + launch.start_timeout;
   while (Clock::now() < deadline) {
-    if (const std::optional<int> port = listeningPort(readTextFile(stdout_path_))) {
+    const std::string out = readTextFile(stdout_path_);
+    if (!launch.http && out.find("pitwall-server: worker node ") != std::string::npos) return;
+    if (const std::optional<int> port = listeningPort(out)) {
       port_ = *port;
       return;
     }

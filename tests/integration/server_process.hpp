@@ -30,6 +30,9 @@ struct ServerLaunch {
   std::vector<std::string> args;                         // more flags, e.g. {"--workers", "1"}
   std::vector<std::pair<std::string, std::string>> env;  // set on top of this environment
   std::chrono::seconds start_timeout{60};
+  // false for a `--role worker` node: it has no port and is ready once it prints
+  // "pitwall-server: worker node NAME running jobs".
+  bool http = true;
 };
 
 // The real pitwall-server as a child process on --port 0 of 127.0.0.1 (RAII: killed with

@@ -265,6 +265,67 @@ TEST_P(JobStoreTest, ListFiltersAndPages) {
   EXPECT_EQ(jobs().countByState().at("queued"), 2);
 }
 
+TEST_P(JobStoreTest, AnExpiredLeaseIsRequeuedAndItsNodeCanNoLongerWrite) {
+  using std::chrono::milliseconds;
+  const std::int64_t id = jobs().create(newJob()).first.id;
+  const auto first = jobs().claimNext("node-a", milliseconds(150));
+  ASSERT_TRUE(first);
+  EXPECT_EQ(*first->worker_node, "node-a");
+  EXPECT_EQ(jobs().requeueExpiredLeases(), 0);  // still held
+  std::this_thread::sleep_for(milliseconds(250));
+  EXPECT_EQ(jobs().requeueExpiredLeases(), 1);
+  const auto requeued = jobs().find(id);
+  EXPECT_EQ(requeued->state, "queued");
+  EXPECT_EQ(requeued->attempts, 1);  // the lost attempt counts
+  EXPECT_NE(requeued->error->find("node-a"), std::string::npos) << *requeued->error;
+  const auto second = jobs().claimNext("node-b", std::chrono::seconds(30));
+  ASSERT_TRUE(second);
+  EXPECT_EQ(second->attempts, 2);
+  EXPECT_EQ(*second->worker_node, "node-b");
+  // node-a's worker wakes up: nothing it writes lands.
+  EXPECT_FALSE(jobs().renewLease(id, 1, milliseconds(1000)));
+  EXPECT_FALSE(jobs().recordProgress(id, 1, 0.9, "iteration", "{}"));
+  JobOutcome outcome;
+  outcome.state = "succeeded";
+  outcome.files.push_back({"raceline.csv", "text/csv", "stale", "x"});
+  EXPECT_FALSE(jobs().finish(id, 1, outcome));
+  EXPECT_FALSE(jobs().file(id, "raceline.csv"));
+  EXPECT_TRUE(jobs().renewLease(id, 2, milliseconds(1000)));
+  EXPECT_TRUE(jobs().finish(id, 2, outcome));
+  EXPECT_EQ(eventKinds(id),
+            (std::vector<std::string>{"queued", "started", "requeued", "started", "succeeded"}));
+}
+
+TEST_P(JobStoreTest, ARenewedLeaseIsNotRequeuedAndLastAttemptFails) {
+  using std::chrono::milliseconds;
+  const std::int64_t id = jobs().create(newJob()).first.id;  // max_attempts 2
+  ASSERT_TRUE(jobs().claimNext("node-a", milliseconds(200)));
+  for (int i = 0; i < 3; ++i) {
+    std::this_thread::sleep_for(milliseconds(100));
+    ASSERT_TRUE(jobs().renewLease(id, 1, milliseconds(200)));
+    EXPECT_EQ(jobs().requeueExpiredLeases(), 0);
+  }
+  EXPECT_EQ(jobs().find(id)->state, "running");
+  std::this_thread::sleep_for(milliseconds(300));
+  EXPECT_EQ(jobs().requeueExpiredLeases(), 1);
+  ASSERT_TRUE(jobs().claimNext("node-b", milliseconds(50)));
+  std::this_thread::sleep_for(milliseconds(150));
+  EXPECT_EQ(jobs().requeueExpiredLeases(), 1);
+  const auto failed = jobs().find(id);
+  EXPECT_EQ(failed->state, "failed");
+  EXPECT_NE(failed->error->find("no retries left"), std::string::npos) << *failed->error;
+}
+
+TEST_P(JobStoreTest, RecoveryAtStartUpTakesOnlyThisNodesJobs) {
+  const std::int64_t mine = jobs().create(newJob()).first.id;
+  const std::int64_t theirs = jobs().create(newJob()).first.id;
+  ASSERT_EQ(jobs().claimNext("me", std::chrono::seconds(30))->id, mine);
+  ASSERT_EQ(jobs().claimNext("other", std::chrono::seconds(30))->id, theirs);
+  EXPECT_EQ(jobs().recoverInterrupted("me"), 1);
+  EXPECT_EQ(jobs().find(mine)->state, "queued");
+  EXPECT_EQ(jobs().find(theirs)->state, "running");  // its node is alive and renewing
+}
+
 INSTANTIATE_TEST_SUITE_P(Engines, JobStoreTest, ::testing::Values(Engine::Sqlite, Engine::Postgres),
                          pitwall::testing::engineName);
 
