@@ -9,6 +9,7 @@ add_executable(pitwall_integration_tests
   hostile_track_test.cpp
   jobs_test.cpp
   nginx_proxy_test.cpp
+  node_faults_test.cpp
   postgres_server_test.cpp
   recovery_test.cpp
   request_guard_test.cpp

@@ -1,0 +1,168 @@
+// Several nodes on one PostgreSQL database, and the faults they must survive: a worker node
+// killed with -9 mid-job, the database restarted mid-run, an API node killed under open streams.
+#include <gtest/gtest.h>
+
+#include <memory>
+#include <set>
+#include <thread>
+
+#include "tests/integration/server_fixture.hpp"
+#include "tests/service/postgres_test_server.hpp"
+
+namespace pitwall::testing {
+namespace {
+
+constexpr int kLongNodes = 1500;  // a solve of several seconds: time to kill things under it
+
+class NodeFaultsTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (PostgresTestServer::optedOut()) GTEST_SKIP() << "PITWALL_SKIP_POSTGRES_TESTS=1";
+    postgres_ = std::make_unique<PostgresTestServer>();
+  }
+  void TearDown() override {
+    if (!HasFailure()) return;
+    for (const auto& node : nodes_) {
+      if (node) std::cerr << "--- node stderr ---\n" << node->stderrText() << "---\n";
+    }
+  }
+
+  ServerProcess& startNode(const std::string& role, const std::string& name, int lease_s) {
+    ServerLaunch launch;
+    launch.binary = PITWALL_SERVER_BINARY;
+    launch.data_dir = dir_.path();
+    launch.args = {"--db",    postgres_->url(),        "--role",    role, "--node-name", name,
+                   "--lease", std::to_string(lease_s), "--workers", "1"};
+    launch.http = role != "worker";
+    nodes_.push_back(std::make_unique<ServerProcess>(launch));
+    return *nodes_.back();
+  }
+
+  std::int64_t uploadFsgVia(const ServerProcess& api) {
+    const json track = uploadFsg(*makeClient(api.port()));
+    return track["id"].get<std::int64_t>();
+  }
+
+  std::int64_t submitLto(const ServerProcess& api, std::int64_t track_id, int nodes) {
+    const json job =
+        submitJob(*makeClient(api.port()),
+                  {{"type", "lto"}, {"track_id", track_id}, {"options", {{"nodes", nodes}}}});
+    return job["id"].get<std::int64_t>();
+  }
+
+  // Event kinds of a job, without the iterations.
+  static std::vector<std::string> kinds(const SseStream& s) {
+    std::vector<std::string> out;
+    for (const SseEvent& e : s.events) {
+      if (e.event != "iteration") out.push_back(e.event);
+    }
+    return out;
+  }
+
+  TempDir dir_;
+  std::unique_ptr<PostgresTestServer> postgres_;
+  std::vector<std::unique_ptr<ServerProcess>> nodes_;
+};
+
+TEST_F(NodeFaultsTest, WorkerNodeKilledMidJobTheJobFinishesOnAnotherAfterTheLease) {
+  constexpr int kLease = 3;
+  ServerProcess& api = startNode("api", "api-1", kLease);
+  ServerProcess& worker_a = startNode("worker", "worker-a", kLease);
+  const std::int64_t track = uploadFsgVia(api);
+  const std::int64_t id = submitLto(api, track, kLongNodes);
+  waitForFirstIteration(api.port(), id);
+  auto client = makeClient(api.port());
+  const json running = getJob(*client, id);
+  ASSERT_EQ(running["state"], "running") << running.dump();
+  EXPECT_EQ(running["worker_node"], "worker-a");
+  const pid_t solver = static_cast<pid_t>(running["worker_pid"].get<int>());
+
+  worker_a.kill9();
+  EXPECT_TRUE(waitForProcessGone(solver, std::chrono::seconds(10))) << "worker process " << solver;
+  const auto killed_at = std::chrono::steady_clock::now();
+  startNode("worker", "worker-b", kLease);
+  // The API node re-queues the job once the lease runs out; worker-b takes it.
+  const json requeued = waitForJob(*client, id, [](const json& j) { return j["attempts"] == 2; });
+  const double waited =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - killed_at).count();
+  EXPECT_GE(waited, kLease - 1.0) << "re-queued before the lease ran out";
+  const json done = waitForTerminal(*client, id);
+  EXPECT_EQ(done["state"], "succeeded") << done.dump();
+  EXPECT_EQ(done["attempts"], 2) << done.dump();
+  EXPECT_EQ(done["worker_node"], "worker-b");
+  const SseStream events = readEvents(api.port(), id);
+  EXPECT_EQ(kinds(events),
+            (std::vector<std::string>{"queued", "started", "requeued", "started", "succeeded"}));
+  bool lease_reason = false;
+  for (const SseEvent& e : events.events) {
+    if (e.event == "requeued") lease_reason = e.data.find("lease") != std::string::npos;
+  }
+  EXPECT_TRUE(lease_reason);
+  const auto line = client->Get("/v1/jobs/" + std::to_string(id) + "/raceline");
+  ASSERT_TRUE(line && line->status == 200) << describe(line);
+}
+
+TEST_F(NodeFaultsTest, DatabaseRestartedMidRunNoJobLostNoneFinishedTwice) {
+  ServerProcess& api = startNode("api", "api-1", 20);
+  startNode("worker", "worker-a", 20);
+  const std::int64_t track = uploadFsgVia(api);
+  std::vector<std::int64_t> ids;
+  for (int i = 0; i < 3; ++i) ids.push_back(submitLto(api, track, 800));
+  waitForFirstIteration(api.port(), ids.front());
+
+  postgres_->stop();
+  auto client = makeClient(api.port());
+  const auto down = client->Get("/healthz");
+  ASSERT_TRUE(down);
+  EXPECT_EQ(down->status, 503);
+  EXPECT_EQ(bodyJson(down)["type"], "/problems/database_unavailable");
+  std::this_thread::sleep_for(std::chrono::seconds(2));
+  postgres_->start();
+
+  const auto up = client->Get("/healthz");
+  ASSERT_TRUE(up && up->status == 200) << describe(up);
+  for (const std::int64_t id : ids) {
+    const json done = waitForTerminal(*client, id);
+    EXPECT_EQ(done["state"], "succeeded") << done.dump();
+    const SseStream events = readEvents(api.port(), id);
+    int finals = 0;
+    for (const std::string& k : kinds(events)) finals += k == "succeeded" || k == "failed";
+    EXPECT_EQ(finals, 1) << "job " << id << " finished " << finals << " times";
+    std::cerr << "job " << id << ": " << done["attempts"] << " attempt(s)\n";
+  }
+  EXPECT_EQ(listItems(*client, "/v1/jobs?state=succeeded").size(), ids.size());
+}
+
+TEST_F(NodeFaultsTest, ApiNodeKilledUnderOpenStreamsClientsResumeOnAnother) {
+  ServerProcess& api_1 = startNode("api", "api-1", 10);
+  ServerProcess& api_2 = startNode("api", "api-2", 10);
+  startNode("worker", "worker-a", 10);
+  const std::int64_t track = uploadFsgVia(api_1);
+  const std::int64_t id = submitLto(api_1, track, 800);
+
+  std::vector<SseEvent> seen;
+  const SseStream cut = readEvents(
+      api_1.port(), id, {},
+      [&](const SseEvent& e) {
+        seen.push_back(e);
+        if (seen.size() == 5) api_1.kill9();  // mid-stream, with the job still running
+        return true;
+      },
+      true);
+  ASSERT_GE(seen.size(), 5u);
+  EXPECT_FALSE(cut.ended_by_server);
+  const std::int64_t last = *seen.back().id;
+
+  const SseStream rest = readEvents(api_2.port(), id, last);
+  EXPECT_TRUE(rest.ended_by_server);
+  ASSERT_FALSE(rest.events.empty());
+  std::int64_t expected = last + 1;
+  for (const SseEvent& e : rest.events) EXPECT_EQ(*e.id, expected++) << "gap or repeat";
+  EXPECT_EQ(rest.events.back().event, "succeeded");
+  // Both halves together are exactly the job's whole stream.
+  EXPECT_EQ(static_cast<std::size_t>(rest.events.back().id.value()),
+            readEvents(api_2.port(), id).events.size());
+}
+
+}  // namespace
+}  // namespace pitwall::testing
