@@ -20,3 +20,6 @@ add_executable(bench_car_latency bench_car_latency.cpp)
 target_include_directories(bench_car_latency PRIVATE ${CMAKE_SOURCE_DIR})
 target_link_libraries(bench_car_latency PRIVATE pitwall_solver nlohmann_json::nlohmann_json)
 add_dependencies(bench_car_latency mpc-curv)
+
+add_executable(bench_queue_claims bench_queue_claims.cpp)
+target_link_libraries(bench_queue_claims PRIVATE pitwall_storage pitwall_test_postgres)
