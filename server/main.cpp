@@ -13,6 +13,7 @@
 #include "server/track_parse_protocol.hpp"
 #include "server/track_parser_process.hpp"
 #include "storage/content_hash.hpp"
+#include "storage/open_database.hpp"
 
 #ifndef PITWALL_DEFAULT_WEB_ROOT
 #define PITWALL_DEFAULT_WEB_ROOT ""
@@ -32,8 +33,13 @@ int serve(server::ServerConfig config) {
   pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
   std::signal(SIGPIPE, SIG_IGN);
 
-  const std::filesystem::path db_dir = std::filesystem::path(config.db_path).parent_path();
-  if (!db_dir.empty()) std::filesystem::create_directories(db_dir);
+  if (storage::isPostgresUrl(config.db_path)) {
+    // Before any thread exists (setenv is not thread-safe); the worker processes inherit it.
+    setenv("PITWALL_DB", config.db_path.c_str(), 1);
+  } else {
+    const std::filesystem::path db_dir = std::filesystem::path(config.db_path).parent_path();
+    if (!db_dir.empty()) std::filesystem::create_directories(db_dir);
+  }
   if (config.http.web_root.empty() && std::filesystem::is_directory(PITWALL_DEFAULT_WEB_ROOT)) {
     config.http.web_root = PITWALL_DEFAULT_WEB_ROOT;
   }
@@ -44,7 +50,20 @@ int serve(server::ServerConfig config) {
     return track_parser(content, filename);
   });
   server::JobSupervisor supervisor(ctx, config.supervisor, server::selfExecutable());
-  ctx.setJobQueuedHook([&supervisor] { supervisor.wake(); });
+  if (config.role == server::NodeRole::Worker) {
+    // Jobs only: no listener. Queued jobs are found by polling the database.
+    supervisor.start();
+    std::cout << "pitwall-server: worker node " << config.supervisor.node_name
+              << " running jobs (database " << storage::withoutPassword(config.db_path) << ", "
+              << config.supervisor.workers << " workers)" << std::endl;
+    int sig = 0;
+    sigwait(&stop_signals, &sig);
+    std::cerr << "pitwall-server: signal " << sig << ", shutting down\n";
+    supervisor.stop();
+    std::cerr << "pitwall-server: stopped\n";
+    return 0;
+  }
+  if (config.supervisor.claim) ctx.setJobQueuedHook([&supervisor] { supervisor.wake(); });
   server::HttpServer http(ctx, config.http);
   const int port = http.bind();
   supervisor.start();
@@ -56,9 +75,11 @@ int serve(server::ServerConfig config) {
     http.stop();
   });
   std::cout << "pitwall-server: listening on http://" << config.http.host << ":" << port
-            << " (database " << config.db_path << ", " << config.supervisor.workers << " workers"
-            << (config.http.token_sha256.empty() ? ", no tokens" : ", tokens on") << ")"
-            << std::endl;
+            << " (database " << storage::withoutPassword(config.db_path) << ", "
+            << config.supervisor.workers << " workers"
+            << (config.http.token_sha256.empty() ? ", no tokens" : ", tokens on")
+            << (config.role == server::NodeRole::Api ? ", api node " : ", node ")
+            << config.supervisor.node_name << ")" << std::endl;
   http.serve();
   supervisor.stop();  // drain, then hand back what is still running
   // The signal thread may still wait if serve() ended by itself: wake it to join.

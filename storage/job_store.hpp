@@ -1,13 +1,14 @@
 #pragma once
 
+#include <chrono>
 #include <map>
 #include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "storage/database.hpp"
 #include "storage/records.hpp"
-#include "storage/sqlite_database.hpp"
 
 namespace pitwall::storage {
 
@@ -50,8 +51,8 @@ struct JobOutcome {
   std::string final_event_data = "{}";  // JSON object for the final SSE event
 };
 
-// Every state change of a job goes through here, each in one BEGIN IMMEDIATE transaction that
-// also appends the job's event, so the database and the event stream never disagree.
+// Every state change of a job goes through here, each in one write transaction that also
+// appends the job's event, so the database and the event stream never disagree.
 class JobStore {
  public:
   explicit JobStore(Database& db) : db_(db) {}
@@ -65,8 +66,18 @@ class JobStore {
                               int limit);
 
   // Takes the oldest queued job: state running, attempts + 1. The claim is one UPDATE ...
-  // RETURNING, so two supervisors (or two threads) can never take the same job.
-  std::optional<JobRecord> claimNext();
+  // RETURNING (on PostgreSQL over a SELECT ... FOR UPDATE SKIP LOCKED, so claimers on many
+  // nodes pass over each other's rows instead of queueing on them): no two supervisors or
+  // threads can ever take the same job.
+  // `node` becomes the job's worker_node; the lease holds for `lease` unless renewed.
+  std::optional<JobRecord> claimNext(const std::string& node = "",
+                                     std::chrono::milliseconds lease = std::chrono::seconds(30));
+  // Extends the lease of a running attempt; false when the attempt is no longer running (another
+  // node re-queued it after the lease ran out): its worker must stop.
+  bool renewLease(std::int64_t id, int attempt, std::chrono::milliseconds lease);
+  // Every running job whose lease has passed goes through requeueOrFail (its node died or lost
+  // the database for longer than the lease). Any node may call this. Returns how many.
+  int requeueExpiredLeases();
   void setWorkerPid(std::int64_t id, std::int64_t pid);
 
   // The guard (state running and this attempt) makes a late write of a worker whose job was
@@ -81,16 +92,21 @@ class JobStore {
   std::vector<JobRecord> runningWithCancelRequest();
 
   // A worker died or the server restarted under a running attempt: cancelled when a cancel was
-  // requested, else back to queued while attempts remain, else failed with the reason. No-op when
-  // the attempt is no longer running.
-  void requeueOrFail(std::int64_t id, int attempt, const std::string& reason);
+  // requested, else back to queued while attempts remain, else failed with the reason. No-op
+  // (false) when the attempt is no longer running, or, with `only_if_lease_expired`, when its
+  // lease was renewed in the meantime.
+  bool requeueOrFail(std::int64_t id, int attempt, const std::string& reason,
+                     bool only_if_lease_expired = false);
   // Graceful shutdown: back to queued without spending the attempt (cancelled when requested).
   void handBack(std::int64_t id, int attempt, const std::string& reason);
-  // At start-up: every job left running by a previous server process (and any queued job with
-  // the cancel flag, which claimNext would never take). Returns how many were running.
-  int recoverInterrupted();
+  // At start-up: every job left running by this node's previous process (worker_node = `node`,
+  // or none recorded), and any queued job with the cancel flag, which claimNext would never take.
+  // Other nodes' jobs are theirs until their leases run out. Returns how many were running.
+  int recoverInterrupted(const std::string& node = "");
 
   std::map<std::string, int> countByState();
+  // Wall time from start to finish of the succeeded and failed jobs of a type, in seconds.
+  std::vector<double> finishedDurations(const std::string& type);
   std::vector<JobEvent> eventsAfter(std::int64_t id, std::int64_t after_seq, int limit);
   std::optional<JobFile> file(std::int64_t id, const std::string& name);
   // The newest succeeded LTO job for a track and vehicle.
@@ -110,6 +126,9 @@ class JobStore {
                                    std::optional<std::int64_t> vehicle_id, int limit);
 
  private:
+  // In the caller's write transaction: the job, its row locked until the transaction ends (on
+  // PostgreSQL; SQLite's write lock already covers the whole file).
+  std::optional<JobRecord> findLocked(std::int64_t id);
   // In the caller's transaction: state cancelled with the reason, and the final event.
   void markCancelled(std::int64_t id, const std::string& reason);
   std::int64_t appendEvent(std::int64_t id, const std::string& kind, const std::string& data);

@@ -6,8 +6,8 @@
 
 namespace pitwall::storage {
 
-// Timestamps are ISO 8601 UTC with milliseconds, written by SQLite itself.
-inline constexpr const char* kSqlNow = "strftime('%Y-%m-%dT%H:%M:%fZ','now')";
+// Timestamps are ISO 8601 UTC with milliseconds, written by the database itself
+// (Database::nowSql).
 
 struct TrackRecord {
   std::int64_t id = 0;
@@ -43,7 +43,8 @@ struct JobRecord {
   int max_attempts = 0;
   bool cancel_requested = false;
   std::optional<std::int64_t> worker_pid;
-  double progress = 0.0;  // 0..1
+  std::optional<std::string> worker_node;  // the node of the latest attempt (--node-name)
+  double progress = 0.0;                   // 0..1
   std::optional<std::string> error;
   std::optional<std::string> result;  // JSON summary once finished
   std::string created_at;
