@@ -60,12 +60,21 @@ TEST_F(TrackParseBudgetTest, ATrackOverTheTimeLimitIsA422NamingTheLimitAndIsKill
   EXPECT_LT(elapsed_s, 6.0);
 }
 
+// Under ASan the parser's resident memory includes the shadow pages and the allocator's
+// quarantine: an ordinary upload took 64-100 MiB there, the 99 000-point circle 400-800 MiB.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr int kTightMemoryMib = 200;
+#else
+constexpr int kTightMemoryMib = 64;
+#endif
+
 TEST_F(TrackParseBudgetTest, ATrackOverTheMemoryLimitIsA422NamingTheLimit) {
-  start({"--parse-memory-mb", "64"});
+  start({"--parse-memory-mb", std::to_string(kTightMemoryMib)});
   const json problem = exceeded("memory");
-  EXPECT_EQ(problem.value("limit_mib", 0), 64) << problem;
+  EXPECT_EQ(problem.value("limit_mib", 0), kTightMemoryMib) << problem;
   const std::string detail = problem.value("detail", "");
-  EXPECT_NE(detail.find("more than 64 MiB"), std::string::npos) << detail;
+  EXPECT_NE(detail.find("more than " + std::to_string(kTightMemoryMib) + " MiB"), std::string::npos)
+      << detail;
   EXPECT_NE(detail.find("--parse-memory-mb"), std::string::npos) << detail;
 }
 
