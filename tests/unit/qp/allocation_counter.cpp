@@ -92,6 +92,23 @@ void* operator new[](std::size_t size) {
   if (void* pointer = std::malloc(size == 0 ? 1 : size)) return pointer;
   throw std::bad_alloc();
 }
+// The nothrow forms too: std::stable_sort's buffer comes from operator new(size, nothrow) and
+// goes back through the sized delete above, which under ASan is an alloc-dealloc mismatch
+// unless both sides are ours.
+void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
+  noteAllocation();
+  return std::malloc(size == 0 ? 1 : size);
+}
+void* operator new[](std::size_t size, const std::nothrow_t&) noexcept {
+  noteAllocation();
+  return std::malloc(size == 0 ? 1 : size);
+}
+void operator delete(void* pointer, const std::nothrow_t&) noexcept {
+  std::free(pointer);
+}
+void operator delete[](void* pointer, const std::nothrow_t&) noexcept {
+  std::free(pointer);
+}
 void operator delete(void* pointer) noexcept {
   std::free(pointer);
 }
