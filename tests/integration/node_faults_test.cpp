@@ -77,15 +77,17 @@ TEST_F(NodeFaultsTest, WorkerNodeKilledMidJobTheJobFinishesOnAnotherAfterTheLeas
   EXPECT_EQ(running["worker_node"], "worker-a");
   const pid_t solver = static_cast<pid_t>(running["worker_pid"].get<int>());
 
+  const auto killed_at = std::chrono::steady_clock::now();
   worker_a.kill9();
   EXPECT_TRUE(waitForProcessGone(solver, std::chrono::seconds(10))) << "worker process " << solver;
-  const auto killed_at = std::chrono::steady_clock::now();
   startNode("worker", "worker-b", kLease);
   // The API node re-queues the job once the lease runs out; worker-b takes it.
   const json requeued = waitForJob(*client, id, [](const json& j) { return j["attempts"] == 2; });
   const double waited =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - killed_at).count();
-  EXPECT_GE(waited, kLease - 1.0) << "re-queued before the lease ran out";
+  // The lease was last renewed at most a third of it before the kill (and waiting for the solver
+  // to die, slow under ASan, is part of the wait): it cannot run out sooner than 2/3 of it.
+  EXPECT_GE(waited, kLease * 2.0 / 3.0 - 0.1) << "re-queued before the lease ran out";
   const json done = waitForTerminal(*client, id);
   EXPECT_EQ(done["state"], "succeeded") << done.dump();
   EXPECT_EQ(done["attempts"], 2) << done.dump();
