@@ -14,11 +14,19 @@ option(PITWALL_WERROR "Treat warnings as errors" ON)
 option(PITWALL_BUILD_TESTS "Build the tests and benchmarks under tests/ (the Docker image turns them off)" ON)
 option(PITWALL_BUILD_BENCHMARKS "Build the benchmarks under tests/bench" ON)
 option(PITWALL_FUZZ "Build only the libFuzzer harnesses of tests/fuzz (clang)" OFF)
+# The CPU the binaries are for, passed as -march (e.g. x86-64-v3 for AVX2/FMA, native). Empty:
+# the compiler's generic x86-64, which runs anywhere. Like BLASFEO's target, pick it for the
+# car's computer: Eigen's fixed-size kernels in the MPC's QP solve are ~25% faster with AVX2
+# (docs/mpc.md), but the binary then stops with SIGILL on a CPU without it.
+set(PITWALL_TARGET_CPU "" CACHE STRING "CPU for -march (empty = the compiler's generic default)")
 set(PITWALL_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH
     "Folder with the shared tracks and vehicles used by tests and benchmarks")
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
+if(PITWALL_TARGET_CPU)
+  add_compile_options(-march=${PITWALL_TARGET_CPU})
+endif()
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 if(PITWALL_WERROR)
   add_compile_options(-Werror)

@@ -72,7 +72,14 @@ void addRowsGram(const OcpQpStage<NX, NU, NG, NBX>& stage, bool terminal,
   }
   const Eigen::Matrix<double, NG, NX> weighted_C =
       w.template segment<NG>(Layout::kGeneral).matrix().asDiagonal() * stage.C;
-  Q.noalias() += stage.C.transpose().lazyProduct(weighted_C);
+  // C' diag(w) C is symmetric: its lower triangle, mirrored, is 28 of the 49 dot products.
+  for (int j = 0; j < NX; ++j) {
+    for (int i = j; i < NX; ++i) {
+      const double value = stage.C.col(i).dot(weighted_C.col(j));
+      Q(i, j) += value;
+      if (i != j) Q(j, i) += value;
+    }
+  }
   if (!terminal) {
     R.diagonal() += w.template segment<NU>(Layout::kInput).matrix();
     S.noalias() += stage.D.transpose().lazyProduct(weighted_C);

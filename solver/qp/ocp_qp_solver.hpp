@@ -143,8 +143,10 @@ class OcpQpSolver {
   struct StageElimination {
     SideArray inv_t = SideArray::Ones();
     SideArray w = SideArray::Zero();  // lam / t
-    RowArray denom_l = RowArray::Ones();
-    RowArray denom_u = RowArray::Ones();
+    // soft / (Z + w + w_slack) per side: how a soft row's slack step follows the row's step
+    // (0 on hard rows). Kept as the reciprocal so the two steps per iteration only multiply.
+    RowArray gain_l = RowArray::Zero();
+    RowArray gain_u = RowArray::Zero();
     RowArray row_weight = RowArray::Zero();
     RowArray rhs_sl = RowArray::Zero();
     RowArray rhs_su = RowArray::Zero();
@@ -421,11 +423,11 @@ class OcpQpSolver {
       const auto w_u = e.w.template segment<kRows>(Layout::kUpper);
       const auto soft_l = bounds.active.template segment<kRows>(Layout::kLowerSlack);
       const auto soft_u = bounds.active.template segment<kRows>(Layout::kUpperSlack);
-      e.denom_l =
-          bounds.Z + w_l + e.w.template segment<kRows>(Layout::kLowerSlack) + (1.0 - soft_l);
-      e.denom_u =
-          bounds.Z + w_u + e.w.template segment<kRows>(Layout::kUpperSlack) + (1.0 - soft_u);
-      e.row_weight = w_l - soft_l * w_l * w_l / e.denom_l + w_u - soft_u * w_u * w_u / e.denom_u;
+      e.gain_l = soft_l / (bounds.Z + w_l + e.w.template segment<kRows>(Layout::kLowerSlack) +
+                           (1.0 - soft_l));
+      e.gain_u = soft_u / (bounds.Z + w_u + e.w.template segment<kRows>(Layout::kUpperSlack) +
+                           (1.0 - soft_u));
+      e.row_weight = w_l - w_l * w_l * e.gain_l + w_u - w_u * w_u * e.gain_u;
 
       typename Riccati::StageSystem& sys = systems_[k];
       sys.Q = s.Q;
@@ -458,7 +460,7 @@ class OcpQpSolver {
       e.rhs_sl = soft_l * (res.stat_sl + rho_l + rho.template segment<kRows>(Layout::kLowerSlack));
       e.rhs_su = soft_u * (res.stat_su + rho_u + rho.template segment<kRows>(Layout::kUpperSlack));
       const RowArray row_gradient =
-          rho_l - soft_l * w_l * e.rhs_sl / e.denom_l - rho_u + soft_u * w_u * e.rhs_su / e.denom_u;
+          rho_l - w_l * e.rhs_sl * e.gain_l - rho_u + w_u * e.rhs_su * e.gain_u;
       typename Riccati::StageSystem& sys = systems_[k];
       sys.gx = res.stat_x;
       sys.gu = res.stat_u;
@@ -478,12 +480,10 @@ class OcpQpSolver {
       d.pi = newton_[k].dpi;
       // Rows are linear, so the row change is the rows evaluated at the step.
       const RowArray drows = ocp_qp_detail::evaluateRows(qp.stages[k], isTerminal(k), d.x, d.u);
-      const auto soft_l = bounds.active.template segment<kRows>(Layout::kLowerSlack);
-      const auto soft_u = bounds.active.template segment<kRows>(Layout::kUpperSlack);
       const auto w_l = e.w.template segment<kRows>(Layout::kLower);
       const auto w_u = e.w.template segment<kRows>(Layout::kUpper);
-      d.sl = soft_l * (-(e.rhs_sl + w_l * drows) / e.denom_l);
-      d.su = soft_u * ((w_u * drows - e.rhs_su) / e.denom_u);
+      d.sl = -(e.rhs_sl + w_l * drows) * e.gain_l;
+      d.su = (w_u * drows - e.rhs_su) * e.gain_u;
       SideArray value_change;
       value_change.template segment<kRows>(Layout::kLower) = drows + d.sl;
       value_change.template segment<kRows>(Layout::kUpper) = d.su - drows;
@@ -496,17 +496,18 @@ class OcpQpSolver {
 
   // Largest alpha in (0, 1] keeping t + alpha dt >= 0 and lam + alpha dlam >= 0.
   double maxStep(const std::vector<StageVariables>& step) const {
-    double alpha = 1.0;
+    // alpha = 1 / max(1, max_i -d_i / v_i) over t and lam (both > 0 on every side: inactive
+    // sides hold t = 1, lam = 0 and a zero step). Branch-free, so it vectorizes; the branchy
+    // min over only the decreasing components was 10% of a solve in mispredictions.
+    double shrink = 1.0;
     for (std::size_t k = 0; k < stageCount(); ++k) {
       const StageVariables& v = vars_[k];
       const StageVariables& d = step[k];
-      // Plain loop: divides only where a component decreases (most do not).
-      for (int i = 0; i < Layout::kSides; ++i) {
-        if (d.t(i) < 0.0) alpha = std::min(alpha, -v.t(i) / d.t(i));
-        if (d.lam(i) < 0.0) alpha = std::min(alpha, -v.lam(i) / d.lam(i));
-      }
+      const SideArray& active = bounds_[k].active;
+      shrink = std::max(shrink, (-d.t / v.t).maxCoeff());
+      shrink = std::max(shrink, (-(active * d.lam) / (v.lam + (1.0 - active))).maxCoeff());
     }
-    return alpha;
+    return 1.0 / shrink;
   }
 
   void applyStep(double alpha) {

@@ -71,11 +71,16 @@ class RiccatiRecursion {
       f.K = -G;
       choleskySolveInPlace(f.H_llt.matrixLLT(), f.K);
       if (k > 0) {
-        // P_k = Q + A'PA - G'H^{-1}G; symmetrized so rounding never drifts it indefinite.
-        MatrixXX P = sys.Q;
-        P.noalias() += A.transpose().lazyProduct(PA);
-        P.noalias() += G.transpose().lazyProduct(f.K);
-        f.P = 0.5 * (P + P.transpose());
+        // P_k = sym(Q) + A'PA - G'H^{-1}G, built from its lower triangle and mirrored: exactly
+        // symmetric, so rounding never drifts it indefinite, at 28 of the 49 dot products.
+        for (int j = 0; j < NX; ++j) {
+          for (int i = j; i < NX; ++i) {
+            const double value = 0.5 * (sys.Q(i, j) + sys.Q(j, i)) + A.col(i).dot(PA.col(j)) +
+                                 G.col(i).dot(f.K.col(j));
+            f.P(i, j) = value;
+            f.P(j, i) = value;
+          }
+        }
         f.P.diagonal().array() += regularization;
       }
     }

@@ -2,14 +2,14 @@
 // terminal bound, plant `full`). Prints one JSON line: solve-time median / p99 / max over the
 // steps driven, QP iterations per step (median / p99 / max and a histogram in bins of 5), and how
 // the run ended (the simulator's status: completed after --laps, time_limit after --steps).
-//   build/bin/bench_mpc [--horizon N] [--steps K] [--laps L] [--plant full|model]
-//                       [--delay-steps D] [--recovery rollout|shifted] [--qp-cap N]
-//                       [--reference raceline|centerline] [TRACK]
+// --race-line FILE drives a line exported by `pitwall lto` instead of solving the LTO first, so
+// a profiler or `perf stat` sees the controller alone.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <iostream>
+#include <numeric>
 #include <string>
 #include <vector>
 
@@ -18,6 +18,7 @@
 #include "solver/lto/lto_solver.hpp"
 #include "solver/mpc/mpc_curv.hpp"
 #include "solver/raceline/race_line.hpp"
+#include "solver/raceline/race_line_file.hpp"
 #include "solver/raceline/reference_path.hpp"
 #include "solver/sim/plant.hpp"
 #include "solver/sim/plant_kind.hpp"
@@ -26,7 +27,16 @@
 #include "solver/track/track.hpp"
 #include "solver/vehicle/default_vehicle.hpp"
 
-int main(int argc, char** argv) {
+namespace {
+
+constexpr const char* kUsage =
+    "usage: bench_mpc [--horizon N] [--steps K] [--laps L] [--plant full|model]\n"
+    "                 [--delay-steps D] [--recovery rollout|shifted] [--qp-cap N]\n"
+    "                 [--qp-tol TOL] [--warm-mu MU] [--warm-slack T]\n"
+    "                 [--reference raceline|centerline] [--race-line FILE] [TRACK]\n"
+    "TRACK defaults to FSG; without --race-line the LTO line is solved first (default grid).\n";
+
+int run(int argc, char** argv) {
   using namespace pitwall;
   int horizon = 40;
   int steps = 800;
@@ -36,10 +46,17 @@ int main(int argc, char** argv) {
   int delay_steps = -1;  // the plant's default
   bool shifted_recovery = MpcOptions{}.recover_from_shifted_plan;
   int qp_cap = MpcOptions{}.qp_iterations_per_step;
+  OcpQpSettings qp_settings = MpcOptions{}.qp;
   std::string path = std::string(PITWALL_DATA_DIR) + "/tracks/amz_fssim/FSG.yaml";
+  std::string race_line_path;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--horizon" && i + 1 < argc) {
+    if (a == "--help" || a == "-h") {
+      std::cout << kUsage;
+      return 0;
+    } else if (a == "--race-line" && i + 1 < argc) {
+      race_line_path = argv[++i];
+    } else if (a == "--horizon" && i + 1 < argc) {
       horizon = std::atoi(argv[++i]);
     } else if (a == "--steps" && i + 1 < argc) {
       steps = std::atoi(argv[++i]);
@@ -58,22 +75,38 @@ int main(int argc, char** argv) {
       shifted_recovery = std::string(argv[++i]) == "shifted";
     } else if (a == "--qp-cap" && i + 1 < argc) {
       qp_cap = std::atoi(argv[++i]);
+    } else if (a == "--qp-tol" && i + 1 < argc) {
+      const double tol = std::atof(argv[++i]);
+      qp_settings.tol_stationarity = qp_settings.tol_equality = tol;
+      qp_settings.tol_inequality = qp_settings.tol_complementarity = tol;
+    } else if (a == "--warm-mu" && i + 1 < argc) {
+      qp_settings.warm_mu = std::atof(argv[++i]);
+    } else if (a == "--warm-slack" && i + 1 < argc) {
+      qp_settings.warm_slack = std::atof(argv[++i]);
     } else if (a == "--delay-steps" && i + 1 < argc) {
       delay_steps = std::atoi(argv[++i]);
+    } else if (!a.empty() && a[0] == '-') {
+      std::cerr << "bench_mpc: unknown option or missing value: " << a << "\n" << kUsage;
+      return 2;
     } else {
       path = a;
     }
   }
   const VehicleParams vehicle = defaultVehicle();
   const Track track = Track::fromSource(loadTrackFile(path));
-  LtoOptions lto_options;
-  lto_options.nodes = defaultLtoNodes(track, lto_options.scheme);
-  const LtoResult lto = solveLto(track, vehicle, lto_options);
-  if (!lto.solved()) {
-    std::cerr << "LTO not solved: " << lto.message << "\n";
-    return 1;
+  RaceLine line;
+  if (race_line_path.empty()) {
+    LtoOptions lto_options;
+    lto_options.nodes = defaultLtoNodes(track, lto_options.scheme);
+    const LtoResult lto = solveLto(track, vehicle, lto_options);
+    if (!lto.solved()) {
+      std::cerr << "LTO not solved: " << lto.message << "\n";
+      return 1;
+    }
+    line = raceLineFromResult(lto);
+  } else {
+    line = loadRaceLineFile(race_line_path);
   }
-  const RaceLine line = raceLineFromResult(lto);
   const ReferencePath reference = reference_kind == "centerline"
                                       ? ReferencePath::fromCenterline(track, line)
                                       : ReferencePath::fromRaceLine(line, track);
@@ -84,6 +117,7 @@ int main(int argc, char** argv) {
   if (plant == PlantKind::Full) options.track_margin_m = kFullPlantTrackMarginM;
   options.recover_from_shifted_plan = shifted_recovery;
   options.qp_iterations_per_step = qp_cap;
+  options.qp = qp_settings;
   MpcCurv mpc(vehicle, reference, options);
 
   SimOptions sim;
@@ -126,7 +160,10 @@ int main(int argc, char** argv) {
       return qp_iterations[std::min(qp_iterations.size() - 1, i == 0 ? 0 : i - 1)];
     };
     row["qp_iterations"] = {
-        {"median", rank(0.5)}, {"p99", rank(0.99)}, {"max", qp_iterations.back()}};
+        {"median", rank(0.5)},
+        {"p99", rank(0.99)},
+        {"max", qp_iterations.back()},
+        {"total", std::accumulate(qp_iterations.begin(), qp_iterations.end(), 0)}};
     // Steps per bin of 5 QP iterations (summed over the step's SQP iterations).
     nlohmann::json histogram = nlohmann::json::object();
     for (int bin = 0; bin <= qp_iterations.back() / 5; ++bin) {
@@ -139,4 +176,15 @@ int main(int argc, char** argv) {
   }
   std::cout << row.dump() << std::endl;
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::cerr << "bench_mpc: " << e.what() << "\n";
+    return 1;
+  }
 }
