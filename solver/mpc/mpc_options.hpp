@@ -71,13 +71,12 @@ struct MpcOptions {
   int max_fallback_steps = 10;
   // The QP's own cap of 50 iterations cut plans off before convergence in the FSG closed loop;
   // 200 took the car from 45 m to 138 m before it left the track (docs/mpc.md).
-  // Complementarity is the last test a warm-started QP meets; at 1e-6 (lam t per side, a duality
-  // gap of at most ~1e-3 against a plan cost of ~-16) FSG's two laps took 14% fewer QP
-  // iterations than at 1e-8 (median 12 against 14), and the other tests were never binding.
+  // Complementarity is the last test a warm-started QP meets, but loosening it costs laps: at
+  // 1e-6 FSG's two full-plant laps took 14% fewer QP iterations, and on the model plant the laps
+  // were 19.82 / 19.55 / 19.94 s against 19.51 / 19.50 / 19.50 s at 1e-8 (docs/mpc.md).
   OcpQpSettings qp = [] {
     OcpQpSettings s;
     s.max_iterations = 200;
-    s.tol_complementarity = 1e-6;
     return s;
   }();
 };
