@@ -76,6 +76,11 @@ SimJobOptions simOptionsFromJson(const nlohmann::json& normalized) {
   o.mpc.grip_scale = normalized.value("grip_scale", 1.0);
   // Jobs stored before the option existed planned with the controller's own default.
   o.mpc.track_margin_m = normalized.value("track_margin_m", MpcOptions{}.track_margin_m);
+  // Not job options: what the controller knows of a car with wheels and a steering lag.
+  if (o.sim.plant == PlantKind::Full) {
+    o.mpc.model_wheel_inertia = kFullPlantModelWheelInertia;
+    o.mpc.steering_rate_weight_scale = kFullPlantSteeringRateWeightScale;
+  }
   return o;
 }
 

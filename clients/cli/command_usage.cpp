@@ -39,6 +39,7 @@ const std::vector<CommandText>& commandTexts() {
        "              [--plant-vehicle FILE] [--reference raceline|centerline] [--horizon N]\n"
        "              [--no-terminal] [--delay-steps D] [--grip-scale G] [--qp-cap N]\n"
        "              [--track-margin M] [--laps K] [--start flying|rest] [--max-time S]\n"
+       "              [--no-wheel-inertia] [--steering-weight-scale W] [--seed N]\n"
        "              [--out LOG.csv]\n",
        "Runs MPC-Curv in closed loop on the simulator; exit 0 only when the laps completed.\n"
        "  --plant          full (default: aero, load transfer, lags, noise) or model\n"
@@ -48,7 +49,10 @@ const std::vector<CommandText>& commandTexts() {
        "  --delay-steps    delay compensation in control periods (2 on full, 0 on model)\n"
        "  --grip-scale     grip the controller believes the car has (1)\n"
        "  --qp-cap         QP iterations per step (40, 0 = no cap)\n"
-       "  --track-margin   back-off from the edges [m] (0.05)\n"},
+       "  --track-margin   back-off from the edges [m] (0.10 on full, 0.05 on model)\n"
+       "  --no-wheel-inertia       plan without the wheels' inertia (with it on full)\n"
+       "  --steering-weight-scale  factor on the steering-rate weight (10 on full, 1 on model)\n"
+       "  --seed           seed of the plant's estimation noise (1)\n"},
       {"submit",
        "  pitwall submit (--track FILE [--name N] | --track-id N) [--vehicle FILE | --vehicle-id "
        "N]\n"

@@ -20,11 +20,11 @@
 namespace pitwall::cli {
 
 int runSimCommand(const std::vector<std::string>& args) {
-  const CommandLine cl(
-      args,
-      {"track", "raceline", "vehicle", "plant", "plant-vehicle", "reference", "horizon", "laps",
-       "out", "start", "max-time", "track-margin", "delay-steps", "grip-scale", "qp-cap"},
-      {"no-terminal"});
+  const CommandLine cl(args,
+                       {"track", "raceline", "vehicle", "plant", "plant-vehicle", "reference",
+                        "horizon", "laps", "out", "start", "max-time", "track-margin",
+                        "delay-steps", "grip-scale", "qp-cap", "seed", "steering-weight-scale"},
+                       {"no-terminal", "no-wheel-inertia"});
   if (!cl.positional().empty())
     throw UsageError("unexpected argument '" + cl.positional()[0] + "'");
   const std::string reference_kind = cl.option("reference").value_or("raceline");
@@ -43,6 +43,15 @@ int runSimCommand(const std::vector<std::string>& args) {
   if (!plant) throw UsageError("--plant must be full or model");
   mpc_options.delay_steps = *plant == PlantKind::Full ? kFullPlantDelaySteps : 0;
   if (*plant == PlantKind::Full) mpc_options.track_margin_m = kFullPlantTrackMarginM;
+  mpc_options.model_wheel_inertia = *plant == PlantKind::Full && kFullPlantModelWheelInertia;
+  if (cl.flag("no-wheel-inertia")) mpc_options.model_wheel_inertia = false;
+  if (*plant == PlantKind::Full) {
+    mpc_options.steering_rate_weight_scale = kFullPlantSteeringRateWeightScale;
+  }
+  if (auto w = cl.number("steering-weight-scale")) {
+    if (!(*w > 0.0) || *w > 1e6) throw UsageError("--steering-weight-scale must be in (0, 1e6]");
+    mpc_options.steering_rate_weight_scale = *w;
+  }
   if (auto d = cl.integer("delay-steps")) {
     if (*d < 0 || *d > InputsInFlight::kMaxSteps)
       throw UsageError("--delay-steps must be in [0, 16]");
@@ -69,6 +78,11 @@ int runSimCommand(const std::vector<std::string>& args) {
   if (auto t = cl.number("max-time")) {
     if (*t <= 0.0) throw UsageError("--max-time must be positive (s)");
     sim_options.max_time_s = *t;
+  }
+  // Another draw of the estimation noise: a lap that completes with one seed only is a lucky lap.
+  if (auto seed = cl.integer("seed")) {
+    if (*seed < 0) throw UsageError("--seed must be a non-negative integer");
+    sim_options.seed = static_cast<std::uint32_t>(*seed);
   }
   const std::string track_path = cl.required("track");
   const std::string raceline_path = cl.required("raceline");
@@ -108,7 +122,10 @@ int runSimCommand(const std::vector<std::string>& args) {
     summary["grip_scale"] = mpc_options.grip_scale;
     summary["qp_iterations_per_step"] = mpc_options.qp_iterations_per_step;
     summary["track_margin_m"] = mpc_options.track_margin_m;
+    summary["model_wheel_inertia"] = mpc_options.model_wheel_inertia;
+    summary["steering_rate_weight_scale"] = mpc_options.steering_rate_weight_scale;
     summary["lto_lap_time_s"] = line.lap_time_s;
+    summary["seed"] = sim_options.seed;
     summary["plant_vehicle"] =
         closed_loop.plant_vehicle ? nlohmann::json(*cl.option("plant-vehicle")) : nlohmann::json();
     if (auto out_path = cl.option("out")) {

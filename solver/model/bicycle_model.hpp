@@ -64,7 +64,7 @@ ModelState<S> timeDerivative(const VehicleParams& p, const ModelState<S>& x, con
   ModelState<S> d;
   d.n = x.vx * sin(x.mu) + x.vy * cos(x.mu);
   d.mu = x.r - kappa * sdot;
-  d.vx = (f.fx - f.fy_front * sin_d + p.mass * x.vy * x.r) / p.mass;
+  d.vx = (f.fx - f.fy_front * sin_d + p.mass * x.vy * x.r) / (p.mass + p.rotating_mass);
   d.vy = (f.fy_rear + f.fy_front * cos_d - p.mass * x.vx * x.r) / p.mass;
   d.r = (f.fy_front * p.lf * cos_d - f.fy_rear * p.lr + f.tv_moment) / p.yaw_inertia;
   d.delta = u.steer_rate;

@@ -54,11 +54,17 @@ VehicleParams withGripScale(VehicleParams v, double grip_scale) {
   return v;
 }
 
+VehicleParams withWheelInertia(VehicleParams v, bool on) {
+  v.rotating_mass = on ? v.plant.equivalentWheelMass() : 0.0;
+  return v;
+}
+
 }  // namespace
 
 MpcCurv::MpcCurv(const VehicleParams& vehicle, const ReferencePath& reference,
                  const MpcOptions& options)
-    : vehicle_(withGripScale(vehicle, options.grip_scale)),
+    : vehicle_(withWheelInertia(withGripScale(vehicle, options.grip_scale),
+                                options.model_wheel_inertia)),
       speed_scale_(std::sqrt(options.grip_scale)),
       reference_(reference),
       options_(options),
@@ -279,7 +285,7 @@ void MpcCurv::buildQp(const State& x0) {
     st.b.noalias() -= st.B * uv;
 
     st.R.setZero();
-    st.R(0, 0) = 2.0 * w.steering_rate;
+    st.R(0, 0) = 2.0 * options_.steering_rate_weight_scale * w.steering_rate;
     st.R(1, 1) = 2.0 * w.throttle_rate;
     st.R.diagonal().array() += 2.0 * options_.input_proximal_weight;
     st.r = -(2.0 * options_.input_proximal_weight) * uv;

@@ -10,6 +10,15 @@ inline constexpr int kFullPlantDelaySteps = 2;
 // fsds_competition_1: 0.102 and 0.101 m past an edge) once the Hermite-Simpson race lines rode
 // the edges to within 2 mm; with 10 cm all 7 lap, the largest excess 0.017 m (docs/mpc.md).
 inline constexpr double kFullPlantTrackMarginM = 0.10;
+// model_wheel_inertia on the `full` plant (its wheels have inertia; the model plant's do not).
+inline constexpr bool kFullPlantModelWheelInertia = true;
+// steering_rate_weight_scale on the `full` plant. The default car's 1e-3 let the plan steer at
+// the 3 rad/s rate limit back and forth; through the plant's unmodelled 30 ms steering lag and
+// its estimation noise that became a 4-5 Hz yaw limit cycle at 28-30 m/s (steering angle s.d.
+// 0.06 rad on berlin's straights) that walked the car off modena, berlin and the Liniger track.
+// 10x (1e-2) lapped all five previously-off tracks with noise seeds 1 and 2; 3x left modena and
+// berlin, 100x left berlin. Other seeds still leave the long tracks now and then (docs/mpc.md).
+inline constexpr double kFullPlantSteeringRateWeightScale = 10.0;
 
 struct MpcOptions {
   int horizon = 40;                       // T steps (paper: 40 = 1 s)
@@ -37,6 +46,14 @@ struct MpcOptions {
   // through the commands in flight. 0 = the paper (no delay). The `full` plant's defaults (25 ms
   // dead time, 30 ms steering lag, 10 ms latency) want 2 (docs/mpc.md).
   int delay_steps = 0;
+  // Plan with the wheels' rotational inertia on v_x (rotating_mass = the vehicle file's
+  // plant.wheel_* as an equivalent mass, 30 kg on the default car, 16% of its mass). Off = the
+  // paper's model. Without it the `full` plant braked 14% less than planned, arrived at the
+  // corners above the plan's speed, slid in them (v_y up to 1-3 m/s) and 5 of 26 tracks left
+  // the track; no track margin from 0.10 to 0.20 m fixed that (docs/mpc.md).
+  bool model_wheel_inertia = false;
+  // Multiplies the vehicle file's mpc_weights.steering_rate (1 = the file's, the paper's).
+  double steering_rate_weight_scale = 1.0;
   int sqp_iterations = 1;         // real-time iteration: one QP per control step
   int cold_start_iterations = 8;  // SQP iterations on the first call / after reset()
   // After a failed QP: true = re-linearise on the shifted previous plan (QP started cold) for

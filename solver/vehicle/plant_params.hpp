@@ -3,9 +3,11 @@
 namespace pitwall {
 
 // What the `full` simulator plant (solver/sim/full_plant.hpp) adds to the paper's model: the
-// `plant` section of the vehicle JSON. The controller never reads these; they describe the car
-// the controller drives, not the model it plans with. Defaults: solver/vehicle/default_vehicle.cpp
-// (gotthard files where they give a value), docs/sim.md for each term's equation.
+// `plant` section of the vehicle JSON. They describe the car the controller drives, not the model
+// it plans with; the one term MPC-Curv reads (with MpcOptions::model_wheel_inertia) is the wheels'
+// inertia, from its own vehicle file, never the plant's. Defaults:
+// solver/vehicle/default_vehicle.cpp (gotthard files where they give a value), docs/sim.md for each
+// term's equation.
 struct PlantParams {
   // aerodynamics: F_down = c_down v_x^2, F_drag = c_drag v_x^2
   double downforce_coefficient = 0.0;  // c_down [kg/m]

@@ -44,6 +44,10 @@ struct VehicleParams {
   double car_length = 0.0;   // L_c, for the track constraints [m]
   double car_width = 0.0;    // W_c, for the track constraints [m]
   double gravity = 9.81;     // g [m/s^2]
+  // Equivalent mass of the rotating parts on v_x only, (m + m_rot) dv_x/dt = ... [kg]. 0 = the
+  // paper's model (and the LTO's); not a vehicle-file key: MPC-Curv sets it from the plant
+  // section's wheel inertia when MpcOptions::model_wheel_inertia is on.
+  double rotating_mass = 0.0;
 
   TireParams tire_front;
   TireParams tire_rear;

@@ -81,7 +81,11 @@ int main(int argc, char** argv) {
   options.horizon = horizon;
   options.delay_steps =
       delay_steps >= 0 ? delay_steps : (plant == PlantKind::Full ? kFullPlantDelaySteps : 0);
-  if (plant == PlantKind::Full) options.track_margin_m = kFullPlantTrackMarginM;
+  if (plant == PlantKind::Full) {
+    options.track_margin_m = kFullPlantTrackMarginM;
+    options.model_wheel_inertia = kFullPlantModelWheelInertia;
+    options.steering_rate_weight_scale = kFullPlantSteeringRateWeightScale;
+  }
   options.recover_from_shifted_plan = shifted_recovery;
   options.qp_iterations_per_step = qp_cap;
   MpcCurv mpc(vehicle, reference, options);

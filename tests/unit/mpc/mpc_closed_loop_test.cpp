@@ -1,6 +1,7 @@
 // MPC-Curv racing the simulator's plant on FSG (race line, T = 40, terminal bound, the paper's
 // controller (3)): a lap must complete without a corner past the simulator's tolerance, and the
 // control step must not touch the heap.
+#include <cstdint>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -10,6 +11,7 @@
 #include "solver/raceline/reference_path.hpp"
 #include "solver/sim/plant.hpp"
 #include "solver/sim/simulator.hpp"
+#include "solver/track/track_source.hpp"
 #include "tests/unit/mpc/fsg_fixture.hpp"
 #include "tests/unit/qp/allocation_counter.hpp"
 
@@ -52,6 +54,18 @@ TEST(MpcCurvClosedLoop, FlyingLapOnFsgStaysOnTrack) {
 // (lags, dead time, load transfer, combined slip), its delay compensation and track margin. With
 // the model's 5 cm margin the car left FSG at s = 42 m (0.102 m past the left edge) on the
 // default Hermite-Simpson line.
+ClosedLoopOptions fullPlantOptions() {
+  ClosedLoopOptions o;
+  o.mpc.delay_steps = kFullPlantDelaySteps;
+  o.mpc.track_margin_m = kFullPlantTrackMarginM;
+  o.mpc.model_wheel_inertia = kFullPlantModelWheelInertia;
+  o.mpc.steering_rate_weight_scale = kFullPlantSteeringRateWeightScale;
+  o.sim.plant = PlantKind::Full;
+  o.sim.laps = 1;
+  o.sim.max_time_s = 40.0;
+  return o;
+}
+
 TEST(MpcCurvClosedLoop, FlyingLapOnFsgOnTheFullPlantStaysOnTrack) {
   const FsgSetup& f = fsg();
   // The user's default line (the fixture's N = 300 line stays on with 5 cm as well).
@@ -59,17 +73,35 @@ TEST(MpcCurvClosedLoop, FlyingLapOnFsgOnTheFullPlantStaysOnTrack) {
   lto_options.nodes = defaultLtoNodes(f.track, lto_options.scheme);
   const LtoResult lto = solveLto(f.track, f.vehicle, lto_options);
   ASSERT_TRUE(lto.solved()) << lto.message;
-  ClosedLoopOptions o;
-  o.mpc.delay_steps = kFullPlantDelaySteps;
-  o.mpc.track_margin_m = kFullPlantTrackMarginM;
-  o.sim.plant = PlantKind::Full;
-  o.sim.laps = 1;
-  o.sim.max_time_s = 40.0;
-  const SimResult r = runClosedLoop(f.track, f.vehicle, raceLineFromResult(lto), o);
+  const SimResult r =
+      runClosedLoop(f.track, f.vehicle, raceLineFromResult(lto), fullPlantOptions());
   expectCleanLap(r);
   // The paper's car lost 4.4% to its simulation. Here 6-13% when this was written: the lap on
   // this plant moves by a second with small changes of the line (docs/mpc.md).
   EXPECT_LT(r.lap_times_s[0], 1.15 * lto.lap_time_s);
+}
+
+// A small track (126 m, 8.9 s LTO lap) entered at 24 m/s straight into a braking zone: planning
+// without the wheels' inertia, the car braked less than planned, slid (v_y up to 3 m/s) and
+// left the track 0.101-0.108 m past the edge with every noise seed and margin tried. Seeds 1-3
+// lapped +1.5% to +3.1% with 0.018-0.069 m when this was written (docs/mpc.md).
+TEST(MpcCurvClosedLoop, FlyingLapOnA21_05_2023ConeTrackOnTheFullPlantStaysOnTrack) {
+  const Track track = Track::fromSource(
+      loadTrackFile(std::string(PITWALL_DATA_DIR) +
+                    "/tracks/epfl_track_database/21_05_2023/21_05_2023_cones.csv"));
+  const VehicleParams vehicle = defaultVehicle();
+  LtoOptions lto_options;
+  lto_options.nodes = defaultLtoNodes(track, lto_options.scheme);
+  const LtoResult lto = solveLto(track, vehicle, lto_options);
+  ASSERT_TRUE(lto.solved()) << lto.message;
+  for (const std::uint32_t seed : {1u, 2u}) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    ClosedLoopOptions o = fullPlantOptions();
+    o.sim.seed = seed;
+    const SimResult r = runClosedLoop(track, vehicle, raceLineFromResult(lto), o);
+    expectCleanLap(r);
+    EXPECT_LT(r.lap_times_s[0], 1.10 * lto.lap_time_s);
+  }
 }
 
 TEST(MpcCurvClosedLoop, LapFromRestOnFsgStaysOnTrack) {
