@@ -8,6 +8,7 @@ add_library(pitwall_api STATIC
   pagination.cpp
   resource_json.cpp
   service_context.cpp
+  job_wakeups.cpp
   job_options.cpp
   track_handlers.cpp
   track_summary.cpp

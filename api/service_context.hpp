@@ -1,10 +1,12 @@
 #pragma once
 
 #include <atomic>
+#include <chrono>
 #include <cstddef>
 #include <functional>
 #include <string>
 
+#include "api/job_wakeups.hpp"
 #include "api/track_summary.hpp"
 #include "storage/database.hpp"
 
@@ -15,6 +17,9 @@ struct ServiceLimits {
   int max_open_streams = 32;               // SSE streams beyond this get 503 + Retry-After
   int default_max_attempts = 3;            // worker deaths tolerated per job
   int page_limit_max = 200;
+  // How often a stream re-reads the events table when nothing wakes it: always on SQLite (the
+  // events come from worker processes), on PostgreSQL while its listener is down.
+  std::chrono::milliseconds stream_poll{100};
 };
 
 // What the handlers share: where the database is, limits, and how to wake the job supervisor.
@@ -38,6 +43,8 @@ class ServiceContext {
   TrackSummary summarizeTrack(const std::string& content, const std::string& filename) const {
     return summarizer_ ? summarizer_(content, filename) : api::summarizeTrack(content, filename);
   }
+  // Woken by the PostgreSQL listener when a job has new events (not at all on SQLite).
+  JobWakeups& jobWakeups() { return job_wakeups_; }
   std::atomic<int>& openStreams() { return open_streams_; }
   std::atomic<int>& runningWorkers() { return running_workers_; }
   int workerCount() const { return worker_count_; }
@@ -49,6 +56,7 @@ class ServiceContext {
   std::int64_t default_vehicle_id_ = 0;
   std::function<void()> job_queued_;
   TrackSummarizer summarizer_;
+  JobWakeups job_wakeups_;
   std::atomic<int> open_streams_{0};
   std::atomic<int> running_workers_{0};
   int worker_count_ = 0;

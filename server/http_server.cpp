@@ -123,6 +123,9 @@ const api::Route* findRoute(const std::string& method, const std::string& path) 
   return nullptr;
 }
 
+// How long a stream waits for a notification before it re-reads the table anyway.
+constexpr std::chrono::milliseconds kListeningStreamWait{5000};
+
 std::string sseEvent(const storage::JobEvent& e) {
   return "id: " + std::to_string(e.seq) + "\nevent: " + e.kind + "\ndata: " + e.data + "\n\n";
 }
@@ -346,10 +349,13 @@ void HttpServer::installEventStream() {
       return;
     }
     struct StreamState {
+      StreamState(api::JobWakeups& wakeups, std::int64_t job_id, std::int64_t after)
+          : watch(wakeups, job_id), last_seq(after) {}
+      api::JobWakeups::Watch watch;
       std::int64_t last_seq;
       std::chrono::steady_clock::time_point last_write = std::chrono::steady_clock::now();
     };
-    auto state = std::make_shared<StreamState>(StreamState{after});
+    auto state = std::make_shared<StreamState>(ctx_.jobWakeups(), job_id, after);
     res.set_header("Cache-Control", "no-cache");
     res.set_header("X-Accel-Buffering", "no");
     res.set_chunked_content_provider(
@@ -358,6 +364,8 @@ void HttpServer::installEventStream() {
           // Without this check a closed browser tab keeps the provider spinning.
           if (!sink.is_writable()) return false;
           try {
+            // Taken before the read: a wake-up for an event committed after it is not lost.
+            const std::uint64_t generation = state->watch.generation();
             storage::JobStore jobs(ctx_.db());
             const auto events = jobs.eventsAfter(job_id, state->last_seq, 100);
             for (const storage::JobEvent& e : events) {
@@ -382,7 +390,11 @@ void HttpServer::installEventStream() {
                 if (!sink.write(beat.data(), beat.size())) return false;
                 state->last_write = std::chrono::steady_clock::now();
               }
-              std::this_thread::sleep_for(std::chrono::milliseconds(100));
+              // With the listener up, a notification wakes us; the timeout only bounds how long
+              // a closed client holds this thread. Without it, this is the poll interval.
+              api::JobWakeups& wakeups = ctx_.jobWakeups();
+              state->watch.wait(generation,
+                                wakeups.live() ? kListeningStreamWait : ctx_.limits().stream_poll);
             }
             return true;
           } catch (const std::exception& e) {

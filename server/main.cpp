@@ -1,3 +1,4 @@
+#include <charconv>
 #include <csignal>
 #include <filesystem>
 #include <iostream>
@@ -14,6 +15,7 @@
 #include "server/track_parser_process.hpp"
 #include "storage/content_hash.hpp"
 #include "storage/open_database.hpp"
+#include "storage/postgres_listener.hpp"
 
 #ifndef PITWALL_DEFAULT_WEB_ROOT
 #define PITWALL_DEFAULT_WEB_ROOT ""
@@ -22,6 +24,45 @@
 namespace {
 
 using namespace pitwall;
+
+// Channels of the triggers of migration 6 (storage/postgres_migrations.cpp).
+constexpr const char* kEventsChannel = "pitwall_job_events";
+constexpr const char* kJobsChannel = "pitwall_jobs";
+
+// On PostgreSQL, one LISTEN connection per node: new events wake the streams of that job,
+// queued (or cancelled) jobs wake the claimer. Null on SQLite, where workers are children of
+// this process and streams poll.
+std::unique_ptr<storage::PostgresListener> listenForWakeups(const server::ServerConfig& config,
+                                                            api::ServiceContext& ctx,
+                                                            server::JobSupervisor& supervisor) {
+  if (!storage::isPostgresUrl(config.db_path) || !config.listen) return nullptr;
+  std::vector<std::string> channels;
+  if (config.role != server::NodeRole::Worker) channels.push_back(kEventsChannel);
+  const bool claims = config.supervisor.claim;
+  if (claims) channels.push_back(kJobsChannel);
+  storage::PostgresListener::Callbacks callbacks;
+  callbacks.notified = [&ctx, &supervisor, claims](const std::string& channel,
+                                                   const std::string& payload) {
+    if (channel == kJobsChannel) {
+      if (claims) supervisor.wake();
+      return;
+    }
+    std::int64_t job_id = 0;
+    const auto [end, ec] = std::from_chars(payload.data(), payload.data() + payload.size(), job_id);
+    if (ec == std::errc() && end == payload.data() + payload.size()) {
+      ctx.jobWakeups().wake(job_id);
+    } else {
+      ctx.jobWakeups().wakeAll();  // not ours to parse: let every stream look
+    }
+  };
+  callbacks.listening_changed = [&ctx, &supervisor, claims](bool listening) {
+    // Up again: whatever was queued or written in the gap is in the tables; look now.
+    ctx.jobWakeups().setLive(listening);
+    if (listening && claims) supervisor.wake();
+  };
+  return std::make_unique<storage::PostgresListener>(config.db_path, std::move(channels),
+                                                     std::move(callbacks));
+}
 
 int serve(server::ServerConfig config) {
   // SIGTERM/SIGINT are taken by one thread with sigwait: blocked here, before any thread
@@ -50,8 +91,12 @@ int serve(server::ServerConfig config) {
     return track_parser(content, filename);
   });
   server::JobSupervisor supervisor(ctx, config.supervisor, server::selfExecutable());
+  // After the supervisor and the context, so it is stopped before what its callbacks touch.
+  const std::unique_ptr<storage::PostgresListener> listener =
+      listenForWakeups(config, ctx, supervisor);
   if (config.role == server::NodeRole::Worker) {
-    // Jobs only: no listener. Queued jobs are found by polling the database.
+    // Jobs only: no HTTP listener. Queued jobs wake the supervisor through PostgreSQL's
+    // notifications (or are found by polling).
     supervisor.start();
     std::cout << "pitwall-server: worker node " << config.supervisor.node_name
               << " running jobs (database " << storage::withoutPassword(config.db_path) << ", "

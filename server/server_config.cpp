@@ -106,6 +106,9 @@ std::string serverUsage() {
   --max-attempts N       attempts per job when workers die (default 3)
   --max-body-mb N        request body limit (default 16)
   --max-streams N        open event streams, at most half the threads (default 32)
+  --poll-ms N            how often streams and the job claimer look at the database when no
+                         notification wakes them (PITWALL_POLL_MS, default 100)
+  --no-listen            PostgreSQL: no LISTEN connection, only polling (to measure)
   --drain S              on SIGTERM, seconds running jobs may finish (default 10)
   --parse-time-limit S   wall-clock (and CPU) limit for parsing and smoothing one track
                          upload, in its own process (PITWALL_PARSE_TIME_LIMIT, default 20)
@@ -149,6 +152,9 @@ ServerCommand parseServerCommand(const std::vector<std::string>& args) {
   if (auto p = env("PITWALL_PARSE_PROCESSES"))
     c.track_parse.processes = static_cast<int>(integer("PITWALL_PARSE_PROCESSES", *p, 1, 256));
 
+  std::chrono::milliseconds poll{100};
+  if (auto p = env("PITWALL_POLL_MS"))
+    poll = std::chrono::milliseconds(integer("PITWALL_POLL_MS", *p, 1, 600000));
   bool streams_given = false;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
@@ -196,6 +202,10 @@ ServerCommand parseServerCommand(const std::vector<std::string>& args) {
     } else if (a == "--max-streams") {
       c.limits.max_open_streams = static_cast<int>(integer(a, value(), 1, 10000));
       streams_given = true;
+    } else if (a == "--poll-ms") {
+      poll = std::chrono::milliseconds(integer(a, value(), 1, 600000));
+    } else if (a == "--no-listen") {
+      c.listen = false;
     } else if (a == "--drain") {
       c.supervisor.drain_s = number(a, value(), 0, 3600);
     } else if (a == "--parse-time-limit") {
@@ -218,6 +228,8 @@ ServerCommand parseServerCommand(const std::vector<std::string>& args) {
   if (c.db_path.empty()) c.db_path = c.data_dir + "/pitwall.sqlite3";
   c.supervisor.lease = std::chrono::milliseconds(static_cast<long long>(lease_s * 1000));
   c.supervisor.claim = c.role != NodeRole::Api;
+  c.supervisor.poll = poll;
+  c.limits.stream_poll = poll;
   if (c.role == NodeRole::Api) c.supervisor.workers = 0;  // runs no jobs; says so in /healthz
   // Each open event stream holds an HTTP thread: past half of them, ordinary requests would
   // wait behind streams.

@@ -22,6 +22,9 @@ struct ServerConfig {
   api::ServiceLimits limits;
   TrackParseBudget track_parse;
   std::string db_path;  // empty: <data dir>/pitwall.sqlite3
+  // PostgreSQL: hold a LISTEN connection so streams and claims wake on notifications; off only
+  // to measure or diagnose (everything then polls every --poll-ms).
+  bool listen = true;
   std::string data_dir;
 };
 

@@ -8,6 +8,7 @@ add_library(pitwall_storage STATIC
   sqlite_database.cpp
   postgres_placeholders.cpp
   postgres_database.cpp
+  postgres_listener.cpp
   open_database.cpp
   sqlite_migrations.cpp
   postgres_migrations.cpp

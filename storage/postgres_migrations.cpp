@@ -106,6 +106,27 @@ ALTER TABLE tracks ADD COLUMN geometry TEXT;
 ALTER TABLE jobs ADD COLUMN worker_node TEXT;
 ALTER TABLE jobs ADD COLUMN lease_until_ms BIGINT;
 )sql",
+      // 6: wake-ups across nodes. A trigger, not the stores, sends them, so that no write path
+      // can forget one, and inside the writing transaction, so a listener hears of a row only
+      // once it is committed. Listeners re-read the tables: a notification carries no data.
+      R"sql(
+CREATE FUNCTION pitwall_notify_event() RETURNS trigger LANGUAGE plpgsql AS $$
+BEGIN
+  PERFORM pg_notify('pitwall_job_events', NEW.job_id::text);
+  RETURN NULL;
+END $$;
+CREATE TRIGGER job_events_notify AFTER INSERT ON job_events
+  FOR EACH ROW EXECUTE FUNCTION pitwall_notify_event();
+CREATE FUNCTION pitwall_notify_job() RETURNS trigger LANGUAGE plpgsql AS $$
+BEGIN
+  PERFORM pg_notify('pitwall_jobs', NEW.id::text);
+  RETURN NULL;
+END $$;
+CREATE TRIGGER jobs_notify_queued AFTER INSERT OR UPDATE OF state ON jobs
+  FOR EACH ROW WHEN (NEW.state = 'queued') EXECUTE FUNCTION pitwall_notify_job();
+CREATE TRIGGER jobs_notify_cancel AFTER UPDATE OF cancel_requested ON jobs
+  FOR EACH ROW WHEN (NEW.cancel_requested = 1) EXECUTE FUNCTION pitwall_notify_job();
+)sql",
   };
   return list;
 }

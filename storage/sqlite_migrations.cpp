@@ -106,6 +106,12 @@ ALTER TABLE tracks ADD COLUMN geometry TEXT;
 ALTER TABLE jobs ADD COLUMN worker_node TEXT;
 ALTER TABLE jobs ADD COLUMN lease_until_ms INTEGER;
 )sql",
+      // 6: PostgreSQL's notification triggers. One process wakes its own supervisor in memory
+      // and SQLite has no notifications, so nothing changes here; the step keeps the versions
+      // equal on both engines.
+      R"sql(
+SELECT 1;
+)sql",
   };
   return list;
 }

@@ -14,6 +14,7 @@ add_executable(pitwall_integration_tests
   recovery_test.cpp
   request_guard_test.cpp
   small_findings_test.cpp
+  stream_wakeup_test.cpp
   system_test.cpp
   track_parse_budget_test.cpp
   tracks_test.cpp

@@ -8,6 +8,7 @@ add_executable(pitwall_service_tests
   storage_database_test.cpp
   storage_contract_test.cpp
   postgres_database_test.cpp
+  postgres_listener_test.cpp
   job_store_test.cpp
   api_handlers_test.cpp
   api_jobs_test.cpp
