@@ -124,7 +124,7 @@ const api::Route* findRoute(const std::string& method, const std::string& path) 
 }
 
 // How long a stream waits for a notification before it re-reads the table anyway.
-constexpr std::chrono::milliseconds kListeningStreamWait{5000};
+constexpr std::chrono::milliseconds kListeningStreamWait{2000};
 
 std::string sseEvent(const storage::JobEvent& e) {
   return "id: " + std::to_string(e.seq) + "\nevent: " + e.kind + "\ndata: " + e.data + "\n\n";
