@@ -79,6 +79,7 @@ SimJobOptions simOptionsFromJson(const nlohmann::json& normalized) {
   // Not job options: what the controller knows of a car with wheels and a steering lag.
   if (o.sim.plant == PlantKind::Full) {
     o.mpc.model_wheel_inertia = kFullPlantModelWheelInertia;
+    o.mpc.model_steering_lag = kFullPlantModelSteeringLag;
     o.mpc.steering_rate_weight_scale = kFullPlantSteeringRateWeightScale;
   }
   return o;

@@ -39,8 +39,8 @@ const std::vector<CommandText>& commandTexts() {
        "              [--plant-vehicle FILE] [--reference raceline|centerline] [--horizon N]\n"
        "              [--no-terminal] [--delay-steps D] [--grip-scale G] [--qp-cap N]\n"
        "              [--track-margin M] [--laps K] [--start flying|rest] [--max-time S]\n"
-       "              [--no-wheel-inertia] [--steering-weight-scale W] [--seed N]\n"
-       "              [--out LOG.csv]\n",
+       "              [--no-wheel-inertia] [--no-steering-lag] [--steering-weight-scale W]\n"
+       "              [--seed N] [--out LOG.csv]\n",
        "Runs MPC-Curv in closed loop on the simulator; exit 0 only when the laps completed.\n"
        "  --plant          full (default: aero, load transfer, lags, noise) or model\n"
        "  --plant-vehicle  simulate another car than the controller plans with\n"
@@ -51,6 +51,7 @@ const std::vector<CommandText>& commandTexts() {
        "  --qp-cap         QP iterations per step (40, 0 = no cap)\n"
        "  --track-margin   back-off from the edges [m] (0.10 on full, 0.05 on model)\n"
        "  --no-wheel-inertia       plan without the wheels' inertia (with it on full)\n"
+       "  --no-steering-lag        plan without the steering's lag (with it on full)\n"
        "  --steering-weight-scale  factor on the steering-rate weight (10 on full, 1 on model)\n"
        "  --seed           seed of the plant's estimation noise (1)\n"},
       {"submit",

@@ -24,7 +24,7 @@ int runSimCommand(const std::vector<std::string>& args) {
                        {"track", "raceline", "vehicle", "plant", "plant-vehicle", "reference",
                         "horizon", "laps", "out", "start", "max-time", "track-margin",
                         "delay-steps", "grip-scale", "qp-cap", "seed", "steering-weight-scale"},
-                       {"no-terminal", "no-wheel-inertia"});
+                       {"no-terminal", "no-wheel-inertia", "no-steering-lag"});
   if (!cl.positional().empty())
     throw UsageError("unexpected argument '" + cl.positional()[0] + "'");
   const std::string reference_kind = cl.option("reference").value_or("raceline");
@@ -45,6 +45,8 @@ int runSimCommand(const std::vector<std::string>& args) {
   if (*plant == PlantKind::Full) mpc_options.track_margin_m = kFullPlantTrackMarginM;
   mpc_options.model_wheel_inertia = *plant == PlantKind::Full && kFullPlantModelWheelInertia;
   if (cl.flag("no-wheel-inertia")) mpc_options.model_wheel_inertia = false;
+  mpc_options.model_steering_lag = *plant == PlantKind::Full && kFullPlantModelSteeringLag;
+  if (cl.flag("no-steering-lag")) mpc_options.model_steering_lag = false;
   if (*plant == PlantKind::Full) {
     mpc_options.steering_rate_weight_scale = kFullPlantSteeringRateWeightScale;
   }
@@ -123,6 +125,7 @@ int runSimCommand(const std::vector<std::string>& args) {
     summary["qp_iterations_per_step"] = mpc_options.qp_iterations_per_step;
     summary["track_margin_m"] = mpc_options.track_margin_m;
     summary["model_wheel_inertia"] = mpc_options.model_wheel_inertia;
+    summary["model_steering_lag"] = mpc_options.model_steering_lag;
     summary["steering_rate_weight_scale"] = mpc_options.steering_rate_weight_scale;
     summary["lto_lap_time_s"] = line.lap_time_s;
     summary["seed"] = sim_options.seed;

@@ -8,7 +8,8 @@
 //
 // What is rolled forward: the steering rates (the measured delta is the angle at the wheels,
 // which the rates in flight will still move). The throttle is measured as the ECU's command T,
-// which already contains every rate sent, so its rate is 0 over the delay.
+// which already contains every rate sent, so its rate is 0 over the delay. With a steering lag
+// the angle follows the commanded one through it rather than moving by the rates directly.
 
 #include <array>
 
@@ -32,6 +33,12 @@ class InputsInFlight {
   // x (at progress s on `path`) advanced through the inputs in flight, oldest first; s too.
   State predict(const VehicleParams& p, const Track& path, const State& x, double& s,
                 double dt) const;
+  // The same with a first-order steering lag of time constant steering_lag_s between the
+  // commanded angle and the measured one (x.delta): over each step in flight the angle follows
+  // the command's ramp through the lag; commanded is the angle commanded after every rate sent.
+  // The returned delta is the angle predicted at the wheels.
+  State predict(const VehicleParams& p, const Track& path, const State& x, double& s, double dt,
+                double steering_lag_s, double commanded) const;
 
  private:
   int steps_;

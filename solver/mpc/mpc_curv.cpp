@@ -78,6 +78,7 @@ MpcCurv::MpcCurv(const VehicleParams& vehicle, const ReferencePath& reference,
 void MpcCurv::reset() {
   initialised_ = false;
   in_flight_.clear();
+  has_commanded_steering_ = false;
   restartPlan();
 }
 
@@ -322,12 +323,30 @@ Input MpcCurv::brakingInput(const State& x0) const {
   return {steer, brake};
 }
 
+double MpcCurv::steeringLag() const {
+  return options_.model_steering_lag ? std::max(vehicle_.plant.steering_time_constant, 0.0) : 0.0;
+}
+
 ControlOutput MpcCurv::control(const CarState& state) {
   const auto start = std::chrono::steady_clock::now();
   ControlOutput out;
   double s0 = 0.0;
   const State measured = toPathState(state, s0);
-  const State x0 = in_flight_.predict(vehicle_, reference_.path(), measured, s0, options_.dt);
+  const double lag = steeringLag();
+  if (lag > 0.0 && !has_commanded_steering_) {
+    // Nothing sent yet: take the wheels to be at their command.
+    commanded_steering_ = measured.delta;
+    has_commanded_steering_ = true;
+  }
+  State x0 = lag > 0.0 ? in_flight_.predict(vehicle_, reference_.path(), measured, s0, options_.dt,
+                                            lag, commanded_steering_)
+                       : in_flight_.predict(vehicle_, reference_.path(), measured, s0, options_.dt);
+  // The plan's delta is the commanded angle, the one its rates integrate on in the ECU: the body
+  // is rolled forward with the lagged angle the wheels have, but the plan starts from where the
+  // wheels are heading. Planning from the measured angle plus the rates in flight hid the gap
+  // between the two (up to rate x tau = 0.09 rad at the rate limit) from the MPC, which then
+  // steered it in a second time.
+  if (lag > 0.0) x0.delta = commanded_steering_;
   last_s_ = s0;
   int sqp_iterations = options_.sqp_iterations;
   // The fallback after a failure is the last good plan's next input, so shift it first.
@@ -395,6 +414,10 @@ ControlOutput MpcCurv::control(const CarState& state) {
     if (failed_steps_ > options_.max_fallback_steps) restartPlan();
   }
   in_flight_.push(out.u);
+  if (lag > 0.0) {
+    commanded_steering_ = std::clamp(commanded_steering_ + options_.dt * out.u.steer_rate,
+                                     -vehicle_.steering_max, vehicle_.steering_max);
+  }
   out.s_reference = s0;
   out.solve_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -48,6 +48,7 @@ class MpcCurv : public Controller {
 
  private:
   void initialiseTrajectory(const State& x0);
+  double steeringLag() const;  // the lag modelled in the delay compensation [s], 0 = none
   void buildQp(const State& x0);
   bool solveOnce(const State& x0, int& iterations);
   void shiftTrajectory();
@@ -71,6 +72,10 @@ class MpcCurv : public Controller {
   int failed_steps_ = 0;
   double last_s_ = 0.0;
   InputsInFlight in_flight_;  // options.delay_steps of sent commands
+  // With options.model_steering_lag: the angle the car's ECU has integrated from the rates sent
+  // (the steering follows it with the lag), set from the measured angle after a reset.
+  double commanded_steering_ = 0.0;
+  bool has_commanded_steering_ = false;
 };
 
 }  // namespace pitwall

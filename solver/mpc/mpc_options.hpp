@@ -17,8 +17,12 @@ inline constexpr bool kFullPlantModelWheelInertia = true;
 // its estimation noise that became a 4-5 Hz yaw limit cycle at 28-30 m/s (steering angle s.d.
 // 0.06 rad on berlin's straights) that walked the car off modena, berlin and the Liniger track.
 // 10x (1e-2) lapped all five previously-off tracks with noise seeds 1 and 2; 3x left modena and
-// berlin, 100x left berlin. Other seeds still leave the long tracks now and then (docs/mpc.md).
+// berlin, 100x left berlin. Other seeds still left the long tracks now and then, until the
+// steering lag was modelled too (model_steering_lag, docs/mpc.md).
 inline constexpr double kFullPlantSteeringRateWeightScale = 10.0;
+
+// model_steering_lag on the `full` plant (its steering follows the command with a lag).
+inline constexpr bool kFullPlantModelSteeringLag = true;
 
 struct MpcOptions {
   int horizon = 40;                       // T steps (paper: 40 = 1 s)
@@ -54,6 +58,14 @@ struct MpcOptions {
   bool model_wheel_inertia = false;
   // Multiplies the vehicle file's mpc_weights.steering_rate (1 = the file's, the paper's).
   double steering_rate_weight_scale = 1.0;
+  // Model the steering's first-order lag behind its command (the vehicle file's
+  // plant.steering_time_constant) in the delay compensation: the measured state is rolled
+  // forward with the angle the wheels will have, and the plan starts from the commanded angle.
+  // Off = the paper's model (the measured angle is the plan's). Without it the full plant's
+  // 30 ms lag plus the estimation noise became a 3-5 Hz yaw limit cycle at 28-30 m/s with the
+  // steering at its rate limit: with noise seeds 1-6 berlin left with 4, modena, the Liniger
+  // track and 21_05_2023 cones with one each; with it all 36 runs lap (docs/mpc.md).
+  bool model_steering_lag = false;
   int sqp_iterations = 1;         // real-time iteration: one QP per control step
   int cold_start_iterations = 8;  // SQP iterations on the first call / after reset()
   // After a failed QP: true = re-linearise on the shifted previous plan (QP started cold) for

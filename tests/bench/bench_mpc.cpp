@@ -117,6 +117,7 @@ int run(int argc, char** argv) {
   if (plant == PlantKind::Full) {
     options.track_margin_m = kFullPlantTrackMarginM;
     options.model_wheel_inertia = kFullPlantModelWheelInertia;
+    options.model_steering_lag = kFullPlantModelSteeringLag;
     options.steering_rate_weight_scale = kFullPlantSteeringRateWeightScale;
   }
   options.recover_from_shifted_plan = shifted_recovery;

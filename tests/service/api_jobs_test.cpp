@@ -251,11 +251,13 @@ TEST_F(ApiJobsTest, SimOptionsDefaultToTheFullPlantWithDelayCompensation) {
   EXPECT_EQ(full.mpc.delay_steps, kFullPlantDelaySteps);
   EXPECT_EQ(full.mpc.track_margin_m, kFullPlantTrackMarginM);
   EXPECT_EQ(full.mpc.model_wheel_inertia, kFullPlantModelWheelInertia);
+  EXPECT_EQ(full.mpc.model_steering_lag, kFullPlantModelSteeringLag);
   EXPECT_EQ(full.mpc.steering_rate_weight_scale, kFullPlantSteeringRateWeightScale);
   const json model = api::normalizeSimOptions({{"plant", "model"}});
   EXPECT_EQ(model.at("delay_steps"), 0);
   // The model plant is the paper's setup: the controller plans with the paper's model and cost.
   EXPECT_FALSE(api::simOptionsFromJson(model).mpc.model_wheel_inertia);
+  EXPECT_FALSE(api::simOptionsFromJson(model).mpc.model_steering_lag);
   EXPECT_EQ(api::simOptionsFromJson(model).mpc.steering_rate_weight_scale, 1.0);
   EXPECT_EQ(api::simOptionsFromJson(model).mpc.track_margin_m, MpcOptions{}.track_margin_m);
   EXPECT_EQ(api::simOptionsFromJson(api::normalizeSimOptions({{"track_margin_m", 0.2}}))

@@ -1,6 +1,8 @@
 // Bounded work per control step and delay compensation: no step after the first uses more QP
 // iterations than the cap; the plan starts from the measured state rolled forward through the
 // commands in flight, exactly as the controller's own RK4 step would move it.
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 #include "solver/mpc/inputs_in_flight.hpp"
@@ -65,6 +67,39 @@ TEST(MpcBoundedWork, InputsInFlightRollTheStateForwardWithTheModel) {
   const State same = none.predict(p, f.track, x, s_none, 0.025);
   EXPECT_EQ(same.n, x.n);
   EXPECT_EQ(s_none, s0);
+}
+
+// With a steering lag the wheels follow each step's command ramp through the lag, so the rollout
+// steers less than the rates sent; the commanded angle is what they are heading to.
+TEST(MpcBoundedWork, InputsInFlightRollTheSteeringThroughItsLag) {
+  const FsgSetup& f = fsg();
+  const VehicleParams& p = f.vehicle;
+  InputsInFlight in_flight(2);
+  const Input older{0.4, 3.0}, newer{-0.2, -1.0};
+  in_flight.push(older);
+  in_flight.push(newer);
+  const State x{0.2, 0.03, 12.0, 0.1, 0.3, 0.05, 0.2};
+  const double dt = 0.025, tau = 0.03, s0 = 20.0;
+  // The wheels 0.01 rad behind the command before the two steps in flight.
+  const double commanded = x.delta + 0.01 + dt * (older.steer_rate + newer.steer_rate);
+  double s = s0;
+  const State predicted = in_flight.predict(p, f.track, x, s, dt, tau, commanded);
+  // By hand: the lag driven by the ramp c + rate t, over each step.
+  const double decay = std::exp(-dt / tau);
+  double c = x.delta + 0.01, delta = x.delta;
+  for (const Input& u : {older, newer}) {
+    const double lead = u.steer_rate * tau;
+    delta = c + dt * u.steer_rate - lead + (delta - c + lead) * decay;
+    c += dt * u.steer_rate;
+  }
+  EXPECT_NEAR(predicted.delta, delta, 1e-12);
+  EXPECT_GT(commanded - predicted.delta, 0.0);  // still behind its command
+  double s_plain = s0;
+  const State plain = in_flight.predict(p, f.track, x, s_plain, dt, 0.0, commanded);
+  double s_same = s0;
+  const State same = in_flight.predict(p, f.track, x, s_same, dt);
+  EXPECT_EQ(plain.delta, same.delta);  // no lag: the plain rollout
+  EXPECT_EQ(plain.n, same.n);
 }
 
 }  // namespace

@@ -59,6 +59,7 @@ ClosedLoopOptions fullPlantOptions() {
   o.mpc.delay_steps = kFullPlantDelaySteps;
   o.mpc.track_margin_m = kFullPlantTrackMarginM;
   o.mpc.model_wheel_inertia = kFullPlantModelWheelInertia;
+  o.mpc.model_steering_lag = kFullPlantModelSteeringLag;
   o.mpc.steering_rate_weight_scale = kFullPlantSteeringRateWeightScale;
   o.sim.plant = PlantKind::Full;
   o.sim.laps = 1;
@@ -84,7 +85,8 @@ TEST(MpcCurvClosedLoop, FlyingLapOnFsgOnTheFullPlantStaysOnTrack) {
 // A small track (126 m, 8.9 s LTO lap) entered at 24 m/s straight into a braking zone: planning
 // without the wheels' inertia, the car braked less than planned, slid (v_y up to 3 m/s) and
 // left the track 0.101-0.108 m past the edge with every noise seed and margin tried. Seeds 1-3
-// lapped +1.5% to +3.1% with 0.018-0.069 m when this was written (docs/mpc.md).
+// lapped +1.5% to +3.1% with 0.018-0.069 m when this was written (docs/mpc.md). Seed 5 still
+// left (0.101 m) until the delay compensation modelled the steering lag (0.035 m with it).
 TEST(MpcCurvClosedLoop, FlyingLapOnA21_05_2023ConeTrackOnTheFullPlantStaysOnTrack) {
   const Track track = Track::fromSource(
       loadTrackFile(std::string(PITWALL_DATA_DIR) +
@@ -94,7 +96,7 @@ TEST(MpcCurvClosedLoop, FlyingLapOnA21_05_2023ConeTrackOnTheFullPlantStaysOnTrac
   lto_options.nodes = defaultLtoNodes(track, lto_options.scheme);
   const LtoResult lto = solveLto(track, vehicle, lto_options);
   ASSERT_TRUE(lto.solved()) << lto.message;
-  for (const std::uint32_t seed : {1u, 2u}) {
+  for (const std::uint32_t seed : {1u, 2u, 5u}) {
     SCOPED_TRACE("seed " + std::to_string(seed));
     ClosedLoopOptions o = fullPlantOptions();
     o.sim.seed = seed;
