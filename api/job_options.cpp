@@ -64,24 +64,21 @@ LtoOptions ltoOptionsFromJson(const nlohmann::json& normalized, const Track& tra
 
 SimJobOptions simOptionsFromJson(const nlohmann::json& normalized) {
   SimJobOptions o;
+  // Jobs stored before the plant option existed ran on the model.
+  o.sim.plant = *parsePlantKind(normalized.value("plant", "model"));
+  // What the controller knows of a car with wheels and a steering lag; the delay and the margin
+  // are job options and are set from the job below.
+  if (o.sim.plant == PlantKind::Full) o.mpc = withCarSettings(o.mpc);
   o.centerline_reference = normalized.at("reference").get<std::string>() == "centerline";
   o.flying_start = normalized.at("start").get<std::string>() == "flying";
   o.mpc.horizon = normalized.at("horizon").get<int>();
   o.mpc.terminal_speed_constraint = normalized.at("terminal_constraint").get<bool>();
   o.sim.laps = normalized.at("laps").get<int>();
   o.sim.max_time_s = normalized.at("max_time_s").get<double>();
-  // Jobs stored before the plant option existed ran on the model.
-  o.sim.plant = *parsePlantKind(normalized.value("plant", "model"));
   o.mpc.delay_steps = normalized.value("delay_steps", 0);
   o.mpc.grip_scale = normalized.value("grip_scale", 1.0);
   // Jobs stored before the option existed planned with the controller's own default.
   o.mpc.track_margin_m = normalized.value("track_margin_m", MpcOptions{}.track_margin_m);
-  // Not job options: what the controller knows of a car with wheels and a steering lag.
-  if (o.sim.plant == PlantKind::Full) {
-    o.mpc.model_wheel_inertia = kFullPlantModelWheelInertia;
-    o.mpc.model_steering_lag = kFullPlantModelSteeringLag;
-    o.mpc.steering_rate_weight_scale = kFullPlantSteeringRateWeightScale;
-  }
   return o;
 }
 

@@ -8,10 +8,14 @@ namespace pitwall::car {
 
 const char* const kCarUsage = R"(usage:
   mpc-curv --track TRACK --raceline FILE [--vehicle FILE] [--reference raceline|centerline]
-           [--horizon N] [--no-terminal] [--stale-ms MS] [--replay LOG] [--stats-every K]
+           [--horizon N] [--no-terminal] [--settings car|paper] [--stale-ms MS] [--replay LOG]
+           [--stats-every K]
 
 Reads one JSON state estimate per line on stdin (or from LOG with --replay, as fast as possible)
 and writes one JSON command per line on stdout; deadline statistics go to stderr as the last line.
+--settings car (default) plans for a car that is not the model: delay compensation, 10 cm
+margin, the wheels' inertia and the steering lag from the vehicle file, 10x steering-rate weight
+(validated on the simulator's full plant); paper is the paper's controller.
 See docs/car.md for the protocol.
 exit codes: 0 stream ended, 2 usage, 3 bad track/race line/vehicle/replay file, 4 stdout closed,
             1 internal error
@@ -68,6 +72,11 @@ CarOptions parseCarOptions(const std::vector<std::string>& args) {
       o.horizon = static_cast<int>(parseInteger(a, value(), 1, 1000));
     } else if (a == "--no-terminal") {
       o.terminal = false;
+    } else if (a == "--settings") {
+      o.settings = value();
+      if (o.settings != "car" && o.settings != "paper") {
+        throw UsageError("--settings must be car or paper, got '" + o.settings + "'");
+      }
     } else if (a == "--stale-ms") {
       o.stale_ms = parsePositive(a, value());
     } else if (a == "--replay") {

@@ -7,17 +7,21 @@
 namespace pitwall::car {
 
 // mpc-curv --track TRACK --raceline FILE [--vehicle FILE] [--reference raceline|centerline]
-//          [--horizon N] [--no-terminal] [--stale-ms MS] [--replay LOG] [--stats-every K]
+//          [--horizon N] [--no-terminal] [--settings car|paper] [--stale-ms MS] [--replay LOG]
+//          [--stats-every K]
 struct CarOptions {
   std::string track;
   std::string raceline;
-  std::string vehicle;             // empty: the default car
+  std::string vehicle;  // empty: the default car
   std::string reference = "raceline";
   int horizon = 40;
   bool terminal = true;
+  // car: withCarSettings (delay compensation, margin, wheel inertia, steering lag, steering
+  // weight), as validated on the full plant; paper: the paper's controller, for its model.
+  std::string settings = "car";
   double stale_ms = 100.0;
-  std::string replay;              // empty: live on stdin
-  long long stats_every = 0;       // 0: statistics only at the end
+  std::string replay;         // empty: live on stdin
+  long long stats_every = 0;  // 0: statistics only at the end
   bool help = false;
 };
 

@@ -39,7 +39,9 @@ constexpr int kExitOutputClosed = 4;
 
 volatile std::sig_atomic_t g_signal = 0;
 
-extern "C" void onSignal(int sig) { g_signal = sig; }
+extern "C" void onSignal(int sig) {
+  g_signal = sig;
+}
 
 // SIGINT/SIGTERM end the run cleanly (statistics still printed): no SA_RESTART, so a blocked
 // read returns and the loop sees the end of input. SIGPIPE is ignored: a closed stdout is a
@@ -101,7 +103,7 @@ int run(const CarOptions& options) {
     }
   }
 
-  MpcOptions mpc_options;
+  MpcOptions mpc_options = options.settings == "car" ? withCarSettings(MpcOptions{}) : MpcOptions{};
   mpc_options.horizon = options.horizon;
   mpc_options.terminal_speed_constraint = options.terminal;
   MpcCurv controller(setup.vehicle, *setup.reference, mpc_options);
@@ -115,6 +117,9 @@ int run(const CarOptions& options) {
     ready["horizon"] = mpc_options.horizon;
     ready["dt_s"] = mpc_options.dt;
     ready["terminal_speed_constraint"] = mpc_options.terminal_speed_constraint;
+    ready["settings"] = options.settings;
+    ready["delay_steps"] = mpc_options.delay_steps;
+    ready["track_margin_m"] = mpc_options.track_margin_m;
     ready["stale_ms"] = options.stale_ms;
     ready["input"] = options.replay.empty() ? "stdin" : options.replay;
     std::fprintf(stderr, "%s\n", ready.dump().c_str());

@@ -41,15 +41,9 @@ int runSimCommand(const std::vector<std::string>& args) {
   mpc_options.terminal_speed_constraint = !cl.flag("no-terminal");
   const auto plant = parsePlantKind(cl.option("plant").value_or("full"));
   if (!plant) throw UsageError("--plant must be full or model");
-  mpc_options.delay_steps = *plant == PlantKind::Full ? kFullPlantDelaySteps : 0;
-  if (*plant == PlantKind::Full) mpc_options.track_margin_m = kFullPlantTrackMarginM;
-  mpc_options.model_wheel_inertia = *plant == PlantKind::Full && kFullPlantModelWheelInertia;
+  if (*plant == PlantKind::Full) mpc_options = withCarSettings(mpc_options);
   if (cl.flag("no-wheel-inertia")) mpc_options.model_wheel_inertia = false;
-  mpc_options.model_steering_lag = *plant == PlantKind::Full && kFullPlantModelSteeringLag;
   if (cl.flag("no-steering-lag")) mpc_options.model_steering_lag = false;
-  if (*plant == PlantKind::Full) {
-    mpc_options.steering_rate_weight_scale = kFullPlantSteeringRateWeightScale;
-  }
   if (auto w = cl.number("steering-weight-scale")) {
     if (!(*w > 0.0) || *w > 1e6) throw UsageError("--steering-weight-scale must be in (0, 1e6]");
     mpc_options.steering_rate_weight_scale = *w;

@@ -110,4 +110,16 @@ struct MpcOptions {
   }();
 };
 
+// The settings for a car that is not the controller's model: the `full` plant's defaults above,
+// with which its closed loop was validated (docs/mpc.md), and what the car binary starts with.
+// The model plant (the paper's set-up) keeps MpcOptions' own defaults.
+inline MpcOptions withCarSettings(MpcOptions options) {
+  options.delay_steps = kFullPlantDelaySteps;
+  options.track_margin_m = kFullPlantTrackMarginM;
+  options.model_wheel_inertia = kFullPlantModelWheelInertia;
+  options.model_steering_lag = kFullPlantModelSteeringLag;
+  options.steering_rate_weight_scale = kFullPlantSteeringRateWeightScale;
+  return options;
+}
+
 }  // namespace pitwall

@@ -110,16 +110,9 @@ int run(int argc, char** argv) {
   const ReferencePath reference = reference_kind == "centerline"
                                       ? ReferencePath::fromCenterline(track, line)
                                       : ReferencePath::fromRaceLine(line, track);
-  MpcOptions options;
+  MpcOptions options = plant == PlantKind::Full ? withCarSettings(MpcOptions{}) : MpcOptions{};
   options.horizon = horizon;
-  options.delay_steps =
-      delay_steps >= 0 ? delay_steps : (plant == PlantKind::Full ? kFullPlantDelaySteps : 0);
-  if (plant == PlantKind::Full) {
-    options.track_margin_m = kFullPlantTrackMarginM;
-    options.model_wheel_inertia = kFullPlantModelWheelInertia;
-    options.model_steering_lag = kFullPlantModelSteeringLag;
-    options.steering_rate_weight_scale = kFullPlantSteeringRateWeightScale;
-  }
+  if (delay_steps >= 0) options.delay_steps = delay_steps;
   options.recover_from_shifted_plan = shifted_recovery;
   options.qp_iterations_per_step = qp_cap;
   options.qp = qp_settings;
