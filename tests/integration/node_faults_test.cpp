@@ -6,36 +6,17 @@
 #include <set>
 #include <thread>
 
-#include "tests/integration/server_fixture.hpp"
-#include "tests/service/postgres_test_server.hpp"
+#include "tests/integration/postgres_nodes_fixture.hpp"
 
 namespace pitwall::testing {
 namespace {
 
 constexpr int kLongNodes = 1500;  // a solve of several seconds: time to kill things under it
 
-class NodeFaultsTest : public ::testing::Test {
+class NodeFaultsTest : public PostgresNodesTest {
  protected:
-  void SetUp() override {
-    if (PostgresTestServer::optedOut()) GTEST_SKIP() << "PITWALL_SKIP_POSTGRES_TESTS=1";
-    postgres_ = std::make_unique<PostgresTestServer>();
-  }
-  void TearDown() override {
-    if (!HasFailure()) return;
-    for (const auto& node : nodes_) {
-      if (node) std::cerr << "--- node stderr ---\n" << node->stderrText() << "---\n";
-    }
-  }
-
   ServerProcess& startNode(const std::string& role, const std::string& name, int lease_s) {
-    ServerLaunch launch;
-    launch.binary = PITWALL_SERVER_BINARY;
-    launch.data_dir = dir_.path();
-    launch.args = {"--db",    postgres_->url(),        "--role",    role, "--node-name", name,
-                   "--lease", std::to_string(lease_s), "--workers", "1"};
-    launch.http = role != "worker";
-    nodes_.push_back(std::make_unique<ServerProcess>(launch));
-    return *nodes_.back();
+    return PostgresNodesTest::startNode(role, name, {"--lease", std::to_string(lease_s)});
   }
 
   std::int64_t uploadFsgVia(const ServerProcess& api) {
@@ -58,10 +39,6 @@ class NodeFaultsTest : public ::testing::Test {
     }
     return out;
   }
-
-  TempDir dir_;
-  std::unique_ptr<PostgresTestServer> postgres_;
-  std::vector<std::unique_ptr<ServerProcess>> nodes_;
 };
 
 TEST_F(NodeFaultsTest, WorkerNodeKilledMidJobTheJobFinishesOnAnotherAfterTheLease) {

@@ -12,8 +12,7 @@
 #include <thread>
 
 #include "storage/postgres_database.hpp"
-#include "tests/integration/server_fixture.hpp"
-#include "tests/service/postgres_test_server.hpp"
+#include "tests/integration/postgres_nodes_fixture.hpp"
 
 namespace pitwall::testing {
 namespace {
@@ -34,29 +33,8 @@ struct Latencies {
   }
 };
 
-class StreamWakeupTest : public ::testing::Test {
+class StreamWakeupTest : public PostgresNodesTest {
  protected:
-  void SetUp() override {
-    if (PostgresTestServer::optedOut()) GTEST_SKIP() << "PITWALL_SKIP_POSTGRES_TESTS=1";
-    postgres_ = std::make_unique<PostgresTestServer>();
-  }
-  void TearDown() override {
-    if (!HasFailure()) return;
-    for (const auto& node : nodes_) std::cerr << "--- node stderr ---\n" << node->stderrText();
-  }
-
-  ServerProcess& startNode(const std::string& role, const std::string& name,
-                           std::vector<std::string> extra) {
-    ServerLaunch launch;
-    launch.binary = PITWALL_SERVER_BINARY;
-    launch.data_dir = dir_.path();
-    launch.args = {"--db", postgres_->url(), "--role", role, "--node-name", name, "--workers", "1"};
-    launch.args.insert(launch.args.end(), extra.begin(), extra.end());
-    launch.http = role != "worker";
-    nodes_.push_back(std::make_unique<ServerProcess>(launch));
-    return *nodes_.back();
-  }
-
   // Streams the job's events on `api`, noting when each arrived (wall clock, as the database's
   // created_at); `on_event` may act on the way. Returns the stream.
   SseStream follow(const ServerProcess& api, std::int64_t id,
@@ -102,9 +80,6 @@ class StreamWakeupTest : public ::testing::Test {
     return job["id"].get<std::int64_t>();
   }
 
-  TempDir dir_;
-  std::unique_ptr<PostgresTestServer> postgres_;
-  std::vector<std::unique_ptr<ServerProcess>> nodes_;
   std::map<std::int64_t, std::int64_t> received_ms_;  // event id → wall clock ms
 };
 
