@@ -48,7 +48,7 @@ const std::vector<CommandText>& commandTexts() {
        "  --no-terminal    drop the terminal speed bound\n"
        "  --delay-steps    delay compensation in control periods (2 on full, 0 on model)\n"
        "  --grip-scale     grip the controller believes the car has (1)\n"
-       "  --qp-cap         QP iterations per step (40, 0 = no cap)\n"
+       "  --qp-cap         QP iterations per step (24, 0 = no cap)\n"
        "  --track-margin   back-off from the edges [m] (0.10 on full, 0.05 on model)\n"
        "  --no-wheel-inertia       plan without the wheels' inertia (with it on full)\n"
        "  --no-steering-lag        plan without the steering's lag (with it on full)\n"

@@ -355,6 +355,12 @@ ControlOutput MpcCurv::control(const CarState& state) {
   // The first call (or the one after reset()) initialises the plan before the car drives off: it
   // is not bounded by the per-step cap. A restart after failures while driving is.
   const bool bounded = options_.qp_iterations_per_step > 0 && initialised_;
+  // A step that restarts the plan after a failure gets the larger recovery budget: a QP started
+  // cold needs more iterations than a warm one, and a budget it cannot finish in fails again.
+  int budget = options_.qp_iterations_per_step;
+  if (!has_solution_ || restart_) {
+    budget = std::max(budget, options_.recovery_qp_iterations_per_step);
+  }
   if (!has_solution_ || (restart_ && !options_.recover_from_shifted_plan)) {
     // After a failed QP the shifted plan is a poor linearisation point (in the FSG closed loop
     // its tail had spun out, which is why the QP failed): start again from a rollout.
@@ -374,7 +380,7 @@ ControlOutput MpcCurv::control(const CarState& state) {
   bool truncated = false;
   for (int it = 0; it < sqp_iterations; ++it) {
     if (bounded) {
-      const int left = options_.qp_iterations_per_step - out.iterations;
+      const int left = budget - out.iterations;
       if (left <= 0) break;
       OcpQpSettings capped = solver_.settings();
       capped.max_iterations = std::min(options_.qp.max_iterations, left);

@@ -78,8 +78,14 @@ struct MpcOptions {
   // Cap on the QP iterations of one control step summed over its SQP iterations (0 = none):
   // each QP gets what is left, so no step does more than this much interior-point work. The
   // first call (and the one after a reset) initialises the plan and is not capped.
-  // 40: above the most any step of FSG used (34 on the full plant, 22 on the model; bench_mpc).
-  int qp_iterations_per_step = 40;
+  // 24, with the multipliers warm-started: FSG's 10 full-plant laps wanted more than 24 at 2
+  // of 7360 steps (40 at most), and with the cap all 48 closed tracks lap on the full plant, the
+  // six hardest with noise seeds 1-6 too (docs/mpc.md). At about 55 us per QP iteration it keeps
+  // the worst step near 1.4 ms. Without warm duals a cap of 20 ended solver_failed on FSG.
+  int qp_iterations_per_step = 24;
+  // The cap of a step that restarts the plan after a failed QP (its QP starts cold, from a
+  // rollout or the shifted plan), if larger than the one above.
+  int recovery_qp_iterations_per_step = 48;
   // Proximal weights on the change from the linearisation point: keep each real-time iteration
   // inside the region where the linearisation holds.
   // 1e-2 let the T = 80 plans on the centre line oscillate into QP failures (docs/mpc.md).
@@ -103,9 +109,13 @@ struct MpcOptions {
   // Complementarity is the last test a warm-started QP meets, but loosening it costs laps: at
   // 1e-6 FSG's two full-plant laps took 14% fewer QP iterations, and on the model plant the laps
   // were 19.82 / 19.55 / 19.94 s against 19.51 / 19.50 / 19.50 s at 1e-8 (docs/mpc.md).
+  // Each real-time QP also starts from the shifted multipliers of the one before
+  // (warm_start_duals): on FSG's 10 full-plant laps that took the median QP from 13 to 10
+  // iterations and the total by 20%, with the same lap times (docs/mpc.md).
   OcpQpSettings qp = [] {
     OcpQpSettings s;
     s.max_iterations = 200;
+    s.warm_start_duals = true;
     return s;
   }();
 };

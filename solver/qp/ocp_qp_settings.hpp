@@ -23,6 +23,10 @@ struct OcpQpSettings {
   bool warm_start = false;
   double warm_slack = 1e-2;
   double warm_mu = 1e-1;
+  // With warm_start, also start each multiplier from the stored one (advanced by
+  // shiftSolution() like the primal), raised to at least warm_mu / slack: a side that was active
+  // keeps its multiplier instead of restarting at the centring value.
+  bool warm_start_duals = false;
 };
 
 }  // namespace pitwall

@@ -93,6 +93,7 @@ class OcpQpSolver {
       stages[k].x = stages[k + 1].x;
       stages[k].u = stages[k + 1].u;
       stages[k].pi = stages[k + 1].pi;
+      vars_[k].lam = vars_[k + 1].lam;
     }
     stages[n - 1].x = stages[n].x;
   }
@@ -282,7 +283,11 @@ class OcpQpSolver {
       values.template segment<kRows>(Layout::kUpperSlack) = v.su;
       const SideArray& active = bounds.active;
       v.t = active * values.max(floor) + (1.0 - active);
-      v.lam = active * mu0 / v.t;
+      if (warm && settings_.warm_start_duals) {
+        v.lam = active * v.lam.max(mu0 / v.t);
+      } else {
+        v.lam = active * mu0 / v.t;
+      }
     }
   }
 

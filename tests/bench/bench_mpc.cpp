@@ -32,7 +32,7 @@ namespace {
 constexpr const char* kUsage =
     "usage: bench_mpc [--horizon N] [--steps K] [--laps L] [--plant full|model]\n"
     "                 [--delay-steps D] [--recovery rollout|shifted] [--qp-cap N]\n"
-    "                 [--qp-tol TOL] [--warm-mu MU] [--warm-slack T]\n"
+    "                 [--qp-tol TOL] [--warm-mu MU] [--warm-slack T] [--no-warm-duals]\n"
     "                 [--reference raceline|centerline] [--race-line FILE] [TRACK]\n"
     "TRACK defaults to FSG; without --race-line the LTO line is solved first (default grid).\n";
 
@@ -81,6 +81,8 @@ int run(int argc, char** argv) {
       qp_settings.tol_inequality = qp_settings.tol_complementarity = tol;
     } else if (a == "--warm-mu" && i + 1 < argc) {
       qp_settings.warm_mu = std::atof(argv[++i]);
+    } else if (a == "--no-warm-duals") {
+      qp_settings.warm_start_duals = false;
     } else if (a == "--warm-slack" && i + 1 < argc) {
       qp_settings.warm_slack = std::atof(argv[++i]);
     } else if (a == "--delay-steps" && i + 1 < argc) {

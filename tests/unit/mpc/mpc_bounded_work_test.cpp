@@ -2,6 +2,7 @@
 // iterations than the cap; the plan starts from the measured state rolled forward through the
 // commands in flight, exactly as the controller's own RK4 step would move it.
 #include <cmath>
+#include <cstdio>
 
 #include <gtest/gtest.h>
 
@@ -23,21 +24,29 @@ TEST(MpcBoundedWork, NoStepAfterTheFirstExceedsTheQpIterationCap) {
   const FsgSetup& f = fsg();
   const ReferencePath ref = ReferencePath::fromRaceLine(f.line, f.track);
   MpcOptions options;
-  options.qp_iterations_per_step = 6;  // far below what the steps want (12 median)
+  options.qp_iterations_per_step = 6;           // far below what the steps want (10 median)
+  options.recovery_qp_iterations_per_step = 9;  // the step after a failed one restarts the plan
   MpcCurv mpc(f.vehicle, ref, options);
   PlantState ps = plantFromCarState(f.track, flyingStart(f.line, f.vehicle));
   double t = 0.0;
   int capped_steps = 0;
+  int recovery_steps = 0;
+  bool previous_ok = true;
   for (int step = 0; step < 40; ++step) {
     const ControlOutput out = mpc.control(carStateFromPlant(f.track, ps, t));
     if (step > 0) {
-      EXPECT_LE(out.iterations, 6) << "step " << step;
+      const int cap = previous_ok ? 6 : 9;
+      EXPECT_LE(out.iterations, cap) << "step " << step;
       capped_steps += out.iterations == 6 ? 1 : 0;
+      recovery_steps += previous_ok ? 0 : 1;
     }
+    previous_ok = out.ok;
     ps = stepPlant(f.track, f.vehicle, ps, out.u, 0.025, 10);
     t += 0.025;
   }
-  EXPECT_GT(capped_steps, 0);  // the cap was what stopped them
+  EXPECT_GT(capped_steps, 0);    // the cap was what stopped them
+  EXPECT_GT(recovery_steps, 0);  // and the recovery cap was exercised
+  std::printf("[ mpc ] %d capped steps, %d recovery steps of 40\n", capped_steps, recovery_steps);
 }
 
 TEST(MpcBoundedWork, InputsInFlightRollTheStateForwardWithTheModel) {

@@ -119,6 +119,9 @@ TEST(MpcCurvAllocation, ControlStepAllocatesNothing) {
     const ReferencePath ref = ReferencePath::fromRaceLine(f.line, f.track);
     MpcOptions options;
     options.delay_steps = delay_steps;
+    // Delay compensation on this delay-free plant mispredicts every state: its warm QPs want up
+    // to 31 iterations (p99), past the default cap of 24 that the matched set-ups stay under.
+    if (delay_steps > 0) options.qp_iterations_per_step = 40;
     MpcCurv mpc(f.vehicle, ref, options);
     PlantState ps = plantFromCarState(f.track, flyingStart(f.line, f.vehicle));
     double t = 0.0;

@@ -1,6 +1,7 @@
 // Warm starting from the previous primal solution must save iterations on a nearby problem.
 #include <cstdio>
 #include <random>
+#include <utility>
 
 #include <gtest/gtest.h>
 
@@ -50,9 +51,10 @@ TEST(OcpQpWarmStart, PerturbedProblemNeedsFewerIterations) {
   EXPECT_LT(total_warm, total_cold);
 }
 
-TEST(OcpQpWarmStart, ShiftedSolutionInRecedingHorizonLoop) {
-  // Receding horizon on a time-invariant problem: apply u_0, shift, re-solve warm. State and
-  // general rows are soft (as in MPC-Curv) because x_0 may start outside them.
+// Receding horizon on a time-invariant problem: apply u_0, shift, re-solve warm with `settings`
+// and cold beside it. State and general rows are soft (as in MPC-Curv) because x_0 may start
+// outside them. Returns the warm and the cold iterations summed over the steps.
+std::pair<int, int> recedingHorizonIterations(const OcpQpSettings& settings) {
   constexpr int kHorizon = 20;
   auto qp = constrainedProblem(kHorizon, 42);
   auto stage = qp.stages[1];
@@ -71,11 +73,9 @@ TEST(OcpQpWarmStart, ShiftedSolutionInRecedingHorizonLoop) {
   stage.Z_g.setConstant(1.0);
   for (int k = 0; k <= kHorizon; ++k) qp.stages[static_cast<std::size_t>(k)] = stage;
   qp.stages[0].nbx = 0;
-  OcpQpSettings warm_settings;
-  warm_settings.warm_start = true;
-  OcpQpSolver<7, 2, 8> warm_solver(kHorizon, warm_settings);
+  OcpQpSolver<7, 2, 8> warm_solver(kHorizon, settings);
   OcpQpSolver<7, 2, 8> cold_solver(kHorizon);
-  ASSERT_EQ(warm_solver.solve(qp).status, OcpQpStatus::Solved);
+  EXPECT_EQ(warm_solver.solve(qp).status, OcpQpStatus::Solved);
   int total_cold = 0;
   int total_warm = 0;
   for (int step = 0; step < 10; ++step) {
@@ -85,15 +85,44 @@ TEST(OcpQpWarmStart, ShiftedSolutionInRecedingHorizonLoop) {
     warm_solver.shiftSolution();
     const OcpQpInfo warm = warm_solver.solve(qp);
     const OcpQpInfo cold = cold_solver.solve(qp);
-    ASSERT_EQ(warm.status, OcpQpStatus::Solved) << "step " << step;
-    ASSERT_EQ(cold.status, OcpQpStatus::Solved) << "step " << step;
-    EXPECT_NEAR(warm.objective, cold.objective, 1e-6 * (1.0 + std::abs(cold.objective)));
+    EXPECT_EQ(warm.status, OcpQpStatus::Solved) << "step " << step;
+    EXPECT_EQ(cold.status, OcpQpStatus::Solved) << "step " << step;
+    EXPECT_NEAR(warm.objective, cold.objective, 1e-6 * (1.0 + std::abs(cold.objective)))
+        << "step " << step;
+    for (int k = 0; k <= kHorizon; ++k) {
+      const auto ks = static_cast<std::size_t>(k);
+      EXPECT_LT((warm_solver.solution().stages[ks].x - cold_solver.solution().stages[ks].x)
+                    .lpNorm<Eigen::Infinity>(),
+                1e-6)
+          << "step " << step << " stage " << k;
+    }
     total_cold += cold.iterations;
     total_warm += warm.iterations;
   }
-  std::printf("[ qp ] receding horizon: %d warm vs %d cold iterations over 10 steps\n", total_warm,
-              total_cold);
-  EXPECT_LT(total_warm, total_cold);
+  return {total_warm, total_cold};
+}
+
+TEST(OcpQpWarmStart, ShiftedSolutionInRecedingHorizonLoop) {
+  OcpQpSettings settings;
+  settings.warm_start = true;
+  const auto [warm, cold] = recedingHorizonIterations(settings);
+  std::printf("[ qp ] receding horizon: %d warm vs %d cold iterations over 10 steps\n", warm, cold);
+  EXPECT_LT(warm, cold);
+}
+
+TEST(OcpQpWarmStart, ShiftedMultipliersSaveIterationsOverThePrimalAlone) {
+  // The multipliers shift with the primal (shiftSolution), so the rows that were active start
+  // with their multipliers rather than at the centring value: the same solutions, fewer
+  // iterations (MPC-Curv's default; on FSG's closed loop 20% fewer, docs/mpc.md).
+  OcpQpSettings primal;
+  primal.warm_start = true;
+  OcpQpSettings duals = primal;
+  duals.warm_start_duals = true;
+  const int primal_only = recedingHorizonIterations(primal).first;
+  const auto [with_duals, cold] = recedingHorizonIterations(duals);
+  std::printf("[ qp ] receding horizon: %d with shifted multipliers, %d primal only, %d cold\n",
+              with_duals, primal_only, cold);
+  EXPECT_LT(with_duals, primal_only);
 }
 
 }  // namespace
