@@ -1,5 +1,8 @@
 // The storage contract: what every engine must do the same (SQLite file and PostgreSQL server).
+#include <mutex>
+#include <string>
 #include <thread>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -68,19 +71,21 @@ TEST_P(StorageContract, NodesMigratingTogetherTakeTurns) {
     target_ = dir_.file("fresh.db");
   }
   std::vector<std::thread> nodes;
-  std::atomic<int> failures{0};
+  std::mutex failures_mutex;
+  std::vector<std::string> failures;
   for (int n = 0; n < 3; ++n) {
     nodes.emplace_back([&] {
       try {
         const auto own = connect();
         migrate(*own);
-      } catch (const std::exception&) {
-        ++failures;
+      } catch (const std::exception& e) {
+        const std::lock_guard<std::mutex> lock(failures_mutex);
+        failures.emplace_back(e.what());
       }
     });
   }
   for (auto& t : nodes) t.join();
-  EXPECT_EQ(failures.load(), 0);
+  EXPECT_TRUE(failures.empty()) << failures.size() << " nodes failed, the first: " << failures[0];
   EXPECT_EQ(connect()->schemaVersion(), latestSchemaVersion());
 }
 
