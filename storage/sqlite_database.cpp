@@ -2,10 +2,10 @@
 
 #include <sqlite3.h>
 
-#include <algorithm>
 #include <chrono>
-#include <thread>
 #include <utility>
+
+#include "storage/busy_retry.hpp"
 
 namespace pitwall::storage {
 
@@ -106,18 +106,8 @@ SqliteDatabase::SqliteDatabase(const std::string& path, int busy_timeout_ms) : p
     // the busy handler: nodes that opened a fresh database at the same moment got "database is
     // locked" here (8 of 300 runs of StorageContract.NodesMigratingTogetherTakeTurns, and once
     // in CI). So retry it within the connection's busy timeout.
-    const auto deadline =
-        std::chrono::steady_clock::now() + std::chrono::milliseconds(busy_timeout_ms);
-    for (auto pause = std::chrono::milliseconds(1);;
-         pause = std::min(2 * pause, std::chrono::milliseconds(50))) {
-      try {
-        execute("PRAGMA journal_mode=WAL");
-        break;
-      } catch (const StorageError& e) {
-        if (!e.isBusy() || std::chrono::steady_clock::now() >= deadline) throw;
-      }
-      std::this_thread::sleep_for(pause);
-    }
+    retryOnBusyUntil([&] { execute("PRAGMA journal_mode=WAL"); },
+                     std::chrono::steady_clock::now() + std::chrono::milliseconds(busy_timeout_ms));
     execute("PRAGMA synchronous=NORMAL");
     execute("PRAGMA foreign_keys=ON");
   } catch (...) {
