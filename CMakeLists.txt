@@ -15,9 +15,10 @@ option(PITWALL_BUILD_TESTS "Build the tests and benchmarks under tests/ (the Doc
 option(PITWALL_BUILD_BENCHMARKS "Build the benchmarks under tests/bench" ON)
 option(PITWALL_FUZZ "Build only the libFuzzer harnesses of tests/fuzz (clang)" OFF)
 # The CPU the binaries are for, passed as -march (e.g. x86-64-v3 for AVX2/FMA, native). Empty:
-# the compiler's generic x86-64, which runs anywhere. Like BLASFEO's target, pick it for the
-# car's computer: Eigen's fixed-size kernels in the MPC's QP solve are ~25% faster with AVX2
-# (docs/mpc.md), but the binary then stops with SIGILL on a CPU without it.
+# the compiler's generic x86-64, which runs anywhere; MPC-Curv's QP solver core is then built a
+# second time for AVX2 + FMA and picked at run time where the CPU has them (PITWALL_QP_AVX2,
+# solver/mpc/mpc_qp.hpp), which is most of what a target CPU gains. With a target CPU set the
+# whole binary uses its instructions and stops with SIGILL on a CPU without them.
 set(PITWALL_TARGET_CPU "" CACHE STRING "CPU for -march (empty = the compiler's generic default)")
 set(PITWALL_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH
     "Folder with the shared tracks and vehicles used by tests and benchmarks")

@@ -12,6 +12,7 @@
 #include "pitwall_version.hpp"
 #include "solver/lto/lto_solver.hpp"
 #include "solver/lto/race_line_export.hpp"
+#include "solver/mpc/qp_kernel.hpp"
 #include "solver/raceline/race_line_file.hpp"
 #include "solver/sim/sim_report.hpp"
 #include "solver/track/track.hpp"
@@ -121,6 +122,7 @@ JobOutcome runSim(storage::Database& db, storage::JobStore& jobs, const storage:
   json summary = simSummaryJson(result, o.sim.control_period_s);
   summary["lto_lap_time_s"] = line.lap_time_s;
   summary["plant_vehicle_id"] = plant_vehicle_id;
+  summary["qp_kernel"] = qpKernelName(resolveQpKernel(o.mpc.qp_kernel));
   summary["solver_version"] = PITWALL_VERSION;
   JobOutcome outcome;
   std::ostringstream log;

@@ -13,6 +13,7 @@
 #include "server/server_config.hpp"
 #include "server/track_parse_protocol.hpp"
 #include "server/track_parser_process.hpp"
+#include "solver/mpc/qp_kernel.hpp"
 #include "storage/content_hash.hpp"
 #include "storage/open_database.hpp"
 #include "storage/postgres_listener.hpp"
@@ -65,6 +66,9 @@ std::unique_ptr<storage::PostgresListener> listenForWakeups(const server::Server
 }
 
 int serve(server::ServerConfig config) {
+  // Sim jobs make their controller's QP engine as PITWALL_QP_KERNEL says: a value that names no
+  // kernel of this build stops the server here (exit 2), not every sim job later.
+  resolveQpKernel(QpKernel::Auto);
   // SIGTERM/SIGINT are taken by one thread with sigwait: blocked here, before any thread
   // exists, so every thread inherits the mask and no handler runs inside a solve or a write.
   sigset_t stop_signals;

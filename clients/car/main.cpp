@@ -7,7 +7,9 @@
 #include <cstdio>
 #include <cstring>
 #include <exception>
+#include <memory>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -106,8 +108,15 @@ int run(const CarOptions& options) {
   MpcOptions mpc_options = options.settings == "car" ? withCarSettings(MpcOptions{}) : MpcOptions{};
   mpc_options.horizon = options.horizon;
   mpc_options.terminal_speed_constraint = options.terminal;
-  MpcCurv controller(setup.vehicle, *setup.reference, mpc_options);
-  CarLoop loop(setup.vehicle, controller, LoopSettings{mpc_options.dt, options.stale_ms / 1000.0});
+  std::unique_ptr<MpcCurv> controller;
+  try {
+    controller = std::make_unique<MpcCurv>(setup.vehicle, *setup.reference, mpc_options);
+  } catch (const std::invalid_argument& e) {
+    // A setting the controller refuses, e.g. PITWALL_QP_KERNEL naming no kernel it has.
+    std::fprintf(stderr, "mpc-curv: %s\n", e.what());
+    return kExitUsage;
+  }
+  CarLoop loop(setup.vehicle, *controller, LoopSettings{mpc_options.dt, options.stale_ms / 1000.0});
 
   {
     nlohmann::ordered_json ready;
@@ -120,6 +129,7 @@ int run(const CarOptions& options) {
     ready["settings"] = options.settings;
     ready["delay_steps"] = mpc_options.delay_steps;
     ready["track_margin_m"] = mpc_options.track_margin_m;
+    ready["qp_kernel"] = qpKernelName(controller->qpKernel());
     ready["stale_ms"] = options.stale_ms;
     ready["input"] = options.replay.empty() ? "stdin" : options.replay;
     std::fprintf(stderr, "%s\n", ready.dump().c_str());

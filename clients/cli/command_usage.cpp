@@ -40,7 +40,7 @@ const std::vector<CommandText>& commandTexts() {
        "              [--no-terminal] [--delay-steps D] [--grip-scale G] [--qp-cap N]\n"
        "              [--track-margin M] [--laps K] [--start flying|rest] [--max-time S]\n"
        "              [--no-wheel-inertia] [--no-steering-lag] [--steering-weight-scale W]\n"
-       "              [--seed N] [--out LOG.csv]\n",
+       "              [--qp-kernel auto|generic|avx2] [--seed N] [--out LOG.csv]\n",
        "Runs MPC-Curv in closed loop on the simulator; exit 0 only when the laps completed.\n"
        "  --plant          full (default: aero, load transfer, lags, noise) or model\n"
        "  --plant-vehicle  simulate another car than the controller plans with\n"
@@ -49,6 +49,8 @@ const std::vector<CommandText>& commandTexts() {
        "  --delay-steps    delay compensation in control periods (2 on full, 0 on model)\n"
        "  --grip-scale     grip the controller believes the car has (1)\n"
        "  --qp-cap         QP iterations per step (24, 0 = no cap)\n"
+       "  --qp-kernel      copy of the QP solver: auto (AVX2 where the CPU has it,\n"
+       "                   or PITWALL_QP_KERNEL), generic or avx2\n"
        "  --track-margin   back-off from the edges [m] (0.10 on full, 0.05 on model)\n"
        "  --no-wheel-inertia       plan without the wheels' inertia (with it on full)\n"
        "  --no-steering-lag        plan without the steering's lag (with it on full)\n"

@@ -1,5 +1,7 @@
 #include <fstream>
 #include <iostream>
+#include <stdexcept>
+#include <string>
 
 #include <nlohmann/json.hpp>
 
@@ -8,6 +10,7 @@
 #include "clients/cli/input_error.hpp"
 #include "solver/mpc/closed_loop.hpp"
 #include "solver/mpc/inputs_in_flight.hpp"
+#include "solver/mpc/qp_kernel.hpp"
 #include "solver/raceline/race_line_error.hpp"
 #include "solver/raceline/race_line_file.hpp"
 #include "solver/sim/plant_kind.hpp"
@@ -20,11 +23,12 @@
 namespace pitwall::cli {
 
 int runSimCommand(const std::vector<std::string>& args) {
-  const CommandLine cl(args,
-                       {"track", "raceline", "vehicle", "plant", "plant-vehicle", "reference",
-                        "horizon", "laps", "out", "start", "max-time", "track-margin",
-                        "delay-steps", "grip-scale", "qp-cap", "seed", "steering-weight-scale"},
-                       {"no-terminal", "no-wheel-inertia", "no-steering-lag"});
+  const CommandLine cl(
+      args,
+      {"track", "raceline", "vehicle", "plant", "plant-vehicle", "reference", "horizon", "laps",
+       "out", "start", "max-time", "track-margin", "delay-steps", "grip-scale", "qp-cap",
+       "qp-kernel", "seed", "steering-weight-scale"},
+      {"no-terminal", "no-wheel-inertia", "no-steering-lag"});
   if (!cl.positional().empty())
     throw UsageError("unexpected argument '" + cl.positional()[0] + "'");
   const std::string reference_kind = cl.option("reference").value_or("raceline");
@@ -52,6 +56,13 @@ int runSimCommand(const std::vector<std::string>& args) {
     if (*d < 0 || *d > InputsInFlight::kMaxSteps)
       throw UsageError("--delay-steps must be in [0, 16]");
     mpc_options.delay_steps = *d;
+  }
+  // Checked here, PITWALL_QP_KERNEL too, so a bad value is a usage error and not a failed run.
+  try {
+    mpc_options.qp_kernel = parseQpKernel(cl.option("qp-kernel").value_or("auto"));
+    resolveQpKernel(mpc_options.qp_kernel);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(std::string("--qp-kernel: ") + e.what());
   }
   if (auto cap = cl.integer("qp-cap")) {
     if (*cap < 0 || *cap > 100000) throw UsageError("--qp-cap must be in [0, 100000] (0 = none)");
@@ -117,6 +128,7 @@ int runSimCommand(const std::vector<std::string>& args) {
     summary["delay_steps"] = mpc_options.delay_steps;
     summary["grip_scale"] = mpc_options.grip_scale;
     summary["qp_iterations_per_step"] = mpc_options.qp_iterations_per_step;
+    summary["qp_kernel"] = qpKernelName(resolveQpKernel(mpc_options.qp_kernel));
     summary["track_margin_m"] = mpc_options.track_margin_m;
     summary["model_wheel_inertia"] = mpc_options.model_wheel_inertia;
     summary["model_steering_lag"] = mpc_options.model_steering_lag;

@@ -69,7 +69,7 @@ MpcCurv::MpcCurv(const VehicleParams& vehicle, const ReferencePath& reference,
       reference_(reference),
       options_(options),
       qp_(options.horizon),
-      solver_(options.horizon, options.qp),
+      solver_(makeMpcQpEngine(options.horizon, options.qp, options.qp_kernel)),
       x_bar_(static_cast<size_t>(options.horizon + 1)),
       u_bar_(static_cast<size_t>(options.horizon)),
       s_bar_(static_cast<size_t>(options.horizon + 1)),
@@ -88,7 +88,7 @@ void MpcCurv::restartPlan() {
   failed_steps_ = 0;
   OcpQpSettings qp_settings = options_.qp;
   qp_settings.warm_start = false;
-  solver_.setSettings(qp_settings);
+  solver_->setSettings(qp_settings);
 }
 
 State MpcCurv::toPathState(const CarState& state, double& s) const {
@@ -147,7 +147,7 @@ void MpcCurv::shiftTrajectory() {
   const auto step =
       rk4Step(vehicle_, x_bar_[n - 1], u_bar_[n - 1], path.curvature(s_bar_[n]), options_.dt);
   x_bar_[n] = step.next;
-  solver_.shiftSolution();
+  solver_->shiftSolution();
 }
 
 void MpcCurv::buildQp(const State& x0) {
@@ -298,13 +298,13 @@ void MpcCurv::buildQp(const State& x0) {
 
 bool MpcCurv::solveOnce(const State& x0, int& iterations) {
   buildQp(x0);
-  const OcpQpInfo& info = solver_.solve(qp_);
+  const OcpQpInfo& info = solver_->solve(qp_);
   iterations += info.iterations;
   const bool usable =
       info.status == OcpQpStatus::Solved ||
       (info.status == OcpQpStatus::MaxIterations && info.equality < 1e-6 && info.inequality < 1e-4);
   if (!usable) return false;
-  const auto& sol = solver_.solution();
+  const auto& sol = solver_->solution();
   for (int k = 0; k <= options_.horizon; ++k) {
     const State xk = stateFrom(sol.stages[k].x);
     x_bar_[k] = xk;
@@ -382,9 +382,9 @@ ControlOutput MpcCurv::control(const CarState& state) {
     if (bounded) {
       const int left = budget - out.iterations;
       if (left <= 0) break;
-      OcpQpSettings capped = solver_.settings();
+      OcpQpSettings capped = solver_->settings();
       capped.max_iterations = std::min(options_.qp.max_iterations, left);
-      solver_.setSettings(capped);
+      solver_->setSettings(capped);
     }
     if (!solveOnce(x0, out.iterations)) {
       solved = it > 0;
@@ -401,8 +401,8 @@ ControlOutput MpcCurv::control(const CarState& state) {
     failed_steps_ = 0;
     OcpQpSettings qp_settings = options_.qp;
     qp_settings.warm_start = !truncated;
-    solver_.setSettings(qp_settings);
-    const auto& sol = solver_.solution();
+    solver_->setSettings(qp_settings);
+    const auto& sol = solver_->solution();
     for (int k = 1; k <= options_.horizon && !truncated; ++k) {
       const auto& sk = sol.stages[k];
       out.max_slack = std::max({out.max_slack, sk.slack_ubx.maxCoeff(), sk.slack_lbx.maxCoeff(),
@@ -416,7 +416,7 @@ ControlOutput MpcCurv::control(const CarState& state) {
     // The failed iterate is no warm start: the next QP starts cold from the shifted plan.
     OcpQpSettings qp_settings = options_.qp;
     qp_settings.warm_start = false;
-    solver_.setSettings(qp_settings);
+    solver_->setSettings(qp_settings);
     if (failed_steps_ > options_.max_fallback_steps) restartPlan();
   }
   in_flight_.push(out.u);

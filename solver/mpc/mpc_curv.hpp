@@ -7,13 +7,13 @@
 // previous solution (exact Jacobians through the model template) and solves one structured QP
 // (solver/qp). Everything is sized in the constructor; control() allocates nothing.
 
+#include <memory>
 #include <vector>
 
 #include "solver/model/model_state.hpp"
 #include "solver/mpc/inputs_in_flight.hpp"
 #include "solver/mpc/mpc_options.hpp"
-#include "solver/qp/ocp_qp.hpp"
-#include "solver/qp/ocp_qp_solver.hpp"
+#include "solver/mpc/mpc_qp.hpp"
 #include "solver/raceline/reference_path.hpp"
 #include "solver/sim/controller.hpp"
 #include "solver/vehicle/vehicle_params.hpp"
@@ -22,12 +22,11 @@ namespace pitwall {
 
 class MpcCurv : public Controller {
  public:
-  static constexpr int kNx = State::kSize;
-  static constexpr int kNu = Input::kSize;
-  static constexpr int kNg = 8;
-  static constexpr int kNbx = 3;  // steering, throttle, v_x
-  using Qp = OcpQp<kNx, kNu, kNg, kNbx>;
-  using QpSolver = OcpQpSolver<kNx, kNu, kNg, kNbx>;
+  static constexpr int kNx = kMpcQpNx;
+  static constexpr int kNu = kMpcQpNu;
+  static constexpr int kNg = kMpcQpNg;
+  static constexpr int kNbx = kMpcQpNbx;
+  using Qp = MpcQp;
 
   // The reference path must outlive the controller.
   MpcCurv(const VehicleParams& vehicle, const ReferencePath& reference, const MpcOptions& options);
@@ -44,7 +43,9 @@ class MpcCurv : public Controller {
   const MpcOptions& options() const { return options_; }
   // The last QP and its solution, for diagnostics (which soft row took the slack).
   const Qp& lastQp() const { return qp_; }
-  const QpSolver::Solution& lastQpSolution() const { return solver_.solution(); }
+  const MpcQpSolution& lastQpSolution() const { return solver_->solution(); }
+  // The compiled copy of the QP solver that runs (MpcOptions::qp_kernel): Generic or Avx2.
+  QpKernel qpKernel() const { return solver_->kernel(); }
 
  private:
   void initialiseTrajectory(const State& x0);
@@ -61,7 +62,7 @@ class MpcCurv : public Controller {
   const ReferencePath& reference_;
   MpcOptions options_;
   Qp qp_;
-  QpSolver solver_;
+  std::unique_ptr<MpcQpEngine> solver_;
   std::vector<State> x_bar_;   // linearisation trajectory, stages 0..T
   std::vector<Input> u_bar_;   // stages 0..T-1
   std::vector<double> s_bar_;  // fixed progress per stage (unwrapped)

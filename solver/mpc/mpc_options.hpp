@@ -1,5 +1,6 @@
 #pragma once
 
+#include "solver/mpc/qp_kernel.hpp"
 #include "solver/qp/ocp_qp_settings.hpp"
 
 namespace pitwall {
@@ -112,6 +113,10 @@ struct MpcOptions {
   // Each real-time QP also starts from the shifted multipliers of the one before
   // (warm_start_duals): on FSG's 10 full-plant laps that took the median QP from 13 to 10
   // iterations and the total by 20%, with the same lap times (docs/mpc.md).
+  // Which compiled copy of the QP solver runs it: Auto = AVX2 + FMA where the CPU has them
+  // (20% faster per QP on FSG, docs/mpc.md), unless the environment's PITWALL_QP_KERNEL says
+  // otherwise. Both give the same solutions up to rounding.
+  QpKernel qp_kernel = QpKernel::Auto;
   OcpQpSettings qp = [] {
     OcpQpSettings s;
     s.max_iterations = 200;

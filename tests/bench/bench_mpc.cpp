@@ -33,7 +33,8 @@ constexpr const char* kUsage =
     "usage: bench_mpc [--horizon N] [--steps K] [--laps L] [--plant full|model]\n"
     "                 [--delay-steps D] [--recovery rollout|shifted] [--qp-cap N]\n"
     "                 [--qp-tol TOL] [--warm-mu MU] [--warm-slack T] [--no-warm-duals]\n"
-    "                 [--reference raceline|centerline] [--race-line FILE] [TRACK]\n"
+    "                 [--reference raceline|centerline] [--race-line FILE]\n"
+    "                 [--qp-kernel auto|generic|avx2] [TRACK]\n"
     "TRACK defaults to FSG; without --race-line the LTO line is solved first (default grid).\n";
 
 int run(int argc, char** argv) {
@@ -47,6 +48,7 @@ int run(int argc, char** argv) {
   bool shifted_recovery = MpcOptions{}.recover_from_shifted_plan;
   int qp_cap = MpcOptions{}.qp_iterations_per_step;
   OcpQpSettings qp_settings = MpcOptions{}.qp;
+  QpKernel qp_kernel = QpKernel::Auto;
   std::string path = std::string(PITWALL_DATA_DIR) + "/tracks/amz_fssim/FSG.yaml";
   std::string race_line_path;
   for (int i = 1; i < argc; ++i) {
@@ -85,6 +87,8 @@ int run(int argc, char** argv) {
       qp_settings.warm_start_duals = false;
     } else if (a == "--warm-slack" && i + 1 < argc) {
       qp_settings.warm_slack = std::atof(argv[++i]);
+    } else if (a == "--qp-kernel" && i + 1 < argc) {
+      qp_kernel = parseQpKernel(argv[++i]);
     } else if (a == "--delay-steps" && i + 1 < argc) {
       delay_steps = std::atoi(argv[++i]);
     } else if (!a.empty() && a[0] == '-') {
@@ -118,6 +122,7 @@ int run(int argc, char** argv) {
   options.recover_from_shifted_plan = shifted_recovery;
   options.qp_iterations_per_step = qp_cap;
   options.qp = qp_settings;
+  options.qp_kernel = qp_kernel;
   MpcCurv mpc(vehicle, reference, options);
 
   SimOptions sim;
@@ -141,6 +146,7 @@ int run(int argc, char** argv) {
                         {"delay_steps", options.delay_steps},
                         {"recovery", shifted_recovery ? "shifted" : "rollout"},
                         {"qp_iterations_per_step", qp_cap},
+                        {"qp_kernel", qpKernelName(mpc.qpKernel())},
                         {"reference", reference_kind},
                         {"steps_measured", solve_ms.size()},
                         {"status", toString(result.status)},
@@ -173,6 +179,21 @@ int run(int argc, char** argv) {
       if (count > 0) histogram[std::to_string(lo) + "-" + std::to_string(hi)] = count;
     }
     row["qp_iterations_histogram"] = histogram;
+    // The five slowest steps: whether the worst case is work (QP iterations) or the machine.
+    std::vector<std::size_t> order(solve_ms.size());
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    const std::size_t shown = std::min<std::size_t>(5, order.size());
+    std::partial_sort(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(shown),
+                      order.end(),
+                      [&](std::size_t a, std::size_t b) { return solve_ms[a] > solve_ms[b]; });
+    nlohmann::json slowest = nlohmann::json::array();
+    for (std::size_t i = 0; i < shown; ++i) {
+      const std::size_t k = order[i] + 1;  // the log's index (step 0, the cold start, is left out)
+      slowest.push_back({{"step", k},
+                         {"ms", result.log[k].solve_time_ms},
+                         {"qp_iterations", result.log[k].qp_iterations}});
+    }
+    row["slowest_steps"] = slowest;
   }
   std::cout << row.dump() << std::endl;
   return 0;

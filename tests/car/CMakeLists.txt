@@ -44,3 +44,11 @@ set_tests_properties(car.missing_replay_exit_3 PROPERTIES FIXTURES_REQUIRED car_
 add_test(NAME car.empty_stream_prints_stats
          COMMAND sh -c "$<TARGET_FILE:mpc-curv> --track ${CAR_FSG} --raceline ${CAR_RACELINE} < /dev/null 2>&1 >/dev/null | tail -n 1 | grep -q '\"event\":\"deadline_stats\",\"steps\":0'")
 set_tests_properties(car.empty_stream_prints_stats PROPERTIES FIXTURES_REQUIRED car_raceline)
+# A PITWALL_QP_KERNEL the binary does not know stops it at start-up, saying which value it was.
+add_test(NAME car.unknown_qp_kernel_exit_2
+         COMMAND sh -c "out=$(PITWALL_QP_KERNEL=fastest $<TARGET_FILE:mpc-curv> --track ${CAR_FSG} --raceline ${CAR_RACELINE} < /dev/null 2>&1); rc=$?; echo \"$out\"; test $rc -eq 2 && echo \"$out\" | grep -q \"PITWALL_QP_KERNEL: unknown QP kernel 'fastest'\"")
+set_tests_properties(car.unknown_qp_kernel_exit_2 PROPERTIES FIXTURES_REQUIRED car_raceline)
+# The ready line says which copy of the QP solver runs (solver/mpc/mpc_qp.hpp).
+add_test(NAME car.ready_names_the_qp_kernel
+         COMMAND sh -c "PITWALL_QP_KERNEL=generic $<TARGET_FILE:mpc-curv> --track ${CAR_FSG} --raceline ${CAR_RACELINE} < /dev/null 2>&1 >/dev/null | head -n 1 | grep -q '\"qp_kernel\":\"generic\"'")
+set_tests_properties(car.ready_names_the_qp_kernel PROPERTIES FIXTURES_REQUIRED car_raceline)

@@ -41,3 +41,11 @@ set_tests_properties(cli.regress_against_server PROPERTIES TIMEOUT 300)
 # --help / -h on every subcommand (stdout, exit 0), --version, and the two other binaries' --help.
 add_test(NAME cli.help_and_version COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/help_test.sh
          $<TARGET_FILE:pitwall> $<TARGET_FILE:pitwall-server> $<TARGET_FILE:mpc-curv>)
+# A PITWALL_QP_KERNEL that names no kernel of this build stops the server before it serves
+# (exit 2, the message names the value) instead of failing every sim job.
+add_test(NAME cli.server_refuses_an_unknown_qp_kernel
+         COMMAND sh -c "out=$(PITWALL_QP_KERNEL=fastest $<TARGET_FILE:pitwall-server> --port 0 2>&1); rc=$?; echo \"$out\"; test $rc -eq 2 && echo \"$out\" | grep -q \"PITWALL_QP_KERNEL: unknown QP kernel 'fastest'\"")
+set_tests_properties(cli.server_refuses_an_unknown_qp_kernel PROPERTIES TIMEOUT 30)
+# The sim JSON names the copy of the QP solver that ran; PITWALL_QP_KERNEL=generic selects it.
+add_test(NAME cli.sim_names_its_qp_kernel COMMAND sh -c "$<TARGET_FILE:pitwall> lto --track ${FSG} --nodes 150 --out ${CMAKE_CURRENT_BINARY_DIR}/kernel_line.csv >/dev/null && PITWALL_QP_KERNEL=generic $<TARGET_FILE:pitwall> sim --track ${FSG} --raceline ${CMAKE_CURRENT_BINARY_DIR}/kernel_line.csv --max-time 1 | grep -q '\"qp_kernel\":\"generic\"'")
+add_test(NAME cli.sim_unknown_qp_kernel_exit_2 COMMAND sh -c "out=$(PITWALL_QP_KERNEL=avx3 $<TARGET_FILE:pitwall> sim --track ${FSG} --raceline /tmp/x.csv 2>&1); rc=$?; echo \"$out\"; test $rc -eq 2 && echo \"$out\" | grep -q \"PITWALL_QP_KERNEL: unknown QP kernel 'avx3'\"")

@@ -209,6 +209,9 @@ TEST_F(JobsTest, SimJobOnTheRaceLineStoresItsLogAndResult) {
   }
   EXPECT_TRUE(job["result"].contains("status")) << job.dump();
   EXPECT_TRUE(job["result"].contains("solve_ms")) << job.dump();
+  // Its solve times depend on which copy of the QP solver ran (docs/mpc.md), so it says which.
+  const std::string kernel = job["result"].value("qp_kernel", "");
+  EXPECT_TRUE(kernel == "generic" || kernel == "avx2") << job.dump();
 
   const SseStream events = readEvents(port(), job["id"].get<std::int64_t>());
   ASSERT_FALSE(events.events.empty());
