@@ -413,6 +413,13 @@ LtoResult solveLto(const Track& track, const VehicleParams& vehicle, const LtoOp
     LtoGrid fine = refineLtoGrid(track, grid, pieces);
     IpoptRun refined =
         attempt(fine, resampleSolution(vehicle, grid, run.solution, fine), options.max_iterations);
+    if (!converged(refined.status) && !stopped(refined.status)) {
+      // The coarser solution is not always a good start: on the 21_05_2023 centre line with
+      // D = 1.8 and m = 190 kg Ipopt went from it to a point of local infeasibility (933
+      // iterations), and the coarse line, 2 cm past an edge between its points, failed. The
+      // fine grid from the usual guess is a fresh try.
+      refined = attempt(fine, ltoInitialGuess(vehicle, fine, vx_max), options.max_iterations);
+    }
     if (stopped(refined.status)) {
       run = std::move(refined);
       grid = std::move(fine);

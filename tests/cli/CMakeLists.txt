@@ -49,3 +49,13 @@ set_tests_properties(cli.server_refuses_an_unknown_qp_kernel PROPERTIES TIMEOUT 
 # The sim JSON names the copy of the QP solver that ran; PITWALL_QP_KERNEL=generic selects it.
 add_test(NAME cli.sim_names_its_qp_kernel COMMAND sh -c "$<TARGET_FILE:pitwall> lto --track ${FSG} --nodes 150 --out ${CMAKE_CURRENT_BINARY_DIR}/kernel_line.csv >/dev/null && PITWALL_QP_KERNEL=generic $<TARGET_FILE:pitwall> sim --track ${FSG} --raceline ${CMAKE_CURRENT_BINARY_DIR}/kernel_line.csv --max-time 1 | grep -q '\"qp_kernel\":\"generic\"'")
 add_test(NAME cli.sim_unknown_qp_kernel_exit_2 COMMAND sh -c "out=$(PITWALL_QP_KERNEL=avx3 $<TARGET_FILE:pitwall> sim --track ${FSG} --raceline /tmp/x.csv 2>&1); rc=$?; echo \"$out\"; test $rc -eq 2 && echo \"$out\" | grep -q \"PITWALL_QP_KERNEL: unknown QP kernel 'avx3'\"")
+# A refined grid whose start from the coarser solution fails is solved again from the usual
+# guess: from the robustness sweep, the 21_05_2023 centre line with D = 1.8 and m = 190 kg went
+# to a point of local infeasibility from the interpolated start, and the coarse line (2 cm past
+# an edge between its points) was reported as failed. About 20 s; not in the sanitizer build.
+if(NOT PITWALL_SANITIZE)
+  set(_sweep_track ${PITWALL_DATA_DIR}/tracks/epfl_track_database/21_05_2023/21_05_2023_center_line.csv)
+  add_test(NAME cli.lto_refined_grid_retries_from_the_guess
+           COMMAND sh -c "$<TARGET_FILE:pitwall> vehicle default | jq '.tire_front.D = 1.8 | .tire_rear.D = 1.8 | .mass_kg = 190' > ${CMAKE_CURRENT_BINARY_DIR}/grippy.json && $<TARGET_FILE:pitwall> lto --track ${_sweep_track} --vehicle ${CMAKE_CURRENT_BINARY_DIR}/grippy.json --nodes 59 --out ${CMAKE_CURRENT_BINARY_DIR}/grippy.csv | tail -n 1 | jq -e '.status == \"solved\" and .refinements > 0 and .max_track_violation_m < 0.01'")
+  set_tests_properties(cli.lto_refined_grid_retries_from_the_guess PROPERTIES TIMEOUT 300)
+endif()
