@@ -315,6 +315,7 @@ int coarseNodes(double length, LtoScheme scheme) {
                   static_cast<int>(std::ceil(length / maxCoarseNodeSpacing(scheme))) - 1);
 }
 constexpr int kDirectIterationBudget = 100;
+constexpr int kRefinedIterationBudget = 100;
 constexpr double kCautiousGuessGrip = 0.35;
 
 // Refinement targets: an exported point whose path acceleration exceeds the model's by more
@@ -411,13 +412,16 @@ LtoResult solveLto(const Track& track, const VehicleParams& vehicle, const LtoOp
     const int total = std::accumulate(pieces.begin(), pieces.end(), 0);
     if (total == grid.intervalCount() || total > kMaxIntervals) break;
     LtoGrid fine = refineLtoGrid(track, grid, pieces);
+    // From the coarser solution a refined grid usually converges in 7-20 iterations. When it
+    // does not, Ipopt has strayed (an early step into high infeasibility): on the 21_05_2023
+    // centre line with D = 1.8 and m = 190 kg it ended at a point of local infeasibility after
+    // 933 iterations, and the coarse line, 2 cm past an edge between its points, failed; on
+    // berlin_2018 with D = 1.6, m = 150 kg two refined grids wandered 527 and 910 iterations.
+    // So it gets a short budget, then the usual guess on the refined grid is a fresh try.
+    const int refined_budget = std::min(options.max_iterations, kRefinedIterationBudget);
     IpoptRun refined =
-        attempt(fine, resampleSolution(vehicle, grid, run.solution, fine), options.max_iterations);
+        attempt(fine, resampleSolution(vehicle, grid, run.solution, fine), refined_budget);
     if (!converged(refined.status) && !stopped(refined.status)) {
-      // The coarser solution is not always a good start: on the 21_05_2023 centre line with
-      // D = 1.8 and m = 190 kg Ipopt went from it to a point of local infeasibility (933
-      // iterations), and the coarse line, 2 cm past an edge between its points, failed. The
-      // fine grid from the usual guess is a fresh try.
       refined = attempt(fine, ltoInitialGuess(vehicle, fine, vx_max), options.max_iterations);
     }
     if (stopped(refined.status)) {
