@@ -38,6 +38,8 @@ bool qpKernelAvailable(QpKernel kernel) {
       return true;
     case QpKernel::Avx2:
 #if PITWALL_QP_AVX2
+      // Idempotent; needed should this ever run before libgcc's own constructor has.
+      __builtin_cpu_init();
       return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") &&
              mpcQpLayoutAvx2() == kMpcQpLayout;
 #else
