@@ -5,12 +5,10 @@
 #include <cstddef>
 #include <memory>
 
+#include "solver/mpc/mpc_qp_avx2.hpp"
 #include "solver/mpc/mpc_qp_engine_of.hpp"
 
 namespace pitwall {
-
-std::size_t mpcQpLayoutAvx2();
-std::unique_ptr<MpcQpEngine> makeMpcQpEngineAvx2(int horizon, const OcpQpSettings& settings);
 
 std::size_t mpcQpLayoutAvx2() {
   return kMpcQpLayout;

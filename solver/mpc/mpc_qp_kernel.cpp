@@ -2,15 +2,10 @@
 #include <stdexcept>
 
 #include "solver/mpc/mpc_qp.hpp"
+#include "solver/mpc/mpc_qp_avx2.hpp"
 #include "solver/mpc/mpc_qp_engine_of.hpp"
 
 namespace pitwall {
-
-#if PITWALL_QP_AVX2
-// Defined in mpc_qp_avx2.cpp, the solver core built for AVX2 + FMA.
-std::size_t mpcQpLayoutAvx2();
-std::unique_ptr<MpcQpEngine> makeMpcQpEngineAvx2(int horizon, const OcpQpSettings& settings);
-#endif
 
 std::string qpKernelName(QpKernel kernel) {
   switch (kernel) {
