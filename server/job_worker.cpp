@@ -118,11 +118,13 @@ JobOutcome runSim(storage::Database& db, storage::JobStore& jobs, const storage:
     if (!writer.write(fraction, "progress", data.dump())) return false;
     return !writer.cancelRequested();
   };
+  // Resolved once, so the result names the kernel the controller was given.
+  o.mpc.qp_kernel = resolveQpKernel(o.mpc.qp_kernel);
   const SimResult result = runClosedLoop(track, vehicle, line, o, progress);
   json summary = simSummaryJson(result, o.sim.control_period_s);
   summary["lto_lap_time_s"] = line.lap_time_s;
   summary["plant_vehicle_id"] = plant_vehicle_id;
-  summary["qp_kernel"] = qpKernelName(resolveQpKernel(o.mpc.qp_kernel));
+  summary["qp_kernel"] = qpKernelName(o.mpc.qp_kernel);
   summary["solver_version"] = PITWALL_VERSION;
   JobOutcome outcome;
   std::ostringstream log;

@@ -57,10 +57,10 @@ int runSimCommand(const std::vector<std::string>& args) {
       throw UsageError("--delay-steps must be in [0, 16]");
     mpc_options.delay_steps = *d;
   }
-  // Checked here, PITWALL_QP_KERNEL too, so a bad value is a usage error and not a failed run.
+  // Resolved here, PITWALL_QP_KERNEL too, so a bad value is a usage error and not a failed run,
+  // and the summary names the kernel the controller is given.
   try {
-    mpc_options.qp_kernel = parseQpKernel(cl.option("qp-kernel").value_or("auto"));
-    resolveQpKernel(mpc_options.qp_kernel);
+    mpc_options.qp_kernel = resolveQpKernel(parseQpKernel(cl.option("qp-kernel").value_or("auto")));
   } catch (const std::invalid_argument& e) {
     throw UsageError(std::string("--qp-kernel: ") + e.what());
   }
@@ -128,7 +128,7 @@ int runSimCommand(const std::vector<std::string>& args) {
     summary["delay_steps"] = mpc_options.delay_steps;
     summary["grip_scale"] = mpc_options.grip_scale;
     summary["qp_iterations_per_step"] = mpc_options.qp_iterations_per_step;
-    summary["qp_kernel"] = qpKernelName(resolveQpKernel(mpc_options.qp_kernel));
+    summary["qp_kernel"] = qpKernelName(mpc_options.qp_kernel);
     summary["track_margin_m"] = mpc_options.track_margin_m;
     summary["model_wheel_inertia"] = mpc_options.model_wheel_inertia;
     summary["model_steering_lag"] = mpc_options.model_steering_lag;
