@@ -1,10 +1,12 @@
 #include "solver/lto/race_line_sampling.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
 
 #include "solver/lto/collocation_interpolant.hpp"
+#include "solver/lto/path_consistency.hpp"
 #include "solver/track/track.hpp"
 
 namespace pitwall {
@@ -36,6 +38,18 @@ RaceLinePoint describePoint(const Track& track, const VehicleParams& p, double s
   return pt;
 }
 
+// When a row's three-point circle asks for more than this fraction of the grip above the
+// model's normal acceleration (pathAccelExcess), the lap is sampled again at half the spacing.
+// It is the refinement's own threshold (lto_solver.cpp): below it the mesh is left alone, so
+// the rows need not be finer either. Where the steering rate turns at its limit the model's
+// curvature changes sign within ~20 cm (autoX_Vaudoise_Sponso centre line, s = 33.8 m); rows
+// 0.5 m apart average that kink, and that file bent 0.8 m/s^2 (6.3% of the grip) more than the
+// car did. No mesh refinement can fix that; closer rows do.
+constexpr double kRowExcessTolerance = 0.01;
+// 0.5 m down to 12.5 cm. Rows much closer would turn the interpolant's micrometre defects into
+// curvature (1e-6 m over (3 cm)^2 is 1e-3 /m).
+constexpr int kMaxRowHalvings = 2;
+
 }  // namespace
 
 SampledRaceLine sampleRaceLine(const Track& track, const VehicleParams& vehicle,
@@ -51,24 +65,39 @@ SampledRaceLine sampleRaceLine(const Track& track, const VehicleParams& vehicle,
   out.reserve(static_cast<std::size_t>(grid.length / max_spacing_m) + points);
 
   const CollocationInterpolant line_of(vehicle, grid, z);
-
-  // Rows on a uniform grid in s, independent of the mesh: refinement makes intervals of a few
-  // centimetres, and rows that close would turn micrometre interpolation noise into curvature.
-  const int rows = euler ? points : static_cast<int>(std::ceil(grid.length / max_spacing_m));
-  const double row_ds = grid.length / rows;
-  double time = 0.0;  // at the start of interval k
-  int k = 0;
-  for (int row = 0; row < rows; ++row) {
-    const double s = euler ? grid.s[row] : row * row_ds;
-    while (k + 1 < intervals && grid.s[(k + 1) * ppi] <= s) {
-      time += line_of.timeWithin(k, grid.s[k * ppi] + grid.interval_ds[k]) +
-              (euler ? grid.interval_ds[k] * line_of.timeRate(k) : 0.0);
-      ++k;
-    }
+  // The time at the start of each interval, by the scheme's quadrature.
+  std::vector<double> interval_start_time(static_cast<std::size_t>(intervals) + 1, 0.0);
+  for (int k = 0; k < intervals; ++k) {
+    interval_start_time[k + 1] = interval_start_time[k] +
+                                 line_of.timeWithin(k, grid.s[k * ppi] + grid.interval_ds[k]) +
+                                 (euler ? grid.interval_ds[k] * line_of.timeRate(k) : 0.0);
+  }
+  auto row_at = [&](double s, int k) {
     RaceLinePoint pt = describePoint(track, vehicle, s, line_of.at(k, s));
-    pt.time = time + line_of.timeWithin(k, s);
+    pt.time = interval_start_time[k] + line_of.timeWithin(k, s);
     pt.interval = k;
-    out.push_back(pt);
+    return pt;
+  };
+
+  // Rows on a uniform grid in s, independent of the mesh (refinement makes intervals of a few
+  // centimetres). Closer rows only where a row is flagged do not work: the circle through
+  // unequally spaced rows is itself off by about (h2 - h1) / 3 dkappa/ds, which was 3% of the
+  // grip at a 0.5 / 0.25 m step on FSG at 15 m/s. So the whole lap is sampled again.
+  double spacing = max_spacing_m;
+  for (int halving = 0;; ++halving) {
+    out.clear();
+    const int rows = euler ? points : static_cast<int>(std::ceil(grid.length / spacing));
+    const double row_ds = grid.length / rows;
+    int k = 0;
+    for (int row = 0; row < rows; ++row) {
+      const double s = euler ? grid.s[row] : row * row_ds;
+      while (k + 1 < intervals && grid.s[(k + 1) * ppi] <= s) ++k;
+      out.push_back(row_at(s, k));
+    }
+    if (euler || halving == kMaxRowHalvings || out.size() < 3) break;
+    const std::vector<double> excess = pathAccelExcess(out, vehicle);
+    if (*std::max_element(excess.begin(), excess.end()) <= kRowExcessTolerance) break;
+    spacing *= 0.5;
   }
   // Lap time by the scheme's own quadrature of 1 / s-dot (the objective without regularisers).
   line.lap_time_s = 0.0;

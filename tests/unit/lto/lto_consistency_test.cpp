@@ -14,13 +14,16 @@
 #include "solver/lto/lto_solver.hpp"
 #include "solver/lto/race_line_export.hpp"
 #include "solver/track/track.hpp"
+#include "solver/track/track_source.hpp"
 #include "solver/vehicle/default_vehicle.hpp"
 #include "tests/unit/raceline/fsg_race_line.hpp"
 
 namespace pitwall {
 namespace {
 
-const Track& fsg() { return test::fsgTrack(); }
+const Track& fsg() {
+  return test::fsgTrack();
+}
 
 LtoResult solveFsg(LtoScheme scheme, int nodes, bool refine = true) {
   LtoOptions opt;
@@ -106,6 +109,24 @@ TEST(LtoConsistency, DefaultLineStaysWithinTheCarsGripAsTheFileDescribesIt) {
   // The solver's own figure agrees with the recomputation from the file.
   EXPECT_NEAR(r.max_path_accel_excess, maxCsvExcess(r), 1e-4);
   EXPECT_LE(r.max_path_accel_mps2, 1.05 * r.grip_accel_mps2);
+}
+
+// The autoX_Vaudoise_Sponso centre line turns from one corner into the next with the steering
+// rate at its limit: the model's curvature changes sign within ~20 cm near s = 33.8 m. Rows
+// 0.5 m apart averaged that kink, and the file bent 6.3% of the grip more than the model did
+// there, however fine the mesh; the export now samples the lap closer when its rows say so.
+TEST(LtoConsistency, LineThroughAQuickSteeringReversalIsSampledCloseEnough) {
+  const Track track =
+      Track::fromSource(loadTrackFile(std::string(PITWALL_DATA_DIR) +
+                                      "/tracks/epfl_track_database/autoX_Vaudoise_Sponso/"
+                                      "autoX_Vaudoise_Sponso_center_line.csv"));
+  const LtoResult r = solveLto(track, defaultVehicle(), LtoOptions{});
+  ASSERT_TRUE(r.solved()) << r.message;
+  EXPECT_LE(maxCsvExcess(r), 0.02);
+  EXPECT_LE(maxTumPathAccel(r), 1.05 * gripOfDefaultCar());
+  EXPECT_NEAR(r.max_path_accel_excess, maxCsvExcess(r), 1e-4);
+  // Closer than 0.5 m: 0.5 m rows give this line an excess of 0.06.
+  EXPECT_GT(r.points.size(), 2 * static_cast<std::size_t>(r.track_length_m / 0.5));
 }
 
 TEST(LtoConsistency, PaperEulerLineAsksForMoreGripThanTheCarHasAndTheFigureSaysSo) {
