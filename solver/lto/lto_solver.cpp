@@ -115,6 +115,15 @@ std::string messageFor(LtoStatus status, const std::string& ipopt_name, const Lt
 // the sampled polynomial on the tightest FS hairpins (R ~ 4 m).
 constexpr double kMaxExportSpacing = 0.5;
 
+// Refinement targets (the export samples its rows closer by the same threshold): an exported point
+// whose path acceleration exceeds the model's by more than 1% of the grip, or a car corner more
+// than 2 mm past an edge, splits its interval and those of its two neighbouring rows (its
+// three-point circle spans them). Halving beats cutting into as many pieces as an h^2 error model
+// predicts: measured on FSG, the excess where the steering rate turns does not shrink with h^2, and
+// the extra points are spent elsewhere.
+constexpr double kRefineExcess = 0.01;
+constexpr double kRefineTrackViolation = 0.002;
+
 // How far the car's farthest corner is past an edge [m], 0 when inside.
 double trackExcess(const VehicleParams& p, const State& x, const StageData& d) {
   const auto track_rows = trackConstraints(p, x);
@@ -173,7 +182,7 @@ void describeSolution(const Track& track, const VehicleParams& p, const LtoGrid&
     }
   }
   result.objective = objective;
-  SampledRaceLine line = sampleRaceLine(track, p, grid, z, kMaxExportSpacing);
+  SampledRaceLine line = sampleRaceLine(track, p, grid, z, kMaxExportSpacing, kRefineExcess);
   result.lap_time_s = line.lap_time_s;
   result.points = std::move(line.points);
   const PathConsistency consistency = measurePathConsistency(result.points, p);
@@ -318,13 +327,6 @@ constexpr int kDirectIterationBudget = 100;
 constexpr int kRefinedIterationBudget = 100;
 constexpr double kCautiousGuessGrip = 0.35;
 
-// Refinement targets: an exported point whose path acceleration exceeds the model's by more
-// than 1% of the grip, or a car corner more than 2 mm past an edge, splits its interval and
-// those of its two neighbouring rows (its three-point circle spans them). Halving beats cutting
-// into as many pieces as an h^2 error model predicts: measured on FSG, the excess where the
-// steering rate turns does not shrink with h^2, and the extra points are spent elsewhere.
-constexpr double kRefineExcess = 0.01;
-constexpr double kRefineTrackViolation = 0.002;
 constexpr int kMaxIntervals = 40000;
 
 std::vector<int> intervalsToRefine(const Track& track, const VehicleParams& p, const LtoGrid& grid,

@@ -38,14 +38,10 @@ RaceLinePoint describePoint(const Track& track, const VehicleParams& p, double s
   return pt;
 }
 
-// When a row's three-point circle asks for more than this fraction of the grip above the
-// model's normal acceleration (pathAccelExcess), the lap is sampled again at half the spacing.
-// It is the refinement's own threshold (lto_solver.cpp): below it the mesh is left alone, so
-// the rows need not be finer either. Where the steering rate turns at its limit the model's
-// curvature changes sign within ~20 cm (autoX_Vaudoise_Sponso centre line, s = 33.8 m); rows
-// 0.5 m apart average that kink, and that file bent 0.8 m/s^2 (6.3% of the grip) more than the
-// car did. No mesh refinement can fix that; closer rows do.
-constexpr double kRowExcessTolerance = 0.01;
+// Where the steering rate turns at its limit the model's curvature changes sign within ~20 cm
+// (autoX_Vaudoise_Sponso centre line, s = 33.8 m); rows 0.5 m apart average that kink, and that
+// file bent 0.8 m/s^2 (6.3% of the grip) more than the car did. No mesh refinement can fix
+// that; closer rows do.
 // 0.5 m down to 12.5 cm. Rows much closer would turn the interpolant's micrometre defects into
 // curvature (1e-6 m over (3 cm)^2 is 1e-3 /m).
 constexpr int kMaxRowHalvings = 2;
@@ -54,7 +50,7 @@ constexpr int kMaxRowHalvings = 2;
 
 SampledRaceLine sampleRaceLine(const Track& track, const VehicleParams& vehicle,
                                const LtoGrid& grid, const std::vector<double>& z,
-                               double max_spacing_m) {
+                               double max_spacing_m, double excess_tolerance) {
   const int ppi = grid.points_per_interval;
   const int points = grid.pointCount();
   const int intervals = grid.intervalCount();
@@ -96,7 +92,7 @@ SampledRaceLine sampleRaceLine(const Track& track, const VehicleParams& vehicle,
     }
     if (euler || halving == kMaxRowHalvings || out.size() < 3) break;
     const std::vector<double> excess = pathAccelExcess(out, vehicle);
-    if (*std::max_element(excess.begin(), excess.end()) <= kRowExcessTolerance) break;
+    if (*std::max_element(excess.begin(), excess.end()) <= excess_tolerance) break;
     spacing *= 0.5;
   }
   // Lap time by the scheme's own quadrature of 1 / s-dot (the objective without regularisers).

@@ -21,11 +21,11 @@ struct SampledRaceLine {
 
 // Rows equally spaced in s, at most max_spacing_m apart, whatever the mesh (Euler: its nodes),
 // with time, position, direction of travel, curvature and accelerations from the model. When
-// the circle through some row and its neighbours asks for more than 1% of the grip above the
-// model's normal acceleration there, the whole lap is sampled again at half the spacing (twice
-// at most).
+// the circle through some row and its neighbours asks for more than excess_tolerance of the
+// grip above the model's normal acceleration there (pathAccelExcess), the whole lap is sampled
+// again at half the spacing (twice at most).
 SampledRaceLine sampleRaceLine(const Track& track, const VehicleParams& vehicle,
                                const LtoGrid& grid, const std::vector<double>& z,
-                               double max_spacing_m);
+                               double max_spacing_m, double excess_tolerance);
 
 }  // namespace pitwall

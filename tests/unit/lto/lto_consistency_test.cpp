@@ -120,7 +120,9 @@ TEST(LtoConsistency, LineThroughAQuickSteeringReversalIsSampledCloseEnough) {
       Track::fromSource(loadTrackFile(std::string(PITWALL_DATA_DIR) +
                                       "/tracks/epfl_track_database/autoX_Vaudoise_Sponso/"
                                       "autoX_Vaudoise_Sponso_center_line.csv"));
-  const LtoResult r = solveLto(track, defaultVehicle(), LtoOptions{});
+  LtoOptions options;  // the default grid, as `pitwall lto` solves it
+  options.nodes = defaultLtoNodes(track, LtoScheme::HermiteSimpson);
+  const LtoResult r = solveLto(track, defaultVehicle(), options);
   ASSERT_TRUE(r.solved()) << r.message;
   EXPECT_LE(maxCsvExcess(r), 0.02);
   EXPECT_LE(maxTumPathAccel(r), 1.05 * gripOfDefaultCar());
