@@ -25,7 +25,7 @@ const std::vector<CommandText>& commandTexts() {
        "  pitwall lto --track TRACK [--vehicle FILE] [--scheme hermite-simpson|euler] [--nodes N]\n"
        "              [--no-refine] [--vmax MPS] --out FILE [--format tum|csv|json] [--max-iter "
        "K]\n"
-       "              [--progress]\n",
+       "              [--progress] [--linear-solver block-chain|mumps]\n",
        "Solves the minimum-lap-time race line and writes it to --out (only when solved).\n"
        "  --scheme     hermite-simpson (default) or euler (the paper's)\n"
        "  --nodes      the paper's N; 0 or omitted = the scheme's default grid\n"
@@ -33,7 +33,9 @@ const std::vector<CommandText>& commandTexts() {
        "  --vmax       upper bound on v_x [m/s]\n"
        "  --format     tum (traj_race_cl.csv, default), csv (every state), json (summary + nodes)\n"
        "  --max-iter   Ipopt iteration limit (default 1000)\n"
-       "  --progress   one line per Ipopt iteration on stderr\n"},
+       "  --progress   one line per Ipopt iteration on stderr\n"
+       "  --linear-solver  Ipopt's KKT solver: block-chain (default, the LTO's structure) or\n"
+       "               mumps (general sparse; the same line, about twice the time)\n"},
       {"sim",
        "  pitwall sim --track TRACK --raceline FILE [--vehicle FILE] [--plant full|model]\n"
        "              [--plant-vehicle FILE] [--reference raceline|centerline] [--horizon N]\n"

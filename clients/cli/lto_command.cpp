@@ -18,9 +18,10 @@
 namespace pitwall::cli {
 
 int runLtoCommand(const std::vector<std::string>& args) {
-  const CommandLine cl(args,
-                       {"track", "vehicle", "nodes", "vmax", "out", "format", "max-iter", "scheme"},
-                       {"progress", "no-refine"});
+  const CommandLine cl(
+      args,
+      {"track", "vehicle", "nodes", "vmax", "out", "format", "max-iter", "scheme", "linear-solver"},
+      {"progress", "no-refine"});
   if (!cl.positional().empty())
     throw UsageError("unexpected argument '" + cl.positional()[0] + "'");
   const std::string track_path = cl.required("track");
@@ -34,6 +35,8 @@ int runLtoCommand(const std::vector<std::string>& args) {
   LtoOptions options;
   try {
     options.scheme = parseLtoScheme(cl.option("scheme").value_or("hermite-simpson"));
+    options.linear_solver =
+        parseLtoLinearSolver(cl.option("linear-solver").value_or("block-chain"));
   } catch (const std::invalid_argument& e) {
     throw UsageError(e.what());
   }

@@ -3,6 +3,7 @@ target_sources(pitwall_solver PRIVATE
   lto_grid.cpp
   lto_initial_guess.cpp
   lto_nlp.cpp
+  lto_options.cpp
   lto_scheme.cpp
   path_consistency.cpp
   race_line_sampling.cpp

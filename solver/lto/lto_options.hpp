@@ -2,6 +2,7 @@
 
 #include <functional>
 #include <optional>
+#include <string>
 
 #include "solver/lto/lto_scheme.hpp"
 
@@ -11,8 +12,18 @@ namespace pitwall {
 // about 2/lambda (lambda ~ C_alpha/(m v_x), ~9/s for the FS car at 30 m/s): keep Delta s <= 1 m.
 constexpr double kMaxEulerNodeSpacing = 1.0;
 
+// The linear solver inside Ipopt. BlockChain knows the LTO's KKT structure (solver/kkt/) and
+// falls back to MUMPS for any Ipopt run whose system it cannot take; MUMPS is Ipopt's general
+// sparse solver, kept to compare against.
+enum class LtoLinearSolver { BlockChain, Mumps };
+
+// "block-chain" | "mumps"; throws std::invalid_argument naming the choices.
+LtoLinearSolver parseLtoLinearSolver(const std::string& name);
+const char* toString(LtoLinearSolver solver);
+
 struct LtoOptions {
   LtoScheme scheme = LtoScheme::HermiteSimpson;
+  LtoLinearSolver linear_solver = LtoLinearSolver::BlockChain;
   // The paper's N: the loop has N + 1 nodes k = 0..N, (N + 1) Delta s = track length.
   int nodes = 1000;
   // Upper bound on v_x [m/s], tighter than the vehicle's own (the paper used 17 m/s for safety).

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "solver/lto/lto_options.hpp"
 #include "solver/lto/lto_scheme.hpp"
 
 namespace pitwall {
@@ -64,6 +65,10 @@ struct LtoResult {
   double ds_min_m = 0.0;
   double ds_max_m = 0.0;
   int refinements = 0;  // mesh refinement rounds that were solved
+  // Ipopt runs the block-chain KKT solver could not take and MUMPS solved instead
+  // (LtoLinearSolver::BlockChain).
+  int linear_solver_fallbacks = 0;
+  LtoLinearSolver linear_solver = LtoLinearSolver::BlockChain;  // as asked for
   LtoScheme scheme = LtoScheme::HermiteSimpson;
   int collocation_points = 0;
   // How far the exported line asks for more than the model gives: max over the exported points

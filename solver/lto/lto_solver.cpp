@@ -6,12 +6,14 @@
 #include <cstdlib>
 #include <mutex>
 #include <numeric>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
 #include <IpIpoptApplication.hpp>
 #include <IpSolveStatistics.hpp>
 
+#include "solver/kkt/ma27_bridge.hpp"
 #include "solver/lto/collocation_interpolant.hpp"
 #include "solver/lto/lto_defects.hpp"
 #include "solver/lto/lto_initial_guess.hpp"
@@ -222,13 +224,16 @@ struct IpoptRun {
   Ipopt::ApplicationReturnStatus status = Ipopt::Internal_Error;
   int iterations = 0;
   std::vector<double> solution;
+  // The block chain could not take a system of this run (Ipopt's restoration phase).
+  bool linear_solver_failed = false;
 };
 
 // One Ipopt solve of the LTO on `grid` from `guess`. Progress iterations are reported with
 // `iteration_offset` added, so a multi-grid solve reports one increasing sequence.
 IpoptRun runIpopt(const VehicleParams& vehicle, const LtoGrid& grid, double vx_max,
                   std::vector<double> guess, const LtoOptions& options,
-                  const LtoProgressCallback& progress, int iteration_offset, int max_iterations) {
+                  const LtoProgressCallback& progress, int iteration_offset, int max_iterations,
+                  LtoLinearSolver linear_solver) {
   LtoProgressCallback shifted;
   if (progress) {
     shifted = [&progress, iteration_offset](const LtoProgress& p) {
@@ -243,13 +248,24 @@ IpoptRun runIpopt(const VehicleParams& vehicle, const LtoGrid& grid, double vx_m
   auto opts = app->Options();
   opts->SetIntegerValue("print_level", options.print_level);
   opts->SetStringValue("sb", "yes");
-  opts->SetStringValue("linear_solver", "mumps");
+  std::optional<BlockChainMa27Scope> chain;
+  if (linear_solver == LtoLinearSolver::BlockChain) {
+    const SchemeTable& table = schemeTable(grid.scheme);
+    chain.emplace(LtoKktShape{grid.pointCount(), grid.intervalCount(), table.points_per_interval,
+                              table.defect_blocks * State::kSize, kStageInequalities, kStageVars});
+    // Ipopt's MA27 interface, with the block chain behind it (ma27_bridge.hpp). The system is
+    // not scaled: Ipopt would need HSL's MC19 for that, and MUMPS runs unscaled here too.
+    opts->SetStringValue("linear_solver", "ma27");
+    opts->SetStringValue("linear_system_scaling", "none");
+  } else {
+    opts->SetStringValue("linear_solver", "mumps");
+    // QAMD ordering and a tight MUMPS workspace: Ipopt's default (1000% extra) made every
+    // factorisation allocate and clear far more memory than the banded KKT system needs; Ipopt
+    // grows it again by itself if MUMPS runs short (docs/lto.md).
+    opts->SetIntegerValue("mumps_pivot_order", 6);
+    opts->SetIntegerValue("mumps_mem_percent", 10);
+  }
   opts->SetStringValue("mu_strategy", "adaptive");
-  // QAMD ordering and a tight MUMPS workspace: Ipopt's default (1000% extra) made every
-  // factorisation allocate and clear far more memory than the banded KKT system needs; Ipopt
-  // grows it again by itself if MUMPS runs short (docs/lto.md).
-  opts->SetIntegerValue("mumps_pivot_order", 6);
-  opts->SetIntegerValue("mumps_mem_percent", 10);
   opts->SetNumericValue("tol", options.tolerance);
   opts->SetNumericValue("constr_viol_tol", 1e-6);
   opts->SetNumericValue("acceptable_tol", 1e-4);
@@ -267,6 +283,7 @@ IpoptRun runIpopt(const VehicleParams& vehicle, const LtoGrid& grid, double vx_m
   if (Ipopt::IsValid(app->Statistics())) run.iterations = app->Statistics()->IterationCount();
   if (run.iterations == 0) run.iterations = nlp->lastIteration();
   if (nlp->finalized()) run.solution = nlp->solution();
+  run.linear_solver_failed = chain && chain->rejected();
   return run;
 }
 
@@ -361,6 +378,7 @@ LtoResult solveLto(const Track& track, const VehicleParams& vehicle, const LtoOp
   LtoResult result;
   result.track_length_m = grid.length;
   result.scheme = options.scheme;
+  result.linear_solver = options.linear_solver;
 
   std::lock_guard<std::mutex> lock(ipoptMutex());
   const auto start = std::chrono::steady_clock::now();
@@ -368,23 +386,33 @@ LtoResult solveLto(const Track& track, const VehicleParams& vehicle, const LtoOp
   int iterations = 0;  // Ipopt iterations over all attempts
   int offset = 0;      // next progress iteration number (each attempt also reports its iterate 0)
   auto attempt = [&](const LtoGrid& g, std::vector<double> guess, int max_iter) {
-    IpoptRun r =
-        runIpopt(vehicle, g, vx_max, std::move(guess), options, progress, offset, max_iter);
+    const bool chain = options.linear_solver == LtoLinearSolver::BlockChain;
+    IpoptRun r = runIpopt(vehicle, g, vx_max, chain ? guess : std::move(guess), options, progress,
+                          offset, max_iter, options.linear_solver);
     iterations += r.iterations;
     offset += r.iterations + 1;
+    if (r.linear_solver_failed && !stopped(r.status)) {
+      ++result.linear_solver_fallbacks;
+      r = runIpopt(vehicle, g, vx_max, std::move(guess), options, progress, offset, max_iter,
+                   LtoLinearSolver::Mumps);
+      iterations += r.iterations;
+      offset += r.iterations + 1;
+    }
     return r;
   };
   // Direct solve from the quasi-steady-state guess: enough for most tracks. When it does not
-  // converge within a short budget (Ipopt sometimes strays on fine grids: an early long step
-  // into high infeasibility), solve a coarse grid first and start the fine grid from it.
+  // converge within a short budget (Ipopt sometimes strays: an early long step into high
+  // infeasibility), a grid with room for a coarser one solves that first and starts from it;
+  // a small grid tries the cautious guess below, and then the usual guess with the whole budget.
+  // Giving the first try the whole budget on a small grid cost track_2's centre line with
+  // D = 1.4, m = 150 kg 630 iterations to a point of local infeasibility before the cautious
+  // guess solved it in 23.
   const int coarse_nodes = coarseNodes(grid.length, options.scheme);
   const bool can_coarsen = options.nodes > 2 * coarse_nodes;
-  const int direct_budget = can_coarsen ? std::min(options.max_iterations, kDirectIterationBudget)
-                                        : options.max_iterations;
+  const int direct_budget = std::min(options.max_iterations, kDirectIterationBudget);
+  const bool budget_left = options.max_iterations > direct_budget;
   run = attempt(grid, ltoInitialGuess(vehicle, grid, vx_max), direct_budget);
-  const bool retry = can_coarsen && !converged(run.status) && !stopped(run.status) &&
-                     options.max_iterations > direct_budget;
-  if (retry) {
+  if (can_coarsen && budget_left && !converged(run.status) && !stopped(run.status)) {
     const LtoGrid coarse = makeLtoGrid(track, coarse_nodes, options.scheme);
     const IpoptRun first =
         attempt(coarse, ltoInitialGuess(vehicle, coarse, vx_max), options.max_iterations);
@@ -402,6 +430,9 @@ LtoResult solveLto(const Track& track, const VehicleParams& vehicle, const LtoOp
   if (!converged(run.status) && !stopped(run.status)) {
     run = attempt(grid, ltoInitialGuess(vehicle, grid, vx_max, kCautiousGuessGrip),
                   options.max_iterations);
+  }
+  if (!can_coarsen && budget_left && !converged(run.status) && !stopped(run.status)) {
+    run = attempt(grid, ltoInitialGuess(vehicle, grid, vx_max), options.max_iterations);
   }
   // Mesh refinement: halve the intervals where the line between the collocation points asks
   // for more than the model gives, and solve again from the interpolated solution.

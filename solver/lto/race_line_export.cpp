@@ -103,6 +103,8 @@ nlohmann::json ltoSummaryJson(const LtoResult& r) {
   j["ds_max_m"] = r.ds_max_m;
   j["refinements"] = r.refinements;
   j["scheme"] = toString(r.scheme);
+  j["linear_solver"] = toString(r.linear_solver);
+  j["linear_solver_fallbacks"] = r.linear_solver_fallbacks;
   j["collocation_points"] = r.collocation_points;
   j["exported_points"] = r.points.size();
   j["max_path_accel_excess"] = finiteOrNull(r.max_path_accel_excess);

@@ -1,6 +1,7 @@
 // LTO benchmark: solve time, iterations and lap time per track, repeated; prints one JSON line
 // per track with the median and worst solve time, the grid and the consistency figure.
-//   build/bin/bench_lto [--repeat K] [--nodes N] [--scheme S] [--no-refine] [TRACK ...]
+//   build/bin/bench_lto [--repeat K] [--nodes N] [--scheme S] [--no-refine]
+//                     [--linear-solver block-chain|mumps] [TRACK ...]
 // (default: FSG, the scheme's default grid, K = 5). Where the time goes inside Ipopt:
 // PITWALL_IPOPT_OPTIONS_FILE with "print_timing_statistics yes" (docs/lto.md).
 #include <algorithm>
@@ -22,6 +23,7 @@ int main(int argc, char** argv) {
   int nodes = 0;  // 0: the scheme's default for each track
   LtoScheme scheme = LtoScheme::HermiteSimpson;
   bool refine = true;
+  LtoLinearSolver linear_solver = LtoLinearSolver::BlockChain;
   std::vector<std::string> tracks;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -31,6 +33,8 @@ int main(int argc, char** argv) {
       nodes = std::atoi(argv[++i]);
     } else if (a == "--scheme" && i + 1 < argc) {
       scheme = parseLtoScheme(argv[++i]);
+    } else if (a == "--linear-solver" && i + 1 < argc) {
+      linear_solver = parseLtoLinearSolver(argv[++i]);
     } else if (a == "--no-refine") {
       refine = false;
     } else {
@@ -42,12 +46,16 @@ int main(int argc, char** argv) {
   const VehicleParams vehicle = defaultVehicle();
   int failures = 0;
   for (const std::string& path : tracks) {
-    nlohmann::json row = {{"track", path}, {"scheme", toString(scheme)}, {"repeat", repeat}};
+    nlohmann::json row = {{"track", path},
+                          {"scheme", toString(scheme)},
+                          {"linear_solver", toString(linear_solver)},
+                          {"repeat", repeat}};
     try {
       const Track track = Track::fromSource(loadTrackFile(path));
       LtoOptions opt;
       opt.scheme = scheme;
       opt.refine = refine;
+      opt.linear_solver = linear_solver;
       opt.nodes = nodes > 0 ? nodes : defaultLtoNodes(track, scheme);
       row["initial_nodes"] = opt.nodes;
       std::vector<double> times;
@@ -65,6 +73,7 @@ int main(int argc, char** argv) {
       row["max_path_accel_excess"] = last.max_path_accel_excess;
       row["max_path_accel_mps2"] = last.max_path_accel_mps2;
       row["iterations"] = last.iterations;
+      row["linear_solver_fallbacks"] = last.linear_solver_fallbacks;
       row["solve_time_median_s"] = times[times.size() / 2];
       row["solve_time_max_s"] = times.back();
       row["solve_time_min_s"] = times.front();

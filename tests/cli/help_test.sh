@@ -11,19 +11,21 @@ all=$("$pitwall" --help) || fail "pitwall --help exit $?"
 for c in $commands; do
   for h in --help -h; do
     out=$("$pitwall" "$c" "$h" 2>/dev/null) || fail "pitwall $c $h exit $?"
-    echo "$out" | head -1 | grep -qx 'usage:' || fail "pitwall $c $h: no usage line: $out"
-    echo "$out" | grep -q "pitwall $c" || fail "pitwall $c $h does not show its own synopsis: $out"
-    echo "$all" | grep -q "pitwall $c" || fail "pitwall --help does not list $c"
+    # The first line without a pipe: with pipefail, `echo | head -1` fails at random once the
+    # text needs two writes and head has already gone (SIGPIPE).
+    [ "${out%%$'\n'*}" = "usage:" ] || fail "pitwall $c $h: no usage line: $out"
+    grep -q "pitwall $c" <<< "$out" || fail "pitwall $c $h does not show its own synopsis: $out"
+    grep -q "pitwall $c" <<< "$all" || fail "pitwall --help does not list $c"
   done
   # Another command's synopsis means the text is not this command's own.
   other=$([ "$c" = lto ] && echo sim || echo lto)
-  if "$pitwall" "$c" --help | grep -q "pitwall $other --track"; then fail "pitwall $c --help shows $other"; fi
+  if grep -q "pitwall $other --track" <<< "$("$pitwall" "$c" --help)"; then fail "pitwall $c --help shows $other"; fi
 done
 # The commands that talk to a server say how to name it; the local ones do not.
 for c in submit status wait fetch jobs compare; do
-  "$pitwall" "$c" --help | grep -q 'PITWALL_SERVER' || fail "pitwall $c --help does not say how to reach the server"
+  grep -q 'PITWALL_SERVER' <<< "$("$pitwall" "$c" --help)" || fail "pitwall $c --help does not say how to reach the server"
 done
-if "$pitwall" lto --help | grep -q 'PITWALL_SERVER'; then fail "pitwall lto --help talks of a server"; fi
+if grep -q 'PITWALL_SERVER' <<< "$("$pitwall" lto --help)"; then fail "pitwall lto --help talks of a server"; fi
 # --help wins over other arguments, even ones that would be a usage error.
 "$pitwall" lto --nodes x --help > /dev/null || fail "lto --nodes x --help must print help"
 # An unknown option still is a usage error, and names the option.

@@ -135,7 +135,7 @@ TEST_F(StreamWakeupTest, ListenerConnectionCutStreamsPollMeanwhileAndLoseNoEvent
   ServerProcess& api = startNode("api", "api-1", {"--poll-ms", "1000"});
   startNode("worker", "worker-b", {"--poll-ms", "1000"});
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
-  const std::int64_t id = submit(api, 1200);
+  const std::int64_t id = submit(api, 4000);  // long enough to stream for seconds after the cut
   bool cut = false;
   std::int64_t cut_ms = 0;
   const SseStream s = follow(api, id, [&](const SseEvent& e) {

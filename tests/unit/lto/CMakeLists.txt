@@ -4,4 +4,5 @@ target_sources(pitwall_unit_tests PRIVATE
   lto_circle_test.cpp
   lto_track_test.cpp
   lto_consistency_test.cpp
+  lto_linear_solver_test.cpp
 )

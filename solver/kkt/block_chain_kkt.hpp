@@ -1,0 +1,98 @@
+#pragma once
+
+// A sparse symmetric indefinite solver for KKT systems that are a chain of blocks: every block
+// couples only to the next one and to one border block (a periodic problem's first node). The
+// LTO's KKT matrix is that chain (lto_kkt_layout.hpp). Where a general multifrontal solver
+// (MUMPS) spends most of its time on analysis bookkeeping and small-front overhead, this one
+// knows its fronts in advance: each is a dense matrix of the block, the next block's first
+// rows and the border, factorised by Bunch-Kaufman (dense_front.hpp). Indices that couple to a
+// single other index (Ipopt's slacks) or to one block only (the multipliers of the slacks'
+// constraints) are condensed first by 1x1 pivots, so the fronts stay at the size of the model.
+//
+// Workspace is sized by the constructor; factor() and solve() allocate nothing.
+
+#include <cstddef>
+#include <vector>
+
+#include "solver/kkt/dense_front.hpp"
+
+namespace pitwall {
+
+struct BlockChainLayout {
+  struct Front {
+    std::vector<int> own;       // indices this front eliminates
+    std::vector<int> trailing;  // indices it passes on: all in the next front's index list
+  };
+  int dimension = 0;
+  std::vector<Front> fronts;  // in elimination order; the last has no trailing indices
+  // Eliminated before the fronts, in this order. When its turn comes, each must be coupled
+  // either to exactly one later condensed index, or only to indices of one front.
+  std::vector<int> condensed;
+};
+
+class BlockChainKkt {
+ public:
+  // The pattern: `nonzeros` entries (rows[e], cols[e]), either triangle, duplicates summed,
+  // 1-based when `one_based`. Throws std::invalid_argument naming the first entry or index that
+  // does not fit the layout.
+  BlockChainKkt(BlockChainLayout layout, int nonzeros, const int* rows, const int* cols,
+                bool one_based);
+
+  // Factorises the matrix with values[e] for entry e. False when it is singular (a pivot of
+  // no acceptable size), in which case inertia() and solve() are meaningless.
+  bool factor(const double* values);
+  const Inertia& inertia() const { return inertia_; }
+  // Overwrites rhs (dimension entries) with the solution.
+  void solve(double* rhs);
+
+  int dimension() const { return layout_.dimension; }
+  // Floating-point operations of one factorisation (the dense fronts), for reports.
+  double factorFlops() const { return flops_; }
+
+ private:
+  struct FrontData {
+    std::vector<int> index;  // own, then trailing
+    int own = 0;
+    std::size_t offset = 0;         // into storage_
+    std::size_t pivot_offset = 0;   // into swap_ / kind_
+    std::vector<std::size_t> pass;  // per trailing lower-triangle pair: offset in the next front
+  };
+  struct CondensedData {
+    int index = 0;
+    int partner_begin = 0;  // into partners_
+    int partner_end = 0;
+    int diagonal_target = -1;  // condensed order of the single later partner, or -1
+    int front = -1;            // the front its partners belong to
+    int update_begin = 0;      // into update_offset_: per partner pair (a >= b) a storage offset
+  };
+  struct Partner {
+    int index = 0;
+    int slot = 0;  // into coupling_
+  };
+  enum class Target { Front, CondensedDiagonal, Coupling };
+  struct EntryTarget {
+    Target kind = Target::Front;
+    std::size_t where = 0;
+  };
+
+  FrontView view(const FrontData& f);
+
+  BlockChainLayout layout_;
+  std::vector<FrontData> fronts_;
+  std::vector<CondensedData> condensed_;
+  std::vector<Partner> partners_;
+  std::vector<std::size_t> update_offset_;
+  std::vector<EntryTarget> entries_;
+
+  std::vector<double> storage_;
+  std::vector<int> swap_;
+  std::vector<int> kind_;
+  std::vector<double> diagonal_;  // per condensed index
+  std::vector<double> coupling_;
+  std::vector<double> scratch_;
+  std::vector<double> gathered_;
+  Inertia inertia_;
+  double flops_ = 0.0;
+};
+
+}  // namespace pitwall

@@ -1,0 +1,40 @@
+#include "solver/kkt/lto_kkt_layout.hpp"
+
+namespace pitwall {
+
+std::optional<BlockChainLayout> ltoKktLayout(const LtoKktShape& shape, int dimension) {
+  if (dimension != shape.kktDimension() || shape.intervals < 2) return std::nullopt;
+  const int n = shape.variables();
+  const int md = shape.inequalities();
+  const int mc = shape.equalities();
+  const int ppi = shape.points_per_interval;
+  const int vpp = shape.variables_per_point;
+  auto pointVariables = [&](int p, std::vector<int>& out) {
+    for (int v = 0; v < vpp; ++v) out.push_back(p * vpp + v);
+  };
+  const int rows = shape.defect_rows_per_interval;
+  const int last = shape.intervals - 1;
+  auto defectRows = [&](int k, std::vector<int>& out) {
+    for (int r = 0; r < rows; ++r) out.push_back(n + md + k * rows + r);
+  };
+  BlockChainLayout layout;
+  layout.dimension = dimension;
+  layout.fronts.resize(static_cast<std::size_t>(shape.intervals) + 1);
+  for (int k = 0; k <= last; ++k) {
+    BlockChainLayout::Front& f = layout.fronts[k];
+    for (int j = 0; j < ppi; ++j) pointVariables(k * ppi + j, f.own);
+    if (k < last) {
+      defectRows(k, f.own);
+      pointVariables((k + 1) * ppi, f.trailing);
+    }
+    defectRows(last, f.trailing);
+  }
+  defectRows(last, layout.fronts.back().own);
+  // Slacks first: each is coupled to its multiplier only, which then couples to one point.
+  layout.condensed.reserve(2 * static_cast<std::size_t>(md));
+  for (int j = 0; j < md; ++j) layout.condensed.push_back(n + j);
+  for (int j = 0; j < md; ++j) layout.condensed.push_back(n + md + mc + j);
+  return layout;
+}
+
+}  // namespace pitwall

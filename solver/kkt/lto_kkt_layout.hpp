@@ -1,0 +1,41 @@
+#pragma once
+
+// Where the LTO's variables and rows sit in the KKT system Ipopt factorises, as a block chain
+// (block_chain_kkt.hpp). Ipopt orders the augmented system [x, s, y_c, y_d]: the NLP's
+// variables, one slack per inequality row, the multipliers of the equality rows, then those of
+// the inequality rows, each in the NLP's own order (lto_nlp.hpp).
+//
+// Front k eliminates interval k: its node, its midpoint and its defect rows, and passes on the
+// next node and the defect rows of the last interval, which close the loop back to node 0 and
+// are eliminated last (the periodic border). Every front thus holds as many of its own
+// variables as its defect rows need pivots: with node 0 in the border instead, the first
+// front's 14 defect rows would meet only the midpoint's 9 variables and its block would be
+// singular. The slacks couple only to their multipliers, and those only to their point's
+// variables, so both are condensed before the fronts.
+
+#include <optional>
+
+#include "solver/kkt/block_chain_kkt.hpp"
+
+namespace pitwall {
+
+struct LtoKktShape {
+  int points = 0;
+  int intervals = 0;
+  int points_per_interval = 1;
+  int defect_rows_per_interval = 0;
+  int inequalities_per_point = 0;
+  int variables_per_point = 0;
+
+  int variables() const { return points * variables_per_point; }
+  int equalities() const { return intervals * defect_rows_per_interval; }
+  int inequalities() const { return points * inequalities_per_point; }
+  // The dimension of the augmented system of the NLP itself (not of Ipopt's restoration phase).
+  int kktDimension() const { return variables() + 2 * inequalities() + equalities(); }
+};
+
+// The layout for a system of `dimension`; nullopt when that is not the LTO's own system (Ipopt's
+// restoration phase factorises a larger one).
+std::optional<BlockChainLayout> ltoKktLayout(const LtoKktShape& shape, int dimension);
+
+}  // namespace pitwall

@@ -1,0 +1,193 @@
+// The block-chain KKT solver on systems laid out as Ipopt lays out the LTO's (lto_kkt_layout.hpp),
+// checked against Eigen's dense solve and eigenvalues of the same matrix.
+#include <random>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <Eigen/Dense>
+
+#include "solver/kkt/block_chain_kkt.hpp"
+#include "solver/kkt/lto_kkt_layout.hpp"
+#include "tests/unit/qp/allocation_counter.hpp"
+
+namespace pitwall {
+namespace {
+
+// A random matrix with the LTO's KKT pattern, as triplets (1-based, either triangle, some
+// entries split into duplicates), and its dense copy.
+struct Kkt {
+  std::vector<int> rows;
+  std::vector<int> cols;
+  std::vector<double> values;
+  Eigen::MatrixXd dense;
+};
+
+Kkt randomLtoKkt(const LtoKktShape& s, double delta_c, std::mt19937& rng) {
+  std::normal_distribution<double> g;
+  std::uniform_real_distribution<double> positive(0.1, 10.0);
+  const int dim = s.kktDimension();
+  const int n = s.variables();
+  const int md = s.inequalities();
+  const int mc = s.equalities();
+  Kkt k;
+  k.dense = Eigen::MatrixXd::Zero(dim, dim);
+  int entry = 0;
+  auto add = [&](int i, int j, double v) {
+    // Alternate triangles, and split every third entry in two.
+    const bool upper = (entry++ % 2) == 1;
+    const int r = upper ? j : i;
+    const int c = upper ? i : j;
+    if (entry % 3 == 0) {
+      k.rows.insert(k.rows.end(), {r + 1, r + 1});
+      k.cols.insert(k.cols.end(), {c + 1, c + 1});
+      k.values.insert(k.values.end(), {0.25 * v, 0.75 * v});
+    } else {
+      k.rows.push_back(r + 1);
+      k.cols.push_back(c + 1);
+      k.values.push_back(v);
+    }
+    k.dense(i, j) += v;
+    if (i != j) k.dense(j, i) += v;
+  };
+  const int vpp = s.variables_per_point;
+  for (int p = 0; p < s.points; ++p) {
+    for (int a = 0; a < vpp; ++a) {
+      for (int b = 0; b <= a; ++b) add(p * vpp + a, p * vpp + b, g(rng));
+    }
+  }
+  for (int k2 = 0; k2 < s.intervals; ++k2) {
+    for (int r = 0; r < s.defect_rows_per_interval; ++r) {
+      const int row = n + md + k2 * s.defect_rows_per_interval + r;
+      for (int q = 0; q <= s.points_per_interval; ++q) {
+        const int p = (k2 * s.points_per_interval + q) % s.points;
+        for (int v = 0; v < vpp; ++v) add(row, p * vpp + v, g(rng));
+      }
+      add(row, row, -delta_c);
+    }
+  }
+  for (int j = 0; j < md; ++j) {
+    const int slack = n + j;
+    const int mult = n + md + mc + j;
+    const int p = j / s.inequalities_per_point;
+    add(slack, slack, positive(rng));
+    add(mult, slack, -1.0);
+    add(mult, mult, -delta_c);
+    for (int v = 0; v < vpp; ++v) add(mult, p * vpp + v, g(rng));
+  }
+  return k;
+}
+
+LtoKktShape shape(int intervals, int points_per_interval) {
+  LtoKktShape s;
+  s.intervals = intervals;
+  s.points_per_interval = points_per_interval;
+  s.points = intervals * points_per_interval;
+  s.defect_rows_per_interval = 3 * points_per_interval;
+  s.inequalities_per_point = 2;
+  s.variables_per_point = 4;
+  return s;
+}
+
+void expectMatchesDense(const LtoKktShape& s, double delta_c, unsigned seed) {
+  std::mt19937 rng(seed);
+  const Kkt k = randomLtoKkt(s, delta_c, rng);
+  auto layout = ltoKktLayout(s, s.kktDimension());
+  ASSERT_TRUE(layout.has_value());
+  BlockChainKkt solver(std::move(*layout), static_cast<int>(k.values.size()), k.rows.data(),
+                       k.cols.data(), true);
+  ASSERT_TRUE(solver.factor(k.values.data()));
+
+  const Eigen::VectorXd ev = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(k.dense).eigenvalues();
+  int negative = 0;
+  for (int i = 0; i < ev.size(); ++i) negative += ev(i) < 0.0 ? 1 : 0;
+  EXPECT_EQ(solver.inertia().negative, negative);
+  EXPECT_EQ(solver.inertia().positive, s.kktDimension() - negative);
+
+  const Eigen::VectorXd b = Eigen::VectorXd::Random(s.kktDimension());
+  Eigen::VectorXd x = b;
+  solver.solve(x.data());
+  const Eigen::VectorXd reference = k.dense.fullPivLu().solve(b);
+  EXPECT_LT((k.dense * x - b).norm(), 1e-9 * (k.dense.norm() * x.norm()));
+  EXPECT_LT((x - reference).norm(), 1e-7 * reference.norm());
+}
+
+TEST(BlockChainKkt, HermiteSimpsonLayoutMatchesTheDenseSolveAndInertia) {
+  expectMatchesDense(shape(7, 2), 0.0, 1);
+  expectMatchesDense(shape(12, 2), 1e-6, 2);
+}
+
+TEST(BlockChainKkt, EulerLayoutMatchesTheDenseSolveAndInertia) {
+  expectMatchesDense(shape(9, 1), 0.0, 3);
+  expectMatchesDense(shape(2, 1), 1e-8, 4);
+}
+
+TEST(BlockChainKkt, FactorAndSolveAllocateNothing) {
+  const LtoKktShape s = shape(30, 2);
+  std::mt19937 rng(7);
+  const Kkt k = randomLtoKkt(s, 0.0, rng);
+  BlockChainKkt solver(*ltoKktLayout(s, s.kktDimension()), static_cast<int>(k.values.size()),
+                       k.rows.data(), k.cols.data(), true);
+  Eigen::VectorXd x = Eigen::VectorXd::Ones(s.kktDimension());
+  long allocations = 0;
+  {
+    test::AllocationWindow window;
+    const bool ok = solver.factor(k.values.data());
+    solver.solve(x.data());
+    allocations = window.count();
+    EXPECT_TRUE(ok);
+  }
+  EXPECT_EQ(allocations, 0);
+}
+
+TEST(BlockChainKkt, ReportsASingularSystem) {
+  const LtoKktShape s = shape(6, 2);
+  std::mt19937 rng(9);
+  Kkt k = randomLtoKkt(s, 0.0, rng);
+  // Zero every entry of one defect row: its multiplier is then free.
+  const int row = s.variables() + s.inequalities() + 5 + 1;
+  for (std::size_t e = 0; e < k.values.size(); ++e) {
+    if (k.rows[e] == row || k.cols[e] == row) k.values[e] = 0.0;
+  }
+  BlockChainKkt solver(*ltoKktLayout(s, s.kktDimension()), static_cast<int>(k.values.size()),
+                       k.rows.data(), k.cols.data(), true);
+  EXPECT_FALSE(solver.factor(k.values.data()));
+}
+
+TEST(BlockChainKkt, RejectsAPatternThatIsNotAChain) {
+  const LtoKktShape s = shape(8, 2);
+  std::mt19937 rng(13);
+  Kkt k = randomLtoKkt(s, 0.0, rng);
+  // Couple the first interval's defect row to a point four intervals away.
+  const int row = s.variables() + s.inequalities() + 1;
+  k.rows.push_back(row);
+  k.cols.push_back(4 * 2 * s.variables_per_point + 1);
+  k.values.push_back(1.0);
+  try {
+    BlockChainKkt solver(*ltoKktLayout(s, s.kktDimension()), static_cast<int>(k.values.size()),
+                         k.rows.data(), k.cols.data(), true);
+    FAIL() << "accepted an entry outside the chain";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("not neighbours"), std::string::npos) << e.what();
+  }
+}
+
+TEST(BlockChainKkt, RejectsAnEntryOutsideTheDimension) {
+  const LtoKktShape s = shape(4, 1);
+  const std::vector<int> rows = {1, s.kktDimension() + 1};
+  const std::vector<int> cols = {1, 1};
+  EXPECT_THROW(BlockChainKkt(*ltoKktLayout(s, s.kktDimension()), 2, rows.data(), cols.data(), true),
+               std::invalid_argument);
+}
+
+TEST(LtoKktLayout, TakesOnlyTheNlpsOwnSystem) {
+  const LtoKktShape s = shape(10, 2);
+  EXPECT_TRUE(ltoKktLayout(s, s.kktDimension()).has_value());
+  // Ipopt's restoration phase adds two variables per constraint row.
+  const int resto = s.kktDimension() + 2 * (s.equalities() + s.inequalities());
+  EXPECT_FALSE(ltoKktLayout(s, resto).has_value());
+}
+
+}  // namespace
+}  // namespace pitwall
