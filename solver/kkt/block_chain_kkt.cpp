@@ -38,13 +38,13 @@ BlockChainKkt::BlockChainKkt(BlockChainLayout layout, int nonzeros, const int* r
   }
   std::vector<int> front_of(n, -1);
   std::vector<int> own_position(n, -1);
-  std::vector<int> order_of(n, -1);
+  std::vector<int> pair_of(n, -1);  // the pair an index belongs to, as leaf or hub
   auto claim = [&](int i, const char* what) {
     if (i < 0 || i >= n) {
       throw std::invalid_argument(std::string(what) + " index " + std::to_string(i) +
                                   " outside the KKT dimension " + std::to_string(n));
     }
-    if (front_of[i] >= 0 || order_of[i] >= 0) {
+    if (front_of[i] >= 0 || pair_of[i] >= 0) {
       throw std::invalid_argument("KKT index " + std::to_string(i) + " is eliminated twice");
     }
   };
@@ -57,12 +57,15 @@ BlockChainKkt::BlockChainKkt(BlockChainLayout layout, int nonzeros, const int* r
       own_position[own[q]] = q;
     }
   }
-  for (int o = 0; o < static_cast<int>(layout_.condensed.size()); ++o) {
-    claim(layout_.condensed[o], "condensed");
-    order_of[layout_.condensed[o]] = o;
+  const int pair_count = static_cast<int>(layout_.pairs.size());
+  for (int o = 0; o < pair_count; ++o) {
+    claim(layout_.pairs[o].leaf, "pair");
+    pair_of[layout_.pairs[o].leaf] = o;
+    claim(layout_.pairs[o].hub, "pair");
+    pair_of[layout_.pairs[o].hub] = o;
   }
   for (int i = 0; i < n; ++i) {
-    if (front_of[i] < 0 && order_of[i] < 0) {
+    if (front_of[i] < 0 && pair_of[i] < 0) {
       throw std::invalid_argument("KKT index " + std::to_string(i) + " is never eliminated");
     }
   }
@@ -119,10 +122,10 @@ BlockChainKkt::BlockChainKkt(BlockChainLayout layout, int nonzeros, const int* r
     }
   }
 
-  // Entries: normalise, and gather the partners of every condensed index.
+  // Entries: normalise, check each pair's couplings, and gather every hub's front partners.
   std::vector<std::pair<int, int>> entry(nonzeros);
   const int base = one_based ? 1 : 0;
-  std::vector<std::vector<int>> partner_list(layout_.condensed.size());
+  std::vector<std::vector<int>> partner_list(static_cast<std::size_t>(pair_count));
   std::unordered_map<std::uint64_t, int> slot_of;
   auto key = [n](int v, int w) {
     return static_cast<std::uint64_t>(v) * static_cast<std::uint64_t>(n) +
@@ -136,54 +139,52 @@ BlockChainKkt::BlockChainKkt(BlockChainLayout layout, int nonzeros, const int* r
                                   " outside the dimension " + std::to_string(n));
     }
     entry[e] = {r, c};
-    if (r == c || (order_of[r] < 0 && order_of[c] < 0)) continue;
-    // The partner belongs to whichever of the two is condensed first.
-    int v = r;
-    int w = c;
-    if (order_of[v] < 0 || (order_of[w] >= 0 && order_of[w] < order_of[v])) std::swap(v, w);
-    auto& list = partner_list[order_of[v]];
+    if (r == c || (pair_of[r] < 0 && pair_of[c] < 0)) continue;
+    if (pair_of[r] >= 0 && pair_of[r] == pair_of[c]) continue;  // within the pair's 2x2 block
+    const int v = pair_of[r] >= 0 ? r : c;                      // the pair's index
+    const int w = v == r ? c : r;
+    const BlockChainLayout::Pair& pair = layout_.pairs[pair_of[v]];
+    if (v == pair.leaf || pair_of[w] >= 0) {
+      throw std::invalid_argument("KKT " + entryName(e, rows[e], cols[e]) + " couples " +
+                                  (v == pair.leaf ? "a leaf" : "a hub") +
+                                  " of a condensed pair to another pair or index");
+    }
+    auto& list = partner_list[pair_of[v]];
     if (std::find(list.begin(), list.end(), w) == list.end()) list.push_back(w);
   }
-  condensed_.resize(layout_.condensed.size());
+  pairs_.resize(static_cast<std::size_t>(pair_count));
   int slots = 0;
-  for (int o = 0; o < static_cast<int>(condensed_.size()); ++o) {
-    CondensedData& c = condensed_[o];
-    c.index = layout_.condensed[o];
-    c.partner_begin = static_cast<int>(partners_.size());
+  for (int o = 0; o < pair_count; ++o) {
+    PairData& d = pairs_[o];
+    d.leaf = layout_.pairs[o].leaf;
+    d.hub = layout_.pairs[o].hub;
+    d.partner_begin = static_cast<int>(partners_.size());
     const auto& list = partner_list[o];
-    const bool to_condensed =
-        std::any_of(list.begin(), list.end(), [&](int w) { return order_of[w] >= 0; });
-    if (to_condensed) {
-      if (list.size() != 1) {
-        throw std::invalid_argument("condensed KKT index " + std::to_string(c.index) +
-                                    " couples to a later condensed index and to others");
-      }
-      c.diagonal_target = order_of[list[0]];
-    } else if (!list.empty()) {
+    if (!list.empty()) {
       int f = front_count;
       for (int w : list) f = std::min(f, front_of[w]);
       for (int w : list) {
         if (positionIn(f, w) < 0) {
-          throw std::invalid_argument("condensed KKT index " + std::to_string(c.index) +
+          throw std::invalid_argument("condensed KKT index " + std::to_string(d.hub) +
                                       " couples to indices of more than one front");
         }
       }
-      c.front = f;
+      d.front = f;
     }
     for (int w : list) {
-      slot_of[key(c.index, w)] = slots;
+      slot_of[key(d.hub, w)] = slots;
       partners_.push_back({w, slots++});
     }
-    c.partner_end = static_cast<int>(partners_.size());
-    c.update_begin = static_cast<int>(update_offset_.size());
-    if (c.front >= 0) {
-      const FrontData& d = fronts_[c.front];
-      const int size = static_cast<int>(d.index.size());
-      for (int a = c.partner_begin; a < c.partner_end; ++a) {
-        for (int b = c.partner_begin; b <= a; ++b) {
-          update_offset_.push_back(d.offset + lowerOffset(size,
-                                                          positionIn(c.front, partners_[a].index),
-                                                          positionIn(c.front, partners_[b].index)));
+    d.partner_end = static_cast<int>(partners_.size());
+    d.update_begin = static_cast<int>(update_offset_.size());
+    if (d.front >= 0) {
+      const FrontData& fd = fronts_[d.front];
+      const int size = static_cast<int>(fd.index.size());
+      for (int a = d.partner_begin; a < d.partner_end; ++a) {
+        for (int b = d.partner_begin; b <= a; ++b) {
+          update_offset_.push_back(fd.offset +
+                                   lowerOffset(size, positionIn(d.front, partners_[a].index),
+                                               positionIn(d.front, partners_[b].index)));
         }
       }
     }
@@ -193,13 +194,13 @@ BlockChainKkt::BlockChainKkt(BlockChainLayout layout, int nonzeros, const int* r
   for (int e = 0; e < nonzeros; ++e) {
     const auto [r, c] = entry[e];
     EntryTarget& t = entries_[e];
-    if (r == c && order_of[r] >= 0) {
-      t = {Target::CondensedDiagonal, static_cast<std::size_t>(order_of[r])};
-    } else if (order_of[r] >= 0 || order_of[c] >= 0) {
-      int v = r;
-      int w = c;
-      if (order_of[v] < 0 || (order_of[w] >= 0 && order_of[w] < order_of[v])) std::swap(v, w);
-      t = {Target::Coupling, static_cast<std::size_t>(slot_of.at(key(v, w)))};
+    if (pair_of[r] >= 0 && pair_of[r] == pair_of[c]) {
+      const PairData& d = pairs_[pair_of[r]];
+      const std::size_t slot = r != c ? 1 : (r == d.leaf ? 0 : 2);
+      t = {Target::PairBlock, 3 * static_cast<std::size_t>(pair_of[r]) + slot};
+    } else if (pair_of[r] >= 0 || pair_of[c] >= 0) {
+      const int v = pair_of[r] >= 0 ? r : c;
+      t = {Target::Coupling, static_cast<std::size_t>(slot_of.at(key(v, v == r ? c : r)))};
     } else {
       const int f = std::min(front_of[r], front_of[c]);
       const int pr = positionIn(f, r);
@@ -216,9 +217,9 @@ BlockChainKkt::BlockChainKkt(BlockChainLayout layout, int nonzeros, const int* r
   storage_.assign(storage, 0.0);
   swap_.assign(pivots, 0);
   kind_.assign(pivots, 0);
-  diagonal_.assign(condensed_.size(), 0.0);
+  pair_block_.assign(3 * pairs_.size(), 0.0);
   coupling_.assign(static_cast<std::size_t>(slots), 0.0);
-  scratch_.assign(2 * static_cast<std::size_t>(largest), 0.0);
+  scratch_.assign(3 * static_cast<std::size_t>(largest), 0.0);
   gathered_.assign(static_cast<std::size_t>(largest), 0.0);
 }
 
@@ -242,7 +243,7 @@ bool BlockChainKkt::factor(const double* values) {
       std::fill(col + j, col + size, 0.0);
     }
   }
-  std::fill(diagonal_.begin(), diagonal_.end(), 0.0);
+  std::fill(pair_block_.begin(), pair_block_.end(), 0.0);
   std::fill(coupling_.begin(), coupling_.end(), 0.0);
   for (std::size_t e = 0; e < entries_.size(); ++e) {
     const EntryTarget& t = entries_[e];
@@ -250,8 +251,8 @@ bool BlockChainKkt::factor(const double* values) {
       case Target::Front:
         storage_[t.where] += values[e];
         break;
-      case Target::CondensedDiagonal:
-        diagonal_[t.where] += values[e];
+      case Target::PairBlock:
+        pair_block_[t.where] += values[e];
         break;
       case Target::Coupling:
         coupling_[t.where] += values[e];
@@ -259,24 +260,28 @@ bool BlockChainKkt::factor(const double* values) {
     }
   }
   inertia_ = {};
-  for (const CondensedData& c : condensed_) {
-    const double d = diagonal_[&c - condensed_.data()];
-    double largest = 0.0;
-    for (int a = c.partner_begin; a < c.partner_end; ++a) {
-      largest = std::max(largest, std::fabs(coupling_[partners_[a].slot]));
+  for (std::size_t o = 0; o < pairs_.size(); ++o) {
+    const PairData& d = pairs_[o];
+    const double a = pair_block_[3 * o];
+    const double b = pair_block_[3 * o + 1];
+    const double c = pair_block_[3 * o + 2];
+    const double det = a * c - b * b;
+    if (!std::isfinite(det) || !(std::fabs(det) > kSingularRatio * (std::fabs(a * c) + b * b))) {
+      return false;
     }
-    if (!std::isfinite(d) || !(std::fabs(d) > kSingularRatio * largest) || d == 0.0) return false;
-    (d > 0.0 ? inertia_.positive : inertia_.negative) += 1;
-    if (c.diagonal_target >= 0) {
-      const double v = coupling_[partners_[c.partner_begin].slot];
-      diagonal_[c.diagonal_target] -= v * v / d;
-      continue;
+    if (det < 0.0) {
+      inertia_.positive += 1;
+      inertia_.negative += 1;
+    } else {
+      (a > 0.0 ? inertia_.positive : inertia_.negative) += 2;
     }
-    std::size_t u = c.update_begin;
-    for (int a = c.partner_begin; a < c.partner_end; ++a) {
-      const double va = coupling_[partners_[a].slot] / d;
-      for (int b = c.partner_begin; b <= a; ++b) {
-        storage_[update_offset_[u++]] -= va * coupling_[partners_[b].slot];
+    // The hub row of the pair's inverse: the Schur update of its front partners.
+    const double g = a / det;
+    std::size_t u = d.update_begin;
+    for (int p = d.partner_begin; p < d.partner_end; ++p) {
+      const double vp = coupling_[partners_[p].slot] * g;
+      for (int q = d.partner_begin; q <= p; ++q) {
+        storage_[update_offset_[u++]] -= vp * coupling_[partners_[q].slot];
       }
     }
   }
@@ -296,12 +301,15 @@ bool BlockChainKkt::factor(const double* values) {
 }
 
 void BlockChainKkt::solve(double* rhs) {
-  for (const CondensedData& c : condensed_) {
-    const double r = rhs[c.index];
-    if (r == 0.0) continue;
-    const double y = r / diagonal_[&c - condensed_.data()];
-    for (int a = c.partner_begin; a < c.partner_end; ++a) {
-      rhs[partners_[a].index] -= coupling_[partners_[a].slot] * y;
+  for (std::size_t o = 0; o < pairs_.size(); ++o) {
+    const PairData& d = pairs_[o];
+    const double a = pair_block_[3 * o];
+    const double b = pair_block_[3 * o + 1];
+    const double c = pair_block_[3 * o + 2];
+    const double hub = (a * rhs[d.hub] - b * rhs[d.leaf]) / (a * c - b * b);
+    if (hub == 0.0) continue;
+    for (int p = d.partner_begin; p < d.partner_end; ++p) {
+      rhs[partners_[p].index] -= coupling_[partners_[p].slot] * hub;
     }
   }
   for (const FrontData& f : fronts_) {
@@ -317,13 +325,19 @@ void BlockChainKkt::solve(double* rhs) {
     backwardFront(view(f), gathered_.data());
     for (int i = 0; i < f.own; ++i) rhs[f.index[i]] = gathered_[i];
   }
-  for (auto it = condensed_.rbegin(); it != condensed_.rend(); ++it) {
-    const CondensedData& c = *it;
-    double s = rhs[c.index];
-    for (int a = c.partner_begin; a < c.partner_end; ++a) {
-      s -= coupling_[partners_[a].slot] * rhs[partners_[a].index];
+  for (std::size_t o = 0; o < pairs_.size(); ++o) {
+    const PairData& d = pairs_[o];
+    const double a = pair_block_[3 * o];
+    const double b = pair_block_[3 * o + 1];
+    const double c = pair_block_[3 * o + 2];
+    double hub = rhs[d.hub];
+    for (int p = d.partner_begin; p < d.partner_end; ++p) {
+      hub -= coupling_[partners_[p].slot] * rhs[partners_[p].index];
     }
-    rhs[c.index] = s / diagonal_[&*it - condensed_.data()];
+    const double det = a * c - b * b;
+    const double leaf = rhs[d.leaf];
+    rhs[d.leaf] = (c * leaf - b * hub) / det;
+    rhs[d.hub] = (a * hub - b * leaf) / det;
   }
 }
 

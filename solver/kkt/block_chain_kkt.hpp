@@ -5,9 +5,12 @@
 // LTO's KKT matrix is that chain (lto_kkt_layout.hpp). Where a general multifrontal solver
 // (MUMPS) spends most of its time on analysis bookkeeping and small-front overhead, this one
 // knows its fronts in advance: each is a dense matrix of the block, the next block's first
-// rows and the border, factorised by Bunch-Kaufman (dense_front.hpp). Indices that couple to a
-// single other index (Ipopt's slacks) or to one block only (the multipliers of the slacks'
-// constraints) are condensed first by 1x1 pivots, so the fronts stay at the size of the model.
+// rows and the border, factorised by Bunch-Kaufman (dense_front.hpp). Pairs of a leaf index that
+// couples only to its hub (Ipopt's slacks) and a hub that couples only to one block (the
+// multipliers of the slacks' constraints) are condensed first, each by one 2x2 pivot, so the
+// fronts stay at the size of the model. A 2x2 pivot, because a slack's diagonal Sigma_s can be
+// 1e-12 or less (a constraint far from active late in the solve): as a 1x1 pivot it would lose
+// digits in proportion, while the pair's determinant -(1 + Sigma_s delta_c) stays near -1.
 //
 // Workspace is sized by the constructor; factor() and solve() allocate nothing.
 
@@ -23,11 +26,13 @@ struct BlockChainLayout {
     std::vector<int> own;       // indices this front eliminates
     std::vector<int> trailing;  // indices it passes on: all in the next front's index list
   };
+  struct Pair {
+    int leaf = 0;  // couples to the hub only
+    int hub = 0;   // couples to the leaf and to indices of one front only
+  };
   int dimension = 0;
   std::vector<Front> fronts;  // in elimination order; the last has no trailing indices
-  // Eliminated before the fronts, in this order. When its turn comes, each must be coupled
-  // either to exactly one later condensed index, or only to indices of one front.
-  std::vector<int> condensed;
+  std::vector<Pair> pairs;    // eliminated before the fronts
 };
 
 class BlockChainKkt {
@@ -57,19 +62,20 @@ class BlockChainKkt {
     std::size_t pivot_offset = 0;   // into swap_ / kind_
     std::vector<std::size_t> pass;  // per trailing lower-triangle pair: offset in the next front
   };
-  struct CondensedData {
-    int index = 0;
-    int partner_begin = 0;  // into partners_
+  struct PairData {
+    int leaf = 0;
+    int hub = 0;
+    int partner_begin = 0;  // into partners_: the hub's front indices
     int partner_end = 0;
-    int diagonal_target = -1;  // condensed order of the single later partner, or -1
-    int front = -1;            // the front its partners belong to
-    int update_begin = 0;      // into update_offset_: per partner pair (a >= b) a storage offset
+    int front = -1;        // the front they belong to
+    int update_begin = 0;  // into update_offset_: per partner pair (a >= b) a storage offset
   };
   struct Partner {
     int index = 0;
     int slot = 0;  // into coupling_
   };
-  enum class Target { Front, CondensedDiagonal, Coupling };
+  // Per pair, the 2x2 block [leaf_leaf, hub_leaf; hub_leaf, hub_hub] in pair_block_[3 * pair].
+  enum class Target { Front, PairBlock, Coupling };
   struct EntryTarget {
     Target kind = Target::Front;
     std::size_t where = 0;
@@ -79,7 +85,7 @@ class BlockChainKkt {
 
   BlockChainLayout layout_;
   std::vector<FrontData> fronts_;
-  std::vector<CondensedData> condensed_;
+  std::vector<PairData> pairs_;
   std::vector<Partner> partners_;
   std::vector<std::size_t> update_offset_;
   std::vector<EntryTarget> entries_;
@@ -87,7 +93,7 @@ class BlockChainKkt {
   std::vector<double> storage_;
   std::vector<int> swap_;
   std::vector<int> kind_;
-  std::vector<double> diagonal_;  // per condensed index
+  std::vector<double> pair_block_;  // 3 per pair
   std::vector<double> coupling_;
   std::vector<double> scratch_;
   std::vector<double> gathered_;

@@ -9,14 +9,19 @@ namespace {
 
 // Bunch-Kaufman's growth bound: (1 + sqrt(17)) / 8.
 constexpr double kAlpha = 0.6403882032022076;
-// A pivot this small relative to its column is treated as zero: the factors would carry
-// roundoff of the order of the matrix itself.
+// A pivot this small relative to its column as it stands is treated as zero: the factors
+// would carry roundoff of the order of the matrix itself.
 constexpr double kSingularRatio = 1e-14;
+// Nor may a pivot be this small relative to its row as the front was assembled: after
+// cancellation a whole column can sit at roundoff level, and a 1e-16 pivot would then pass the
+// test above (two dependent defect rows did).
+constexpr double kZeroPivot = 1e-13;
 
 // Symmetric interchange of rows and columns a < b of the active part [k, n) of the lower
 // triangle.
 void interchange(const FrontView& f, int k, int a, int b) {
   const int n = f.size;
+  std::swap(f.scratch[2 * n + a], f.scratch[2 * n + b]);
   for (int j = k; j < a; ++j) std::swap(f.at(a, j), f.at(b, j));
   std::swap(f.at(a, a), f.at(b, b));
   for (int j = a + 1; j < b; ++j) std::swap(f.at(j, a), f.at(b, j));
@@ -32,6 +37,17 @@ double symmetricAt(const FrontView& f, int i, int j) {
 bool factorFront(const FrontView& f, Inertia& inertia) {
   const int n = f.size;
   const int p = f.pivots;
+  // The largest entry of every pivot row as assembled, for the zero-pivot test.
+  double* scale = f.scratch + 2 * n;
+  std::fill(scale, scale + p, 0.0);
+  for (int j = 0; j < n; ++j) {
+    const double* col = &f.at(0, j);
+    for (int i = j; i < n; ++i) {
+      const double v = std::fabs(col[i]);
+      if (i < p) scale[i] = std::max(scale[i], v);
+      if (j < p) scale[j] = std::max(scale[j], v);
+    }
+  }
   int k = 0;
   while (k < p) {
     const double absakk = std::fabs(f.at(k, k));
@@ -73,7 +89,9 @@ bool factorFront(const FrontView& f, Inertia& inertia) {
       f.kind[k] = 1;
       f.swap[k] = kp;
       const double d = f.at(k, k);
-      if (!(std::fabs(d) > kSingularRatio * column)) return false;
+      if (!(std::fabs(d) > kSingularRatio * column) || !(std::fabs(d) > kZeroPivot * scale[k])) {
+        return false;
+      }
       const double inv = 1.0 / d;
       for (int j = k + 1; j < n; ++j) {
         const double c = f.at(j, k);
@@ -93,7 +111,10 @@ bool factorFront(const FrontView& f, Inertia& inertia) {
       const double d21 = f.at(k + 1, k);
       const double d22 = f.at(k + 1, k + 1);
       const double det = d11 * d22 - d21 * d21;
-      if (!(std::fabs(det) > kSingularRatio * (std::fabs(d11 * d22) + d21 * d21))) return false;
+      if (!(std::fabs(det) > kSingularRatio * (std::fabs(d11 * d22) + d21 * d21)) ||
+          !(std::fabs(det) > kZeroPivot * scale[k] * scale[k + 1])) {
+        return false;
+      }
       // l_j = D^-1 [a_jk, a_j,k+1] for every later row j, before any of them is overwritten.
       double* l1 = f.scratch;
       double* l2 = f.scratch + n;

@@ -22,7 +22,7 @@ struct FrontView {
   int pivots = 0;
   int* swap = nullptr;  // [pivots]: row interchanged with row i at step i (i itself if none)
   int* kind = nullptr;  // [pivots]: 1 = 1x1 pivot, 2 = first row of a 2x2 pivot, 0 = its second
-  double* scratch = nullptr;  // [2 * size]
+  double* scratch = nullptr;  // [3 * size]
 
   double& at(int row, int col) const {
     return a[static_cast<std::size_t>(col) * static_cast<std::size_t>(size) +

@@ -19,21 +19,19 @@ std::optional<BlockChainLayout> ltoKktLayout(const LtoKktShape& shape, int dimen
   };
   BlockChainLayout layout;
   layout.dimension = dimension;
-  layout.fronts.resize(static_cast<std::size_t>(shape.intervals) + 1);
+  layout.fronts.resize(static_cast<std::size_t>(shape.intervals));
   for (int k = 0; k <= last; ++k) {
     BlockChainLayout::Front& f = layout.fronts[k];
     for (int j = 0; j < ppi; ++j) pointVariables(k * ppi + j, f.own);
+    defectRows(k, f.own);
     if (k < last) {
-      defectRows(k, f.own);
       pointVariables((k + 1) * ppi, f.trailing);
+      defectRows(last, f.trailing);
     }
-    defectRows(last, f.trailing);
   }
-  defectRows(last, layout.fronts.back().own);
-  // Slacks first: each is coupled to its multiplier only, which then couples to one point.
-  layout.condensed.reserve(2 * static_cast<std::size_t>(md));
-  for (int j = 0; j < md; ++j) layout.condensed.push_back(n + j);
-  for (int j = 0; j < md; ++j) layout.condensed.push_back(n + md + mc + j);
+  // Each slack couples only to its multiplier, which then couples to its point's variables.
+  layout.pairs.reserve(static_cast<std::size_t>(md));
+  for (int j = 0; j < md; ++j) layout.pairs.push_back({n + j, n + md + mc + j});
   return layout;
 }
 

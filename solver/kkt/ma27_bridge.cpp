@@ -73,7 +73,8 @@ void blockChainMa27bd(ipfint* n, ipfint*, const ipfint*, const ipfint*, double* 
   }
   ++s.factorizations;
   if (!s.kkt->factor(a)) {
-    info[0] = 3;  // rank deficient: Ipopt perturbs the system and factorises again
+    info[0] = 3;       // rank deficient: Ipopt perturbs the system and factorises again
+    info[1] = *n - 1;  // MA27's estimate of the rank; this solver knows only that it is short
     return;
   }
   info[14] = s.kkt->inertia().negative;

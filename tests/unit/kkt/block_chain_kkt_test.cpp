@@ -24,7 +24,14 @@ struct Kkt {
   Eigen::MatrixXd dense;
 };
 
-Kkt randomLtoKkt(const LtoKktShape& s, double delta_c, std::mt19937& rng) {
+// What to make hard about the random system.
+struct Twist {
+  double slack_scale = 1.0;    // scales every slack's Sigma (drawn in [0.1, 10])
+  int copied_row = -1;         // this defect row of interval 1 becomes 0.3 x the one before
+  bool flat_last_var = false;  // variable 0 of the last interval's points: no curvature at all
+};
+
+Kkt randomLtoKkt(const LtoKktShape& s, double delta_c, std::mt19937& rng, Twist twist = {}) {
   std::normal_distribution<double> g;
   std::uniform_real_distribution<double> positive(0.1, 10.0);
   const int dim = s.kktDimension();
@@ -52,29 +59,39 @@ Kkt randomLtoKkt(const LtoKktShape& s, double delta_c, std::mt19937& rng) {
     if (i != j) k.dense(j, i) += v;
   };
   const int vpp = s.variables_per_point;
+  const int last_points = (s.intervals - 1) * s.points_per_interval;
+  auto flat = [&](int p, int v) { return twist.flat_last_var && p >= last_points && v == 0; };
   for (int p = 0; p < s.points; ++p) {
     for (int a = 0; a < vpp; ++a) {
-      for (int b = 0; b <= a; ++b) add(p * vpp + a, p * vpp + b, g(rng));
+      for (int b = 0; b <= a; ++b) add(p * vpp + a, p * vpp + b, flat(p, a) ? 0.0 : g(rng));
     }
   }
+  std::vector<double> previous;
   for (int k2 = 0; k2 < s.intervals; ++k2) {
     for (int r = 0; r < s.defect_rows_per_interval; ++r) {
       const int row = n + md + k2 * s.defect_rows_per_interval + r;
+      const bool copy = k2 == 1 && r == twist.copied_row;
+      std::vector<double> coefficients;
       for (int q = 0; q <= s.points_per_interval; ++q) {
         const int p = (k2 * s.points_per_interval + q) % s.points;
-        for (int v = 0; v < vpp; ++v) add(row, p * vpp + v, g(rng));
+        for (int v = 0; v < vpp; ++v) {
+          const double c = copy ? 0.3 * previous[coefficients.size()] : g(rng);
+          coefficients.push_back(c);
+          add(row, p * vpp + v, c);
+        }
       }
       add(row, row, -delta_c);
+      previous = coefficients;
     }
   }
   for (int j = 0; j < md; ++j) {
     const int slack = n + j;
     const int mult = n + md + mc + j;
     const int p = j / s.inequalities_per_point;
-    add(slack, slack, positive(rng));
+    add(slack, slack, twist.slack_scale * positive(rng));
     add(mult, slack, -1.0);
     add(mult, mult, -delta_c);
-    for (int v = 0; v < vpp; ++v) add(mult, p * vpp + v, g(rng));
+    for (int v = 0; v < vpp; ++v) add(mult, p * vpp + v, flat(p, v) ? 0.0 : g(rng));
   }
   return k;
 }
@@ -90,9 +107,9 @@ LtoKktShape shape(int intervals, int points_per_interval) {
   return s;
 }
 
-void expectMatchesDense(const LtoKktShape& s, double delta_c, unsigned seed) {
+void expectMatchesDense(const LtoKktShape& s, double delta_c, unsigned seed, Twist twist = {}) {
   std::mt19937 rng(seed);
-  const Kkt k = randomLtoKkt(s, delta_c, rng);
+  const Kkt k = randomLtoKkt(s, delta_c, rng, twist);
   auto layout = ltoKktLayout(s, s.kktDimension());
   ASSERT_TRUE(layout.has_value());
   BlockChainKkt solver(std::move(*layout), static_cast<int>(k.values.size()), k.rows.data(),
@@ -121,6 +138,41 @@ TEST(BlockChainKkt, HermiteSimpsonLayoutMatchesTheDenseSolveAndInertia) {
 TEST(BlockChainKkt, EulerLayoutMatchesTheDenseSolveAndInertia) {
   expectMatchesDense(shape(9, 1), 0.0, 3);
   expectMatchesDense(shape(2, 1), 1e-8, 4);
+}
+
+TEST(BlockChainKkt, TinySlackCurvatureLosesNoAccuracy) {
+  // Late in a solve a slack far from its bound has Sigma_s = mu / s^2 of 1e-12 or less.
+  for (double scale : {1e-8, 1e-12, 1e-15}) {
+    SCOPED_TRACE(scale);
+    Twist twist;
+    twist.slack_scale = scale;
+    expectMatchesDense(shape(8, 2), 0.0, 21, twist);
+  }
+}
+
+TEST(BlockChainKkt, LastIntervalWithoutCurvatureStillFactorises) {
+  // The last interval's front meets its own defect rows: a flat direction there is held by
+  // the constraints, not singular.
+  Twist twist;
+  twist.flat_last_var = true;
+  expectMatchesDense(shape(6, 2), 0.0, 23, twist);
+  expectMatchesDense(shape(6, 1), 0.0, 24, twist);
+}
+
+TEST(BlockChainKkt, ReportsDependentDefectRows) {
+  // Row 1 of interval 1 is 0.3 x row 0: with delta_c = 0 the matrix is singular, which Ipopt
+  // must hear (to regularise) rather than get a step of size 1e30.
+  for (unsigned seed = 1; seed <= 6; ++seed) {
+    SCOPED_TRACE(seed);
+    const LtoKktShape s = shape(5, 2);
+    std::mt19937 rng(seed);
+    Twist twist;
+    twist.copied_row = 1;
+    const Kkt k = randomLtoKkt(s, 0.0, rng, twist);
+    BlockChainKkt solver(*ltoKktLayout(s, s.kktDimension()), static_cast<int>(k.values.size()),
+                         k.rows.data(), k.cols.data(), true);
+    EXPECT_FALSE(solver.factor(k.values.data()));
+  }
 }
 
 TEST(BlockChainKkt, FactorAndSolveAllocateNothing) {

@@ -16,7 +16,7 @@ struct Front {
       : a(m),
         swap(static_cast<std::size_t>(pivots)),
         kind(static_cast<std::size_t>(pivots)),
-        scratch(2 * static_cast<std::size_t>(m.rows())) {
+        scratch(3 * static_cast<std::size_t>(m.rows())) {
     v.a = a.data();
     v.size = static_cast<int>(m.rows());
     v.pivots = pivots;
