@@ -37,7 +37,9 @@ add_test(NAME cli.regress_worsened_car_fails COMMAND sh -c "$<TARGET_FILE:pitwal
 add_test(NAME cli.regress_bad_suite_exit_3 COMMAND sh -c "echo '{\"name\":\"x\",\"cases\":[{\"track\":\"nope.csv\"}]}' > ${CMAKE_CURRENT_BINARY_DIR}/bad_suite.json && $<TARGET_FILE:pitwall> regress --suite ${CMAKE_CURRENT_BINARY_DIR}/bad_suite.json --local --baseline ${REGRESS_DIR}/ci_smoke_baseline.json > ${CMAKE_CURRENT_BINARY_DIR}/bad_suite.out; test $? -eq 3 && grep -q 'no file' ${CMAKE_CURRENT_BINARY_DIR}/bad_suite.out")
 add_test(NAME cli.regress_against_server COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/regress_server_test.sh
          $<TARGET_FILE:pitwall> $<TARGET_FILE:pitwall-server> ${REGRESS_DIR})
-set_tests_properties(cli.regress_against_server PROPERTIES TIMEOUT 300)
+# Four suite runs with LTO solves and closed-loop laps: 25 s in Release, 122 s under ASan on a
+# quiet machine, over 300 s under ASan beside other work (2026-12-20).
+set_tests_properties(cli.regress_against_server PROPERTIES TIMEOUT 900)
 # --help / -h on every subcommand (stdout, exit 0), --version, and the two other binaries' --help.
 add_test(NAME cli.help_and_version COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/help_test.sh
          $<TARGET_FILE:pitwall> $<TARGET_FILE:pitwall-server> $<TARGET_FILE:mpc-curv>)
