@@ -11,7 +11,7 @@
 namespace pitwall {
 namespace {
 
-// A condensed pivot this small against its couplings is a zero pivot.
+// A pair whose 2x2 determinant is this small against its terms is a zero pivot.
 constexpr double kSingularRatio = 1e-14;
 
 std::size_t lowerOffset(int size, int a, int b) {

@@ -32,12 +32,12 @@ struct LtoKktShape {
   int variables() const { return points * variables_per_point; }
   int equalities() const { return intervals * defect_rows_per_interval; }
   int inequalities() const { return points * inequalities_per_point; }
-  // The dimension of the augmented system of the NLP itself (not of Ipopt's restoration phase).
+  // The dimension of the augmented system of the NLP itself. (Ipopt's restoration phase
+  // condenses its extra variables onto a system of this same shape.)
   int kktDimension() const { return variables() + 2 * inequalities() + equalities(); }
 };
 
-// The layout for a system of `dimension`; nullopt when that is not the LTO's own system (Ipopt's
-// restoration phase factorises a larger one).
+// The layout for a system of `dimension`; nullopt when that is not the LTO's own system.
 std::optional<BlockChainLayout> ltoKktLayout(const LtoKktShape& shape, int dimension);
 
 }  // namespace pitwall

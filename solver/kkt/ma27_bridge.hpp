@@ -20,8 +20,8 @@ class BlockChainMa27Scope {
   BlockChainMa27Scope(const BlockChainMa27Scope&) = delete;
   BlockChainMa27Scope& operator=(const BlockChainMa27Scope&) = delete;
 
-  // Ipopt asked for a system that is not the LTO's (its restoration phase) or whose pattern did
-  // not fit the chain: the run failed in its linear algebra, not in the NLP.
+  // Ipopt asked for a system that is not the LTO's, or whose pattern did not fit the chain: the
+  // run failed in its linear algebra, not in the NLP.
   bool rejected() const;
   int factorizations() const;
 };

@@ -224,7 +224,7 @@ struct IpoptRun {
   Ipopt::ApplicationReturnStatus status = Ipopt::Internal_Error;
   int iterations = 0;
   std::vector<double> solution;
-  // The block chain could not take a system of this run (Ipopt's restoration phase).
+  // The block chain refused a system of this run (its dimension or pattern did not fit).
   bool linear_solver_failed = false;
 };
 

@@ -236,7 +236,8 @@ TEST(BlockChainKkt, RejectsAnEntryOutsideTheDimension) {
 TEST(LtoKktLayout, TakesOnlyTheNlpsOwnSystem) {
   const LtoKktShape s = shape(10, 2);
   EXPECT_TRUE(ltoKktLayout(s, s.kktDimension()).has_value());
-  // Ipopt's restoration phase adds two variables per constraint row.
+  // A system with two more variables per constraint row (as an uncondensed restoration
+  // phase would have) is not the LTO's.
   const int resto = s.kktDimension() + 2 * (s.equalities() + s.inequalities());
   EXPECT_FALSE(ltoKktLayout(s, resto).has_value());
 }
