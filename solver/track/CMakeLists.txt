@@ -12,6 +12,7 @@ target_sources(pitwall_solver PRIVATE
   loop_crossing.cpp
   segment_grid.cpp
   periodic_smoother.cpp
+  periodic_quintic_spline.cpp
   periodic_spline.cpp
   track.cpp
   track_error.cpp

@@ -94,7 +94,7 @@ Track Track::buildSmoothed(const std::vector<Eigen::Vector2d>& raw,
     xs[j] = smoothed[j].x();
     ys[j] = smoothed[j].y();
   }
-  const PeriodicCubicSpline xu(xs, du), yu(ys, du);
+  const PeriodicQuinticSpline xu(xs, du), yu(ys, du);
   const auto speed = [&](double u) {
     return std::hypot(xu.evaluate(u).first, yu.evaluate(u).first);
   };
@@ -125,8 +125,8 @@ Track Track::buildSmoothed(const std::vector<Eigen::Vector2d>& raw,
     track.node_x_[k] = xu.value(u);
     track.node_y_[k] = yu.value(u);
   }
-  track.x_ = PeriodicCubicSpline(track.node_x_, track.spacing_);
-  track.y_ = PeriodicCubicSpline(track.node_y_, track.spacing_);
+  track.x_ = PeriodicQuinticSpline(track.node_x_, track.spacing_);
+  track.y_ = PeriodicQuinticSpline(track.node_y_, track.spacing_);
   track.node_heading_.resize(nodes);
   track.node_curvature_.resize(nodes);
   for (std::size_t k = 0; k < nodes; ++k) {
@@ -243,7 +243,7 @@ double Track::heading(double s) const {
 }
 
 double Track::curvature(double s) const {
-  const PeriodicCubicSpline::Sample x = x_.evaluate(s), y = y_.evaluate(s);
+  const PeriodicQuinticSpline::Sample x = x_.evaluate(s), y = y_.evaluate(s);
   const double speed_sq = x.first * x.first + y.first * y.first;
   return (x.first * y.second - y.first * x.second) / (speed_sq * std::sqrt(speed_sq));
 }
@@ -256,7 +256,7 @@ double Track::widthRight(double s) const {
 }
 
 Eigen::Vector2d Track::toCartesian(double s, double n) const {
-  const PeriodicCubicSpline::Sample x = x_.evaluate(s), y = y_.evaluate(s);
+  const PeriodicQuinticSpline::Sample x = x_.evaluate(s), y = y_.evaluate(s);
   const double speed = std::hypot(x.first, y.first);
   return {x.value - n * y.first / speed, y.value + n * x.first / speed};
 }
@@ -298,7 +298,7 @@ Track::Frenet Track::project(const Eigen::Vector2d& p, double s_guess, double wi
 Track::Frenet Track::refine(const Eigen::Vector2d& p, double s) const {
   // Newton on f(s) = (r(s) - p) . r'(s) = 0, steps limited to one node spacing.
   for (int iteration = 0; iteration < 30; ++iteration) {
-    const PeriodicCubicSpline::Sample x = x_.evaluate(s), y = y_.evaluate(s);
+    const PeriodicQuinticSpline::Sample x = x_.evaluate(s), y = y_.evaluate(s);
     const double dx = x.value - p.x(), dy = y.value - p.y();
     const double f = dx * x.first + dy * y.first;
     const double speed_sq = x.first * x.first + y.first * y.first;
@@ -309,7 +309,7 @@ Track::Frenet Track::refine(const Eigen::Vector2d& p, double s) const {
     if (std::abs(step) < 1e-12 * std::max(1.0, length_)) break;
   }
   s = wrapPeriodic(s, length_);
-  const PeriodicCubicSpline::Sample x = x_.evaluate(s), y = y_.evaluate(s);
+  const PeriodicQuinticSpline::Sample x = x_.evaluate(s), y = y_.evaluate(s);
   const double speed = std::hypot(x.first, y.first);
   const double n = ((p.x() - x.value) * -y.first + (p.y() - y.value) * x.first) / speed;
   return {s, n};

@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 
+#include "solver/track/periodic_quintic_spline.hpp"
 #include "solver/track/periodic_spline.hpp"
 #include "solver/track/track_source.hpp"
 
@@ -84,9 +85,10 @@ class Track {
   void clipInnerWidths(double max_normal_overlap);
   Frenet refine(const Eigen::Vector2d& p, double s) const;
 
-  PeriodicCubicSpline x_;
-  PeriodicCubicSpline y_;
-  // The widths between nodes: C2 like the centre line, so a race line that rides an edge has
+  // C4, so the centre line's curvature has a continuous derivative (periodic_quintic_spline.hpp).
+  PeriodicQuinticSpline x_;
+  PeriodicQuinticSpline y_;
+  // The widths between nodes: C2, so a race line that rides an edge has
   // no kinks (with linear interpolation its curvature spiked at every node it passed).
   PeriodicCubicSpline width_left_;
   PeriodicCubicSpline width_right_;

@@ -166,8 +166,7 @@ void checkRun(const std::vector<Line>& input, const std::string& out_text,
               const std::string& err_text, const VehicleParams& v) {
   const auto out = splitLines(out_text);
   check(out.size() == input.size(), "one command per input line: " + std::to_string(out.size()) +
-                                        " commands for " + std::to_string(input.size()) +
-                                        " lines");
+                                        " commands for " + std::to_string(input.size()) + " lines");
   long long expected_stops = 0;
   for (std::size_t i = 0; i < out.size() && i < input.size(); ++i) {
     nlohmann::json c;
@@ -239,7 +238,9 @@ void checkRun(const std::vector<Line>& input, const std::string& out_text,
   std::cout << "statistics: " << err.back() << "\n";
 }
 
-std::string quote(const std::string& s) { return "'" + s + "'"; }
+std::string quote(const std::string& s) {
+  return "'" + s + "'";
+}
 
 }  // namespace
 
@@ -247,11 +248,16 @@ int main(int argc, char** argv) {
   std::string binary, track, raceline, workdir, scenario;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i];
-    if (a == "--binary") binary = argv[i + 1];
-    else if (a == "--track") track = argv[i + 1];
-    else if (a == "--raceline") raceline = argv[i + 1];
-    else if (a == "--workdir") workdir = argv[i + 1];
-    else if (a == "--scenario") scenario = argv[i + 1];
+    if (a == "--binary")
+      binary = argv[i + 1];
+    else if (a == "--track")
+      track = argv[i + 1];
+    else if (a == "--raceline")
+      raceline = argv[i + 1];
+    else if (a == "--workdir")
+      workdir = argv[i + 1];
+    else if (a == "--scenario")
+      scenario = argv[i + 1];
   }
   if (binary.empty() || track.empty() || raceline.empty() || workdir.empty() || scenario.empty()) {
     std::cerr << "usage: car_stream_test --binary B --track T --raceline R --workdir D "
@@ -268,23 +274,29 @@ int main(int argc, char** argv) {
   const bool csv_input = scenario == "csv" || scenario == "simlog";
   const std::string in_path = base + (csv_input ? ".csv" : ".ndjson");
   std::string text;
+  // The states the simlog describes, psi as the binary must rebuild it (heading(s) + mu).
+  std::vector<Sample> simlog_states;
   if (scenario == "csv") {
     text = "time,s,n,mu,vx,vy,r,delta,T,x,y,psi\n";
     char buf[512];
     for (const Sample& p : samples) {
-      std::snprintf(buf, sizeof buf, "%.17g,%.17g,0,0,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n",
-                    p.t, p.s, p.vx, p.vy, p.r, p.delta, p.T, p.x, p.y, p.psi);
+      std::snprintf(buf, sizeof buf,
+                    "%.17g,%.17g,0,0,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", p.t, p.s,
+                    p.vx, p.vy, p.r, p.delta, p.T, p.x, p.y, p.psi);
       text += buf;
     }
   } else if (scenario == "simlog") {
     // The simulator's log layout: curvilinear on the centre line, no psi.
     const pitwall::Track centre = pitwall::Track::fromSource(pitwall::loadTrackFile(track));
-    text = "time_s,s_m,n_m,mu_rad,vx_mps,vy_mps,r_radps,delta_rad,T,steer_rate_radps,"
-           "throttle_rate_ps,solve_time_ms,qp_iterations,max_slack,x_m,y_m\n";
+    text =
+        "time_s,s_m,n_m,mu_rad,vx_mps,vy_mps,r_radps,delta_rad,T,steer_rate_radps,"
+        "throttle_rate_ps,solve_time_ms,qp_iterations,max_slack,x_m,y_m\n";
     char buf[512];
     for (const Sample& p : samples) {
       const auto f = centre.project(Eigen::Vector2d(p.x, p.y));
       const double mu = std::remainder(p.psi - centre.heading(f.s), 2.0 * M_PI);
+      simlog_states.push_back(p);
+      simlog_states.back().psi = centre.heading(f.s) + mu;
       std::snprintf(buf, sizeof buf,
                     "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,0,0,0,0,0,%.17g,%.17g\n",
                     p.t, f.s, f.n, mu, p.vx, p.vy, p.r, p.delta, p.T, p.x, p.y);
@@ -295,8 +307,8 @@ int main(int argc, char** argv) {
   }
   writeFile(in_path, text);
 
-  std::string command = quote(binary) + " --track " + quote(track) + " --raceline " +
-                        quote(raceline);
+  std::string command =
+      quote(binary) + " --track " + quote(track) + " --raceline " + quote(raceline);
   if (scenario == "clean" || scenario == "faults") {
     command += " < " + quote(in_path);
   } else {
@@ -310,8 +322,10 @@ int main(int argc, char** argv) {
   checkRun(input, readFile(base + ".out"), err_text, vehicle);
   if (scenario == "simlog") {
     // psi rebuilt from s and mu must give the same commands as the NDJSON of the same states.
+    // The same states bit for bit: the controller's warm-started, iteration-capped QPs turn a
+    // rounding difference in psi (1e-16) into 1e-8 within 20 steps and 1e-2 within 40.
     std::string ndjson_text;
-    for (const Line& l : input) ndjson_text += l.text + "\n";
+    for (const Line& l : cleanStream(simlog_states)) ndjson_text += l.text + "\n";
     writeFile(base + "_ref.ndjson", ndjson_text);
     const std::string ref = quote(binary) + " --track " + quote(track) + " --raceline " +
                             quote(raceline) + " --replay " + quote(base + "_ref.ndjson") + " > " +
@@ -323,14 +337,15 @@ int main(int argc, char** argv) {
     for (std::size_t i = 0; i < a.size() && i < b.size(); ++i) {
       const auto ca = nlohmann::json::parse(a[i]);
       const auto cb = nlohmann::json::parse(b[i]);
-      check(std::abs(ca["delta_cmd"].get<double>() - cb["delta_cmd"].get<double>()) < 1e-4 &&
-                std::abs(ca["T_cmd"].get<double>() - cb["T_cmd"].get<double>()) < 1e-4,
+      check(std::abs(ca["delta_cmd"].get<double>() - cb["delta_cmd"].get<double>()) < 1e-12 &&
+                std::abs(ca["T_cmd"].get<double>() - cb["T_cmd"].get<double>()) < 1e-12,
             "simlog command " + std::to_string(i + 1) + " differs: " + a[i] + " vs " + b[i]);
     }
   }
   if (scenario == "replay" || scenario == "replay_faults" || csv_input) {
     int interim = 0;
-    for (const auto& l : splitLines(err_text)) interim += l.find("deadline_stats") != std::string::npos;
+    for (const auto& l : splitLines(err_text))
+      interim += l.find("deadline_stats") != std::string::npos;
     check(interim >= 3, "--stats-every 20 should print interim statistics (got " +
                             std::to_string(interim) + " lines)");
   }

@@ -1,9 +1,11 @@
 // Geometry of the smoothed reference path: curvature, continuity, Frenet round trips.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
+#include "solver/track/periodic_spline.hpp"
 #include "solver/track/track.hpp"
 #include "synthetic_tracks.hpp"
 
@@ -57,6 +59,43 @@ TEST(TrackGeometry, CurvatureIsContinuousAcrossTheStartLine) {
   EXPECT_NEAR((track.position(L) - track.position(0.0)).norm(), 0.0, 1e-9);
   EXPECT_NEAR((track.position(-3.0) - track.position(L - 3.0)).norm(), 0.0, 1e-9);
   EXPECT_NEAR(track.widthLeft(-0.1), track.widthLeft(L - 0.1), 1e-12);
+}
+
+// Largest jump of dkappa/ds across a node of curvature(s), relative to the largest |dkappa/ds|.
+template <class Curvature>
+double curvatureSlopeJump(const Track& track, Curvature curvature) {
+  const double e = 1e-5 * track.nodeSpacing();
+  double jump = 0.0, slope = 0.0;
+  for (double s : track.nodeS()) {
+    const double left = (curvature(s - e) - curvature(s - 2 * e)) / e;
+    const double right = (curvature(s + 2 * e) - curvature(s + e)) / e;
+    jump = std::max(jump, std::abs(right - left));
+    slope = std::max({slope, std::abs(left), std::abs(right)});
+  }
+  return jump / slope;
+}
+
+TEST(TrackGeometry, CurvatureSlopeIsContinuousAtEveryNode) {
+  // A race line at n from the centre line bends by about n n' dkappa/ds / (1 - n kappa)^3 more
+  // than the line itself: a jump of dkappa/ds at a node is a kink in the line's curvature
+  // (Austin's hairpin, n kappa = 0.75: 52% of the grip), which no LTO interpolant follows.
+  std::vector<CenterlinePoint> points;
+  for (int i = 0; i < 90; ++i) {
+    const double t = 2.0 * M_PI * i / 90.0;
+    points.push_back({40.0 * std::cos(t), 12.0 * std::sin(t), 2.0, 2.0});
+  }
+  const Track track = Track::fromCenterline(points);
+  const double quintic = curvatureSlopeJump(track, [&](double s) { return track.curvature(s); });
+  EXPECT_LT(quintic, 1e-3);
+  // A cubic spline through the same nodes, for scale: its dkappa/ds jumps at each of them.
+  const PeriodicCubicSpline x(track.nodeX(), track.nodeSpacing());
+  const PeriodicCubicSpline y(track.nodeY(), track.nodeSpacing());
+  const double cubic = curvatureSlopeJump(track, [&](double s) {
+    const auto a = x.evaluate(s), b = y.evaluate(s);
+    return (a.first * b.second - b.first * a.second) / std::pow(std::hypot(a.first, b.first), 3);
+  });
+  EXPECT_GT(cubic, 100 * quintic) << "cubic " << cubic << " quintic " << quintic;
+  EXPECT_GT(cubic, 0.1);
 }
 
 TEST(TrackGeometry, ProjectInvertsToCartesian) {
