@@ -15,8 +15,8 @@
 namespace pitwall::testing {
 namespace {
 
-// 99 000 points (the limit is 100 000) on a 4 km circle: legal, and about 2.5 s and 90 MB to
-// smooth in a Release build, far more under the sanitizers.
+// 99 000 points (the limit is 100 000) on a 4 km circle: legal, and about 1 s and 80 MB to
+// smooth in a Release build here (2026-12-21), far more under the sanitizers.
 std::string costlyCircleCsv() {
   const int n = 99000;
   return centerlineCsv(n, [n](int i, double& x, double& y) {
@@ -46,14 +46,16 @@ class TrackParseBudgetTest : public ServerTest {
 };
 
 TEST_F(TrackParseBudgetTest, ATrackOverTheTimeLimitIsA422NamingTheLimitAndIsKilledInTime) {
-  start({"--parse-time-limit", "1"});
+  // 0.3 s, not 1 s: the costly circle took 0.99-1.1 s, and on a quiet machine it sometimes
+  // finished inside a 1 s budget (a 201 instead of the 422).
+  start({"--parse-time-limit", "0.3"});
   const auto t0 = std::chrono::steady_clock::now();
   const json problem = exceeded("time");
   const double elapsed_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  EXPECT_EQ(problem.value("limit_s", 0.0), 1.0) << problem;
+  EXPECT_EQ(problem.value("limit_s", 0.0), 0.3) << problem;
   const std::string detail = problem.value("detail", "");
-  EXPECT_NE(detail.find("more than 1 s"), std::string::npos) << detail;
+  EXPECT_NE(detail.find("more than 0.3 s"), std::string::npos) << detail;
   EXPECT_NE(detail.find("--parse-time-limit"), std::string::npos) << detail;
   EXPECT_NE(detail.find("resample"), std::string::npos) << detail;
   // The parser was stopped at the limit, not left to finish (the 201 after it included).
