@@ -16,6 +16,7 @@ add_library(pitwall_fuzz_parsers STATIC
   ${CMAKE_SOURCE_DIR}/solver/track/json_track.cpp
   ${CMAKE_SOURCE_DIR}/solver/track/loop_crossing.cpp
   ${CMAKE_SOURCE_DIR}/solver/track/periodic_smoother.cpp
+  ${CMAKE_SOURCE_DIR}/solver/track/periodic_quintic_spline.cpp
   ${CMAKE_SOURCE_DIR}/solver/track/periodic_spline.cpp
   ${CMAKE_SOURCE_DIR}/solver/track/segment_grid.cpp
   ${CMAKE_SOURCE_DIR}/solver/track/track.cpp
