@@ -3,6 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "solver/track/periodic_coordinate.hpp"
+
 namespace pitwall {
 namespace {
 
@@ -59,8 +61,7 @@ PeriodicQuinticSpline::PeriodicQuinticSpline(const std::vector<double>& values, 
 }
 
 PeriodicQuinticSpline::Sample PeriodicQuinticSpline::evaluate(double t) const {
-  double x = std::fmod(t, period_);
-  if (x < 0.0) x += period_;
+  const double x = wrapPeriodic(t, period_);
   const std::size_t n = coefficients_.size();
   std::size_t i = static_cast<std::size_t>(x / spacing_);
   if (i >= n) i = n - 1;

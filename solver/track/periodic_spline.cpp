@@ -5,6 +5,8 @@
 
 #include <Eigen/Sparse>
 
+#include "solver/track/periodic_coordinate.hpp"
+
 namespace pitwall {
 
 PeriodicCubicSpline::PeriodicCubicSpline(std::vector<double> values, double spacing)
@@ -31,8 +33,7 @@ PeriodicCubicSpline::PeriodicCubicSpline(std::vector<double> values, double spac
 }
 
 PeriodicCubicSpline::Sample PeriodicCubicSpline::evaluate(double t) const {
-  double u = std::fmod(t, period_);
-  if (u < 0.0) u += period_;
+  const double u = wrapPeriodic(t, period_);
   const std::size_t n = values_.size();
   std::size_t i = static_cast<std::size_t>(u / spacing_);
   if (i >= n) i = n - 1;
