@@ -4,6 +4,15 @@
 #include <cmath>
 #include <utility>
 
+// The fronts' updates are short loops over columns of at most ~55 doubles; built a second time
+// for AVX2 + FMA (picked by the loader where the CPU has them) they take ~27% fewer instructions.
+// Only for GCC on x86-64 without a target CPU for the whole build (CMakeLists.txt).
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__AVX2__)
+#define PITWALL_FRONT_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
+#else
+#define PITWALL_FRONT_CLONES
+#endif
+
 namespace pitwall {
 namespace {
 
@@ -34,7 +43,7 @@ double symmetricAt(const FrontView& f, int i, int j) {
 
 }  // namespace
 
-bool factorFront(const FrontView& f, Inertia& inertia) {
+PITWALL_FRONT_CLONES bool factorFront(const FrontView& f, Inertia& inertia) {
   const int n = f.size;
   const int p = f.pivots;
   // The largest entry of every pivot row as assembled, for the zero-pivot test.
@@ -147,7 +156,7 @@ bool factorFront(const FrontView& f, Inertia& inertia) {
   return true;
 }
 
-void forwardFront(const FrontView& f, double* x) {
+PITWALL_FRONT_CLONES void forwardFront(const FrontView& f, double* x) {
   const int n = f.size;
   int k = 0;
   while (k < f.pivots) {
@@ -178,7 +187,7 @@ void forwardFront(const FrontView& f, double* x) {
   }
 }
 
-void backwardFront(const FrontView& f, double* x) {
+PITWALL_FRONT_CLONES void backwardFront(const FrontView& f, double* x) {
   const int n = f.size;
   int k = f.pivots - 1;
   while (k >= 0) {

@@ -5,6 +5,7 @@ target_sources(pitwall_solver PRIVATE
   lto_nlp.cpp
   lto_options.cpp
   lto_scheme.cpp
+  multiplier_resampling.cpp
   path_consistency.cpp
   race_line_sampling.cpp
   stage_sparsity.cpp

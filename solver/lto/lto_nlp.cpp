@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "solver/lto/lto_defects.hpp"
+#include "solver/model/hessian_tape.hpp"
 #include "solver/model/jet.hpp"
 
 namespace pitwall {
@@ -155,10 +156,18 @@ bool LtoNlp::get_bounds_info(Index, Number* x_l, Number* x_u, Index, Number* g_l
   return true;
 }
 
-bool LtoNlp::get_starting_point(Index n, bool init_x, Number* x, bool, Number*, Number*, Index,
-                                bool, Number*) {
-  if (init_x) {
-    for (Index i = 0; i < n; ++i) x[i] = initial_guess_[i];
+bool LtoNlp::get_starting_point(Index n, bool init_x, Number* x, bool init_z, Number* z_L,
+                                Number* z_U, Index m, bool init_lambda, Number* lambda) {
+  if (init_x) std::copy_n(initial_guess_.begin(), n, x);
+  const LtoMultipliers& w = starting_multipliers_;
+  if (init_z) {
+    if (w.z_lower.size() != static_cast<std::size_t>(n)) return false;
+    std::copy_n(w.z_lower.begin(), n, z_L);
+    std::copy_n(w.z_upper.begin(), n, z_U);
+  }
+  if (init_lambda) {
+    if (w.lambda.size() != static_cast<std::size_t>(m)) return false;
+    std::copy_n(w.lambda.begin(), m, lambda);
   }
   return true;
 }
@@ -292,32 +301,38 @@ bool LtoNlp::eval_h(Index, const Number* z, bool, Number obj_factor, Index, cons
       }
     }
   }
-  using H = HessianJet<kStageVars>;
   Index e = 0;
+  HessianTape<kStageVars>::Hessian hess;
   for (int p = 0; p < points(); ++p) {
-    const auto out = evaluateStage(vehicle_, stageVariables<H>(z, p), grid_.stages[p]);
+    const auto out = evaluateStage(vehicle_, hessian_tape_.variables(stageVariables<double>(z, p)),
+                                   grid_.stages[p]);
     const int k = p / ppi;
     const int j = p % ppi;
     const Number* lg = lambda + k * rows_per_interval_ + table_.defect_blocks * State::kSize +
                        j * kStageInequalities;
     // The defects' a_t x terms are linear: only the rates, the cost and the inequalities curve.
-    H::Hessian hess =
-        obj_factor * pointCost(out, grid_.time_weight[p], grid_.regularization_weight[p]).h;
+    hessian_tape_.seed(pointCost(out, grid_.time_weight[p], grid_.regularization_weight[p]),
+                       obj_factor);
     for (int i = 0; i < State::kSize; ++i) {
-      hess.noalias() += rate_weight_[at(p, i, State::kSize)] * out.rate[i].h;
+      hessian_tape_.seed(out.rate[i], rate_weight_[at(p, i, State::kSize)]);
     }
-    for (int i = 0; i < kStageInequalities; ++i) hess.noalias() += lg[i] * out.inequalities[i].h;
+    for (int i = 0; i < kStageInequalities; ++i) hessian_tape_.seed(out.inequalities[i], lg[i]);
+    hessian_tape_.hessian(hess);
     for (const auto& [a, b] : sparsity_.hessian) values[e++] = hess(a, b);
   }
   return allFinite(values, nele_hess);
 }
 
-void LtoNlp::finalize_solution(Ipopt::SolverReturn status, Index n, const Number* x, const Number*,
-                               const Number*, Index, const Number*, const Number*, Number,
-                               const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) {
+void LtoNlp::finalize_solution(Ipopt::SolverReturn status, Index n, const Number* x,
+                               const Number* z_L, const Number* z_U, Index m, const Number*,
+                               const Number* lambda, Number, const Ipopt::IpoptData*,
+                               Ipopt::IpoptCalculatedQuantities*) {
   return_status_ = status;
   finalized_ = true;
   solution_.assign(x, x + n);
+  multipliers_.z_lower.assign(z_L, z_L + n);
+  multipliers_.z_upper.assign(z_U, z_U + n);
+  multipliers_.lambda.assign(lambda, lambda + m);
 }
 
 bool LtoNlp::intermediate_callback(Ipopt::AlgorithmMode, Index iter, Number obj_value,

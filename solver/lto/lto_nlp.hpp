@@ -12,7 +12,9 @@
 
 #include "solver/lto/lto_grid.hpp"
 #include "solver/lto/lto_options.hpp"
+#include "solver/lto/multiplier_resampling.hpp"
 #include "solver/lto/stage_sparsity.hpp"
+#include "solver/model/hessian_tape.hpp"
 #include "solver/vehicle/vehicle_params.hpp"
 
 namespace pitwall {
@@ -49,7 +51,11 @@ class LtoNlp : public Ipopt::TNLP {
                              const Ipopt::IpoptData* ip_data,
                              Ipopt::IpoptCalculatedQuantities* ip_cq) override;
 
+  // Multipliers for Ipopt's warm start (warm_start_init_point): handed to Ipopt when it asks.
+  void setStartingMultipliers(LtoMultipliers m) { starting_multipliers_ = std::move(m); }
+
   const std::vector<double>& solution() const { return solution_; }
+  const LtoMultipliers& multipliers() const { return multipliers_; }
   Ipopt::SolverReturn solverReturn() const { return return_status_; }
   bool finalized() const { return finalized_; }
   int lastIteration() const { return last_iteration_; }
@@ -78,11 +84,15 @@ class LtoNlp : public Ipopt::TNLP {
   std::vector<double> rate_grad_;
   std::vector<double> ineq_grad_;
   std::vector<double> rate_weight_;
+  // Records each point's model evaluation for the Hessian of its share of the Lagrangian.
+  HessianTape<kStageVars> hessian_tape_;
   double vx_max_;
   std::vector<double> initial_guess_;
+  LtoMultipliers starting_multipliers_;
   LtoProgressCallback progress_;
 
   std::vector<double> solution_;
+  LtoMultipliers multipliers_;
   Ipopt::SolverReturn return_status_ = Ipopt::INTERNAL_ERROR;
   bool finalized_ = false;
   int last_iteration_ = 0;

@@ -224,6 +224,7 @@ struct IpoptRun {
   Ipopt::ApplicationReturnStatus status = Ipopt::Internal_Error;
   int iterations = 0;
   std::vector<double> solution;
+  LtoMultipliers multipliers;
   // The block chain refused a system of this run (its dimension or pattern did not fit).
   bool linear_solver_failed = false;
 };
@@ -233,7 +234,7 @@ struct IpoptRun {
 IpoptRun runIpopt(const VehicleParams& vehicle, const LtoGrid& grid, double vx_max,
                   std::vector<double> guess, const LtoOptions& options,
                   const LtoProgressCallback& progress, int iteration_offset, int max_iterations,
-                  LtoLinearSolver linear_solver) {
+                  LtoLinearSolver linear_solver, const LtoMultipliers* warm) {
   LtoProgressCallback shifted;
   if (progress) {
     shifted = [&progress, iteration_offset](const LtoProgress& p) {
@@ -244,6 +245,7 @@ IpoptRun runIpopt(const VehicleParams& vehicle, const LtoGrid& grid, double vx_m
   }
   // Ipopt owns its TNLP through an intrusive SmartPtr, which must be handed a new'd object.
   Ipopt::SmartPtr<LtoNlp> nlp = new LtoNlp(vehicle, grid, vx_max, std::move(guess), shifted);
+  if (warm) nlp->setStartingMultipliers(*warm);
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   auto opts = app->Options();
   opts->SetIntegerValue("print_level", options.print_level);
@@ -271,7 +273,27 @@ IpoptRun runIpopt(const VehicleParams& vehicle, const LtoGrid& grid, double vx_m
   opts->SetNumericValue("acceptable_tol", 1e-4);
   opts->SetNumericValue("acceptable_constr_viol_tol", 1e-5);
   opts->SetIntegerValue("max_iter", max_iterations);
-  opts->SetNumericValue("max_cpu_time", options.max_cpu_time_s);
+  // The adaptive barrier's oracle raised mu from 0.1 to 2.5 in FSG's first iterations: the
+  // barrier then outweighed the lap time, the iterate slowed to a 39 s lap and Ipopt spent 18
+  // iterations with a large Hessian regularisation before it came back. Capped at its initial
+  // value, FSG took 48 instead of 68 iterations and the 24 FS-size tracks 1409 instead of 1584.
+  opts->SetNumericValue("mu_max", 0.1);
+  if (warm) {
+    // A refined grid starts at the coarser solution, primal and dual, instead of with every
+    // variable pushed 1% of its range inside its bounds and the multipliers reset (which cost
+    // each refinement round 7-20 iterations from a point 0.005% off the optimum). The slacks
+    // get a larger push: the new points start infeasible by the very excess that made the
+    // refinement (2e-2 on FSG), and slacks held within 1e-8 of their bounds then cut the
+    // first steps to 1% of a Newton step. On the 24 FS-size tracks (iterations in all): cold
+    // 1409, warm 1343, warm with the slacks pushed 1e-3 1174 (3e-4: 1183, 1e-2: 1239).
+    opts->SetStringValue("warm_start_init_point", "yes");
+    for (const char* option :
+         {"warm_start_bound_push", "warm_start_bound_frac", "warm_start_mult_bound_push"}) {
+      opts->SetNumericValue(option, 1e-8);
+    }
+    opts->SetNumericValue("warm_start_slack_bound_push", 1e-3);
+    opts->SetNumericValue("warm_start_slack_bound_frac", 1e-3);
+  }
   // Ipopt reads ./ipopt.opt by default; a service must not change behaviour with its working
   // directory, so only an explicitly named file is read (for experiments).
   const char* options_file = std::getenv("PITWALL_IPOPT_OPTIONS_FILE");
@@ -282,7 +304,10 @@ IpoptRun runIpopt(const VehicleParams& vehicle, const LtoGrid& grid, double vx_m
   }
   if (Ipopt::IsValid(app->Statistics())) run.iterations = app->Statistics()->IterationCount();
   if (run.iterations == 0) run.iterations = nlp->lastIteration();
-  if (nlp->finalized()) run.solution = nlp->solution();
+  if (nlp->finalized()) {
+    run.solution = nlp->solution();
+    run.multipliers = nlp->multipliers();
+  }
   run.linear_solver_failed = chain && chain->rejected();
   return run;
 }
@@ -385,16 +410,17 @@ LtoResult solveLto(const Track& track, const VehicleParams& vehicle, const LtoOp
   IpoptRun run;
   int iterations = 0;  // Ipopt iterations over all attempts
   int offset = 0;      // next progress iteration number (each attempt also reports its iterate 0)
-  auto attempt = [&](const LtoGrid& g, std::vector<double> guess, int max_iter) {
+  auto attempt = [&](const LtoGrid& g, std::vector<double> guess, int max_iter,
+                     const LtoMultipliers* warm = nullptr) {
     const bool chain = options.linear_solver == LtoLinearSolver::BlockChain;
     IpoptRun r = runIpopt(vehicle, g, vx_max, chain ? guess : std::move(guess), options, progress,
-                          offset, max_iter, options.linear_solver);
+                          offset, max_iter, options.linear_solver, warm);
     iterations += r.iterations;
     offset += r.iterations + 1;
     if (r.linear_solver_failed && !stopped(r.status)) {
       ++result.linear_solver_fallbacks;
       r = runIpopt(vehicle, g, vx_max, std::move(guess), options, progress, offset, max_iter,
-                   LtoLinearSolver::Mumps);
+                   LtoLinearSolver::Mumps, warm);
       iterations += r.iterations;
       offset += r.iterations + 1;
     }
@@ -452,8 +478,9 @@ LtoResult solveLto(const Track& track, const VehicleParams& vehicle, const LtoOp
     // berlin_2018 with D = 1.6, m = 150 kg two refined grids wandered 527 and 910 iterations.
     // So it gets a short budget, then the usual guess on the refined grid is a fresh try.
     const int refined_budget = std::min(options.max_iterations, kRefinedIterationBudget);
+    const LtoMultipliers warm = resampleMultipliers(grid, run.multipliers, fine);
     IpoptRun refined =
-        attempt(fine, resampleSolution(vehicle, grid, run.solution, fine), refined_budget);
+        attempt(fine, resampleSolution(vehicle, grid, run.solution, fine), refined_budget, &warm);
     if (!converged(refined.status) && !stopped(refined.status)) {
       refined = attempt(fine, ltoInitialGuess(vehicle, fine, vx_max), options.max_iterations);
     }

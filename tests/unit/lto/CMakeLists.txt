@@ -5,4 +5,5 @@ target_sources(pitwall_unit_tests PRIVATE
   lto_track_test.cpp
   lto_consistency_test.cpp
   lto_linear_solver_test.cpp
+  multiplier_resampling_test.cpp
 )

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "solver/lto/lto_stage.hpp"
+#include "solver/model/hessian_tape.hpp"
 #include "solver/model/jet.hpp"
 #include "solver/vehicle/default_vehicle.hpp"
 
@@ -111,6 +112,80 @@ TEST(ModelDerivatives, JetElementaryFunctionsAreExact) {
   EXPECT_NEAR(f.v, value(x0), 1e-14);
   EXPECT_NEAR(f.g[0], d1, 1e-7 * std::abs(d1));
   EXPECT_NEAR(f.h(0, 0), d2, 1e-5 * std::abs(d2));
+}
+
+// The LTO's Hessians come from the tape (hessian_tape.hpp): it must give HessianJet's Hessian of
+// the same weighted sum of outputs, to roundoff, including weights of zero and of either sign.
+TEST(ModelDerivatives, TapeHessianOfAWeightedSumMatchesHessianJet) {
+  const VehicleParams p = defaultVehicle();
+  const StageData d{0.09, 1.5, 1.5};
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> weight(-3.0, 3.0);
+  using H = HessianJet<kStageVars>;
+  HessianTape<kStageVars> tape;
+  for (int trial = 0; trial < 10; ++trial) {
+    const auto z = randomStage(rng);
+    std::array<H, kStageVars> zh;
+    for (int i = 0; i < kStageVars; ++i) zh[i] = H::variable(z[i], i);
+    const auto reference = flatOutputs(evaluateStage(p, zh, d));
+    const auto taped = flatOutputs(evaluateStage(p, tape.variables(z), d));
+    ASSERT_EQ(taped.size(), reference.size());
+    H::Hessian expected = H::Hessian::Zero();
+    for (std::size_t o = 0; o < taped.size(); ++o) {
+      const double w = o == 3 ? 0.0 : weight(rng);
+      EXPECT_NEAR(taped[o].value(), reference[o].v,
+                  1e-14 * std::max(1.0, std::abs(reference[o].v)));
+      tape.seed(taped[o], w);
+      expected += w * reference[o].h;
+    }
+    H::Hessian got;
+    tape.hessian(got);
+    const double scale = std::max(1.0, expected.cwiseAbs().maxCoeff());
+    for (int i = 0; i < kStageVars; ++i) {
+      for (int j = 0; j < kStageVars; ++j) {
+        EXPECT_NEAR(got(i, j), expected(i, j), 1e-12 * scale)
+            << "d2/d" << i << "d" << j << " trial " << trial;
+      }
+    }
+  }
+}
+
+// Every operation the tape knows, with constants on either side, against HessianJet.
+TEST(ModelDerivatives, TapeElementaryOperationsMatchHessianJet) {
+  using H = HessianJet<2>;
+  using T = TapeJet<2>;
+  auto f = [](auto x, auto y) {
+    auto a = atan(x) * sin(y) / sqrt(x) + tan(x) * cos(y) - 1.0 / x;
+    auto b = (2.0 - x) * (y + 0.5) / (x * 3.0) - (y - 1.0) / 4.0 + 2.0 * y;
+    auto c = -a / b;
+    c += a;
+    c -= b * x;
+    c *= y;
+    c /= x + y;
+    return c;
+  };
+  const double x0 = 0.37;
+  const double y0 = -0.8;
+  const H reference = f(H::variable(x0, 0), H::variable(y0, 1));
+  HessianTape<2> tape;
+  const auto v = tape.variables({x0, y0});
+  const T taped = f(v[0], v[1]);
+  EXPECT_NEAR(taped.value(), reference.v, 1e-14);
+  tape.seed(taped, 1.0);
+  HessianTape<2>::Hessian got;
+  tape.hessian(got);
+  for (int i = 0; i < 2; ++i) {
+    for (int j = 0; j < 2; ++j) {
+      EXPECT_NEAR(got(i, j), reference.h(i, j), 1e-12 * std::max(1.0, std::abs(reference.h(i, j))));
+    }
+  }
+  // A second recording on the same tape starts afresh.
+  const auto w = tape.variables({x0, y0});
+  tape.seed(w[0] * w[0] * w[1], 1.0);
+  tape.hessian(got);
+  EXPECT_DOUBLE_EQ(got(0, 0), 2.0 * y0);
+  EXPECT_DOUBLE_EQ(got(0, 1), 2.0 * x0);
+  EXPECT_DOUBLE_EQ(got(1, 1), 0.0);
 }
 
 TEST(Model, LeftTurnProducesLeftwardTyreForce) {
