@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <unordered_map>
@@ -31,8 +33,10 @@ std::string entryName(int e, int row, int col) {
 BlockChainKkt::BlockChainKkt(BlockChainLayout layout, int nonzeros, const int* rows,
                              const int* cols, bool one_based)
     : layout_(std::move(layout)) {
-  const int n = layout_.dimension;
-  if (n <= 0) throw std::invalid_argument("KKT layout of dimension " + std::to_string(n));
+  const int n0 = layout_.dimension;
+  const int n = layout_.extendedDimension();
+  const int relays = static_cast<int>(layout_.relay.source.size());
+  if (n0 <= 0) throw std::invalid_argument("KKT layout of dimension " + std::to_string(n0));
   if (layout_.fronts.empty() || !layout_.fronts.back().trailing.empty()) {
     throw std::invalid_argument("the last front of a KKT layout must pass nothing on");
   }
@@ -122,6 +126,25 @@ BlockChainKkt::BlockChainKkt(BlockChainLayout layout, int nonzeros, const int* r
     }
   }
 
+  // The relay: which indices are its sources (and which copy each has) and its rows.
+  std::vector<int> copy_of(n0, -1);
+  std::vector<char> relay_row(n0, 0);
+  for (int i = 0; i < relays; ++i) {
+    const int source = layout_.relay.source[i];
+    if (source < 0 || source >= n0 || copy_of[source] >= 0) {
+      throw std::invalid_argument("relay source " + std::to_string(source) +
+                                  " is outside the KKT dimension or repeated");
+    }
+    copy_of[source] = n0 + i;
+  }
+  for (int r : layout_.relay.rows) {
+    if (r < 0 || r >= n0 || copy_of[r] >= 0) {
+      throw std::invalid_argument("relay row " + std::to_string(r) +
+                                  " is outside the KKT dimension or a source");
+    }
+    relay_row[r] = 1;
+  }
+
   // Entries: normalise, check each pair's couplings, and gather every hub's front partners.
   std::vector<std::pair<int, int>> entry(nonzeros);
   const int base = one_based ? 1 : 0;
@@ -134,9 +157,17 @@ BlockChainKkt::BlockChainKkt(BlockChainLayout layout, int nonzeros, const int* r
   for (int e = 0; e < nonzeros; ++e) {
     const int r = rows[e] - base;
     const int c = cols[e] - base;
-    if (r < 0 || r >= n || c < 0 || c >= n) {
+    if (r < 0 || r >= n0 || c < 0 || c >= n0) {
       throw std::invalid_argument("KKT " + entryName(e, rows[e], cols[e]) +
-                                  " outside the dimension " + std::to_string(n));
+                                  " outside the dimension " + std::to_string(n0));
+    }
+    if (relay_row[r] && copy_of[c] >= 0) {
+      entry[e] = {r, copy_of[c]};
+      continue;
+    }
+    if (relay_row[c] && copy_of[r] >= 0) {
+      entry[e] = {copy_of[r], c};
+      continue;
     }
     entry[e] = {r, c};
     if (r == c || (pair_of[r] < 0 && pair_of[c] < 0)) continue;
@@ -214,6 +245,27 @@ BlockChainKkt::BlockChainKkt(BlockChainLayout layout, int nonzeros, const int* r
     }
   }
 
+  auto frontOffset = [&](int r, int c) {
+    const int f = std::min(front_of[r], front_of[c]);
+    const int pr = positionIn(f, r);
+    const int pc = positionIn(f, c);
+    if (pr < 0 || pc < 0) return std::optional<std::size_t>();
+    const int size = static_cast<int>(fronts_[f].index.size());
+    return std::optional<std::size_t>(fronts_[f].offset + lowerOffset(size, pr, pc));
+  };
+  for (int i = 0; i < relays; ++i) {
+    const int copy = n0 + i;
+    const int relay = n0 + relays + i;
+    const auto to_copy = frontOffset(relay, copy);
+    const auto to_source = frontOffset(relay, layout_.relay.source[i]);
+    if (!to_copy || !to_source) {
+      throw std::invalid_argument("relay " + std::to_string(i) +
+                                  " does not meet its copy and its source in a front");
+    }
+    fixed_.push_back({*to_copy, 1.0});
+    fixed_.push_back({*to_source, -1.0});
+  }
+
   storage_.assign(storage, 0.0);
   swap_.assign(pivots, 0);
   kind_.assign(pivots, 0);
@@ -221,6 +273,7 @@ BlockChainKkt::BlockChainKkt(BlockChainLayout layout, int nonzeros, const int* r
   coupling_.assign(static_cast<std::size_t>(slots), 0.0);
   scratch_.assign(3 * static_cast<std::size_t>(largest), 0.0);
   gathered_.assign(static_cast<std::size_t>(largest), 0.0);
+  if (relays > 0) extended_rhs_.assign(static_cast<std::size_t>(n), 0.0);
 }
 
 FrontView BlockChainKkt::view(const FrontData& f) {
@@ -259,6 +312,7 @@ bool BlockChainKkt::factor(const double* values) {
         break;
     }
   }
+  for (const FixedEntry& f : fixed_) storage_[f.where] += f.value;
   inertia_ = {};
   for (std::size_t o = 0; o < pairs_.size(); ++o) {
     const PairData& d = pairs_[o];
@@ -297,10 +351,25 @@ bool BlockChainKkt::factor(const double* values) {
       for (int t2 = 0; t2 <= t1; ++t2) next[d.pass[q++]] += v.at(d.own + t1, d.own + t2);
     }
   }
+  const int relays = static_cast<int>(layout_.relay.source.size());
+  inertia_.positive -= relays;
+  inertia_.negative -= relays;
   return true;
 }
 
 void BlockChainKkt::solve(double* rhs) {
+  if (extended_rhs_.empty()) {
+    solveExtended(rhs);
+    return;
+  }
+  const auto n0 = static_cast<std::ptrdiff_t>(layout_.dimension);
+  std::copy(rhs, rhs + n0, extended_rhs_.begin());
+  std::fill(extended_rhs_.begin() + n0, extended_rhs_.end(), 0.0);
+  solveExtended(extended_rhs_.data());
+  std::copy(extended_rhs_.begin(), extended_rhs_.begin() + n0, rhs);
+}
+
+void BlockChainKkt::solveExtended(double* rhs) {
   for (std::size_t o = 0; o < pairs_.size(); ++o) {
     const PairData& d = pairs_[o];
     const double a = pair_block_[3 * o];

@@ -30,9 +30,23 @@ struct BlockChainLayout {
     int leaf = 0;  // couples to the hub only
     int hub = 0;   // couples to the leaf and to indices of one front only
   };
+  // Couplings between `rows` and the `source` indices routed through a copy of the sources:
+  // index dimension + i is the copy of source[i], index dimension + m + i (m = source.size())
+  // a relay that ties them (the rows (relay_i, copy_i) = 1, (relay_i, source_i) = -1), and every
+  // entry (row, source[i]) is moved to (row, copy_i). Eliminating the pair (copy_i, relay_i)
+  // gives back the system as given, so the solution is the same; its inertia gains m positive and
+  // m negative eigenvalues, which inertia() takes off again. It lets fronts carry the m relays
+  // instead of every one of the rows (lto_kkt_layout.hpp). Empty: no relay.
+  struct Relay {
+    std::vector<int> source;
+    std::vector<int> rows;
+  };
   int dimension = 0;
   std::vector<Front> fronts;  // in elimination order; the last has no trailing indices
   std::vector<Pair> pairs;    // eliminated before the fronts
+  Relay relay;
+  // The fronts' index space: the system's own indices, then the relay's copies and relays.
+  int extendedDimension() const { return dimension + 2 * static_cast<int>(relay.source.size()); }
 };
 
 class BlockChainKkt {
@@ -80,8 +94,15 @@ class BlockChainKkt {
     Target kind = Target::Front;
     std::size_t where = 0;
   };
+  // A constant entry of the relay, added to a front at every factorisation.
+  struct FixedEntry {
+    std::size_t where = 0;
+    double value = 0.0;
+  };
 
   FrontView view(const FrontData& f);
+  // solve() on the extended index space (x has layout_.extendedDimension() entries).
+  void solveExtended(double* x);
 
   BlockChainLayout layout_;
   std::vector<FrontData> fronts_;
@@ -89,6 +110,7 @@ class BlockChainKkt {
   std::vector<Partner> partners_;
   std::vector<std::size_t> update_offset_;
   std::vector<EntryTarget> entries_;
+  std::vector<FixedEntry> fixed_;
 
   std::vector<double> storage_;
   std::vector<int> swap_;
@@ -97,6 +119,7 @@ class BlockChainKkt {
   std::vector<double> coupling_;
   std::vector<double> scratch_;
   std::vector<double> gathered_;
+  std::vector<double> extended_rhs_;  // with a relay: the right-hand side and its zero extension
   Inertia inertia_;
   double flops_ = 0.0;
 };

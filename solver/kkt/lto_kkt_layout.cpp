@@ -1,5 +1,7 @@
 #include "solver/kkt/lto_kkt_layout.hpp"
 
+#include <vector>
+
 namespace pitwall {
 
 std::optional<BlockChainLayout> ltoKktLayout(const LtoKktShape& shape, int dimension) {
@@ -19,6 +21,15 @@ std::optional<BlockChainLayout> ltoKktLayout(const LtoKktShape& shape, int dimen
   };
   BlockChainLayout layout;
   layout.dimension = dimension;
+  // The closing rows meet node 0 through its copy; the fronts carry the relays.
+  pointVariables(0, layout.relay.source);
+  defectRows(last, layout.relay.rows);
+  std::vector<int> copies;
+  std::vector<int> relays;
+  for (int v = 0; v < vpp; ++v) {
+    copies.push_back(dimension + v);
+    relays.push_back(dimension + vpp + v);
+  }
   layout.fronts.resize(static_cast<std::size_t>(shape.intervals));
   for (int k = 0; k <= last; ++k) {
     BlockChainLayout::Front& f = layout.fronts[k];
@@ -26,7 +37,10 @@ std::optional<BlockChainLayout> ltoKktLayout(const LtoKktShape& shape, int dimen
     defectRows(k, f.own);
     if (k < last) {
       pointVariables((k + 1) * ppi, f.trailing);
-      defectRows(last, f.trailing);
+      f.trailing.insert(f.trailing.end(), relays.begin(), relays.end());
+    } else {
+      f.own.insert(f.own.end(), copies.begin(), copies.end());
+      f.own.insert(f.own.end(), relays.begin(), relays.end());
     }
   }
   // Each slack couples only to its multiplier, which then couples to its point's variables.

@@ -6,14 +6,16 @@
 // the inequality rows, each in the NLP's own order (lto_nlp.hpp).
 //
 // Front k eliminates interval k: its node, its midpoint and its defect rows, and passes on the
-// next node and the defect rows of the last interval, which close the loop back to node 0: the
-// last front eliminates them together with its own interval. Every front thus holds as many of
-// its own variables as its defect rows need pivots, and every defect row meets the variables it
-// constrains in the front that eliminates it. (With node 0 passed along instead, the first
-// front's 14 defect rows would meet only the midpoint's 9 variables and its block would be
-// singular; with the closing rows in a front of their own, the last front would pivot on its
-// Hessian block alone.) Each inequality's slack and multiplier are condensed first, as one 2x2
-// pivot: the slack couples only to its multiplier, the multiplier only to its point.
+// next node. The last interval's defect rows close the loop back to node 0; they meet it through
+// a copy of node 0's variables (BlockChainLayout::Relay), whose relays, one per variable, every
+// front passes on to the last, which eliminates them with its own interval and the copy. Every
+// front thus holds as many of its own variables as its defect rows need pivots, and every defect
+// row meets the variables it constrains in the front that eliminates it. (With node 0 passed
+// along instead, the first front's 14 defect rows would meet only the midpoint's 9 variables and
+// its block would be singular. Passing the 14 closing rows themselves along, as before
+// 2026-12-21, made every front 55 wide instead of 50: 30% more flops.) Each inequality's slack
+// and multiplier are condensed first, as one 2x2 pivot: the slack couples only to its
+// multiplier, the multiplier only to its point.
 
 #include <optional>
 
