@@ -233,6 +233,42 @@ TEST(BlockChainKkt, RejectsAnEntryOutsideTheDimension) {
                std::invalid_argument);
 }
 
+// The closing rows meet node 0 through the relay (lto_kkt_layout.hpp): fronts carry the relays,
+// not the rows; a relay with an index outside the system, a row that is also a source, or copies
+// that no front eliminates is refused.
+TEST(BlockChainKkt, FrontsCarryTheRelaysInsteadOfTheClosingRows) {
+  const LtoKktShape s = shape(6, 2);
+  const auto layout = ltoKktLayout(s, s.kktDimension());
+  ASSERT_TRUE(layout.has_value());
+  EXPECT_EQ(layout->relay.source.size(), static_cast<std::size_t>(s.variables_per_point));
+  EXPECT_EQ(layout->relay.rows.size(), static_cast<std::size_t>(s.defect_rows_per_interval));
+  for (std::size_t f = 0; f + 1 < layout->fronts.size(); ++f) {
+    EXPECT_EQ(layout->fronts[f].trailing.size(),
+              static_cast<std::size_t>(2 * s.variables_per_point));
+  }
+}
+
+TEST(BlockChainKkt, RejectsABrokenRelay) {
+  const LtoKktShape s = shape(6, 2);
+  std::mt19937 rng(17);
+  const Kkt k = randomLtoKkt(s, 0.0, rng);
+  auto build = [&](const BlockChainLayout& layout) {
+    BlockChainKkt solver(layout, static_cast<int>(k.values.size()), k.rows.data(), k.cols.data(),
+                         true);
+  };
+  BlockChainLayout outside = *ltoKktLayout(s, s.kktDimension());
+  outside.relay.source[0] = s.kktDimension();
+  EXPECT_THROW(build(outside), std::invalid_argument);
+  BlockChainLayout row_is_source = *ltoKktLayout(s, s.kktDimension());
+  row_is_source.relay.rows[0] = row_is_source.relay.source[1];
+  EXPECT_THROW(build(row_is_source), std::invalid_argument);
+  // The last front without the copies: a relay cannot meet its copy.
+  BlockChainLayout no_copy = *ltoKktLayout(s, s.kktDimension());
+  auto& last = no_copy.fronts.back().own;
+  last.erase(last.end() - 2 * s.variables_per_point, last.end() - s.variables_per_point);
+  EXPECT_THROW(build(no_copy), std::invalid_argument);
+}
+
 TEST(LtoKktLayout, TakesOnlyTheNlpsOwnSystem) {
   const LtoKktShape s = shape(10, 2);
   EXPECT_TRUE(ltoKktLayout(s, s.kktDimension()).has_value());
