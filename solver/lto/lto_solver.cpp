@@ -273,6 +273,7 @@ IpoptRun runIpopt(const VehicleParams& vehicle, const LtoGrid& grid, double vx_m
   opts->SetNumericValue("acceptable_tol", 1e-4);
   opts->SetNumericValue("acceptable_constr_viol_tol", 1e-5);
   opts->SetIntegerValue("max_iter", max_iterations);
+  opts->SetNumericValue("max_cpu_time", options.max_cpu_time_s);
   // The adaptive barrier's oracle raised mu from 0.1 to 2.5 in FSG's first iterations: the
   // barrier then outweighed the lap time, the iterate slowed to a 39 s lap and Ipopt spent 18
   // iterations with a large Hessian regularisation before it came back. Capped at its initial

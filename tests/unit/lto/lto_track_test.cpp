@@ -125,6 +125,16 @@ TEST(LtoTrack, IterationLimitIsAStatusNotALine) {
   EXPECT_NE(r.message.find("3 iterations"), std::string::npos) << r.message;
 }
 
+// The job option max_cpu_time_s reaches Ipopt: a limit far below FSG's solve ends it there.
+TEST(LtoTrack, CpuTimeLimitIsAStatusNotALine) {
+  LtoOptions opt;
+  opt.max_cpu_time_s = 0.02;
+  const LtoResult r = solveLto(fsg(), defaultVehicle(), opt);
+  EXPECT_EQ(r.status, LtoStatus::TimeLimit) << r.message;
+  EXPECT_FALSE(r.solved());
+  EXPECT_NE(r.message.find("CPU time limit"), std::string::npos) << r.message;
+}
+
 TEST(LtoTrack, ProgressCallbackReportsEveryIterationAndCanCancel) {
   LtoOptions opt;
   opt.nodes = 100;
