@@ -221,6 +221,16 @@ BlockChainKkt::BlockChainKkt(BlockChainLayout layout, int nonzeros, const int* r
     }
   }
 
+  // Where entry (r, c) of two front indices sits in the storage: in the first front that holds
+  // both; none when no front does.
+  auto frontOffset = [&](int r, int c) {
+    const int f = std::min(front_of[r], front_of[c]);
+    const int pr = positionIn(f, r);
+    const int pc = positionIn(f, c);
+    if (pr < 0 || pc < 0) return std::optional<std::size_t>();
+    const int size = static_cast<int>(fronts_[f].index.size());
+    return std::optional<std::size_t>(fronts_[f].offset + lowerOffset(size, pr, pc));
+  };
   entries_.resize(nonzeros);
   for (int e = 0; e < nonzeros; ++e) {
     const auto [r, c] = entry[e];
@@ -233,26 +243,15 @@ BlockChainKkt::BlockChainKkt(BlockChainLayout layout, int nonzeros, const int* r
       const int v = pair_of[r] >= 0 ? r : c;
       t = {Target::Coupling, static_cast<std::size_t>(slot_of.at(key(v, v == r ? c : r)))};
     } else {
-      const int f = std::min(front_of[r], front_of[c]);
-      const int pr = positionIn(f, r);
-      const int pc = positionIn(f, c);
-      if (pr < 0 || pc < 0) {
+      const auto where = frontOffset(r, c);
+      if (!where) {
         throw std::invalid_argument("KKT " + entryName(e, rows[e], cols[e]) +
                                     " couples two blocks that are not neighbours");
       }
-      const int size = static_cast<int>(fronts_[f].index.size());
-      t = {Target::Front, fronts_[f].offset + lowerOffset(size, pr, pc)};
+      t = {Target::Front, *where};
     }
   }
 
-  auto frontOffset = [&](int r, int c) {
-    const int f = std::min(front_of[r], front_of[c]);
-    const int pr = positionIn(f, r);
-    const int pc = positionIn(f, c);
-    if (pr < 0 || pc < 0) return std::optional<std::size_t>();
-    const int size = static_cast<int>(fronts_[f].index.size());
-    return std::optional<std::size_t>(fronts_[f].offset + lowerOffset(size, pr, pc));
-  };
   for (int i = 0; i < relays; ++i) {
     const int copy = n0 + i;
     const int relay = n0 + relays + i;

@@ -1,10 +1,11 @@
 #include "solver/lto/multiplier_resampling.hpp"
 
 #include <algorithm>
-#include <cmath>
 #include <cstddef>
 #include <stdexcept>
 #include <utility>
+
+#include "solver/track/periodic_coordinate.hpp"
 
 namespace pitwall {
 namespace {
@@ -14,18 +15,13 @@ class PeriodicSamples {
  public:
   explicit PeriodicSamples(double length) : length_(length) {}
 
-  void add(double s, double value) {
-    s = std::fmod(s, length_);
-    if (s < 0.0) s += length_;
-    samples_.emplace_back(s, value);
-  }
+  void add(double s, double value) { samples_.emplace_back(wrapPeriodic(s, length_), value); }
 
   void sort() { std::sort(samples_.begin(), samples_.end()); }
 
   double at(double s) const {
     const std::size_t n = samples_.size();
-    s = std::fmod(s, length_);
-    if (s < 0.0) s += length_;
+    s = wrapPeriodic(s, length_);
     const auto after =
         std::upper_bound(samples_.begin(), samples_.end(), std::make_pair(s, -1e300));
     const std::size_t hi = static_cast<std::size_t>(after - samples_.begin()) % n;
