@@ -13,6 +13,7 @@
 #include "api/problem.hpp"
 #include "api/request_guard.hpp"
 #include "api/routes.hpp"
+#include "api/unreadable_request.hpp"
 #include "server/connection_closer.hpp"
 #include "server/request_auth.hpp"
 #include "storage/job_store.hpp"
@@ -279,9 +280,8 @@ HttpServer::HttpServer(api::ServiceContext& ctx, HttpOptions options)
                                      "request body exceeds the limit"),
                        req, res);
         } else {
-          applyProblem(api::ApiError(status, "http_error", "HTTP error " + std::to_string(status),
-                                     "request could not be processed"),
-                       req, res);
+          applyProblem(api::unreadableRequest(status, req.get_header_value("Content-Type")), req,
+                       res);
         }
         return httplib::Server::HandlerResponse::Handled;
       }));

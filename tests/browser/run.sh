@@ -17,7 +17,8 @@ as_root() {
   if [ "$(id -u)" -eq 0 ]; then "$@"; else sudo --preserve-env=DEBIAN_FRONTEND "$@"; fi
 }
 
-# playwright-core 1.66 needs node >= 20.
+# playwright-core is pinned to 1.61.1, the newest release whose engines include node 18: Debian 12
+# ships node 18.20 (and npm 9.2), and the test must pass on what Debian ships.
 need_apt=()
 [ -x /usr/bin/chromium ] || need_apt+=(chromium)
 if ! command -v node >/dev/null || ! command -v npm >/dev/null; then need_apt+=(nodejs npm); fi
@@ -27,8 +28,8 @@ if [ ${#need_apt[@]} -gt 0 ]; then
   as_root apt-get install -y -q --no-install-recommends "${need_apt[@]}"
 fi
 node_major="$(node -p 'process.versions.node.split(".")[0]')"
-if [ "$node_major" -lt 20 ]; then
-  echo "browser test: node $(node --version) found, playwright-core needs node >= 20" >&2
+if [ "$node_major" -lt 18 ]; then
+  echo "browser test: node $(node --version) found, playwright-core 1.61 needs node >= 18" >&2
   exit 1
 fi
 

@@ -64,6 +64,26 @@ async function apiBytes(urlPath) {
   return Buffer.from(await response.arrayBuffer());
 }
 
+// A multipart upload as a browser sends it. Node 18's fetch (undici 5) serialises FormData
+// without the CRLF after the closing boundary, which cpp-httplib 0.11.4 refuses with a 400, so the
+// test writes the body itself. parts: [{ name, value, filename?, type? }].
+function multipartBody(parts) {
+  const boundary = `----pitwall-browser-test-${Date.now().toString(16)}`;
+  const chunks = [];
+  for (const { name, value, filename, type } of parts) {
+    let head = `--${boundary}\r\nContent-Disposition: form-data; name="${name}"`;
+    if (filename) head += `; filename="${filename}"\r\nContent-Type: ${type || 'application/octet-stream'}`;
+    chunks.push(Buffer.from(`${head}\r\n\r\n`), Buffer.from(value), Buffer.from('\r\n'));
+  }
+  chunks.push(Buffer.from(`--${boundary}--\r\n`));
+  return { body: Buffer.concat(chunks), type: `multipart/form-data; boundary=${boundary}` };
+}
+
+function uploadTrack(base, parts, headers = {}) {
+  const { body, type } = multipartBody(parts);
+  return fetch(`${base}/v1/tracks`, { method: 'POST', body, headers: { ...headers, 'Content-Type': type } });
+}
+
 async function download(selector) {
   const [file] = await Promise.all([page.waitForEvent('download'), page.click(selector)]);
   return readFile(await file.path());
@@ -134,9 +154,8 @@ test('upload FSG, solve the race line, see it drawn, download what the API serve
 test('a broken track file dropped on the page shows the API\'s problem detail', async () => {
   const broken = 'garbage,\n1,2\n';
   // What the API itself says about this file, asked directly.
-  const form = new FormData();
-  form.append('file', new Blob([broken], { type: 'text/csv' }), 'broken.csv');
-  const response = await fetch(server.baseUrl + '/v1/tracks', { method: 'POST', body: form });
+  const response = await uploadTrack(server.baseUrl,
+    [{ name: 'file', value: broken, filename: 'broken.csv', type: 'text/csv' }]);
   assert.equal(response.status, 422);
   const problem = await response.json();
   assert.ok(problem.detail);
@@ -287,10 +306,10 @@ test('cancel a running job; page through more than 50 jobs, filtered by state an
   // 54 more jobs on this track and one on a second track, each cancelled while queued (the
   // one worker is busy with the long solve).
   const trackA = Number(await page.inputValue('#track-select'));
-  const form = new FormData();
-  form.append('file', new Blob([await readFile(fsgTrack)]), 'FSG.yaml');
-  form.append('name', 'FSG second copy');
-  const trackB = (await (await fetch(server.baseUrl + '/v1/tracks', { method: 'POST', body: form })).json()).id;
+  const trackB = (await (await uploadTrack(server.baseUrl, [
+    { name: 'file', value: await readFile(fsgTrack), filename: 'FSG.yaml' },
+    { name: 'name', value: 'FSG second copy' },
+  ])).json()).id;
   const made = [];
   for (let i = 0; i < 55; i++) {
     const job = await apiJson('POST', '/v1/jobs', { type: 'lto', track_id: i === 54 ? trackB : trackA });
@@ -471,9 +490,8 @@ test('with --reads-need-token the download links send the token and save what th
   try {
     const base = guardedServer.baseUrl;
     const auth = { Authorization: `Bearer ${secret}` };
-    const form = new FormData();
-    form.append('file', new Blob([await readFile(fsgTrack)]), 'FSG.yaml');
-    const track = await (await fetch(`${base}/v1/tracks`, { method: 'POST', body: form, headers: auth })).json();
+    const track = await (await uploadTrack(base,
+      [{ name: 'file', value: await readFile(fsgTrack), filename: 'FSG.yaml' }], auth)).json();
     const created = await (await fetch(`${base}/v1/jobs`, {
       method: 'POST',
       headers: { ...auth, 'Content-Type': 'application/json' },

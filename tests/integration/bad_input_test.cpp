@@ -215,5 +215,23 @@ TEST_F(BadInputTest, BadVehicleIs422NamingTheField) {
   expectNothingNew();
 }
 
+// Node 18's fetch ends a multipart body right after the closing boundary, without the CRLF that
+// cpp-httplib insists on: the library refuses it before any route runs. The answer names what the
+// parser wants; the same body with the CRLF is read (and here rejected for its content, 422).
+TEST_F(BadInputTest, UnreadableMultipartSaysWhatTheParserWants) {
+  const std::string boundary = "----node18-style";
+  const std::string body = "--" + boundary +
+                           "\r\nContent-Disposition: form-data; name=\"file\"; "
+                           "filename=\"broken.csv\"\r\nContent-Type: text/csv\r\n\r\n"
+                           "garbage,\n1,2\n\r\n--" +
+                           boundary + "--";
+  const std::string type = "multipart/form-data; boundary=" + boundary;
+  const json p = rejected(client().Post("/v1/tracks", body, type), 400, "unreadable_multipart");
+  EXPECT_NE(p["detail"].get<std::string>().find("closing boundary"), std::string::npos) << p;
+  EXPECT_EQ(p["instance"], "/v1/tracks");
+  EXPECT_TRUE(isProblem(client().Post("/v1/tracks", body + "\r\n", type), 422, "track_rejected"));
+  expectNothingNew();
+}
+
 }  // namespace
 }  // namespace pitwall::testing
