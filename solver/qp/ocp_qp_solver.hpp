@@ -48,38 +48,10 @@ class OcpQpSolver {
   void setSettings(const OcpQpSettings& settings) { settings_ = settings; }
 
   // Solves qp (whose horizon must equal the solver's). The result stays in solution() and is the
-  // warm start of the next solve when settings().warm_start is set.
-  const OcpQpInfo& solve(const Qp& qp) {
-    info_ = OcpQpInfo{};
-    if (!isValid(qp)) {
-      info_.status = OcpQpStatus::InvalidProblem;
-      return info_;
-    }
-    prepareBounds(qp);
-    initialize(qp, settings_.warm_start && has_solution_);
-    info_.status = OcpQpStatus::MaxIterations;
-    for (int iteration = 0;; ++iteration) {
-      const double mu = computeResiduals(qp);
-      if (!std::isfinite(mu) || !std::isfinite(info_.stationarity) ||
-          !std::isfinite(info_.equality) || !std::isfinite(info_.inequality)) {
-        info_.status = OcpQpStatus::NumericalFailure;
-        break;
-      }
-      if (isConverged()) {
-        info_.status = OcpQpStatus::Solved;
-        break;
-      }
-      if (iteration >= settings_.max_iterations) break;
-      if (!takeStep(qp, mu)) {
-        info_.status = OcpQpStatus::NumericalFailure;
-        break;
-      }
-      info_.iterations = iteration + 1;
-    }
-    info_.objective = objective(qp);
-    storeSolution();
-    return info_;
-  }
+  // warm start of the next solve when settings().warm_start is set. Defined below the class, not
+  // in it, so that a file can use an instance compiled elsewhere (`extern template`,
+  // tests/unit/qp/ocp_qp_test_solvers.hpp): one instance costs 10-15 s of a core to compile.
+  const OcpQpInfo& solve(const Qp& qp);
 
   const Solution& solution() const { return solution_; }
   const OcpQpInfo& info() const { return info_; }
@@ -584,5 +556,38 @@ class OcpQpSolver {
   std::vector<SideArray> complementarity_rhs_;
   Riccati riccati_;
 };
+
+template <int NX, int NU, int NG, int NBX>
+const OcpQpInfo& OcpQpSolver<NX, NU, NG, NBX>::solve(const Qp& qp) {
+  info_ = OcpQpInfo{};
+  if (!isValid(qp)) {
+    info_.status = OcpQpStatus::InvalidProblem;
+    return info_;
+  }
+  prepareBounds(qp);
+  initialize(qp, settings_.warm_start && has_solution_);
+  info_.status = OcpQpStatus::MaxIterations;
+  for (int iteration = 0;; ++iteration) {
+    const double mu = computeResiduals(qp);
+    if (!std::isfinite(mu) || !std::isfinite(info_.stationarity) ||
+        !std::isfinite(info_.equality) || !std::isfinite(info_.inequality)) {
+      info_.status = OcpQpStatus::NumericalFailure;
+      break;
+    }
+    if (isConverged()) {
+      info_.status = OcpQpStatus::Solved;
+      break;
+    }
+    if (iteration >= settings_.max_iterations) break;
+    if (!takeStep(qp, mu)) {
+      info_.status = OcpQpStatus::NumericalFailure;
+      break;
+    }
+    info_.iterations = iteration + 1;
+  }
+  info_.objective = objective(qp);
+  storeSolution();
+  return info_;
+}
 
 }  // namespace pitwall

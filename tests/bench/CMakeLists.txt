@@ -23,3 +23,7 @@ add_dependencies(bench_car_latency mpc-curv)
 
 add_executable(bench_queue_claims bench_queue_claims.cpp)
 target_link_libraries(bench_queue_claims PRIVATE pitwall_storage pitwall_test_postgres)
+
+add_executable(bench_ocp_qp bench_ocp_qp.cpp)
+target_include_directories(bench_ocp_qp PRIVATE ${CMAKE_SOURCE_DIR})
+target_link_libraries(bench_ocp_qp PRIVATE pitwall_solver nlohmann_json::nlohmann_json)

@@ -4,6 +4,7 @@ target_sources(pitwall_unit_tests PRIVATE
   ocp_qp_constraints_test.cpp
   ocp_qp_lqr_test.cpp
   ocp_qp_soft_test.cpp
-  ocp_qp_timing_test.cpp
+  ocp_qp_test_solvers_mpc_size.cpp
+  ocp_qp_test_solvers_small.cpp
   ocp_qp_warm_start_test.cpp
 )

@@ -4,7 +4,7 @@
 
 #include <gtest/gtest.h>
 
-#include "solver/qp/ocp_qp_solver.hpp"
+#include "tests/unit/qp/ocp_qp_test_solvers.hpp"
 #include "tests/unit/qp/allocation_counter.hpp"
 #include "tests/unit/qp/ocp_qp_test_problems.hpp"
 

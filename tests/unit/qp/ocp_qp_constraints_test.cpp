@@ -5,7 +5,7 @@
 
 #include <gtest/gtest.h>
 
-#include "solver/qp/ocp_qp_solver.hpp"
+#include "tests/unit/qp/ocp_qp_test_solvers.hpp"
 #include "tests/unit/qp/ocp_qp_dense_reference.hpp"
 #include "tests/unit/qp/ocp_qp_kkt_check.hpp"
 #include "tests/unit/qp/ocp_qp_test_problems.hpp"

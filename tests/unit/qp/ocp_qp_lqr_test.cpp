@@ -5,7 +5,7 @@
 
 #include <gtest/gtest.h>
 
-#include "solver/qp/ocp_qp_solver.hpp"
+#include "tests/unit/qp/ocp_qp_test_solvers.hpp"
 #include "tests/unit/qp/ocp_qp_dense_reference.hpp"
 #include "tests/unit/qp/ocp_qp_kkt_check.hpp"
 #include "tests/unit/qp/ocp_qp_test_problems.hpp"
@@ -18,14 +18,14 @@ using ocp_qp_test::DenseOcpQp;
 template <int NX, int NU>
 void expectMatchesDenseKkt(int horizon, unsigned seed) {
   std::mt19937 rng(seed);
-  const auto qp = ocp_qp_test::makeRandomLqQp<NX, NU, 4>(horizon, rng);
-  OcpQpSolver<NX, NU, 4> solver(horizon);
+  const auto qp = ocp_qp_test::makeRandomLqQp<NX, NU, 8>(horizon, rng);
+  OcpQpSolver<NX, NU, 8> solver(horizon);
   const OcpQpInfo& info = solver.solve(qp);
   ASSERT_EQ(info.status, OcpQpStatus::Solved) << toString(info.status);
   // No inequalities: one Newton step is exact (a second may polish the regularization bias).
   EXPECT_LE(info.iterations, 2);
 
-  const DenseOcpQp<NX, NU, 4> dense(qp);
+  const DenseOcpQp<NX, NU, 8> dense(qp);
   const Eigen::VectorXd y = dense.solveWithoutInequalities();
   const auto& sol = solver.solution();
   for (int k = 0; k <= horizon; ++k) {
@@ -57,10 +57,10 @@ TEST(OcpQpLqr, MatchesDenseKktForSmallDimensions) {
 
 TEST(OcpQpLqr, RejectsMismatchedHorizonAndNonFiniteData) {
   std::mt19937 rng(5);
-  auto qp = ocp_qp_test::makeRandomLqQp<3, 1, 4>(6, rng);
-  OcpQpSolver<3, 1, 4> wrong_horizon(5);
+  auto qp = ocp_qp_test::makeRandomLqQp<3, 1, 8>(6, rng);
+  OcpQpSolver<3, 1, 8> wrong_horizon(5);
   EXPECT_EQ(wrong_horizon.solve(qp).status, OcpQpStatus::InvalidProblem);
-  OcpQpSolver<3, 1, 4> solver(6);
+  OcpQpSolver<3, 1, 8> solver(6);
   qp.stages[2].A(0, 1) = std::numeric_limits<double>::quiet_NaN();
   EXPECT_EQ(solver.solve(qp).status, OcpQpStatus::InvalidProblem);
   qp.stages[2].A(0, 1) = 0.0;

@@ -2,7 +2,7 @@
 // making the QP infeasible; the slack-penalty trade-off matches hand-computed optima.
 #include <gtest/gtest.h>
 
-#include "solver/qp/ocp_qp_solver.hpp"
+#include "tests/unit/qp/ocp_qp_test_solvers.hpp"
 #include "tests/unit/qp/ocp_qp_kkt_check.hpp"
 
 namespace pitwall {
