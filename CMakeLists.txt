@@ -14,6 +14,7 @@ option(PITWALL_WERROR "Treat warnings as errors" ON)
 option(PITWALL_BUILD_TESTS "Build the tests and benchmarks under tests/ (the Docker image turns them off)" ON)
 option(PITWALL_BUILD_BENCHMARKS "Build the benchmarks under tests/bench" ON)
 option(PITWALL_FUZZ "Build only the libFuzzer harnesses of tests/fuzz (clang)" OFF)
+include(cmake/PitwallPrecompiledHeaders.cmake)
 # The CPU the binaries are for, passed as -march (e.g. x86-64-v3 for AVX2/FMA, native). Empty:
 # the compiler's generic x86-64, which runs anywhere; MPC-Curv's QP solver core is then built a
 # second time for AVX2 + FMA and picked at run time where the CPU has them (PITWALL_QP_AVX2,

@@ -27,3 +27,4 @@ add_library(pitwall_api STATIC
 target_include_directories(pitwall_api PUBLIC ${CMAKE_SOURCE_DIR} ${PITWALL_GENERATED_DIR})
 add_dependencies(pitwall_api pitwall_version)
 target_link_libraries(pitwall_api PUBLIC pitwall_storage pitwall_solver nlohmann_json::nlohmann_json)
+pitwall_precompile_headers(pitwall_api EIGEN JSON)

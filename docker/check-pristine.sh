@@ -8,7 +8,8 @@
 # `pitwall lto`, starts `pitwall-server` on a loopback port and asks it for /healthz with curl.
 #
 #   sudo docker/check-pristine.sh           # the shipped targets (see README for the time)
-#   sudo docker/check-pristine.sh --full    # the README's commands literally: full build, then tests/run.sh
+#   sudo docker/check-pristine.sh --tests   # the README's test command alone: tests/run.sh, end to end
+#   sudo docker/check-pristine.sh --full    # both README commands: full build, server, then tests/run.sh
 #   sudo docker/check-pristine.sh --cache-only   # only make the cached root tarball (docker/check-image.sh)
 #
 # Needs root (debootstrap, chroot, mounts) and Debian's mirror. Everything runs in its own mount
@@ -21,9 +22,10 @@ repo=$(cd "$(dirname "$0")/.." && pwd)
 mode=shipped
 case "${1:-}" in
   "") ;;
+  --tests) mode=tests ;;
   --full) mode=full ;;
   --cache-only) mode=cache ;;
-  *) echo "usage: $0 [--full|--cache-only]" >&2; exit 2 ;;
+  *) echo "usage: $0 [--tests|--full|--cache-only]" >&2; exit 2 ;;
 esac
 [ "$(id -u)" -eq 0 ] || { echo "check-pristine: needs root (debootstrap, chroot)" >&2; exit 2; }
 cache=${PITWALL_PRISTINE_CACHE:-/var/cache/pitwall}
@@ -105,6 +107,13 @@ export HOME=/root PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/
 cd /work/pitwall
 start=\$(date +%s)
 step() { echo "== [chroot \$(( \$(date +%s) - start ))s] \$*"; }
+if [ "$mode" = tests ]; then
+  # A new user's second README command on a machine that has seen nothing else.
+  step "tests/run.sh"
+  tests/run.sh
+  step "done"
+  exit 0
+fi
 step "docker/install-deps.sh"
 docker/install-deps.sh
 step "cmake configure"

@@ -14,6 +14,7 @@ add_library(pitwall_server_core STATIC
 )
 target_include_directories(pitwall_server_core PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(pitwall_server_core PUBLIC pitwall_api PkgConfig::HTTPLIB)
+pitwall_precompile_headers(pitwall_server_core EIGEN JSON HTTPLIB)
 add_executable(pitwall-server main.cpp)
 target_compile_definitions(pitwall-server PRIVATE
   PITWALL_DEFAULT_WEB_ROOT="${CMAKE_SOURCE_DIR}/clients/web")

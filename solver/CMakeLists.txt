@@ -7,6 +7,7 @@ target_link_libraries(pitwall_solver PUBLIC Eigen3::Eigen PkgConfig::IPOPT nlohm
                                       PRIVATE yaml-cpp)
 get_target_property(_ipopt_inc PkgConfig::IPOPT INTERFACE_INCLUDE_DIRECTORIES)
 target_include_directories(pitwall_solver SYSTEM PUBLIC ${_ipopt_inc})
+pitwall_precompile_headers(pitwall_solver EIGEN JSON)
 
 add_subdirectory(json)
 add_subdirectory(track)

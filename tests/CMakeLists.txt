@@ -1,11 +1,14 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
+include(${CMAKE_SOURCE_DIR}/cmake/PitwallTesting.cmake)
 
 add_executable(pitwall_unit_tests)
 target_link_libraries(pitwall_unit_tests PRIVATE pitwall_solver GTest::gtest_main)
 target_compile_definitions(pitwall_unit_tests PRIVATE PITWALL_DATA_DIR="${PITWALL_DATA_DIR}")
+pitwall_precompile_headers(pitwall_unit_tests EIGEN JSON GTEST)
 add_subdirectory(unit)
-gtest_discover_tests(pitwall_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+# LABELS unit: what the sanitizer build runs (tests/run.sh).
+gtest_discover_tests(pitwall_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit TIMEOUT 600)
 
 add_subdirectory(integration)
 if(PITWALL_BUILD_BENCHMARKS)
@@ -15,3 +18,8 @@ add_subdirectory(cli)
 add_subdirectory(car)
 add_subdirectory(service)
 add_subdirectory(docker)
+
+# Every ctest has a TIMEOUT (cmake/PitwallTesting.cmake); this checks the list ctest really runs.
+add_test(NAME ctest.every_test_has_a_timeout
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/every_test_has_a_timeout.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(ctest.every_test_has_a_timeout PROPERTIES TIMEOUT 60)

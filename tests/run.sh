@@ -1,50 +1,87 @@
 #!/usr/bin/env bash
 # The project's test command (README, .ci/run): installs the Debian packages, builds Release
-# (warnings as errors) and runs every test, then builds with ASan+UBSan and runs the unit tests
-# again under the sanitizers, then a short libFuzzer run of the parsers (tests/fuzz).
+# (warnings as errors) and runs every test, the browser test among them; then builds the unit
+# tests with ASan+UBSan and runs them again under the sanitizers; then a short libFuzzer run of
+# the parsers (tests/fuzz). Ends with the time of each stage (also when a stage fails).
+# PITWALL_SKIP_SANITIZERS=1 / PITWALL_SKIP_FUZZ=1 leave those stages out;
 # PITWALL_CHECK_PRISTINE=1 / PITWALL_CHECK_IMAGE=1 add the checks on a pristine Debian 12
 # (docker/check-pristine.sh, docker/check-image.sh) at the end.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs=$(nproc)
 
+run_start=$(date +%s)
+stage_names=()
+stage_seconds=()
+stage_name=""
+stage_start=0
+stage() {
+  end_stage
+  stage_name=$1
+  stage_start=$(date +%s)
+  echo "== $stage_name"
+}
+end_stage() {
+  if [ -n "$stage_name" ]; then
+    stage_names+=("$stage_name")
+    stage_seconds+=("$(( $(date +%s) - stage_start ))")
+    stage_name=""
+  fi
+}
+summary() {
+  local rc=$?
+  if [ -n "$stage_name" ] && [ "$rc" -ne 0 ]; then stage_name="$stage_name (FAILED)"; fi
+  end_stage
+  echo "== Stage times (load average at the end: $(cut -d' ' -f1-3 /proc/loadavg))"
+  for i in "${!stage_names[@]}"; do
+    printf '%6d s  %s\n' "${stage_seconds[$i]}" "${stage_names[$i]}"
+  done
+  printf '%6d s  total\n' "$(( $(date +%s) - run_start ))"
+  exit "$rc"
+}
+trap summary EXIT
+
+stage "Debian packages (docker/install-deps.sh)"
 docker/install-deps.sh
 
-echo "== Release build"
+stage "Release build"
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build -j"$jobs"
-echo "== Release tests"
+stage "Release tests (every ctest)"
 ctest --test-dir build --output-on-failure -j"$jobs"
-echo "== Browser test (headless Chromium, playwright-core)"
+stage "Browser test (headless Chromium, playwright-core)"
 tests/browser/run.sh build/bin/pitwall-server
 
 if [ "${PITWALL_SKIP_SANITIZERS:-0}" != "1" ]; then
-  echo "== ASan+UBSan build"
-  # -O1 without debug info: the template-heavy QP tests took minutes per file at -O2 -g under
-  # ASan; -O1 keeps the sanitizers' reports useful (frame pointers are kept) at a fraction.
+  stage "ASan+UBSan build of the unit tests"
+  # The sanitizers run every unit test (ctest label `unit`: the solver's, the storage and API
+  # handlers', the car binary's parts); the integration, CLI, car-binary and browser tests ran
+  # above, in Release.
+  # -O1 without debug info keeps the sanitizers' reports useful (frame pointers are kept) at a
+  # fraction of -O2 -g's compile time.
   cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1" \
         -DPITWALL_SANITIZE=ON -DPITWALL_BUILD_BENCHMARKS=OFF >/dev/null
-  cmake --build build-asan -j"$jobs"
-  echo "== ASan+UBSan tests"
+  cmake --build build-asan -j"$jobs" --target pitwall_unit_tests pitwall_service_tests car_unit_tests
+  stage "ASan+UBSan unit tests"
   # MUMPS/gfortran allocate at start-up in ways LeakSanitizer reports but we do not own.
   ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-    ctest --test-dir build-asan --output-on-failure -j"$jobs"
+    ctest --test-dir build-asan --output-on-failure -j"$jobs" -L '^unit$'
 fi
 
 if [ "${PITWALL_SKIP_FUZZ:-0}" != "1" ]; then
-  echo "== Fuzz (libFuzzer + ASan/UBSan, clang; a short run per parser, tests/fuzz/README.md)"
+  stage "Fuzz (libFuzzer + ASan/UBSan, clang; a short run per parser, tests/fuzz/README.md)"
   CXX=clang++ cmake -S . -B build-fuzz -DPITWALL_FUZZ=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
   cmake --build build-fuzz -j"$jobs"
-  ctest --test-dir build-fuzz --output-on-failure
+  ctest --test-dir build-fuzz --output-on-failure -j"$jobs"
 fi
 
-# Opt-in, as root, before a release (10-19 min each on the 2-core CI machine; README):
-# the README's set-up commands in a pristine Debian 12 chroot, and the Docker image built on it.
+# Opt-in, as root, before a release (README): the README's commands in a pristine Debian 12
+# chroot, and the Docker image built on it.
 if [ "${PITWALL_CHECK_PRISTINE:-0}" = "1" ]; then
-  echo "== Pristine Debian 12: README set-up commands in a debootstrap chroot"
+  stage "Pristine Debian 12: README set-up commands in a debootstrap chroot"
   docker/check-pristine.sh
 fi
 if [ "${PITWALL_CHECK_IMAGE:-0}" = "1" ]; then
-  echo "== Pristine Debian 12: docker/Dockerfile built with podman, its binaries run"
+  stage "Pristine Debian 12: docker/Dockerfile built with podman, its binaries run"
   docker/check-image.sh
 fi

@@ -12,6 +12,7 @@ add_executable(pitwall
 )
 target_include_directories(pitwall PRIVATE ${CMAKE_SOURCE_DIR})
 target_link_libraries(pitwall PRIVATE pitwall_solver pitwall_server_client pitwall_regress)
+pitwall_precompile_headers(pitwall EIGEN JSON HTTPLIB)
 
 # The client side of the HTTP API, shared by the remote commands and `pitwall regress`.
 add_library(pitwall_server_client STATIC
@@ -21,3 +22,4 @@ add_library(pitwall_server_client STATIC
 )
 target_include_directories(pitwall_server_client PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(pitwall_server_client PUBLIC PkgConfig::HTTPLIB nlohmann_json::nlohmann_json)
+pitwall_precompile_headers(pitwall_server_client JSON HTTPLIB)

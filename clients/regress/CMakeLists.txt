@@ -7,3 +7,4 @@ add_library(pitwall_regress STATIC
 )
 target_include_directories(pitwall_regress PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(pitwall_regress PUBLIC pitwall_api pitwall_server_client)
+pitwall_precompile_headers(pitwall_regress EIGEN JSON HTTPLIB)

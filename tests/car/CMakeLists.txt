@@ -10,7 +10,8 @@ add_executable(car_unit_tests
   car_options_test.cpp
 )
 target_link_libraries(car_unit_tests PRIVATE pitwall_car GTest::gtest_main)
-gtest_discover_tests(car_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60)
+pitwall_precompile_headers(car_unit_tests EIGEN JSON GTEST)
+gtest_discover_tests(car_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit TIMEOUT 60)
 
 add_executable(car_stream_test car_stream_test.cpp)
 target_link_libraries(car_stream_test PRIVATE pitwall_solver)
@@ -52,3 +53,5 @@ set_tests_properties(car.unknown_qp_kernel_exit_2 PROPERTIES FIXTURES_REQUIRED c
 add_test(NAME car.ready_names_the_qp_kernel
          COMMAND sh -c "PITWALL_QP_KERNEL=generic $<TARGET_FILE:mpc-curv> --track ${CAR_FSG} --raceline ${CAR_RACELINE} < /dev/null 2>&1 >/dev/null | head -n 1 | grep -q '\"qp_kernel\":\"generic\"'")
 set_tests_properties(car.ready_names_the_qp_kernel PROPERTIES FIXTURES_REQUIRED car_raceline)
+
+pitwall_default_test_timeout(120)

@@ -61,3 +61,5 @@ if(NOT PITWALL_SANITIZE)
            COMMAND sh -c "$<TARGET_FILE:pitwall> vehicle default | jq '.tire_front.D = 1.8 | .tire_rear.D = 1.8 | .mass_kg = 190' > ${CMAKE_CURRENT_BINARY_DIR}/grippy.json && $<TARGET_FILE:pitwall> lto --track ${_sweep_track} --vehicle ${CMAKE_CURRENT_BINARY_DIR}/grippy.json --nodes 59 --out ${CMAKE_CURRENT_BINARY_DIR}/grippy.csv | tail -n 1 | jq -e '.status == \"solved\" and .refinements > 0 and .max_track_violation_m < 0.01'")
   set_tests_properties(cli.lto_refined_grid_retries_from_the_guess PROPERTIES TIMEOUT 300)
 endif()
+
+pitwall_default_test_timeout(300)

@@ -32,14 +32,14 @@ grep -q '"delta_cmd"' "$work/cmd.ndjson" || fail "mpc-curv answered nothing: $(c
 out2=$("$pitwall" submit --track-id 1 --nodes 200 --wait 2>/dev/null) || fail "second submit exit $?"
 job2=$(echo "$out2" | sed -n 's/.*"id":\([0-9]*\).*/\1/p')
 cmp=$("$pitwall" compare "$job" "$job2" 2> "$work/compare.txt") || fail "compare exit $?"
-python3 - "$cmp" "$out" "$out2" <<'PY' || fail "compare: $cmp"
-import json, sys
-c, a, b = (json.loads(x.strip().splitlines()[-1]) for x in sys.argv[1:])
-assert abs(c["a"]["lap_time_s"] - a["lap_time_s"]) < 1e-9, (c["a"], a)
-assert abs(c["b"]["lap_time_s"] - b["lap_time_s"]) < 1e-9, (c["b"], b)
-assert abs(c["delta_s"] - (b["lap_time_s"] - a["lap_time_s"])) < 1e-9
-assert len(c["largest_sectors"]) == 3
-PY
+# jq, not python3: a pristine Debian 12 has no python3 until the browser test's npm pulls it in.
+last_line() { printf '%s\n' "$1" | tail -n 1; }
+jq -en --argjson c "$(last_line "$cmp")" --argjson a "$(last_line "$out")" \
+      --argjson b "$(last_line "$out2")" '
+  (($c.a.lap_time_s - $a.lap_time_s) | fabs) < 1e-9 and
+  (($c.b.lap_time_s - $b.lap_time_s) | fabs) < 1e-9 and
+  (($c.delta_s - ($b.lap_time_s - $a.lap_time_s)) | fabs) < 1e-9 and
+  ($c.largest_sectors | length) == 3' > /dev/null || fail "compare: $cmp"
 grep -q "delta B - A" "$work/compare.txt" || fail "compare prints no summary: $(cat "$work/compare.txt")"
 [ "$(grep -c '^  sector' "$work/compare.txt")" -eq 3 ] || fail "compare does not list three sectors"
 

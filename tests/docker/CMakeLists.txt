@@ -6,3 +6,5 @@ endif()
 # The -l flags pkg-config gives the build all come from install-deps.sh's packages (issue 13).
 add_test(NAME docker.install_deps_cover_link_flags
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_deps_cover_link_flags.sh)
+
+pitwall_default_test_timeout(300)

@@ -26,6 +26,7 @@ target_compile_definitions(pitwall_integration_tests PRIVATE
   PITWALL_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   PITWALL_SERVER_BINARY="$<TARGET_FILE:pitwall-server>")
 add_dependencies(pitwall_integration_tests pitwall-server)
+pitwall_precompile_headers(pitwall_integration_tests EIGEN JSON GTEST HTTPLIB)
 # Each test starts its own server in its own temporary directory, so they can run in parallel.
 gtest_discover_tests(pitwall_integration_tests
   TEST_PREFIX "integration."

@@ -19,4 +19,5 @@ add_executable(pitwall_service_tests
 target_link_libraries(pitwall_service_tests PRIVATE pitwall_api pitwall_test_postgres
   GTest::gtest_main)
 target_compile_definitions(pitwall_service_tests PRIVATE PITWALL_DATA_DIR="${PITWALL_DATA_DIR}")
-gtest_discover_tests(pitwall_service_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+pitwall_precompile_headers(pitwall_service_tests EIGEN JSON GTEST)
+gtest_discover_tests(pitwall_service_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit TIMEOUT 300)

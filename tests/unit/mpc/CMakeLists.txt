@@ -5,3 +5,5 @@ if(PITWALL_QP_AVX2)
              COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_avx2_isolation.sh $<TARGET_FILE:${binary}>)
   endforeach()
 endif()
+
+pitwall_default_test_timeout(120)
