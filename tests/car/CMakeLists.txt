@@ -52,3 +52,4 @@ set_tests_properties(car.unknown_qp_kernel_exit_2 PROPERTIES FIXTURES_REQUIRED c
 add_test(NAME car.ready_names_the_qp_kernel
          COMMAND sh -c "PITWALL_QP_KERNEL=generic $<TARGET_FILE:mpc-curv> --track ${CAR_FSG} --raceline ${CAR_RACELINE} < /dev/null 2>&1 >/dev/null | head -n 1 | grep -q '\"qp_kernel\":\"generic\"'")
 set_tests_properties(car.ready_names_the_qp_kernel PROPERTIES FIXTURES_REQUIRED car_raceline)
+add_subdirectory(outside_plant)
