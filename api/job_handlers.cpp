@@ -7,6 +7,7 @@
 #include "api/resource_json.hpp"
 #include "solver/track/track.hpp"
 #include "solver/track/track_error.hpp"
+#include "solver/vehicle/corridor.hpp"
 #include "solver/vehicle/vehicle_json.hpp"
 #include "storage/content_hash.hpp"
 #include "storage/job_store.hpp"
@@ -27,7 +28,8 @@ ApiError unknownReference(const std::string& field, std::int64_t id) {
 // compares), so a track the car fits is not rebuilt in the request; one it does not fit is,
 // to name where it is too narrow.
 void checkFits(const storage::TrackRecord& track, const storage::VehicleRecord& vehicle) {
-  const double car_width = vehicleFromJson(nlohmann::json::parse(vehicle.params)).car_width;
+  const double car_width =
+      corridorWidth(corridorOf(vehicleFromJson(nlohmann::json::parse(vehicle.params))));
   const nlohmann::json facts = nlohmann::json::parse(track.facts, nullptr, false);
   if (facts.is_object() && facts.contains("min_width_m") && facts["min_width_m"].is_number() &&
       facts["min_width_m"].get<double>() >= car_width) {

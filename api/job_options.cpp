@@ -1,9 +1,11 @@
 #include "api/job_options.hpp"
 
 #include <cstdint>
+#include <optional>
 
 #include "solver/mpc/inputs_in_flight.hpp"
 #include "solver/mpc/mpc_options.hpp"
+#include "solver/sim/actuator_input.hpp"
 
 #include "api/json_body.hpp"
 #include "solver/lto/lto_grid.hpp"
@@ -39,9 +41,10 @@ nlohmann::json normalizeSimOptions(const nlohmann::json& options) {
   // The full plant's dead time and latency want the controller's delay compensation (docs/mpc.md).
   out["delay_steps"] = in.integer("delay_steps", 0, InputsInFlight::kMaxSteps)
                            .value_or(out["plant"] == "full" ? kFullPlantDelaySteps : 0);
-  out["track_margin_m"] =
-      in.number("track_margin_m", 0.0, 2.0)
-          .value_or(out["plant"] == "full" ? kFullPlantTrackMarginM : MpcOptions{}.track_margin_m);
+  // null: the vehicle's edge_margin_m, the corridor its race line was planned in.
+  const std::optional<double> margin = in.number("track_margin_m", 0.0, 2.0);
+  out["track_margin_m"] = margin ? nlohmann::json(*margin) : nlohmann::json();
+  out["actuator"] = in.oneOf("actuator", {"rates", "targets"}).value_or("rates");
   const auto plant_vehicle = in.integer("plant_vehicle_id", 1, INT64_MAX);
   out["plant_vehicle_id"] = plant_vehicle ? nlohmann::json(*plant_vehicle) : nlohmann::json();
   in.rejectUnknown();
@@ -77,8 +80,14 @@ SimJobOptions simOptionsFromJson(const nlohmann::json& normalized) {
   o.sim.max_time_s = normalized.at("max_time_s").get<double>();
   o.mpc.delay_steps = normalized.value("delay_steps", 0);
   o.mpc.grip_scale = normalized.value("grip_scale", 1.0);
-  // Jobs stored before the option existed planned with the controller's own default.
-  o.mpc.track_margin_m = normalized.value("track_margin_m", MpcOptions{}.track_margin_m);
+  // Missing (jobs stored before the option) or null: the vehicle's edge margin.
+  const auto margin = normalized.find("track_margin_m");
+  if (margin != normalized.end() && margin->is_number())
+    o.mpc.track_margin_m = margin->get<double>();
+  // Jobs stored before the option existed drove a rate-integrating ECU.
+  const auto actuator = parseActuatorInput(normalized.value("actuator", std::string("rates")));
+  o.sim.actuator = actuator ? *actuator : ActuatorInput::Rates;
+  o.mpc.actuator = o.sim.actuator;
   return o;
 }
 

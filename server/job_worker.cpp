@@ -17,6 +17,7 @@
 #include "solver/sim/sim_report.hpp"
 #include "solver/track/track.hpp"
 #include "solver/track/track_source.hpp"
+#include "solver/vehicle/corridor.hpp"
 #include "solver/vehicle/vehicle_json.hpp"
 #include "storage/busy_retry.hpp"
 #include "storage/content_hash.hpp"
@@ -159,7 +160,7 @@ int runWorker(const std::string& db_path, std::int64_t job_id, int attempt) {
     if (!track_record || !vehicle_record) throw std::runtime_error("track or vehicle missing");
     const Track track = Track::fromSource(parseTrack(track_record->source, track_record->filename));
     const VehicleParams vehicle = vehicleFromJson(json::parse(vehicle_record->params));
-    checkTrackFitsCar(track, vehicle.car_width);
+    checkTrackFitsCar(track, corridorWidth(corridorOf(vehicle)));
     const JobOutcome outcome = job->type == "lto" ? runLto(jobs, *job, track, vehicle)
                                                   : runSim(db, jobs, *job, track, vehicle);
     // The outcome is the work of the whole attempt: a lock held past the busy timeout, or a

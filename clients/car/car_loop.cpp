@@ -82,11 +82,20 @@ void CarLoop::control(const CarState& state) {
     stop(&state);
     return;
   }
+  if (!out.has_targets || !std::isfinite(out.delta_target) || !std::isfinite(out.T_target)) {
+    reason_ = StopReason::ControllerError;
+    notice_ = out.has_targets ? "controller error: non-finite actuator target"
+                              : "controller error: no actuator targets";
+    stop(&state);
+    return;
+  }
   command_.mode = out.ok ? CommandMode::Mpc : CommandMode::Fallback;
   command_.ok = out.ok;
   command_.solve_ms = std::isfinite(out.solve_time_s) ? out.solve_time_s * 1000.0 : 0.0;
   command_.qp_iterations = out.iterations;
-  integrateCommand(vehicle_, state.delta, state.T, out.u, settings_.dt, command_);
+  // The controller's own targets: a target rebuilt from the measured angle (delta + dt rate)
+  // never leads a lagging steering motor (docs/car.md).
+  setCommand(vehicle_, out.u, out.delta_target, out.T_target, command_);
   if (command_.mode == CommandMode::Fallback && last_mode_ != CommandMode::Fallback) {
     notice_ = "MPC QP failed: the controller's fallback command until it recovers";
   }

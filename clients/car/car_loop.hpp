@@ -2,11 +2,12 @@
 
 // The car binary's per-message logic, apart from any I/O so it can be tested with a fake
 // controller: one input message in, one command out (docs/car.md, "Safe behaviour").
-//   well-formed and fresh  -> the controller's rates: mode "mpc" (ok) or "fallback" (its own safe
-//                             command after a failed QP, ok = false);
+//   well-formed and fresh  -> the controller's rates and targets: mode "mpc" (ok) or "fallback"
+//                             (its own safe command after a failed QP, ok = false);
 //   malformed              -> mode "stop", the controller is reset;
 //   stale (out of order or gap > limit) -> mode "stop", the controller is reset;
-//   controller throws or returns a non-finite rate -> mode "stop", the controller is reset.
+//   controller throws, returns a non-finite rate or target, or no targets -> mode "stop", the
+//                             controller is reset.
 // A stop steers back towards 0 and ramps T to throttle_min at the full rates, starting from the
 // last command sent (the actuators' targets), so consecutive stops form one ramp; before any
 // command it starts from the message's delta/T when readable, else from 0. The commanded delta/T

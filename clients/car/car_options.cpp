@@ -8,14 +8,17 @@ namespace pitwall::car {
 
 const char* const kCarUsage = R"(usage:
   mpc-curv --track TRACK --raceline FILE [--vehicle FILE] [--reference raceline|centerline]
-           [--horizon N] [--no-terminal] [--settings car|paper] [--stale-ms MS] [--replay LOG]
-           [--stats-every K]
+           [--horizon N] [--no-terminal] [--settings car|paper] [--actuator targets|rates]
+           [--stale-ms MS] [--replay LOG] [--stats-every K]
 
 Reads one JSON state estimate per line on stdin (or from LOG with --replay, as fast as possible)
 and writes one JSON command per line on stdout; deadline statistics go to stderr as the last line.
 --settings car (default) plans for a car that is not the model: delay compensation, 10 cm
 margin, the wheels' inertia and the steering lag from the vehicle file, 10x steering-rate weight
 (validated on the simulator's full plant); paper is the paper's controller.
+--actuator targets (default): the car's actuators take delta_cmd and T_cmd as set points and it
+reports the measured steering angle as delta; rates: its ECU integrates steer_rate and
+throttle_rate. Every command carries both.
 See docs/car.md for the protocol.
 exit codes: 0 stream ended, 2 usage, 3 bad track/race line/vehicle/replay file, 4 stdout closed,
             1 internal error
@@ -76,6 +79,11 @@ CarOptions parseCarOptions(const std::vector<std::string>& args) {
       o.settings = value();
       if (o.settings != "car" && o.settings != "paper") {
         throw UsageError("--settings must be car or paper, got '" + o.settings + "'");
+      }
+    } else if (a == "--actuator") {
+      o.actuator = value();
+      if (o.actuator != "targets" && o.actuator != "rates") {
+        throw UsageError("--actuator must be targets or rates, got '" + o.actuator + "'");
       }
     } else if (a == "--stale-ms") {
       o.stale_ms = parsePositive(a, value());

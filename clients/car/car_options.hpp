@@ -7,8 +7,8 @@
 namespace pitwall::car {
 
 // mpc-curv --track TRACK --raceline FILE [--vehicle FILE] [--reference raceline|centerline]
-//          [--horizon N] [--no-terminal] [--settings car|paper] [--stale-ms MS] [--replay LOG]
-//          [--stats-every K]
+//          [--horizon N] [--no-terminal] [--settings car|paper] [--actuator targets|rates]
+//          [--stale-ms MS] [--replay LOG] [--stats-every K]
 struct CarOptions {
   std::string track;
   std::string raceline;
@@ -19,6 +19,10 @@ struct CarOptions {
   // car: withCarSettings (delay compensation, margin, wheel inertia, steering lag, steering
   // weight), as validated on the full plant; paper: the paper's controller, for its model.
   std::string settings = "car";
+  // How the car takes the command: targets (delta_cmd, T_cmd as set points) or rates its ECU
+  // integrates. Both get the same commands; the controller's delay compensation models the
+  // steering lag on the one the car uses (docs/car.md).
+  std::string actuator = "targets";
   double stale_ms = 100.0;
   std::string replay;         // empty: live on stdin
   long long stats_every = 0;  // 0: statistics only at the end

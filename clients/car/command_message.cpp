@@ -29,12 +29,20 @@ const char* toString(CommandMode mode) {
   return "stop";
 }
 
-void integrateCommand(const VehicleParams& v, double delta, double T, const Input& rates,
-                      double dt, Command& c) {
+void setCommand(const VehicleParams& v, const Input& rates, double delta_target, double T_target,
+                Command& c) {
   c.steer_rate = std::clamp(rates.steer_rate, -v.steering_rate_max, v.steering_rate_max);
   c.throttle_rate = std::clamp(rates.throttle_rate, -v.throttle_rate_max, v.throttle_rate_max);
-  c.delta_cmd = std::clamp(delta + dt * c.steer_rate, -v.steering_max, v.steering_max);
-  c.T_cmd = std::clamp(T + dt * c.throttle_rate, v.throttle_min, v.throttle_max);
+  c.delta_cmd = std::clamp(delta_target, -v.steering_max, v.steering_max);
+  c.T_cmd = std::clamp(T_target, v.throttle_min, v.throttle_max);
+}
+
+void integrateCommand(const VehicleParams& v, double delta, double T, const Input& rates,
+                      double dt, Command& c) {
+  const double steer = std::clamp(rates.steer_rate, -v.steering_rate_max, v.steering_rate_max);
+  const double throttle =
+      std::clamp(rates.throttle_rate, -v.throttle_rate_max, v.throttle_rate_max);
+  setCommand(v, rates, delta + dt * steer, T + dt * throttle, c);
 }
 
 Input stopRates(const VehicleParams& v, double delta, double T, double dt) {

@@ -19,8 +19,8 @@ struct Command {
   bool has_time = false;  // false: the input gave no usable t, written as null
   double t = 0.0;         // the answered state's t [s]
   long long seq = 0;      // 1-based number of the input line answered
-  double delta_cmd = 0.0; // steering angle to reach by the end of the period [rad]
-  double T_cmd = 0.0;     // driver command to reach by the end of the period [-]
+  double delta_cmd = 0.0; // steering angle to reach by the end of the period [rad]: the target
+  double T_cmd = 0.0;     // driver command to reach by the end of the period [-]: the target
   double steer_rate = 0.0;     // [rad/s], within the rate box
   double throttle_rate = 0.0;  // [1/s], within the rate box
   bool ok = false;
@@ -29,8 +29,13 @@ struct Command {
   int qp_iterations = 0;
 };
 
+// The controller's rates and targets, clamped to the rate and input boxes. Fills delta_cmd,
+// T_cmd, steer_rate, throttle_rate.
+void setCommand(const VehicleParams& vehicle, const Input& rates, double delta_target,
+                double T_target, Command& command);
+
 // The rates clamped to the rate boxes, then delta/T integrated over dt and clamped to the input
-// boxes. Fills delta_cmd, T_cmd, steer_rate, throttle_rate.
+// boxes (the stop ramp, from the previous command's targets). Fills the same fields.
 void integrateCommand(const VehicleParams& vehicle, double delta, double T, const Input& rates,
                       double dt, Command& command);
 

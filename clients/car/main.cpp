@@ -3,6 +3,7 @@
 // stdout, and ends with deadline statistics on stderr. Everything but the wiring lives in the
 // small testable units next to this file.
 #include <cerrno>
+#include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <cstring>
@@ -23,8 +24,10 @@
 #include "solver/mpc/mpc_curv.hpp"
 #include "solver/raceline/race_line_file.hpp"
 #include "solver/raceline/reference_path.hpp"
+#include "solver/sim/actuator_input.hpp"
 #include "solver/track/track.hpp"
 #include "solver/track/track_source.hpp"
+#include "solver/vehicle/corridor.hpp"
 #include "solver/vehicle/default_vehicle.hpp"
 #include "solver/vehicle/vehicle_json.hpp"
 
@@ -62,6 +65,7 @@ void installSignalHandlers() {
 struct Setup {
   VehicleParams vehicle;
   std::optional<Track> track;
+  RaceLine line;
   std::optional<ReferencePath> reference;
 };
 
@@ -69,13 +73,22 @@ Setup load(const CarOptions& o) {
   Setup s;
   s.vehicle = o.vehicle.empty() ? defaultVehicle() : loadVehicleFile(o.vehicle);
   s.track.emplace(Track::fromSource(loadTrackFile(o.track)));
-  const RaceLine line = loadRaceLineFile(o.raceline);
+  s.line = loadRaceLineFile(o.raceline);
   if (o.reference == "centerline") {
-    s.reference.emplace(ReferencePath::fromCenterline(*s.track, line));
+    s.reference.emplace(ReferencePath::fromCenterline(*s.track, s.line));
   } else {
-    s.reference.emplace(ReferencePath::fromRaceLine(line, *s.track));
+    s.reference.emplace(ReferencePath::fromRaceLine(s.line, *s.track));
   }
   return s;
+}
+
+// A car on the grid: at rest on the race line's start, the first state the binary expects.
+CarState gridState(const RaceLine& line) {
+  CarState car;
+  car.x = line.x[0];
+  car.y = line.y[0];
+  car.psi = line.psi[0];
+  return car;
 }
 
 bool writeCommand(const Command& command) {
@@ -108,6 +121,7 @@ int run(const CarOptions& options) {
   MpcOptions mpc_options = options.settings == "car" ? withCarSettings(MpcOptions{}) : MpcOptions{};
   mpc_options.horizon = options.horizon;
   mpc_options.terminal_speed_constraint = options.terminal;
+  mpc_options.actuator = *parseActuatorInput(options.actuator);
   std::unique_ptr<MpcCurv> controller;
   try {
     controller = std::make_unique<MpcCurv>(setup.vehicle, *setup.reference, mpc_options);
@@ -117,6 +131,20 @@ int run(const CarOptions& options) {
     return kExitUsage;
   }
   CarLoop loop(setup.vehicle, *controller, LoopSettings{mpc_options.dt, options.stale_ms / 1000.0});
+
+  // One corridor for both levels: a line planned for another car or margin is worth a warning.
+  Corridor corridor = corridorOf(setup.vehicle);
+  corridor.edge_margin_m = controller->trackMargin();
+  if (const auto mismatch = corridorMismatch(setup.line.corridor, corridor)) {
+    std::fprintf(stderr, "mpc-curv: warning: %s\n", mismatch->c_str());
+  }
+  // The first plan is built now, for a car on the grid, so that no reply (the first included)
+  // waits for a cold start; a first state elsewhere starts cold within the step's cap.
+  const auto prepare_start = std::chrono::steady_clock::now();
+  controller->prepare(gridState(setup.line));
+  const double prepare_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - prepare_start)
+          .count();
 
   {
     nlohmann::ordered_json ready;
@@ -128,7 +156,10 @@ int run(const CarOptions& options) {
     ready["terminal_speed_constraint"] = mpc_options.terminal_speed_constraint;
     ready["settings"] = options.settings;
     ready["delay_steps"] = mpc_options.delay_steps;
-    ready["track_margin_m"] = mpc_options.track_margin_m;
+    ready["track_margin_m"] = controller->trackMargin();
+    ready["actuator"] = options.actuator;
+    ready["prepared"] = "at rest on the race line's start";
+    ready["prepare_ms"] = prepare_ms;
     ready["qp_kernel"] = qpKernelName(controller->qpKernel());
     ready["stale_ms"] = options.stale_ms;
     ready["input"] = options.replay.empty() ? "stdin" : options.replay;

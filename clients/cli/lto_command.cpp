@@ -12,6 +12,7 @@
 #include "solver/lto/race_line_export.hpp"
 #include "solver/track/track.hpp"
 #include "solver/track/track_source.hpp"
+#include "solver/vehicle/corridor.hpp"
 #include "solver/vehicle/default_vehicle.hpp"
 #include "solver/vehicle/vehicle_json.hpp"
 
@@ -63,7 +64,7 @@ int runLtoCommand(const std::vector<std::string>& args) {
     }
     const TrackSource source = loadTrackFile(track_path);
     const Track track = Track::fromSource(source);
-    checkTrackFitsCar(track, vehicle.car_width);
+    checkTrackFitsCar(track, corridorWidth(corridorOf(vehicle)));
     options.nodes = nodes ? *nodes : defaultLtoNodes(track, options.scheme);
     const double ds = track.length() / (options.nodes + 1);
     if (options.scheme == LtoScheme::Euler && ds > 2.0 * kMaxEulerNodeSpacing) {

@@ -13,10 +13,12 @@
 #include "solver/mpc/qp_kernel.hpp"
 #include "solver/raceline/race_line_error.hpp"
 #include "solver/raceline/race_line_file.hpp"
+#include "solver/sim/actuator_input.hpp"
 #include "solver/sim/plant_kind.hpp"
 #include "solver/sim/sim_report.hpp"
 #include "solver/track/track.hpp"
 #include "solver/track/track_source.hpp"
+#include "solver/vehicle/corridor.hpp"
 #include "solver/vehicle/default_vehicle.hpp"
 #include "solver/vehicle/vehicle_json.hpp"
 
@@ -27,7 +29,7 @@ int runSimCommand(const std::vector<std::string>& args) {
       args,
       {"track", "raceline", "vehicle", "plant", "plant-vehicle", "reference", "horizon", "laps",
        "out", "start", "max-time", "track-margin", "delay-steps", "grip-scale", "qp-cap",
-       "qp-kernel", "seed", "steering-weight-scale"},
+       "qp-kernel", "seed", "steering-weight-scale", "actuator"},
       {"no-terminal", "no-wheel-inertia", "no-steering-lag"});
   if (!cl.positional().empty())
     throw UsageError("unexpected argument '" + cl.positional()[0] + "'");
@@ -76,8 +78,12 @@ int runSimCommand(const std::vector<std::string>& args) {
     if (*m < 0.0 || *m > 2.0) throw UsageError("--track-margin must be in [0, 2] m");
     mpc_options.track_margin_m = *m;
   }
+  const auto actuator = parseActuatorInput(cl.option("actuator").value_or("rates"));
+  if (!actuator) throw UsageError("--actuator must be targets or rates");
+  mpc_options.actuator = *actuator;
   SimOptions sim_options;
   sim_options.plant = *plant;
+  sim_options.actuator = *actuator;
   if (auto laps = cl.integer("laps")) {
     if (*laps < 1 || *laps > 100) throw UsageError("--laps must be between 1 and 100");
     sim_options.laps = *laps;
@@ -110,6 +116,11 @@ int runSimCommand(const std::vector<std::string>& args) {
                 << std::endl;
       return static_cast<int>(kExitBadInput);
     }
+    const double track_margin = mpc_options.track_margin_m.value_or(vehicle.edge_margin);
+    Corridor corridor = corridorOf(vehicle);
+    corridor.edge_margin_m = track_margin;
+    const std::optional<std::string> corridor_warning = corridorMismatch(line.corridor, corridor);
+    if (corridor_warning) std::cerr << "pitwall: warning: " << *corridor_warning << "\n";
     ClosedLoopOptions closed_loop;
     closed_loop.centerline_reference = reference_kind == "centerline";
     closed_loop.flying_start = start == "flying";
@@ -129,7 +140,10 @@ int runSimCommand(const std::vector<std::string>& args) {
     summary["grip_scale"] = mpc_options.grip_scale;
     summary["qp_iterations_per_step"] = mpc_options.qp_iterations_per_step;
     summary["qp_kernel"] = qpKernelName(mpc_options.qp_kernel);
-    summary["track_margin_m"] = mpc_options.track_margin_m;
+    summary["track_margin_m"] = track_margin;
+    summary["actuator"] = toString(*actuator);
+    summary["corridor_warning"] =
+        corridor_warning ? nlohmann::json(*corridor_warning) : nlohmann::json();
     summary["model_wheel_inertia"] = mpc_options.model_wheel_inertia;
     summary["model_steering_lag"] = mpc_options.model_steering_lag;
     summary["steering_rate_weight_scale"] = mpc_options.steering_rate_weight_scale;

@@ -11,6 +11,7 @@
 #include "solver/raceline/race_line.hpp"
 #include "solver/track/track.hpp"
 #include "solver/track/track_source.hpp"
+#include "solver/vehicle/corridor.hpp"
 #include "solver/vehicle/default_vehicle.hpp"
 #include "solver/vehicle/vehicle_json.hpp"
 #include "storage/content_hash.hpp"
@@ -31,7 +32,7 @@ CaseResult solveLocally(const RegressCase& c) {
     const VehicleParams vehicle =
         c.vehicle_path ? loadVehicleFile(*c.vehicle_path) : defaultVehicle();
     const Track track = Track::fromSource(loadTrackFile(c.track_path));
-    checkTrackFitsCar(track, vehicle.car_width);
+    checkTrackFitsCar(track, corridorWidth(corridorOf(vehicle)));
     const LtoOptions options =
         api::ltoOptionsFromJson(api::normalizeLtoOptions(c.lto_options), track);
     const LtoResult lto = solveLto(track, vehicle, options);

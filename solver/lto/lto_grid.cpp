@@ -21,10 +21,16 @@ int defaultLtoNodes(const Track& track, LtoScheme scheme) {
   return std::max(50, static_cast<int>(std::ceil(track_length_m / spacing)) - 1);
 }
 
-LtoGrid makeLtoGridAt(const Track& track, const std::vector<double>& node_s, LtoScheme scheme) {
-  return makeLtoGridAt(node_s, track.length(), scheme, [&track](double s) {
-    return StageData{track.curvature(s), track.widthLeft(s), track.widthRight(s)};
-  });
+StageData stageDataAt(const Track& track, double s, double inset) {
+  return StageData{track.curvature(s), track.widthLeft(s) - inset, track.widthRight(s) - inset};
+}
+
+LtoGrid makeLtoGridAt(const Track& track, const std::vector<double>& node_s, LtoScheme scheme,
+                      double inset) {
+  LtoGrid grid = makeLtoGridAt(node_s, track.length(), scheme,
+                               [&track, inset](double s) { return stageDataAt(track, s, inset); });
+  grid.inset = inset;
+  return grid;
 }
 
 LtoGrid makeLtoGridAt(const std::vector<double>& node_s, double length, LtoScheme scheme,
@@ -63,7 +69,7 @@ LtoGrid makeLtoGridAt(const std::vector<double>& node_s, double length, LtoSchem
   return grid;
 }
 
-LtoGrid makeLtoGrid(const Track& track, int nodes, LtoScheme scheme) {
+LtoGrid makeLtoGrid(const Track& track, int nodes, LtoScheme scheme, double inset) {
   if (nodes < 10) {
     throw std::invalid_argument("nodes must be at least 10, got " + std::to_string(nodes));
   }
@@ -71,7 +77,7 @@ LtoGrid makeLtoGrid(const Track& track, int nodes, LtoScheme scheme) {
   std::vector<double> node_s(intervals);
   const double ds = track.length() / intervals;
   for (int k = 0; k < intervals; ++k) node_s[k] = k * ds;
-  return makeLtoGridAt(track, node_s, scheme);
+  return makeLtoGridAt(track, node_s, scheme, inset);
 }
 
 LtoGrid refineLtoGrid(const Track& track, const LtoGrid& grid, const std::vector<int>& pieces) {
@@ -82,7 +88,7 @@ LtoGrid refineLtoGrid(const Track& track, const LtoGrid& grid, const std::vector
     for (int j = 0; j < pieces[k]; ++j)
       node_s.push_back(start + grid.interval_ds[k] * j / pieces[k]);
   }
-  return makeLtoGridAt(track, node_s, grid.scheme);
+  return makeLtoGridAt(track, node_s, grid.scheme, grid.inset);
 }
 
 }  // namespace pitwall

@@ -18,6 +18,9 @@ struct LtoGrid {
   LtoScheme scheme = LtoScheme::HermiteSimpson;
   int points_per_interval = 1;
   double length = 0.0;
+  // How far inside the track edges the constraints keep the car's outline [m]: the widths of
+  // every stage are the track's less this (lto_corridor.hpp).
+  double inset = 0.0;
   std::vector<double> interval_ds;  // per interval [m]
   std::vector<double> s;            // per point [m]
   std::vector<StageData> stages;    // per point
@@ -39,16 +42,20 @@ struct LtoGrid {
 // Spielberg) and refines where the line needs it (LtoOptions::refine).
 int defaultLtoNodes(const Track& track, LtoScheme scheme);
 
-// nodes is the paper's N; the uniform grid has N + 1 intervals.
-LtoGrid makeLtoGrid(const Track& track, int nodes, LtoScheme scheme);
+// The curvature at s and the widths the LTO plans within: the track's less `inset`.
+StageData stageDataAt(const Track& track, double s, double inset);
+
+// nodes is the paper's N; the uniform grid has N + 1 intervals; inset as in LtoGrid.
+LtoGrid makeLtoGrid(const Track& track, int nodes, LtoScheme scheme, double inset);
 
 // A grid with nodes at the given s (increasing, first 0, all < track length).
-LtoGrid makeLtoGridAt(const Track& track, const std::vector<double>& node_s, LtoScheme scheme);
+LtoGrid makeLtoGridAt(const Track& track, const std::vector<double>& node_s, LtoScheme scheme,
+                      double inset);
 // The same over any reference path: path(s) gives the curvature and widths at s.
 LtoGrid makeLtoGridAt(const std::vector<double>& node_s, double length, LtoScheme scheme,
                       const std::function<StageData(double)>& path);
 
-// The same grid with interval k cut into pieces[k] equal intervals (1: unchanged).
+// The same grid (and inset) with interval k cut into pieces[k] equal intervals (1: unchanged).
 LtoGrid refineLtoGrid(const Track& track, const LtoGrid& grid, const std::vector<int>& pieces);
 
 }  // namespace pitwall

@@ -6,6 +6,7 @@
 
 #include "solver/lto/lto_options.hpp"
 #include "solver/lto/lto_scheme.hpp"
+#include "solver/vehicle/corridor.hpp"
 
 namespace pitwall {
 
@@ -78,7 +79,14 @@ struct LtoResult {
   double max_path_accel_excess_s_m = 0.0;  // where: centre-line s of that row
   double max_path_accel_mps2 = 0.0;        // max v^2 |kappa| from the x, y of the exported points
   double grip_accel_mps2 = 0.0;            // lambda D g of the car, the model's cornering limit
+  // How far the car's outline passes the LTO's own track bounds (the corridor, less the
+  // allowance for the rows between collocation points) at any collocation point or exported row.
   double max_track_violation_m = 0.0;
+  // The corridor the line was planned in (the vehicle's car width, length and edge margin) and
+  // the exported line's smallest distance to it: min over the rows of the car outline's
+  // clearance to the corridor's edges [m] (negative: a row outside it).
+  Corridor corridor;
+  double min_corridor_clearance_m = 0.0;
   double max_friction_violation = 0.0;  // max over nodes of (ellipse value - 1), >= 0
   double max_periodicity_error = 0.0;   // max |x_0 - f_s^d(x_N, u_N)| over the state
   double max_defect = 0.0;              // max dynamics defect over all nodes

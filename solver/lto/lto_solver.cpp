@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <mutex>
 #include <numeric>
 #include <optional>
@@ -126,25 +127,49 @@ constexpr double kMaxExportSpacing = 0.5;
 constexpr double kRefineExcess = 0.01;
 constexpr double kRefineTrackViolation = 0.002;
 
-// How far the car's farthest corner is past an edge [m], 0 when inside.
-double trackExcess(const VehicleParams& p, const State& x, const StageData& d) {
+// How far inside the widths of d the car's farthest corner is [m], negative when past an edge.
+double trackClearance(const VehicleParams& p, const State& x, const StageData& d) {
   const auto track_rows = trackConstraints(p, x);
   const auto upper = stageInequalityUpperBounds(d);
-  double worst = 0.0;
-  for (int i = 0; i < kTrackConstraints; ++i) worst = std::max(worst, track_rows[i] - upper[i]);
-  return worst;
+  double nearest = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < kTrackConstraints; ++i) nearest = std::min(nearest, upper[i] - track_rows[i]);
+  return nearest;
 }
 
-// The line between collocation points may cut a corner the constraints only see at the points;
-// a few millimetres is interpolation, more means the grid is too coarse for the track.
-constexpr double kMaxTrackViolationBetweenPoints = 0.01;
+// How far the car's farthest corner is past an edge [m], 0 when inside.
+double trackExcess(const VehicleParams& p, const State& x, const StageData& d) {
+  return std::max(0.0, -trackClearance(p, x, d));
+}
 
-// What the car drives between collocation points counts too.
-void maxTrackViolationOfSamples(const Track& track, const VehicleParams& p, LtoResult& result) {
+State pointState(const RaceLinePoint& pt) {
+  return {pt.n, pt.mu, pt.vx, pt.vy, pt.r, pt.delta, pt.T};
+}
+
+// The rows of a Hermite-Simpson line between its collocation points pass the bounds the points
+// keep by up to 2 mm once refined (kRefineTrackViolation; 1.9 mm on FSG and Norisring, 0.7 mm on
+// track_1). So its bounds sit this much inside the corridor, and no exported row leaves the
+// corridor the controller keeps. Euler's rows are its nodes: no allowance.
+constexpr double kCorridorAllowanceM = 0.005;
+// An exported row may pass the corridor by Ipopt's tolerance on the constraints, not more.
+constexpr double kCorridorToleranceM = 1e-6;
+
+double ltoInset(const VehicleParams& p, LtoScheme scheme) {
+  return p.edge_margin + (scheme == LtoScheme::Euler ? 0.0 : kCorridorAllowanceM);
+}
+
+// What the car drives between collocation points counts too: against the LTO's own bounds
+// (max_track_violation_m) and against the corridor (min_corridor_clearance_m).
+void trackFiguresOfSamples(const Track& track, const VehicleParams& p, double inset,
+                           LtoResult& result) {
+  result.corridor = corridorOf(p);
+  result.min_corridor_clearance_m = std::numeric_limits<double>::infinity();
   for (const RaceLinePoint& pt : result.points) {
-    const State x{pt.n, pt.mu, pt.vx, pt.vy, pt.r, pt.delta, pt.T};
-    const StageData d{track.curvature(pt.s), track.widthLeft(pt.s), track.widthRight(pt.s)};
-    result.max_track_violation_m = std::max(result.max_track_violation_m, trackExcess(p, x, d));
+    const State x = pointState(pt);
+    result.max_track_violation_m =
+        std::max(result.max_track_violation_m, trackExcess(p, x, stageDataAt(track, pt.s, inset)));
+    result.min_corridor_clearance_m =
+        std::min(result.min_corridor_clearance_m,
+                 trackClearance(p, x, stageDataAt(track, pt.s, p.edge_margin)));
   }
 }
 
@@ -379,9 +404,10 @@ std::vector<int> intervalsToRefine(const Track& track, const VehicleParams& p, c
   std::vector<int> pieces(intervals, 1);
   for (std::size_t i = 0; i < pts.size(); ++i) {
     const RaceLinePoint& pt = pts[i];
-    const State x{pt.n, pt.mu, pt.vx, pt.vy, pt.r, pt.delta, pt.T};
-    const StageData d{track.curvature(pt.s), track.widthLeft(pt.s), track.widthRight(pt.s)};
-    if (excess[i] <= kRefineExcess && trackExcess(p, x, d) <= kRefineTrackViolation) continue;
+    const StageData d = stageDataAt(track, pt.s, grid.inset);
+    if (excess[i] <= kRefineExcess && trackExcess(p, pointState(pt), d) <= kRefineTrackViolation) {
+      continue;
+    }
     // The row's three-point circle reaches into its neighbours' intervals.
     const std::size_t n = pts.size();
     for (std::size_t j : {(i + n - 1) % n, i, (i + 1) % n}) pieces[pts[j].interval] = 2;
@@ -398,7 +424,8 @@ LtoResult solveLto(const Track& track, const VehicleParams& vehicle, const LtoOp
                                 std::to_string(vehicle.vx_min) + " m/s");
   }
   if (options.max_iterations < 1) throw std::invalid_argument("max_iterations must be >= 1");
-  LtoGrid grid = makeLtoGrid(track, options.nodes, options.scheme);
+  LtoGrid grid =
+      makeLtoGrid(track, options.nodes, options.scheme, ltoInset(vehicle, options.scheme));
   const double vx_max = ltoSpeedLimit(vehicle, options);
 
   LtoResult result;
@@ -440,7 +467,7 @@ LtoResult solveLto(const Track& track, const VehicleParams& vehicle, const LtoOp
   const bool budget_left = options.max_iterations > direct_budget;
   run = attempt(grid, ltoInitialGuess(vehicle, grid, vx_max), direct_budget);
   if (can_coarsen && budget_left && !converged(run.status) && !stopped(run.status)) {
-    const LtoGrid coarse = makeLtoGrid(track, coarse_nodes, options.scheme);
+    const LtoGrid coarse = makeLtoGrid(track, coarse_nodes, options.scheme, grid.inset);
     const IpoptRun first =
         attempt(coarse, ltoInitialGuess(vehicle, coarse, vx_max), options.max_iterations);
     if (converged(first.status)) {
@@ -511,7 +538,7 @@ LtoResult solveLto(const Track& track, const VehicleParams& vehicle, const LtoOp
   if (run.solution.size() == grid.s.size() * kStageVars) {
     describeSolution(track, vehicle, grid, run.solution, result);
     collocation_track_violation = result.max_track_violation_m;
-    maxTrackViolationOfSamples(track, vehicle, result);
+    trackFiguresOfSamples(track, vehicle, grid.inset, result);
   }
   if (result.status == LtoStatus::Solved) {
     // Ipopt's acceptable level is a looser test; never hand out a line that breaks the model.
@@ -524,10 +551,10 @@ LtoResult solveLto(const Track& track, const VehicleParams& vehicle, const LtoOp
                        std::to_string(collocation_track_violation) + " m, defect " +
                        std::to_string(result.max_defect) + ", friction " +
                        std::to_string(result.max_friction_violation) + ")";
-    } else if (result.max_track_violation_m > kMaxTrackViolationBetweenPoints) {
+    } else if (result.min_corridor_clearance_m < -kCorridorToleranceM) {
       result.status = LtoStatus::Failed;
-      result.message = "the race line leaves the track by " +
-                       std::to_string(result.max_track_violation_m) +
+      result.message = "the race line leaves the corridor (" + describeCorridor(result.corridor) +
+                       ") by " + std::to_string(-result.min_corridor_clearance_m) +
                        " m between collocation points: the grid is too coarse for this track (" +
                        std::to_string(result.ds_m) + " m steps); use more nodes";
     }

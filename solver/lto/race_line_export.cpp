@@ -47,7 +47,8 @@ const char* toString(RaceLineFormat format) {
 void writeTumRaceLine(std::ostream& out, const LtoResult& result) {
   const auto& pts = result.points;
   out << "# pitwall LTO race line, lap time " << std::setprecision(6) << result.lap_time_s
-      << " s\n# s_m; x_m; y_m; psi_rad; kappa_radpm; vx_mps; ax_mps2\n";
+      << " s\n# " << corridorComment(result.corridor)
+      << "\n# s_m; x_m; y_m; psi_rad; kappa_radpm; vx_mps; ax_mps2\n";
   out << std::setprecision(12);
   const size_t count = pts.size();
   if (count == 0) return;
@@ -112,6 +113,8 @@ nlohmann::json ltoSummaryJson(const LtoResult& r) {
   j["max_path_accel_mps2"] = finiteOrNull(r.max_path_accel_mps2);
   j["grip_accel_mps2"] = finiteOrNull(r.grip_accel_mps2);
   j["max_track_violation_m"] = finiteOrNull(r.max_track_violation_m);
+  j["corridor"] = corridorToJson(r.corridor);
+  j["min_corridor_clearance_m"] = finiteOrNull(r.min_corridor_clearance_m);
   j["max_friction_violation"] = finiteOrNull(r.max_friction_violation);
   j["max_periodicity_error"] = finiteOrNull(r.max_periodicity_error);
   j["max_defect"] = finiteOrNull(r.max_defect);

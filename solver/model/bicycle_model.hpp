@@ -51,6 +51,16 @@ S progressRate(const ModelState<S>& x, double kappa) {
   return (x.vx * cos(x.mu) - x.vy * sin(x.mu)) / (1.0 - x.n * kappa);
 }
 
+// The pose rows of the curvilinear model, dn/dt and dmu/dt: kinematics only, valid at any speed
+// and the same for every model of the body on this state.
+template <typename S>
+void curvilinearPoseRates(const ModelState<S>& x, double kappa, S& n_rate, S& mu_rate) {
+  using std::cos;
+  using std::sin;
+  n_rate = x.vx * sin(x.mu) + x.vy * cos(x.mu);
+  mu_rate = x.r - kappa * progressRate(x, kappa);
+}
+
 // f_t^c without the s row (which is progressRate).
 template <typename S>
 ModelState<S> timeDerivative(const VehicleParams& p, const ModelState<S>& x, const ModelInput<S>& u,
@@ -58,12 +68,10 @@ ModelState<S> timeDerivative(const VehicleParams& p, const ModelState<S>& x, con
   using std::cos;
   using std::sin;
   const ModelForces<S> f = modelForces(p, x);
-  const S sdot = progressRate(x, kappa);
   const S sin_d = sin(x.delta);
   const S cos_d = cos(x.delta);
   ModelState<S> d;
-  d.n = x.vx * sin(x.mu) + x.vy * cos(x.mu);
-  d.mu = x.r - kappa * sdot;
+  curvilinearPoseRates(x, kappa, d.n, d.mu);
   d.vx = (f.fx - f.fy_front * sin_d + p.mass * x.vy * x.r) / (p.mass + p.rotating_mass);
   d.vy = (f.fy_rear + f.fy_front * cos_d - p.mass * x.vx * x.r) / p.mass;
   d.r = (f.fy_front * p.lf * cos_d - f.fy_rear * p.lr + f.tv_moment) / p.yaw_inertia;

@@ -12,6 +12,8 @@ namespace pitwall {
 template <typename S>
 struct ModelState {
   static constexpr int kSize = 7;
+  // Positions in toArray() / a state vector.
+  static constexpr int kN = 0, kMu = 1, kVx = 2, kVy = 3, kR = 4, kDelta = 5, kT = 6;
   S n{};      // lateral deviation from the reference path, positive to the left [m]
   S mu{};     // heading relative to the path tangent [rad]
   S vx{};     // longitudinal velocity in the body frame [m/s]

@@ -7,13 +7,16 @@
 // the controller's own model.
 //
 // What is rolled forward: the steering rates (the measured delta is the angle at the wheels,
-// which the rates in flight will still move). The throttle is measured as the ECU's command T,
-// which already contains every rate sent, so its rate is 0 over the delay. With a steering lag
-// the angle follows the commanded one through it rather than moving by the rates directly.
+// which the rates in flight will still move). The throttle is held at the value the caller puts
+// in x.T (MPC-Curv: its own command, which contains every rate sent). With a steering lag the
+// angle follows the commanded one through it rather than moving by the rates directly: a ramp
+// of the set point over each step when the car integrates rates, the step's end value held from
+// its start when it takes targets.
 
 #include <array>
 
 #include "solver/model/model_state.hpp"
+#include "solver/sim/actuator_input.hpp"
 #include "solver/track/track.hpp"
 #include "solver/vehicle/vehicle_params.hpp"
 
@@ -35,10 +38,10 @@ class InputsInFlight {
                 double dt) const;
   // The same with a first-order steering lag of time constant steering_lag_s between the
   // commanded angle and the measured one (x.delta): over each step in flight the angle follows
-  // the command's ramp through the lag; commanded is the angle commanded after every rate sent.
-  // The returned delta is the angle predicted at the wheels.
+  // the command (its ramp, or its held target) through the lag; commanded is the angle commanded
+  // after every rate sent. The returned delta is the angle predicted at the wheels.
   State predict(const VehicleParams& p, const Track& path, const State& x, double& s, double dt,
-                double steering_lag_s, double commanded) const;
+                double steering_lag_s, double commanded, ActuatorInput actuator) const;
 
  private:
   int steps_;

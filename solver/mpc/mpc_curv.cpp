@@ -21,6 +21,9 @@ constexpr int kBoxSpeed = 2;
 constexpr double kNoBound = std::numeric_limits<double>::infinity();
 // Keeps sqrt(e) differentiable at zero force; 1e-6 of the grip squared changes nothing else.
 constexpr double kEllipseFloor = 1e-6;
+// A warm QP of a cold start's later SQP iteration takes 8-15 interior-point iterations on FSG:
+// with fewer left in the step's budget it would be cut off, so it waits for the next step.
+constexpr int kCompletionMinimumIterations = 12;
 
 double frictionCapFront(const VehicleParams& p) {
   return p.ellipse_scale * std::abs(p.tire_front.D) * p.normalLoadFront();
@@ -38,11 +41,6 @@ double frictionThrottleLimit(const VehicleParams& p) {
 
 double wrapAngle(double a) {
   return std::atan2(std::sin(a), std::cos(a));
-}
-
-template <typename Vec>
-State stateFrom(const Vec& v) {
-  return {v[0], v[1], v[2], v[3], v[4], v[5], v[6]};
 }
 
 VehicleParams withGripScale(VehicleParams v, double grip_scale) {
@@ -66,6 +64,8 @@ MpcCurv::MpcCurv(const VehicleParams& vehicle, const ReferencePath& reference,
     : vehicle_(withWheelInertia(withGripScale(vehicle, options.grip_scale),
                                 options.model_wheel_inertia)),
       speed_scale_(std::sqrt(options.grip_scale)),
+      track_margin_(options.track_margin_m.value_or(vehicle.edge_margin)),
+      low_speed_(lowSpeedBranchOf(vehicle)),
       reference_(reference),
       options_(options),
       qp_(options.horizon),
@@ -76,15 +76,16 @@ MpcCurv::MpcCurv(const VehicleParams& vehicle, const ReferencePath& reference,
       in_flight_(options.delay_steps) {}
 
 void MpcCurv::reset() {
-  initialised_ = false;
   in_flight_.clear();
-  has_commanded_steering_ = false;
+  has_commanded_ = false;
   restartPlan();
 }
 
 void MpcCurv::restartPlan() {
   has_solution_ = false;
   restart_ = false;
+  prepared_ = false;
+  cold_sqp_left_ = 0;
   failed_steps_ = 0;
   OcpQpSettings qp_settings = options_.qp;
   qp_settings.warm_start = false;
@@ -133,7 +134,7 @@ void MpcCurv::initialiseTrajectory(const State& x0) {
                             p.throttle_rate_max)};
     const auto step = rk4Step(p, xk, u_bar_[k], kappa, options_.dt);
     x_bar_[k + 1] = step.next;
-    x_bar_[k + 1].vx = std::max(x_bar_[k + 1].vx, p.vx_min);
+    x_bar_[k + 1].vx = std::max(x_bar_[k + 1].vx, 0.0);
     s += std::max(step.progress, 0.0);
   }
 }
@@ -151,149 +152,185 @@ void MpcCurv::shiftTrajectory() {
 }
 
 void MpcCurv::buildQp(const State& x0) {
-  using J9 = Jet<kNx + kNu>;
   using J7 = Jet<kNx>;
-  const VehicleParams& p = vehicle_;
-  const MpcWeights& w = p.mpc_weights;
   const Track& path = reference_.path();
-  const int n = options_.horizon;
-  const double throttle_limit = frictionThrottleLimit(p);
   qp_.x0 = toVector(x0);
-
-  for (int k = 0; k <= n; ++k) {
-    auto& st = qp_.stages[k];
+  for (int k = 0; k <= options_.horizon; ++k) {
     const State& xb = x_bar_[k];
     const double s = s_bar_[k];
     const double kappa = path.curvature(s);
-    const StateVector xv = toVector(xb);
-
-    // Cost terms on the state, expanded around x_bar (Gauss-Newton for beta, linear progress).
-    const ModelState<J7> xj{J7::variable(xb.n, 0),  J7::variable(xb.mu, 1),
-                            J7::variable(xb.vx, 2), J7::variable(xb.vy, 3),
-                            J7::variable(xb.r, 4),  J7::variable(xb.delta, 5),
-                            J7::variable(xb.T, 6)};
-    const J7 sdot = progressRate(xj, kappa);
-    const J7 beta = sideslipMismatch(p, xj);
-    st.Q.setZero();
-    st.Q(0, 0) = 2.0 * w.lateral_deviation;
-    st.Q(1, 1) = 2.0 * w.heading_deviation;
-    st.Q.noalias() += (2.0 * w.slip_angle) * beta.g * beta.g.transpose();
-    st.Q.diagonal().array() += 2.0 * options_.state_proximal_weight;
-    if (k == n && options_.terminal_speed_constraint) {
-      st.Q(0, 0) += 2.0 * options_.terminal_lateral_weight;
-      st.Q(1, 1) += 2.0 * options_.terminal_heading_weight;
-    }
-    st.q = -options_.dt * sdot.g + (2.0 * w.slip_angle * (beta.v - beta.g.dot(xv))) * beta.g -
-           (2.0 * options_.state_proximal_weight) * xv;
-
-    // Constraints on x_k (stage 0 is the measured state: nothing to constrain there).
+    const ModelState<J7> xj{J7::variable(xb.n, State::kN),   J7::variable(xb.mu, State::kMu),
+                            J7::variable(xb.vx, State::kVx), J7::variable(xb.vy, State::kVy),
+                            J7::variable(xb.r, State::kR),   J7::variable(xb.delta, State::kDelta),
+                            J7::variable(xb.T, State::kT)};
+    auto& st = qp_.stages[k];
     st.nbx = 0;
     st.ng = 0;
+    addStageCost(k, xj, kappa);
+    // Constraints on x_k (stage 0 is the measured state: nothing to constrain there).
     if (k > 0) {
-      st.nbx = 3;
-      st.idxbx = {5, 6, 2};
-      st.lbx[kBoxSteer] = -p.steering_max;
-      st.ubx[kBoxSteer] = p.steering_max;
-      // A driver command beyond the friction limit only spins or locks the wheels: plan within it.
-      st.lbx[kBoxThrottle] = std::max(p.throttle_min, -throttle_limit);
-      st.ubx[kBoxThrottle] = std::min(p.throttle_max, throttle_limit);
-      st.lbx[kBoxSpeed] = p.vx_min;
-      // The car's own speed limit holds along the whole plan, as in the LTO whose profile the
-      // terminal bound comes from: without it the closed loop outran the LTO on IMS's straights.
-      st.ubx[kBoxSpeed] = (k == n && options_.terminal_speed_constraint)
-                              ? std::min(p.vx_max, (1.0 - options_.terminal_speed_margin) *
-                                                       speed_scale_ * reference_.speedLimit(s))
-                              : p.vx_max;
-      // v_x >= v_x,min stays hard: below it the slip angles (atan(./v_x)) lose meaning and the
-      // linearisation with them; the terminal upper bound is what the slack is for.
-      // The throttle box is soft because it is also a friction row: a measured T past the
-      // friction limit (noise, or the plant's own start) must not make the QP infeasible.
-      st.soft_bx = {false, true, k == n};
-      st.z_bx.setZero();
-      st.Z_bx.setZero();
-      st.z_bx[kBoxThrottle] = options_.friction_slack_l1;
-      st.Z_bx[kBoxThrottle] = options_.friction_slack_l2;
-      st.z_bx[kBoxSpeed] = options_.speed_slack_l1;
-      st.Z_bx[kBoxSpeed] = options_.speed_slack_l2;
-
-      // The widths are distances to the edges across the track; a car on the race line at
-      // heading mu to it is at mu + offset to the edges, and a step n along the line's normal
-      // moves it n cos(offset) across the track.
-      const double edge_offset = reference_.edgeHeadingOffset(s);
-      ModelState<J7> across = xj;
-      across.n = xj.n * std::cos(edge_offset);
-      across.mu = xj.mu + edge_offset;
-      const auto track = trackConstraints(p, across);
-      const double w_left = path.widthLeft(s) - options_.track_margin_m;
-      const double w_right = path.widthRight(s) - options_.track_margin_m;
-      const double widths[kTrackRows] = {w_left, w_left, w_right, w_right};
-      const auto forces = modelForces(p, xj);
-      const auto ellipse = frictionEllipse(p, forces);
-      st.ng = kTrackRows + 2 * kFrictionRows;
-      st.C.setZero();
-      st.D.setZero();
-      for (int i = 0; i < kTrackRows; ++i) {
-        st.C.row(i) = track[i].g.transpose();
-        st.lg[i] = -kNoBound;
-        st.ug[i] = widths[i] - track[i].v + track[i].g.dot(xv);
-        st.soft_g[i] = true;
-        st.z_g[i] = options_.track_slack_l1;
-        st.Z_g[i] = options_.track_slack_l2;
-      }
-      // The ellipse as a norm, sqrt(e) <= 1: its linearisation is the tangent of the ellipse in
-      // the direction of the current force, exact where the plan uses all the grip. The squared
-      // form e <= 1 linearises to a cut (1 + e_bar) / (2 sqrt(e_bar)) times further out, which
-      // lets a real-time iteration plan several times the available grip at small forces.
-      // The lateral-force rows and the throttle box bound the two force components on their own
-      // (both exact or nearly linear in the state), so a cut pointing the wrong way cannot.
-      const J7 lateral[kFrictionRows] = {forces.fy_front / frictionCapFront(p),
-                                         forces.fy_rear / frictionCapRear(p)};
-      for (int i = 0; i < kFrictionRows; ++i) {
-        const J7 norm = sqrt(ellipse[i] + kEllipseFloor);
-        const int cut = kTrackRows + i;
-        st.C.row(cut) = norm.g.transpose();
-        st.lg[cut] = -kNoBound;
-        st.ug[cut] = 1.0 - norm.v + norm.g.dot(xv);
-        const int side = kTrackRows + kFrictionRows + i;
-        st.C.row(side) = lateral[i].g.transpose();
-        const double offset = lateral[i].g.dot(xv) - lateral[i].v;
-        st.lg[side] = -1.0 + offset;
-        st.ug[side] = 1.0 + offset;
-        for (int row : {cut, side}) {
-          st.soft_g[row] = true;
-          st.z_g[row] = options_.friction_slack_l1;
-          st.Z_g[row] = options_.friction_slack_l2;
-        }
-      }
+      addStateBoxes(k, s);
+      addTrackRows(k, xj, s);
+      addFrictionRows(k, xj);
     }
-    if (k == n) break;
-
-    // Dynamics: x_{k+1} = A x + B u + b, the RK4 step linearised at (x_bar, u_bar).
-    const Input& ub = u_bar_[k];
-    const ModelState<J9> xz{J9::variable(xb.n, 0),  J9::variable(xb.mu, 1),
-                            J9::variable(xb.vx, 2), J9::variable(xb.vy, 3),
-                            J9::variable(xb.r, 4),  J9::variable(xb.delta, 5),
-                            J9::variable(xb.T, 6)};
-    const ModelInput<J9> uz{J9::variable(ub.steer_rate, 7), J9::variable(ub.throttle_rate, 8)};
-    const auto next = rk4Step(p, xz, uz, kappa, options_.dt).next.toArray();
-    const InputVector uv = toVector(ub);
-    for (int i = 0; i < kNx; ++i) {
-      st.A.row(i) = next[i].g.template head<kNx>().transpose();
-      st.B.row(i) = next[i].g.template tail<kNu>().transpose();
-      st.b[i] = next[i].v;
-    }
-    st.b.noalias() -= st.A * xv;
-    st.b.noalias() -= st.B * uv;
-
-    st.R.setZero();
-    st.R(0, 0) = 2.0 * options_.steering_rate_weight_scale * w.steering_rate;
-    st.R(1, 1) = 2.0 * w.throttle_rate;
-    st.R.diagonal().array() += 2.0 * options_.input_proximal_weight;
-    st.r = -(2.0 * options_.input_proximal_weight) * uv;
-    st.S.setZero();
-    st.lbu = InputVector(-p.steering_rate_max, -p.throttle_rate_max);
-    st.ubu = InputVector(p.steering_rate_max, p.throttle_rate_max);
+    if (k < options_.horizon) addDynamics(k, kappa);
   }
+}
+
+// Cost terms on the state, expanded around x_bar (Gauss-Newton for beta, linear progress).
+void MpcCurv::addStageCost(int k, const ModelState<Jet<kNx>>& xj, double kappa) {
+  using J7 = Jet<kNx>;
+  const MpcWeights& w = vehicle_.mpc_weights;
+  auto& st = qp_.stages[k];
+  const StateVector xv = toVector(x_bar_[k]);
+  const J7 sdot = progressRate(xj, kappa);
+  // Below the low-speed branch's dynamic speed the sideslip of the rolling car (no slip) is the
+  // kinematic one: a car on the grid pays nothing for standing.
+  const J7 beta = sideslipMismatch(vehicle_, lowSpeedEvaluationState(vehicle_, low_speed_, xj));
+  st.Q.setZero();
+  st.Q(State::kN, State::kN) = 2.0 * w.lateral_deviation;
+  st.Q(State::kMu, State::kMu) = 2.0 * w.heading_deviation;
+  st.Q.noalias() += (2.0 * w.slip_angle) * beta.g * beta.g.transpose();
+  st.Q.diagonal().array() += 2.0 * options_.state_proximal_weight;
+  if (k == options_.horizon && options_.terminal_speed_constraint) {
+    st.Q(State::kN, State::kN) += 2.0 * options_.terminal_lateral_weight;
+    st.Q(State::kMu, State::kMu) += 2.0 * options_.terminal_heading_weight;
+  }
+  st.q = -options_.dt * sdot.g + (2.0 * w.slip_angle * (beta.v - beta.g.dot(xv))) * beta.g -
+         (2.0 * options_.state_proximal_weight) * xv;
+}
+
+void MpcCurv::addStateBoxes(int k, double s) {
+  const VehicleParams& p = vehicle_;
+  auto& st = qp_.stages[k];
+  const double throttle_limit = frictionThrottleLimit(p);
+  st.nbx = kNbx;
+  st.idxbx = {State::kDelta, State::kT, State::kVx};
+  st.lbx[kBoxSteer] = -p.steering_max;
+  st.ubx[kBoxSteer] = p.steering_max;
+  // A driver command beyond the friction limit only spins or locks the wheels: plan within it.
+  st.lbx[kBoxThrottle] = std::max(p.throttle_min, -throttle_limit);
+  st.ubx[kBoxThrottle] = std::min(p.throttle_max, throttle_limit);
+  // The low-speed branch models the car down to standstill, so the plan may stand still; it
+  // never reverses.
+  st.lbx[kBoxSpeed] = 0.0;
+  // The car's own speed limit holds along the whole plan, as in the LTO whose profile the
+  // terminal bound comes from: without it the closed loop outran the LTO on IMS's straights.
+  st.ubx[kBoxSpeed] = (k == options_.horizon && options_.terminal_speed_constraint)
+                          ? std::min(p.vx_max, (1.0 - options_.terminal_speed_margin) *
+                                                   speed_scale_ * reference_.speedLimit(s))
+                          : p.vx_max;
+  // The throttle box is soft because it is also a friction row: a measured T past the friction
+  // limit (noise, or the plant's own start) must not make the QP infeasible. The speed box is
+  // soft at every stage for the same reason: a car measured a little above v_x,max (a real car
+  // at top speed, or noise) made the hard box infeasible at stage 1, and the QP failed every few
+  // steps on the F1 straights of the outside plant (tests/car/outside_plant).
+  st.soft_bx = {false, true, true};
+  st.z_bx.setZero();
+  st.Z_bx.setZero();
+  st.z_bx[kBoxThrottle] = options_.friction_slack_l1;
+  st.Z_bx[kBoxThrottle] = options_.friction_slack_l2;
+  st.z_bx[kBoxSpeed] = options_.speed_slack_l1;
+  st.Z_bx[kBoxSpeed] = options_.speed_slack_l2;
+}
+
+// The widths are distances to the edges across the track; a car on the race line at heading mu
+// to it is at mu + offset to the edges, and a step n along the line's normal moves it n
+// cos(offset) across the track.
+void MpcCurv::addTrackRows(int k, const ModelState<Jet<kNx>>& xj, double s) {
+  using J7 = Jet<kNx>;
+  const Track& path = reference_.path();
+  auto& st = qp_.stages[k];
+  const StateVector xv = toVector(x_bar_[k]);
+  const double edge_offset = reference_.edgeHeadingOffset(s);
+  ModelState<J7> across = xj;
+  across.n = xj.n * std::cos(edge_offset);
+  across.mu = xj.mu + edge_offset;
+  const auto track = trackConstraints(vehicle_, across);
+  const double w_left = path.widthLeft(s) - track_margin_;
+  const double w_right = path.widthRight(s) - track_margin_;
+  const double widths[kTrackRows] = {w_left, w_left, w_right, w_right};
+  st.ng = kTrackRows + 2 * kFrictionRows;
+  st.C.setZero();
+  st.D.setZero();
+  for (int i = 0; i < kTrackRows; ++i) {
+    st.C.row(i) = track[i].g.transpose();
+    st.lg[i] = -kNoBound;
+    st.ug[i] = widths[i] - track[i].v + track[i].g.dot(xv);
+    st.soft_g[i] = true;
+    st.z_g[i] = options_.track_slack_l1;
+    st.Z_g[i] = options_.track_slack_l2;
+  }
+}
+
+// The ellipse as a norm, sqrt(e) <= 1: its linearisation is the tangent of the ellipse in the
+// direction of the current force, exact where the plan uses all the grip. The squared form e <= 1
+// linearises to a cut (1 + e_bar) / (2 sqrt(e_bar)) times further out, which lets a real-time
+// iteration plan several times the available grip at small forces. The lateral-force rows and
+// the throttle box bound the two force components on their own (both exact or nearly linear in
+// the state), so a cut pointing the wrong way cannot. Below the low-speed branch's dynamic speed
+// the forces are those of the rolling car: at standstill no grip is in use.
+void MpcCurv::addFrictionRows(int k, const ModelState<Jet<kNx>>& xj) {
+  using J7 = Jet<kNx>;
+  const VehicleParams& p = vehicle_;
+  auto& st = qp_.stages[k];
+  const StateVector xv = toVector(x_bar_[k]);
+  const auto forces = modelForces(p, lowSpeedEvaluationState(p, low_speed_, xj));
+  const auto ellipse = frictionEllipse(p, forces);
+  const J7 lateral[kFrictionRows] = {forces.fy_front / frictionCapFront(p),
+                                     forces.fy_rear / frictionCapRear(p)};
+  for (int i = 0; i < kFrictionRows; ++i) {
+    const J7 norm = sqrt(ellipse[i] + kEllipseFloor);
+    const int cut = kTrackRows + i;
+    st.C.row(cut) = norm.g.transpose();
+    st.lg[cut] = -kNoBound;
+    st.ug[cut] = 1.0 - norm.v + norm.g.dot(xv);
+    const int side = kTrackRows + kFrictionRows + i;
+    st.C.row(side) = lateral[i].g.transpose();
+    const double offset = lateral[i].g.dot(xv) - lateral[i].v;
+    st.lg[side] = -1.0 + offset;
+    st.ug[side] = 1.0 + offset;
+    for (int row : {cut, side}) {
+      st.soft_g[row] = true;
+      st.z_g[row] = options_.friction_slack_l1;
+      st.Z_g[row] = options_.friction_slack_l2;
+    }
+  }
+}
+
+// x_{k+1} = A x + B u + b, the RK4 step linearised at (x_bar, u_bar), and the input cost.
+void MpcCurv::addDynamics(int k, double kappa) {
+  using J9 = Jet<kNx + kNu>;
+  const VehicleParams& p = vehicle_;
+  const MpcWeights& w = p.mpc_weights;
+  auto& st = qp_.stages[k];
+  const State& xb = x_bar_[k];
+  const Input& ub = u_bar_[k];
+  const ModelState<J9> xz{J9::variable(xb.n, State::kN),   J9::variable(xb.mu, State::kMu),
+                          J9::variable(xb.vx, State::kVx), J9::variable(xb.vy, State::kVy),
+                          J9::variable(xb.r, State::kR),   J9::variable(xb.delta, State::kDelta),
+                          J9::variable(xb.T, State::kT)};
+  const ModelInput<J9> uz{J9::variable(ub.steer_rate, kNx),
+                          J9::variable(ub.throttle_rate, kNx + 1)};
+  const auto next = rk4Step(p, xz, uz, kappa, options_.dt).next.toArray();
+  const StateVector xv = toVector(xb);
+  const InputVector uv = toVector(ub);
+  for (int i = 0; i < kNx; ++i) {
+    st.A.row(i) = next[i].g.template head<kNx>().transpose();
+    st.B.row(i) = next[i].g.template tail<kNu>().transpose();
+    st.b[i] = next[i].v;
+  }
+  st.b.noalias() -= st.A * xv;
+  st.b.noalias() -= st.B * uv;
+
+  st.R.setZero();
+  st.R(0, 0) = 2.0 * options_.steering_rate_weight_scale * w.steering_rate;
+  st.R(1, 1) = 2.0 * w.throttle_rate;
+  st.R.diagonal().array() += 2.0 * options_.input_proximal_weight;
+  st.r = -(2.0 * options_.input_proximal_weight) * uv;
+  st.S.setZero();
+  st.lbu = InputVector(-p.steering_rate_max, -p.throttle_rate_max);
+  st.ubu = InputVector(p.steering_rate_max, p.throttle_rate_max);
 }
 
 bool MpcCurv::solveOnce(const State& x0, int& iterations) {
@@ -306,8 +343,7 @@ bool MpcCurv::solveOnce(const State& x0, int& iterations) {
   if (!usable) return false;
   const auto& sol = solver_->solution();
   for (int k = 0; k <= options_.horizon; ++k) {
-    const State xk = stateFrom(sol.stages[k].x);
-    x_bar_[k] = xk;
+    x_bar_[k] = State::fromVector(sol.stages[k].x);
     if (k < options_.horizon) u_bar_[k] = inputFromVector(sol.stages[k].u);
   }
   return true;
@@ -327,36 +363,45 @@ double MpcCurv::steeringLag() const {
   return options_.model_steering_lag ? std::max(vehicle_.plant.steering_time_constant, 0.0) : 0.0;
 }
 
-ControlOutput MpcCurv::control(const CarState& state) {
-  const auto start = std::chrono::steady_clock::now();
-  ControlOutput out;
-  double s0 = 0.0;
-  const State measured = toPathState(state, s0);
+State MpcCurv::planStart(const State& measured, double& s0) const {
   const double lag = steeringLag();
-  if (lag > 0.0 && !has_commanded_steering_) {
-    // Nothing sent yet: take the wheels to be at their command.
-    commanded_steering_ = measured.delta;
-    has_commanded_steering_ = true;
-  }
-  State x0 = lag > 0.0 ? in_flight_.predict(vehicle_, reference_.path(), measured, s0, options_.dt,
-                                            lag, commanded_steering_)
-                       : in_flight_.predict(vehicle_, reference_.path(), measured, s0, options_.dt);
-  // The plan's delta is the commanded angle, the one its rates integrate on in the ECU: the body
-  // is rolled forward with the lagged angle the wheels have, but the plan starts from where the
-  // wheels are heading. Planning from the measured angle plus the rates in flight hid the gap
-  // between the two (up to rate x tau = 0.09 rad at the rate limit) from the MPC, which then
-  // steered it in a second time.
-  if (lag > 0.0) x0.delta = commanded_steering_;
+  // The body is rolled through the steps in flight with the throttle the controller commanded
+  // (which contains every rate sent) and, with the lag modelled, the angle the wheels will have.
+  State start = measured;
+  start.T = commanded_.T;
+  State x0 = lag > 0.0 ? in_flight_.predict(vehicle_, reference_.path(), start, s0, options_.dt,
+                                            lag, commanded_.delta, options_.actuator)
+                       : in_flight_.predict(vehicle_, reference_.path(), start, s0, options_.dt);
+  // The plan's delta and T are the commanded ones, the set points its rates integrate on (in the
+  // car's ECU, or in the targets it is sent): the body is rolled forward with the lagged angle the
+  // wheels have, but the plan starts from where they are heading. Planning from the measured
+  // angle plus the rates in flight hid the gap between the two (up to rate x tau = 0.09 rad at
+  // the rate limit) from the MPC, which then steered it in a second time; and a target built
+  // from the measured angle never leads a lagging wheel (issue 26: the outside plant left FSG).
+  x0.delta = commanded_.delta;
+  x0.T = commanded_.T;
+  return x0;
+}
+
+bool MpcCurv::nearPreparedStart(const State& x0, double s0) const {
+  const double length = reference_.path().length();
+  const double ds = std::remainder(s0 - prepared_s0_, length);
+  return std::abs(ds) < 1.0 && std::abs(x0.n - prepared_x0_.n) < 0.5 &&
+         std::abs(wrapAngle(x0.mu - prepared_x0_.mu)) < 0.1 &&
+         std::abs(x0.vx - prepared_x0_.vx) < 1.0;
+}
+
+MpcCurv::StepResult MpcCurv::plan(const State& x0, double s0, bool bounded) {
+  StepResult out;
   last_s_ = s0;
   int sqp_iterations = options_.sqp_iterations;
-  // The fallback after a failure is the last good plan's next input, so shift it first.
-  if (has_solution_) shiftTrajectory();
+  // The fallback after a failure is the last good plan's next input, so shift it first; a plan
+  // that prepare() made for this state is already where it must be.
+  if (has_solution_ && !prepared_) shiftTrajectory();
+  prepared_ = false;
   const Input planned = u_bar_[0];
-  // The first call (or the one after reset()) initialises the plan before the car drives off: it
-  // is not bounded by the per-step cap. A restart after failures while driving is.
-  const bool bounded = options_.qp_iterations_per_step > 0 && initialised_;
-  // A step that restarts the plan after a failure gets the larger recovery budget: a QP started
-  // cold needs more iterations than a warm one, and a budget it cannot finish in fails again.
+  // A step that starts the plan cold gets the larger budget: a QP started cold needs more
+  // iterations than a warm one, and a budget it cannot finish in fails again.
   int budget = options_.qp_iterations_per_step;
   if (!has_solution_ || restart_) {
     budget = std::max(budget, options_.recovery_qp_iterations_per_step);
@@ -369,7 +414,14 @@ ControlOutput MpcCurv::control(const CarState& state) {
   } else if (restart_) {
     // Bounded recovery: the shifted plan (already in x_bar_, u_bar_), the QP started cold.
     sqp_iterations = options_.recovery_sqp_iterations;
+  } else if (cold_sqp_left_ > 0) {
+    // A cold start whose SQP iterations did not fit into its step's budget goes on here. Cut
+    // short, it had left plans whose tail braked to a standstill (a car started away from its
+    // prepared state on FSG, car settings), and the real-time iterations, one proximal step a
+    // period, never lifted such a tail again.
+    sqp_iterations += cold_sqp_left_;
   }
+  const bool completing = sqp_iterations > options_.sqp_iterations;
   restart_ = false;
   x_bar_[0] = x0;
   updateProgress(s0);
@@ -378,10 +430,16 @@ ControlOutput MpcCurv::control(const CarState& state) {
   // A later SQP iteration whose QP the budget cut off leaves the previous iterate's plan (still in
   // x_bar_, u_bar_): the step counts as solved, but the cut QP is no warm start.
   bool truncated = false;
+  bounded = bounded && options_.qp_iterations_per_step > 0;
+  int done = 0;
   for (int it = 0; it < sqp_iterations; ++it) {
     if (bounded) {
       const int left = budget - out.iterations;
       if (left <= 0) break;
+      // An iteration of a cold start that would be cut short waits for the next step.
+      if (completing && it >= options_.sqp_iterations && left < kCompletionMinimumIterations) {
+        break;
+      }
       OcpQpSettings capped = solver_->settings();
       capped.max_iterations = std::min(options_.qp.max_iterations, left);
       solver_->setSettings(capped);
@@ -391,13 +449,15 @@ ControlOutput MpcCurv::control(const CarState& state) {
       truncated = it > 0;
       break;
     }
+    ++done;
     x_bar_[0] = x0;
     updateProgress(s0);
   }
+  cold_sqp_left_ = completing && solved ? std::max(0, sqp_iterations - done) : 0;
   if (solved) {
     out.u = u_bar_[0];
+    out.ok = true;
     has_solution_ = true;
-    initialised_ = true;
     failed_steps_ = 0;
     OcpQpSettings qp_settings = options_.qp;
     qp_settings.warm_start = !truncated;
@@ -419,11 +479,59 @@ ControlOutput MpcCurv::control(const CarState& state) {
     solver_->setSettings(qp_settings);
     if (failed_steps_ > options_.max_fallback_steps) restartPlan();
   }
-  in_flight_.push(out.u);
-  if (lag > 0.0) {
-    commanded_steering_ = std::clamp(commanded_steering_ + options_.dt * out.u.steer_rate,
-                                     -vehicle_.steering_max, vehicle_.steering_max);
+  return out;
+}
+
+void MpcCurv::prepare(const CarState& expected) {
+  reset();
+  double s0 = 0.0;
+  const State measured = toPathState(expected, s0);
+  commanded_ = {measured.delta, measured.T};
+  const State x0 = planStart(measured, s0);
+  // Start-up: nothing is waiting for this plan, so it is not capped.
+  const StepResult result = plan(x0, s0, false);
+  // Nothing was sent: the commands and the steps in flight stay as they were.
+  has_commanded_ = false;
+  in_flight_.clear();
+  if (result.ok) {
+    prepared_ = true;
+    prepared_x0_ = x0;
+    prepared_s0_ = s0;
+  } else {
+    restartPlan();
   }
+}
+
+ControlOutput MpcCurv::control(const CarState& state) {
+  const auto start = std::chrono::steady_clock::now();
+  double s0 = 0.0;
+  const State measured = toPathState(state, s0);
+  if (!has_commanded_) {
+    // Nothing sent yet: take the actuators to be at their command.
+    commanded_ = {measured.delta, measured.T};
+    has_commanded_ = true;
+  }
+  const State x0 = planStart(measured, s0);
+  if (prepared_ && !nearPreparedStart(x0, s0)) restartPlan();
+  // Every reply is bounded, the first too: a cold start gets the recovery budget.
+  const StepResult result = plan(x0, s0, true);
+
+  ControlOutput out;
+  out.u = result.u;
+  out.ok = result.ok;
+  out.iterations = result.iterations;
+  out.max_slack = result.max_slack;
+  in_flight_.push(out.u);
+  const VehicleParams& p = vehicle_;
+  const double steer = std::clamp(out.u.steer_rate, -p.steering_rate_max, p.steering_rate_max);
+  const double throttle =
+      std::clamp(out.u.throttle_rate, -p.throttle_rate_max, p.throttle_rate_max);
+  commanded_.delta =
+      std::clamp(commanded_.delta + options_.dt * steer, -p.steering_max, p.steering_max);
+  commanded_.T = std::clamp(commanded_.T + options_.dt * throttle, p.throttle_min, p.throttle_max);
+  out.has_targets = true;
+  out.delta_target = commanded_.delta;
+  out.T_target = commanded_.T;
   out.s_reference = s0;
   out.solve_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

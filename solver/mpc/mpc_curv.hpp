@@ -10,6 +10,8 @@
 #include <memory>
 #include <vector>
 
+#include "solver/model/jet.hpp"
+#include "solver/model/low_speed_branch.hpp"
 #include "solver/model/model_state.hpp"
 #include "solver/mpc/inputs_in_flight.hpp"
 #include "solver/mpc/mpc_options.hpp"
@@ -33,6 +35,13 @@ class MpcCurv : public Controller {
 
   ControlOutput control(const CarState& state) override;
   void reset() override;
+  // Builds the first plan for `expected` now (uncapped, at start-up): when the first state comes
+  // close to it (docs/mpc.md, "The first reply"), that reply is a warm, capped step.
+  void prepare(const CarState& expected) override;
+
+  // The back-off from the edges it plans with: MpcOptions::track_margin_m, else the vehicle's
+  // edge margin (the corridor its race line was planned in).
+  double trackMargin() const { return track_margin_; }
 
   // The curvilinear state of `state` on the reference path (the MPC's x_0).
   State toPathState(const CarState& state, double& s) const;
@@ -48,17 +57,42 @@ class MpcCurv : public Controller {
   QpKernel qpKernel() const { return solver_->kernel(); }
 
  private:
+  // The commands the controller has sent, integrated: what the car's actuators are heading to.
+  struct Commanded {
+    double delta = 0.0;
+    double T = 0.0;
+  };
+  struct StepResult {
+    Input u;
+    bool ok = false;
+    int iterations = 0;
+    double max_slack = 0.0;
+  };
+
   void initialiseTrajectory(const State& x0);
   double steeringLag() const;  // the lag modelled in the delay compensation [s], 0 = none
+  // The plan's start: the measured state rolled through the commands in flight, with the
+  // controller's own commanded angle and driver command.
+  State planStart(const State& measured, double& s0) const;
+  // One control step's SQP work from x0 (at progress s0); `bounded`: within the per-step cap.
+  StepResult plan(const State& x0, double s0, bool bounded);
   void buildQp(const State& x0);
+  void addStageCost(int k, const ModelState<Jet<kNx>>& xj, double kappa);
+  void addStateBoxes(int k, double s);
+  void addTrackRows(int k, const ModelState<Jet<kNx>>& xj, double s);
+  void addFrictionRows(int k, const ModelState<Jet<kNx>>& xj);
+  void addDynamics(int k, double kappa);
   bool solveOnce(const State& x0, int& iterations);
   void shiftTrajectory();
   void restartPlan();  // forget the plan (after too many failed QPs), stay initialised
   void updateProgress(double s0);
   Input brakingInput(const State& x0) const;
+  bool nearPreparedStart(const State& x0, double s0) const;
 
   VehicleParams vehicle_;  // the vehicle with MpcOptions::grip_scale applied
   double speed_scale_;     // sqrt(grip_scale) on the terminal speed bound
+  double track_margin_;    // [m]
+  LowSpeedBranch low_speed_;
   const ReferencePath& reference_;
   MpcOptions options_;
   Qp qp_;
@@ -67,16 +101,22 @@ class MpcCurv : public Controller {
   std::vector<Input> u_bar_;   // stages 0..T-1
   std::vector<double> s_bar_;  // fixed progress per stage (unwrapped)
   bool has_solution_ = false;
-  bool restart_ = false;
-  bool initialised_ = false;  // a plan was solved since construction / reset(): steps are capped //
-                              // the last QP failed: re-initialise the plan
+  bool restart_ = false;  // the last QP failed: re-initialise the plan
+  // The plan in x_bar_ was made by prepare() for the coming state: use it unshifted.
+  bool prepared_ = false;
+  State prepared_x0_;
+  double prepared_s0_ = 0.0;
+  // SQP iterations of the last cold start that its budget had no room for: done in the next
+  // steps, within their budgets.
+  int cold_sqp_left_ = 0;
   int failed_steps_ = 0;
   double last_s_ = 0.0;
   InputsInFlight in_flight_;  // options.delay_steps of sent commands
-  // With options.model_steering_lag: the angle the car's ECU has integrated from the rates sent
-  // (the steering follows it with the lag), set from the measured angle after a reset.
-  double commanded_steering_ = 0.0;
-  bool has_commanded_steering_ = false;
+  // The steering angle and driver command integrated from the rates sent, the targets of the
+  // car's actuators (ControlOutput::delta_target, T_target); set from the measured ones after a
+  // reset. The plan starts from them: its rates integrate on them.
+  Commanded commanded_;
+  bool has_commanded_ = false;
 };
 
 }  // namespace pitwall

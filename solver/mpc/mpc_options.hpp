@@ -1,16 +1,15 @@
 #pragma once
 
+#include <optional>
+
 #include "solver/mpc/qp_kernel.hpp"
 #include "solver/qp/ocp_qp_settings.hpp"
+#include "solver/sim/actuator_input.hpp"
 
 namespace pitwall {
 
 // delay_steps for the `full` plant's default car, the default of `pitwall sim` and sim jobs there.
 inline constexpr int kFullPlantDelaySteps = 2;
-// track_margin_m on the `full` plant. With the default 5 cm, 2 of 7 FS tracks went off (FSG,
-// fsds_competition_1: 0.102 and 0.101 m past an edge) once the Hermite-Simpson race lines rode
-// the edges to within 2 mm; with 10 cm all 7 lap, the largest excess 0.017 m (docs/mpc.md).
-inline constexpr double kFullPlantTrackMarginM = 0.10;
 // model_wheel_inertia on the `full` plant (its wheels have inertia; the model plant's do not).
 inline constexpr bool kFullPlantModelWheelInertia = true;
 // steering_rate_weight_scale on the `full` plant. The default car's 1e-3 let the plan steer at
@@ -44,8 +43,10 @@ struct MpcOptions {
   double terminal_heading_weight = 100.0;
   // The MPC plans this far inside the track edges [m] (back-off): linearised soft rows, the
   // model mismatch of the fixed kappa per stage and the plant's finer integration let the car
-  // drift a few centimetres past what the plan allowed.
-  double track_margin_m = 0.05;
+  // drift a few centimetres past what the plan allowed. nullopt: the vehicle file's
+  // edge_margin_m, the corridor the LTO plans its race line in (one corridor for both levels;
+  // a margin of its own leaves the line outside the controller's corridor at the apexes).
+  std::optional<double> track_margin_m;
   // The car's dead time plus estimation latency in control periods
   // (solver/mpc/inputs_in_flight.hpp): the plan starts from the measured state rolled forward
   // through the commands in flight. 0 = the paper (no delay). The `full` plant's defaults (25 ms
@@ -67,6 +68,10 @@ struct MpcOptions {
   // steering at its rate limit: with noise seeds 1-6 berlin left with 4, modena, the Liniger
   // track and 21_05_2023 cones with one each; with it all 36 runs lap (docs/mpc.md).
   bool model_steering_lag = false;
+  // How the car takes the command (solver/sim/actuator_input.hpp): with the steering lag
+  // modelled, the rates integrate to a ramp of the set point over each step in flight; targets
+  // are a set point held from the start of the step.
+  ActuatorInput actuator = ActuatorInput::Rates;
   int sqp_iterations = 1;         // real-time iteration: one QP per control step
   int cold_start_iterations = 8;  // SQP iterations on the first call / after reset()
   // After a failed QP: true = re-linearise on the shifted previous plan (QP started cold) for
@@ -77,15 +82,16 @@ struct MpcOptions {
   bool recover_from_shifted_plan = false;
   int recovery_sqp_iterations = 1;
   // Cap on the QP iterations of one control step summed over its SQP iterations (0 = none):
-  // each QP gets what is left, so no step does more than this much interior-point work. The
-  // first call (and the one after a reset) initialises the plan and is not capped.
+  // each QP gets what is left, so no step does more than this much interior-point work. Only
+  // prepare() (start-up, before the first state) is not capped.
   // 24, with the multipliers warm-started: FSG's 10 full-plant laps wanted more than 24 at 2
   // of 7360 steps (40 at most), and with the cap all 48 closed tracks lap on the full plant, the
   // six hardest with noise seeds 1-6 too (docs/mpc.md). At about 55 us per QP iteration it keeps
   // the worst step near 1.4 ms. Without warm duals a cap of 20 ended solver_failed on FSG.
   int qp_iterations_per_step = 24;
-  // The cap of a step that restarts the plan after a failed QP (its QP starts cold, from a
-  // rollout or the shifted plan), if larger than the one above.
+  // The cap of a step that starts the plan cold (the first state without a prepared plan, and a
+  // restart after a failed QP: its QP starts from a rollout or the shifted plan), if larger than
+  // the one above. 48 at about 35 us per QP iteration keeps such a step under 2 ms.
   int recovery_qp_iterations_per_step = 48;
   // Proximal weights on the change from the linearisation point: keep each real-time iteration
   // inside the region where the linearisation holds.
@@ -130,7 +136,6 @@ struct MpcOptions {
 // The model plant (the paper's set-up) keeps MpcOptions' own defaults.
 inline MpcOptions withCarSettings(MpcOptions options) {
   options.delay_steps = kFullPlantDelaySteps;
-  options.track_margin_m = kFullPlantTrackMarginM;
   options.model_wheel_inertia = kFullPlantModelWheelInertia;
   options.model_steering_lag = kFullPlantModelSteeringLag;
   options.steering_rate_weight_scale = kFullPlantSteeringRateWeightScale;

@@ -2,9 +2,11 @@
 
 // One RK4 step of the time-domain model with the curvature fixed over the step: MPC-Curv fixes
 // s (and so kappa) per stage from its previous solution (paper §III-B). Templated like the model
-// so the MPC linearises exactly what it predicts.
+// so the MPC linearises exactly what it predicts. The model carries its low-speed branch
+// (low_speed_branch.hpp), so a plan can start from a car at rest.
 
 #include "solver/model/bicycle_model.hpp"
+#include "solver/model/low_speed_branch.hpp"
 
 namespace pitwall {
 
@@ -23,13 +25,14 @@ struct Rk4Result {
 template <typename S>
 Rk4Result<S> rk4Step(const VehicleParams& p, const ModelState<S>& x, const ModelInput<S>& u,
                      double kappa, double dt) {
-  const ModelState<S> k1 = timeDerivative(p, x, u, kappa);
+  const LowSpeedBranch b = lowSpeedBranchOf(p);
+  const ModelState<S> k1 = lowSpeedTimeDerivative(p, b, x, u, kappa);
   const ModelState<S> x2 = addScaled(x, 0.5 * dt, k1);
-  const ModelState<S> k2 = timeDerivative(p, x2, u, kappa);
+  const ModelState<S> k2 = lowSpeedTimeDerivative(p, b, x2, u, kappa);
   const ModelState<S> x3 = addScaled(x, 0.5 * dt, k2);
-  const ModelState<S> k3 = timeDerivative(p, x3, u, kappa);
+  const ModelState<S> k3 = lowSpeedTimeDerivative(p, b, x3, u, kappa);
   const ModelState<S> x4 = addScaled(x, dt, k3);
-  const ModelState<S> k4 = timeDerivative(p, x4, u, kappa);
+  const ModelState<S> k4 = lowSpeedTimeDerivative(p, b, x4, u, kappa);
   const S s1 = progressRate(x, kappa);
   const S s2 = progressRate(x2, kappa);
   const S s3 = progressRate(x3, kappa);

@@ -52,6 +52,7 @@ RaceLine raceLineFromResult(const LtoResult& result) {
                                                  result.points.front().y - line.y.back());
   }
   line.lap_time_s = result.lap_time_s;
+  line.corridor = result.corridor;
   validateRaceLine(line);
   return line;
 }

@@ -1,7 +1,10 @@
 #pragma once
 
 #include <cstddef>
+#include <optional>
 #include <vector>
+
+#include "solver/vehicle/corridor.hpp"
 
 namespace pitwall {
 
@@ -20,6 +23,9 @@ struct RaceLine {
   std::vector<double> ax;     // longitudinal acceleration as the source gives it [m/s^2]
   double lap_time_s = 0.0;
   double length_m = 0.0;
+  // The corridor the line was planned in, when the file records it (files of older exports do
+  // not): a controller that keeps another one rides its bound where the line does not.
+  std::optional<Corridor> corridor;
 
   std::size_t size() const { return s.size(); }
 };

@@ -69,6 +69,13 @@ RaceLine parseJsonRaceLine(std::string_view content) {
     for (double& s : result.s) s -= s0;
   }
   validateRaceLine(result);
+  if (const auto corridor = doc.find("corridor"); corridor != doc.end()) {
+    try {
+      result.corridor = corridorFromJson(*corridor);
+    } catch (const std::invalid_argument& e) {
+      throw RaceLineError(std::string("race line JSON: ") + e.what());
+    }
+  }
   const auto lap = doc.find("lap_time_s");
   result.lap_time_s = lap != doc.end() && lap->is_number() && lap->get<double>() > 0.0
                           ? lap->get<double>()

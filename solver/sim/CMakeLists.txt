@@ -1,5 +1,6 @@
 # Closed-loop simulator: plant, lap timing, noise, run loop, logs.
 target_sources(pitwall_solver PRIVATE
+  actuator_input.cpp
   actuators.cpp
   combined_slip.cpp
   full_plant_dynamics.cpp

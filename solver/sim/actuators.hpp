@@ -1,14 +1,15 @@
 #pragma once
 
-// The `full` plant's actuators (docs/sim.md). The controller commands rates; the car's ECU
-// integrates them into a steering-angle and a motor command (what the controller reads back as
-// delta and T). The steering motor follows the command after a dead time, as a first-order lag
-// limited in rate; the motor force follows its command as a first-order lag. Both lags are
-// advanced exactly over each substep (target held), so a time constant of 0 means no lag.
+// The `full` plant's actuators (docs/sim.md). With ActuatorInput::Rates the car's ECU integrates
+// the controller's rates into a steering-angle and a motor command (what the controller reads
+// back as T); with Targets the commands are the controller's set points, held over the period.
+// The steering motor follows its command after a dead time, as a first-order lag limited in
+// rate; the motor force follows its command as a first-order lag. Both lags are advanced
+// exactly over each substep (command held), so a time constant of 0 means no lag.
 
 #include <vector>
 
-#include "solver/model/model_state.hpp"
+#include "solver/sim/actuator_input.hpp"
 #include "solver/vehicle/vehicle_params.hpp"
 
 namespace pitwall {
@@ -16,13 +17,15 @@ namespace pitwall {
 class Actuators {
  public:
   // substep_s: the fixed step of step(); the dead time is rounded to whole substeps.
-  Actuators(const VehicleParams& p, double substep_s);
+  Actuators(const VehicleParams& p, double substep_s, ActuatorInput input = ActuatorInput::Rates);
 
   // Commands and actual positions at these values, no command in flight.
   void reset(double delta, double T);
 
-  // One substep with these (already saturated) rates.
-  void step(const Input& rates);
+  // The controller's command for the coming period (rates already saturated).
+  void command(const ActuatorCommand& command);
+  // One substep.
+  void step();
 
   double commandedSteering() const { return steering_command_; }
   double commandedThrottle() const { return throttle_command_; }
@@ -33,9 +36,11 @@ class Actuators {
  private:
   const VehicleParams& p_;
   double h_;
+  ActuatorInput input_;
+  Input rates_;                     // of the current period (Rates)
   double steering_lag_factor_;      // exp(-h / tau_delta)
   double motor_lag_factor_;         // exp(-h / tau_motor)
-  std::vector<double> delay_line_;  // steering rates in flight, ring buffer
+  std::vector<double> delay_line_;  // steering commands in flight, ring buffer
   std::size_t delay_head_ = 0;
   double steering_command_ = 0.0;
   double delayed_steering_command_ = 0.0;  // the command as the steering motor receives it

@@ -1,5 +1,6 @@
 #include "solver/sim/full_plant_dynamics.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "solver/model/bicycle_model.hpp"
@@ -13,13 +14,36 @@ namespace {
 // m h / L (33 N) against axle loads near 1 kN. Four passes leave < 1e-6 N.
 constexpr int kLoadIterations = 4;
 
+// Below this rolling speed the slip angle's denominator is held (the tyre is a stiff damper on
+// sideways sliding), and braking and rolling resistance fade out, so the car stands still at
+// v = 0 and drives off from there; above it nothing changes [m/s]. At 0.5 m/s the stiffest
+// lateral mode of the default car is about 540/s, 1.35 per 2.5 ms substep, inside RK4's range.
+constexpr double kStandstillSpeed = 0.5;
+
+// The axle's slip angle: the velocity's angle to the wheels, atan((v_y + l r)/v_x) - delta as
+// in the model while the wheel rolls faster than kStandstillSpeed; below it from the wheel's own
+// velocity with the rolling speed held at kStandstillSpeed, so a car at rest has none.
+double slipAngle(double u, double v, double steer) {
+  const double c = std::cos(steer);
+  const double s = std::sin(steer);
+  const double v_long = u * c + v * s;
+  if (v_long >= kStandstillSpeed && u > 0.0) return std::atan(v / u) - steer;
+  return std::atan((v * c - u * s) / kStandstillSpeed);
+}
+
+// 1 when rolling forward faster than kStandstillSpeed, falling linearly to 0 at rest (and to -1
+// rolling backwards): a brake or rolling resistance holds a standing car without pushing it.
+double rollingSign(double vx) {
+  return std::clamp(vx / kStandstillSpeed, -1.0, 1.0);
+}
+
 void tireForces(const VehicleParams& p, const State& x, FullPlantForces& f) {
   const PlantParams& a = p.plant;
   const double fy_front_per_load = magicFormulaPerLoad(p.tire_front, a.tire_E, f.alpha_front);
   const double fy_rear_per_load = magicFormulaPerLoad(p.tire_rear, a.tire_E, f.alpha_rear);
   // 4WD with one motor per wheel: a quarter of F_M each, and the torque-vectoring moment
   // p_tv (r_t - r) asked of a left/right split d = M / (2 w) (right wheels forward turn left).
-  const double motor_force = p.motor_force * x.T;
+  const double motor_force = p.motor_force * x.T * (x.T < 0.0 ? rollingSign(x.vx) : 1.0);
   const double yaw_rate_target = std::tan(x.delta) * x.vx / p.wheelbase();
   const double tv_request = p.torque_vectoring_gain * (yaw_rate_target - x.r);
   const double split = tv_request / (2.0 * a.track_width);
@@ -60,9 +84,10 @@ BodyRates bodyRates(const VehicleParams& p, const State& x, const FullPlantForce
 
 FullPlantForces fullPlantForces(const VehicleParams& p, const State& x) {
   FullPlantForces f;
-  f.alpha_front = std::atan((x.vy + p.lf * x.r) / x.vx) - x.delta;
-  f.alpha_rear = std::atan((x.vy - p.lr * x.r) / x.vx);
-  f.resistance = p.rolling_resistance + p.plant.drag_coefficient * x.vx * x.vx;
+  f.alpha_front = slipAngle(x.vx, x.vy + p.lf * x.r, x.delta);
+  f.alpha_rear = slipAngle(x.vx, x.vy - p.lr * x.r, 0.0);
+  f.resistance =
+      p.rolling_resistance * rollingSign(x.vx) + p.plant.drag_coefficient * x.vx * std::abs(x.vx);
   for (int pass = 0; pass < kLoadIterations; ++pass) {
     f.loads = wheelLoads(p, x.vx, f.ax, f.ay);
     tireForces(p, x, f);

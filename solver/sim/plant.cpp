@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "solver/model/bicycle_model.hpp"
+#include "solver/model/low_speed_branch.hpp"
 
 namespace pitwall {
 namespace {
@@ -41,7 +42,8 @@ PlantState plantDerivative(const Track& track, const VehicleParams& p, const Pla
                         stopAtBound(u.throttle_rate, state.x.T, p.throttle_min, p.throttle_max)};
   PlantState d;
   d.s = progressRate(state.x, kappa);
-  d.x = timeDerivative(p, state.x, effective, kappa);
+  // The controller's own equations, low-speed branch included: the car can stand and start.
+  d.x = lowSpeedTimeDerivative(p, lowSpeedBranchOf(p), state.x, effective, kappa);
   return d;
 }
 

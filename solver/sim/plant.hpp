@@ -21,8 +21,9 @@ Input saturateInputRates(const VehicleParams& p, const Input& u);
 // Steering angle and driver command clamped to their boxes (actuator end stops).
 void clampActuators(const VehicleParams& p, State& x);
 
-// d/dt of (s, x) with kappa(s) from the track. A rate that pushes an actuator further into its
-// end stop is zero, so the held input cannot wind the state past the box inside a step.
+// d/dt of (s, x) with kappa(s) from the track, by the model with its low-speed branch
+// (solver/model/low_speed_branch.hpp). A rate that pushes an actuator further into its end stop
+// is zero, so the held input cannot wind the state past the box inside a step.
 PlantState plantDerivative(const Track& track, const VehicleParams& p, const PlantState& state,
                            const Input& u);
 

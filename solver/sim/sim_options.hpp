@@ -4,6 +4,7 @@
 #include <functional>
 #include <optional>
 
+#include "solver/sim/actuator_input.hpp"
 #include "solver/sim/car_state.hpp"
 #include "solver/sim/plant_kind.hpp"
 
@@ -16,7 +17,7 @@ struct MeasurementNoise {
 };
 
 enum class StartMode {
-  Rest,    // s = 0, n = 0, mu = 0, v_x = vehicle v_x,min (or 1 m/s), everything else 0
+  Rest,    // s = 0, n = 0, mu = 0, v_x = 0, everything else 0: a car on the grid
   Flying,  // from SimOptions::initial_state (see flyingStart() for one from a race line)
 };
 
@@ -25,6 +26,9 @@ struct SimOptions {
   // default to `full`. With `full` the vehicle's `plant` section adds its estimation noise (root
   // sum of squares with `noise`) and latency.
   PlantKind plant = PlantKind::Model;
+  // How the car takes the command: rates its ECU integrates (the paper's inputs), or the
+  // controller's targets (ControlOutput::has_targets), docs/sim.md.
+  ActuatorInput actuator = ActuatorInput::Rates;
   double control_period_s = 0.025;  // the paper's 25 ms (40 Hz)
   int substeps = 10;                // RK4 steps of the plant per control period
   int laps = 1;                     // stop as `completed` after this many timed laps
@@ -38,8 +42,10 @@ struct SimOptions {
   double off_track_tolerance_m = 0.1;
   // More consecutive steps than this with ControlOutput::ok == false end it as `solver_failed`.
   int max_consecutive_failures = 10;
-  // The plant's v_x below this ends the run as `solver_failed`: slip angles divide by v_x.
+  // A car slower than min_speed_mps for stall_time_s ends the run as `solver_failed`: it
+  // stands still (on the grid it may, for a moment, before it drives off).
   double min_speed_mps = 0.1;
+  double stall_time_s = 5.0;
 };
 
 struct SimProgress {

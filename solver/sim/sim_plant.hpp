@@ -5,6 +5,7 @@
 
 #include <memory>
 
+#include "solver/sim/actuator_input.hpp"
 #include "solver/sim/car_state.hpp"
 #include "solver/sim/plant.hpp"
 #include "solver/sim/plant_kind.hpp"
@@ -16,8 +17,11 @@ namespace pitwall {
 class SimPlant {
  public:
   virtual ~SimPlant() = default;
-  // One substep of the fixed length given at construction, the (saturated) rates held.
-  virtual void substep(const Input& rates) = 0;
+  // The command of the coming control period (rates saturated, targets in their boxes), taken
+  // as the plant's ActuatorInput says.
+  virtual void command(const ActuatorCommand& command) = 0;
+  // One substep of the fixed length given at construction, the command held.
+  virtual void substep() = 0;
   // The body; x.delta and x.T are the actual steering angle and motor command.
   virtual const PlantState& state() const = 0;
   // What the car's sensors and ECU report, before estimation noise and latency: the body's pose
@@ -26,8 +30,17 @@ class SimPlant {
   virtual CarState sensed(double time) const = 0;
 };
 
-// start: the initial body state (delta, T also the initial commands); h: the substep [s].
-std::unique_ptr<SimPlant> makeSimPlant(PlantKind kind, const Track& track, const VehicleParams& p,
-                                       const PlantState& start, double h);
+// How the plant is driven: which plant, how its actuators take the command, its substep and the
+// control period [s].
+struct SimPlantSetup {
+  PlantKind kind = PlantKind::Model;
+  ActuatorInput actuator = ActuatorInput::Rates;
+  double substep_s = 0.0025;
+  double period_s = 0.025;
+};
+
+// start: the initial body state (delta, T also the initial commands).
+std::unique_ptr<SimPlant> makeSimPlant(const SimPlantSetup& setup, const Track& track,
+                                       const VehicleParams& p, const PlantState& start);
 
 }  // namespace pitwall

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -35,25 +36,44 @@ double wrap(double s, double period) {
 void checkOptions(const SimOptions& o) {
   if (!(o.control_period_s > 0.0) || o.substeps < 1 || o.laps < 1 || !(o.max_time_s > 0.0) ||
       o.time_budget_s < 0.0 || !(o.off_track_tolerance_m >= 0.0) ||
-      o.max_consecutive_failures < 0) {
+      o.max_consecutive_failures < 0 || !(o.stall_time_s > 0.0)) {
     throw std::invalid_argument(
-        "simulation options: control period, substeps, laps and max time must be positive, "
-        "time budget, off-track tolerance and failure count non-negative");
+        "simulation options: control period, substeps, laps, max time and stall time must be "
+        "positive, time budget, off-track tolerance and failure count non-negative");
   }
   if (o.start == StartMode::Flying && !o.initial_state) {
     throw std::invalid_argument("a flying start needs SimOptions::initial_state");
   }
 }
 
-PlantState initialState(const Track& track, const VehicleParams& plant, const SimOptions& o) {
+PlantState initialState(const Track& track, const SimOptions& o) {
   if (o.start == StartMode::Flying) return plantFromCarState(track, *o.initial_state);
-  PlantState state;
-  state.x.vx = plant.vx_min > 0.0 ? plant.vx_min : 1.0;
-  return state;
+  return PlantState{};  // at rest on the start line
 }
 
-bool finiteInput(const Input& u) {
-  return std::isfinite(u.steer_rate) && std::isfinite(u.throttle_rate);
+// What the car receives of a control step, or nullopt when the step gives it nothing usable (a
+// non-finite value, or no targets for an actuator that takes targets).
+std::optional<ActuatorCommand> actuatorCommand(const VehicleParams& p, const SimOptions& o,
+                                               const ControlOutput& out) {
+  if (!std::isfinite(out.u.steer_rate) || !std::isfinite(out.u.throttle_rate)) return std::nullopt;
+  ActuatorCommand c;
+  c.rates = saturateInputRates(p, out.u);
+  if (o.actuator == ActuatorInput::Targets) {
+    if (!out.has_targets || !std::isfinite(out.delta_target) || !std::isfinite(out.T_target)) {
+      return std::nullopt;
+    }
+    c.delta_target = std::clamp(out.delta_target, -p.steering_max, p.steering_max);
+    c.T_target = std::clamp(out.T_target, p.throttle_min, p.throttle_max);
+  }
+  return c;
+}
+
+// Zero rates, and the angle and command the car reports as targets: the actuators hold still.
+ActuatorCommand holdingCommand(const CarState& sensed) {
+  ActuatorCommand c;
+  c.delta_target = sensed.delta;
+  c.T_target = sensed.T;
+  return c;
 }
 
 SimLogRow logRow(const Track& track, const PlantState& state, const CarState& truth, double time,
@@ -107,19 +127,20 @@ class Run {
         plant_(plant),
         options_(options),
         h_(options.control_period_s / options.substeps),
-        car_(makeSimPlant(options.plant, track, plant, start, h_)),
+        car_(makeSimPlant({options.plant, options.actuator, h_, options.control_period_s}, track,
+                          plant, start)),
         delay_(effectiveLatency(options, plant), h_),
         laps_(track.length(), start.s, 0.0) {
     delay_.reset(car_->sensed(0.0));
   }
 
   // Integrates one control period; false when the run ended (result_.status set).
-  bool advance(const Input& u, SimResult& result) {
-    const Input held = saturateInputRates(plant_, u);
+  bool advance(const ActuatorCommand& command, SimResult& result) {
+    car_->command(command);
     for (int k = 0; k < options_.substeps; ++k) {
       const PlantState before = car_->state();
       const double t0 = time_;
-      car_->substep(held);
+      car_->substep();
       const PlantState& state = car_->state();
       // Counted, not accumulated, so 40 periods of 25 ms end at exactly 1 s.
       ++substeps_done_;
@@ -129,11 +150,13 @@ class Run {
         return end(result, SimStatus::SolverFailed,
                    "the plant state became non-finite at t = " + std::to_string(time_) + " s");
       }
-      if (state.x.vx < options_.min_speed_mps) {
+      if (state.x.vx >= options_.min_speed_mps) {
+        moving_since_ = time_;
+      } else if (time_ - moving_since_ > options_.stall_time_s + 1e-9) {
         return end(result, SimStatus::SolverFailed,
-                   "the car stopped (v_x = " + std::to_string(state.x.vx) +
+                   "the car stood still (v_x = " + std::to_string(state.x.vx) +
                        " m/s at s = " + std::to_string(wrap(state.s, track_.length())) +
-                       " m): the model is singular at standstill");
+                       " m) for " + std::to_string(options_.stall_time_s) + " s");
       }
       bool left = false;
       const double violation = trackViolation(track_, plant_, state, &left);
@@ -193,6 +216,7 @@ class Run {
   LapTimer laps_;
   double time_ = 0.0;
   long substeps_done_ = 0;
+  double moving_since_ = 0.0;  // the last time v_x was at least min_speed_mps
   double next_progress_time_ = 1.0;
   bool lap_completed_ = false;
 };
@@ -226,15 +250,18 @@ SimResult runSimulation(const Track& track, const VehicleParams& plant, Controll
   result.log.reserve(std::min(max_steps, kMaxReservedRows));
   result.lap_times_s.reserve(static_cast<std::size_t>(options.laps));
 
-  const PlantState start = initialState(track, plant, options);
+  const PlantState start = initialState(track, options);
   Run run(track, plant, options, start);
   MeasurementNoiseSource noise(effectiveNoise(options, plant), options.seed);
   controller.reset();
   int consecutive_failures = 0;
   bool running = true;
-  if (!isFinite(start) || !(start.x.vx >= options.min_speed_mps)) {
+  if (!isFinite(start) || start.x.vx < 0.0) {
     running = run.end(result, SimStatus::SolverFailed,
-                      "the initial state is not finite or slower than the minimum speed");
+                      "the initial state is not finite or rolls backwards");
+  } else {
+    // Start-up: the controller may build its first plan for the car as it stands.
+    controller.prepare(run.estimate());
   }
   while (running) {
     if (run.time() >= options.max_time_s - 1e-9) {
@@ -254,11 +281,19 @@ SimResult runSimulation(const Track& track, const VehicleParams& plant, Controll
     const Clock::time_point solve_start = Clock::now();
     const ControlOutput out = controller.control(measured);
     const double solve_s = seconds(Clock::now() - solve_start);
-    // A non-finite command would poison the plant: count it as a failed step and hold still.
-    const bool usable = finiteInput(out.u);
-    const Input applied = usable ? saturateInputRates(plant, out.u) : Input{};
-    consecutive_failures = out.ok && usable ? 0 : consecutive_failures + 1;
-    result.log.push_back(logRow(track, run.state(), truth, run.time(), applied, out, solve_s));
+    // A non-finite command would poison the plant: count it as a failed step and hold the
+    // actuators where they are heading.
+    const std::optional<ActuatorCommand> command = actuatorCommand(plant, options, out);
+    if (!command && options.actuator == ActuatorInput::Targets && !out.has_targets) {
+      running = run.end(result, SimStatus::SolverFailed,
+                        "the controller gives no actuator targets (ControlOutput::has_targets) "
+                        "for the `targets` actuator");
+      break;
+    }
+    const ActuatorCommand applied = command ? *command : holdingCommand(run.estimate());
+    consecutive_failures = out.ok && command ? 0 : consecutive_failures + 1;
+    result.log.push_back(
+        logRow(track, run.state(), truth, run.time(), applied.rates, out, solve_s));
     if (consecutive_failures > options.max_consecutive_failures) {
       running = run.end(result, SimStatus::SolverFailed,
                         "the controller failed " + std::to_string(consecutive_failures) +

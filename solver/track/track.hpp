@@ -104,8 +104,9 @@ class Track {
 };
 
 // Throws TrackError "too_narrow" naming s and x/y of the first node where the track
-// (N_L + N_R) is narrower than the car. Kept apart from the Track checks because the car is
-// only known when a solve is set up. Defined in track_fit.cpp.
+// (N_L + N_R) is narrower than car_width_m: the car with its edge margins (corridorWidth). Kept
+// apart from the Track checks because the car is only known when a solve is set up. Defined in
+// track_fit.cpp.
 void checkTrackFitsCar(const Track& track, double car_width_m);
 
 }  // namespace pitwall

@@ -14,7 +14,7 @@ void checkTrackFitsCar(const Track& track, double car_width_m) {
       char text[200];
       std::snprintf(text, sizeof text,
                     "at s = %.2f m (%.2f, %.2f) the track is %.2f m wide, narrower than the car "
-                    "(%.2f m)",
+                    "with its edge margins (%.2f m)",
                     s[k], track.nodeX()[k], track.nodeY()[k], width, car_width_m);
       throw TrackError("too_narrow", text, std::nullopt, static_cast<int>(k));
     }

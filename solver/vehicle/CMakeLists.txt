@@ -1,5 +1,6 @@
 # sources of solver/vehicle
 target_sources(pitwall_solver PRIVATE
+  corridor.cpp
   default_vehicle.cpp
   nearest_key.cpp
   plant_fields.cpp

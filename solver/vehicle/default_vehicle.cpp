@@ -18,6 +18,10 @@ VehicleParams defaultVehicle() {
   // track width plus one tyre width and a small margin.
   v.car_length = 2.9;
   v.car_width = 1.5;
+  // Ours: the back-off from the edges that MPC-Curv was validated with on the simulator's `full`
+  // plant (docs/mpc.md: with 5 cm, 2 of 7 FS tracks left by 0.101-0.102 m; with 10 cm all lap),
+  // now the corridor of the LTO too.
+  v.edge_margin = 0.10;
 
   // fssim's Magic Formula without E (the paper's simplified Pacejka). fssim applies D per wheel to
   // the wheel load, so it is a friction coefficient, which is how the model uses it per axle.

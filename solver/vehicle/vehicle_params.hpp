@@ -43,7 +43,12 @@ struct VehicleParams {
   double lr = 0.0;           // CoG to rear axle [m]
   double car_length = 0.0;   // L_c, for the track constraints [m]
   double car_width = 0.0;    // W_c, for the track constraints [m]
-  double gravity = 9.81;     // g [m/s^2]
+  // How far inside the track edges the car's outline is planned [m], by the LTO and by MPC-Curv
+  // alike: with car_length and car_width it draws the one corridor both levels keep
+  // (docs/vehicle.md). A line planned to the edges is outside the corridor of a controller that
+  // backs off from them, and the controller then rides its bound at every apex.
+  double edge_margin = 0.0;
+  double gravity = 9.81;  // g [m/s^2]
   // Equivalent mass of the rotating parts on v_x only, (m + m_rot) dv_x/dt = ... [kg]. 0 = the
   // paper's model (and the LTO's); not a vehicle-file key: MPC-Curv sets it from the plant
   // section's wheel inertia when MpcOptions::model_wheel_inertia is on.

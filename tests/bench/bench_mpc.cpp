@@ -1,7 +1,8 @@
 // MPC-Curv per-step solve time in closed loop on a track (default FSG, T = 40, race line with the
-// terminal bound, plant `full`). Prints one JSON line: solve-time median / p99 / max over the
-// steps driven, QP iterations per step (median / p99 / max and a histogram in bins of 5), and how
-// the run ended (the simulator's status: completed after --laps, time_limit after --steps).
+// terminal bound, plant `full`). Prints one JSON line: solve-time median / p99 / max over every
+// step driven (the first included, also on its own as first_step), QP iterations per step (median /
+// p99 / max and a histogram in bins of 5), and how the run ended (the simulator's status: completed
+// after --laps, time_limit after --steps).
 // --race-line FILE drives a line exported by `pitwall lto` instead of solving the LTO first, so
 // a profiler or `perf stat` sees the controller alone.
 #include <algorithm>
@@ -20,6 +21,7 @@
 #include "solver/raceline/race_line.hpp"
 #include "solver/raceline/race_line_file.hpp"
 #include "solver/raceline/reference_path.hpp"
+#include "solver/sim/actuator_input.hpp"
 #include "solver/sim/plant.hpp"
 #include "solver/sim/plant_kind.hpp"
 #include "solver/sim/simulator.hpp"
@@ -34,7 +36,8 @@ constexpr const char* kUsage =
     "                 [--delay-steps D] [--recovery rollout|shifted] [--qp-cap N]\n"
     "                 [--qp-tol TOL] [--warm-mu MU] [--warm-slack T] [--no-warm-duals]\n"
     "                 [--reference raceline|centerline] [--race-line FILE]\n"
-    "                 [--qp-kernel auto|generic|avx2] [TRACK]\n"
+    "                 [--qp-kernel auto|generic|avx2] [--start flying|rest]\n"
+    "                 [--actuator rates|targets] [TRACK]\n"
     "TRACK defaults to FSG; without --race-line the LTO line is solved first (default grid).\n";
 
 int run(int argc, char** argv) {
@@ -51,6 +54,8 @@ int run(int argc, char** argv) {
   QpKernel qp_kernel = QpKernel::Auto;
   std::string path = std::string(PITWALL_DATA_DIR) + "/tracks/amz_fssim/FSG.yaml";
   std::string race_line_path;
+  bool rest = false;
+  ActuatorInput actuator = ActuatorInput::Rates;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--help" || a == "-h") {
@@ -89,6 +94,15 @@ int run(int argc, char** argv) {
       qp_settings.warm_slack = std::atof(argv[++i]);
     } else if (a == "--qp-kernel" && i + 1 < argc) {
       qp_kernel = parseQpKernel(argv[++i]);
+    } else if (a == "--start" && i + 1 < argc) {
+      rest = std::string(argv[++i]) == "rest";
+    } else if (a == "--actuator" && i + 1 < argc) {
+      const auto input = parseActuatorInput(argv[++i]);
+      if (!input) {
+        std::cerr << "--actuator must be rates or targets\n";
+        return 2;
+      }
+      actuator = *input;
     } else if (a == "--delay-steps" && i + 1 < argc) {
       delay_steps = std::atoi(argv[++i]);
     } else if (!a.empty() && a[0] == '-') {
@@ -123,20 +137,23 @@ int run(int argc, char** argv) {
   options.qp_iterations_per_step = qp_cap;
   options.qp = qp_settings;
   options.qp_kernel = qp_kernel;
+  options.actuator = actuator;
   MpcCurv mpc(vehicle, reference, options);
 
   SimOptions sim;
   sim.plant = plant;
   sim.laps = laps;
   sim.max_time_s = options.dt * steps;
-  sim.start = StartMode::Flying;
-  sim.initial_state = flyingStart(line, vehicle);
+  sim.actuator = actuator;
+  sim.start = rest ? StartMode::Rest : StartMode::Flying;
+  if (!rest) sim.initial_state = flyingStart(line, vehicle);
   const SimResult result = runSimulation(track, vehicle, mpc, sim);
 
-  // The first step is a cold start (several SQP iterations); it is left out of the statistics.
+  // Every step counts, the first too: the simulator lets the controller build its first plan at
+  // start-up (Controller::prepare), and the first reply is as bounded as any other.
   std::vector<double> solve_ms;
   std::vector<int> qp_iterations;
-  for (std::size_t k = 1; k < result.log.size(); ++k) {
+  for (std::size_t k = 0; k < result.log.size(); ++k) {
     solve_ms.push_back(result.log[k].solve_time_ms);
     qp_iterations.push_back(result.log[k].qp_iterations);
   }
@@ -147,12 +164,15 @@ int run(int argc, char** argv) {
                         {"recovery", shifted_recovery ? "shifted" : "rollout"},
                         {"qp_iterations_per_step", qp_cap},
                         {"qp_kernel", qpKernelName(mpc.qpKernel())},
+                        {"start", rest ? "rest" : "flying"},
+                        {"actuator", toString(actuator)},
                         {"reference", reference_kind},
                         {"steps_measured", solve_ms.size()},
                         {"status", toString(result.status)},
                         {"lap_times_s", result.lap_times_s},
                         {"sim_time_s", result.sim_time_s}};
   if (!solve_ms.empty()) {
+    row["first_step"] = {{"ms", solve_ms.front()}, {"qp_iterations", qp_iterations.front()}};
     std::vector<double> sorted = solve_ms;
     std::sort(sorted.begin(), sorted.end());
     const SolveTimeStats stats = summarizeSolveTimes(sorted);
@@ -188,7 +208,7 @@ int run(int argc, char** argv) {
                       [&](std::size_t a, std::size_t b) { return solve_ms[a] > solve_ms[b]; });
     nlohmann::json slowest = nlohmann::json::array();
     for (std::size_t i = 0; i < shown; ++i) {
-      const std::size_t k = order[i] + 1;  // the log's index (step 0, the cold start, is left out)
+      const std::size_t k = order[i];  // the log's index
       slowest.push_back({{"step", k},
                          {"ms", result.log[k].solve_time_ms},
                          {"qp_iterations", result.log[k].qp_iterations}});

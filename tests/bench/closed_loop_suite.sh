@@ -1,12 +1,16 @@
 #!/usr/bin/env bash
 # MPC-Curv (race line + terminal bound, T = 40: the paper's controller (3)) in closed loop on every
 # closed track of the shared data set: the LTO race line first, then one flying lap in the
-# simulator. One tab-separated row per track on stdout (a track whose LTO fails says so).
+# simulator. One tab-separated row per track, actuator and start on stdout (a track whose LTO
+# fails says so).
 #   tests/bench/closed_loop_suite.sh [BUILD_DIR] [WORK_DIR] [PLANT] [PLANT_VEHICLE]
 # defaults: build, a temp dir, plant full (or model), the controller's own car. A WORK_DIR that
 # already holds a track's race line (and its LTO summary) is reused: the LTO is not solved again.
 # SUITE_TRACKS="amz_fssim/FSG.yaml ..." replaces the track list; SIM_ARGS="--grip-scale 0.9" adds
-# options to every `pitwall sim`.
+# options to every `pitwall sim`. SUITE_ACTUATORS="rates targets" runs each track with each
+# actuator (`pitwall sim --actuator`, default rates); SUITE_STARTS="flying rest" from each start
+# (default flying). From rest the run is two laps: lap_s is the second (flying) one, lap1_s the
+# first, with the start in it.
 set -uo pipefail
 cd "$(dirname "$0")/../.."
 build=${1:-build}
@@ -37,7 +41,10 @@ tracks=(
 )
 if [ -n "${SUITE_TRACKS:-}" ]; then read -r -a tracks <<<"$SUITE_TRACKS"; fi
 
-printf 'track\tlength_m\tlto_lap_s\tstatus\tlap_s\tgap_pct\tmax_violation_m\tsolve_median_ms\tsolve_p99_ms\tsolve_max_ms\n'
+read -r -a actuators <<<"${SUITE_ACTUATORS:-rates}"
+read -r -a starts <<<"${SUITE_STARTS:-flying}"
+
+printf 'track\tlength_m\tlto_lap_s\tcorridor_clearance_m\tactuator\tstart\tstatus\tlap_s\tgap_pct\tlap1_s\tmax_violation_m\tsolve_median_ms\tsolve_p99_ms\tsolve_max_ms\n'
 for rel in "${tracks[@]}"; do
   for track in $data/$rel; do
     name=${track#"$data/"}
@@ -49,19 +56,28 @@ for rel in "${tracks[@]}"; do
       echo "$lto" >"$line.lto.json"
     fi
     if [ "$(jq -r .status <<<"$lto")" != solved ]; then
-      printf '%s\t-\t-\tlto_%s\t-\t-\t-\t-\t-\t-\n' "$name" "$(jq -r .status <<<"$lto")"
+      printf '%s\t-\t-\t-\t-\t-\tlto_%s\t-\t-\t-\t-\t-\t-\t-\n' "$name" "$(jq -r .status <<<"$lto")"
       continue
     fi
-    sim=$("$pitwall" sim --track "$track" --raceline "$line" "${sim_args[@]}" --laps 1 --max-time 600 |
-      tail -1)
-    jq -r --argjson lto "$lto" --arg name "$name" '[$name,
-        ($lto.track_length_m | . * 10 | round / 10), ($lto.lap_time_s | . * 1000 | round / 1000),
-        .status,
-        (if (.lap_times_s | length) > 0 then (.lap_times_s[0] | . * 1000 | round / 1000) else "-" end),
-        (if (.lap_times_s | length) > 0
-         then ((.lap_times_s[0] / $lto.lap_time_s - 1) * 1000 | round / 10) else "-" end),
-        (.max_track_violation_m | . * 1000 | round / 1000),
-        (.solve_ms.median | . * 100 | round / 100), (.solve_ms.p99 | . * 100 | round / 100),
-        (.solve_ms.max | . * 100 | round / 100)] | @tsv' <<<"$sim"
+    for actuator in "${actuators[@]}"; do
+      for start in "${starts[@]}"; do
+        laps=1
+        [ "$start" = rest ] && laps=2
+        sim=$("$pitwall" sim --track "$track" --raceline "$line" "${sim_args[@]}" \
+          --actuator "$actuator" --start "$start" --laps "$laps" --max-time 900 | tail -1)
+        jq -r --argjson lto "$lto" --arg name "$name" --argjson laps "$laps" '
+          def ms: . * 1000 | round / 1000;
+          [$name, ($lto.track_length_m | . * 10 | round / 10), ($lto.lap_time_s | ms),
+           (($lto.min_corridor_clearance_m // null) | if . == null then "-" else ms end),
+           .actuator, (if $laps == 2 then "rest" else "flying" end), .status,
+           (if (.lap_times_s | length) >= $laps then (.lap_times_s[$laps - 1] | ms) else "-" end),
+           (if (.lap_times_s | length) >= $laps
+            then ((.lap_times_s[$laps - 1] / $lto.lap_time_s - 1) * 1000 | round / 10) else "-" end),
+           (if $laps == 2 and (.lap_times_s | length) > 0 then (.lap_times_s[0] | ms) else "-" end),
+           (.max_track_violation_m | ms),
+           (.solve_ms.median | . * 100 | round / 100), (.solve_ms.p99 | . * 100 | round / 100),
+           (.solve_ms.max | . * 100 | round / 100)] | @tsv' <<<"$sim"
+      done
+    done
   done
 done

@@ -9,7 +9,8 @@
 # default car; pass an older build's binaries to measure "before"). The judge is always
 # BUILD_DIR/bin/outside_plant. A WORK_DIR that already holds a race line reuses it.
 # OUTSIDE_LAPS (3), OUTSIDE_TRACKS (the four names below) and OUTSIDE_ARGS (extra judge options)
-# change the runs.
+# change the runs; OUTSIDE_MATCH_ACTUATOR=1 (the default) tells mpc-curv the wiring
+# (--actuator), 0 runs it with its defaults (a binary from before the option).
 set -uo pipefail
 cd "$(dirname "$0")/../.."
 build=${1:-build}
@@ -23,8 +24,8 @@ data=../shared/data/tracks
 mkdir -p "$work"
 "$pitwall" vehicle default >"$work/car.json"
 # The narrow line: an EPFL centre line with both widths set to 1.5 m (a 3 m track).
-awk -F, 'BEGIN { OFS = "," } /^#/ || /^x/ { print; next } { print $1, $2, 1.5, 1.5 }' \
-  "$data/epfl_track_database/fsds_default/fsds_default_center_line.csv" >"$work/narrow_fsds_default.csv"
+tests/car/outside_plant/make_narrow_track.sh \
+  "$data/epfl_track_database/fsds_default/fsds_default_center_line.csv" "$work/narrow_fsds_default.csv"
 
 declare -A track_of=(
   [FSG]="$data/amz_fssim/FSG.yaml"
@@ -48,9 +49,13 @@ for name in "${names[@]}"; do
   for grip in 1.0 0.9; do
     for wiring in targets rates; do
       for start in flying rest; do
+        match=()
+        [ "${OUTSIDE_MATCH_ACTUATOR:-1}" = 1 ] &&
+          match=(--controller-arg --actuator --controller-arg "$wiring")
         out=$("$judge" --controller "$controller" --track "$track" --raceline "$line" \
           --vehicle "$work/car.json" --wiring "$wiring" --start "$start" --grip "$grip" \
-          --laps "$laps" --log "$work/$name-$grip-$wiring-$start.csv" "${extra[@]}" | tail -1)
+          --laps "$laps" --log "$work/$name-$grip-$wiring-$start.csv" "${match[@]}" \
+          "${extra[@]}" | tail -1)
         jq -r --arg name "$name" '[$name, .grip, .wiring, .start, .status, .lto_lap_s,
             (.lap_times_s | map(. * 1000 | round / 1000) | join("/")),
             (.gaps_pct | map(. * 10 | round / 10) | join("/")),

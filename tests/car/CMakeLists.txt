@@ -25,7 +25,7 @@ add_test(NAME car.lto_raceline
 set_tests_properties(car.lto_raceline PROPERTIES FIXTURES_SETUP car_raceline TIMEOUT 300
                      PASS_REGULAR_EXPRESSION "\"status\":\"solved\"")
 
-foreach(scenario clean faults replay replay_faults csv simlog)
+foreach(scenario clean faults replay replay_faults csv simlog rest)
   add_test(NAME car.stream_${scenario}
            COMMAND car_stream_test --binary $<TARGET_FILE:mpc-curv> --track ${CAR_FSG}
                    --raceline ${CAR_RACELINE} --workdir ${CMAKE_CURRENT_BINARY_DIR}
@@ -52,4 +52,16 @@ set_tests_properties(car.unknown_qp_kernel_exit_2 PROPERTIES FIXTURES_REQUIRED c
 add_test(NAME car.ready_names_the_qp_kernel
          COMMAND sh -c "PITWALL_QP_KERNEL=generic $<TARGET_FILE:mpc-curv> --track ${CAR_FSG} --raceline ${CAR_RACELINE} < /dev/null 2>&1 >/dev/null | head -n 1 | grep -q '\"qp_kernel\":\"generic\"'")
 set_tests_properties(car.ready_names_the_qp_kernel PROPERTIES FIXTURES_REQUIRED car_raceline)
+# One corridor for both levels: the binary warns when the race line was planned in another one
+# (a different car or edge margin), or records none, and says nothing for its own.
+add_test(NAME car.corridor_warning_for_another_margin
+         COMMAND sh -c "echo '{\"edge_margin_m\": 0.25}' > ${CMAKE_CURRENT_BINARY_DIR}/margin25.json && $<TARGET_FILE:mpc-curv> --track ${CAR_FSG} --raceline ${CAR_RACELINE} --vehicle ${CMAKE_CURRENT_BINARY_DIR}/margin25.json < /dev/null 2>&1 >/dev/null | grep -q 'warning: the race line was planned in a corridor of car width 1.5 m, length 2.9 m, edge margin 0.1 m, this controller keeps car width 1.5 m, length 2.9 m, edge margin 0.25 m'")
+add_test(NAME car.corridor_warning_for_a_line_without_one
+         COMMAND sh -c "grep -v '^# corridor:' ${CAR_RACELINE} > ${CMAKE_CURRENT_BINARY_DIR}/no_corridor.csv && $<TARGET_FILE:mpc-curv> --track ${CAR_FSG} --raceline ${CMAKE_CURRENT_BINARY_DIR}/no_corridor.csv < /dev/null 2>&1 >/dev/null | grep -q 'warning: the race line records no corridor'")
+add_test(NAME car.no_corridor_warning_for_its_own_line
+         COMMAND sh -c "out=$($<TARGET_FILE:mpc-curv> --track ${CAR_FSG} --raceline ${CAR_RACELINE} < /dev/null 2>&1 >/dev/null); echo \"$out\" | grep -q '\"event\":\"ready\"' && ! echo \"$out\" | grep -q warning")
+set_tests_properties(car.corridor_warning_for_another_margin car.corridor_warning_for_a_line_without_one
+                     car.no_corridor_warning_for_its_own_line
+                     PROPERTIES FIXTURES_REQUIRED car_raceline TIMEOUT 60)
+
 add_subdirectory(outside_plant)

@@ -10,10 +10,11 @@
 namespace pitwall::car {
 namespace {
 
-// Answers with fixed rates; can be told to fail its QP, throw or return NaN.
+// Answers with fixed rates and, like MPC-Curv, targets of its own: integrated from the first
+// state's delta/T after a reset. Can be told to fail its QP, throw, return NaN or no targets.
 class FakeController : public Controller {
  public:
-  enum class Behaviour { Ok, QpFails, Throws, NaN };
+  enum class Behaviour { Ok, QpFails, Throws, NaN, NoTargets, NaNTarget };
   Behaviour behaviour = Behaviour::Ok;
   int calls = 0;
   int resets = 0;
@@ -34,10 +35,31 @@ class FakeController : public Controller {
         break;
       case Behaviour::Throws: throw std::runtime_error("boom");
       case Behaviour::NaN: out.u.steer_rate = std::numeric_limits<double>::quiet_NaN(); break;
+      case Behaviour::NoTargets:
+      case Behaviour::NaNTarget: break;
     }
+    if (!has_targets_) {
+      delta_ = state.delta;
+      T_ = state.T;
+      has_targets_ = true;
+    }
+    delta_ += 0.025 * out.u.steer_rate;
+    T_ += 0.025 * out.u.throttle_rate;
+    out.has_targets = behaviour != Behaviour::NoTargets;
+    out.delta_target =
+        behaviour == Behaviour::NaNTarget ? std::numeric_limits<double>::quiet_NaN() : delta_;
+    out.T_target = T_;
     return out;
   }
-  void reset() override { ++resets; }
+  void reset() override {
+    ++resets;
+    has_targets_ = false;
+  }
+
+ private:
+  bool has_targets_ = false;
+  double delta_ = 0.0;
+  double T_ = 0.0;
 };
 
 StateMessage state(double t, double delta = 0.0, double T = 0.2) {
@@ -65,6 +87,8 @@ class CarLoopTest : public ::testing::Test {
   CarLoop loop{vehicle, controller, LoopSettings{0.025, 0.1}};
 };
 
+// The targets are the controller's: with the measured angle stuck at 0.01 (a lagging steering)
+// they keep leading it, step by step; measured + dt x rate would stay at 0.0225.
 TEST_F(CarLoopTest, FreshStatesGetTheControllersCommand) {
   for (int i = 0; i < 5; ++i) {
     const Command& c = loop.step(state(0.025 * i, 0.01, 0.2));
@@ -73,8 +97,8 @@ TEST_F(CarLoopTest, FreshStatesGetTheControllersCommand) {
     EXPECT_EQ(c.seq, i + 1);
     EXPECT_DOUBLE_EQ(c.t, 0.025 * i);
     EXPECT_DOUBLE_EQ(c.steer_rate, 0.5);
-    EXPECT_DOUBLE_EQ(c.delta_cmd, 0.01 + 0.025 * 0.5);
-    EXPECT_DOUBLE_EQ(c.T_cmd, 0.2 + 0.025 * 1.0);
+    EXPECT_NEAR(c.delta_cmd, 0.01 + (i + 1) * 0.025 * 0.5, 1e-12);
+    EXPECT_NEAR(c.T_cmd, 0.2 + (i + 1) * 0.025 * 1.0, 1e-12);
     EXPECT_DOUBLE_EQ(c.solve_ms, 2.0);
     EXPECT_EQ(c.qp_iterations, 12);
     EXPECT_TRUE(loop.lastNotice().empty());
@@ -168,7 +192,8 @@ TEST_F(CarLoopTest, FailedQpGivesTheControllersFallback) {
   EXPECT_EQ(c.mode, CommandMode::Fallback);
   EXPECT_FALSE(c.ok);
   EXPECT_DOUBLE_EQ(c.steer_rate, -0.1);
-  EXPECT_DOUBLE_EQ(c.T_cmd, 0.4 - 0.025 * 2.0);
+  // The controller's own target (0.2 + 0.025 after the first step), not the measured 0.4.
+  EXPECT_NEAR(c.T_cmd, 0.2 + 0.025 * 1.0 - 0.025 * 2.0, 1e-12);
   EXPECT_FALSE(loop.lastNotice().empty());  // announced once...
   loop.step(state(0.05));
   EXPECT_TRUE(loop.lastNotice().empty());  // ...not every step
@@ -192,6 +217,20 @@ TEST_F(CarLoopTest, ControllerExceptionOrNaNGivesStop) {
   EXPECT_EQ(c.mode, CommandMode::Stop);
   EXPECT_TRUE(std::isfinite(c.delta_cmd));
   EXPECT_EQ(loop.stats().summary().controller_errors, 2);
+}
+
+// A controller without targets, or with a non-finite one, cannot drive a car whose actuators take
+// set points: a stop, with the reason, rather than a target made up from the measurement.
+TEST_F(CarLoopTest, MissingOrNonFiniteTargetsGiveStop) {
+  controller.behaviour = FakeController::Behaviour::NoTargets;
+  EXPECT_EQ(loop.step(state(0.0)).mode, CommandMode::Stop);
+  EXPECT_EQ(loop.lastReason(), StopReason::ControllerError);
+  EXPECT_NE(loop.lastNotice().find("no actuator targets"), std::string::npos) << loop.lastNotice();
+  controller.behaviour = FakeController::Behaviour::NaNTarget;
+  const Command& c = loop.step(state(0.025));
+  EXPECT_EQ(c.mode, CommandMode::Stop);
+  EXPECT_NE(loop.lastNotice().find("non-finite actuator target"), std::string::npos);
+  EXPECT_TRUE(std::isfinite(c.delta_cmd));
 }
 
 TEST_F(CarLoopTest, StatisticsCountEverything) {

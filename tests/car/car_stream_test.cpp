@@ -1,6 +1,6 @@
 // End-to-end test of the built mpc-curv binary on a recorded state stream (docs/car.md).
 //   car_stream_test --binary MPC_CURV --track TRACK --raceline TUM_FILE --workdir DIR
-//                   --scenario clean|faults|replay|replay_faults|csv
+//                   --scenario clean|faults|replay|replay_faults|csv|simlog|rest
 // Writes a stream of states on the race line (40 Hz, the line's own speed, from its start), runs
 // the binary on it, and checks one command per input line with the expected mode, the value
 // boxes, the error messages on stderr and the closing statistics line. Exit 0 = pass.
@@ -269,7 +269,19 @@ int main(int argc, char** argv) {
   const std::vector<Sample> samples = samplesOnLine(line, vehicle, kStates);
 
   const bool faults = scenario == "faults" || scenario == "replay_faults";
-  const std::vector<Line> input = faults ? faultyStream(samples) : cleanStream(samples);
+  // A car on the grid: standing still on the race line's start (v = 0) for the whole stream.
+  std::vector<Sample> standing;
+  for (int i = 0; i < kStates; ++i) {
+    Sample p{};
+    p.t = kDt * i;
+    p.x = line.x[0];
+    p.y = line.y[0];
+    p.psi = line.psi[0];
+    standing.push_back(p);
+  }
+  const std::vector<Line> input = faults               ? faultyStream(samples)
+                                  : scenario == "rest" ? cleanStream(standing)
+                                                       : cleanStream(samples);
   const std::string base = workdir + "/" + scenario;
   const bool csv_input = scenario == "csv" || scenario == "simlog";
   const std::string in_path = base + (csv_input ? ".csv" : ".ndjson");
@@ -309,7 +321,7 @@ int main(int argc, char** argv) {
 
   std::string command =
       quote(binary) + " --track " + quote(track) + " --raceline " + quote(raceline);
-  if (scenario == "clean" || scenario == "faults") {
+  if (scenario == "clean" || scenario == "faults" || scenario == "rest") {
     command += " < " + quote(in_path);
   } else {
     command += " --replay " + quote(in_path) + " --stats-every 20 < /dev/null";
@@ -341,6 +353,14 @@ int main(int argc, char** argv) {
                 std::abs(ca["T_cmd"].get<double>() - cb["T_cmd"].get<double>()) < 1e-12,
             "simlog command " + std::to_string(i + 1) + " differs: " + a[i] + " vs " + b[i]);
     }
+  }
+  if (scenario == "rest") {
+    // From v = 0 the controller drives off: it asks for throttle and its command builds up (the
+    // stream stands still, so it asks again every period); before the low-speed branch every QP
+    // failed here and the command was "fallback" for ever.
+    const auto out = splitLines(readFile(base + ".out"));
+    check(!out.empty() && nlohmann::json::parse(out.back())["T_cmd"].get<double>() > 0.2,
+          "from rest the driver command must rise: " + (out.empty() ? "" : out.back()));
   }
   if (scenario == "replay" || scenario == "replay_faults" || csv_input) {
     int interim = 0;

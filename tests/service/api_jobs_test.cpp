@@ -249,7 +249,15 @@ TEST_F(ApiJobsTest, SimOptionsDefaultToTheFullPlantWithDelayCompensation) {
   const api::SimJobOptions full = api::simOptionsFromJson(defaults);
   EXPECT_EQ(full.sim.plant, PlantKind::Full);
   EXPECT_EQ(full.mpc.delay_steps, kFullPlantDelaySteps);
-  EXPECT_EQ(full.mpc.track_margin_m, kFullPlantTrackMarginM);
+  // The margin is the vehicle's edge margin (the corridor of its race line) unless a job says.
+  EXPECT_TRUE(defaults.at("track_margin_m").is_null());
+  EXPECT_FALSE(full.mpc.track_margin_m.has_value());
+  EXPECT_EQ(defaults.at("actuator"), "rates");
+  EXPECT_EQ(full.sim.actuator, ActuatorInput::Rates);
+  const api::SimJobOptions targets =
+      api::simOptionsFromJson(api::normalizeSimOptions({{"actuator", "targets"}}));
+  EXPECT_EQ(targets.sim.actuator, ActuatorInput::Targets);
+  EXPECT_EQ(targets.mpc.actuator, ActuatorInput::Targets);
   EXPECT_EQ(full.mpc.model_wheel_inertia, kFullPlantModelWheelInertia);
   EXPECT_EQ(full.mpc.model_steering_lag, kFullPlantModelSteeringLag);
   EXPECT_EQ(full.mpc.steering_rate_weight_scale, kFullPlantSteeringRateWeightScale);
@@ -259,7 +267,7 @@ TEST_F(ApiJobsTest, SimOptionsDefaultToTheFullPlantWithDelayCompensation) {
   EXPECT_FALSE(api::simOptionsFromJson(model).mpc.model_wheel_inertia);
   EXPECT_FALSE(api::simOptionsFromJson(model).mpc.model_steering_lag);
   EXPECT_EQ(api::simOptionsFromJson(model).mpc.steering_rate_weight_scale, 1.0);
-  EXPECT_EQ(api::simOptionsFromJson(model).mpc.track_margin_m, MpcOptions{}.track_margin_m);
+  EXPECT_FALSE(api::simOptionsFromJson(model).mpc.track_margin_m.has_value());
   EXPECT_EQ(api::simOptionsFromJson(api::normalizeSimOptions({{"track_margin_m", 0.2}}))
                 .mpc.track_margin_m,
             0.2);
@@ -269,8 +277,10 @@ TEST_F(ApiJobsTest, SimOptionsDefaultToTheFullPlantWithDelayCompensation) {
   old.erase("plant");
   old.erase("delay_steps");
   old.erase("track_margin_m");
+  old.erase("actuator");
   EXPECT_EQ(api::simOptionsFromJson(old).sim.plant, PlantKind::Model);
-  EXPECT_EQ(api::simOptionsFromJson(old).mpc.track_margin_m, MpcOptions{}.track_margin_m);
+  EXPECT_FALSE(api::simOptionsFromJson(old).mpc.track_margin_m.has_value());
+  EXPECT_EQ(api::simOptionsFromJson(old).sim.actuator, ActuatorInput::Rates);
   EXPECT_EQ(problemOf(
                 [] {
                   api::normalizeSimOptions({{"plant", "car"}});
@@ -299,6 +309,13 @@ TEST_F(ApiJobsTest, SimOptionsDefaultToTheFullPlantWithDelayCompensation) {
                 400)
                 .at("field"),
             "options.track_margin_m");
+  EXPECT_EQ(problemOf(
+                [] {
+                  api::normalizeSimOptions({{"actuator", "angles"}});
+                },
+                400)
+                .at("field"),
+            "options.actuator");
 }
 
 }  // namespace

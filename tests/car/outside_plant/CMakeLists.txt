@@ -11,3 +11,73 @@ add_executable(outside_plant
 )
 target_include_directories(outside_plant PRIVATE ${CMAKE_SOURCE_DIR})
 target_link_libraries(outside_plant PRIVATE nlohmann_json::nlohmann_json yaml-cpp)
+
+# The judge's runs (docs/car.md, "The outside plant"): mpc-curv through its NDJSON protocol on
+# FSG, an EPFL centre line, a narrow 3 m line made from another and an F1 circuit; the nominal
+# grip and 10% less; both wirings; flying and standing starts. Each must complete its laps, keep
+# the body within 0.1 m of the edges (the judge's own reading of the track file) and lap its
+# flying laps within a bound of the LTO's lap. Before issue 26 the targets wiring left every
+# track and every standing start stood still in "fallback".
+set(OUTSIDE_DIR ${CMAKE_CURRENT_BINARY_DIR})
+set(OUTSIDE_DATA ${PITWALL_DATA_DIR}/tracks)
+add_test(NAME outside.setup
+         COMMAND sh -c "$<TARGET_FILE:pitwall> vehicle default > ${OUTSIDE_DIR}/car.json && ${CMAKE_CURRENT_SOURCE_DIR}/make_narrow_track.sh ${OUTSIDE_DATA}/epfl_track_database/fsds_default/fsds_default_center_line.csv ${OUTSIDE_DIR}/narrow_fsds_default.csv")
+set_tests_properties(outside.setup PROPERTIES FIXTURES_SETUP outside_setup TIMEOUT 60)
+
+# name, track file, flying laps, and the largest flying-lap gap to the LTO [%] at grip 1 / 0.9
+set(OUTSIDE_TRACKS
+    "FSG|${OUTSIDE_DATA}/amz_fssim/FSG.yaml|2|4|6"
+    "track_1|${OUTSIDE_DATA}/epfl_track_database/track_1/track_1_center_line.csv|2|5|8"
+    "narrow|${OUTSIDE_DIR}/narrow_fsds_default.csv|2|4|6"
+    "Norisring|${OUTSIDE_DATA}/tumftm_racetrack_database/tracks/Norisring.csv|1|4|6")
+foreach(entry ${OUTSIDE_TRACKS})
+  string(REPLACE "|" ";" fields "${entry}")
+  list(GET fields 0 name)
+  list(GET fields 1 track)
+  list(GET fields 2 laps)
+  list(GET fields 3 gap_nominal)
+  list(GET fields 4 gap_less_grip)
+  add_test(NAME outside.lto_${name}
+           COMMAND $<TARGET_FILE:pitwall> lto --track ${track} --format tum
+                   --out ${OUTSIDE_DIR}/${name}.tum)
+  set_tests_properties(outside.lto_${name} PROPERTIES FIXTURES_SETUP outside_${name}
+                       FIXTURES_REQUIRED outside_setup TIMEOUT 300
+                       PASS_REGULAR_EXPRESSION "\"status\":\"solved\"")
+  foreach(grip 1.0 0.9)
+    set(gap ${gap_nominal})
+    if(grip STREQUAL "0.9")
+      set(gap ${gap_less_grip})
+    endif()
+    foreach(wiring targets rates)
+      foreach(start flying rest)
+        set(run_laps ${laps})
+        if(start STREQUAL "rest")
+          math(EXPR run_laps "${laps} + 1")  # the first lap has the start in it
+        endif()
+        set(test_name outside.${name}.grip${grip}.${wiring}.${start})
+        add_test(NAME ${test_name}
+                 COMMAND outside_plant --controller $<TARGET_FILE:mpc-curv> --track ${track}
+                         --raceline ${OUTSIDE_DIR}/${name}.tum --vehicle ${OUTSIDE_DIR}/car.json
+                         --wiring ${wiring} --start ${start} --grip ${grip} --laps ${run_laps}
+                         --controller-arg --actuator --controller-arg ${wiring}
+                         --expect-laps ${run_laps} --max-excess 0.1 --max-gap-pct ${gap}
+                         --log ${OUTSIDE_DIR}/${name}-${grip}-${wiring}-${start}.csv)
+        set_tests_properties(${test_name} PROPERTIES FIXTURES_REQUIRED "outside_setup;outside_${name}"
+                             TIMEOUT 300)
+      endforeach()
+    endforeach()
+  endforeach()
+endforeach()
+
+# The judge can fail: laps it cannot finish in the time given fail the check, and a vehicle file
+# it cannot read stops it with exit code 3, naming the key.
+add_test(NAME outside.fails_when_the_laps_are_not_done
+         COMMAND outside_plant --controller $<TARGET_FILE:mpc-curv>
+                 --track ${OUTSIDE_DATA}/amz_fssim/FSG.yaml --raceline ${OUTSIDE_DIR}/FSG.tum
+                 --vehicle ${OUTSIDE_DIR}/car.json --laps 2 --max-time 5 --expect-laps 2)
+set_tests_properties(outside.fails_when_the_laps_are_not_done PROPERTIES WILL_FAIL TRUE
+                     FIXTURES_REQUIRED "outside_setup;outside_FSG" TIMEOUT 120)
+add_test(NAME outside.bad_vehicle_file_names_the_key
+         COMMAND sh -c "echo '{}' > ${OUTSIDE_DIR}/empty.json; out=$($<TARGET_FILE:outside_plant> --controller $<TARGET_FILE:mpc-curv> --track ${OUTSIDE_DATA}/amz_fssim/FSG.yaml --raceline ${OUTSIDE_DIR}/FSG.tum --vehicle ${OUTSIDE_DIR}/empty.json 2>&1); rc=$?; echo \"$out\"; test $rc -eq 3 && echo \"$out\" | grep -q \"key 'mass_kg' is missing\"")
+set_tests_properties(outside.bad_vehicle_file_names_the_key PROPERTIES
+                     FIXTURES_REQUIRED "outside_setup;outside_FSG" TIMEOUT 60)

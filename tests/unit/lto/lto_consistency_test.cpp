@@ -25,12 +25,20 @@ const Track& fsg() {
   return test::fsgTrack();
 }
 
-LtoResult solveFsg(LtoScheme scheme, int nodes, bool refine = true) {
+LtoResult solveFsg(LtoScheme scheme, int nodes, bool refine = true,
+                   const VehicleParams& vehicle = defaultVehicle()) {
   LtoOptions opt;
   opt.scheme = scheme;
   opt.nodes = nodes;
   opt.refine = refine;
-  return solveLto(fsg(), defaultVehicle(), opt);
+  return solveLto(fsg(), vehicle, opt);
+}
+
+// The paper plans to the track edges themselves: no edge margin.
+VehicleParams papersCar() {
+  VehicleParams v = defaultVehicle();
+  v.edge_margin = 0.0;
+  return v;
 }
 
 const LtoResult& defaultSolution() {
@@ -132,13 +140,14 @@ TEST(LtoConsistency, LineThroughAQuickSteeringReversalIsSampledCloseEnough) {
 }
 
 TEST(LtoConsistency, PaperEulerLineAsksForMoreGripThanTheCarHasAndTheFigureSaysSo) {
-  const LtoResult r = solveFsg(LtoScheme::Euler, 1000);
+  const LtoResult r = solveFsg(LtoScheme::Euler, 1000, true, papersCar());
   ASSERT_TRUE(r.solved()) << r.message;
   EXPECT_EQ(r.points.size(), 1001u);  // the nodes themselves, as in the paper
   EXPECT_GT(maxTumPathAccel(r), 1.15 * gripOfDefaultCar());
   EXPECT_GT(maxCsvExcess(r), 0.15);
   EXPECT_NEAR(r.max_path_accel_excess, maxCsvExcess(r), 1e-4);
-  // The paper's set-up reproduces: N = 1000 on FSG, 19.300 s (docs/lto.md).
+  // The paper's set-up reproduces: N = 1000 on FSG, the track edges as bounds, 19.300 s
+  // (docs/lto.md).
   EXPECT_NEAR(r.lap_time_s, 19.300, 0.005);
 }
 

@@ -39,15 +39,18 @@ TEST(LtoTrack, FsgSolvesWithEveryConstraintHolding) {
   for (std::size_t i = 1; i < r.points.size(); ++i) {
     EXPECT_LE(r.points[i].s - r.points[i - 1].s, 0.5 + 1e-9);
   }
-  // Between collocation points the constraints are not imposed: the interpolated line may
-  // cross by the refinement tolerance (2 mm), never by the rejection limit (1 cm).
+  // Between collocation points the constraints are not imposed: the interpolated line may pass
+  // the LTO's bounds by the refinement tolerance (2 mm), which sit 5 mm inside the corridor, so
+  // no exported row leaves the corridor (the edges less the car's edge margin).
   for (const RaceLinePoint& pt : r.points) {
     const State x{pt.n, pt.mu, pt.vx, pt.vy, pt.r, pt.delta, pt.T};
     const auto track = trackConstraints(p, x);
-    EXPECT_LE(track[0], fsg().widthLeft(pt.s) + 0.01) << "s = " << pt.s;
-    EXPECT_LE(track[1], fsg().widthLeft(pt.s) + 0.01) << "s = " << pt.s;
-    EXPECT_LE(track[2], fsg().widthRight(pt.s) + 0.01) << "s = " << pt.s;
-    EXPECT_LE(track[3], fsg().widthRight(pt.s) + 0.01) << "s = " << pt.s;
+    const double left = fsg().widthLeft(pt.s) - p.edge_margin;
+    const double right = fsg().widthRight(pt.s) - p.edge_margin;
+    EXPECT_LE(track[0], left + 1e-6) << "s = " << pt.s;
+    EXPECT_LE(track[1], left + 1e-6) << "s = " << pt.s;
+    EXPECT_LE(track[2], right + 1e-6) << "s = " << pt.s;
+    EXPECT_LE(track[3], right + 1e-6) << "s = " << pt.s;
     for (double fe : frictionEllipse(p, modelForces(p, x))) EXPECT_LE(fe, 1.02);
     EXPECT_LE(std::abs(pt.delta), p.steering_max + 1e-9);
     EXPECT_LE(std::abs(pt.steer_rate), p.steering_rate_max + 1e-9);
@@ -58,14 +61,15 @@ TEST(LtoTrack, FsgSolvesWithEveryConstraintHolding) {
   }
   EXPECT_LT(r.max_periodicity_error, 1e-6);
   EXPECT_LT(r.max_defect, 1e-6);
-  EXPECT_LT(r.max_track_violation_m, 0.01);
+  EXPECT_LT(r.max_track_violation_m, 0.005);
+  EXPECT_GE(r.min_corridor_clearance_m, 0.0);
 }
 
 TEST(LtoTrack, FsgIsFasterThanTheCentreLineProfileAndPhysicallyBounded) {
   const LtoResult& r = fsgSolution();
   ASSERT_TRUE(r.solved()) << r.message;
   const VehicleParams p = defaultVehicle();
-  const LtoGrid grid = makeLtoGrid(fsg(), 400, LtoScheme::Euler);
+  const LtoGrid grid = makeLtoGrid(fsg(), 400, LtoScheme::Euler, 0.0);
   // A looser bound: the centre line at a friction-limited profile with the full grip budget.
   double centre_time = 0.0;
   const std::vector<double> v = curvatureLimitedSpeed(p, grid, p.vx_max, 0.8);

@@ -1,5 +1,5 @@
-// Bounded work per control step and delay compensation: no step after the first uses more QP
-// iterations than the cap; the plan starts from the measured state rolled forward through the
+// Bounded work per control step and delay compensation: no step uses more QP iterations than
+// the cap; the plan starts from the measured state rolled forward through the
 // commands in flight, exactly as the controller's own RK4 step would move it.
 #include <cmath>
 #include <cstdio>
@@ -20,7 +20,9 @@ namespace {
 using test::fsg;
 using test::FsgSetup;
 
-TEST(MpcBoundedWork, NoStepAfterTheFirstExceedsTheQpIterationCap) {
+// The first reply included: prepare() builds the first plan at start-up (uncapped), and from the
+// first state on every step keeps to its cap.
+TEST(MpcBoundedWork, NoStepExceedsTheQpIterationCap) {
   const FsgSetup& f = fsg();
   const ReferencePath ref = ReferencePath::fromRaceLine(f.line, f.track);
   MpcOptions options;
@@ -28,13 +30,14 @@ TEST(MpcBoundedWork, NoStepAfterTheFirstExceedsTheQpIterationCap) {
   options.recovery_qp_iterations_per_step = 9;  // the step after a failed one restarts the plan
   MpcCurv mpc(f.vehicle, ref, options);
   PlantState ps = plantFromCarState(f.track, flyingStart(f.line, f.vehicle));
+  mpc.prepare(carStateFromPlant(f.track, ps, 0.0));
   double t = 0.0;
   int capped_steps = 0;
   int recovery_steps = 0;
   bool previous_ok = true;
   for (int step = 0; step < 40; ++step) {
     const ControlOutput out = mpc.control(carStateFromPlant(f.track, ps, t));
-    if (step > 0) {
+    {
       const int cap = previous_ok ? 6 : 9;
       EXPECT_LE(out.iterations, cap) << "step " << step;
       capped_steps += out.iterations == 6 ? 1 : 0;
@@ -92,7 +95,8 @@ TEST(MpcBoundedWork, InputsInFlightRollTheSteeringThroughItsLag) {
   // The wheels 0.01 rad behind the command before the two steps in flight.
   const double commanded = x.delta + 0.01 + dt * (older.steer_rate + newer.steer_rate);
   double s = s0;
-  const State predicted = in_flight.predict(p, f.track, x, s, dt, tau, commanded);
+  const State predicted =
+      in_flight.predict(p, f.track, x, s, dt, tau, commanded, ActuatorInput::Rates);
   // By hand: the lag driven by the ramp c + rate t, over each step.
   const double decay = std::exp(-dt / tau);
   double c = x.delta + 0.01, delta = x.delta;
@@ -104,11 +108,24 @@ TEST(MpcBoundedWork, InputsInFlightRollTheSteeringThroughItsLag) {
   EXPECT_NEAR(predicted.delta, delta, 1e-12);
   EXPECT_GT(commanded - predicted.delta, 0.0);  // still behind its command
   double s_plain = s0;
-  const State plain = in_flight.predict(p, f.track, x, s_plain, dt, 0.0, commanded);
+  const State plain =
+      in_flight.predict(p, f.track, x, s_plain, dt, 0.0, commanded, ActuatorInput::Rates);
   double s_same = s0;
   const State same = in_flight.predict(p, f.track, x, s_same, dt);
   EXPECT_EQ(plain.delta, same.delta);  // no lag: the plain rollout
   EXPECT_EQ(plain.n, same.n);
+  // A car that takes targets holds each step's end value from its start: by hand, the lag of a
+  // step input, c_next + (delta - c_next) exp(-dt / tau).
+  double s_targets = s0;
+  const State targets =
+      in_flight.predict(p, f.track, x, s_targets, dt, tau, commanded, ActuatorInput::Targets);
+  double held = x.delta + 0.01, wheel = x.delta;
+  for (const Input& u : {older, newer}) {
+    held += dt * u.steer_rate;
+    wheel = held + (wheel - held) * decay;
+  }
+  EXPECT_NEAR(targets.delta, wheel, 1e-12);
+  EXPECT_NE(targets.delta, predicted.delta);
 }
 
 }  // namespace

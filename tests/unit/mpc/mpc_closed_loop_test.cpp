@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "solver/lto/lto_solver.hpp"
 #include "solver/mpc/closed_loop.hpp"
 #include "solver/mpc/mpc_curv.hpp"
 #include "solver/raceline/reference_path.hpp"
@@ -40,39 +41,65 @@ void expectCleanLap(const SimResult& r) {
   EXPECT_LE(r.max_track_violation_m, SimOptions{}.off_track_tolerance_m);
 }
 
+// The paper's set-up: its controller (3) on its model, and its corridor, the track edges
+// themselves (edge margin 0 for the LTO and the MPC alike). With the default car's 10 cm
+// corridor on both levels this controller leaves FSG at s = 264 m (0.1001 m past the left edge):
+// it enters the long right-hander after the back straight 0.9 m/s above the line, its 1 s plan
+// braking late; it laps with 0, 5, 15 and 20 cm, with 12 cm in the MPC alone, and with a 1.5 s
+// horizon (docs/mpc.md, "One corridor").
 TEST(MpcCurvClosedLoop, FlyingLapOnFsgStaysOnTrack) {
-  ASSERT_TRUE(fsg().lto.solved());
-  const SimResult r = runLap(StartMode::Flying);
+  const FsgSetup& f = fsg();
+  VehicleParams paper = f.vehicle;
+  paper.edge_margin = 0.0;
+  LtoOptions lto_options;
+  lto_options.nodes = 300;
+  const LtoResult lto = solveLto(f.track, paper, lto_options);
+  ASSERT_TRUE(lto.solved()) << lto.message;
+  const RaceLine line = raceLineFromResult(lto);
+  const ReferencePath ref = ReferencePath::fromRaceLine(line, f.track);
+  MpcCurv mpc(paper, ref, MpcOptions{});
+  SimOptions o;
+  o.laps = 1;
+  o.max_time_s = 40.0;
+  o.start = StartMode::Flying;
+  o.initial_state = flyingStart(line, paper);
+  const SimResult r = runSimulation(f.track, paper, mpc, o);
   expectCleanLap(r);
   ASSERT_EQ(r.lap_times_s.size(), 1u);
   // Simulated time, not wall time: a controller that crawls round is a regression too. The
-  // lap is 1.6% slower than the LTO's when this was written.
-  EXPECT_LT(r.lap_times_s[0], 1.05 * fsg().lto.lap_time_s);
+  // lap is 2.4% slower than the LTO's when this was written (the first flying lap).
+  EXPECT_LT(r.lap_times_s[0], 1.05 * lto.lap_time_s);
 }
 
 // What `pitwall sim` and a sim job run by default (runClosedLoop, as they do): the full plant
-// (lags, dead time, load transfer, combined slip), its delay compensation and track margin. With
-// the model's 5 cm margin the car left FSG at s = 42 m (0.102 m past the left edge) on the
-// default Hermite-Simpson line.
-ClosedLoopOptions fullPlantOptions() {
+// (lags, dead time, load transfer, combined slip), its delay compensation, and the corridor of
+// the vehicle file (its 10 cm edge margin, which the LTO plans in too). With a 5 cm margin in
+// the controller alone the car left FSG at s = 42 m (0.102 m past the left edge) on the default
+// Hermite-Simpson line.
+ClosedLoopOptions fullPlantOptions(ActuatorInput actuator = ActuatorInput::Rates) {
   ClosedLoopOptions o;
-  o.mpc.delay_steps = kFullPlantDelaySteps;
-  o.mpc.track_margin_m = kFullPlantTrackMarginM;
-  o.mpc.model_wheel_inertia = kFullPlantModelWheelInertia;
-  o.mpc.model_steering_lag = kFullPlantModelSteeringLag;
-  o.mpc.steering_rate_weight_scale = kFullPlantSteeringRateWeightScale;
+  o.mpc = withCarSettings(o.mpc);
+  o.mpc.actuator = actuator;
   o.sim.plant = PlantKind::Full;
+  o.sim.actuator = actuator;
   o.sim.laps = 1;
   o.sim.max_time_s = 40.0;
   return o;
 }
 
+const LtoResult& defaultFsgLine() {
+  static const LtoResult lto = [] {
+    LtoOptions lto_options;
+    lto_options.nodes = defaultLtoNodes(fsg().track, lto_options.scheme);
+    return solveLto(fsg().track, fsg().vehicle, lto_options);
+  }();
+  return lto;
+}
+
 TEST(MpcCurvClosedLoop, FlyingLapOnFsgOnTheFullPlantStaysOnTrack) {
   const FsgSetup& f = fsg();
   // The user's default line (the fixture's N = 300 line stays on with 5 cm as well).
-  LtoOptions lto_options;
-  lto_options.nodes = defaultLtoNodes(f.track, lto_options.scheme);
-  const LtoResult lto = solveLto(f.track, f.vehicle, lto_options);
+  const LtoResult& lto = defaultFsgLine();
   ASSERT_TRUE(lto.solved()) << lto.message;
   const SimResult r =
       runClosedLoop(f.track, f.vehicle, raceLineFromResult(lto), fullPlantOptions());
@@ -80,6 +107,48 @@ TEST(MpcCurvClosedLoop, FlyingLapOnFsgOnTheFullPlantStaysOnTrack) {
   // The paper's car lost 4.4% to its simulation. Here 6-13% when this was written: the lap on
   // this plant moves by a second with small changes of the line (docs/mpc.md).
   EXPECT_LT(r.lap_times_s[0], 1.15 * lto.lap_time_s);
+}
+
+// A car whose actuators take the controller's targets (a position-controlled steering motor
+// behind a dead time and a lag): the same laps as the rate-integrating ECU. With targets rebuilt
+// from the measured angle (delta + dt rate) the outside plant left FSG within 3 s (issue 26).
+TEST(MpcCurvClosedLoop, TargetsActuatorLapsFsgOnTheFullPlantLikeTheRatesOne) {
+  const FsgSetup& f = fsg();
+  const LtoResult& lto = defaultFsgLine();
+  ASSERT_TRUE(lto.solved()) << lto.message;
+  ClosedLoopOptions targets = fullPlantOptions(ActuatorInput::Targets);
+  ClosedLoopOptions rates = fullPlantOptions(ActuatorInput::Rates);
+  targets.sim.laps = rates.sim.laps = 2;
+  const SimResult t = runClosedLoop(f.track, f.vehicle, raceLineFromResult(lto), targets);
+  const SimResult r = runClosedLoop(f.track, f.vehicle, raceLineFromResult(lto), rates);
+  ASSERT_EQ(t.status, SimStatus::Completed) << t.message;
+  ASSERT_EQ(r.status, SimStatus::Completed) << r.message;
+  EXPECT_LE(t.max_track_violation_m, SimOptions{}.off_track_tolerance_m);
+  // The second (flying) laps: issue 26 asks for 0.5%.
+  EXPECT_NEAR(t.lap_times_s[1], r.lap_times_s[1], 0.005 * r.lap_times_s[1]);
+}
+
+// From a standstill (v_x = 0, the grid) on the full plant with either actuator: the controller
+// drives off, and its second lap is a flying lap.
+TEST(MpcCurvClosedLoop, StandingStartOnTheFullPlantDrivesOffAndLaps) {
+  const FsgSetup& f = fsg();
+  const LtoResult& lto = defaultFsgLine();
+  ASSERT_TRUE(lto.solved()) << lto.message;
+  for (const ActuatorInput actuator : {ActuatorInput::Targets, ActuatorInput::Rates}) {
+    SCOPED_TRACE(toString(actuator));
+    ClosedLoopOptions o = fullPlantOptions(actuator);
+    o.flying_start = false;
+    o.sim.laps = 2;
+    o.sim.max_time_s = 60.0;
+    const SimResult r = runClosedLoop(f.track, f.vehicle, raceLineFromResult(lto), o);
+    ASSERT_FALSE(r.log.empty());
+    EXPECT_EQ(r.log.front().vx, 0.0);
+    ASSERT_EQ(r.status, SimStatus::Completed) << r.message;
+    EXPECT_LE(r.max_track_violation_m, SimOptions{}.off_track_tolerance_m);
+    // The start costs the first lap 1.3-1.4 s when this was written; the second is a flying lap.
+    EXPECT_GT(r.lap_times_s[0], r.lap_times_s[1] + 0.5);
+    EXPECT_LT(r.lap_times_s[1], 1.05 * lto.lap_time_s);
+  }
 }
 
 // A small track (126 m, 8.9 s LTO lap) entered at 24 m/s straight into a braking zone: planning
@@ -113,7 +182,30 @@ TEST(MpcCurvClosedLoop, FlyingLapOnA21_05_2023ConeTrackOnTheFullPlantStaysOnTrac
 
 TEST(MpcCurvClosedLoop, LapFromRestOnFsgStaysOnTrack) {
   ASSERT_TRUE(fsg().lto.solved());
-  expectCleanLap(runLap(StartMode::Rest));
+  const SimResult r = runLap(StartMode::Rest);
+  ASSERT_FALSE(r.log.empty());
+  EXPECT_EQ(r.log.front().vx, 0.0);  // a car on the grid, not one already rolling
+  expectCleanLap(r);
+}
+
+// Heap allocations inside `steps` control steps on FSG's model plant from ps at time t (both
+// advanced); ok_steps counts the steps that solved their QP.
+long allocationsOver(MpcCurv& mpc, int steps, PlantState& ps, double& t, int& ok_steps) {
+  const FsgSetup& f = fsg();
+  long allocations = 0;
+  for (int step = 0; step < steps; ++step) {
+    const CarState state = carStateFromPlant(f.track, ps, t);
+    ControlOutput out;
+    {
+      test::AllocationWindow window;
+      out = mpc.control(state);
+      allocations += window.count();
+    }
+    ok_steps += out.ok ? 1 : 0;
+    ps = stepPlant(f.track, f.vehicle, ps, out.u, 0.025, 10);
+    t += 0.025;
+  }
+  return allocations;
 }
 
 TEST(MpcCurvAllocation, ControlStepAllocatesNothing) {
@@ -136,20 +228,8 @@ TEST(MpcCurvAllocation, ControlStepAllocatesNothing) {
       ps = stepPlant(f.track, f.vehicle, ps, out.u, 0.025, 10);
       t += 0.025;
     }
-    long allocations = 0;
     int ok_steps = 0;
-    for (int step = 0; step < 40; ++step) {
-      const CarState state = carStateFromPlant(f.track, ps, t);
-      ControlOutput out;
-      {
-        test::AllocationWindow window;
-        out = mpc.control(state);
-        allocations += window.count();
-      }
-      ok_steps += out.ok ? 1 : 0;
-      ps = stepPlant(f.track, f.vehicle, ps, out.u, 0.025, 10);
-      t += 0.025;
-    }
+    const long allocations = allocationsOver(mpc, 40, ps, t, ok_steps);
     // With delay compensation on this delay-free plant the plan starts from a mispredicted
     // state and an occasional QP fails (1 of 40 here): the fallback must not allocate either.
     EXPECT_GE(ok_steps, delay_steps == 0 ? 40 : 35);
@@ -161,6 +241,20 @@ TEST(MpcCurvAllocation, ControlStepAllocatesNothing) {
     mpc.control(state);
     EXPECT_EQ(window.count(), 0);
   }
+}
+
+// A standing start goes through the low-speed branch, a cold start completed over the next
+// steps and the targets: none of it touches the heap either.
+TEST(MpcCurvAllocation, StandingStartAllocatesNothing) {
+  const FsgSetup& f = fsg();
+  const ReferencePath ref = ReferencePath::fromRaceLine(f.line, f.track);
+  MpcCurv mpc(f.vehicle, ref, withCarSettings(MpcOptions{}));
+  PlantState ps;
+  double t = 0.0;
+  int ok_steps = 0;
+  EXPECT_EQ(allocationsOver(mpc, 40, ps, t, ok_steps), 0);
+  EXPECT_EQ(ok_steps, 40);
+  EXPECT_GT(ps.x.vx, 2.0);
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 #include "solver/raceline/race_line.hpp"
 #include "solver/raceline/reference_path.hpp"
 #include "solver/sim/plant.hpp"
+#include "solver/sim/simulator.hpp"
 #include "solver/track/track.hpp"
 #include "solver/vehicle/default_vehicle.hpp"
 #include "tests/unit/mpc/fsg_fixture.hpp"
@@ -89,6 +90,109 @@ TEST(MpcCurv, UnsolvableQpGivesTheBrakingFallback) {
   // No plan yet: steer back to centre and brake, at the maximum rates.
   EXPECT_LT(out.u.steer_rate, 0.0);
   EXPECT_DOUBLE_EQ(out.u.throttle_rate, -f.vehicle.throttle_rate_max);
+}
+
+// The targets are the controller's integrated command, the plan's stage-1 steering angle and
+// driver command: they advance by dt x rate from the previous targets whatever the car reports.
+// A steering that lags (here: one that does not move at all) must not drag them back, which is
+// what a target built as measured + dt x rate did (issue 26).
+TEST(MpcCurv, TargetsAreTheIntegratedCommandNotTheMeasurementPlusARate) {
+  const FsgSetup& f = fsg();
+  const ReferencePath ref = ReferencePath::fromRaceLine(f.line, f.track);
+  MpcCurv mpc(f.vehicle, ref, MpcOptions{});
+  PlantState ps = onRaceLine(f.lto, 0);
+  const double stuck_delta = ps.x.delta;
+  double t = 0.0;
+  double delta_target = ps.x.delta;
+  double T_target = ps.x.T;
+  bool moved = false;
+  for (int step = 0; step < 40; ++step) {
+    CarState state = carStateFromPlant(f.track, ps, t);
+    state.delta = stuck_delta;  // the wheels never follow
+    const ControlOutput out = mpc.control(state);
+    ASSERT_TRUE(out.ok) << "step " << step;
+    ASSERT_TRUE(out.has_targets);
+    const double dt = mpc.options().dt;
+    EXPECT_NEAR(out.delta_target, delta_target + dt * out.u.steer_rate, 1e-12) << step;
+    EXPECT_NEAR(out.T_target, T_target + dt * out.u.throttle_rate, 1e-12) << step;
+    // The plan's stage 1 is where its rates take the command.
+    EXPECT_NEAR(mpc.predictedStates()[1].delta, out.delta_target, 1e-9) << step;
+    EXPECT_NEAR(mpc.predictedStates()[1].T, out.T_target, 1e-9) << step;
+    delta_target = out.delta_target;
+    T_target = out.T_target;
+    moved = moved || std::abs(out.delta_target - stuck_delta) > 0.02;
+    ps = stepPlant(f.track, f.vehicle, ps, out.u, dt, 10);
+    t += dt;
+  }
+  EXPECT_TRUE(moved);  // the command leads the stuck wheel
+  // After a reset the command starts again from what the car reports.
+  mpc.reset();
+  CarState state = carStateFromPlant(f.track, ps, t);
+  const ControlOutput out = mpc.control(state);
+  EXPECT_NEAR(out.delta_target, state.delta + mpc.options().dt * out.u.steer_rate, 1e-12);
+}
+
+// A car on the grid: v_x = 0 made every QP fail before the low-speed branch (the slip angles
+// divide by v_x, and v_x >= v_x,min = 1 m/s was a hard bound at stage 1). Now it drives off,
+// from a cold start without a prepared plan too (the car settings' first plan, cut to the
+// step's budget, had a tail braking to a standstill until the cold start went on in the next
+// steps: 5.9 m/s after 2 s instead of 16).
+TEST(MpcCurv, FromAStandstillTheControllerDrivesOff) {
+  const FsgSetup& f = fsg();
+  const ReferencePath ref = ReferencePath::fromRaceLine(f.line, f.track);
+  for (const bool car_settings : {false, true}) {
+    SCOPED_TRACE(car_settings ? "car settings" : "paper settings");
+    MpcCurv mpc(f.vehicle, ref, car_settings ? withCarSettings(MpcOptions{}) : MpcOptions{});
+    PlantState ps;  // at rest on the start line
+    double t = 0.0;
+    int ok = 0;
+    for (int step = 0; step < 80; ++step) {
+      const ControlOutput out = mpc.control(carStateFromPlant(f.track, ps, t));
+      ok += out.ok ? 1 : 0;
+      EXPECT_TRUE(std::isfinite(out.u.steer_rate) && std::isfinite(out.u.throttle_rate));
+      ps = stepPlant(f.track, f.vehicle, ps, out.u, 0.025, 10);
+      t += 0.025;
+    }
+    EXPECT_EQ(ok, 80);
+    // 2 s from rest at about half the grip: well past the low-speed branch.
+    EXPECT_GT(ps.x.vx, 8.0);
+  }
+}
+
+// prepare() builds the first plan at start-up, so the first reply is a warm step within the
+// normal cap; without it (or for a state far from the prepared one) the first reply is a cold
+// start, bounded by the recovery cap. Either way no first reply does the uncapped cold start.
+TEST(MpcCurv, FirstReplyIsBoundedWithOrWithoutAPreparedPlan) {
+  const FsgSetup& f = fsg();
+  const ReferencePath ref = ReferencePath::fromRaceLine(f.line, f.track);
+  const MpcOptions options = withCarSettings(MpcOptions{});
+  const CarState grid = carStateFromPlant(f.track, PlantState{}, 0.0);
+  {
+    MpcCurv mpc(f.vehicle, ref, options);
+    mpc.prepare(grid);
+    const ControlOutput out = mpc.control(grid);
+    EXPECT_TRUE(out.ok);
+    EXPECT_LE(out.iterations, options.qp_iterations_per_step);
+  }
+  for (const bool prepared : {false, true}) {
+    MpcCurv mpc(f.vehicle, ref, options);
+    if (prepared) mpc.prepare(grid);  // for the grid, but the car arrives flying
+    const ControlOutput out = mpc.control(flyingStart(f.line, f.vehicle));
+    EXPECT_TRUE(out.ok) << prepared;
+    EXPECT_GT(out.iterations, 0);
+    EXPECT_LE(out.iterations, options.recovery_qp_iterations_per_step) << prepared;
+  }
+}
+
+TEST(MpcCurv, PlansInTheVehiclesCorridorUnlessToldOtherwise) {
+  const FsgSetup& f = fsg();
+  const ReferencePath ref = ReferencePath::fromRaceLine(f.line, f.track);
+  VehicleParams v = f.vehicle;
+  v.edge_margin = 0.25;
+  EXPECT_EQ(MpcCurv(v, ref, MpcOptions{}).trackMargin(), 0.25);
+  MpcOptions o;
+  o.track_margin_m = 0.05;
+  EXPECT_EQ(MpcCurv(v, ref, o).trackMargin(), 0.05);
 }
 
 }  // namespace

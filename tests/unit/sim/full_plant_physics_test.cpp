@@ -39,6 +39,36 @@ TEST(FullPlantPhysics, WithTheAddedTermsOffItIsThePapersModel) {
   EXPECT_NEAR(full.s, progressRate(x, kappa), 1e-12);
 }
 
+// A car on the grid: no tyre slips, a brake or rolling resistance does not push it backwards,
+// and the throttle accelerates it with the motor force over the mass and the wheels' inertia.
+TEST(FullPlantPhysics, AtStandstillOnlyTheThrottleMovesTheCar) {
+  const VehicleParams p = defaultVehicle();
+  for (const double T : {0.0, -1.0}) {
+    const PlantState still = fullPlantDerivative(p, State{0.0, 0.0, 0.0, 0.0, 0.0, 0.3, T}, 0.1);
+    EXPECT_EQ(still.s, 0.0) << "T = " << T;
+    EXPECT_EQ(still.x.vx, 0.0) << "T = " << T;
+    EXPECT_EQ(still.x.vy, 0.0) << "T = " << T;
+    EXPECT_EQ(still.x.r, 0.0) << "T = " << T;
+  }
+  const FullPlantForces rest = fullPlantForces(p, State{0.0, 0.0, 0.0, 0.0, 0.0, 0.3, 0.5});
+  EXPECT_EQ(rest.alpha_front, 0.0);  // the wheels do not move: no slip, however steered
+  EXPECT_EQ(rest.alpha_rear, 0.0);
+  // T = 0.2: 250 N per wheel, within the grip of the unloaded front wheels (about 630 N).
+  const PlantState go = fullPlantDerivative(p, State{0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.2}, 0.0);
+  EXPECT_NEAR(go.x.vx, 0.2 * p.motor_force / (p.mass + p.plant.equivalentWheelMass()), 1e-9);
+}
+
+// Above the standstill speed the slip angles are the model's, to the last bit.
+TEST(FullPlantPhysics, RollingSlipAnglesAreTheModels) {
+  const VehicleParams p = defaultVehicle();
+  for (const double vx : {0.6, 3.0, 12.0}) {
+    const State x{0.0, 0.0, vx, 0.3, 0.2, 0.05, 0.1};
+    const FullPlantForces f = fullPlantForces(p, x);
+    EXPECT_EQ(f.alpha_front, std::atan((x.vy + p.lf * x.r) / x.vx) - x.delta) << vx;
+    EXPECT_EQ(f.alpha_rear, std::atan((x.vy - p.lr * x.r) / x.vx)) << vx;
+  }
+}
+
 TEST(FullPlantPhysics, MagicFormulaWithoutEIsTheModelsTyreAndEChangesIt) {
   const VehicleParams p = defaultVehicle();
   const double alpha = -0.08;

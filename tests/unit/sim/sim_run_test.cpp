@@ -45,7 +45,7 @@ TEST(SimRun, RestStartTimesTheFirstLapFromZero) {
   const SimResult result = runSimulation(track, p, driver, options);
   ASSERT_EQ(result.status, SimStatus::Completed) << result.message;
   ASSERT_EQ(result.lap_times_s.size(), 2u);
-  EXPECT_DOUBLE_EQ(result.log.front().vx, p.vx_min);  // from rest: v_x,min, on the line
+  EXPECT_EQ(result.log.front().vx, 0.0);  // from rest: standing on the line
   EXPECT_DOUBLE_EQ(result.log.front().s, 0.0);
   // The first crossing of the line ends lap 1, timed from t = 0: s wraps within one period of it.
   std::size_t wrap_row = 1;
@@ -104,14 +104,105 @@ TEST(SimRun, NonFiniteCommandIsAFailedStepAndNeverReachesThePlant) {
   }
 }
 
-TEST(SimRun, StoppedCarEndsAsSolverFailed) {
+// A braked car comes to a standstill and stays there (the plant's low-speed branch: braking
+// never reverses it); standing for stall_time_s ends the run.
+TEST(SimRun, StoppedCarEndsAsSolverFailedAfterTheStallTime) {
   const Track& track = test::circleTrack();
   const VehicleParams p = defaultVehicle();
-  const PlantState slow = test::steadyCornering(track, p, 3.0);
-  test::ConstantInputController brake(Input{0.0, -10.0});
-  const SimResult result = runSimulation(track, p, brake, flyingFrom(slow, 1));
+  for (const PlantKind plant : {PlantKind::Model, PlantKind::Full}) {
+    SCOPED_TRACE(toString(plant));
+    const PlantState slow = test::steadyCornering(track, p, 3.0);
+    test::ConstantInputController brake(Input{0.0, -10.0});
+    SimOptions options = flyingFrom(slow, 1);
+    options.plant = plant;
+    const SimResult result = runSimulation(track, p, brake, options);
+    EXPECT_EQ(result.status, SimStatus::SolverFailed);
+    EXPECT_NE(result.message.find("stood still"), std::string::npos) << result.message;
+    // 3 m/s braked at about 25 m/s^2 stops within half a second; then 5 s of standing.
+    EXPECT_GT(result.sim_time_s, options.stall_time_s);
+    EXPECT_LT(result.sim_time_s, options.stall_time_s + 1.0);
+    for (const SimLogRow& row : result.log) EXPECT_GE(row.vx, -1e-9);
+    EXPECT_NEAR(result.log.back().vx, 0.0, 1e-9);
+  }
+}
+
+// On the grid: both plants start at exactly v_x = 0 and stand still without a command.
+TEST(SimRun, RestStartStandsStillWithoutThrottle) {
+  const Track& track = test::circleTrack();
+  const VehicleParams p = defaultVehicle();
+  for (const PlantKind plant : {PlantKind::Model, PlantKind::Full}) {
+    SCOPED_TRACE(toString(plant));
+    test::ConstantInputController idle(Input{});
+    SimOptions options;
+    options.plant = plant;
+    options.noise = {};
+    options.max_time_s = 2.0;
+    VehicleParams quiet = p;
+    quiet.plant.position_noise = quiet.plant.heading_noise = 0.0;
+    quiet.plant.speed_noise = quiet.plant.yaw_rate_noise = 0.0;
+    const SimResult result = runSimulation(track, quiet, idle, options);
+    EXPECT_EQ(result.status, SimStatus::TimeLimit) << result.message;
+    ASSERT_FALSE(result.log.empty());
+    for (const SimLogRow& row : result.log) {
+      EXPECT_EQ(row.vx, 0.0);
+      EXPECT_EQ(row.s, 0.0);
+    }
+  }
+}
+
+// The targets actuator takes the controller's set points: on the model plant the angle and the
+// command reach them by the end of the period (within the rate boxes), whatever the rates say.
+TEST(SimRun, TargetsActuatorReachesTheTargetsOnTheModelPlant) {
+  const Track& track = test::circleTrack();
+  const VehicleParams p = defaultVehicle();
+  const PlantState steady = test::steadyCornering(track, p, 8.0);
+  const double delta_target = steady.x.delta + 0.02;  // 0.8 rad/s over a period: inside the box
+  test::TargetsController targets(delta_target, 0.6);
+  SimOptions options = flyingFrom(steady, 1);
+  options.actuator = ActuatorInput::Targets;
+  options.max_time_s = 0.1;
+  const SimResult result = runSimulation(track, p, targets, options);
+  ASSERT_EQ(result.status, SimStatus::TimeLimit) << result.message;
+  ASSERT_GE(targets.seen.size(), 2u);
+  EXPECT_NEAR(targets.seen[1].delta, delta_target, 1e-9);
+  // 0.6 is more than 10/s x 25 ms above T: the box limits each period's change to 0.25.
+  EXPECT_NEAR(targets.seen[1].T, steady.x.T + 0.25, 1e-9);
+  EXPECT_NEAR(targets.seen[2].T, steady.x.T + 0.5, 1e-9);
+  EXPECT_NEAR(targets.seen[3].T, 0.6, 1e-9);
+}
+
+// On the full plant the set point reaches the steering motor one dead time late and is followed
+// through the lag; the car reports the target it is given as T.
+TEST(SimRun, TargetsActuatorOnTheFullPlantFollowsBehindDeadTimeAndLag) {
+  const Track& track = test::circleTrack();
+  VehicleParams p = defaultVehicle();
+  p.plant.position_noise = p.plant.heading_noise = p.plant.speed_noise = 0.0;
+  p.plant.yaw_rate_noise = 0.0;
+  p.plant.estimation_latency = 0.0;
+  const PlantState steady = test::steadyCornering(track, p, 8.0);
+  test::TargetsController targets(steady.x.delta + 0.05, 0.3);
+  SimOptions options = flyingFrom(steady, 1);
+  options.plant = PlantKind::Full;
+  options.actuator = ActuatorInput::Targets;
+  options.max_time_s = 0.5;
+  const SimResult result = runSimulation(track, p, targets, options);
+  ASSERT_GE(result.log.size(), 10u);
+  // One period (the 25 ms dead time): the wheels have not moved yet.
+  EXPECT_NEAR(result.log[1].delta, steady.x.delta, 1e-12);
+  // Then the 30 ms lag (and the 3 rad/s rate limit over its first 17 ms): close after 0.2 s.
+  EXPECT_NEAR(result.log[9].delta, steady.x.delta + 0.05, 0.003);
+  EXPECT_EQ(targets.seen[2].T, 0.3);
+}
+
+TEST(SimRun, TargetsActuatorNeedsAControllerThatGivesTargets) {
+  const Track& track = test::circleTrack();
+  const VehicleParams p = defaultVehicle();
+  test::ConstantInputController rates_only(Input{});
+  SimOptions options = flyingFrom(test::steadyCornering(track, p, 8.0), 1);
+  options.actuator = ActuatorInput::Targets;
+  const SimResult result = runSimulation(track, p, rates_only, options);
   EXPECT_EQ(result.status, SimStatus::SolverFailed);
-  EXPECT_NE(result.message.find("stopped"), std::string::npos) << result.message;
+  EXPECT_NE(result.message.find("no actuator targets"), std::string::npos) << result.message;
 }
 
 TEST(SimRun, MeasurementNoiseIsReproducibleWithAFixedSeed) {

@@ -76,6 +76,27 @@ class ConstantInputController : public Controller {
   int calls_ = 0;
 };
 
+// Sends fixed actuator targets (and rates that disagree with them, which a targets actuator must
+// ignore).
+class TargetsController : public Controller {
+ public:
+  TargetsController(double delta_target, double T_target)
+      : delta_target_(delta_target), T_target_(T_target) {}
+  ControlOutput control(const CarState& state) override {
+    seen.push_back(state);
+    ControlOutput out;
+    out.u = Input{-1.0, -5.0};
+    out.has_targets = true;
+    out.delta_target = delta_target_;
+    out.T_target = T_target_;
+    return out;
+  }
+  std::vector<CarState> seen;
+
+ private:
+  double delta_target_, T_target_;
+};
+
 // Pure pursuit on the centre line (kinematic bicycle to a look-ahead point) for the steering,
 // PI on v_x for the driver command; rates follow the targets with a first-order gain.
 class PurePursuitController : public Controller {

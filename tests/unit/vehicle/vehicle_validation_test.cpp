@@ -33,6 +33,8 @@ const std::vector<BadValue> kBadValues = {
     {"car_length_m", 0.0, "(0, 10] m"},
     {"car_length_m", 2900.0, "looks like wrong units"},
     {"car_width_m", 0.0, "(0, 5] m"},
+    {"edge_margin_m", -0.1, "[0, 2] m"},
+    {"edge_margin_m", 100.0, "looks like wrong units"},
     {"gravity_mps2", 0.0, "(0, 30] m/s^2"},
     {"tire_front.B_per_rad", 0.0, "(0, 100] 1/rad"},
     {"tire_rear.B_per_rad", -12.56, "(0, 100] 1/rad"},
