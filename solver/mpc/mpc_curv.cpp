@@ -21,6 +21,9 @@ constexpr int kBoxSpeed = 2;
 constexpr double kNoBound = std::numeric_limits<double>::infinity();
 // Keeps sqrt(e) differentiable at zero force; 1e-6 of the grip squared changes nothing else.
 constexpr double kEllipseFloor = 1e-6;
+// The rise of the lowest speed a plan may have, from a standing start [m/s^2]: a quarter of what
+// the default car's motor gives on the grid, reached within a step or two of throttle rate.
+constexpr double kStartAcceleration = 2.0;
 // A warm QP of a cold start's later SQP iteration takes 8-15 interior-point iterations on FSG:
 // with fewer left in the step's budget it would be cut off, so it waits for the next step.
 constexpr int kCompletionMinimumIterations = 12;
@@ -211,15 +214,23 @@ void MpcCurv::addStateBoxes(int k, double s) {
   // A driver command beyond the friction limit only spins or locks the wheels: plan within it.
   st.lbx[kBoxThrottle] = std::max(p.throttle_min, -throttle_limit);
   st.ubx[kBoxThrottle] = std::min(p.throttle_max, throttle_limit);
-  // The low-speed branch models the car down to standstill, so the plan may stand still; it
-  // never reverses.
-  st.lbx[kBoxSpeed] = 0.0;
+  // The low-speed branch models the car down to standstill, but a racing plan must not choose
+  // to stand still: at v_x >= 0 the car stopped in the autoX_Vaudoise_Sponso hairpin on the full
+  // plant (standing kept the terminal cost on n and mu lower than any way round the lock). So the
+  // plan keeps v_x >= v_x,min as before, and from a standing start a floor that rises to it at
+  // kStartAcceleration (soft, like the rest of the box).
   // The car's own speed limit holds along the whole plan, as in the LTO whose profile the
   // terminal bound comes from: without it the closed loop outran the LTO on IMS's straights.
-  st.ubx[kBoxSpeed] = (k == options_.horizon && options_.terminal_speed_constraint)
-                          ? std::min(p.vx_max, (1.0 - options_.terminal_speed_margin) *
-                                                   speed_scale_ * reference_.speedLimit(s))
-                          : p.vx_max;
+  // The plan's end also keeps terminal_speed_floor of the profile (MpcOptions). Both floors
+  // rise no faster than a car starting from the plan's speed at kStartAcceleration can follow.
+  const bool terminal = k == options_.horizon && options_.terminal_speed_constraint;
+  const double profile = speed_scale_ * reference_.speedLimit(s);
+  st.ubx[kBoxSpeed] =
+      terminal ? std::min(p.vx_max, (1.0 - options_.terminal_speed_margin) * profile) : p.vx_max;
+  const double floor =
+      terminal ? std::max(p.vx_min, options_.terminal_speed_floor * profile) : p.vx_min;
+  st.lbx[kBoxSpeed] =
+      std::min(floor, std::max(x_bar_[0].vx, 0.0) + k * options_.dt * kStartAcceleration);
   // The throttle box is soft because it is also a friction row: a measured T past the friction
   // limit (noise, or the plant's own start) must not make the QP infeasible. The speed box is
   // soft at every stage for the same reason: a car measured a little above v_x,max (a real car

@@ -30,6 +30,13 @@ struct MpcOptions {
   bool terminal_speed_constraint = true;  // v_x,T <= V̄_x(s_T) from the LTO profile
   // The terminal bound is (1 - terminal_speed_margin) V̄_x(s_T).
   double terminal_speed_margin = 0.0;
+  // And the plan ends at no less than terminal_speed_floor V̄_x(s_T) (soft, like the bound): a
+  // plan that may brake to a crawl at its end lets the terminal cost on n and mu buy alignment
+  // with speed, and once the low-speed branch made slow tails well modelled, the real-time
+  // iterations let them grow step by step (the shifted tail repeats its braking input): plan
+  // ends fell to v_x,min in the hairpins of thin.yaml and modena, laps +13-16% on the full plant.
+  // 0.5 of V̄ gave thin 13.46 s, 0.7 13.34 s (13.34 s before the branch); FSG unchanged.
+  double terminal_speed_floor = 0.7;
   // The grip the car is believed to have relative to its vehicle file (e.g. 0.9 on a wet or cold
   // track): the controller plans with D g on both axles and bounds the terminal speed by
   // sqrt(g) V̄_x (at a given curvature the cornering speed scales with the square root of the

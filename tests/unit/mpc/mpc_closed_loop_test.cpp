@@ -22,16 +22,41 @@ namespace {
 using test::fsg;
 using test::FsgSetup;
 
+// The paper's set-up: its controller (3) on its model, and its corridor, the track edges
+// themselves (edge margin 0 for the LTO and the MPC alike). With the default car's 10 cm
+// corridor on both levels this controller leaves FSG at s = 264 m (0.1001 m past the left edge):
+// it enters the long right-hander after the back straight 0.9 m/s above the line, its 1 s plan
+// braking late; it laps with 0, 5, 15 and 20 cm, with 12 cm in the MPC alone, and with a 1.5 s
+// horizon (docs/mpc.md, "One corridor").
+struct PaperSetup {
+  VehicleParams vehicle;
+  LtoResult lto;
+  RaceLine line;
+  PaperSetup() {
+    vehicle = fsg().vehicle;
+    vehicle.edge_margin = 0.0;
+    LtoOptions o;
+    o.nodes = 300;
+    lto = solveLto(fsg().track, vehicle, o);
+    line = raceLineFromResult(lto);
+  }
+};
+
+const PaperSetup& paper() {
+  static const PaperSetup setup;
+  return setup;
+}
+
 SimResult runLap(StartMode start) {
-  const FsgSetup& f = fsg();
-  const ReferencePath ref = ReferencePath::fromRaceLine(f.line, f.track);
-  MpcCurv mpc(f.vehicle, ref, MpcOptions{});
+  const PaperSetup& p = paper();
+  const ReferencePath ref = ReferencePath::fromRaceLine(p.line, fsg().track);
+  MpcCurv mpc(p.vehicle, ref, MpcOptions{});
   SimOptions o;
   o.laps = 1;
   o.max_time_s = 40.0;
   o.start = start;
-  if (start == StartMode::Flying) o.initial_state = flyingStart(f.line, f.vehicle);
-  return runSimulation(f.track, f.vehicle, mpc, o);
+  if (start == StartMode::Flying) o.initial_state = flyingStart(p.line, p.vehicle);
+  return runSimulation(fsg().track, p.vehicle, mpc, o);
 }
 
 // One completed lap, every corner of the car within the simulator's tolerance.
@@ -41,34 +66,14 @@ void expectCleanLap(const SimResult& r) {
   EXPECT_LE(r.max_track_violation_m, SimOptions{}.off_track_tolerance_m);
 }
 
-// The paper's set-up: its controller (3) on its model, and its corridor, the track edges
-// themselves (edge margin 0 for the LTO and the MPC alike). With the default car's 10 cm
-// corridor on both levels this controller leaves FSG at s = 264 m (0.1001 m past the left edge):
-// it enters the long right-hander after the back straight 0.9 m/s above the line, its 1 s plan
-// braking late; it laps with 0, 5, 15 and 20 cm, with 12 cm in the MPC alone, and with a 1.5 s
-// horizon (docs/mpc.md, "One corridor").
 TEST(MpcCurvClosedLoop, FlyingLapOnFsgStaysOnTrack) {
-  const FsgSetup& f = fsg();
-  VehicleParams paper = f.vehicle;
-  paper.edge_margin = 0.0;
-  LtoOptions lto_options;
-  lto_options.nodes = 300;
-  const LtoResult lto = solveLto(f.track, paper, lto_options);
-  ASSERT_TRUE(lto.solved()) << lto.message;
-  const RaceLine line = raceLineFromResult(lto);
-  const ReferencePath ref = ReferencePath::fromRaceLine(line, f.track);
-  MpcCurv mpc(paper, ref, MpcOptions{});
-  SimOptions o;
-  o.laps = 1;
-  o.max_time_s = 40.0;
-  o.start = StartMode::Flying;
-  o.initial_state = flyingStart(line, paper);
-  const SimResult r = runSimulation(f.track, paper, mpc, o);
+  ASSERT_TRUE(paper().lto.solved()) << paper().lto.message;
+  const SimResult r = runLap(StartMode::Flying);
   expectCleanLap(r);
   ASSERT_EQ(r.lap_times_s.size(), 1u);
   // Simulated time, not wall time: a controller that crawls round is a regression too. The
   // lap is 2.4% slower than the LTO's when this was written (the first flying lap).
-  EXPECT_LT(r.lap_times_s[0], 1.05 * lto.lap_time_s);
+  EXPECT_LT(r.lap_times_s[0], 1.05 * paper().lto.lap_time_s);
 }
 
 // What `pitwall sim` and a sim job run by default (runClosedLoop, as they do): the full plant
@@ -119,6 +124,7 @@ TEST(MpcCurvClosedLoop, TargetsActuatorLapsFsgOnTheFullPlantLikeTheRatesOne) {
   ClosedLoopOptions targets = fullPlantOptions(ActuatorInput::Targets);
   ClosedLoopOptions rates = fullPlantOptions(ActuatorInput::Rates);
   targets.sim.laps = rates.sim.laps = 2;
+  targets.sim.max_time_s = rates.sim.max_time_s = 60.0;
   const SimResult t = runClosedLoop(f.track, f.vehicle, raceLineFromResult(lto), targets);
   const SimResult r = runClosedLoop(f.track, f.vehicle, raceLineFromResult(lto), rates);
   ASSERT_EQ(t.status, SimStatus::Completed) << t.message;
@@ -181,7 +187,7 @@ TEST(MpcCurvClosedLoop, FlyingLapOnA21_05_2023ConeTrackOnTheFullPlantStaysOnTrac
 }
 
 TEST(MpcCurvClosedLoop, LapFromRestOnFsgStaysOnTrack) {
-  ASSERT_TRUE(fsg().lto.solved());
+  ASSERT_TRUE(paper().lto.solved()) << paper().lto.message;
   const SimResult r = runLap(StartMode::Rest);
   ASSERT_FALSE(r.log.empty());
   EXPECT_EQ(r.log.front().vx, 0.0);  // a car on the grid, not one already rolling
