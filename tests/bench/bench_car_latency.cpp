@@ -1,8 +1,9 @@
 // End-to-end latency of the car binary per message: a recorded state stream (the closed-loop
 // simulator's log, `pitwall sim --out LOG.csv`) is written to a running `mpc-curv` one NDJSON line
 // at a time over a pipe; the clock runs from writing the line to reading its command line back, so
-// it covers read, parse, control and write. Prints one JSON line: messages, latency_ms median /
-// p99 / max (and mpc-curv's own statistics go to stderr as usual).
+// it covers read, parse, control and write. The stream starts once mpc-curv has said it is ready.
+// Prints one JSON line: messages, first_ms, latency_ms median / p99 / max over every reply (the
+// first included); mpc-curv's stderr (its ready line and statistics) goes to LOG.car.stderr.
 //   build/bin/bench_car_latency --car build/bin/mpc-curv --track TRACK --raceline LINE --log
 //   LOG.csv
 #include <sys/types.h>
@@ -82,6 +83,21 @@ bool readLine(int fd, std::string& pending) {
   return true;
 }
 
+// Waits until the car binary's stderr (a file) holds its ready line: a car streams once the
+// binary is ready, so its start-up (loading, the first plan) is not a reply.
+bool waitForReady(const std::string& stderr_path, double timeout_s) {
+  const auto deadline =
+      std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  while (std::chrono::steady_clock::now() < deadline) {
+    std::ifstream in(stderr_path);
+    for (std::string line; std::getline(in, line);) {
+      if (line.find("\"event\":\"ready\"") != std::string::npos) return true;
+    }
+    usleep(5000);
+  }
+  return false;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -103,10 +119,12 @@ int main(int argc, char** argv) {
 
   int to_car[2], from_car[2];
   if (pipe(to_car) != 0 || pipe(from_car) != 0) return 1;
+  const std::string stderr_path = log_path + ".car.stderr";
   const pid_t child = fork();
   if (child == 0) {
     dup2(to_car[0], STDIN_FILENO);
     dup2(from_car[1], STDOUT_FILENO);
+    if (FILE* err = std::fopen(stderr_path.c_str(), "w")) dup2(fileno(err), STDERR_FILENO);
     close(to_car[1]);
     close(from_car[0]);
     execl(car.c_str(), car.c_str(), "--track", track_path.c_str(), "--raceline", raceline.c_str(),
@@ -115,6 +133,14 @@ int main(int argc, char** argv) {
   }
   close(to_car[0]);
   close(from_car[1]);
+  if (!waitForReady(stderr_path, 120.0)) {
+    std::cerr << "bench_car_latency: no ready line from the car binary (see " << stderr_path
+              << ")\n";
+    close(to_car[1]);
+    close(from_car[0]);
+    waitpid(child, nullptr, 0);
+    return 1;
+  }
 
   using Clock = std::chrono::steady_clock;
   std::vector<double> latency_ms;
@@ -132,10 +158,11 @@ int main(int argc, char** argv) {
 
   nlohmann::json row = {
       {"log", log_path}, {"messages", lines.size()}, {"answered", latency_ms.size()}};
-  // The first message builds the first plan (uncapped SQP iterations): reported on its own.
+  // Every reply counts, the first too (mpc-curv builds its first plan before it says ready); the
+  // first is also reported on its own.
   if (!latency_ms.empty()) row["first_ms"] = latency_ms.front();
-  if (latency_ms.size() > 1) {
-    std::vector<double> sorted(latency_ms.begin() + 1, latency_ms.end());
+  if (!latency_ms.empty()) {
+    std::vector<double> sorted(latency_ms.begin(), latency_ms.end());
     std::sort(sorted.begin(), sorted.end());
     const pitwall::SolveTimeStats stats = pitwall::summarizeSolveTimes(sorted);
     row["latency_ms"] = {{"median", stats.median_ms}, {"p99", stats.p99_ms}, {"max", stats.max_ms}};
