@@ -35,8 +35,11 @@ struct MpcOptions {
   // with speed, and once the low-speed branch made slow tails well modelled, the real-time
   // iterations let them grow step by step (the shifted tail repeats its braking input): plan
   // ends fell to v_x,min in the hairpins of thin.yaml and modena, laps +13-16% on the full plant.
-  // 0.5 of V̄ gave thin 13.46 s, 0.7 13.34 s (13.34 s before the branch); FSG unchanged.
-  double terminal_speed_floor = 0.7;
+  // Full plant, seed 1, one flying lap: thin 13.44 s with 0.5, 13.30 s with 0.6 and 0.7 (13.34 s
+  // before the branch), modena 80.16 / 79.98 / 79.68 s, FSG unchanged; with 0.7 Catalunya spun
+  // on its main straight (the floor against the friction rows of a top-speed yaw weave, slacks
+  // 10-20), with 0.6 it laps in 161.5 s.
+  double terminal_speed_floor = 0.6;
   // The grip the car is believed to have relative to its vehicle file (e.g. 0.9 on a wet or cold
   // track): the controller plans with D g on both axles and bounds the terminal speed by
   // sqrt(g) V̄_x (at a given curvature the cornering speed scales with the square root of the

@@ -45,7 +45,7 @@ TEST_F(PostgresServerTest, LtoAndSimJobsRunAndTheirResultsComeFromTheDatabase) {
   const json sim = submitJob(client(), {{"type", "sim"},
                                         {"track_id", track_id_},
                                         {"lto_job_id", id},
-                                        {"options", {{"laps", 1}, {"plant", "model"}}}});
+                                        {"options", {{"laps", 1}}}});
   const json sim_done = waitForTerminal(client(), sim["id"].get<std::int64_t>());
   ASSERT_EQ(sim_done["state"], "succeeded") << sim_done.dump();
   const auto log = client().Get("/v1/jobs/" + std::to_string(sim["id"].get<int>()) + "/log");

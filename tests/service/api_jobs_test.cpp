@@ -58,12 +58,13 @@ TEST_F(ApiJobsTest, BadRequestsNameTheField) {
 }
 
 TEST_F(ApiJobsTest, ATrackNarrowerThanTheCarIsRefusedNamingWhere) {
-  // A 30 m circle 1.2 m wide; the default car is 1.5 m wide. FSG (3.3 m at its narrowest) is
-  // accepted without a rebuild (its stored min_width_m), this one is rebuilt to name the spot.
+  // A 30 m circle 1.6 m wide: the default car is 1.5 m wide, its corridor with the 10 cm edge
+  // margins 1.7 m. FSG (3.3 m at its narrowest) is accepted without a rebuild (its stored
+  // min_width_m), this one is rebuilt to name the spot.
   std::string csv = "# x_m,y_m,w_tr_right_m,w_tr_left_m\n";
   for (int i = 0; i < 80; ++i) {
     const double a = 2 * 3.14159265358979 * i / 80;
-    csv += std::to_string(30 * std::cos(a)) + "," + std::to_string(30 * std::sin(a)) + ",0.6,0.6\n";
+    csv += std::to_string(30 * std::cos(a)) + "," + std::to_string(30 * std::sin(a)) + ",0.8,0.8\n";
   }
   api::ApiRequest upload;
   upload.method = "POST";
@@ -75,7 +76,9 @@ TEST_F(ApiJobsTest, ATrackNarrowerThanTheCarIsRefusedNamingWhere) {
   const json p = problemOf([&] { submit({{"type", "lto"}, {"track_id", narrow}}); }, 422);
   EXPECT_EQ(p.value("type", ""), "/problems/track_too_narrow") << p;
   EXPECT_EQ(p.value("field", ""), "vehicle_id") << p;
-  EXPECT_NE(p.value("detail", "").find("narrower than the car (1.50 m)"), std::string::npos) << p;
+  EXPECT_NE(p.value("detail", "").find("narrower than the car with its edge margins (1.70 m)"),
+            std::string::npos)
+      << p;
   submit({{"type", "lto"}, {"track_id", uploadFsg()}});
   EXPECT_EQ(last_status_, 202);
 }
