@@ -99,7 +99,9 @@ State MpcCurv::toPathState(const CarState& state, double& s) const {
   const Track& path = reference_.path();
   const Eigen::Vector2d p(state.x, state.y);
   const Track::Frenet f =
-      has_solution_ ? path.project(p, s_bar_[1], options_.projection_window_m) : path.project(p);
+      // A prepared plan was made for where the car was expected, not seen: search the whole path.
+      has_solution_ && !prepared_ ? path.project(p, s_bar_[1], options_.projection_window_m)
+                                  : path.project(p);
   s = f.s;
   return {
       f.n,    wrapAngle(state.psi - path.heading(f.s)), state.vx, state.vy, state.r, state.delta,

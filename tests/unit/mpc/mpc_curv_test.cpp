@@ -182,6 +182,18 @@ TEST(MpcCurv, FirstReplyIsBoundedWithOrWithoutAPreparedPlan) {
     EXPECT_GT(out.iterations, 0);
     EXPECT_LE(out.iterations, options.recovery_qp_iterations_per_step) << prepared;
   }
+  // Prepared for the grid, the car shows up 100 m down the line: it is found there (the whole
+  // path is searched, not the prepared plan's neighbourhood) and started cold.
+  MpcCurv mpc(f.vehicle, ref, options);
+  mpc.prepare(grid);
+  const PlantState far = onRaceLine(f.lto, static_cast<int>(f.lto.points.size() / 3));
+  const CarState state = carStateFromPlant(f.track, far, 0.0);
+  const ControlOutput out = mpc.control(state);
+  EXPECT_TRUE(out.ok);
+  EXPECT_LE(out.iterations, options.recovery_qp_iterations_per_step);
+  // s_reference is the plan's start, the state rolled through the two steps of delay (0.4 m).
+  const Track::Frenet truth = ref.path().project({state.x, state.y});
+  EXPECT_NEAR(out.s_reference, truth.s, 1.0);
 }
 
 TEST(MpcCurv, PlansInTheVehiclesCorridorUnlessToldOtherwise) {
