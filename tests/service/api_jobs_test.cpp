@@ -58,12 +58,13 @@ TEST_F(ApiJobsTest, BadRequestsNameTheField) {
 }
 
 TEST_F(ApiJobsTest, ATrackNarrowerThanTheCarIsRefusedNamingWhere) {
-  // A 30 m circle 1.2 m wide; the default car is 1.5 m wide. FSG (3.3 m at its narrowest) is
-  // accepted without a rebuild (its stored min_width_m), this one is rebuilt to name the spot.
+  // A 30 m circle 1.6 m wide: the default car is 1.5 m wide, its corridor with the 10 cm edge
+  // margins 1.7 m. FSG (3.3 m at its narrowest) is accepted without a rebuild (its stored
+  // min_width_m), this one is rebuilt to name the spot.
   std::string csv = "# x_m,y_m,w_tr_right_m,w_tr_left_m\n";
   for (int i = 0; i < 80; ++i) {
     const double a = 2 * 3.14159265358979 * i / 80;
-    csv += std::to_string(30 * std::cos(a)) + "," + std::to_string(30 * std::sin(a)) + ",0.6,0.6\n";
+    csv += std::to_string(30 * std::cos(a)) + "," + std::to_string(30 * std::sin(a)) + ",0.8,0.8\n";
   }
   api::ApiRequest upload;
   upload.method = "POST";
@@ -75,7 +76,9 @@ TEST_F(ApiJobsTest, ATrackNarrowerThanTheCarIsRefusedNamingWhere) {
   const json p = problemOf([&] { submit({{"type", "lto"}, {"track_id", narrow}}); }, 422);
   EXPECT_EQ(p.value("type", ""), "/problems/track_too_narrow") << p;
   EXPECT_EQ(p.value("field", ""), "vehicle_id") << p;
-  EXPECT_NE(p.value("detail", "").find("narrower than the car (1.50 m)"), std::string::npos) << p;
+  EXPECT_NE(p.value("detail", "").find("narrower than the car with its edge margins (1.70 m)"),
+            std::string::npos)
+      << p;
   submit({{"type", "lto"}, {"track_id", uploadFsg()}});
   EXPECT_EQ(last_status_, 202);
 }
@@ -249,7 +252,15 @@ TEST_F(ApiJobsTest, SimOptionsDefaultToTheFullPlantWithDelayCompensation) {
   const api::SimJobOptions full = api::simOptionsFromJson(defaults);
   EXPECT_EQ(full.sim.plant, PlantKind::Full);
   EXPECT_EQ(full.mpc.delay_steps, kFullPlantDelaySteps);
-  EXPECT_EQ(full.mpc.track_margin_m, kFullPlantTrackMarginM);
+  // The margin is the vehicle's edge margin (the corridor of its race line) unless a job says.
+  EXPECT_TRUE(defaults.at("track_margin_m").is_null());
+  EXPECT_FALSE(full.mpc.track_margin_m.has_value());
+  EXPECT_EQ(defaults.at("actuator"), "rates");
+  EXPECT_EQ(full.sim.actuator, ActuatorInput::Rates);
+  const api::SimJobOptions targets =
+      api::simOptionsFromJson(api::normalizeSimOptions({{"actuator", "targets"}}));
+  EXPECT_EQ(targets.sim.actuator, ActuatorInput::Targets);
+  EXPECT_EQ(targets.mpc.actuator, ActuatorInput::Targets);
   EXPECT_EQ(full.mpc.model_wheel_inertia, kFullPlantModelWheelInertia);
   EXPECT_EQ(full.mpc.model_steering_lag, kFullPlantModelSteeringLag);
   EXPECT_EQ(full.mpc.steering_rate_weight_scale, kFullPlantSteeringRateWeightScale);
@@ -259,7 +270,7 @@ TEST_F(ApiJobsTest, SimOptionsDefaultToTheFullPlantWithDelayCompensation) {
   EXPECT_FALSE(api::simOptionsFromJson(model).mpc.model_wheel_inertia);
   EXPECT_FALSE(api::simOptionsFromJson(model).mpc.model_steering_lag);
   EXPECT_EQ(api::simOptionsFromJson(model).mpc.steering_rate_weight_scale, 1.0);
-  EXPECT_EQ(api::simOptionsFromJson(model).mpc.track_margin_m, MpcOptions{}.track_margin_m);
+  EXPECT_FALSE(api::simOptionsFromJson(model).mpc.track_margin_m.has_value());
   EXPECT_EQ(api::simOptionsFromJson(api::normalizeSimOptions({{"track_margin_m", 0.2}}))
                 .mpc.track_margin_m,
             0.2);
@@ -269,8 +280,10 @@ TEST_F(ApiJobsTest, SimOptionsDefaultToTheFullPlantWithDelayCompensation) {
   old.erase("plant");
   old.erase("delay_steps");
   old.erase("track_margin_m");
+  old.erase("actuator");
   EXPECT_EQ(api::simOptionsFromJson(old).sim.plant, PlantKind::Model);
-  EXPECT_EQ(api::simOptionsFromJson(old).mpc.track_margin_m, MpcOptions{}.track_margin_m);
+  EXPECT_FALSE(api::simOptionsFromJson(old).mpc.track_margin_m.has_value());
+  EXPECT_EQ(api::simOptionsFromJson(old).sim.actuator, ActuatorInput::Rates);
   EXPECT_EQ(problemOf(
                 [] {
                   api::normalizeSimOptions({{"plant", "car"}});
@@ -299,6 +312,13 @@ TEST_F(ApiJobsTest, SimOptionsDefaultToTheFullPlantWithDelayCompensation) {
                 400)
                 .at("field"),
             "options.track_margin_m");
+  EXPECT_EQ(problemOf(
+                [] {
+                  api::normalizeSimOptions({{"actuator", "angles"}});
+                },
+                400)
+                .at("field"),
+            "options.actuator");
 }
 
 }  // namespace
