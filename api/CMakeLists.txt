@@ -22,6 +22,10 @@ add_library(pitwall_api STATIC
   comparison_json.cpp
   compare_handlers.cpp
   request_guard.cpp
+  client_identity.cpp
+  client_quotas.cpp
+  event_stream_slots.cpp
+  stored_track_summary.cpp
 )
 target_include_directories(pitwall_api PUBLIC ${CMAKE_SOURCE_DIR} ${PITWALL_GENERATED_DIR})
 add_dependencies(pitwall_api pitwall_version)

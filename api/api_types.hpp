@@ -18,6 +18,8 @@ struct ApiRequest {
   std::string body;
   // multipart/form-data parts by field name: (filename, content)
   std::map<std::string, std::pair<std::string, std::string>> form;
+  // Whom its quotas are charged to (api/client_identity.hpp); the server sets it.
+  std::string client = "local";
 
   std::optional<std::string> header(const std::string& lower_name) const;
   std::optional<std::string> queryValue(const std::string& key) const;

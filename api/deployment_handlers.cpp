@@ -23,7 +23,7 @@ nlohmann::json deploymentJson(const storage::Deployment& d) {
 
 std::int64_t requireTrack(ServiceContext& ctx, const ApiRequest& request) {
   const std::int64_t id = pathId(request);
-  if (!storage::TrackStore(ctx.db()).find(id)) {
+  if (!storage::TrackStore(ctx.db()).exists(id)) {
     throw notFound("track", "no track with id " + std::to_string(id));
   }
   return id;

@@ -1,12 +1,14 @@
 #include "api/job_handlers.hpp"
 
+#include <cstdio>
+
+#include "api/client_quotas.hpp"
 #include "api/job_options.hpp"
 #include "api/json_body.hpp"
 #include "api/pagination.hpp"
 #include "api/problem.hpp"
 #include "api/resource_json.hpp"
-#include "solver/track/track.hpp"
-#include "solver/track/track_error.hpp"
+#include "api/stored_track_summary.hpp"
 #include "solver/vehicle/vehicle_json.hpp"
 #include "storage/content_hash.hpp"
 #include "storage/job_store.hpp"
@@ -22,24 +24,32 @@ ApiError unknownReference(const std::string& field, std::int64_t id) {
                   field + ": no such id " + std::to_string(id), nlohmann::json{{"field", field}});
 }
 
-// The car must fit between the edges: found now, not by a worker minutes later. The stored
-// facts hold the narrowest width (min of N_L + N_R over the nodes, what checkTrackFitsCar
-// compares), so a track the car fits is not rebuilt in the request; one it does not fit is,
-// to name where it is too narrow.
-void checkFits(const storage::TrackRecord& track, const storage::VehicleRecord& vehicle) {
+// The car must fit between the edges: found now, not by a worker minutes later, and from the
+// stored facts (the narrowest width, min of N_L + N_R over the nodes, and where it is), never by
+// building the track in this thread: a 100 000-point track took 5.5 s and 400 MB here.
+void checkFits(ServiceContext& ctx, const storage::TrackRecord& track,
+               const storage::VehicleRecord& vehicle) {
   const double car_width = vehicleFromJson(nlohmann::json::parse(vehicle.params)).car_width;
-  const nlohmann::json facts = nlohmann::json::parse(track.facts, nullptr, false);
-  if (facts.is_object() && facts.contains("min_width_m") && facts["min_width_m"].is_number() &&
-      facts["min_width_m"].get<double>() >= car_width) {
-    return;
+  nlohmann::json facts = nlohmann::json::parse(track.facts, nullptr, false);
+  const auto fits = [&] {
+    return facts.is_object() && facts.contains("min_width_m") && facts["min_width_m"].is_number() &&
+           facts["min_width_m"].get<double>() >= car_width;
+  };
+  if (fits()) return;
+  if (!facts.is_object() || !facts.contains("narrowest")) {
+    facts = completeTrackSummary(ctx, track, false).facts;  // stored before the facts had it
+    if (fits()) return;
   }
-  try {
-    const Track built = Track::fromSource(parseTrack(track.source, track.filename));
-    checkTrackFitsCar(built, car_width);
-  } catch (const TrackError& e) {
-    throw ApiError(422, "track_too_narrow", "Track too narrow for the car", e.what(),
-                   nlohmann::json{{"code", e.code()}, {"field", "vehicle_id"}});
-  }
+  const nlohmann::json& at = facts.at("narrowest");
+  char text[240];
+  std::snprintf(text, sizeof text,
+                "at s = %.2f m (%.2f, %.2f) the track is %.2f m wide (its narrowest point), "
+                "narrower than the car (%.2f m)",
+                at.at("s_m").get<double>(), at.at("x_m").get<double>(), at.at("y_m").get<double>(),
+                at.at("width_m").get<double>(), car_width);
+  throw ApiError(
+      422, "track_too_narrow", "Track too narrow for the car", text,
+      nlohmann::json{{"code", "too_narrow"}, {"field", "vehicle_id"}, {"index", at.at("node")}});
 }
 
 ApiResponse jobResponse(int status, const storage::JobRecord& job) {
@@ -97,25 +107,35 @@ ApiResponse createJob(ServiceContext& ctx, const ApiRequest& request) {
   } else {
     if (lto_job_id) throw invalidField("lto_job_id", "only for sim jobs");
     if (!track_id) throw invalidField("track_id", "required");
-    job.options = dumpJson(normalizeLtoOptions(raw_options));
+    job.options = dumpJson(normalizeLtoOptions(raw_options, ctx.limits().worker));
   }
   if (!vehicle_id) vehicle_id = ctx.defaultVehicleId();
   const auto track = storage::TrackStore(db).find(*track_id);
   if (!track) throw unknownReference("track_id", *track_id);
   const auto vehicle = storage::VehicleStore(db).find(*vehicle_id);
   if (!vehicle) throw unknownReference("vehicle_id", *vehicle_id);
-  checkFits(*track, *vehicle);
+  checkFits(ctx, *track, *vehicle);
+  if (type == "lto") {
+    const nlohmann::json facts = nlohmann::json::parse(track->facts, nullptr, false);
+    if (facts.is_object() && facts.value("length_m", nlohmann::json()).is_number() &&
+        facts.value("max_abs_curvature_per_m", nlohmann::json()).is_number()) {
+      checkLtoGridFits(nlohmann::json::parse(job.options), facts["length_m"].get<double>(),
+                       facts["max_abs_curvature_per_m"].get<double>(), ctx.limits().worker);
+    }
+  }
 
   job.track_id = *track_id;
   job.vehicle_id = *vehicle_id;
   job.max_attempts = ctx.limits().default_max_attempts;
+  job.client = request.client;
+  job.max_queued = ctx.limits().quotas.max_queued_jobs;
   job.idempotency_key = request.header("idempotency-key");
   if (job.idempotency_key && (job.idempotency_key->empty() || job.idempotency_key->size() > 200)) {
     throw badRequest("invalid_header", "Idempotency-Key must be 1 to 200 characters",
                      nlohmann::json{{"header", "Idempotency-Key"}});
   }
-  // Keys are scoped per credential (issue 14 #11): one token's client can neither replay nor
-  // block another's job by guessing its key. Stored as "<sha256 of Authorization>:<key>".
+  // Keys are scoped per credential: one token's client can neither replay nor block another's
+  // job by guessing its key. Stored as "<sha256 of Authorization>:<key>".
   if (job.idempotency_key) {
     const auto authorization = request.header("authorization");
     if (authorization) {
@@ -136,6 +156,12 @@ ApiResponse createJob(ServiceContext& ctx, const ApiRequest& request) {
     ApiResponse response = jobResponse(created ? 202 : 200, record);
     if (!created) response.headers.emplace_back("Idempotent-Replayed", "true");
     return response;
+  } catch (const storage::QueueQuotaExceeded& e) {
+    throw quotaExceeded("queued_jobs", e.limit(),
+                        "this client has " + std::to_string(e.queued()) +
+                            " jobs waiting for a worker, its quota (the server's "
+                            "--max-queued-jobs); submit more once some have started",
+                        30);
   } catch (const storage::IdempotencyConflict& e) {
     throw ApiError(422, "idempotency_key_reused", "Idempotency-Key reused",
                    "Idempotency-Key was already used for job " + std::to_string(e.jobId()) +
@@ -196,11 +222,12 @@ ApiResponse cancelJob(ServiceContext& ctx, const ApiRequest& request) {
   return jobResponse(after->state == "cancelled" ? 200 : 202, *after);
 }
 
-ApiResponse jobOptionDefaults(ServiceContext&, const ApiRequest&) {
+ApiResponse jobOptionDefaults(ServiceContext& ctx, const ApiRequest&) {
   // The validators themselves, given nothing: the defaults cannot drift from what a job stores.
   ApiResponse response;
-  response.body = dumpJson({{"lto", normalizeLtoOptions(nlohmann::json::object())},
-                            {"sim", normalizeSimOptions(nlohmann::json::object())}});
+  response.body =
+      dumpJson({{"lto", normalizeLtoOptions(nlohmann::json::object(), ctx.limits().worker)},
+                {"sim", normalizeSimOptions(nlohmann::json::object())}});
   return response;
 }
 

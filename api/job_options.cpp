@@ -1,28 +1,85 @@
 #include "api/job_options.hpp"
 
+#include <algorithm>
 #include <cstdint>
+#include <sstream>
 
 #include "solver/mpc/inputs_in_flight.hpp"
 #include "solver/mpc/mpc_options.hpp"
 
 #include "api/json_body.hpp"
+#include "api/problem.hpp"
 #include "solver/lto/lto_grid.hpp"
+#include "solver/lto/lto_memory.hpp"
 
 namespace pitwall::api {
 
-nlohmann::json normalizeLtoOptions(const nlohmann::json& options) {
+namespace {
+
+std::string seconds(double s) {
+  std::ostringstream out;
+  out << s;
+  return out.str();
+}
+
+// A grid of `intervals` does not fit the worker: what it needs, what the worker has, and the
+// largest grid that fits.
+std::string gridTooLarge(int intervals, LtoScheme scheme, const WorkerBounds& bounds) {
+  return "a grid of " + std::to_string(intervals) + " intervals needs about " +
+         std::to_string((ltoMemoryBytes(intervals, scheme) >> 20) + kWorkerBaseMib) +
+         " MiB, more than a worker's " + std::to_string(bounds.memory_mib) +
+         " MiB (the server's --worker-memory-mb); at most " +
+         std::to_string(maxLtoIntervals(bounds, scheme) - 1) + " nodes with this scheme";
+}
+
+}  // namespace
+
+int maxLtoIntervals(const WorkerBounds& bounds, LtoScheme scheme) {
+  const std::size_t lto_mib =
+      bounds.memory_mib > kWorkerBaseMib ? bounds.memory_mib - kWorkerBaseMib : 0;
+  return std::min(LtoOptions{}.max_intervals, ltoIntervalsWithin(lto_mib << 20, scheme));
+}
+
+nlohmann::json normalizeLtoOptions(const nlohmann::json& options, const WorkerBounds& bounds) {
   FieldReader in(options, "options");
   nlohmann::json out;
   out["scheme"] = in.oneOf("scheme", {"hermite-simpson", "euler"}).value_or("hermite-simpson");
   out["refine"] = in.boolean("refine").value_or(true);
-  out["nodes"] = in.integer("nodes", 0, 20000).value_or(0);
+  const std::int64_t nodes = in.integer("nodes", 0, 20000).value_or(0);
+  const LtoScheme scheme = parseLtoScheme(out["scheme"].get<std::string>());
+  if (nodes + 1 > maxLtoIntervals(bounds, scheme)) {
+    throw invalidField("options.nodes", gridTooLarge(static_cast<int>(nodes) + 1, scheme, bounds));
+  }
+  out["nodes"] = nodes;
   const std::optional<double> vmax = in.number("vx_max_mps", 1.0, 100.0);
   out["vx_max_mps"] = vmax ? nlohmann::json(*vmax) : nlohmann::json(nullptr);
   out["max_iterations"] = in.integer("max_iterations", 1, 5000).value_or(1000);
   out["tolerance"] = in.number("tolerance", 1e-10, 1e-2).value_or(1e-6);
-  out["max_cpu_time_s"] = in.number("max_cpu_time_s", 1.0, 3600.0).value_or(600.0);
+  // Ipopt's CPU limit cannot outlast the worker, which is killed at the job time limit.
+  const double cpu_limit = std::min(3600.0, bounds.job_time_limit_s);
+  const std::optional<double> cpu = in.number("max_cpu_time_s", 1.0, 3600.0);
+  if (cpu && *cpu > cpu_limit) {
+    throw invalidField("options.max_cpu_time_s",
+                       "must be at most " + seconds(cpu_limit) +
+                           " s, the server's --job-time-limit, after which the worker is stopped");
+  }
+  out["max_cpu_time_s"] = cpu.value_or(std::min(600.0, cpu_limit));
   in.rejectUnknown();
   return out;
+}
+
+void checkLtoGridFits(const nlohmann::json& normalized, double track_length_m,
+                      double max_abs_curvature_per_m, const WorkerBounds& bounds) {
+  if (normalized.at("nodes").get<int>() > 0) return;  // checked by normalizeLtoOptions
+  const LtoScheme scheme = parseLtoScheme(normalized.at("scheme").get<std::string>());
+  const int intervals = defaultLtoNodes(track_length_m, max_abs_curvature_per_m, scheme) + 1;
+  if (intervals <= maxLtoIntervals(bounds, scheme)) return;
+  throw ApiError(422, "exceeds_worker_limits", "Job too large for a worker",
+                 "options.nodes: this track's default grid has " + std::to_string(intervals - 1) +
+                     " nodes; " + gridTooLarge(intervals, scheme, bounds),
+                 nlohmann::json{{"field", "options.nodes"},
+                                {"limit_mib", bounds.memory_mib},
+                                {"max_nodes", maxLtoIntervals(bounds, scheme) - 1}});
 }
 
 nlohmann::json normalizeSimOptions(const nlohmann::json& options) {
@@ -48,7 +105,8 @@ nlohmann::json normalizeSimOptions(const nlohmann::json& options) {
   return out;
 }
 
-LtoOptions ltoOptionsFromJson(const nlohmann::json& normalized, const Track& track) {
+LtoOptions ltoOptionsFromJson(const nlohmann::json& normalized, const Track& track,
+                              const WorkerBounds& bounds) {
   LtoOptions o;
   // Jobs stored before the option existed were solved with the paper's Euler.
   o.scheme = parseLtoScheme(normalized.value("scheme", std::string("euler")));
@@ -59,6 +117,7 @@ LtoOptions ltoOptionsFromJson(const nlohmann::json& normalized, const Track& tra
   o.max_iterations = normalized.at("max_iterations").get<int>();
   o.tolerance = normalized.at("tolerance").get<double>();
   o.max_cpu_time_s = normalized.at("max_cpu_time_s").get<double>();
+  o.max_intervals = std::max(o.nodes + 1, maxLtoIntervals(bounds, o.scheme));
   return o;
 }
 

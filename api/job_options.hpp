@@ -1,5 +1,7 @@
 #pragma once
 
+#include <cstddef>
+
 #include <nlohmann/json.hpp>
 
 #include "solver/lto/lto_options.hpp"
@@ -8,14 +10,36 @@
 
 namespace pitwall::api {
 
+// What a job may ask of a worker process: one attempt's wall-clock limit (--job-time-limit) and
+// the memory a worker may use (--worker-memory-mb, its RLIMIT_AS and watchdog).
+struct WorkerBounds {
+  double job_time_limit_s = 900;
+  std::size_t memory_mib = 4096;
+};
+// What a worker holds besides the LTO's grid: the binary, its libraries, the track (a 100 000
+// point centre line is the largest) and the result files.
+inline constexpr std::size_t kWorkerBaseMib = 256;
+// The most intervals an LTO of `scheme` may have in such a worker, refined grids included
+// (never more than the solver's own cap of 40 000).
+int maxLtoIntervals(const WorkerBounds& bounds, LtoScheme scheme);
+
 // Job options as the API accepts them (docs/api.md). normalize* validate a request's "options"
 // object (ApiError naming "options.<key>") and return it with every default filled in, which is
 // what is stored and what the worker reads back, so a stored job says exactly how it was solved.
-nlohmann::json normalizeLtoOptions(const nlohmann::json& options);
+// Options a worker within `bounds` cannot honour are refused: max_cpu_time_s past the time
+// limit, a grid past the memory.
+nlohmann::json normalizeLtoOptions(const nlohmann::json& options, const WorkerBounds& bounds = {});
 nlohmann::json normalizeSimOptions(const nlohmann::json& options);
 
-// From normalized options. nodes = 0 means the default grid for the track and scheme.
-LtoOptions ltoOptionsFromJson(const nlohmann::json& normalized, const Track& track);
+// After normalizeLtoOptions, once the track is known: the default grid (nodes = 0) of a track of
+// this length and largest |curvature| must fit the worker too. 422 exceeds_worker_limits.
+void checkLtoGridFits(const nlohmann::json& normalized, double track_length_m,
+                      double max_abs_curvature_per_m, const WorkerBounds& bounds);
+
+// From normalized options. nodes = 0 means the default grid for the track and scheme;
+// refinement stops at the largest grid that fits `bounds`.
+LtoOptions ltoOptionsFromJson(const nlohmann::json& normalized, const Track& track,
+                              const WorkerBounds& bounds = {});
 
 // The plant vehicle (options.plant_vehicle_id) is a stored resource: the worker loads it.
 using SimJobOptions = ClosedLoopOptions;

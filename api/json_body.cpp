@@ -19,7 +19,17 @@ std::string typeName(const nlohmann::json& v) {
 nlohmann::json parseJsonObject(const std::string& body) {
   nlohmann::json doc;
   try {
-    doc = parseJsonWithinDepth(body);
+    doc = parseJsonWithinLimits(body, kMaxJsonDepth, kMaxRequestJsonElements);
+  } catch (const JsonTooLarge& e) {
+    throw ApiError(413, "json_too_large", "JSON body too large",
+                   "request body has more than " + std::to_string(kMaxRequestJsonElements) +
+                       " JSON elements (values and keys); the first one past the limit is at "
+                       "line " +
+                       std::to_string(e.where().line) + ", column " +
+                       std::to_string(e.where().column),
+                   nlohmann::json{{"line", e.where().line},
+                                  {"column", e.where().column},
+                                  {"max_elements", kMaxRequestJsonElements}});
   } catch (const JsonTooDeep& e) {
     throw ApiError(
         400, "json_too_deep", "JSON nested too deep",

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <set>
@@ -10,8 +11,15 @@
 
 namespace pitwall::api {
 
+// The most elements (values and keys) a request body may have: the largest real body, a
+// regression run of 1000 cases, has about 22 000. Its DOM then holds at most a few MB besides the
+// body's own bytes, whatever the body is (16 MB of `{}` were 8 million objects, 664 MB).
+inline constexpr std::size_t kMaxRequestJsonElements = 50000;
+
 // Parses a request body as one JSON object; ApiError 400 "malformed_json" naming line and
-// column, or "invalid_field" when it is valid JSON but not an object.
+// column, or "invalid_field" when it is valid JSON but not an object. Depth and element count
+// are checked on the raw bytes before anything is built: 400 "json_too_deep", 413
+// "json_too_large".
 nlohmann::json parseJsonObject(const std::string& body);
 
 // Typed, range-checked access to the members of a request object. Every accessor records the

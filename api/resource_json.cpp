@@ -25,6 +25,7 @@ nlohmann::json trackJson(const storage::TrackRecord& t) {
           {"format", t.format},
           {"filename", t.filename},
           {"source_sha256", t.source_sha256},
+          {"content_sha256", t.content_sha256 ? nlohmann::json(*t.content_sha256) : nullptr},
           {"created_at", t.created_at},
           {"facts", nlohmann::json::parse(t.facts, nullptr, false)},
           {"links", {{"self", self}, {"raceline", self + "/raceline"}}}};

@@ -90,7 +90,7 @@ ApiResponse getTrackRaceLine(ServiceContext& ctx, const ApiRequest& request) {
   const char* name = raceLineFile(request);
   const std::int64_t track_id = pathId(request);
   storage::Database& db = ctx.db();
-  if (!storage::TrackStore(db).find(track_id)) {
+  if (!storage::TrackStore(db).exists(track_id)) {
     throw notFound("track", "no track with id " + std::to_string(track_id));
   }
   const std::int64_t vehicle_id = queryId(request, "vehicle_id").value_or(ctx.defaultVehicleId());

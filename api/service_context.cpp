@@ -12,7 +12,9 @@
 namespace pitwall::api {
 
 ServiceContext::ServiceContext(std::string db_path, ServiceLimits limits)
-    : db_path_(std::move(db_path)), limits_(limits) {
+    : db_path_(std::move(db_path)),
+      limits_(limits),
+      stream_slots_(limits.max_open_streams, limits.quotas.max_streams) {
   storage::Database& connection = db();
   storage::migrate(connection);
   const VehicleParams car = defaultVehicle();

@@ -6,6 +6,9 @@
 #include <functional>
 #include <string>
 
+#include "api/client_quotas.hpp"
+#include "api/event_stream_slots.hpp"
+#include "api/job_options.hpp"
 #include "api/job_wakeups.hpp"
 #include "api/track_summary.hpp"
 #include "storage/database.hpp"
@@ -20,6 +23,12 @@ struct ServiceLimits {
   // How often a stream re-reads the events table when nothing wakes it: always on SQLite (the
   // events come from worker processes), on PostgreSQL while its listener is down.
   std::chrono::milliseconds stream_poll{100};
+  // How long one event stream stays open (--max-stream-s): then the server ends it and the
+  // client resumes with Last-Event-ID, so a stream on a job that never runs holds no thread for
+  // ever.
+  std::chrono::seconds max_stream_duration{600};
+  ClientQuotas quotas;
+  WorkerBounds worker;  // what a job's options may ask of a worker
 };
 
 // What the handlers share: where the database is, limits, and how to wake the job supervisor.
@@ -45,7 +54,7 @@ class ServiceContext {
   }
   // Woken by the PostgreSQL listener when a job has new events (not at all on SQLite).
   JobWakeups& jobWakeups() { return job_wakeups_; }
-  std::atomic<int>& openStreams() { return open_streams_; }
+  EventStreamSlots& streamSlots() { return stream_slots_; }
   std::atomic<int>& runningWorkers() { return running_workers_; }
   int workerCount() const { return worker_count_; }
   void setWorkerCount(int n) { worker_count_ = n; }
@@ -57,7 +66,7 @@ class ServiceContext {
   std::function<void()> job_queued_;
   TrackSummarizer summarizer_;
   JobWakeups job_wakeups_;
-  std::atomic<int> open_streams_{0};
+  EventStreamSlots stream_slots_;
   std::atomic<int> running_workers_{0};
   int worker_count_ = 0;
 };

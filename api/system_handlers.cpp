@@ -36,7 +36,7 @@ ApiResponse metrics(ServiceContext& ctx, const ApiRequest&) {
       << "pitwall_workers{kind=\"running\"} " << ctx.runningWorkers().load() << "\n"
       << "# HELP pitwall_open_event_streams Open SSE streams.\n"
       << "# TYPE pitwall_open_event_streams gauge\n"
-      << "pitwall_open_event_streams " << ctx.openStreams().load() << "\n";
+      << "pitwall_open_event_streams " << ctx.streamSlots().openCount() << "\n";
   // Wall time of finished jobs, from the timestamps the database wrote.
   static const double buckets[] = {0.5, 1, 2, 5, 10, 30, 60, 120, 300, 600};
   out << "# HELP pitwall_job_duration_seconds Wall time from start to finish of finished jobs.\n"

@@ -20,9 +20,29 @@ ApiError trackRejected(const TrackError& e) {
   return ApiError(422, "track_rejected", "Track rejected", e.what(), extra);
 }
 
+// The node where the track is narrowest (N_L + N_R, what checkTrackFitsCar compares): job
+// admission names it for a car that does not fit without building the track again.
+nlohmann::json narrowestPoint(const Track& track) {
+  const std::vector<double>& s = track.nodeS();
+  std::size_t best = 0;
+  for (std::size_t k = 1; k < s.size(); ++k) {
+    if (track.nodeWidthLeft()[k] + track.nodeWidthRight()[k] <
+        track.nodeWidthLeft()[best] + track.nodeWidthRight()[best]) {
+      best = k;
+    }
+  }
+  if (s.empty()) return nullptr;
+  return {{"node", best},
+          {"s_m", s[best]},
+          {"x_m", track.nodeX()[best]},
+          {"y_m", track.nodeY()[best]},
+          {"width_m", track.nodeWidthLeft()[best] + track.nodeWidthRight()[best]}};
+}
+
 nlohmann::json trackFacts(const Track& track, const TrackSource& source) {
   const double kmax = track.maxAbsCurvature();
   return {{"length_m", track.length()},
+          {"narrowest", narrowestPoint(track)},
           {"points", source.points.size()},
           {"from_cones", source.from_cones},
           {"min_width_m", track.minWidth()},

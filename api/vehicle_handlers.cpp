@@ -1,5 +1,6 @@
 #include "api/vehicle_handlers.hpp"
 
+#include "api/client_quotas.hpp"
 #include "api/json_body.hpp"
 #include "api/pagination.hpp"
 #include "api/problem.hpp"
@@ -25,6 +26,9 @@ ApiResponse createVehicle(ServiceContext& ctx, const ApiRequest& request) {
   storage::VehicleRecord record;
   record.name = params.name;
   record.params = dumpJson(vehicleToJson(params));
+  record.client = request.client;
+  checkStoredBytesQuota(ctx.db(), ctx.limits().quotas, request.client,
+                        record.name.size() + record.params.size());
   const storage::VehicleRecord stored = storage::VehicleStore(ctx.db()).insert(record);
   return createdResponse(vehicleJson(stored), "/v1/vehicles/" + std::to_string(stored.id));
 }

@@ -1,13 +1,16 @@
 # pitwall-server: config, HTTP listener, job supervisor, worker processes.
 add_library(pitwall_server_core STATIC
+  bounded_head_server.cpp
+  bounded_head_stream.cpp
   budgeted_track_parser.cpp
+  child_environment.cpp
   child_process.cpp
-  connection_closer.cpp
   file_descriptor.cpp
   request_auth.cpp
   http_server.cpp
   job_supervisor.cpp
   job_worker.cpp
+  process_memory.cpp
   server_config.cpp
   track_parse_protocol.cpp
   track_parser_process.cpp

@@ -11,13 +11,14 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
-#include <fstream>
 #include <iostream>
 #include <sstream>
 
 #include "api/problem.hpp"
+#include "server/child_environment.hpp"
 #include "server/child_process.hpp"
 #include "server/file_descriptor.hpp"
+#include "server/process_memory.hpp"
 #include "server/track_parse_protocol.hpp"
 
 namespace pitwall::server {
@@ -31,32 +32,10 @@ constexpr std::size_t kMaxAnswerBytes = 8u << 20;
 // How often the parent looks at the child's resident memory and the clock.
 constexpr int kPollMs = 10;
 
-// RLIMIT_AS cannot hold under AddressSanitizer, whose shadow memory alone is terabytes of
-// address space: the sanitizer builds rely on the resident-memory check.
-#if defined(__SANITIZE_ADDRESS__)
-constexpr bool kAddressSpaceLimit = false;
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-constexpr bool kAddressSpaceLimit = false;
-#else
-constexpr bool kAddressSpaceLimit = true;
-#endif
-#else
-constexpr bool kAddressSpaceLimit = true;
-#endif
-
 std::string seconds(double s) {
   std::ostringstream out;
   out << s;
   return out.str();
-}
-
-// Resident set of a running child, from /proc/PID/statm (pages); 0 when it cannot be read.
-std::size_t residentBytes(pid_t pid) {
-  std::ifstream statm("/proc/" + std::to_string(pid) + "/statm");
-  std::size_t size_pages = 0, resident_pages = 0;
-  if (!(statm >> size_pages >> resident_pages)) return 0;
-  return resident_pages * static_cast<std::size_t>(sysconf(_SC_PAGESIZE));
 }
 
 void setNonBlocking(int fd) {
@@ -141,7 +120,9 @@ api::TrackSummary BudgetedTrackParser::runParser(const std::string& content,
   ChildSetup setup;
   setup.stdin_fd = to_child.read.get();
   setup.stdout_fd = from_child.write.get();
-  if (kAddressSpaceLimit) setup.address_space_bytes = memory_bytes;
+  if (addressSpaceLimitWorks()) setup.address_space_bytes = memory_bytes;
+  // Uploads are untrusted: the parser gets no database credentials and no tokens.
+  setup.environment = parserEnvironment();
   setup.cpu_seconds = static_cast<rlim_t>(std::ceil(budget_.time_limit_s));
   ChildProcess child(executable_, {kParseTrackFlag}, setup);
   to_child.read.reset();

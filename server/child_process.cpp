@@ -5,9 +5,12 @@
 #include <system_error>
 #include <utility>
 
+#include <fcntl.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
+
+extern char** environ;
 
 namespace pitwall::server {
 
@@ -22,10 +25,29 @@ ChildProcess::ChildProcess(const std::string& executable, const std::vector<std:
   std::vector<char*> argv;
   for (std::string& s : storage) argv.push_back(s.data());
   argv.push_back(nullptr);
+  std::vector<std::string> env_storage;
+  std::vector<char*> envp;
+  if (setup.environment) {
+    env_storage = *setup.environment;
+    for (std::string& s : env_storage) envp.push_back(s.data());
+    envp.push_back(nullptr);
+  }
+  char** const child_env = setup.environment ? envp.data() : environ;
   const pid_t parent = getpid();
+  // Closed by a successful exec (O_CLOEXEC); carries errno when exec fails.
+  int exec_pipe[2];
+  if (pipe2(exec_pipe, O_CLOEXEC) != 0)
+    throw std::system_error(errno, std::generic_category(), "pipe");
+  const int exec_read = exec_pipe[0];
+  const int exec_write = exec_pipe[1];
 
   const pid_t pid = fork();
-  if (pid < 0) throw std::system_error(errno, std::generic_category(), "fork");
+  if (pid < 0) {
+    const int error = errno;
+    close(exec_read);
+    close(exec_write);
+    throw std::system_error(error, std::generic_category(), "fork");
+  }
   if (pid == 0) {
     // The server blocks SIGTERM/SIGINT in every thread to sigwait for them; the mask survives
     // exec, so give the worker the default one back.
@@ -48,12 +70,29 @@ ChildProcess::ChildProcess(const std::string& executable, const std::vector<std:
       setrlimit(RLIMIT_CORE, &no_core);
     }
     // cpp-httplib 0.11.4 accepts client sockets without SOCK_CLOEXEC: a worker would hold
-    // them open (a client's connection outliving the server's close of it). Keep 0-2 only.
-    close_range(3, ~0U, 0);
-    execv(argv[0], argv.data());
+    // them open (a client's connection outliving the server's close of it). Keep 0-2, and the
+    // exec pipe until exec closes it.
+    close(exec_read);
+    if (exec_write > 3) close_range(3, static_cast<unsigned>(exec_write) - 1, 0);
+    close_range(static_cast<unsigned>(exec_write) + 1, ~0U, 0);
+    execve(argv[0], argv.data(), child_env);
+    const int error = errno;
+    (void)!write(exec_write, &error, sizeof error);
     _exit(127);
   }
+  close(exec_write);
+  int exec_error = 0;
+  ssize_t n = 0;
+  do {
+    n = read(exec_read, &exec_error, sizeof exec_error);
+  } while (n < 0 && errno == EINTR);
+  close(exec_read);
   pid_ = pid;
+  if (n == static_cast<ssize_t>(sizeof exec_error)) {
+    wait();
+    pid_ = -1;
+    throw std::system_error(exec_error, std::generic_category(), "exec " + executable);
+  }
 }
 
 ChildProcess::~ChildProcess() {

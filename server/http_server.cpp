@@ -9,11 +9,12 @@
 #include <regex>
 #include <thread>
 
+#include "api/client_identity.hpp"
 #include "api/last_event_id.hpp"
 #include "api/problem.hpp"
 #include "api/request_guard.hpp"
 #include "api/routes.hpp"
-#include "server/connection_closer.hpp"
+#include "server/bounded_head_server.hpp"
 #include "server/request_auth.hpp"
 #include "storage/job_store.hpp"
 
@@ -36,8 +37,13 @@ const std::regex& patternOf(const api::Route& route) {
   return patterns[static_cast<std::size_t>(&route - api::apiRoutes().data())];
 }
 
-api::ApiRequest toApiRequest(const httplib::Request& req, const api::Route& route) {
+// The request as the handlers see it. Its body and form parts are moved out of the library's
+// request (its own, non-const object), which reads neither after the handler: copies of a
+// 16 MB upload are what a server's memory is made of.
+api::ApiRequest toApiRequest(const httplib::Request& req, const api::Route& route,
+                             std::string client) {
   api::ApiRequest r;
+  r.client = std::move(client);
   r.method = req.method;
   r.path = req.path;
   std::smatch match;
@@ -48,17 +54,22 @@ api::ApiRequest toApiRequest(const httplib::Request& req, const api::Route& rout
   }
   for (const auto& [k, v] : req.params) r.query.emplace(k, v);  // keeps the first of repeats
   for (const auto& [k, v] : req.headers) r.headers.emplace(lower(k), v);
-  r.body = req.body;
-  for (const auto& [name, file] : req.files) {
-    r.form.emplace(name, std::make_pair(file.filename, file.content));
+  httplib::Request& owned = const_cast<httplib::Request&>(req);
+  r.body = std::move(owned.body);
+  for (auto& [name, file] : owned.files) {
+    r.form.emplace(name, std::make_pair(file.filename, std::move(file.content)));
   }
   return r;
 }
 
-void apply(const api::ApiResponse& response, httplib::Response& res) {
+// The body is moved, not copied (set_content copies): a race line or a page of a listing is
+// megabytes.
+void apply(api::ApiResponse response, httplib::Response& res) {
   res.status = response.status;
   for (const auto& [k, v] : response.headers) res.set_header(k, v);
-  if (!response.content_type.empty()) res.set_content(response.body, response.content_type.c_str());
+  if (response.content_type.empty()) return;
+  res.set_content("", 0, response.content_type);
+  res.body = std::move(response.body);
 }
 
 void applyProblem(const api::ApiError& error, const httplib::Request& req, httplib::Response& res) {
@@ -67,15 +78,12 @@ void applyProblem(const api::ApiError& error, const httplib::Request& req, httpl
 
 // A request refused before its body was read: the body is still on the connection, so the
 // connection must not carry another request (behind a shared proxy the unread body would be
-// taken for the next request; issue 14 #10). The header tells the client; the logger, which
-// runs once the response is written, shuts the socket down.
-// cpp-httplib serves a request and logs it on the same pool thread.
-thread_local bool shut_down_after_response = false;
-
+// taken for the next request). The header tells the client; the connection loop ends the
+// connection once the response is written.
 void rejectEarly(const api::ApiError& error, const httplib::Request& req, httplib::Response& res) {
   applyProblem(error, req, res);
   res.set_header("Connection", "close");
-  shut_down_after_response = true;
+  BoundedHeadServer::closeConnectionAfterResponse();
 }
 
 std::optional<std::string> headerOf(const httplib::Request& req, const char* name) {
@@ -86,9 +94,9 @@ std::optional<std::string> headerOf(const httplib::Request& req, const char* nam
 // Runs a handler; every exception becomes a problem response here, so nothing a request does
 // can reach cpp-httplib's own exception path (which would put what() in a header).
 void run(api::ServiceContext& ctx, const api::Route& route, const httplib::Request& req,
-         httplib::Response& res) {
+         httplib::Response& res, std::string client) {
   try {
-    apply(route.handler(ctx, toApiRequest(req, route)), res);
+    apply(route.handler(ctx, toApiRequest(req, route, std::move(client))), res);
   } catch (const api::ApiError& e) {
     applyProblem(e, req, res);
   } catch (const storage::StorageError& e) {
@@ -108,6 +116,13 @@ void run(api::ServiceContext& ctx, const api::Route& route, const httplib::Reque
                                  "storage error; the server log has the details"),
                    req, res);
     }
+  } catch (const std::bad_alloc&) {
+    // Every request is bounded before its work starts; this is the net under that.
+    std::cerr << "pitwall-server: " << req.method << " " << req.path << ": out of memory\n";
+    applyProblem(api::ApiError(503, "out_of_memory", "Server out of memory",
+                               "the server ran out of memory for this request; retry shortly")
+                     .withHeader("Retry-After", "5"),
+                 req, res);
   } catch (const std::exception& e) {
     std::cerr << "pitwall-server: " << req.method << " " << req.path << ": " << e.what() << "\n";
     applyProblem(api::ApiError(500, "internal_error", "Internal error",
@@ -133,7 +148,11 @@ std::string sseEvent(const storage::JobEvent& e) {
 }  // namespace
 
 HttpServer::HttpServer(api::ServiceContext& ctx, HttpOptions options)
-    : ctx_(ctx), options_(std::move(options)), server_(std::make_unique<httplib::Server>()) {
+    : ctx_(ctx),
+      options_(std::move(options)),
+      server_(std::make_unique<BoundedHeadServer>(HeadLimits{
+          64u << 10,
+          std::chrono::milliseconds(static_cast<long long>(options_.head_timeout_s * 1000))})) {
   const int threads = options_.threads;
   // cpp-httplib 0.11 owns the queue it is handed through this factory (its API, not ours).
   server_->new_task_queue = [threads] {
@@ -141,9 +160,6 @@ HttpServer::HttpServer(api::ServiceContext& ctx, HttpOptions options)
   };
   server_->set_payload_max_length(ctx_.limits().max_body_bytes);
   server_->set_keep_alive_max_count(1000);
-  // cpp-httplib writes a response's headers and body separately; with Nagle on, the body waits
-  // for the client's delayed ACK (40 ms on Linux), so every small response took ~44 ms.
-  server_->set_tcp_nodelay(true);
   // The listening socket: not inherited by worker processes, reusable after a restart, and
   // remembered so that bind() can raise the library's backlog of 5.
   server_->set_socket_options([this](socket_t sock) {
@@ -159,7 +175,6 @@ HttpServer::HttpServer(api::ServiceContext& ctx, HttpOptions options)
       api::makeOriginPolicy(options_.host, options_.allowed_hosts, options_.allowed_origins);
   server_->set_pre_routing_handler([this, policy](const httplib::Request& req,
                                                   httplib::Response& res) {
-    shut_down_after_response = false;  // a request whose logging was skipped leaves no flag
     // Range is ignored, as RFC 9110 allows: cpp-httplib 0.11.4 answers many parts with a
     // multipart body built in memory, one copy of the response per part (issue 14 #5: 8 KB of
     // header, 254 MB of answer), and cuts one range out of any response, errors included,
@@ -200,6 +215,11 @@ HttpServer::HttpServer(api::ServiceContext& ctx, HttpOptions options)
                                       std::to_string(ctx_.limits().max_body_bytes) + " bytes"),
                     req, res);
         return httplib::Server::HandlerResponse::Handled;
+      }
+      // The library appends the body as it arrives; room for all of it at once keeps the
+      // string from doubling past twice its size while it grows.
+      if (req.method == "POST") {
+        const_cast<httplib::Request&>(req).body.reserve(static_cast<std::size_t>(n));
       }
     }
     // cpp-httplib parses form-urlencoded bodies itself and refuses them above 8 KiB with a bare
@@ -252,17 +272,10 @@ HttpServer::HttpServer(api::ServiceContext& ctx, HttpOptions options)
     // cpp-httplib answers a POST without Content-Length with a bare 400 before routing; `curl
     // -X POST .../cancel` sends exactly that. Such a request has no body: run it here.
     if (route && route->handler && req.method == "POST" && !req.has_header("Content-Length")) {
-      run(ctx_, *route, req, res);
+      run(ctx_, *route, req, res, clientOf(req));
       return httplib::Server::HandlerResponse::Handled;
     }
     return httplib::Server::HandlerResponse::Unhandled;
-  });
-
-  server_->set_logger([](const httplib::Request& req, const httplib::Response&) {
-    if (shut_down_after_response && req.remote_port > 0) {
-      shutdownConnection(req.remote_addr, req.remote_port, req.local_port);
-    }
-    shut_down_after_response = false;
   });
 
   server_->set_error_handler(
@@ -300,12 +313,23 @@ HttpServer::HttpServer(api::ServiceContext& ctx, HttpOptions options)
 
 HttpServer::~HttpServer() = default;
 
+std::string HttpServer::clientOf(const httplib::Request& req) const {
+  std::optional<std::string> token;
+  if (!options_.token_sha256.empty()) {
+    const std::string authorization = req.get_header_value("Authorization");
+    if (bearerTokenAccepted(authorization, options_.token_sha256)) {
+      token = api::bearerToken(authorization);
+    }
+  }
+  return api::clientKey(token, req.remote_addr);
+}
+
 void HttpServer::installRoutes() {
   for (const api::Route& route : api::apiRoutes()) {
     if (!route.handler) continue;
     const api::Route* r = &route;
     auto handler = [this, r](const httplib::Request& req, httplib::Response& res) {
-      run(ctx_, *r, req, res);
+      run(ctx_, *r, req, res, clientOf(req));
     };
     if (std::string(route.method) == "GET") {
       server_->Get(route.pattern, handler);
@@ -320,6 +344,7 @@ void HttpServer::installEventStream() {
                                                   httplib::Response& res) {
     std::int64_t job_id = 0;
     std::int64_t after = 0;
+    std::unique_ptr<api::EventStreamSlots::Slot> slot;
     try {
       // (\d+) matched: at most 18 digits fit an id; more is no job, not a std::out_of_range 500.
       const std::string id_text = req.matches[1];
@@ -333,13 +358,7 @@ void HttpServer::installEventStream() {
       if (last.empty() && req.has_param("last_event_id"))
         last = req.get_param_value("last_event_id");
       after = api::parseLastEventId(last);
-      if (++ctx_.openStreams() > ctx_.limits().max_open_streams) {
-        --ctx_.openStreams();
-        throw api::ApiError(503, "too_many_streams", "Too many event streams",
-                            "the server has " + std::to_string(ctx_.limits().max_open_streams) +
-                                " event streams open; retry later or poll GET /v1/jobs/{id}")
-            .withHeader("Retry-After", "5");
-      }
+      slot = ctx_.streamSlots().open(clientOf(req));
     } catch (const api::ApiError& e) {
       applyProblem(e, req, res);
       return;
@@ -348,14 +367,18 @@ void HttpServer::installEventStream() {
                    req, res);
       return;
     }
+    // Held by the provider, so the slot is freed when the library destroys the response.
     struct StreamState {
-      StreamState(api::JobWakeups& wakeups, std::int64_t job_id, std::int64_t after)
-          : watch(wakeups, job_id), last_seq(after) {}
+      StreamState(api::JobWakeups& wakeups, std::int64_t job_id, std::int64_t after,
+                  std::unique_ptr<api::EventStreamSlots::Slot> held)
+          : watch(wakeups, job_id), last_seq(after), slot(std::move(held)) {}
       api::JobWakeups::Watch watch;
       std::int64_t last_seq;
-      std::chrono::steady_clock::time_point last_write = std::chrono::steady_clock::now();
+      std::unique_ptr<api::EventStreamSlots::Slot> slot;
+      std::chrono::steady_clock::time_point opened = std::chrono::steady_clock::now();
+      std::chrono::steady_clock::time_point last_write = opened;
     };
-    auto state = std::make_shared<StreamState>(ctx_.jobWakeups(), job_id, after);
+    auto state = std::make_shared<StreamState>(ctx_.jobWakeups(), job_id, after, std::move(slot));
     res.set_header("Cache-Control", "no-cache");
     res.set_header("X-Accel-Buffering", "no");
     res.set_chunked_content_provider(
@@ -385,6 +408,13 @@ void HttpServer::installEventStream() {
                 }
                 return true;
               }
+              // Ended after --max-stream-s: the client resumes with Last-Event-ID, and a
+              // stream on a job that never runs does not hold its thread for ever.
+              if (std::chrono::steady_clock::now() - state->opened >
+                  ctx_.limits().max_stream_duration) {
+                sink.done();
+                return true;
+              }
               if (std::chrono::steady_clock::now() - state->last_write > std::chrono::seconds(10)) {
                 static const std::string beat = ": heartbeat\n\n";
                 if (!sink.write(beat.data(), beat.size())) return false;
@@ -403,7 +433,7 @@ void HttpServer::installEventStream() {
             return false;
           }
         },
-        [this](bool) { --ctx_.openStreams(); });
+        [state](bool) { state->slot.reset(); });
   });
 }
 

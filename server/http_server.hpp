@@ -9,7 +9,8 @@
 
 namespace httplib {
 class Server;
-}
+struct Request;
+}  // namespace httplib
 
 namespace pitwall::server {
 
@@ -26,8 +27,11 @@ struct HttpOptions {
   // (api/request_guard.hpp); needed when a proxy serves the API under its own name.
   std::set<std::string> allowed_hosts;
   std::set<std::string> allowed_origins;
-  // listen(2) backlog; cpp-httplib 0.11.4's compiled library listens with 5 (issue 14 #12).
+  // listen(2) backlog; cpp-httplib 0.11.4's compiled library listens with 5.
   int listen_backlog = 1024;
+  // A request's line and headers: at most 64 KiB, within this many seconds of the first byte
+  // (server/bounded_head_server.hpp).
+  double head_timeout_s = 10;
 };
 
 // The HTTP boundary: translates requests to api:: handlers, and every failure to
@@ -46,6 +50,8 @@ class HttpServer {
  private:
   void installRoutes();
   void installEventStream();
+  // The request's quota key: its bearer token when the server accepts it, else its address.
+  std::string clientOf(const httplib::Request& req) const;
   api::ServiceContext& ctx_;
   HttpOptions options_;
   std::unique_ptr<httplib::Server> server_;

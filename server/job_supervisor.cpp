@@ -5,10 +5,14 @@
 #include <iostream>
 
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <nlohmann/json.hpp>
 
+#include "server/child_environment.hpp"
+#include "server/file_descriptor.hpp"
 #include "server/job_worker.hpp"
+#include "server/process_memory.hpp"
 #include "storage/job_store.hpp"
 #include "storage/open_database.hpp"
 
@@ -164,7 +168,9 @@ void JobSupervisor::enforceCancelAndLimits() {
     const bool cancel_overdue = r.cancel_seen && now - *r.cancel_seen > kCancelGrace;
     const bool time_overdue =
         std::chrono::duration<double>(now - r.started).count() > options_.job_time_limit_s;
-    if (!cancel_overdue && !time_overdue) {
+    // The watchdog beside RLIMIT_AS (and the only memory fence of the sanitizer builds).
+    const bool memory_overdue = residentBytes(r.process.pid()) > (options_.worker_memory_mib << 20);
+    if (!cancel_overdue && !time_overdue && !memory_overdue) {
       ++it;
       continue;
     }
@@ -174,10 +180,14 @@ void JobSupervisor::enforceCancelAndLimits() {
     if (cancel_overdue) {
       outcome.state = "cancelled";
       outcome.error = "cancelled by request";
-    } else {
+    } else if (time_overdue) {
       outcome.state = "failed";
       outcome.error = "time limit of " + std::to_string(options_.job_time_limit_s) +
                       " s exceeded; the worker was stopped";
+    } else {
+      outcome.state = "failed";
+      outcome.error = "the worker needed more than " + std::to_string(options_.worker_memory_mib) +
+                      " MiB of memory (the server's --worker-memory-mb) and was stopped";
     }
     outcome.final_event_data =
         nlohmann::json{{"state", outcome.state}, {"error", *outcome.error}}.dump();
@@ -192,16 +202,27 @@ void JobSupervisor::fill() {
   while (static_cast<int>(running_.size()) < options_.workers) {
     std::optional<storage::JobRecord> job = jobs.claimNext(options_.node_name, options_.lease);
     if (!job) break;
-    std::vector<std::string> args = {"--worker-job", std::to_string(job->id), "--worker-attempt",
-                                     std::to_string(job->attempts)};
-    // A PostgreSQL URL may hold a password, which a command line shows to every user of the
-    // machine (ps): the worker finds it in PITWALL_DB, which serve() set.
-    if (!storage::isPostgresUrl(ctx_.dbPath())) {
-      args.push_back("--db");
-      args.push_back(ctx_.dbPath());
-    }
+    const std::vector<std::string> args = {
+        "--worker-job",       std::to_string(job->id),
+        "--worker-attempt",   std::to_string(job->attempts),
+        "--worker-memory-mb", std::to_string(options_.worker_memory_mib),
+        "--db-on-stdin"};
     try {
-      ChildProcess process(executable_, args);
+      // The database (a PostgreSQL URL may hold a password) goes on the worker's stdin: a
+      // command line is shown to every user of the machine (ps), an environment to the
+      // owner's processes (/proc/PID/environ).
+      Pipe db_pipe = Pipe::open();
+      const std::string db_line = ctx_.dbPath() + "\n";
+      if (::write(db_pipe.write.get(), db_line.data(), db_line.size()) !=
+          static_cast<ssize_t>(db_line.size())) {
+        throw std::runtime_error("cannot pass the database to the worker");
+      }
+      db_pipe.write.reset();
+      ChildSetup setup;
+      setup.stdin_fd = db_pipe.read.get();
+      setup.environment = workerEnvironment();
+      if (addressSpaceLimitWorks()) setup.address_space_bytes = options_.worker_memory_mib << 20;
+      ChildProcess process(executable_, args, setup);
       jobs.setWorkerPid(job->id, process.pid());
       running_.emplace(job->id, Running{job->id, job->attempts, std::chrono::steady_clock::now(),
                                         std::nullopt, std::move(process)});

@@ -22,6 +22,9 @@ struct SupervisorOptions {
   std::string node_name;                   // worker_node of the jobs this node claims
   std::chrono::milliseconds lease{30000};  // renewed every third of it while the job runs
   bool claim = true;                       // false on an API node: it only re-queues lost jobs
+  // Memory of one worker process: its RLIMIT_AS, and the resident size past which the
+  // supervisor kills it (the job fails, naming the limit: a retry would need the same).
+  std::size_t worker_memory_mib = 4096;
 };
 
 // Runs queued jobs, each attempt in its own worker process (`<self> --worker ...`), at most

@@ -44,8 +44,10 @@ JobFile makeFile(const std::string& name, const std::string& type, std::string c
 }
 
 JobOutcome runLto(storage::JobStore& jobs, const storage::JobRecord& job, const Track& track,
-                  const VehicleParams& vehicle) {
-  const LtoOptions options = api::ltoOptionsFromJson(json::parse(job.options), track);
+                  const VehicleParams& vehicle, std::size_t memory_mib) {
+  api::WorkerBounds bounds;
+  bounds.memory_mib = memory_mib;
+  const LtoOptions options = api::ltoOptionsFromJson(json::parse(job.options), track, bounds);
   // A cancelled solve stops at its next iteration and stores "cancelled" itself; the
   // supervisor's kill is the fallback for a hung worker.
   storage::ProgressWriter writer(jobs, job.id, job.attempts);
@@ -78,6 +80,11 @@ JobOutcome runLto(storage::JobStore& jobs, const storage::JobRecord& job, const 
   } else {
     outcome.state = result.status == LtoStatus::Cancelled ? "cancelled" : "failed";
     outcome.error = std::string("LTO ") + toString(result.status) + ": " + result.message;
+    // Ipopt turns a failed allocation into this status: the worker's RLIMIT_AS.
+    if (result.ipopt_status == "Insufficient_Memory") {
+      *outcome.error += " (the worker's memory is " + std::to_string(memory_mib) +
+                        " MiB, the server's --worker-memory-mb)";
+    }
   }
   outcome.result = summary.dump(-1, ' ', false, json::error_handler_t::replace);
   outcome.final_event_data = json{
@@ -147,20 +154,21 @@ JobOutcome runSim(storage::Database& db, storage::JobStore& jobs, const storage:
 
 }  // namespace
 
-int runWorker(const std::string& db_path, std::int64_t job_id, int attempt) {
+int runWorker(const std::string& db_path, std::int64_t job_id, int attempt,
+              std::size_t memory_mib) {
   try {
     const std::unique_ptr<storage::Database> connection = storage::openDatabase(db_path);
     storage::Database& db = *connection;
     storage::JobStore jobs(db);
     const auto job = jobs.find(job_id);
     if (!job || job->state != "running" || job->attempts != attempt) return kWorkerStale;
-    const auto track_record = storage::TrackStore(db).find(job->track_id);
+    const auto track_record = storage::TrackStore(db).findWithSource(job->track_id);
     const auto vehicle_record = storage::VehicleStore(db).find(job->vehicle_id);
     if (!track_record || !vehicle_record) throw std::runtime_error("track or vehicle missing");
     const Track track = Track::fromSource(parseTrack(track_record->source, track_record->filename));
     const VehicleParams vehicle = vehicleFromJson(json::parse(vehicle_record->params));
     checkTrackFitsCar(track, vehicle.car_width);
-    const JobOutcome outcome = job->type == "lto" ? runLto(jobs, *job, track, vehicle)
+    const JobOutcome outcome = job->type == "lto" ? runLto(jobs, *job, track, vehicle, memory_mib)
                                                   : runSim(db, jobs, *job, track, vehicle);
     // The outcome is the work of the whole attempt: a lock held past the busy timeout, or a
     // database restart (about 13 s of retries), must not throw it away.
@@ -168,15 +176,19 @@ int runWorker(const std::string& db_path, std::int64_t job_id, int attempt) {
                                              10, std::chrono::milliseconds(200));
     return stored ? kWorkerDone : kWorkerStale;
   } catch (const std::exception& e) {
-    // Bad stored input is not worth a retry; the supervisor decides from the exit code, so
-    // record it as the job's failure here when we still can.
+    // Bad stored input is not worth a retry, nor is a job larger than the worker's memory;
+    // the supervisor decides from the exit code, so record it as the job's failure here when
+    // we still can.
+    const bool out_of_memory = dynamic_cast<const std::bad_alloc*>(&e) != nullptr;
     std::cerr << "pitwall-worker: job " << job_id << " attempt " << attempt << ": " << e.what()
               << "\n";
     try {
       const std::unique_ptr<storage::Database> db = storage::openDatabase(db_path);
       JobOutcome outcome;
       outcome.state = "failed";
-      outcome.error = std::string("worker error: ") + e.what();
+      outcome.error = out_of_memory ? "the worker ran out of its " + std::to_string(memory_mib) +
+                                          " MiB of memory (the server's --worker-memory-mb)"
+                                    : std::string("worker error: ") + e.what();
       outcome.final_event_data = json{{"state", "failed"}, {"error", *outcome.error}}.dump(
           -1, ' ', false, json::error_handler_t::replace);
       if (storage::JobStore(*db).finish(job_id, attempt, outcome)) return kWorkerDone;

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 
@@ -15,6 +16,8 @@ enum WorkerExit : int {
 // Runs one attempt of one job in this process: loads its inputs from the database, solves,
 // and stores the outcome and every progress event. Never runs an Ipopt solve concurrently
 // with another in the same process (the supervisor gives each job its own process).
-int runWorker(const std::string& db_path, std::int64_t job_id, int attempt);
+// `memory_mib` is the worker's budget (--worker-memory-mb): LTO refinement stops at the largest
+// grid that fits it, and an allocation that fails anyway fails the job naming it.
+int runWorker(const std::string& db_path, std::int64_t job_id, int attempt, std::size_t memory_mib);
 
 }  // namespace pitwall::server

@@ -78,10 +78,7 @@ int serve(server::ServerConfig config) {
   pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
   std::signal(SIGPIPE, SIG_IGN);
 
-  if (storage::isPostgresUrl(config.db_path)) {
-    // Before any thread exists (setenv is not thread-safe); the worker processes inherit it.
-    setenv("PITWALL_DB", config.db_path.c_str(), 1);
-  } else {
+  if (!storage::isPostgresUrl(config.db_path)) {
     const std::filesystem::path db_dir = std::filesystem::path(config.db_path).parent_path();
     if (!db_dir.empty()) std::filesystem::create_directories(db_dir);
   }
@@ -162,8 +159,15 @@ int main(int argc, char** argv) {
         std::cout << storage::sha256Hex(token) << "\n";
         return 0;
       }
-      case server::ServerCommand::Kind::Worker:
-        return server::runWorker(cmd.worker.db_path, cmd.worker.job_id, cmd.worker.attempt);
+      case server::ServerCommand::Kind::Worker: {
+        std::string db_path = cmd.worker.db_path;
+        if (cmd.worker.db_on_stdin && !std::getline(std::cin, db_path)) {
+          std::cerr << "pitwall-server: --db-on-stdin: no database on stdin\n";
+          return 2;
+        }
+        return server::runWorker(db_path, cmd.worker.job_id, cmd.worker.attempt,
+                                 cmd.worker.memory_mib);
+      }
       case server::ServerCommand::Kind::Serve:
         return serve(cmd.config);
     }

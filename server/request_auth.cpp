@@ -3,6 +3,7 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "api/client_identity.hpp"
 #include "storage/content_hash.hpp"
 
 namespace pitwall::server {
@@ -22,11 +23,9 @@ bool sameDigest(const std::string& a, const std::string& b) {
 }  // namespace
 
 bool bearerTokenAccepted(const std::string& header, const std::set<std::string>& digests) {
-  static const std::string prefix = "Bearer ";
-  if (header.size() <= prefix.size() || header.compare(0, prefix.size(), prefix) != 0) {
-    return false;
-  }
-  const std::string digest = storage::sha256Hex(header.substr(prefix.size()));
+  const std::optional<std::string> token = api::bearerToken(header);
+  if (!token) return false;
+  const std::string digest = storage::sha256Hex(*token);
   bool accepted = false;
   for (const std::string& d : digests) accepted = sameDigest(digest, d) || accepted;
   return accepted;

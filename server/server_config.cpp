@@ -9,6 +9,7 @@
 
 #include <unistd.h>
 
+#include "server/child_environment.hpp"
 #include "server/request_auth.hpp"
 #include "storage/content_hash.hpp"
 
@@ -102,10 +103,23 @@ std::string serverUsage() {
                          (PITWALL_ALLOWED_HOSTS; needed behind a proxy that passes its name)
   --allowed-origins LIST page origins besides the server's own that may POST, e.g.
                          https://pitwall.example.org (PITWALL_ALLOWED_ORIGINS)
-  --job-time-limit S     wall-clock limit per job attempt (default 900)
+  --job-time-limit S     wall-clock limit per job attempt; a job's max_cpu_time_s may not pass
+                         it (default 900)
+  --worker-memory-mb N   memory of one worker process in MiB (RLIMIT_AS and a watchdog on its
+                         resident memory); LTO grids that would need more are refused at
+                         submission (PITWALL_WORKER_MEMORY_MB, default 4096, at least 512)
   --max-attempts N       attempts per job when workers die (default 3)
   --max-body-mb N        request body limit (default 16)
   --max-streams N        open event streams, at most half the threads (default 32)
+  --max-client-streams N open event streams of one client (a token, or an address without
+                         tokens), at most --max-streams (default 8)
+  --max-stream-s S       an event stream is ended after S seconds; clients resume with
+                         Last-Event-ID (default 600)
+  --max-queued-jobs N    queued jobs of one client (PITWALL_MAX_QUEUED_JOBS, default 100)
+  --max-stored-mb N      MiB of uploads (tracks, vehicles, regression runs) one client may
+                         store (PITWALL_MAX_STORED_MB, default 1024)
+  --head-timeout S       seconds a client has to send a request's line and headers, which may
+                         hold at most 64 KiB (default 10)
   --poll-ms N            how often streams and the job claimer look at the database when no
                          notification wakes them (PITWALL_POLL_MS, default 100)
   --no-listen            PostgreSQL: no LISTEN connection, only polling (to measure)
@@ -126,7 +140,10 @@ ServerCommand parseServerCommand(const std::vector<std::string>& args) {
   c.http.host = env("PITWALL_HOST").value_or("127.0.0.1");
   if (auto p = env("PITWALL_PORT"))
     c.http.port = static_cast<int>(integer("PITWALL_PORT", *p, 0, 65535));
-  c.db_path = env("PITWALL_DB").value_or("");
+  // Secrets: read once and removed from the environment, which children do not inherit
+  // anyway (server/child_environment.hpp).
+  c.db_path = takeSecretFromEnvironment("PITWALL_DB");
+  const std::string plain_tokens = takeSecretFromEnvironment("PITWALL_TOKENS");
   if (auto r = env("PITWALL_ROLE")) c.role = role("PITWALL_ROLE", *r);
   c.supervisor.node_name = env("PITWALL_NODE_NAME").value_or(hostName());
   double lease_s = 30;
@@ -151,11 +168,20 @@ ServerCommand parseServerCommand(const std::vector<std::string>& args) {
         static_cast<std::size_t>(integer("PITWALL_PARSE_MEMORY_MB", *m, 64, 1 << 20));
   if (auto p = env("PITWALL_PARSE_PROCESSES"))
     c.track_parse.processes = static_cast<int>(integer("PITWALL_PARSE_PROCESSES", *p, 1, 256));
+  if (auto m = env("PITWALL_WORKER_MEMORY_MB"))
+    c.supervisor.worker_memory_mib =
+        static_cast<std::size_t>(integer("PITWALL_WORKER_MEMORY_MB", *m, 512, 1 << 20));
+  if (auto q = env("PITWALL_MAX_QUEUED_JOBS"))
+    c.limits.quotas.max_queued_jobs =
+        static_cast<int>(integer("PITWALL_MAX_QUEUED_JOBS", *q, 1, 1000000));
+  if (auto m = env("PITWALL_MAX_STORED_MB"))
+    c.limits.quotas.max_stored_bytes = integer("PITWALL_MAX_STORED_MB", *m, 1, 1 << 30) << 20;
 
   std::chrono::milliseconds poll{100};
   if (auto p = env("PITWALL_POLL_MS"))
     poll = std::chrono::milliseconds(integer("PITWALL_POLL_MS", *p, 1, 600000));
   bool streams_given = false;
+  bool client_streams_given = false;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
     auto value = [&]() -> std::string {
@@ -195,6 +221,19 @@ ServerCommand parseServerCommand(const std::vector<std::string>& args) {
       c.http.allowed_origins = commaList(value());
     } else if (a == "--job-time-limit") {
       c.supervisor.job_time_limit_s = number(a, value(), 1, 86400);
+    } else if (a == "--worker-memory-mb") {
+      c.supervisor.worker_memory_mib = static_cast<std::size_t>(integer(a, value(), 512, 1 << 20));
+    } else if (a == "--max-client-streams") {
+      c.limits.quotas.max_streams = static_cast<int>(integer(a, value(), 1, 10000));
+      client_streams_given = true;
+    } else if (a == "--max-stream-s") {
+      c.limits.max_stream_duration = std::chrono::seconds(integer(a, value(), 1, 86400));
+    } else if (a == "--max-queued-jobs") {
+      c.limits.quotas.max_queued_jobs = static_cast<int>(integer(a, value(), 1, 1000000));
+    } else if (a == "--max-stored-mb") {
+      c.limits.quotas.max_stored_bytes = integer(a, value(), 1, 1 << 30) << 20;
+    } else if (a == "--head-timeout") {
+      c.http.head_timeout_s = number(a, value(), 0.1, 3600);
     } else if (a == "--max-attempts") {
       c.limits.default_max_attempts = static_cast<int>(integer(a, value(), 1, 100));
     } else if (a == "--max-body-mb") {
@@ -221,6 +260,8 @@ ServerCommand parseServerCommand(const std::vector<std::string>& args) {
       cmd.worker.job_id = integer(a, value(), 1, INT64_MAX);
     } else if (a == "--worker-attempt") {
       cmd.worker.attempt = static_cast<int>(integer(a, value(), 1, 1000000));
+    } else if (a == "--db-on-stdin") {
+      cmd.worker.db_on_stdin = true;
     } else {
       throw std::invalid_argument("unknown option '" + a + "' (see --help)");
     }
@@ -240,10 +281,20 @@ ServerCommand parseServerCommand(const std::vector<std::string>& args) {
                                 " must be at most half of --threads " +
                                 std::to_string(c.http.threads) + " (each stream holds a thread)");
   }
+  if (!client_streams_given)
+    c.limits.quotas.max_streams = std::min(c.limits.quotas.max_streams, c.limits.max_open_streams);
+  if (c.limits.quotas.max_streams > c.limits.max_open_streams) {
+    throw std::invalid_argument(
+        "--max-client-streams " + std::to_string(c.limits.quotas.max_streams) +
+        " must be at most --max-streams " + std::to_string(c.limits.max_open_streams));
+  }
+  c.limits.worker.job_time_limit_s = c.supervisor.job_time_limit_s;
+  c.limits.worker.memory_mib = c.supervisor.worker_memory_mib;
   cmd.worker.db_path = c.db_path;
+  cmd.worker.memory_mib = c.supervisor.worker_memory_mib;
   if (token_file) c.http.token_sha256 = loadTokenDigests(*token_file);
-  if (auto plain = env("PITWALL_TOKENS")) {
-    std::stringstream list(*plain);
+  if (!plain_tokens.empty()) {
+    std::stringstream list(plain_tokens);
     std::string token;
     while (std::getline(list, token, ',')) {
       if (!token.empty()) c.http.token_sha256.insert(storage::sha256Hex(token));

@@ -30,8 +30,10 @@ struct ServerConfig {
 
 struct WorkerInvocation {
   std::string db_path;
+  bool db_on_stdin = false;  // the database is the first line of stdin (never in argv or env)
   std::int64_t job_id = 0;
   int attempt = 0;
+  std::size_t memory_mib = 4096;  // --worker-memory-mb: the budget its refinement plans with
 };
 
 // What the command line asks for.

@@ -20,6 +20,7 @@ add_library(pitwall_storage STATIC
   progress_writer.cpp
   deployment_store.cpp
   regress_store.cpp
+  client_usage.cpp
 )
 target_include_directories(pitwall_storage PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(pitwall_storage PUBLIC PkgConfig::SQLITE3 PRIVATE PkgConfig::LIBPQ

@@ -149,6 +149,10 @@ class Database {
   virtual void beginWrite() = 0;
   // Inside a write transaction: waits until no other connection migrates the schema.
   virtual void lockSchema() = 0;
+  // Inside a write transaction: waits until no other transaction holds a lock of this name, and
+  // holds it until this one ends, so a count and the write it allows are one step
+  // (PostgreSQL: an advisory transaction lock; SQLite's write transaction already is one).
+  virtual void lockName(const std::string& name) = 0;
   virtual int schemaVersion() = 0;
   virtual void setSchemaVersion(int version) = 0;
 

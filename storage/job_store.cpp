@@ -1,5 +1,7 @@
 #include "storage/job_store.hpp"
 
+#include "storage/client_usage.hpp"
+
 #include <string>
 
 namespace pitwall::storage {
@@ -83,26 +85,40 @@ void JobStore::markCancelled(std::int64_t id, const std::string& reason) {
   appendEvent(id, "cancelled", "{\"state\":\"cancelled\",\"reason\":" + quoteJson(reason) + "}");
 }
 
+std::optional<std::pair<JobRecord, bool>> JobStore::replay(const NewJob& job) {
+  Statement st = db_.prepare("SELECT id, request_sha256 FROM jobs WHERE idempotency_key = ?");
+  st.bind(1, *job.idempotency_key);
+  if (!st.step()) return std::nullopt;
+  const std::int64_t id = st.columnInt(0);
+  if (st.columnText(1) != job.request_sha256) throw IdempotencyConflict(id);
+  return std::make_pair(*find(id), false);
+}
+
 std::pair<JobRecord, bool> JobStore::create(const NewJob& job) {
   WriteTransaction tx(db_);
   if (job.idempotency_key) {
-    Statement st = db_.prepare("SELECT id, request_sha256 FROM jobs WHERE idempotency_key = ?");
-    st.bind(1, *job.idempotency_key);
-    if (st.step()) {
-      const std::int64_t id = st.columnInt(0);
-      if (st.columnText(1) != job.request_sha256) throw IdempotencyConflict(id);
-      return {*find(id), false};
-    }
+    if (auto earlier = replay(job)) return *earlier;
   }
+  if (job.max_queued) {
+    db_.lockName("queue:" + job.client);
+    const int queued = ClientUsage(db_).queuedJobs(job.client);
+    if (queued >= *job.max_queued) throw QueueQuotaExceeded(queued, *job.max_queued);
+  }
+  // A request racing this one with the same new key inserts first: ON CONFLICT waits for it to
+  // commit, inserts nothing, and the key's job is then the one to replay.
   Statement st = db_.prepare(
       std::string("INSERT INTO jobs (type, state, track_id, vehicle_id, lto_job_id, options, "
-                  "idempotency_key, request_sha256, max_attempts, created_at) "
-                  "VALUES (?, 'queued', ?, ?, ?, ?, ?, ?, ?, ") +
-      db_.nowSql() + ") RETURNING id");
+                  "idempotency_key, request_sha256, max_attempts, client, created_at) "
+                  "VALUES (?, 'queued', ?, ?, ?, ?, ?, ?, ?, ?, ") +
+      db_.nowSql() + ") ON CONFLICT (idempotency_key) DO NOTHING RETURNING id");
   st.bind(1, job.type).bind(2, job.track_id).bind(3, job.vehicle_id).bind(4, job.lto_job_id);
   st.bind(5, job.options).bind(6, job.idempotency_key).bind(7, job.request_sha256);
-  st.bind(8, job.max_attempts);
-  st.step();
+  st.bind(8, job.max_attempts).bind(9, job.client);
+  if (!st.step()) {
+    auto earlier = replay(job);
+    if (!earlier) throw StorageError(Failure::Other, "job with a conflicting key vanished");
+    return *earlier;
+  }
   const std::int64_t id = st.columnInt(0);
   st.run();
   appendEvent(id, "queued", "{\"state\":\"queued\"}");
@@ -144,8 +160,9 @@ std::optional<JobRecord> JobStore::claimNext(const std::string& node,
                                          "+ 1, worker_pid = NULL, progress = 0, worker_node = ?, "
                                          "lease_until_ms = ") +
                              db_.epochMsSql() + " + ?, started_at = " + db_.nowSql() +
-                             " WHERE id = (SELECT id FROM jobs WHERE state = 'queued' AND "
-                             "cancel_requested = 0 ORDER BY id LIMIT 1" +
+                             " WHERE id = (SELECT q.id FROM jobs q WHERE q.state = 'queued' AND "
+                             "q.cancel_requested = 0 ORDER BY (SELECT COALESCE(MAX(s.started_at), "
+                             "'') FROM jobs s WHERE s.client = q.client), q.id LIMIT 1" +
                              db_.lockRowsSkipLockedSql() + ") RETURNING id");
   st.bind(1, node).bind(2, static_cast<std::int64_t>(lease.count()));
   if (!st.step()) return std::nullopt;

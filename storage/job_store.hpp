@@ -21,6 +21,22 @@ struct NewJob {
   int max_attempts = 3;
   std::optional<std::string> idempotency_key;
   std::string request_sha256;  // fingerprint of the request, to tell a retry from a new request
+  std::string client;          // the quota key (api/client_identity.hpp); the queue is fair by it
+  // At most this many of the client's jobs may be queued, this one included.
+  std::optional<int> max_queued;
+};
+
+// The client has max_queued jobs queued already.
+class QueueQuotaExceeded : public std::runtime_error {
+ public:
+  QueueQuotaExceeded(int queued, int limit)
+      : std::runtime_error("queue quota exceeded"), queued_(queued), limit_(limit) {}
+  int queued() const { return queued_; }
+  int limit() const { return limit_; }
+
+ private:
+  int queued_;
+  int limit_;
 };
 
 // The Idempotency-Key was used before for a different request.
@@ -58,17 +74,21 @@ class JobStore {
   explicit JobStore(Database& db) : db_(db) {}
 
   // Returns the job and whether it was created now (false: an idempotent retry of an earlier
-  // request with the same key and fingerprint). Throws IdempotencyConflict.
+  // request with the same key and fingerprint). Throws IdempotencyConflict, QueueQuotaExceeded.
+  // Atomic on both engines: requests racing with one new key create one job (the others replay
+  // it), and the queue quota counts under a lock on the client.
   std::pair<JobRecord, bool> create(const NewJob& job);
   std::optional<JobRecord> find(std::int64_t id);
   // Newest first; `before_id` is the cursor (the last id of the previous page).
   std::vector<JobRecord> list(const JobFilter& filter, std::optional<std::int64_t> before_id,
                               int limit);
 
-  // Takes the oldest queued job: state running, attempts + 1. The claim is one UPDATE ...
-  // RETURNING (on PostgreSQL over a SELECT ... FOR UPDATE SKIP LOCKED, so claimers on many
-  // nodes pass over each other's rows instead of queueing on them): no two supervisors or
-  // threads can ever take the same job.
+  // Takes the next queued job: state running, attempts + 1. Fair across clients: the oldest
+  // queued job of the client served least recently (whose latest start is oldest, or who was
+  // never served), so a client with thousands queued takes turns with one that has one; FIFO
+  // within a client. The claim is one UPDATE ... RETURNING (on PostgreSQL over a SELECT ... FOR
+  // UPDATE SKIP LOCKED, so claimers on many nodes pass over each other's rows instead of
+  // queueing on them): no two supervisors or threads can ever take the same job.
   // `node` becomes the job's worker_node; the lease holds for `lease` unless renewed.
   std::optional<JobRecord> claimNext(const std::string& node = "",
                                      std::chrono::milliseconds lease = std::chrono::seconds(30));
@@ -129,6 +149,9 @@ class JobStore {
   // In the caller's write transaction: the job, its row locked until the transaction ends (on
   // PostgreSQL; SQLite's write lock already covers the whole file).
   std::optional<JobRecord> findLocked(std::int64_t id);
+  // In the caller's transaction: the job the key already names, if any (IdempotencyConflict
+  // for another request).
+  std::optional<std::pair<JobRecord, bool>> replay(const NewJob& job);
   // In the caller's transaction: state cancelled with the reason, and the final event.
   void markCancelled(std::int64_t id, const std::string& reason);
   std::int64_t appendEvent(std::int64_t id, const std::string& kind, const std::string& data);

@@ -226,6 +226,13 @@ void PostgresDatabase::lockSchema() {
   execute("SELECT pg_advisory_xact_lock(7101965)");
 }
 
+void PostgresDatabase::lockName(const std::string& name) {
+  // The two-key form: its keys never meet the schema lock's single key.
+  Statement st = prepare("SELECT pg_advisory_xact_lock(28, hashtext(?))");
+  st.bind(1, name);
+  st.run();
+}
+
 int PostgresDatabase::schemaVersion() {
   Statement exists = prepare("SELECT to_regclass('pitwall_schema') IS NOT NULL");
   exists.step();

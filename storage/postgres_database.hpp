@@ -35,6 +35,7 @@ class PostgresDatabase : public Database {
   const std::string& path() const override { return display_; }
   void beginWrite() override;
   void lockSchema() override;
+  void lockName(const std::string& name) override;
   int schemaVersion() override;
   void setSchemaVersion(int version) override;
   const char* nowSql() const override;

@@ -127,6 +127,29 @@ CREATE TRIGGER jobs_notify_queued AFTER INSERT OR UPDATE OF state ON jobs
 CREATE TRIGGER jobs_notify_cancel AFTER UPDATE OF cancel_requested ON jobs
   FOR EACH ROW WHEN (NEW.cancel_requested = 1) EXECUTE FUNCTION pitwall_notify_job();
 )sql",
+      // 7: the quota key of every upload and job, the bytes each upload holds (backfilled), and
+      // the tracks' canonical content hash.
+      R"sql(
+ALTER TABLE jobs ADD COLUMN client TEXT NOT NULL DEFAULT '';
+CREATE INDEX jobs_by_client ON jobs(client, state);
+CREATE INDEX jobs_served_by_client ON jobs(client, started_at);
+ALTER TABLE tracks ADD COLUMN client TEXT NOT NULL DEFAULT '';
+ALTER TABLE tracks ADD COLUMN stored_bytes BIGINT NOT NULL DEFAULT 0;
+ALTER TABLE tracks ADD COLUMN content_sha256 TEXT;
+UPDATE tracks SET stored_bytes = octet_length(source) + octet_length(facts) +
+  COALESCE(octet_length(geometry), 0);
+CREATE UNIQUE INDEX tracks_by_content ON tracks(content_sha256);
+CREATE INDEX tracks_by_source ON tracks(source_sha256);
+CREATE INDEX tracks_by_client ON tracks(client);
+ALTER TABLE vehicles ADD COLUMN client TEXT NOT NULL DEFAULT '';
+ALTER TABLE vehicles ADD COLUMN stored_bytes BIGINT NOT NULL DEFAULT 0;
+UPDATE vehicles SET stored_bytes = octet_length(params);
+CREATE INDEX vehicles_by_client ON vehicles(client);
+ALTER TABLE regress_runs ADD COLUMN client TEXT NOT NULL DEFAULT '';
+ALTER TABLE regress_runs ADD COLUMN stored_bytes BIGINT NOT NULL DEFAULT 0;
+UPDATE regress_runs SET stored_bytes = octet_length(results);
+CREATE INDEX regress_runs_by_client ON regress_runs(client);
+)sql",
   };
   return list;
 }

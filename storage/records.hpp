@@ -18,8 +18,14 @@ struct TrackRecord {
   std::string source_sha256;
   std::string facts;  // JSON: length, widths, curvature, points
   std::string created_at;
-  // JSON drawing (centre line, edges, curvature) computed at upload; only find() reads it.
+  // JSON drawing (centre line, edges, curvature) computed at upload; read by geometry() and
+  // findWithSource() only.
   std::optional<std::string> geometry;
+  // SHA-256 of the canonical bytes (storage/content_hash.hpp): the key under which an identical
+  // upload finds this track. None for tracks stored before schema version 7.
+  std::optional<std::string> content_sha256;
+  std::string client;             // the quota key of the uploader (api/client_identity.hpp)
+  std::int64_t stored_bytes = 0;  // source, facts and geometry: what the upload holds
 };
 
 struct VehicleRecord {
@@ -28,6 +34,8 @@ struct VehicleRecord {
   std::string params;  // JSON in the docs/vehicle.md format, complete (every key)
   bool is_default = false;
   std::string created_at;
+  std::string client;
+  std::int64_t stored_bytes = 0;
 };
 
 struct JobRecord {

@@ -24,6 +24,7 @@ class SqliteDatabase : public Database {
   const std::string& path() const override { return path_; }
   void beginWrite() override;
   void lockSchema() override {}  // BEGIN IMMEDIATE already excludes every other writer
+  void lockName(const std::string&) override {}  // so does it for any name
   int schemaVersion() override;
   void setSchemaVersion(int version) override;
   const char* nowSql() const override;

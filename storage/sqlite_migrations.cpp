@@ -112,6 +112,31 @@ ALTER TABLE jobs ADD COLUMN lease_until_ms INTEGER;
       R"sql(
 SELECT 1;
 )sql",
+      // 7: who uploaded or queued what (the quota key: a token's id, or the client address
+      // without tokens), how many bytes each upload holds (backfilled here), and the canonical
+      // content hash under which an identical track upload finds the stored one (NULL for tracks
+      // uploaded before: those are found by the hash of their bytes).
+      R"sql(
+ALTER TABLE jobs ADD COLUMN client TEXT NOT NULL DEFAULT '';
+CREATE INDEX jobs_by_client ON jobs(client, state);
+CREATE INDEX jobs_served_by_client ON jobs(client, started_at);
+ALTER TABLE tracks ADD COLUMN client TEXT NOT NULL DEFAULT '';
+ALTER TABLE tracks ADD COLUMN stored_bytes INTEGER NOT NULL DEFAULT 0;
+ALTER TABLE tracks ADD COLUMN content_sha256 TEXT;
+UPDATE tracks SET stored_bytes = length(CAST(source AS BLOB)) + length(CAST(facts AS BLOB)) +
+  COALESCE(length(CAST(geometry AS BLOB)), 0);
+CREATE UNIQUE INDEX tracks_by_content ON tracks(content_sha256);
+CREATE INDEX tracks_by_source ON tracks(source_sha256);
+CREATE INDEX tracks_by_client ON tracks(client);
+ALTER TABLE vehicles ADD COLUMN client TEXT NOT NULL DEFAULT '';
+ALTER TABLE vehicles ADD COLUMN stored_bytes INTEGER NOT NULL DEFAULT 0;
+UPDATE vehicles SET stored_bytes = length(CAST(params AS BLOB));
+CREATE INDEX vehicles_by_client ON vehicles(client);
+ALTER TABLE regress_runs ADD COLUMN client TEXT NOT NULL DEFAULT '';
+ALTER TABLE regress_runs ADD COLUMN stored_bytes INTEGER NOT NULL DEFAULT 0;
+UPDATE regress_runs SET stored_bytes = length(CAST(results AS BLOB));
+CREATE INDEX regress_runs_by_client ON regress_runs(client);
+)sql",
   };
   return list;
 }

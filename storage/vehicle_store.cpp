@@ -13,19 +13,23 @@ VehicleRecord readVehicle(const Statement& st) {
   v.params = st.columnText(2);
   v.is_default = st.columnInt(3) != 0;
   v.created_at = st.columnText(4);
+  v.client = st.columnText(5);
+  v.stored_bytes = st.columnInt(6);
   return v;
 }
 
-constexpr const char* kColumns = "id, name, params, is_default, created_at";
+constexpr const char* kColumns = "id, name, params, is_default, created_at, client, stored_bytes";
 
 }  // namespace
 
 VehicleRecord VehicleStore::insert(const VehicleRecord& vehicle) {
   WriteTransaction tx(db_);
   Statement st = db_.prepare(
-      std::string("INSERT INTO vehicles (name, params, is_default, created_at) VALUES (?, ?, 0, ") +
+      std::string("INSERT INTO vehicles (name, params, is_default, client, stored_bytes, "
+                  "created_at) VALUES (?, ?, 0, ?, ?, ") +
       db_.nowSql() + ") RETURNING id");
-  st.bind(1, vehicle.name).bind(2, vehicle.params);
+  st.bind(1, vehicle.name).bind(2, vehicle.params).bind(3, vehicle.client);
+  st.bind(4, static_cast<std::int64_t>(vehicle.name.size() + vehicle.params.size()));
   st.step();
   const std::int64_t id = st.columnInt(0);
   st.run();

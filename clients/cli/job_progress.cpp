@@ -102,8 +102,10 @@ nlohmann::json waitForJob(ServerClient& client, std::int64_t job_id,
                             return !finished && !timed_out;
                           });
     } catch (const RemoteError& e) {
-      // Every stream slot taken (503): fall back to polling the job below.
-      if (!e.problem().is_object() || e.problem().value("status", 0) != 503) throw;
+      // Every stream slot taken (503), or this client's share of them (429): fall back to
+      // polling the job below.
+      const int status = e.problem().is_object() ? e.problem().value("status", 0) : 0;
+      if (status != 503 && status != 429) throw;
       std::this_thread::sleep_for(std::chrono::seconds(1));
     }
     if (timed_out) break;

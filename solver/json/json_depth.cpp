@@ -4,11 +4,31 @@
 
 namespace pitwall {
 
-std::optional<JsonDepthExcess> findJsonDepthExcess(std::string_view text, int max_depth) {
+namespace {
+
+// The characters that can start a number or a literal (true, false, null), and those that can
+// continue one: a run of them is one element.
+bool startsScalar(char c) {
+  return c == '-' || (c >= '0' && c <= '9') || c == 't' || c == 'f' || c == 'n';
+}
+bool continuesScalar(char c) {
+  return (c >= '0' && c <= '9') || (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '.' ||
+         c == '+' || c == '-';
+}
+
+}  // namespace
+
+std::optional<JsonLimitExcess> findJsonLimitExcess(std::string_view text, int max_depth,
+                                                   std::size_t max_elements) {
   int depth = 0;
   int line = 1;
   std::size_t line_start = 0;
+  std::size_t elements = 0;
   bool in_string = false;
+  bool in_scalar = false;
+  const auto at = [&](std::size_t i) {
+    return JsonDepthExcess{i, line, static_cast<int>(i - line_start) + 1};
+  };
   for (std::size_t i = 0; i < text.size(); ++i) {
     const char c = text[i];
     if (in_string) {
@@ -22,15 +42,18 @@ std::optional<JsonDepthExcess> findJsonDepthExcess(std::string_view text, int ma
       }
       continue;
     }
+    if (in_scalar && continuesScalar(c)) continue;
+    in_scalar = false;
+    bool element = false;
     switch (c) {
       case '"':
         in_string = true;
+        element = true;
         break;
       case '[':
       case '{':
-        if (++depth > max_depth) {
-          return JsonDepthExcess{i, line, static_cast<int>(i - line_start) + 1};
-        }
+        if (++depth > max_depth) return JsonLimitExcess{JsonLimitExcess::Limit::Depth, at(i)};
+        element = true;
         break;
       case ']':
       case '}':
@@ -41,10 +64,23 @@ std::optional<JsonDepthExcess> findJsonDepthExcess(std::string_view text, int ma
         line_start = i + 1;
         break;
       default:
+        if (startsScalar(c)) {
+          in_scalar = true;
+          element = true;
+        }
         break;
+    }
+    if (element && ++elements > max_elements) {
+      return JsonLimitExcess{JsonLimitExcess::Limit::Elements, at(i)};
     }
   }
   return std::nullopt;
+}
+
+std::optional<JsonDepthExcess> findJsonDepthExcess(std::string_view text, int max_depth) {
+  const auto excess = findJsonLimitExcess(text, max_depth, kUnlimitedJsonElements);
+  if (!excess) return std::nullopt;
+  return excess->where;
 }
 
 JsonTooDeep::JsonTooDeep(const JsonDepthExcess& where, int max_depth)
@@ -53,9 +89,19 @@ JsonTooDeep::JsonTooDeep(const JsonDepthExcess& where, int max_depth)
                          std::to_string(where.column)),
       where_(where) {}
 
-nlohmann::json parseJsonWithinDepth(std::string_view text, int max_depth) {
-  if (const auto excess = findJsonDepthExcess(text, max_depth))
-    throw JsonTooDeep(*excess, max_depth);
+JsonTooLarge::JsonTooLarge(const JsonDepthExcess& where, std::size_t max_elements)
+    : std::runtime_error("JSON with more than " + std::to_string(max_elements) +
+                         " elements (values and keys): the one past the limit is at line " +
+                         std::to_string(where.line) + ", column " + std::to_string(where.column)),
+      where_(where),
+      max_elements_(max_elements) {}
+
+nlohmann::json parseJsonWithinLimits(std::string_view text, int max_depth,
+                                     std::size_t max_elements) {
+  if (const auto excess = findJsonLimitExcess(text, max_depth, max_elements)) {
+    if (excess->limit == JsonLimitExcess::Limit::Depth) throw JsonTooDeep(excess->where, max_depth);
+    throw JsonTooLarge(excess->where, max_elements);
+  }
   try {
     return nlohmann::json::parse(text.begin(), text.end());
   } catch (const nlohmann::json::out_of_range& e) {
@@ -75,6 +121,10 @@ nlohmann::json parseJsonWithinDepth(std::string_view text, int max_depth) {
         "number out of range" + (open != std::string::npos ? ": " + what.substr(open) : ""),
         nullptr);
   }
+}
+
+nlohmann::json parseJsonWithinDepth(std::string_view text, int max_depth) {
+  return parseJsonWithinLimits(text, max_depth, kUnlimitedJsonElements);
 }
 
 }  // namespace pitwall

@@ -1,6 +1,7 @@
 target_sources(pitwall_solver PRIVATE
   collocation_interpolant.cpp
   lto_grid.cpp
+  lto_memory.cpp
   lto_initial_guess.cpp
   lto_nlp.cpp
   lto_options.cpp

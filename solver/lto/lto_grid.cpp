@@ -11,12 +11,15 @@
 namespace pitwall {
 
 int defaultLtoNodes(const Track& track, LtoScheme scheme) {
-  const double track_length_m = track.length();
+  return defaultLtoNodes(track.length(), track.maxAbsCurvature(), scheme);
+}
+
+int defaultLtoNodes(double track_length_m, double max_abs_curvature_per_m, LtoScheme scheme) {
   if (scheme == LtoScheme::Euler) {
     const int needed = static_cast<int>(std::ceil(track_length_m / kMaxEulerNodeSpacing)) - 1;
     return std::max(1000, needed);
   }
-  const double radius = 1.0 / std::max(track.maxAbsCurvature(), 1e-6);
+  const double radius = 1.0 / std::max(max_abs_curvature_per_m, 1e-6);
   const double spacing = std::clamp(0.3 * radius, 0.5, 3.0);
   return std::max(50, static_cast<int>(std::ceil(track_length_m / spacing)) - 1);
 }

@@ -38,6 +38,8 @@ struct LtoGrid {
 // starts from Delta s = 0.3 / max |kappa| within [0.5, 3] m (1.2 m on FSG, 2.7 m on
 // Spielberg) and refines where the line needs it (LtoOptions::refine).
 int defaultLtoNodes(const Track& track, LtoScheme scheme);
+// The same from a track's length and largest |curvature| (what the service stores as facts).
+int defaultLtoNodes(double track_length_m, double max_abs_curvature_per_m, LtoScheme scheme);
 
 // nodes is the paper's N; the uniform grid has N + 1 intervals.
 LtoGrid makeLtoGrid(const Track& track, int nodes, LtoScheme scheme);

@@ -32,6 +32,9 @@ struct LtoOptions {
   // acceleration vs the model's) and solve again, up to max_refinements times. Euler: never.
   bool refine = true;
   int max_refinements = 4;
+  // Refinement stops before a grid of more intervals than this: a solve's memory grows with
+  // them (solver/lto/lto_memory.hpp), and a worker sets it from its budget.
+  int max_intervals = 40000;
   int max_iterations = 1000;
   double tolerance = 1e-6;  // Ipopt tol (scaled NLP error)
   // Ipopt 3.11 has max_cpu_time only (no wall-time limit). The service also kills the worker.

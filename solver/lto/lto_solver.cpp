@@ -370,8 +370,6 @@ constexpr int kDirectIterationBudget = 100;
 constexpr int kRefinedIterationBudget = 100;
 constexpr double kCautiousGuessGrip = 0.35;
 
-constexpr int kMaxIntervals = 40000;
-
 std::vector<int> intervalsToRefine(const Track& track, const VehicleParams& p, const LtoGrid& grid,
                                    const std::vector<RaceLinePoint>& pts) {
   const std::vector<double> excess = pathAccelExcess(pts, p);
@@ -470,7 +468,7 @@ LtoResult solveLto(const Track& track, const VehicleParams& vehicle, const LtoOp
     describeSolution(track, vehicle, grid, run.solution, trial);
     const std::vector<int> pieces = intervalsToRefine(track, vehicle, grid, trial.points);
     const int total = std::accumulate(pieces.begin(), pieces.end(), 0);
-    if (total == grid.intervalCount() || total > kMaxIntervals) break;
+    if (total == grid.intervalCount() || total > options.max_intervals) break;
     LtoGrid fine = refineLtoGrid(track, grid, pieces);
     // From the coarser solution a refined grid usually converges in 7-20 iterations. When it
     // does not, Ipopt has strayed (an early step into high infeasibility): on the 21_05_2023

@@ -7,11 +7,13 @@ add_executable(pitwall_integration_tests
   bad_input_test.cpp
   hostile_json_test.cpp
   hostile_track_test.cpp
+  job_limits_test.cpp
   jobs_test.cpp
   nginx_proxy_test.cpp
   node_faults_test.cpp
   postgres_server_test.cpp
   recovery_test.cpp
+  request_memory_test.cpp
   request_guard_test.cpp
   small_findings_test.cpp
   stream_wakeup_test.cpp

@@ -192,6 +192,51 @@ std::string readTextFile(const std::string& path) {
   return out.str();
 }
 
+ProcessMemory processMemory(pid_t pid) {
+  ProcessMemory m;
+  std::istringstream status(readTextFile("/proc/" + std::to_string(pid) + "/status"));
+  std::string line;
+  while (std::getline(status, line)) {
+    std::istringstream fields(line);
+    std::string name;
+    double kib = 0;
+    fields >> name >> kib;
+    if (name == "VmRSS:") m.resident_mib = kib / 1024;
+    if (name == "VmHWM:") m.peak_mib = kib / 1024;
+  }
+  return m;
+}
+
+std::string processEnvironment(pid_t pid) {
+  std::string env = readTextFile("/proc/" + std::to_string(pid) + "/environ");
+  for (char& c : env) {
+    if (c == '\0') c = '\n';
+  }
+  return env;
+}
+
+std::vector<pid_t> childProcesses(pid_t parent, const std::string& marker) {
+  std::vector<pid_t> out;
+  for (const auto& entry : std::filesystem::directory_iterator("/proc")) {
+    const std::string name = entry.path().filename().string();
+    if (name.empty() || name.find_first_not_of("0123456789") != std::string::npos) continue;
+    const std::string stat = readTextFile(entry.path().string() + "/stat");
+    const std::size_t paren = stat.rfind(')');
+    if (paren == std::string::npos) continue;
+    std::istringstream rest(stat.substr(paren + 2));
+    char state = 0;
+    pid_t ppid = 0;
+    rest >> state >> ppid;
+    if (ppid != parent) continue;
+    std::string cmdline = readTextFile(entry.path().string() + "/cmdline");
+    for (char& c : cmdline) {
+      if (c == '\0') c = ' ';
+    }
+    if (cmdline.find(marker) != std::string::npos) out.push_back(std::stoi(name));
+  }
+  return out;
+}
+
 bool waitForProcessGone(pid_t pid, std::chrono::seconds timeout) {
   const auto deadline = Clock::now() + timeout;
   while (Clock::now() < deadline) {

@@ -73,6 +73,19 @@ class ServerProcess {
 // The contents of a file ("" when it cannot be read).
 std::string readTextFile(const std::string& path);
 
+// A process's memory from /proc/PID/status, in MiB: resident now (VmRSS) and the most it ever
+// was (VmHWM, its high-water mark: the peak of everything it did so far). 0 when unreadable.
+struct ProcessMemory {
+  double resident_mib = 0;
+  double peak_mib = 0;
+};
+ProcessMemory processMemory(pid_t pid);
+
+// The environment a running process was started with (/proc/PID/environ), NULs as newlines.
+std::string processEnvironment(pid_t pid);
+// Children of `parent` whose command line contains `marker` (from /proc/*/stat and cmdline).
+std::vector<pid_t> childProcesses(pid_t parent, const std::string& marker);
+
 // Waits (polling) until `pid` no longer exists or `timeout` passes; true when it is gone.
 bool waitForProcessGone(pid_t pid, std::chrono::seconds timeout);
 

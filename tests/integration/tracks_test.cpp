@@ -60,10 +60,18 @@ TEST_F(TracksTest, RawBodyUploadOfFsgReturns201WithTheSameFacts) {
   expectFsgFacts(raw);
   EXPECT_EQ(raw["name"], "FSG raw");
 
-  const json multipart = uploadFsg(client());
+  // The same bytes as multipart are the same track: 200 with the stored one, its name kept
+  // (docs/api.md: identical uploads are stored once).
+  const httplib::MultipartFormDataItems items = {
+      {"file", readFsg(), "FSG.yaml", "application/octet-stream"}, {"name", "FSG", "", ""}};
+  const auto again = client().Post("/v1/tracks", items);
+  ASSERT_TRUE(again && again->status == 200) << describe(again);
+  const json multipart = bodyJson(again);
   EXPECT_EQ(multipart["facts"], raw["facts"]);
   EXPECT_EQ(multipart["source_sha256"], raw["source_sha256"]);
-  EXPECT_NE(multipart["id"], raw["id"]);
+  EXPECT_EQ(multipart["id"], raw["id"]);
+  EXPECT_EQ(multipart["name"], "FSG raw");
+  EXPECT_EQ(listItems(client(), "/v1/tracks").size(), 1u);
 }
 
 TEST_F(TracksTest, RawCsvBodyWithoutFilenameIsReadAsCsv) {

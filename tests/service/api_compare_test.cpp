@@ -88,7 +88,7 @@ TEST_F(ApiCompareTest, TwoConstantSpeedLapsGiveTheAnalyticDelta) {
 TEST_F(ApiCompareTest, PairsThatCannotBeComparedAreNamedProblems) {
   const std::int64_t track = uploadFsg();
   const std::int64_t a = solvedLto(track, 10.0);
-  const std::int64_t other_track = uploadFsg();
+  const std::int64_t other_track = uploadFsg(1);
   const std::int64_t elsewhere = solvedLto(other_track, 10.0);
   const std::int64_t sim = submit({{"type", "sim"}, {"lto_job_id", a}});
   const std::int64_t queued = submit({{"type", "lto"}, {"track_id", track}});

@@ -43,10 +43,13 @@ class ApiTest : public ::testing::Test {
     ADD_FAILURE() << "no ApiError thrown";
     return {};
   }
-  std::int64_t uploadFsg() {
+  // FSG; `variant` > 0 adds a comment line, so that the bytes, and so the stored track, differ
+  // (identical uploads are one track).
+  std::int64_t uploadFsg(int variant = 0) {
     api::ApiRequest r;
     r.method = "POST";
     r.body = readDataFile("tracks/amz_fssim/FSG.yaml");
+    if (variant > 0) r.body += "\n# copy " + std::to_string(variant) + "\n";
     r.query["filename"] = "FSG.yaml";
     r.query["name"] = "FSG";
     return nlohmann::json::parse(createTrackCall(r).body).at("id").get<std::int64_t>();

@@ -104,8 +104,10 @@ TEST_P(StorageContract, WriteTransactionRollsBackWhenNotCommitted) {
 TEST_P(StorageContract, KeepsTheUploadedBytesVerbatim) {
   const TrackRecord t = sampleTrack("binary", std::string("a\0b\r\n\xff\\x00'", 10));
   const TrackRecord stored = TrackStore(db()).insert(t);
-  EXPECT_EQ(TrackStore(db()).find(stored.id)->source, t.source);
+  EXPECT_EQ(TrackStore(db()).findWithSource(stored.id)->source, t.source);
+  EXPECT_TRUE(TrackStore(db()).find(stored.id)->source.empty());  // existence checks leave it out
   EXPECT_FALSE(TrackStore(db()).find(stored.id + 1));
+  EXPECT_FALSE(TrackStore(db()).findWithSource(stored.id + 1));
   EXPECT_EQ(stored.created_at.size(), 24u) << stored.created_at;  // 2026-01-01T00:00:00.000Z
   EXPECT_EQ(stored.created_at.back(), 'Z');
 }
@@ -180,11 +182,21 @@ TEST_P(StorageContract, DeploymentsNewestWins) {
   EXPECT_EQ(*history[1].note, "first");
 }
 
+RegressRun regressRun(const std::string& suite, const std::string& version, bool passed,
+                      const std::string& results) {
+  RegressRun r;
+  r.suite = suite;
+  r.solver_version = version;
+  r.passed = passed;
+  r.results = results;
+  return r;
+}
+
 TEST_P(StorageContract, RegressRunsPerSuiteNewestFirst) {
   RegressStore store(db());
-  store.insert({0, "nightly", "v1", true, "[]", ""});
-  const RegressRun second = store.insert({0, "nightly", "v2", false, "[{}]", ""});
-  store.insert({0, "other", "v2", true, "[]", ""});
+  store.insert(regressRun("nightly", "v1", true, "[]"));
+  const RegressRun second = store.insert(regressRun("nightly", "v2", false, "[{}]"));
+  store.insert(regressRun("other", "v2", true, "[]"));
   EXPECT_FALSE(second.created_at.empty());
   const auto runs = store.list("nightly", 10);
   ASSERT_EQ(runs.size(), 2u);

@@ -1,0 +1,20 @@
+#pragma once
+
+#include <cstddef>
+
+#include "solver/lto/lto_scheme.hpp"
+
+namespace pitwall {
+
+// Peak resident memory of one LTO solve on a grid of `intervals` (nodes + 1): the NLP, Ipopt's
+// vectors and the KKT fronts all grow linearly with the grid. Measured with `pitwall lto
+// --no-refine --nodes N` on FSG (Release, 2026-12-23, /usr/bin/time's maximum resident set):
+// Hermite-Simpson 75 MB at N = 1000, 259 MB at 4000, 642 MB at 10000, 1248 MB at 20000 (with
+// refinement allowed, which stopped at once there); Euler 125 MB at 4000, 292 MB at 10000.
+// The estimate is a line above every one of them.
+std::size_t ltoMemoryBytes(int intervals, LtoScheme scheme);
+
+// The largest grid whose estimate fits `bytes` (0 when none does).
+int ltoIntervalsWithin(std::size_t bytes, LtoScheme scheme);
+
+}  // namespace pitwall
