@@ -29,9 +29,9 @@ ConeMap parseConeCsv(std::string_view content) {
       // Small orange cones mark exit lanes and zones, not the driving boundaries.
     } else {
       throw TrackError("parse_error",
-                       "line " + std::to_string(line.number) + ": unknown cone tag '" +
-                           std::string(line.fields.front()) +
-                           "' (expected blue, yellow, big_orange, small_orange, orange, car_start)",
+                       "line " + std::to_string(line.number) + ": unknown cone tag " +
+                           quotedField(line.fields.front()) +
+                           " (expected blue, yellow, big_orange, small_orange, orange, car_start)",
                        line.number);
     }
   }

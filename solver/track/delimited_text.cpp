@@ -73,8 +73,8 @@ double parseNumberField(const DelimitedLine& line, std::size_t column,
   if (!parseDouble(line.fields[column], value)) {
     throw TrackError("parse_error",
                      "line " + std::to_string(line.number) + ", column " +
-                         std::to_string(column + 1) + " (" + std::string(column_name) + "): '" +
-                         std::string(line.fields[column]) + "' is not a number",
+                         std::to_string(column + 1) + " (" + std::string(column_name) +
+                         "): " + quotedField(line.fields[column]) + " is not a number",
                      line.number);
   }
   return value;
@@ -89,6 +89,13 @@ std::string toLower(std::string_view text) {
   std::string lower(text);
   for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   return lower;
+}
+
+std::string quotedField(std::string_view field) {
+  constexpr std::size_t kShown = 60;
+  if (field.size() <= kShown) return "'" + std::string(field) + "'";
+  return "'" + std::string(field.substr(0, kShown)) + "...' (" + std::to_string(field.size()) +
+         " characters)";
 }
 
 }  // namespace pitwall

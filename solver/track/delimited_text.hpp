@@ -27,4 +27,9 @@ bool isNumberField(std::string_view field);
 
 std::string toLower(std::string_view text);
 
+// A field of the file as an error message quotes it: at most 60 characters, then "...", so the
+// message of a bad 16 MB line is not 16 MB (it travels back from the parser process, which
+// reads at most 8 MiB).
+std::string quotedField(std::string_view field);
+
 }  // namespace pitwall

@@ -54,9 +54,9 @@ TrackFormat detectFormat(std::string_view content, std::string_view filename_hin
                        line.number);
     }
     throw TrackError("unknown_format",
-                     "line " + std::to_string(line.number) + ": cannot tell the format from '" +
-                         std::string(line.fields.front()) +
-                         "' (expected a TUM/EPFL centre-line CSV, a cone CSV, fssim YAML or JSON)",
+                     "line " + std::to_string(line.number) + ": cannot tell the format from " +
+                         quotedField(line.fields.front()) +
+                         " (expected a TUM/EPFL centre-line CSV, a cone CSV, fssim YAML or JSON)",
                      line.number);
   }
   throw TrackError("unknown_format", "the file holds only comments");

@@ -5,9 +5,12 @@ target_include_directories(pitwall_test_server PUBLIC ${CMAKE_SOURCE_DIR})
 add_executable(pitwall_integration_tests
   api_client.cpp
   bad_input_test.cpp
+  client_quota_test.cpp
+  fair_queue_test.cpp
   hostile_json_test.cpp
   hostile_track_test.cpp
   job_limits_test.cpp
+  idempotency_race_test.cpp
   jobs_test.cpp
   nginx_proxy_test.cpp
   node_faults_test.cpp
@@ -15,6 +18,8 @@ add_executable(pitwall_integration_tests
   recovery_test.cpp
   request_memory_test.cpp
   request_guard_test.cpp
+  request_head_test.cpp
+  secrets_test.cpp
   small_findings_test.cpp
   stream_wakeup_test.cpp
   system_test.cpp

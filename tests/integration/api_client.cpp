@@ -189,9 +189,11 @@ std::vector<SseEvent> SseParser::feed(const char* data, std::size_t size) {
 }
 
 SseStream readEvents(int port, std::int64_t job_id, std::optional<std::int64_t> last_event_id,
-                     const std::function<bool(const SseEvent&)>& on_event, bool may_be_cut) {
+                     const std::function<bool(const SseEvent&)>& on_event, bool may_be_cut,
+                     const httplib::Headers& extra_headers) {
   auto c = makeClient(port);
-  httplib::Headers headers = {{"Accept", "text/event-stream"}};
+  httplib::Headers headers = extra_headers;
+  headers.emplace("Accept", "text/event-stream");
   if (last_event_id) headers.emplace("Last-Event-ID", std::to_string(*last_event_id));
   SseStream stream;
   SseParser parser;

@@ -84,7 +84,7 @@ struct SseStream {
 // connection closed without the end of the chunked body) is a test failure unless `may_be_cut`.
 SseStream readEvents(int port, std::int64_t job_id, std::optional<std::int64_t> last_event_id = {},
                      const std::function<bool(const SseEvent&)>& on_event = {},
-                     bool may_be_cut = false);
+                     bool may_be_cut = false, const httplib::Headers& extra_headers = {});
 
 // Follows the stream of a job until its first "iteration" event (the solve is running).
 void waitForFirstIteration(int port, std::int64_t job_id);

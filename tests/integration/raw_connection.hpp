@@ -16,10 +16,22 @@ namespace pitwall::testing {
 // A TCP connection to the server (RAII), for requests httplib::Client will not send as we want.
 class RawConnection {
  public:
-  explicit RawConnection(int port) : fd_(::socket(AF_INET, SOCK_STREAM, 0)) {
+  // `source`: the local address to connect from (any 127.x.y.z is this machine too), so a
+  // test can be two clients by address.
+  explicit RawConnection(int port, const char* source = nullptr)
+      : fd_(::socket(AF_INET, SOCK_STREAM, 0)) {
     if (fd_ < 0) throw std::runtime_error("socket failed");
     timeval timeout{30, 0};
     setsockopt(fd_, SOL_SOCKET, SO_RCVTIMEO, &timeout, sizeof timeout);
+    if (source) {
+      sockaddr_in local{};
+      local.sin_family = AF_INET;
+      if (inet_pton(AF_INET, source, &local.sin_addr) != 1 ||
+          ::bind(fd_, reinterpret_cast<const sockaddr*>(&local), sizeof local) != 0) {
+        ::close(fd_);
+        throw std::runtime_error(std::string("cannot bind ") + source);
+      }
+    }
     sockaddr_in addr{};
     addr.sin_family = AF_INET;
     addr.sin_port = htons(static_cast<std::uint16_t>(port));
@@ -40,6 +52,20 @@ class RawConnection {
       sent += static_cast<std::size_t>(n);
     }
   }
+
+  // Sends what it can of `bytes`; false once the server has closed the connection.
+  bool sendSome(const std::string& bytes) {
+    std::size_t sent = 0;
+    while (sent < bytes.size()) {
+      const ssize_t n = ::send(fd_, bytes.data() + sent, bytes.size() - sent, MSG_NOSIGNAL);
+      if (n <= 0) return false;
+      sent += static_cast<std::size_t>(n);
+    }
+    return true;
+  }
+
+  // No more bytes from this side (the server sees EOF).
+  void shutdownWrite() { ::shutdown(fd_, SHUT_WR); }
 
   // Everything until the server closes the connection (or 30 s pass without a byte).
   std::string readUntilClosed() {

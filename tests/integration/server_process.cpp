@@ -110,8 +110,12 @@ ServerProcess::ServerProcess(const ServerLaunch& launch) {
   stderr_path_ = launch.data_dir + "/server-" + std::to_string(n) + ".stderr";
   db_path_ = launch.data_dir + "/pitwall.sqlite3";
 
-  std::vector<std::string> argv = {launch.binary, "--host",        "127.0.0.1", "--port", "0",
-                                   "--data-dir",  launch.data_dir, "--db",      db_path_};
+  std::vector<std::string> argv = {launch.binary, "--host",     "127.0.0.1",    "--port",
+                                   "0",           "--data-dir", launch.data_dir};
+  if (launch.pass_db) {
+    argv.push_back("--db");
+    argv.push_back(db_path_);
+  }
   argv.insert(argv.end(), launch.args.begin(), launch.args.end());
   std::vector<std::string> envp = childEnvironment(launch.env);
   std::vector<char*> argv_p = pointers(argv);

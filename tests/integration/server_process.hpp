@@ -33,6 +33,9 @@ struct ServerLaunch {
   // false for a `--role worker` node: it has no port and is ready once it prints
   // "pitwall-server: worker node NAME running jobs".
   bool http = true;
+  // false: no --db of the data dir's SQLite file (the database comes from `args` or PITWALL_DB
+  // in `env`).
+  bool pass_db = true;
 };
 
 // The real pitwall-server as a child process on --port 0 of 127.0.0.1 (RAII: killed with

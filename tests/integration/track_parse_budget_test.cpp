@@ -5,10 +5,14 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <memory>
 #include <string>
+#include <thread>
+#include <vector>
 
 #include "api/problem.hpp"
 #include "api/track_summary.hpp"
+#include "tests/integration/raw_connection.hpp"
 #include "tests/integration/server_fixture.hpp"
 #include "tests/integration/track_csv.hpp"
 
@@ -78,6 +82,40 @@ TEST_F(TrackParseBudgetTest, ATrackOverTheMemoryLimitIsA422NamingTheLimit) {
   EXPECT_NE(detail.find("more than " + std::to_string(kTightMemoryMib) + " MiB"), std::string::npos)
       << detail;
   EXPECT_NE(detail.find("--parse-memory-mb"), std::string::npos) << detail;
+}
+
+// Issue 28 #4: the budget measures the parser alone. Before the change (1f7c970) the parent
+// read the child's resident size before it had exec'd, when it still shared all of the
+// server's pages: a server grown past the budget refused every upload, FSG included.
+TEST_F(TrackParseBudgetTest, ALargeServerStillParsesAValidFileWithinTheBudget) {
+  start({"--parse-memory-mb", std::to_string(kTightMemoryMib)});
+  // The server grows by what clients send it: 16 uploads of 16 MB, stalled before their last
+  // kilobyte, hold 256 MB of bodies in its memory.
+  std::vector<std::unique_ptr<RawConnection>> stalled;
+  const std::string chunk(1 << 20, 'x');
+  for (int i = 0; i < 16; ++i) {
+    stalled.push_back(std::make_unique<RawConnection>(port()));
+    stalled.back()->send(
+        "POST /v1/tracks?filename=big.csv HTTP/1.1\r\nHost: 127.0.0.1\r\n"
+        "Content-Type: text/csv\r\nContent-Length: " +
+        std::to_string(16 << 20) + "\r\n\r\n");
+    for (int mb = 0; mb < 15; ++mb) stalled.back()->send(chunk);
+    stalled.back()->send(chunk.substr(0, chunk.size() - 1024));
+  }
+  double resident = 0;
+  for (int i = 0; i < 100 && resident < kTightMemoryMib + 100; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    resident = processMemory(server().pid()).resident_mib;
+  }
+  ASSERT_GT(resident, kTightMemoryMib + 100) << "the server did not grow past the budget";
+  for (int i = 0; i < 3; ++i) {
+    const auto r = client().Post("/v1/tracks?filename=FSG.yaml&name=FSG" + std::to_string(i),
+                                 readFsg() + std::string(static_cast<std::size_t>(i), '\n') + "#",
+                                 "application/x-yaml");
+    EXPECT_TRUE(r && r->status == 201)
+        << "with the server at " << resident << " MiB: " << describe(r);
+  }
+  stalled.clear();
 }
 
 TEST_F(TrackParseBudgetTest, TheSameTrackWithinABudgetItFitsIsStored) {
