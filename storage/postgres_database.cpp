@@ -184,7 +184,11 @@ PgResult PostgresDatabase::check(PgResult result, const std::string& sql) {
   const char* sqlstate = result ? PQresultErrorField(result.get(), PG_DIAG_SQLSTATE) : nullptr;
   Failure failure = failureOf(sqlstate);
   if (PQstatus(conn_.get()) != CONNECTION_OK) failure = Failure::Unavailable;
-  std::string message = result ? PQresultErrorMessage(result.get()) : PQerrorMessage(conn_.get());
+  // The primary message only: the DETAIL of a constraint error quotes the row's values (an
+  // Idempotency-Key, say), which must not reach the log.
+  const char* primary =
+      result ? PQresultErrorField(result.get(), PG_DIAG_MESSAGE_PRIMARY) : nullptr;
+  std::string message = primary ? primary : PQerrorMessage(conn_.get());
   while (!message.empty() && message.back() == '\n') message.pop_back();
   throw StorageError(failure, "postgres: " + message + " [" + (sqlstate ? sqlstate : "no state") +
                                   "] in: " + sql.substr(0, 120));

@@ -6,6 +6,7 @@ target_include_directories(pitwall_test_postgres PUBLIC ${CMAKE_SOURCE_DIR})
 
 add_executable(pitwall_service_tests
   busy_retry_test.cpp
+  client_quotas_test.cpp
   storage_database_test.cpp
   storage_contract_test.cpp
   postgres_database_test.cpp

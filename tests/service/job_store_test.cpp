@@ -1,4 +1,6 @@
 #include <atomic>
+#include <chrono>
+#include <mutex>
 #include <set>
 #include <thread>
 
@@ -246,6 +248,85 @@ TEST_P(JobStoreTest, ConcurrentClaimsTakeEachJobOnce) {
   EXPECT_EQ(claimed.size(), static_cast<std::size_t>(kJobs));
   EXPECT_EQ(std::set<std::int64_t>(claimed.begin(), claimed.end()).size(),
             static_cast<std::size_t>(kJobs));
+}
+
+TEST_P(JobStoreTest, ClaimsServeTheClientServedLeastRecentlyFirst) {
+  const auto create = [&](const std::string& client) {
+    NewJob j = newJob();
+    j.client = client;
+    return jobs().create(j).first.id;
+  };
+  std::vector<std::int64_t> a;
+  for (int i = 0; i < 4; ++i) a.push_back(create("token:a"));
+  const std::int64_t b1 = create("token:b");
+  const std::int64_t b2 = create("token:b");
+  const std::int64_t c1 = create("addr:10.0.0.3");
+  std::vector<std::int64_t> order;
+  while (auto job = jobs().claimNext()) {
+    order.push_back(job->id);
+    // Timestamps have milliseconds: two claims in one would tie.
+    std::this_thread::sleep_for(std::chrono::milliseconds(3));
+  }
+  // a, b, c were never served: oldest job first; then round robin, FIFO within a client.
+  EXPECT_EQ(order, (std::vector<std::int64_t>{a[0], b1, c1, a[1], b2, a[2], a[3]}));
+}
+
+TEST_P(JobStoreTest, TheQueueQuotaCountsTheClientsQueuedJobsOnly) {
+  NewJob j = newJob();
+  j.client = "token:a";
+  j.max_queued = 2;
+  jobs().create(j);
+  jobs().create(j);
+  try {
+    jobs().create(j);
+    FAIL() << "a third queued job was accepted";
+  } catch (const QueueQuotaExceeded& e) {
+    EXPECT_EQ(e.queued(), 2);
+    EXPECT_EQ(e.limit(), 2);
+  }
+  NewJob other = j;
+  other.client = "token:b";
+  EXPECT_TRUE(jobs().create(other).second);
+  // A started job is no longer queued.
+  ASSERT_TRUE(jobs().claimNext());
+  EXPECT_TRUE(jobs().create(j).second);
+}
+
+TEST_P(JobStoreTest, RacersWithOneNewKeyCreateOneJob) {
+  constexpr int kRacers = 8;
+  for (int round = 0; round < 5; ++round) {
+    const std::string key = "race-" + std::to_string(round);
+    std::mutex mutex;
+    std::vector<std::pair<std::int64_t, bool>> results;
+    std::vector<std::thread> threads;
+    std::atomic<int> failures{0};
+    for (int t = 0; t < kRacers; ++t) {
+      threads.emplace_back([&] {
+        try {
+          const auto own = connect();
+          JobStore store(*own);
+          NewJob j = newJob(key);
+          j.client = "token:a";
+          j.max_queued = 1000;
+          const auto [job, created] = store.create(j);
+          std::lock_guard<std::mutex> lock(mutex);
+          results.emplace_back(job.id, created);
+        } catch (const std::exception& e) {
+          ++failures;
+          ADD_FAILURE() << e.what();
+        }
+      });
+    }
+    for (auto& t : threads) t.join();
+    EXPECT_EQ(failures, 0);
+    ASSERT_EQ(results.size(), static_cast<std::size_t>(kRacers));
+    int created = 0;
+    for (const auto& [id, was_created] : results) {
+      created += was_created ? 1 : 0;
+      EXPECT_EQ(id, results[0].first);
+    }
+    EXPECT_EQ(created, 1) << "round " << round;
+  }
 }
 
 TEST_P(JobStoreTest, ListFiltersAndPages) {

@@ -32,6 +32,33 @@ TEST(PostgresUrl, SelectsTheEngineAndHidesThePassword) {
   EXPECT_EQ(withoutPassword("postgresql://pit:s3cret@db:5432/pitwall"),
             "postgresql://pit:***@db:5432/pitwall");
   EXPECT_EQ(withoutPassword("postgresql://pit@db/pitwall"), "postgresql://pit@db/pitwall");
+  EXPECT_EQ(withoutPassword("postgresql://pit@/db?host=/run&password=s3cret&port=5"),
+            "postgresql://pit@/db?host=/run&password=***&port=5");
+  EXPECT_EQ(withoutPassword("postgresql:///db?password=s3cret"), "postgresql:///db?password=***");
+}
+
+TEST(PostgresErrors, AConstraintErrorDoesNotQuoteTheRowsValues) {
+  if (PostgresTestServer::optedOut()) GTEST_SKIP() << "PITWALL_SKIP_POSTGRES_TESTS=1";
+  PostgresTestServer server;
+  PostgresDatabase db(server.url());
+  db.execute("CREATE TABLE keyed (k TEXT UNIQUE)");
+  // As the stores write: values bound, never in the SQL text the message names.
+  const auto insert = [&] {
+    Statement st = db.prepare("INSERT INTO keyed VALUES (?)");
+    st.bind(1, "sha256-of-a-token:idem-s3cret");
+    st.run();
+  };
+  insert();
+  try {
+    insert();
+    FAIL() << "no unique violation";
+  } catch (const StorageError& e) {
+    EXPECT_TRUE(e.isConstraint());
+    const std::string what = e.what();
+    EXPECT_NE(what.find("duplicate key"), std::string::npos) << what;
+    EXPECT_NE(what.find("23505"), std::string::npos) << what;
+    EXPECT_EQ(what.find("s3cret"), std::string::npos) << what;
+  }
 }
 
 TEST(PostgresTestServer, MissingBinariesFailLoudly) {

@@ -6,9 +6,11 @@
 
 #include <gtest/gtest.h>
 
+#include "storage/client_usage.hpp"
 #include "storage/deployment_store.hpp"
 #include "storage/job_store.hpp"
 #include "storage/migration_list.hpp"
+#include "storage/migrations.hpp"
 #include "storage/regress_store.hpp"
 #include "storage/track_store.hpp"
 #include "storage/vehicle_store.hpp"
@@ -203,6 +205,126 @@ TEST_P(StorageContract, RegressRunsPerSuiteNewestFirst) {
   EXPECT_EQ(runs[0].solver_version, "v2");
   EXPECT_FALSE(runs[0].passed);
   EXPECT_TRUE(runs[1].passed);
+}
+
+// A database at schema version `version`, as a build of that version left it.
+std::unique_ptr<Database> databaseAtVersion(StorageContract& test, int version) {
+  Database& db = test.db();
+  db.execute(db.dialect() == Dialect::Postgres ? "DROP SCHEMA public CASCADE; CREATE SCHEMA public"
+                                               : "SELECT 1");
+  std::unique_ptr<Database> old = test.connectFresh();
+  const auto& steps =
+      old->dialect() == Dialect::Postgres ? postgresMigrations() : sqliteMigrations();
+  for (int v = 0; v < version; ++v) {
+    WriteTransaction tx(*old);
+    old->execute(steps[static_cast<std::size_t>(v)]);
+    old->setSchemaVersion(v + 1);
+    tx.commit();
+  }
+  return old;
+}
+
+TEST_P(StorageContract, AVersion6DatabaseMigratesWithoutLoss) {
+  const std::unique_ptr<Database> db = databaseAtVersion(*this, 6);
+  db->execute(
+      "INSERT INTO tracks (name, format, filename, source, source_sha256, facts, geometry, "
+      "created_at) VALUES ('old', 'tum_csv', 'old.csv', 'abcdef', 'h-old', '{\"a\":1}', '[1]', "
+      "'2026-01-01T00:00:00.000Z')");
+  db->execute(
+      "INSERT INTO vehicles (name, params, is_default, created_at) VALUES ('car', '{\"m\":1}', "
+      "1, '2026-01-01T00:00:00.000Z')");
+  db->execute(
+      "INSERT INTO jobs (type, state, track_id, vehicle_id, options, idempotency_key, "
+      "request_sha256, max_attempts, created_at) VALUES ('lto', 'queued', 1, 1, '{}', 'k', 'r', "
+      "3, '2026-01-01T00:00:00.000Z')");
+  db->execute(
+      "INSERT INTO regress_runs (suite, solver_version, passed, results, created_at) VALUES "
+      "('s', 'v', 1, '[{\"case\":\"a\"}]', '2026-01-01T00:00:00.000Z')");
+  migrate(*db);
+  EXPECT_EQ(db->schemaVersion(), latestSchemaVersion());
+  const auto track = TrackStore(*db).findWithSource(1);
+  ASSERT_TRUE(track);
+  EXPECT_EQ(track->source, "abcdef");
+  EXPECT_EQ(*track->geometry, "[1]");
+  EXPECT_EQ(track->stored_bytes, 6 + 7 + 3);  // source, facts and geometry, backfilled
+  EXPECT_FALSE(track->content_sha256);
+  EXPECT_EQ(track->client, "");
+  // Found by its bytes: it has no canonical hash.
+  EXPECT_EQ(TrackStore(*db).findByContent("no such hash", "h-old")->id, 1);
+  EXPECT_EQ(VehicleStore(*db).find(1)->stored_bytes, 7);
+  const auto job = JobStore(*db).find(1);
+  ASSERT_TRUE(job);
+  EXPECT_EQ(*job->idempotency_key, "k");
+  EXPECT_EQ(job->state, "queued");
+  const auto runs = RegressStore(*db).list("s", 10);
+  ASSERT_EQ(runs.size(), 1u);
+  EXPECT_EQ(runs[0].results, "[{\"case\":\"a\"}]");
+  EXPECT_EQ(runs[0].stored_bytes, 14);
+  // And the migrated database takes new rows as a fresh one does.
+  NewJob next;
+  next.type = "lto";
+  next.track_id = 1;
+  next.vehicle_id = 1;
+  next.client = "token:x";
+  EXPECT_TRUE(JobStore(*db).create(next).second);
+}
+
+TEST_P(StorageContract, AnIdenticalTrackIsStoredOnce) {
+  TrackStore store(db());
+  TrackRecord t = sampleTrack("first", "bytes");
+  t.content_sha256 = "canonical-1";
+  t.client = "addr:127.0.0.1";
+  const auto [stored, created] = store.insertOrFind(t);
+  EXPECT_TRUE(created);
+  EXPECT_EQ(stored.stored_bytes, 5 + 2);  // "bytes" and "{}"
+  TrackRecord again = sampleTrack("second", "bytes\r\n");
+  again.content_sha256 = "canonical-1";
+  const auto [found, created_again] = store.insertOrFind(again);
+  EXPECT_FALSE(created_again);
+  EXPECT_EQ(found.id, stored.id);
+  EXPECT_EQ(found.name, "first");
+  EXPECT_EQ(store.list(std::nullopt, 10).size(), 1u);
+  // Rows without a canonical hash never conflict with each other.
+  store.insert(sampleTrack("a"));
+  store.insert(sampleTrack("b"));
+  EXPECT_EQ(store.list(std::nullopt, 10).size(), 3u);
+}
+
+TEST_P(StorageContract, ClientUsageCountsUploadsAndQueuedJobs) {
+  TrackRecord t = sampleTrack("t", std::string(1000, 'x'));
+  t.client = "token:a";
+  TrackStore(db()).insert(t);
+  VehicleRecord v;
+  v.name = "car";
+  v.params = std::string(100, 'p');
+  v.client = "token:a";
+  VehicleStore(db()).insert(v);
+  RegressRun run = regressRun("s", "v", true, std::string(50, 'r'));
+  run.client = "token:a";
+  RegressStore(db()).insert(run);
+  ClientUsage usage(db());
+  EXPECT_EQ(usage.storedBytes("token:a"), 1000 + 2 + 3 + 100 + 50 + 1 + 1);
+  EXPECT_EQ(usage.storedBytes("token:b"), 0);
+  EXPECT_EQ(usage.queuedJobs("token:a"), 0);
+}
+
+TEST_P(StorageContract, RegressPagesAreBoundedByBytes) {
+  RegressStore store(db());
+  for (int i = 0; i < 5; ++i) store.insert(regressRun("s", "v", true, std::string(100, 'r')));
+  store.insert(regressRun("s", "big", true, std::string(1000, 'b')));
+  // 250 bytes a page: the big run is listed without results, then two runs of 102 bytes.
+  RegressPage page = store.listPage("s", std::nullopt, 50, 250);
+  ASSERT_EQ(page.runs.size(), 3u);
+  EXPECT_TRUE(page.runs[0].results_omitted);
+  EXPECT_TRUE(page.runs[0].results.empty());
+  EXPECT_EQ(page.runs[1].results.size(), 100u);
+  EXPECT_TRUE(page.more);
+  page = store.listPage("s", page.runs.back().id, 50, 250);
+  ASSERT_EQ(page.runs.size(), 2u);
+  EXPECT_TRUE(page.more);
+  page = store.listPage("s", page.runs.back().id, 50, 250);
+  ASSERT_EQ(page.runs.size(), 1u);
+  EXPECT_FALSE(page.more);
 }
 
 INSTANTIATE_TEST_SUITE_P(Engines, StorageContract,

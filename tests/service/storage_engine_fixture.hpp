@@ -30,7 +30,7 @@ inline PostgresTestServer& sharedPostgres() {
 // fresh, migrated database. The PostgreSQL half fails when PostgreSQL is missing unless
 // PITWALL_SKIP_POSTGRES_TESTS=1 says to skip it.
 class StorageEngineTest : public ::testing::TestWithParam<Engine> {
- protected:
+ public:
   void SetUp() override {
     if (GetParam() == Engine::Postgres) {
       if (PostgresTestServer::optedOut()) GTEST_SKIP() << "PITWALL_SKIP_POSTGRES_TESTS=1";
@@ -53,6 +53,12 @@ class StorageEngineTest : public ::testing::TestWithParam<Engine> {
   }
 
   storage::Database& db() { return *db_; }
+  // A connection to an empty database of this engine, not migrated: SQLite, another file;
+  // PostgreSQL, this one (the caller empties it first).
+  std::unique_ptr<storage::Database> connectFresh() const {
+    if (GetParam() == Engine::Postgres) return std::make_unique<storage::PostgresDatabase>(target_);
+    return std::make_unique<storage::SqliteDatabase>(dir_.file("fresh.db"));
+  }
 
   TempDir dir_;
   std::string target_;

@@ -45,6 +45,27 @@ TEST(TrackValidation, NanNamesTheLine) {
   EXPECT_EQ(e.index(), 4);
 }
 
+TEST(TrackValidation, AHugeBadFieldIsQuotedShortly) {
+  // One 15 MB line: the message quotes 60 characters of it, not all of it.
+  const std::string line(15 << 20, 'z');
+  try {
+    parseTrack(line, "t.csv");
+    FAIL() << "no TrackError";
+  } catch (const TrackError& e) {
+    EXPECT_EQ(e.code(), "unknown_format");
+    const std::string what = e.what();
+    EXPECT_LT(what.size(), 300u);
+    EXPECT_NE(what.find("'" + std::string(60, 'z') + "...' (15728640 characters)"),
+              std::string::npos)
+        << what;
+  }
+  const std::string csv =
+      "# x_m,y_m,w_tr_right_m,w_tr_left_m\n0,0,3,3\n1," + std::string(1 << 20, '9') + "x,3,3\n";
+  const TrackError e = expectTrackError([&] { parseTrack(csv, "t.csv"); }, "parse_error",
+                                        "line 3, column 2 (y): '999");
+  EXPECT_LT(std::string(e.what()).size(), 300u);
+}
+
 TEST(TrackValidation, BadNumberNamesLineAndColumn) {
   const std::string csv = "# x_m,y_m,w_tr_right_m,w_tr_left_m\n0,0,3,3\n1,0,3,3\n2,abc,3,3\n";
   const TrackError e = expectTrackError([&] { parseTrack(csv, "t.csv"); }, "parse_error",
