@@ -1,3 +1,5 @@
+#include <malloc.h>
+
 #include <charconv>
 #include <csignal>
 #include <filesystem>
@@ -65,7 +67,19 @@ std::unique_ptr<storage::PostgresListener> listenForWakeups(const server::Server
                                                      std::move(callbacks));
 }
 
+// glibc keeps what a thread frees in that thread's arena, and raises its mmap threshold after
+// every large free, so large buffers too come from the arenas from then on: with 64 HTTP threads
+// the server's resident size grew towards the sum of every thread's largest request (258 MB
+// after 32 sequential 2.3 MB uploads, each bounded on its own). A fixed threshold gives every
+// large buffer back when it is freed; a few arenas let threads reuse each other's small blocks.
+// The server only: a worker's solver allocates large vectors every iteration.
+void boundServerHeap() {
+  mallopt(M_MMAP_THRESHOLD, 128 * 1024);
+  mallopt(M_ARENA_MAX, 4);
+}
+
 int serve(server::ServerConfig config) {
+  boundServerHeap();
   // Sim jobs make their controller's QP engine as PITWALL_QP_KERNEL says: a value that names no
   // kernel of this build stops the server here (exit 2), not every sim job later.
   resolveQpKernel(QpKernel::Auto);

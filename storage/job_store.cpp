@@ -106,10 +106,16 @@ std::pair<JobRecord, bool> JobStore::create(const NewJob& job) {
   }
   // A request racing this one with the same new key inserts first: ON CONFLICT waits for it to
   // commit, inserts nothing, and the key's job is then the one to replay.
+  // The job's turn (start-time fair queuing): one after its client's last queued job, or, for a
+  // client with none queued, the queue's head, so clients take turns; above every turn so far
+  // when the queue is empty (ids only grow, and no turn is larger than its job's id).
   Statement st = db_.prepare(
       std::string("INSERT INTO jobs (type, state, track_id, vehicle_id, lto_job_id, options, "
-                  "idempotency_key, request_sha256, max_attempts, client, created_at) "
-                  "VALUES (?, 'queued', ?, ?, ?, ?, ?, ?, ?, ?, ") +
+                  "idempotency_key, request_sha256, max_attempts, client, turn, created_at) "
+                  "VALUES (?1, 'queued', ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, COALESCE((SELECT "
+                  "MAX(turn) + 1 FROM jobs WHERE client = ?9 AND state = 'queued'), (SELECT "
+                  "MIN(turn) FROM jobs WHERE state = 'queued'), (SELECT COALESCE(MAX(id), 0) + 1 "
+                  "FROM jobs)), ") +
       db_.nowSql() + ") ON CONFLICT (idempotency_key) DO NOTHING RETURNING id");
   st.bind(1, job.type).bind(2, job.track_id).bind(3, job.vehicle_id).bind(4, job.lto_job_id);
   st.bind(5, job.options).bind(6, job.idempotency_key).bind(7, job.request_sha256);
@@ -160,9 +166,8 @@ std::optional<JobRecord> JobStore::claimNext(const std::string& node,
                                          "+ 1, worker_pid = NULL, progress = 0, worker_node = ?, "
                                          "lease_until_ms = ") +
                              db_.epochMsSql() + " + ?, started_at = " + db_.nowSql() +
-                             " WHERE id = (SELECT q.id FROM jobs q WHERE q.state = 'queued' AND "
-                             "q.cancel_requested = 0 ORDER BY (SELECT COALESCE(MAX(s.started_at), "
-                             "'') FROM jobs s WHERE s.client = q.client), q.id LIMIT 1" +
+                             " WHERE id = (SELECT id FROM jobs WHERE state = 'queued' AND "
+                             "cancel_requested = 0 ORDER BY turn, id LIMIT 1" +
                              db_.lockRowsSkipLockedSql() + ") RETURNING id");
   st.bind(1, node).bind(2, static_cast<std::int64_t>(lease.count()));
   if (!st.step()) return std::nullopt;

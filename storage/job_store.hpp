@@ -83,13 +83,14 @@ class JobStore {
   std::vector<JobRecord> list(const JobFilter& filter, std::optional<std::int64_t> before_id,
                               int limit);
 
-  // Takes the next queued job: state running, attempts + 1. Fair across clients: the oldest
-  // queued job of the client served least recently (whose latest start is oldest, or who was
-  // never served), so a client with thousands queued takes turns with one that has one; FIFO
-  // within a client. The claim is one UPDATE ... RETURNING (on PostgreSQL over a SELECT ... FOR
-  // UPDATE SKIP LOCKED, so claimers on many nodes pass over each other's rows instead of
-  // queueing on them): no two supervisors or threads can ever take the same job.
-  // `node` becomes the job's worker_node; the lease holds for `lease` unless renewed.
+  // Takes the next queued job: state running, attempts + 1. Fair across clients: the job with
+  // the lowest turn (create() gives a client's jobs consecutive turns from the queue's head), so
+  // clients take turns, a client with thousands queued delays another's job by at most one of
+  // its own, and each client's jobs run in the order it queued them. One index range scan. The
+  // claim is one UPDATE ... RETURNING (on PostgreSQL over a SELECT ... FOR UPDATE SKIP LOCKED, so
+  // claimers on many nodes pass over each other's rows instead of queueing on them): no two
+  // supervisors or threads can ever take the same job. `node` becomes the job's worker_node; the
+  // lease holds for `lease` unless renewed.
   std::optional<JobRecord> claimNext(const std::string& node = "",
                                      std::chrono::milliseconds lease = std::chrono::seconds(30));
   // Extends the lease of a running attempt; false when the attempt is no longer running (another

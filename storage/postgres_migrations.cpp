@@ -127,12 +127,14 @@ CREATE TRIGGER jobs_notify_queued AFTER INSERT OR UPDATE OF state ON jobs
 CREATE TRIGGER jobs_notify_cancel AFTER UPDATE OF cancel_requested ON jobs
   FOR EACH ROW WHEN (NEW.cancel_requested = 1) EXECUTE FUNCTION pitwall_notify_job();
 )sql",
-      // 7: the quota key of every upload and job, the bytes each upload holds (backfilled), and
-      // the tracks' canonical content hash.
+      // 7: the quota key of every upload and job, each job's turn in the fair queue, the bytes
+      // each upload holds (backfilled), and the tracks' canonical content hash.
       R"sql(
 ALTER TABLE jobs ADD COLUMN client TEXT NOT NULL DEFAULT '';
-CREATE INDEX jobs_by_client ON jobs(client, state);
-CREATE INDEX jobs_served_by_client ON jobs(client, started_at);
+ALTER TABLE jobs ADD COLUMN turn BIGINT;
+UPDATE jobs SET turn = id;
+CREATE INDEX jobs_by_turn ON jobs(state, turn, id);
+CREATE INDEX jobs_by_client ON jobs(client, state, turn);
 ALTER TABLE tracks ADD COLUMN client TEXT NOT NULL DEFAULT '';
 ALTER TABLE tracks ADD COLUMN stored_bytes BIGINT NOT NULL DEFAULT 0;
 ALTER TABLE tracks ADD COLUMN content_sha256 TEXT;

@@ -113,13 +113,16 @@ ALTER TABLE jobs ADD COLUMN lease_until_ms INTEGER;
 SELECT 1;
 )sql",
       // 7: who uploaded or queued what (the quota key: a token's id, or the client address
-      // without tokens), how many bytes each upload holds (backfilled here), and the canonical
+      // without tokens), each job's turn in the fair queue (jobs already stored keep their
+      // order: their id), how many bytes each upload holds (backfilled here), and the canonical
       // content hash under which an identical track upload finds the stored one (NULL for tracks
       // uploaded before: those are found by the hash of their bytes).
       R"sql(
 ALTER TABLE jobs ADD COLUMN client TEXT NOT NULL DEFAULT '';
-CREATE INDEX jobs_by_client ON jobs(client, state);
-CREATE INDEX jobs_served_by_client ON jobs(client, started_at);
+ALTER TABLE jobs ADD COLUMN turn INTEGER;
+UPDATE jobs SET turn = id;
+CREATE INDEX jobs_by_turn ON jobs(state, turn, id);
+CREATE INDEX jobs_by_client ON jobs(client, state, turn);
 ALTER TABLE tracks ADD COLUMN client TEXT NOT NULL DEFAULT '';
 ALTER TABLE tracks ADD COLUMN stored_bytes INTEGER NOT NULL DEFAULT 0;
 ALTER TABLE tracks ADD COLUMN content_sha256 TEXT;

@@ -23,3 +23,12 @@ add_dependencies(bench_car_latency mpc-curv)
 
 add_executable(bench_queue_claims bench_queue_claims.cpp)
 target_link_libraries(bench_queue_claims PRIVATE pitwall_storage pitwall_test_postgres)
+
+# Issue 28's reproductions against a server binary (docs/server.md has the figures).
+add_executable(bench_hardening bench_hardening.cpp)
+target_link_libraries(bench_hardening PRIVATE
+  pitwall_test_server pitwall_test_postgres PkgConfig::HTTPLIB nlohmann_json::nlohmann_json)
+target_compile_definitions(bench_hardening PRIVATE
+  PITWALL_DATA_DIR="${PITWALL_DATA_DIR}"
+  PITWALL_SERVER_BINARY="$<TARGET_FILE:pitwall-server>")
+add_dependencies(bench_hardening pitwall-server)

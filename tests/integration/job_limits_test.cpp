@@ -7,8 +7,6 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
-#include <cmath>
-#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -21,20 +19,6 @@
 namespace pitwall::testing {
 namespace {
 
-// A circle of `points` centre-line points and `length_m` around, `width_m` wide (TUM CSV).
-std::string circleCsv(int points, double length_m, double width_m) {
-  std::ostringstream out;
-  out.precision(10);
-  out << "# x_m,y_m,w_tr_right_m,w_tr_left_m\n";
-  const double radius = length_m / (2 * kPi);
-  for (int i = 0; i < points; ++i) {
-    const double a = 2 * kPi * i / points;
-    out << radius * std::cos(a) << "," << radius * std::sin(a) << "," << width_m / 2 << ","
-        << width_m / 2 << "\n";
-  }
-  return out.str();
-}
-
 class JobLimitsTest : public ServerTest {
  protected:
   std::int64_t upload(const std::string& csv) {
@@ -46,7 +30,7 @@ class JobLimitsTest : public ServerTest {
 
 TEST_F(JobLimitsTest, ATrackTooNarrowForTheCarIsRefusedFromItsStoredFacts) {
   start({"--parse-time-limit", "120"});
-  const std::int64_t track = upload(circleCsv(100000, 49000, 1.0));
+  const std::int64_t track = upload(ringCsv(100000, 49000, 1.0));
   ASSERT_GT(track, 0);
   const double before = processMemory(server().pid()).peak_mib;
   std::vector<std::thread> threads;
@@ -85,7 +69,7 @@ TEST_F(JobLimitsTest, ATrackTooNarrowForTheCarIsRefusedFromItsStoredFacts) {
 
 TEST_F(JobLimitsTest, ATrackStoredBeforeItsNarrowestPointWasIsSummarizedOnceInTheParser) {
   start();
-  const std::int64_t track = upload(circleCsv(200, 300, 1.0));
+  const std::int64_t track = upload(ringCsv(200, 300, 1.0));
   {
     // As a build before schema version 7 stored it.
     storage::SqliteDatabase db(server().dbPath());
@@ -133,7 +117,7 @@ TEST_F(JobLimitsTest, OptionsAreBoundedByTheJobTimeLimitAndTheWorkersMemory) {
   }
 
   // The default grid of a 49 km track (16 333 nodes at 3 m) does not fit 1024 MiB either.
-  const std::int64_t long_track = upload(circleCsv(16000, 49000, 4.0));
+  const std::int64_t long_track = upload(ringCsv(16000, 49000, 4.0));
   const auto big = postJob(client(), {{"type", "lto"}, {"track_id", long_track}});
   ASSERT_TRUE(isProblem(big, 422, "exceeds_worker_limits")) << describe(big);
   EXPECT_EQ(bodyJson(big)["field"], "options.nodes");

@@ -7,9 +7,11 @@
 
 #include <cerrno>
 #include <cstdint>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <utility>
+#include <vector>
 
 namespace pitwall::testing {
 
@@ -128,6 +130,8 @@ class RawConnection {
     return {status, head_end == std::string::npos ? "" : data.substr(head_end + 4, length)};
   }
 
+  int fd() const { return fd_; }
+
   // Status line and headers of the last response() read.
   const std::string& lastHead() const { return last_head_; }
 
@@ -135,5 +139,22 @@ class RawConnection {
   int fd_;
   std::string last_head_;
 };
+
+// `count` uploads of 16 MiB to POST /v1/tracks, each stalled 1 KiB before its end: the
+// server holds their bodies for as long as the connections are open.
+inline std::vector<std::unique_ptr<RawConnection>> stalledUploads(int port, int count) {
+  std::vector<std::unique_ptr<RawConnection>> stalled;
+  const std::string chunk(1 << 20, 'x');
+  for (int i = 0; i < count; ++i) {
+    stalled.push_back(std::make_unique<RawConnection>(port));
+    stalled.back()->send(
+        "POST /v1/tracks?filename=big.csv HTTP/1.1\r\nHost: 127.0.0.1\r\n"
+        "Content-Type: text/csv\r\nContent-Length: " +
+        std::to_string(16 << 20) + "\r\n\r\n");
+    for (int mb = 0; mb < 15; ++mb) stalled.back()->send(chunk);
+    stalled.back()->send(chunk.substr(0, chunk.size() - 1024));
+  }
+  return stalled;
+}
 
 }  // namespace pitwall::testing

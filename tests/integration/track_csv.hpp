@@ -50,6 +50,24 @@ inline std::string figureEightCsv() {
   });
 }
 
+// A circle of `points` centre-line points, `length_m` around and `width_m` wide (TUM CSV),
+// padded with comment lines to about `pad_to` bytes (the parser skips them).
+inline std::string ringCsv(int points, double length_m, double width_m, std::size_t pad_to = 0) {
+  std::ostringstream out;
+  out.precision(10);
+  out << "# x_m,y_m,w_tr_right_m,w_tr_left_m\n";
+  const double radius = length_m / (2 * kPi);
+  for (int i = 0; i < points; ++i) {
+    const double a = 2 * kPi * i / points;
+    out << radius * std::cos(a) << "," << radius * std::sin(a) << "," << width_m / 2 << ","
+        << width_m / 2 << "\n";
+  }
+  std::string csv = out.str();
+  const std::string comment = "# " + std::string(998, 'p') + "\n";
+  while (csv.size() + comment.size() < pad_to) csv += comment;
+  return csv;
+}
+
 // Half a circle: the last point is 60 m from the first.
 inline std::string openArcCsv() {
   const int n = 40;

@@ -91,17 +91,7 @@ TEST_F(TrackParseBudgetTest, ALargeServerStillParsesAValidFileWithinTheBudget) {
   start({"--parse-memory-mb", std::to_string(kTightMemoryMib)});
   // The server grows by what clients send it: 16 uploads of 16 MB, stalled before their last
   // kilobyte, hold 256 MB of bodies in its memory.
-  std::vector<std::unique_ptr<RawConnection>> stalled;
-  const std::string chunk(1 << 20, 'x');
-  for (int i = 0; i < 16; ++i) {
-    stalled.push_back(std::make_unique<RawConnection>(port()));
-    stalled.back()->send(
-        "POST /v1/tracks?filename=big.csv HTTP/1.1\r\nHost: 127.0.0.1\r\n"
-        "Content-Type: text/csv\r\nContent-Length: " +
-        std::to_string(16 << 20) + "\r\n\r\n");
-    for (int mb = 0; mb < 15; ++mb) stalled.back()->send(chunk);
-    stalled.back()->send(chunk.substr(0, chunk.size() - 1024));
-  }
+  std::vector<std::unique_ptr<RawConnection>> stalled = stalledUploads(port(), 16);
   double resident = 0;
   for (int i = 0; i < 100 && resident < kTightMemoryMib + 100; ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));

@@ -250,7 +250,7 @@ TEST_P(JobStoreTest, ConcurrentClaimsTakeEachJobOnce) {
             static_cast<std::size_t>(kJobs));
 }
 
-TEST_P(JobStoreTest, ClaimsServeTheClientServedLeastRecentlyFirst) {
+TEST_P(JobStoreTest, ClaimsTakeTurnsAcrossClients) {
   const auto create = [&](const std::string& client) {
     NewJob j = newJob();
     j.client = client;
@@ -262,13 +262,16 @@ TEST_P(JobStoreTest, ClaimsServeTheClientServedLeastRecentlyFirst) {
   const std::int64_t b2 = create("token:b");
   const std::int64_t c1 = create("addr:10.0.0.3");
   std::vector<std::int64_t> order;
-  while (auto job = jobs().claimNext()) {
-    order.push_back(job->id);
-    // Timestamps have milliseconds: two claims in one would tie.
-    std::this_thread::sleep_for(std::chrono::milliseconds(3));
-  }
-  // a, b, c were never served: oldest job first; then round robin, FIFO within a client.
+  while (auto job = jobs().claimNext()) order.push_back(job->id);
+  // Round robin, FIFO within a client.
   EXPECT_EQ(order, (std::vector<std::int64_t>{a[0], b1, c1, a[1], b2, a[2], a[3]}));
+  // A client that comes while another's jobs run takes its turn at the head of the queue.
+  for (int i = 0; i < 3; ++i) create("token:a");
+  ASSERT_TRUE(jobs().claimNext());  // a's first
+  const std::int64_t late = create("token:late");
+  const std::int64_t a_next = jobs().claimNext()->id;  // a's second, queued before at that turn
+  EXPECT_NE(a_next, late);
+  EXPECT_EQ(jobs().claimNext()->id, late);
 }
 
 TEST_P(JobStoreTest, TheQueueQuotaCountsTheClientsQueuedJobsOnly) {
