@@ -67,6 +67,7 @@ TEST_F(ClientQuotaTest, QueuedJobsPerClient) {
   const auto other = job(kBeta, fsg, 300);
   EXPECT_TRUE(other && other->status == 202) << describe(other);
   EXPECT_EQ(listItems(client(), "/v1/jobs?state=queued").size(), 4u);
+  expectAliveWithin(150);
   for (const json& j : listItems(client(), "/v1/jobs")) {
     client().Post("/v1/jobs/" + std::to_string(j["id"].get<int>()) + "/cancel", kAlpha, "", "");
   }
@@ -92,6 +93,8 @@ TEST_F(ClientQuotaTest, IdenticalUploadsAreStoredOnce) {
   ASSERT_TRUE(st.step());
   EXPECT_EQ(st.columnInt(0), 3);
   EXPECT_LT(st.columnInt(1), 16100000);
+  // One upload's body and its hash at a time, not twenty parses and copies.
+  expectAliveWithin(250);
 }
 
 TEST_F(ClientQuotaTest, StoredBytesPerClient) {
@@ -152,6 +155,7 @@ TEST_F(ClientQuotaTest, EventStreamsPerClientAndEndedAfterTheirMaximumDuration) 
   const SseStream beta = readEvents(
       port(), id, std::nullopt, [](const SseEvent&) { return false; }, false, kBeta);
   EXPECT_EQ(beta.status, 200);
+  expectAliveWithin(150);
   for (auto& t : holders) t.join();
   // The server ended both after 3 s, with no final event: the job is still queued.
   for (const SseStream& s : held) {

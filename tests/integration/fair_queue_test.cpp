@@ -92,6 +92,7 @@ TEST_F(FairQueueTest, AFloodingTokenDoesNotHoldBackAnotherTokensJob) {
   EXPECT_GE(listItems(client(), "/v1/jobs?state=queued&limit=200").size(),
             static_cast<std::size_t>(kFlood - 5))
       << "the flood was still queued when the single job started";
+  expectAliveWithin(150);
   cancelAll();
 }
 

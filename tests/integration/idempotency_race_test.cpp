@@ -52,6 +52,7 @@ class IdempotencyRaceTest : public ServerTest {
       EXPECT_EQ(ids.size(), 1u) << "batch " << b;
     }
     EXPECT_EQ(server().stderrText().find("race-key"), std::string::npos) << server().stderrText();
+    expectAliveWithin(150);
   }
 };
 

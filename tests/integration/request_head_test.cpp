@@ -9,7 +9,6 @@
 #include <string>
 #include <thread>
 
-#include "tests/integration/memory_bounds.hpp"
 #include "tests/integration/raw_connection.hpp"
 #include "tests/integration/server_fixture.hpp"
 
@@ -37,20 +36,13 @@ class RequestHeadTest : public ServerTest {
     reader.join();
     return answer.substr(0, answer.find("\r\n"));
   }
-
-  void expectSmallAndHealthy() {
-    const auto health = client().Get("/healthz");
-    EXPECT_TRUE(health && health->status == 200) << describe(health);
-    const ProcessMemory m = processMemory(server().pid());
-    EXPECT_LT(m.peak_mib, 100 + kSanitizerSlackMib) << "VmHWM " << m.peak_mib << " MiB";
-  }
 };
 
 TEST_F(RequestHeadTest, AHalfGigabyteRequestLineIs431AndCostsNothing) {
   start();
   EXPECT_EQ(flood("GET /", 'a', kFlood, " HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n"),
             "HTTP/1.1 431 Request head too large");
-  expectSmallAndHealthy();
+  expectAliveWithin(100);
 }
 
 TEST_F(RequestHeadTest, HalfAGigabyteOfHeadersIs431) {
@@ -72,7 +64,7 @@ TEST_F(RequestHeadTest, HalfAGigabyteOfHeadersIs431) {
       << answer.substr(0, 200);
   EXPECT_NE(answer.find("\"type\":\"/problems/request_head_too_large\""), std::string::npos);
   EXPECT_NE(answer.find("\"max_bytes\":65536"), std::string::npos);
-  expectSmallAndHealthy();
+  expectAliveWithin(100);
 }
 
 TEST_F(RequestHeadTest, AHeadSentTooSlowlyIs408AtTheDeadline) {

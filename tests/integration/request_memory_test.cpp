@@ -62,11 +62,6 @@ class RequestMemoryTest : public ServerTest {
     for (auto& r : results) out.push_back(std::move(*r));
     return out;
   }
-
-  void expectHealthy() {
-    const auto health = client().Get("/healthz");
-    EXPECT_TRUE(health && health->status == 200) << describe(health);
-  }
 };
 
 TEST_F(RequestMemoryTest, SixteenMegabytesOfEmptyObjectsAre413BeforeAnythingIsBuilt) {
@@ -80,10 +75,8 @@ TEST_F(RequestMemoryTest, SixteenMegabytesOfEmptyObjectsAre413BeforeAnythingIsBu
     EXPECT_EQ(p["column"], 26 + 3 * (49996 - 1)) << p;
     EXPECT_NE(p["detail"].get<std::string>().find("50000"), std::string::npos) << p;
   }
-  expectHealthy();
   // Six bodies of 16 MB in memory at once, not six DOMs of 8 million objects (664 MB each).
-  const ProcessMemory m = processMemory(server().pid());
-  EXPECT_LT(m.peak_mib, 250 + kSanitizerSlackMib) << "VmHWM " << m.peak_mib << " MiB";
+  expectAliveWithin(250);
 }
 
 TEST_F(RequestMemoryTest, ABodyUnderTheElementCapIsValidatedAsUsual) {
@@ -97,7 +90,7 @@ TEST_F(RequestMemoryTest, ABodyUnderTheElementCapIsValidatedAsUsual) {
   vehicle += "1]}";
   EXPECT_TRUE(
       isProblem(client().Post("/v1/vehicles", vehicle, "application/json"), 413, "json_too_large"));
-  expectHealthy();
+  expectAliveWithin(300);
 }
 
 TEST_F(RequestMemoryTest, ARegressionRunIsCappedAndStoredNoLargerThanItsRequest) {
@@ -127,7 +120,7 @@ TEST_F(RequestMemoryTest, ARegressionRunIsCappedAndStoredNoLargerThanItsRequest)
     ASSERT_TRUE(st.step());
     EXPECT_LE(st.columnInt(0), static_cast<std::int64_t>(body.size()));
   }
-  expectHealthy();
+  expectAliveWithin(300);
 }
 
 TEST_F(RequestMemoryTest, ListingRegressionRunsPagesByBytesAndNeverParsesRows) {
@@ -186,7 +179,7 @@ TEST_F(RequestMemoryTest, ListingRegressionRunsPagesByBytesAndNeverParsesRows) {
   const double after = processMemory(server().pid()).peak_mib;
   EXPECT_LT(after - before, 200 + kSanitizerSlackMib)
       << "VmHWM " << before << " -> " << after << " MiB";
-  expectHealthy();
+  expectAliveWithin(300);
 }
 
 TEST_F(RequestMemoryTest, ReadsOfATrackLeaveItsSourceInTheDatabase) {
@@ -230,7 +223,7 @@ TEST_F(RequestMemoryTest, ReadsOfATrackLeaveItsSourceInTheDatabase) {
   const double after = processMemory(server().pid()).peak_mib;
   EXPECT_LT(after - before, 40 + kSanitizerSlackMib)
       << "VmHWM " << before << " -> " << after << " MiB";
-  expectHealthy();
+  expectAliveWithin(300);
 }
 
 }  // namespace

@@ -84,6 +84,7 @@ TEST_F(SecretsTest, TokensReachNeitherTheEnvironmentNorTheChildrenNorTheLog) {
   client().Post("/v1/jobs", auth, json{{"type", "lto"}, {"track_id", track}}.dump(),
                 "application/json");
   EXPECT_EQ(server().stderrText().find("s3cret"), std::string::npos) << server().stderrText();
+  expectAliveWithin(200);
 }
 
 TEST_F(SecretsTest, ThePostgresPasswordStaysInTheServer) {
@@ -111,6 +112,7 @@ TEST_F(SecretsTest, ThePostgresPasswordStaysInTheServer) {
   EXPECT_EQ(done["state"], "succeeded") << done << "\n" << server().stderrText();
   EXPECT_EQ(readTextFile(dir_.path() + "/server-1.stdout").find("s3cret"), std::string::npos);
   EXPECT_EQ(server().stderrText().find("s3cret"), std::string::npos) << server().stderrText();
+  expectAliveWithin(200);
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "tests/integration/api_client.hpp"
+#include "tests/integration/memory_bounds.hpp"
 #include "tests/integration/server_process.hpp"
 
 #ifndef PITWALL_SERVER_BINARY
@@ -37,6 +38,15 @@ class ServerTest : public ::testing::Test {
       std::cerr << "--- pitwall-server stderr (" << dir_.path() << ") ---\n"
                 << server_->stderrText() << "---\n";
     }
+  }
+
+  // The server still answers, and its peak resident memory (VmHWM) stayed under `peak_mib`,
+  // plus what AddressSanitizer adds (memory_bounds.hpp).
+  void expectAliveWithin(double peak_mib) {
+    const auto health = client().Get("/healthz");
+    EXPECT_TRUE(health && health->status == 200) << describe(health);
+    const ProcessMemory m = processMemory(server().pid());
+    EXPECT_LT(m.peak_mib, peak_mib + kSanitizerSlackMib) << "VmHWM " << m.peak_mib << " MiB";
   }
 
   ServerProcess& server() { return *server_; }

@@ -106,6 +106,8 @@ TEST_F(TrackParseBudgetTest, ALargeServerStillParsesAValidFileWithinTheBudget) {
         << "with the server at " << resident << " MiB: " << describe(r);
   }
   stalled.clear();
+  const auto health = client().Get("/healthz");
+  EXPECT_TRUE(health && health->status == 200) << describe(health);
 }
 
 TEST_F(TrackParseBudgetTest, TheSameTrackWithinABudgetItFitsIsStored) {
