@@ -216,11 +216,6 @@ HttpServer::HttpServer(api::ServiceContext& ctx, HttpOptions options)
                     req, res);
         return httplib::Server::HandlerResponse::Handled;
       }
-      // The library appends the body as it arrives; room for all of it at once keeps the
-      // string from doubling past twice its size while it grows.
-      if (req.method == "POST") {
-        const_cast<httplib::Request&>(req).body.reserve(static_cast<std::size_t>(n));
-      }
     }
     // cpp-httplib parses form-urlencoded bodies itself and refuses them above 8 KiB with a bare
     // 413; curl --data-binary sends exactly that type, so say what to send instead.
@@ -274,6 +269,15 @@ HttpServer::HttpServer(api::ServiceContext& ctx, HttpOptions options)
     if (route && route->handler && req.method == "POST" && !req.has_header("Content-Length")) {
       run(ctx_, *route, req, res, clientOf(req));
       return httplib::Server::HandlerResponse::Handled;
+    }
+    // A request that passed every check: the library appends its body to req.body as it
+    // arrives (a multipart body goes to req.files instead); room for all of it at once keeps
+    // the string from doubling past twice its size while it grows.
+    if (route && req.method == "POST" &&
+        req.get_header_value("Content-Type").rfind("multipart/form-data", 0) != 0) {
+      const unsigned long long n =
+          std::strtoull(req.get_header_value("Content-Length").c_str(), nullptr, 10);
+      const_cast<httplib::Request&>(req).body.reserve(static_cast<std::size_t>(n));
     }
     return httplib::Server::HandlerResponse::Unhandled;
   });
