@@ -288,7 +288,8 @@ test('cancel a running job; page through more than 50 jobs, filtered by state an
   // one worker is busy with the long solve).
   const trackA = Number(await page.inputValue('#track-select'));
   const form = new FormData();
-  form.append('file', new Blob([await readFile(fsgTrack)]), 'FSG.yaml');
+  // Another track: identical bytes would be the stored track (docs/api.md, identical uploads).
+  form.append('file', new Blob([await readFile(fsgTrack), '\n# a second copy\n']), 'FSG.yaml');
   form.append('name', 'FSG second copy');
   const trackB = (await (await fetch(server.baseUrl + '/v1/tracks', { method: 'POST', body: form })).json()).id;
   const made = [];
