@@ -1,3 +1,5 @@
+#include <malloc.h>
+
 #include <charconv>
 #include <csignal>
 #include <filesystem>
@@ -65,7 +67,19 @@ std::unique_ptr<storage::PostgresListener> listenForWakeups(const server::Server
                                                      std::move(callbacks));
 }
 
+// glibc keeps what a thread frees in that thread's arena, and raises its mmap threshold after
+// every large free, so large buffers too come from the arenas from then on: with 64 HTTP threads
+// the server's resident size grew towards the sum of every thread's largest request (258 MB
+// after 32 sequential 2.3 MB uploads, each bounded on its own). A fixed threshold gives every
+// large buffer back when it is freed; a few arenas let threads reuse each other's small blocks.
+// The server only: a worker's solver allocates large vectors every iteration.
+void boundServerHeap() {
+  mallopt(M_MMAP_THRESHOLD, 128 * 1024);
+  mallopt(M_ARENA_MAX, 4);
+}
+
 int serve(server::ServerConfig config) {
+  boundServerHeap();
   // Sim jobs make their controller's QP engine as PITWALL_QP_KERNEL says: a value that names no
   // kernel of this build stops the server here (exit 2), not every sim job later.
   resolveQpKernel(QpKernel::Auto);
@@ -78,10 +92,7 @@ int serve(server::ServerConfig config) {
   pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
   std::signal(SIGPIPE, SIG_IGN);
 
-  if (storage::isPostgresUrl(config.db_path)) {
-    // Before any thread exists (setenv is not thread-safe); the worker processes inherit it.
-    setenv("PITWALL_DB", config.db_path.c_str(), 1);
-  } else {
+  if (!storage::isPostgresUrl(config.db_path)) {
     const std::filesystem::path db_dir = std::filesystem::path(config.db_path).parent_path();
     if (!db_dir.empty()) std::filesystem::create_directories(db_dir);
   }
@@ -162,8 +173,15 @@ int main(int argc, char** argv) {
         std::cout << storage::sha256Hex(token) << "\n";
         return 0;
       }
-      case server::ServerCommand::Kind::Worker:
-        return server::runWorker(cmd.worker.db_path, cmd.worker.job_id, cmd.worker.attempt);
+      case server::ServerCommand::Kind::Worker: {
+        std::string db_path = cmd.worker.db_path;
+        if (cmd.worker.db_on_stdin && !std::getline(std::cin, db_path)) {
+          std::cerr << "pitwall-server: --db-on-stdin: no database on stdin\n";
+          return 2;
+        }
+        return server::runWorker(db_path, cmd.worker.job_id, cmd.worker.attempt,
+                                 cmd.worker.memory_mib);
+      }
       case server::ServerCommand::Kind::Serve:
         return serve(cmd.config);
     }

@@ -41,6 +41,8 @@ struct LtoGrid {
 // starts from Delta s = 0.3 / max |kappa| within [0.5, 3] m (1.2 m on FSG, 2.7 m on
 // Spielberg) and refines where the line needs it (LtoOptions::refine).
 int defaultLtoNodes(const Track& track, LtoScheme scheme);
+// The same from a track's length and largest |curvature| (what the service stores as facts).
+int defaultLtoNodes(double track_length_m, double max_abs_curvature_per_m, LtoScheme scheme);
 
 // The curvature at s and the widths the LTO plans within: the track's less `inset`.
 StageData stageDataAt(const Track& track, double s, double inset);

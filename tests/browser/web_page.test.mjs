@@ -306,8 +306,9 @@ test('cancel a running job; page through more than 50 jobs, filtered by state an
   // 54 more jobs on this track and one on a second track, each cancelled while queued (the
   // one worker is busy with the long solve).
   const trackA = Number(await page.inputValue('#track-select'));
+  // Another track: identical bytes would be the stored track (docs/api.md, identical uploads).
   const trackB = (await (await uploadTrack(server.baseUrl, [
-    { name: 'file', value: await readFile(fsgTrack), filename: 'FSG.yaml' },
+    { name: 'file', value: Buffer.concat([await readFile(fsgTrack), Buffer.from('\n# a second copy\n')]), filename: 'FSG.yaml' },
     { name: 'name', value: 'FSG second copy' },
   ])).json()).id;
   const made = [];
