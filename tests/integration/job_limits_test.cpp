@@ -48,7 +48,7 @@ TEST_F(JobLimitsTest, ATrackTooNarrowForTheCarIsRefusedFromItsStoredFacts) {
       EXPECT_EQ(p["field"], "vehicle_id");
       EXPECT_TRUE(p["index"].is_number_integer()) << p;
       EXPECT_NE(p["detail"].get<std::string>().find("1.00 m wide (its narrowest point), narrower "
-                                                    "than the car (1.50 m)"),
+                                                    "than the car with its edge margins (1.70 m)"),
                 std::string::npos)
           << p;
       ++refused;
