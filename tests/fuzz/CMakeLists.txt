@@ -48,7 +48,9 @@ add_library(pitwall_fuzz_request_parsers STATIC
   ${CMAKE_SOURCE_DIR}/api/pagination.cpp
   ${CMAKE_SOURCE_DIR}/api/problem.cpp
   ${CMAKE_SOURCE_DIR}/solver/lto/lto_grid.cpp
+  ${CMAKE_SOURCE_DIR}/solver/lto/lto_memory.cpp
   ${CMAKE_SOURCE_DIR}/solver/lto/lto_scheme.cpp
+  ${CMAKE_SOURCE_DIR}/solver/sim/actuator_input.cpp
   ${CMAKE_SOURCE_DIR}/solver/sim/plant_kind.cpp
 )
 target_link_libraries(pitwall_fuzz_request_parsers PUBLIC pitwall_fuzz_parsers)
