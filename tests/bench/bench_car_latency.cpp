@@ -3,9 +3,14 @@
 // at a time over a pipe; the clock runs from writing the line to reading its command line back, so
 // it covers read, parse, control and write. The stream starts once mpc-curv has said it is ready.
 // Prints one JSON line: messages, first_ms, latency_ms median / p99 / max over every reply (the
-// first included); mpc-curv's stderr (its ready line and statistics) goes to LOG.car.stderr.
+// first included), and the same of the `solve_ms` mpc-curv puts in its replies (its own work,
+// apart from pipes and scheduling); mpc-curv's stderr (its ready line and statistics) goes to
+// LOG.car.stderr. By default each line is written as soon as the previous reply is read; with
+// --period-ms P one line is written every P ms, as a car sends its state once per control period,
+// so mpc-curv sleeps between messages as it does on a car (and every reply follows a wake-up).
 //   build/bin/bench_car_latency --car build/bin/mpc-curv --track TRACK --raceline LINE --log
-//   LOG.csv
+//   LOG.csv [--period-ms 25]
+#include <fcntl.h>
 #include <sys/types.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -14,10 +19,12 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -71,16 +78,34 @@ bool writeAll(int fd, const std::string& text) {
   return true;
 }
 
-// Reads up to and including the next '\n' (buffered; `pending` keeps what came after it).
-bool readLine(int fd, std::string& pending) {
+// Reads up to and including the next '\n' into `line` (buffered; `pending` keeps what came after
+// it).
+bool readLine(int fd, std::string& pending, std::string& line) {
   char buffer[4096];
   while (pending.find('\n') == std::string::npos) {
     const ssize_t n = read(fd, buffer, sizeof buffer);
     if (n <= 0) return false;
     pending.append(buffer, static_cast<std::size_t>(n));
   }
-  pending.erase(0, pending.find('\n') + 1);
+  const std::size_t end = pending.find('\n') + 1;
+  line.assign(pending, 0, end);
+  pending.erase(0, end);
   return true;
+}
+
+// The controller's own time for one reply (its `solve_ms`), NaN when the reply has none.
+double replySolveMs(const std::string& reply) {
+  const nlohmann::json command = nlohmann::json::parse(reply, nullptr, false);
+  if (command.is_discarded() || !command.contains("solve_ms") || !command["solve_ms"].is_number()) {
+    return std::nan("");
+  }
+  return command["solve_ms"].get<double>();
+}
+
+nlohmann::json summary(std::vector<double> ms) {
+  std::sort(ms.begin(), ms.end());
+  const pitwall::SolveTimeStats stats = pitwall::summarizeSolveTimes(ms);
+  return {{"median", stats.median_ms}, {"p99", stats.p99_ms}, {"max", stats.max_ms}};
 }
 
 // Waits until the car binary's stderr (a file) holds its ready line: a car streams once the
@@ -102,16 +127,19 @@ bool waitForReady(const std::string& stderr_path, double timeout_s) {
 
 int main(int argc, char** argv) {
   std::string car, track_path, raceline, log_path;
+  double period_ms = 0.0;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i];
     if (a == "--car") car = argv[i + 1];
     if (a == "--track") track_path = argv[i + 1];
     if (a == "--raceline") raceline = argv[i + 1];
     if (a == "--log") log_path = argv[i + 1];
+    if (a == "--period-ms") period_ms = std::atof(argv[i + 1]);
   }
-  if (car.empty() || track_path.empty() || raceline.empty() || log_path.empty()) {
-    std::cerr
-        << "usage: bench_car_latency --car MPC_CURV --track TRACK --raceline LINE --log LOG\n";
+  if (car.empty() || track_path.empty() || raceline.empty() || log_path.empty() ||
+      !(period_ms >= 0.0 && period_ms <= 1000.0)) {
+    std::cerr << "usage: bench_car_latency --car MPC_CURV --track TRACK --raceline LINE --log LOG"
+                 " [--period-ms P, 0-1000]\n";
     return 2;
   }
   const pitwall::Track track = pitwall::Track::fromSource(pitwall::loadTrackFile(track_path));
@@ -120,11 +148,20 @@ int main(int argc, char** argv) {
   int to_car[2], from_car[2];
   if (pipe(to_car) != 0 || pipe(from_car) != 0) return 1;
   const std::string stderr_path = log_path + ".car.stderr";
+  // Truncated here, before the fork: truncated in the child, the previous run's ready line could
+  // still be in the file when the parent first looks, and the stream would start while mpc-curv
+  // was still loading (a first reply of 25-60 ms that was its start-up).
+  const int err_fd = open(stderr_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (err_fd < 0) {
+    std::cerr << "bench_car_latency: cannot write " << stderr_path << "\n";
+    return 1;
+  }
   const pid_t child = fork();
   if (child == 0) {
     dup2(to_car[0], STDIN_FILENO);
     dup2(from_car[1], STDOUT_FILENO);
-    if (FILE* err = std::fopen(stderr_path.c_str(), "w")) dup2(fileno(err), STDERR_FILENO);
+    dup2(err_fd, STDERR_FILENO);
+    close(err_fd);
     close(to_car[1]);
     close(from_car[0]);
     execl(car.c_str(), car.c_str(), "--track", track_path.c_str(), "--raceline", raceline.c_str(),
@@ -133,6 +170,7 @@ int main(int argc, char** argv) {
   }
   close(to_car[0]);
   close(from_car[1]);
+  close(err_fd);
   if (!waitForReady(stderr_path, 120.0)) {
     std::cerr << "bench_car_latency: no ready line from the car binary (see " << stderr_path
               << ")\n";
@@ -143,31 +181,44 @@ int main(int argc, char** argv) {
   }
 
   using Clock = std::chrono::steady_clock;
-  std::vector<double> latency_ms;
+  std::vector<double> latency_ms, solve_ms;
   latency_ms.reserve(lines.size());
-  std::string pending;
+  solve_ms.reserve(lines.size());
+  std::string pending, reply;
+  const auto period = std::chrono::duration_cast<Clock::duration>(
+      std::chrono::duration<double, std::milli>(period_ms));
+  Clock::time_point next_write = Clock::now();
   for (const std::string& line : lines) {
+    if (period_ms > 0.0) {
+      std::this_thread::sleep_until(next_write);
+      next_write += period;
+    }
     const Clock::time_point start = Clock::now();
-    if (!writeAll(to_car[1], line) || !readLine(from_car[0], pending)) break;
+    if (!writeAll(to_car[1], line) || !readLine(from_car[0], pending, reply)) break;
     latency_ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - start).count());
+    const double solve = replySolveMs(reply);
+    if (std::isfinite(solve)) solve_ms.push_back(solve);
   }
   close(to_car[1]);
   close(from_car[0]);
   int status = 0;
   waitpid(child, &status, 0);
 
-  nlohmann::json row = {
-      {"log", log_path}, {"messages", lines.size()}, {"answered", latency_ms.size()}};
+  nlohmann::json row = {{"log", log_path},
+                         {"period_ms", period_ms},
+                         {"messages", lines.size()},
+                         {"answered", latency_ms.size()}};
   // Every reply counts, the first too (mpc-curv builds its first plan before it says ready); the
   // first is also reported on its own.
-  if (!latency_ms.empty()) row["first_ms"] = latency_ms.front();
   if (!latency_ms.empty()) {
-    std::vector<double> sorted(latency_ms.begin(), latency_ms.end());
-    std::sort(sorted.begin(), sorted.end());
-    const pitwall::SolveTimeStats stats = pitwall::summarizeSolveTimes(sorted);
-    row["latency_ms"] = {{"median", stats.median_ms}, {"p99", stats.p99_ms}, {"max", stats.max_ms}};
+    row["first_ms"] = latency_ms.front();
+    row["latency_ms"] = summary(latency_ms);
     row["over_25ms"] =
-        std::count_if(sorted.begin(), sorted.end(), [](double ms) { return ms > 25.0; });
+        std::count_if(latency_ms.begin(), latency_ms.end(), [](double ms) { return ms > 25.0; });
+  }
+  if (!solve_ms.empty()) {
+    row["first_solve_ms"] = solve_ms.front();
+    row["solve_ms"] = summary(solve_ms);
   }
   std::cout << row.dump() << std::endl;
   return latency_ms.size() == lines.size() ? 0 : 1;
