@@ -8,6 +8,7 @@
 #include <Eigen/Dense>
 
 #include "solver/model/jet.hpp"
+#include "solver/model/magic_formula.hpp"
 
 namespace pitwall {
 namespace {
@@ -16,9 +17,8 @@ namespace {
 bool onStableBranch(const VehicleParams& p, double vx, const Eigen::Matrix<double, 5, 1>& y) {
   const State x{0.0, y[0], vx, y[1], y[2], y[3], y[4]};
   const ModelForces<double> f = modelForces(p, x);
-  auto peak = [](const TireParams& t) {
-    return std::tan(0.5 * 3.14159265358979323846 / std::abs(t.C)) / t.B;
-  };
+  const double E = p.model == ModelKind::Car ? p.plant.tire_E : 0.0;
+  auto peak = [E](const TireParams& t) { return magicFormulaPeakSlip(t, E); };
   return std::abs(f.alpha_front) < peak(p.tire_front) &&
          std::abs(f.alpha_rear) < peak(p.tire_rear) && std::abs(y[3]) <= p.steering_max &&
          y[4] >= p.throttle_min && y[4] <= p.throttle_max && std::abs(y[0]) < 0.5;

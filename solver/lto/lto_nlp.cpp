@@ -47,13 +47,14 @@ LtoNlp::LtoNlp(const VehicleParams& vehicle, const LtoGrid& grid, double vx_max,
                std::vector<double> initial_guess, LtoProgressCallback progress)
     : vehicle_(vehicle),
       sparsity_(detectStageSparsity(vehicle)),
+      ineq_count_(stageInequalityCount(vehicle)),
       grid_(grid),
       table_(schemeTable(grid.scheme)),
       vx_max_(vx_max),
       initial_guess_(std::move(initial_guess)),
       progress_(std::move(progress)) {
   rows_per_interval_ =
-      table_.defect_blocks * State::kSize + table_.points_per_interval * kStageInequalities;
+      table_.defect_blocks * State::kSize + table_.points_per_interval * ineq_count_;
   int entries = 0;
   for (int d = 0; d < table_.defect_blocks; ++d) {
     const DefectBlock& block = table_.block[d];
@@ -70,9 +71,9 @@ LtoNlp::LtoNlp(const VehicleParams& vehicle, const LtoGrid& grid, double vx_max,
 
   const auto n = static_cast<std::size_t>(points());
   rates_.resize(n * State::kSize);
-  ineq_.resize(n * kStageInequalities);
+  ineq_.resize(n * ineq_count_);
   rate_grad_.resize(n * State::kSize * kStageVars);
-  ineq_grad_.resize(n * kStageInequalities * kStageVars);
+  ineq_grad_.resize(n * ineq_count_ * kStageVars);
   rate_weight_.resize(n * State::kSize);
 }
 
@@ -80,8 +81,8 @@ void LtoNlp::evaluatePoints(const Number* z) {
   for (int p = 0; p < points(); ++p) {
     const auto out = evaluateStage(vehicle_, stageVariables<double>(z, p), grid_.stages[p]);
     for (int i = 0; i < State::kSize; ++i) rates_[at(p, i, State::kSize)] = out.rate[i];
-    for (int i = 0; i < kStageInequalities; ++i) {
-      ineq_[at(p, i, kStageInequalities)] = out.inequalities[i];
+    for (int i = 0; i < ineq_count_; ++i) {
+      ineq_[at(p, i, ineq_count_)] = out.inequalities[i];
     }
   }
 }
@@ -95,9 +96,9 @@ void LtoNlp::evaluatePointGradients(const Number* z) {
         rate_grad_[at(p, i, State::kSize) * kStageVars + c] = out.rate[i].g[c];
       }
     }
-    for (int i = 0; i < kStageInequalities; ++i) {
+    for (int i = 0; i < ineq_count_; ++i) {
       for (int c = 0; c < kStageVars; ++c) {
-        ineq_grad_[at(p, i, kStageInequalities) * kStageVars + c] = out.inequalities[i].g[c];
+        ineq_grad_[at(p, i, ineq_count_) * kStageVars + c] = out.inequalities[i].g[c];
       }
     }
   }
@@ -147,9 +148,9 @@ bool LtoNlp::get_bounds_info(Index, Number* x_l, Number* x_u, Index, Number* g_l
     for (int j = 0; j < table_.points_per_interval; ++j) {
       const auto upper =
           stageInequalityUpperBounds(grid_.stages[k * table_.points_per_interval + j]);
-      for (int i = 0; i < kStageInequalities; ++i) {
-        gl[defect_rows + j * kStageInequalities + i] = -kHugeBound;
-        gu[defect_rows + j * kStageInequalities + i] = upper[i];
+      for (int i = 0; i < ineq_count_; ++i) {
+        gl[defect_rows + j * ineq_count_ + i] = -kHugeBound;
+        gu[defect_rows + j * ineq_count_ + i] = upper[i];
       }
     }
   }
@@ -204,8 +205,8 @@ bool LtoNlp::eval_g(Index, const Number* z, bool, Index m, Number* g) {
       }
     }
     for (int j = 0; j < ppi; ++j) {
-      for (int i = 0; i < kStageInequalities; ++i) {
-        gk[row++] = ineq_[at(k * ppi + j, i, kStageInequalities)];
+      for (int i = 0; i < ineq_count_; ++i) {
+        gk[row++] = ineq_[at(k * ppi + j, i, ineq_count_)];
       }
     }
   }
@@ -257,10 +258,10 @@ bool LtoNlp::eval_jac_g(Index, const Number* z, bool, Index, Index nele_jac, Ind
       const int p = k * ppi + j;
       for (const auto& [r, c] : sparsity_.inequality) {
         if (structure) {
-          iRow[e] = ineq_row0 + j * kStageInequalities + r;
+          iRow[e] = ineq_row0 + j * ineq_count_ + r;
           jCol[e] = p * kStageVars + c;
         } else {
-          values[e] = ineq_grad_[at(p, r, kStageInequalities) * kStageVars + c];
+          values[e] = ineq_grad_[at(p, r, ineq_count_) * kStageVars + c];
         }
         ++e;
       }
@@ -308,15 +309,15 @@ bool LtoNlp::eval_h(Index, const Number* z, bool, Number obj_factor, Index, cons
                                    grid_.stages[p]);
     const int k = p / ppi;
     const int j = p % ppi;
-    const Number* lg = lambda + k * rows_per_interval_ + table_.defect_blocks * State::kSize +
-                       j * kStageInequalities;
+    const Number* lg =
+        lambda + k * rows_per_interval_ + table_.defect_blocks * State::kSize + j * ineq_count_;
     // The defects' a_t x terms are linear: only the rates, the cost and the inequalities curve.
     hessian_tape_.seed(pointCost(out, grid_.time_weight[p], grid_.regularization_weight[p]),
                        obj_factor);
     for (int i = 0; i < State::kSize; ++i) {
       hessian_tape_.seed(out.rate[i], rate_weight_[at(p, i, State::kSize)]);
     }
-    for (int i = 0; i < kStageInequalities; ++i) hessian_tape_.seed(out.inequalities[i], lg[i]);
+    for (int i = 0; i < ineq_count_; ++i) hessian_tape_.seed(out.inequalities[i], lg[i]);
     hessian_tape_.hessian(hess);
     for (const auto& [a, b] : sparsity_.hessian) values[e++] = hess(a, b);
   }

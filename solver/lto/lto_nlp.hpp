@@ -2,9 +2,9 @@
 
 // The LTO as an Ipopt TNLP: variables z = [x_p, u_p] for every collocation point p of the grid,
 // and per interval k the rows [the scheme's defect blocks (7 rows each, lto_scheme.hpp; the
-// interval after the last wraps to node 0: periodicity), then 4 track and 2 friction rows for
-// each of the interval's points]. Every Hessian block is point-local and every Jacobian row
-// touches one interval, so the KKT matrix is banded plus the one periodic coupling.
+// interval after the last wraps to node 0: periodicity), then 4 track and the model's 2 or 4
+// friction rows for each of the interval's points]. Every Hessian block is point-local and every
+// Jacobian row touches one interval, so the KKT matrix is banded plus the one periodic coupling.
 
 #include <vector>
 
@@ -73,11 +73,12 @@ class LtoNlp : public Ipopt::TNLP {
 
   VehicleParams vehicle_;
   StageSparsity sparsity_;
+  int ineq_count_ = 0;  // inequality rows per point (stageInequalityCount)
   LtoGrid grid_;
   SchemeTable table_;
   int rows_per_interval_ = 0;
   int jacobian_entries_per_interval_ = 0;
-  // Workspace, sized once: per point State::kSize rates and kStageInequalities values, with a
+  // Workspace, sized once: per point State::kSize rates and ineq_count_ values, with a
   // kStageVars gradient each; per point and state the Hessian weight of that rate.
   std::vector<double> rates_;
   std::vector<double> ineq_;

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "solver/lto/lto_scheme.hpp"
+#include "solver/vehicle/model_kind.hpp"
 
 namespace pitwall {
 
@@ -22,6 +23,11 @@ LtoLinearSolver parseLtoLinearSolver(const std::string& name);
 const char* toString(LtoLinearSolver solver);
 
 struct LtoOptions {
+  // The equations of the car (docs/vehicle.md "Models"): Car, the vehicle file's whole car
+  // without the actuators' lags (a lap's time scale does not resolve 20-30 ms; their rate limits
+  // stay), or Paper, the paper's model (the default until the regress baselines are re-recorded on
+  // car).
+  ModelKind model = ModelKind::Paper;
   LtoScheme scheme = LtoScheme::HermiteSimpson;
   LtoLinearSolver linear_solver = LtoLinearSolver::BlockChain;
   // The paper's N: the loop has N + 1 nodes k = 0..N, (N + 1) Delta s = track length.

@@ -71,6 +71,7 @@ struct LtoResult {
   int linear_solver_fallbacks = 0;
   LtoLinearSolver linear_solver = LtoLinearSolver::BlockChain;  // as asked for
   LtoScheme scheme = LtoScheme::HermiteSimpson;
+  ModelKind model = ModelKind::Paper;  // the equations the line was planned with
   int collocation_points = 0;
   // How far the exported line asks for more than the model gives: max over the exported points
   // of (v^2 |kappa| - |a_n|) / (lambda D g), kappa from the points' x, y alone (three-point

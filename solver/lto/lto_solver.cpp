@@ -190,7 +190,7 @@ void describeSolution(const Track& track, const VehicleParams& p, const LtoGrid&
     result.max_track_violation_m =
         std::max(result.max_track_violation_m, trackExcess(p, stageState(zk), d));
     const auto upper = stageInequalityUpperBounds(d);
-    for (int i = kTrackConstraints; i < kStageInequalities; ++i) {
+    for (int i = kTrackConstraints; i < stageInequalityCount(p); ++i) {
       result.max_friction_violation =
           std::max(result.max_friction_violation, out.inequalities[i] - upper[i]);
     }
@@ -279,7 +279,8 @@ IpoptRun runIpopt(const VehicleParams& vehicle, const LtoGrid& grid, double vx_m
   if (linear_solver == LtoLinearSolver::BlockChain) {
     const SchemeTable& table = schemeTable(grid.scheme);
     chain.emplace(LtoKktShape{grid.pointCount(), grid.intervalCount(), table.points_per_interval,
-                              table.defect_blocks * State::kSize, kStageInequalities, kStageVars});
+                              table.defect_blocks * State::kSize, stageInequalityCount(vehicle),
+                              kStageVars});
     // Ipopt's MA27 interface, with the block chain behind it (ma27_bridge.hpp). The system is
     // not scaled: Ipopt would need HSL's MC19 for that, and MUMPS runs unscaled here too.
     opts->SetStringValue("linear_solver", "ma27");
@@ -417,8 +418,12 @@ std::vector<int> intervalsToRefine(const Track& track, const VehicleParams& p, c
 
 }  // namespace
 
-LtoResult solveLto(const Track& track, const VehicleParams& vehicle, const LtoOptions& options,
+LtoResult solveLto(const Track& track, const VehicleParams& file_vehicle, const LtoOptions& options,
                    const LtoProgressCallback& progress) {
+  // The LTO's car: the lags stay out (its time scale), the wheels' inertia and rate limits in.
+  VehicleParams vehicle = withModel(file_vehicle, options.model);
+  vehicle.model_steering_lag = 0.0;
+  vehicle.model_motor_lag = 0.0;
   if (options.vx_max && !(*options.vx_max > vehicle.vx_min)) {
     throw std::invalid_argument("vmax must exceed the vehicle's vx_min of " +
                                 std::to_string(vehicle.vx_min) + " m/s");
@@ -431,6 +436,7 @@ LtoResult solveLto(const Track& track, const VehicleParams& vehicle, const LtoOp
   LtoResult result;
   result.track_length_m = grid.length;
   result.scheme = options.scheme;
+  result.model = options.model;
   result.linear_solver = options.linear_solver;
 
   std::lock_guard<std::mutex> lock(ipoptMutex());
@@ -506,7 +512,8 @@ LtoResult solveLto(const Track& track, const VehicleParams& vehicle, const LtoOp
     // berlin_2018 with D = 1.6, m = 150 kg two refined grids wandered 527 and 910 iterations.
     // So it gets a short budget, then the usual guess on the refined grid is a fresh try.
     const int refined_budget = std::min(options.max_iterations, kRefinedIterationBudget);
-    const LtoMultipliers warm = resampleMultipliers(grid, run.multipliers, fine);
+    const LtoMultipliers warm =
+        resampleMultipliers(grid, run.multipliers, fine, stageInequalityCount(vehicle));
     IpoptRun refined =
         attempt(fine, resampleSolution(vehicle, grid, run.solution, fine), refined_budget, &warm);
     if (!converged(refined.status) && !stopped(refined.status)) {

@@ -11,8 +11,13 @@
 
 namespace pitwall {
 
-constexpr int kStageVars = State::kSize + Input::kSize;                       // 9
-constexpr int kStageInequalities = kTrackConstraints + kFrictionConstraints;  // 6
+constexpr int kStageVars = State::kSize + Input::kSize;  // 9
+// The inequality rows of a point: the 4 track rows, then the model's friction rows (2 axles in
+// the paper's model, 4 wheels in the car model; frictionRowCount). Arrays hold the most.
+constexpr int kMaxStageInequalities = kTrackConstraints + kMaxFrictionRows;  // 8
+inline int stageInequalityCount(const VehicleParams& p) {
+  return kTrackConstraints + frictionRowCount(p);
+}
 
 // Data of the reference path at node s_k.
 struct StageData {
@@ -23,10 +28,11 @@ struct StageData {
 
 template <typename S>
 struct StageOutputs {
-  std::array<S, State::kSize> rate;                // f_s(x, u) = dx/ds at this point
-  S time_rate;                                     // dt/ds = 1 / s-dot
-  S regularization;                                // u^T R u + q_beta (beta_dyn - beta_kin)^2
-  std::array<S, kStageInequalities> inequalities;  // track (<= widths), friction (<= 1)
+  std::array<S, State::kSize> rate;  // f_s(x, u) = dx/ds at this point
+  S time_rate;                       // dt/ds = 1 / s-dot
+  S regularization;                  // u^T R u + q_beta (beta_dyn - beta_kin)^2
+  // track (<= widths), friction (<= 1); the first stageInequalityCount(p) are the point's
+  std::array<S, kMaxStageInequalities> inequalities;
 };
 
 // The objective's share of one point, with the grid's weights on time and regulariser
@@ -54,17 +60,23 @@ StageOutputs<S> evaluateStage(const VehicleParams& p, const std::array<S, kStage
   const ModelInput<S> u = stageInput(z);
   StageOutputs<S> out;
 
-  const ModelForces<S> forces = modelForces(p, x);
+  const ModelForces<S> forces = modelForces(p, x, u);
   const S sdot = progressRate(x, data.kappa);
   const S inv_sdot = 1.0 / sdot;
   // f_t inline (not via timeDerivative) so the forces are computed once per point.
   using std::cos;
   using std::sin;
-  const S sin_d = sin(x.delta);
-  const S cos_d = cos(x.delta);
+  const S& sin_d = forces.sin_delta;
+  const S& cos_d = forces.cos_delta;
   out.rate[0] = inv_sdot * (x.vx * sin(x.mu) + x.vy * cos(x.mu));
   out.rate[1] = inv_sdot * x.r - data.kappa;
-  out.rate[2] = inv_sdot * ((forces.fx - forces.fy_front * sin_d) / p.mass + x.vy * x.r);
+  // The paper's model as the paper writes it; the car's v_x row carries the wheels' inertia.
+  if (p.model == ModelKind::Car) {
+    out.rate[2] = inv_sdot * ((forces.fx - forces.fy_front * sin_d + p.mass * x.vy * x.r) /
+                              (p.mass + p.rotating_mass));
+  } else {
+    out.rate[2] = inv_sdot * ((forces.fx - forces.fy_front * sin_d) / p.mass + x.vy * x.r);
+  }
   out.rate[3] = inv_sdot * ((forces.fy_rear + forces.fy_front * cos_d) / p.mass - x.vx * x.r);
   out.rate[4] =
       inv_sdot *
@@ -80,16 +92,15 @@ StageOutputs<S> evaluateStage(const VehicleParams& p, const std::array<S, kStage
                        w.slip_angle * beta * beta;
 
   const std::array<S, kTrackConstraints> track = trackConstraints(p, x);
-  const std::array<S, kFrictionConstraints> friction = frictionEllipse(p, forces);
+  const std::array<S, kMaxFrictionRows> friction = frictionRows(p, forces);
   for (int i = 0; i < kTrackConstraints; ++i) out.inequalities[i] = track[i];
-  for (int i = 0; i < kFrictionConstraints; ++i)
-    out.inequalities[kTrackConstraints + i] = friction[i];
+  for (int i = 0; i < kMaxFrictionRows; ++i) out.inequalities[kTrackConstraints + i] = friction[i];
   return out;
 }
 
 // Upper bounds of the stage inequalities (lower bounds are -inf).
-inline std::array<double, kStageInequalities> stageInequalityUpperBounds(const StageData& d) {
-  return {d.width_left, d.width_left, d.width_right, d.width_right, 1.0, 1.0};
+inline std::array<double, kMaxStageInequalities> stageInequalityUpperBounds(const StageData& d) {
+  return {d.width_left, d.width_left, d.width_right, d.width_right, 1.0, 1.0, 1.0, 1.0};
 }
 
 }  // namespace pitwall

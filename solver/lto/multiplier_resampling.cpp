@@ -54,18 +54,21 @@ struct RowLayout {
   int rows_per_interval = 0;
 };
 
-RowLayout rowLayout(const SchemeTable& table) {
+RowLayout rowLayout(const SchemeTable& table, int inequalities) {
   const int defect_rows = table.defect_blocks * State::kSize;
-  return {defect_rows, defect_rows + table.points_per_interval * kStageInequalities};
+  return {defect_rows, defect_rows + table.points_per_interval * inequalities};
 }
 
 }  // namespace
 
-LtoMultipliers resampleMultipliers(const LtoGrid& from, const LtoMultipliers& m,
-                                   const LtoGrid& to) {
+LtoMultipliers resampleMultipliers(const LtoGrid& from, const LtoMultipliers& m, const LtoGrid& to,
+                                   int inequalities) {
   if (from.scheme != to.scheme) throw std::invalid_argument("multipliers across schemes");
   const SchemeTable& table = schemeTable(from.scheme);
-  const RowLayout rows = rowLayout(table);
+  if (inequalities < 0 || inequalities > kMaxStageInequalities) {
+    throw std::invalid_argument("inequality rows per point out of range");
+  }
+  const RowLayout rows = rowLayout(table, inequalities);
   const int ppi = table.points_per_interval;
   const auto from_n = static_cast<std::size_t>(from.pointCount()) * kStageVars;
   const auto from_m = static_cast<std::size_t>(from.intervalCount()) * rows.rows_per_interval;
@@ -76,7 +79,7 @@ LtoMultipliers resampleMultipliers(const LtoGrid& from, const LtoMultipliers& m,
   // One density per bound multiplier of a variable, per inequality and per defect row of a state.
   std::vector<PeriodicSamples> lower(kStageVars, PeriodicSamples(from.length));
   std::vector<PeriodicSamples> upper(kStageVars, PeriodicSamples(from.length));
-  std::vector<PeriodicSamples> inequality(kStageInequalities, PeriodicSamples(from.length));
+  std::vector<PeriodicSamples> inequality(inequalities, PeriodicSamples(from.length));
   std::vector<PeriodicSamples> defect(static_cast<std::size_t>(rows.defect_rows),
                                       PeriodicSamples(from.length));
   for (int p = 0; p < from.pointCount(); ++p) {
@@ -101,9 +104,9 @@ LtoMultipliers resampleMultipliers(const LtoGrid& from, const LtoMultipliers& m,
     }
     for (int j = 0; j < ppi; ++j) {
       const int p = k * ppi + j;
-      for (int i = 0; i < kStageInequalities; ++i) {
+      for (int i = 0; i < inequalities; ++i) {
         inequality[i].add(from.s[p],
-                          lk[rows.defect_rows + j * kStageInequalities + i] / from.time_weight[p]);
+                          lk[rows.defect_rows + j * inequalities + i] / from.time_weight[p]);
       }
     }
   }
@@ -132,9 +135,8 @@ LtoMultipliers resampleMultipliers(const LtoGrid& from, const LtoMultipliers& m,
     }
     for (int j = 0; j < ppi; ++j) {
       const int p = k * ppi + j;
-      for (int i = 0; i < kStageInequalities; ++i) {
-        lk[rows.defect_rows + j * kStageInequalities + i] =
-            to.time_weight[p] * inequality[i].at(to.s[p]);
+      for (int i = 0; i < inequalities; ++i) {
+        lk[rows.defect_rows + j * inequalities + i] = to.time_weight[p] * inequality[i].at(to.s[p]);
       }
     }
   }

@@ -24,7 +24,9 @@ struct LtoMultipliers {
   std::vector<double> lambda;
 };
 
-// The multipliers `m` of a solution on `from`, resampled onto `to` (same scheme and length).
-LtoMultipliers resampleMultipliers(const LtoGrid& from, const LtoMultipliers& m, const LtoGrid& to);
+// The multipliers `m` of a solution on `from`, resampled onto `to` (same scheme and length);
+// `inequalities` rows per point (stageInequalityCount of the model).
+LtoMultipliers resampleMultipliers(const LtoGrid& from, const LtoMultipliers& m, const LtoGrid& to,
+                                   int inequalities);
 
 }  // namespace pitwall

@@ -47,7 +47,7 @@ const char* toString(RaceLineFormat format) {
 void writeTumRaceLine(std::ostream& out, const LtoResult& result) {
   const auto& pts = result.points;
   out << "# pitwall LTO race line, lap time " << std::setprecision(6) << result.lap_time_s
-      << " s\n# " << corridorComment(result.corridor)
+      << " s\n# " << corridorComment(result.corridor) << "\n# " << modelComment(result.model)
       << "\n# s_m; x_m; y_m; psi_rad; kappa_radpm; vx_mps; ax_mps2\n";
   out << std::setprecision(12);
   const size_t count = pts.size();
@@ -104,6 +104,7 @@ nlohmann::json ltoSummaryJson(const LtoResult& r) {
   j["ds_max_m"] = r.ds_max_m;
   j["refinements"] = r.refinements;
   j["scheme"] = toString(r.scheme);
+  j["model"] = toString(r.model);
   j["linear_solver"] = toString(r.linear_solver);
   j["linear_solver_fallbacks"] = r.linear_solver_fallbacks;
   j["collocation_points"] = r.collocation_points;

@@ -9,7 +9,8 @@ namespace pitwall {
 StageSparsity detectStageSparsity(const VehicleParams& vehicle) {
   using H = HessianJet<kStageVars>;
   std::array<std::array<bool, kStageVars>, State::kSize> rate{};
-  std::array<std::array<bool, kStageVars>, kStageInequalities> ineq{};
+  std::array<std::array<bool, kStageVars>, kMaxStageInequalities> ineq{};
+  const int inequalities = stageInequalityCount(vehicle);
   std::array<std::array<bool, kStageVars>, kStageVars> hess{};
   std::mt19937 rng(20261212);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
@@ -32,7 +33,7 @@ StageSparsity detectStageSparsity(const VehicleParams& vehicle) {
     for (int i = 0; i < State::kSize; ++i) mark(out.rate[i], &rate[i]);
     mark(out.time_rate, nullptr);
     mark(out.regularization, nullptr);
-    for (int i = 0; i < kStageInequalities; ++i) mark(out.inequalities[i], &ineq[i]);
+    for (int i = 0; i < inequalities; ++i) mark(out.inequalities[i], &ineq[i]);
   }
 
   StageSparsity s;
@@ -42,7 +43,7 @@ StageSparsity detectStageSparsity(const VehicleParams& vehicle) {
       if (rate[row][col]) s.rate_columns[row].push_back(col);
     }
   }
-  for (int row = 0; row < kStageInequalities; ++row) {
+  for (int row = 0; row < inequalities; ++row) {
     for (int col = 0; col < kStageVars; ++col) {
       if (ineq[row][col]) s.inequality.emplace_back(row, col);
     }

@@ -19,7 +19,7 @@ struct StageSparsity {
   // Columns (point variables [x, u]) of each rate f_i = dx_i/ds, with column i always included
   // so a defect's a_t x_i term and its b_t Delta s f_i term share one entry.
   std::array<std::vector<int>, State::kSize> rate_columns;
-  // (row, column) of the inequalities, rows 0..5.
+  // (row, column) of the inequalities, rows 0 .. stageInequalityCount - 1.
   std::vector<std::pair<int, int>> inequality;
   // Lower triangle (row >= column) of a point's Lagrangian Hessian: cost, rates, inequalities.
   std::vector<std::pair<int, int>> hessian;

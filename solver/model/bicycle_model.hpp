@@ -1,46 +1,35 @@
 #pragma once
 
-// The paper's curvilinear dynamic bicycle model (§II-A), written once over the scalar type S so
-// that the LTO, MPC-Curv and the simulator evaluate the same code with double, Jet or HessianJet.
+// The curvilinear dynamic bicycle model (paper §II-A), written once over the scalar type S so
+// that the LTO, MPC-Curv and the simulator evaluate the same code with double, Jet or TapeJet.
 // kappa is data: the LTO evaluates it at fixed nodes s_k and MPC-Curv fixes s over its horizon.
+//
+// Two sets of equations on the same state (VehicleParams::model, docs/vehicle.md "Models"):
+// ModelKind::Paper is the paper's model; ModelKind::Car adds what the vehicle file's `plant`
+// section describes (car_model.hpp): aero downforce and drag, quasi-static load transfer, the
+// Magic Formula with E, the wheels' inertia and, for MPC-Curv, the actuators' lags.
 
 #include <cmath>
 
+#include "solver/model/car_model.hpp"
+#include "solver/model/model_forces.hpp"
 #include "solver/model/model_state.hpp"
+#include "solver/model/paper_model.hpp"
 #include "solver/vehicle/vehicle_params.hpp"
 
 namespace pitwall {
 
+// The forces of the model p.model at state x with input rates u (the car model's lagged
+// actuators respond to the rates; the paper's model does not).
 template <typename S>
-struct ModelForces {
-  S alpha_front;  // slip angles [rad]
-  S alpha_rear;
-  S fy_front;  // lateral tyre forces [N]
-  S fy_rear;
-  S motor_force;  // F_M = C_m T [N]
-  S fx;           // F_x = F_M - C_r0 - C_r2 v_x^2 [N]
-  S tv_moment;    // M_tv = p_tv (r_t - r) [N m]
-};
+ModelForces<S> modelForces(const VehicleParams& p, const ModelState<S>& x, const ModelInput<S>& u) {
+  if (p.model == ModelKind::Car) return carForces(p, x, u);
+  return paperForces(p, x);
+}
 
 template <typename S>
 ModelForces<S> modelForces(const VehicleParams& p, const ModelState<S>& x) {
-  using std::atan;
-  using std::sin;
-  using std::tan;
-  ModelForces<S> f;
-  // With alpha_F = atan((v_y + l_F r)/v_x) - delta a left turn has alpha_F < 0; C < 0 in the
-  // parameters makes the force positive (DESIGN.md).
-  f.alpha_front = atan((x.vy + p.lf * x.r) / x.vx) - x.delta;
-  f.alpha_rear = atan((x.vy - p.lr * x.r) / x.vx);
-  const TireParams& tf = p.tire_front;
-  const TireParams& tr = p.tire_rear;
-  f.fy_front = (p.normalLoadFront() * tf.D) * sin(tf.C * atan(tf.B * f.alpha_front));
-  f.fy_rear = (p.normalLoadRear() * tr.D) * sin(tr.C * atan(tr.B * f.alpha_rear));
-  f.motor_force = p.motor_force * x.T;
-  f.fx = f.motor_force - p.rolling_resistance - p.drag_coefficient * x.vx * x.vx;
-  const S yaw_rate_target = tan(x.delta) * x.vx / p.wheelbase();
-  f.tv_moment = p.torque_vectoring_gain * (yaw_rate_target - x.r);
-  return f;
+  return modelForces(p, x, ModelInput<S>{});
 }
 
 // s-dot: rate of progress along the reference path.
@@ -67,9 +56,9 @@ ModelState<S> timeDerivative(const VehicleParams& p, const ModelState<S>& x, con
                              double kappa) {
   using std::cos;
   using std::sin;
-  const ModelForces<S> f = modelForces(p, x);
-  const S sin_d = sin(x.delta);
-  const S cos_d = cos(x.delta);
+  const ModelForces<S> f = modelForces(p, x, u);
+  const S& sin_d = f.sin_delta;
+  const S& cos_d = f.cos_delta;
   ModelState<S> d;
   curvilinearPoseRates(x, kappa, d.n, d.mu);
   d.vx = (f.fx - f.fy_front * sin_d + p.mass * x.vy * x.r) / (p.mass + p.rotating_mass);
@@ -91,13 +80,18 @@ ModelState<S> spaceDerivative(const VehicleParams& p, const ModelState<S>& x,
 }
 
 // Body-frame accelerations a_x = dv_x/dt - v_y r, a_y = dv_y/dt + v_x r (what a GG plot shows).
+// The paper's model takes the tyre forces over the mass; the car model's a_x is the chassis'
+// own, with the wheels' inertia taking its share of the tyre force.
 template <typename S>
 void bodyAccelerations(const VehicleParams& p, const ModelState<S>& x, S& ax, S& ay) {
   const ModelForces<S> f = modelForces(p, x);
-  using std::cos;
-  using std::sin;
-  ax = (f.fx - f.fy_front * sin(x.delta)) / p.mass;
-  ay = (f.fy_rear + f.fy_front * cos(x.delta)) / p.mass;
+  ay = (f.fy_rear + f.fy_front * f.cos_delta) / p.mass;
+  if (p.model == ModelKind::Car) {
+    ax = (f.fx - f.fy_front * f.sin_delta + p.mass * x.vy * x.r) / (p.mass + p.rotating_mass) -
+         x.vy * x.r;
+    return;
+  }
+  ax = (f.fx - f.fy_front * f.sin_delta) / p.mass;
 }
 
 }  // namespace pitwall

@@ -1,6 +1,6 @@
 #pragma once
 
-// The paper's model constraints (§II-B), templated like the model.
+// The model constraints (§II-B), templated like the model.
 
 #include <array>
 #include <cmath>
@@ -37,6 +37,45 @@ std::array<S, 2> frictionEllipse(const VehicleParams& p, const ModelForces<S>& f
           (long_share * long_share + f.fy_rear * f.fy_rear) / (cap_rear * cap_rear)};
 }
 constexpr int kFrictionConstraints = 2;
+
+// The friction rows of the model p.model, each normalised so the bound is 1:
+//   ModelKind::Paper: the ellipse per axle above, [0] front, [1] rear;
+//   ModelKind::Car: the ellipse of each wheel on its own load, its motor's force (a quarter of
+//     F_M and the torque vectoring's split, ModelForces::drive_left/right) against the lateral
+//     force of pure slip the wheel would carry, F_z,w D sin(...):
+//       (rho_long F_x,w / (lambda |D| F_z,w))^2 + (D sin(...) / (lambda |D|))^2 <= 1,
+//     [0] front left, [1] front right, [2] rear left, [3] rear right. The lateral usage is the
+//     same on both wheels of an axle (the force goes with the load), the longitudinal one is
+//     larger on the wheel the lateral transfer unloads: that wheel binds first. With no
+//     transfer and no split a wheel's row is its axle's row of the paper's form.
+constexpr int kMaxFrictionRows = 4;
+inline int frictionRowCount(const VehicleParams& p) {
+  return p.model == ModelKind::Car ? 4 : kFrictionConstraints;
+}
+
+template <typename S>
+std::array<S, kMaxFrictionRows> frictionRows(const VehicleParams& p, const ModelForces<S>& f) {
+  if (p.model != ModelKind::Car) {
+    const std::array<S, 2> axle = frictionEllipse(p, f);
+    return {axle[0], axle[1], S(0.0), S(0.0)};
+  }
+  const double grip_front = p.ellipse_scale * std::abs(p.tire_front.D);
+  const double grip_rear = p.ellipse_scale * std::abs(p.tire_rear.D);
+  const S left = p.ellipse_long_weight * f.drive_left;
+  const S right = p.ellipse_long_weight * f.drive_right;
+  const S lateral_front = f.lateral_per_load_front / grip_front;
+  const S lateral_rear = f.lateral_per_load_rear / grip_rear;
+  const S lat_front2 = lateral_front * lateral_front;
+  const S lat_rear2 = lateral_rear * lateral_rear;
+  const S half_front = 0.5 * f.load_front;
+  const S half_rear = 0.5 * f.load_rear;
+  const S long_fl = left / (grip_front * (half_front - f.transfer_front));
+  const S long_fr = right / (grip_front * (half_front + f.transfer_front));
+  const S long_rl = left / (grip_rear * (half_rear - f.transfer_rear));
+  const S long_rr = right / (grip_rear * (half_rear + f.transfer_rear));
+  return {long_fl * long_fl + lat_front2, long_fr * long_fr + lat_front2,
+          long_rl * long_rl + lat_rear2, long_rr * long_rr + lat_rear2};
+}
 
 // beta_dyn - beta_kin, the argument of the slip-angle regulariser B(x) = q_beta (.)^2.
 template <typename S>

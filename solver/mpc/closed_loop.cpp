@@ -13,6 +13,8 @@ SimResult runClosedLoop(const Track& track, const VehicleParams& vehicle, const 
                                       : ReferencePath::fromRaceLine(line, track);
   MpcCurv mpc(vehicle, reference, options.mpc);
   SimOptions sim = options.sim;
+  // The `model` plant is the controller's own model.
+  sim.model = options.mpc.model;
   if (options.flying_start) {
     sim.start = StartMode::Flying;
     sim.initial_state = flyingStart(line, vehicle);

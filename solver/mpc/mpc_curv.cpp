@@ -60,12 +60,36 @@ VehicleParams withWheelInertia(VehicleParams v, bool on) {
   return v;
 }
 
+// A first-order lag tau behind a command that ramps over each step lags the ramp by tau once
+// settled; a target held from the step's start leads the step's ramp by dt/2 on average, so the
+// wheels lag the plan's ramp by tau - dt/2.
+double effectiveLag(double tau, ActuatorInput actuator, double dt) {
+  const double lag = std::max(tau, 0.0);
+  return actuator == ActuatorInput::Targets ? lag - 0.5 * dt : lag;
+}
+
+VehicleParams planningVehicle(const VehicleParams& vehicle, const MpcOptions& o) {
+  VehicleParams v = withModel(
+      withWheelInertia(withGripScale(vehicle, o.grip_scale), o.model_wheel_inertia), o.model);
+  if (o.model == ModelKind::Car && o.model_steering_lag) {
+    v.model_steering_lag = effectiveLag(v.plant.steering_time_constant, o.actuator, o.dt);
+    v.model_motor_lag = effectiveLag(v.plant.motor_time_constant, o.actuator, o.dt);
+  }
+  return v;
+}
+
+VehicleParams withoutLags(VehicleParams v) {
+  v.model_steering_lag = 0.0;
+  v.model_motor_lag = 0.0;
+  return v;
+}
+
 }  // namespace
 
 MpcCurv::MpcCurv(const VehicleParams& vehicle, const ReferencePath& reference,
                  const MpcOptions& options)
-    : vehicle_(withWheelInertia(withGripScale(vehicle, options.grip_scale),
-                                options.model_wheel_inertia)),
+    : vehicle_(planningVehicle(vehicle, options)),
+      rollout_vehicle_(withoutLags(vehicle_)),
       speed_scale_(std::sqrt(options.grip_scale)),
       track_margin_(options.track_margin_m.value_or(vehicle.edge_margin)),
       low_speed_(lowSpeedBranchOf(vehicle)),
@@ -176,7 +200,11 @@ void MpcCurv::buildQp(const State& x0) {
     if (k > 0) {
       addStateBoxes(k, s);
       addTrackRows(k, xj, s);
-      addFrictionRows(k, xj);
+      if (vehicle_.model == ModelKind::Car) {
+        addCarFrictionRows(k);
+      } else {
+        addFrictionRows(k, xj);
+      }
     }
     if (k < options_.horizon) addDynamics(k, kappa);
   }
@@ -205,10 +233,25 @@ void MpcCurv::addStageCost(int k, const ModelState<Jet<kNx>>& xj, double kappa) 
          (2.0 * options_.state_proximal_weight) * xv;
 }
 
+double MpcCurv::throttleLimit(int k) const {
+  const VehicleParams& p = vehicle_;
+  if (p.model != ModelKind::Car) return frictionThrottleLimit(p);
+  // The car model: the wheel with the least load at the plan's state takes a quarter of F_M.
+  const double share = 0.25 * p.ellipse_long_weight * p.motor_force;
+  if (share <= 0.0) return kNoBound;
+  const Input u = k < options_.horizon ? u_bar_[k] : Input{};
+  const auto f = modelForces(p, lowSpeedEvaluationState(p, low_speed_, x_bar_[k]), u);
+  const double front = 0.5 * f.load_front - std::abs(f.transfer_front);
+  const double rear = 0.5 * f.load_rear - std::abs(f.transfer_rear);
+  const double cap = p.ellipse_scale * std::min(std::abs(p.tire_front.D) * std::max(front, 0.0),
+                                                std::abs(p.tire_rear.D) * std::max(rear, 0.0));
+  return cap / share;
+}
+
 void MpcCurv::addStateBoxes(int k, double s) {
   const VehicleParams& p = vehicle_;
   auto& st = qp_.stages[k];
-  const double throttle_limit = frictionThrottleLimit(p);
+  const double throttle_limit = throttleLimit(k);
   st.nbx = kNbx;
   st.idxbx = {State::kDelta, State::kT, State::kVx};
   st.lbx[kBoxSteer] = -p.steering_max;
@@ -311,6 +354,54 @@ void MpcCurv::addFrictionRows(int k, const ModelState<Jet<kNx>>& xj) {
   }
 }
 
+void MpcCurv::addCarFrictionRows(int k) {
+  using J9 = Jet<kNx + kNu>;
+  const VehicleParams& p = vehicle_;
+  auto& st = qp_.stages[k];
+  const State& xb = x_bar_[k];
+  // The terminal stage has no input: its rows see the lags' inputs as 0.
+  const bool has_input = k < options_.horizon;
+  const Input ub = has_input ? u_bar_[k] : Input{};
+  const ModelState<J9> xz{J9::variable(xb.n, State::kN),   J9::variable(xb.mu, State::kMu),
+                          J9::variable(xb.vx, State::kVx), J9::variable(xb.vy, State::kVy),
+                          J9::variable(xb.r, State::kR),   J9::variable(xb.delta, State::kDelta),
+                          J9::variable(xb.T, State::kT)};
+  const ModelInput<J9> uz{J9(ub.steer_rate), J9(ub.throttle_rate)};
+  ModelInput<J9> uv = uz;
+  if (has_input) {
+    uv = {J9::variable(ub.steer_rate, kNx), J9::variable(ub.throttle_rate, kNx + 1)};
+  }
+  const auto forces = modelForces(p, lowSpeedEvaluationState(p, low_speed_, xz), uv);
+  const auto wheels = frictionRows(p, forces);
+  Eigen::Matrix<double, kNx + kNu, 1> zv;
+  zv << toVector(xb), toVector(ub);
+  const J9 lateral[kFrictionRows] = {
+      forces.lateral_per_load_front / (p.ellipse_scale * std::abs(p.tire_front.D)),
+      forces.lateral_per_load_rear / (p.ellipse_scale * std::abs(p.tire_rear.D))};
+  for (int i = 0; i < kFrictionRows; ++i) {
+    // The wheel of axle i that the lateral transfer unloads: the one whose ellipse binds first.
+    const J9& wheel = wheels[2 * i].v >= wheels[2 * i + 1].v ? wheels[2 * i] : wheels[2 * i + 1];
+    const J9 norm = sqrt(wheel + kEllipseFloor);
+    const int cut = kTrackRows + i;
+    const int side = kTrackRows + kFrictionRows + i;
+    const J9* rows[2] = {&norm, &lateral[i]};
+    const int at[2] = {cut, side};
+    for (int j = 0; j < 2; ++j) {
+      const J9& row = *rows[j];
+      st.C.row(at[j]) = row.g.template head<kNx>().transpose();
+      st.D.row(at[j]) = row.g.template tail<kNu>().transpose();
+      st.soft_g[at[j]] = true;
+      st.z_g[at[j]] = options_.friction_slack_l1;
+      st.Z_g[at[j]] = options_.friction_slack_l2;
+    }
+    st.lg[cut] = -kNoBound;
+    st.ug[cut] = 1.0 - norm.v + norm.g.dot(zv);
+    const double offset = lateral[i].g.dot(zv) - lateral[i].v;
+    st.lg[side] = -1.0 + offset;
+    st.ug[side] = 1.0 + offset;
+  }
+}
+
 // x_{k+1} = A x + B u + b, the RK4 step linearised at (x_bar, u_bar), and the input cost.
 void MpcCurv::addDynamics(int k, double kappa) {
   using J9 = Jet<kNx + kNu>;
@@ -382,9 +473,10 @@ State MpcCurv::planStart(const State& measured, double& s0) const {
   // (which contains every rate sent) and, with the lag modelled, the angle the wheels will have.
   State start = measured;
   start.T = commanded_.T;
-  State x0 = lag > 0.0 ? in_flight_.predict(vehicle_, reference_.path(), start, s0, options_.dt,
-                                            lag, commanded_.delta, options_.actuator)
-                       : in_flight_.predict(vehicle_, reference_.path(), start, s0, options_.dt);
+  const VehicleParams& rollout = rollout_vehicle_;
+  State x0 = lag > 0.0 ? in_flight_.predict(rollout, reference_.path(), start, s0, options_.dt, lag,
+                                            commanded_.delta, options_.actuator)
+                       : in_flight_.predict(rollout, reference_.path(), start, s0, options_.dt);
   // The plan's delta and T are the commanded ones, the set points its rates integrate on (in the
   // car's ECU, or in the targets it is sent): the body is rolled forward with the lagged angle the
   // wheels have, but the plan starts from where they are heading. Planning from the measured

@@ -81,6 +81,11 @@ class MpcCurv : public Controller {
   void addStateBoxes(int k, double s);
   void addTrackRows(int k, const ModelState<Jet<kNx>>& xj, double s);
   void addFrictionRows(int k, const ModelState<Jet<kNx>>& xj);
+  // The car model's rows: each axle's wheel with the least grip to spare (at the linearisation
+  // point), linearised in the state and the stage's input (the lags make the forces depend on it).
+  void addCarFrictionRows(int k);
+  // |T| within which the motor's share alone stays on the friction ellipse at stage k.
+  double throttleLimit(int k) const;
   void addDynamics(int k, double kappa);
   bool solveOnce(const State& x0, int& iterations);
   void shiftTrajectory();
@@ -89,9 +94,11 @@ class MpcCurv : public Controller {
   Input brakingInput(const State& x0) const;
   bool nearPreparedStart(const State& x0, double s0) const;
 
-  VehicleParams vehicle_;  // the vehicle with MpcOptions::grip_scale applied
-  double speed_scale_;     // sqrt(grip_scale) on the terminal speed bound
-  double track_margin_;    // [m]
+  VehicleParams vehicle_;  // the vehicle with MpcOptions::grip_scale and model applied
+  // The same without the actuators' lags: the delay compensation rolls the steering's lag itself.
+  VehicleParams rollout_vehicle_;
+  double speed_scale_;   // sqrt(grip_scale) on the terminal speed bound
+  double track_margin_;  // [m]
   LowSpeedBranch low_speed_;
   const ReferencePath& reference_;
   MpcOptions options_;

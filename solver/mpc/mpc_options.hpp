@@ -5,6 +5,7 @@
 #include "solver/mpc/qp_kernel.hpp"
 #include "solver/qp/ocp_qp_settings.hpp"
 #include "solver/sim/actuator_input.hpp"
+#include "solver/vehicle/model_kind.hpp"
 
 namespace pitwall {
 
@@ -25,6 +26,11 @@ inline constexpr double kFullPlantSteeringRateWeightScale = 10.0;
 inline constexpr bool kFullPlantModelSteeringLag = true;
 
 struct MpcOptions {
+  // The equations the controller predicts with (docs/vehicle.md "Models"): Car, the vehicle
+  // file's whole car, or Paper, the paper's model. With Car and model_steering_lag (below) the
+  // prediction also carries the steering's and the motor's lags (the plant section's time
+  // constants), as their response to the planned ramp.
+  ModelKind model = ModelKind::Paper;
   int horizon = 40;                       // T steps (paper: 40 = 1 s)
   double dt = 0.025;                      // control period and discretisation step [s]
   bool terminal_speed_constraint = true;  // v_x,T <= V̄_x(s_T) from the LTO profile

@@ -53,6 +53,7 @@ RaceLine raceLineFromResult(const LtoResult& result) {
   }
   line.lap_time_s = result.lap_time_s;
   line.corridor = result.corridor;
+  line.model = result.model;
   validateRaceLine(line);
   return line;
 }

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "solver/vehicle/corridor.hpp"
+#include "solver/vehicle/model_kind.hpp"
 
 namespace pitwall {
 
@@ -26,6 +27,8 @@ struct RaceLine {
   // The corridor the line was planned in, when the file records it (files of older exports do
   // not): a controller that keeps another one rides its bound where the line does not.
   std::optional<Corridor> corridor;
+  // The model the line was planned with (`# model: car`, JSON "model"), when the file says.
+  std::optional<ModelKind> model;
 
   std::size_t size() const { return s.size(); }
 };

@@ -76,6 +76,12 @@ RaceLine parseJsonRaceLine(std::string_view content) {
       throw RaceLineError(std::string("race line JSON: ") + e.what());
     }
   }
+  if (const auto model = doc.find("model"); model != doc.end()) {
+    const std::optional<ModelKind> kind =
+        model->is_string() ? parseModelKind(model->get<std::string>()) : std::nullopt;
+    if (!kind) throw RaceLineError("race line JSON: \"model\" must be \"car\" or \"paper\"");
+    result.model = kind;
+  }
   const auto lap = doc.find("lap_time_s");
   result.lap_time_s = lap != doc.end() && lap->is_number() && lap->get<double>() > 0.0
                           ? lap->get<double>()

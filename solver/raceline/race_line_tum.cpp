@@ -73,13 +73,14 @@ RaceLine parseTumRaceLine(std::string_view content) {
     if (line.is_comment || isHeader(line, !result.s.empty())) {
       rejectForeignHeader(line);
       if (!lap_time) lap_time = lapTimeComment(line);
-      if (line.is_comment && !result.corridor && !line.fields.empty()) {
+      if (line.is_comment && !line.fields.empty()) {
         // The fields are views into the content: from the first to the end of the last is the
         // comment's text, split at its ';'.
         const char* begin = line.fields.front().data();
         const char* end = line.fields.back().data() + line.fields.back().size();
-        result.corridor =
-            parseCorridorComment(std::string_view(begin, static_cast<std::size_t>(end - begin)));
+        const std::string_view text(begin, static_cast<std::size_t>(end - begin));
+        if (!result.corridor) result.corridor = parseCorridorComment(text);
+        if (!result.model) result.model = parseModelComment(text);
       }
       continue;
     }

@@ -4,8 +4,8 @@
 #include <cmath>
 
 #include "solver/model/bicycle_model.hpp"
+#include "solver/model/magic_formula.hpp"
 #include "solver/sim/combined_slip.hpp"
-#include "solver/sim/magic_formula.hpp"
 
 namespace pitwall {
 namespace {

@@ -7,6 +7,7 @@
 #include "solver/sim/actuator_input.hpp"
 #include "solver/sim/car_state.hpp"
 #include "solver/sim/plant_kind.hpp"
+#include "solver/vehicle/model_kind.hpp"
 
 namespace pitwall {
 
@@ -26,6 +27,8 @@ struct SimOptions {
   // default to `full`. With `full` the vehicle's `plant` section adds its estimation noise (root
   // sum of squares with `noise`) and latency.
   PlantKind plant = PlantKind::Model;
+  // The equations of the `model` plant: the controller's own model, paper (the default) or car.
+  ModelKind model = ModelKind::Paper;
   // How the car takes the command: rates its ECU integrates (the paper's inputs), or the
   // controller's targets (ControlOutput::has_targets), docs/sim.md.
   ActuatorInput actuator = ActuatorInput::Rates;

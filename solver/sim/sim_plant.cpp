@@ -6,13 +6,21 @@
 namespace pitwall {
 namespace {
 
-// The paper's model: delta and T are states integrated from the rates, no actuator dynamics.
-// Given targets, it reaches them at a constant rate over the period (within the rate boxes).
+// The controller's model (car or paper, SimPlantSetup::model) without the actuators' lags:
+// delta and T are states integrated from the rates. Given targets, it reaches them at a constant
+// rate over the period (within the rate boxes).
+VehicleParams modelPlantVehicle(const VehicleParams& p, ModelKind model) {
+  VehicleParams v = withModel(p, model);
+  v.model_steering_lag = 0.0;
+  v.model_motor_lag = 0.0;
+  return v;
+}
+
 class ModelPlant final : public SimPlant {
  public:
   ModelPlant(const SimPlantSetup& setup, const Track& track, const VehicleParams& p,
              const PlantState& start)
-      : setup_(setup), track_(track), p_(p), state_(start) {}
+      : setup_(setup), track_(track), p_(modelPlantVehicle(p, setup.model)), state_(start) {}
   void command(const ActuatorCommand& c) override {
     rates_ = c.rates;
     if (setup_.actuator == ActuatorInput::Targets) {
@@ -27,7 +35,7 @@ class ModelPlant final : public SimPlant {
  private:
   SimPlantSetup setup_;
   const Track& track_;
-  const VehicleParams& p_;
+  VehicleParams p_;
   PlantState state_;
   Input rates_;
 };

@@ -34,6 +34,9 @@ class SimPlant {
 // control period [s].
 struct SimPlantSetup {
   PlantKind kind = PlantKind::Model;
+  // The equations of the `model` plant (the controller's own: car or paper); the `full` plant has
+  // its own.
+  ModelKind model = ModelKind::Paper;
   ActuatorInput actuator = ActuatorInput::Rates;
   double substep_s = 0.0025;
   double period_s = 0.025;

@@ -127,8 +127,9 @@ class Run {
         plant_(plant),
         options_(options),
         h_(options.control_period_s / options.substeps),
-        car_(makeSimPlant({options.plant, options.actuator, h_, options.control_period_s}, track,
-                          plant, start)),
+        car_(makeSimPlant(
+            {options.plant, options.model, options.actuator, h_, options.control_period_s}, track,
+            plant, start)),
         delay_(effectiveLatency(options, plant), h_),
         laps_(track.length(), start.s, 0.0) {
     delay_.reset(car_->sensed(0.0));

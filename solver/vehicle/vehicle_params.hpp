@@ -2,6 +2,7 @@
 
 #include <string>
 
+#include "solver/vehicle/model_kind.hpp"
 #include "solver/vehicle/plant_params.hpp"
 
 namespace pitwall {
@@ -54,6 +55,17 @@ struct VehicleParams {
   // section's wheel inertia when MpcOptions::model_wheel_inertia is on.
   double rotating_mass = 0.0;
 
+  // Which equations the model evaluates (model_kind.hpp): not a vehicle-file key, a choice of
+  // the level that plans with the car (withModel below). ModelKind::Car reads the `plant`
+  // section: it is the car the file describes.
+  ModelKind model = ModelKind::Paper;
+  // ModelKind::Car only: the actuators' first-order lags as the model sees them [s]. MPC-Curv
+  // sets them (its 25 ms steps resolve a 20-30 ms lag); the LTO and the simulator's `model`
+  // plant keep 0, the wheels at their command. The model takes the lag's response to the
+  // commanded ramp, delta_wheel = delta - tau d(delta)/dt (bicycle_model.hpp).
+  double model_steering_lag = 0.0;
+  double model_motor_lag = 0.0;
+
   TireParams tire_front;
   TireParams tire_rear;
 
@@ -85,8 +97,23 @@ struct VehicleParams {
   PlantParams plant;
 
   double wheelbase() const { return lf + lr; }
+  // The static axle loads (no aero, no load transfer): the paper's F_N.
   double normalLoadFront() const { return lr / (lf + lr) * mass * gravity; }
   double normalLoadRear() const { return lf / (lf + lr) * mass * gravity; }
 };
+
+// v planned with `model`: ModelKind::Car adds the wheels' inertia to the mass on v_x
+// (plant.wheel_*) and takes the steering motor's slew limit as the bound on the steering rate
+// when it is the tighter one; ModelKind::Paper leaves v as it is.
+inline VehicleParams withModel(VehicleParams v, ModelKind model) {
+  v.model = model;
+  if (model == ModelKind::Car) {
+    v.rotating_mass = v.plant.equivalentWheelMass();
+    if (v.plant.steering_rate_limit > 0.0 && v.plant.steering_rate_limit < v.steering_rate_max) {
+      v.steering_rate_max = v.plant.steering_rate_limit;
+    }
+  }
+  return v;
+}
 
 }  // namespace pitwall

@@ -15,7 +15,7 @@ job=$(echo "$out" | sed -n 's/.*"id":\([0-9]*\).*/\1/p')
 fetched=$("$pitwall" fetch "$job" --out "$work/line.csv") || fail "fetch exit $?"
 sha=$(sha256sum "$work/line.csv" | cut -d' ' -f1)
 echo "$fetched" | grep -q "\"sha256\":\"$sha\"" || fail "fetched bytes do not match the server's hash: $fetched"
-head -3 "$work/line.csv" | grep -q "s_m; x_m; y_m" || fail "not a TUM race line"
+grep -q "^# s_m; x_m; y_m" "$work/line.csv" && grep -q "^# model: paper$" "$work/line.csv" || fail "not a TUM race line with its model"
 # --version is the solver version the server stamps on the race line it serves.
 echo "$fetched" | grep -q "\"solver_version\":\"$("$pitwall" --version)\"" || fail "pitwall --version $("$pitwall" --version) is not the race line's: $fetched"
 "$pitwall" fetch --track-id 1 --vehicle-id 1 --format json --out "$work/line.json" | grep -q '"job_id":"'"$job"'"' || fail "fetch by track"

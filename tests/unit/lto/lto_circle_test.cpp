@@ -126,5 +126,52 @@ TEST(LtoCircle, LapTimeMatchesSteadyStateLimitOnInnerEdge) {
   EXPECT_LT(r.max_periodicity_error, 1e-6);
 }
 
+// The car model on the same circle, judged against the physics alone: on the car model's
+// friction rows each wheel's force is at most lambda |D| its load, so the whole car's at most
+// lambda |D| (m g + c_down v^2), and a car on a path of radius rho needs m v^2 / rho of it. The
+// fastest lap therefore takes at least 2 pi rho / v with
+//   v^2 = lambda |D| g rho / (1 - lambda |D| c_down rho / m),
+// rho the smallest radius the car's centre can ride (the inner edge less half the car), where
+// that time is smallest while lambda |D| c_down rho / m < 1/2. The model stays above the bound
+// by what the bound leaves out, measured at 4.9% when this was written: the inner wheels,
+// unloaded by the lateral transfer, carry their share of the drive force against drag and the
+// front tyre's drag (their friction rows bind first, and an axle's wheels share one slip angle),
+// the 10 cm corridor and the regularisers. Without the downforce the same bound holds with
+// c_down = 0, and the car model with downforce must beat that bound: else the aero is not in it.
+double circleLapBound(const VehicleParams& p, double downforce_coefficient) {
+  const double mu = p.ellipse_scale * std::max(std::abs(p.tire_front.D), std::abs(p.tire_rear.D));
+  const double rho = kRadius - (kHalfWidth - 0.5 * p.car_width);
+  const double aero = mu * downforce_coefficient * rho / p.mass;
+  EXPECT_LT(aero, 0.5);
+  return 2 * kPi * std::sqrt(rho * (1.0 - aero) / (mu * p.gravity));
+}
+
+TEST(LtoCircle, CarModelLapsNearTheSteadyStateBoundWithDownforce) {
+  const VehicleParams p = defaultVehicle();
+  ASSERT_GT(p.plant.downforce_coefficient, 1.0);
+  const double bound = circleLapBound(p, p.plant.downforce_coefficient);
+  const double without_aero = circleLapBound(p, 0.0);
+  ASSERT_LT(bound, 0.93 * without_aero);
+
+  LtoOptions opt;
+  opt.nodes = 200;
+  opt.model = ModelKind::Car;
+  const LtoResult r = solveLto(circleTrack(), p, opt);
+  ASSERT_TRUE(r.solved()) << r.message;
+  EXPECT_EQ(r.model, ModelKind::Car);
+  EXPECT_GE(r.lap_time_s, 0.999 * bound) << "faster than the grip allows";
+  EXPECT_LE(r.lap_time_s, 1.06 * bound);
+  EXPECT_LT(r.lap_time_s, 0.97 * without_aero) << "the downforce is not in the model";
+  EXPECT_LT(r.max_track_violation_m, 1e-3);
+  EXPECT_LT(r.max_periodicity_error, 1e-6);
+
+  VehicleParams no_aero = p;
+  no_aero.plant.downforce_coefficient = 0.0;
+  const LtoResult flat = solveLto(circleTrack(), no_aero, opt);
+  ASSERT_TRUE(flat.solved()) << flat.message;
+  EXPECT_GE(flat.lap_time_s, 0.999 * without_aero) << "faster than the grip allows";
+  EXPECT_LE(flat.lap_time_s, 1.06 * without_aero);
+}
+
 }  // namespace
 }  // namespace pitwall

@@ -14,7 +14,9 @@ namespace pitwall {
 namespace {
 
 constexpr double kLength = 6.0;
-constexpr int kRows = 2 * State::kSize + 2 * kStageInequalities;  // Hermite-Simpson interval
+// The car model's rows per point (4 track, 4 wheels' friction), the larger of the two models.
+constexpr int kInequalities = kMaxStageInequalities;
+constexpr int kRows = 2 * State::kSize + 2 * kInequalities;  // Hermite-Simpson interval
 
 LtoGrid gridAt(const std::vector<double>& node_s) {
   return makeLtoGridAt(node_s, kLength, LtoScheme::HermiteSimpson, [](double s) {
@@ -58,8 +60,8 @@ LtoMultipliers fromDensities(const LtoGrid& g, F density) {
       lk[State::kSize + i] = density(s0 + h, 30 + i);  // Simpson rows: the costate at s_k+1
     }
     for (int j = 0; j < 2; ++j) {
-      for (int i = 0; i < kStageInequalities; ++i) {
-        lk[2 * State::kSize + j * kStageInequalities + i] =
+      for (int i = 0; i < kInequalities; ++i) {
+        lk[2 * State::kSize + j * kInequalities + i] =
             g.time_weight[2 * k + j] * density(g.s[2 * k + j], 40 + i);
       }
     }
@@ -83,7 +85,7 @@ TEST(MultiplierResampling, ConstantDensitiesCarryOverExactly) {
   const LtoGrid coarse = unequalGrid();
   const LtoGrid fine = refined(coarse);
   auto constant = [](double, int kind) { return 1.0 + 0.37 * kind; };
-  expectNear(resampleMultipliers(coarse, fromDensities(coarse, constant), fine),
+  expectNear(resampleMultipliers(coarse, fromDensities(coarse, constant), fine, kInequalities),
              fromDensities(fine, constant), 1e-12);
 }
 
@@ -95,7 +97,7 @@ TEST(MultiplierResampling, SmoothDensitiesCarryOverToInterpolationAccuracy) {
   const double w = 2.0 * M_PI / kLength;
   auto smooth = [w](double s, int kind) { return 2.0 + std::sin(w * s + 0.1 * kind); };
   // Linear interpolation between samples at most 0.25 m apart: |f''| h^2 / 8 <= 0.0086.
-  expectNear(resampleMultipliers(coarse, fromDensities(coarse, smooth), fine),
+  expectNear(resampleMultipliers(coarse, fromDensities(coarse, smooth), fine, kInequalities),
              fromDensities(fine, smooth), 0.01);
 }
 
@@ -107,14 +109,20 @@ TEST(MultiplierResampling, TheSameGridGetsItsOwnMultipliersBack) {
   for (auto* v : {&m.z_lower, &m.z_upper, &m.lambda}) {
     for (double& x : *v) x = u(rng);
   }
-  expectNear(resampleMultipliers(grid, m, grid), m, 1e-12);
+  expectNear(resampleMultipliers(grid, m, grid, kInequalities), m, 1e-12);
 }
 
 TEST(MultiplierResampling, RefusesMultipliersOfAnotherGrid) {
   const LtoGrid coarse = unequalGrid();
   const LtoGrid fine = refined(coarse);
   const LtoMultipliers m = fromDensities(fine, [](double, int) { return 1.0; });
-  EXPECT_THROW(resampleMultipliers(coarse, m, fine), std::invalid_argument);
+  EXPECT_THROW(resampleMultipliers(coarse, m, fine, kInequalities), std::invalid_argument);
+  // The same multipliers read with the paper model's 6 rows per point do not fit either.
+  const LtoMultipliers own = fromDensities(coarse, [](double, int) { return 1.0; });
+  EXPECT_THROW(resampleMultipliers(coarse, own, fine, kTrackConstraints + kFrictionConstraints),
+               std::invalid_argument);
+  EXPECT_THROW(resampleMultipliers(coarse, own, fine, kMaxStageInequalities + 1),
+               std::invalid_argument);
 }
 
 }  // namespace

@@ -34,8 +34,15 @@ std::vector<double> outputsAt(const VehicleParams& p, const std::array<double, k
   return flatOutputs(evaluateStage(p, z, d));
 }
 
-TEST(ModelDerivatives, JetGradientMatchesFiniteDifferences) {
-  const VehicleParams p = defaultVehicle();
+// Both models: the paper's and the car's (ModelKind::Car, four friction rows, lags modelled).
+std::array<VehicleParams, 2> bothModels() {
+  VehicleParams car = withModel(defaultVehicle(), ModelKind::Car);
+  car.model_steering_lag = 0.03;
+  car.model_motor_lag = 0.02;
+  return {defaultVehicle(), car};
+}
+
+void expectJetGradientMatchesFiniteDifferences(const VehicleParams& p) {
   const StageData d{0.08, 1.5, 1.5};
   std::mt19937 rng(7);
   for (int trial = 0; trial < 20; ++trial) {
@@ -59,8 +66,14 @@ TEST(ModelDerivatives, JetGradientMatchesFiniteDifferences) {
   }
 }
 
-TEST(ModelDerivatives, HessianJetMatchesFiniteDifferencesOfJetGradient) {
-  const VehicleParams p = defaultVehicle();
+TEST(ModelDerivatives, JetGradientMatchesFiniteDifferences) {
+  for (const VehicleParams& p : bothModels()) {
+    SCOPED_TRACE(toString(p.model));
+    expectJetGradientMatchesFiniteDifferences(p);
+  }
+}
+
+void expectHessianJetMatchesFiniteDifferencesOfJetGradient(const VehicleParams& p) {
   const StageData d{-0.12, 1.5, 1.5};
   std::mt19937 rng(11);
   using H = HessianJet<kStageVars>;
@@ -96,6 +109,13 @@ TEST(ModelDerivatives, HessianJetMatchesFiniteDifferencesOfJetGradient) {
   }
 }
 
+TEST(ModelDerivatives, HessianJetMatchesFiniteDifferencesOfJetGradient) {
+  for (const VehicleParams& p : bothModels()) {
+    SCOPED_TRACE(toString(p.model));
+    expectHessianJetMatchesFiniteDifferencesOfJetGradient(p);
+  }
+}
+
 TEST(ModelDerivatives, JetElementaryFunctionsAreExact) {
   using H = HessianJet<1>;
   const double x0 = 0.37;
@@ -117,34 +137,36 @@ TEST(ModelDerivatives, JetElementaryFunctionsAreExact) {
 // The LTO's Hessians come from the tape (hessian_tape.hpp): it must give HessianJet's Hessian of
 // the same weighted sum of outputs, to roundoff, including weights of zero and of either sign.
 TEST(ModelDerivatives, TapeHessianOfAWeightedSumMatchesHessianJet) {
-  const VehicleParams p = defaultVehicle();
-  const StageData d{0.09, 1.5, 1.5};
-  std::mt19937 rng(5);
-  std::uniform_real_distribution<double> weight(-3.0, 3.0);
-  using H = HessianJet<kStageVars>;
-  HessianTape<kStageVars> tape;
-  for (int trial = 0; trial < 10; ++trial) {
-    const auto z = randomStage(rng);
-    std::array<H, kStageVars> zh;
-    for (int i = 0; i < kStageVars; ++i) zh[i] = H::variable(z[i], i);
-    const auto reference = flatOutputs(evaluateStage(p, zh, d));
-    const auto taped = flatOutputs(evaluateStage(p, tape.variables(z), d));
-    ASSERT_EQ(taped.size(), reference.size());
-    H::Hessian expected = H::Hessian::Zero();
-    for (std::size_t o = 0; o < taped.size(); ++o) {
-      const double w = o == 3 ? 0.0 : weight(rng);
-      EXPECT_NEAR(taped[o].value(), reference[o].v,
-                  1e-14 * std::max(1.0, std::abs(reference[o].v)));
-      tape.seed(taped[o], w);
-      expected += w * reference[o].h;
-    }
-    H::Hessian got;
-    tape.hessian(got);
-    const double scale = std::max(1.0, expected.cwiseAbs().maxCoeff());
-    for (int i = 0; i < kStageVars; ++i) {
-      for (int j = 0; j < kStageVars; ++j) {
-        EXPECT_NEAR(got(i, j), expected(i, j), 1e-12 * scale)
-            << "d2/d" << i << "d" << j << " trial " << trial;
+  for (const VehicleParams& p : bothModels()) {
+    SCOPED_TRACE(toString(p.model));
+    const StageData d{0.09, 1.5, 1.5};
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> weight(-3.0, 3.0);
+    using H = HessianJet<kStageVars>;
+    HessianTape<kStageVars> tape;
+    for (int trial = 0; trial < 10; ++trial) {
+      const auto z = randomStage(rng);
+      std::array<H, kStageVars> zh;
+      for (int i = 0; i < kStageVars; ++i) zh[i] = H::variable(z[i], i);
+      const auto reference = flatOutputs(evaluateStage(p, zh, d));
+      const auto taped = flatOutputs(evaluateStage(p, tape.variables(z), d));
+      ASSERT_EQ(taped.size(), reference.size());
+      H::Hessian expected = H::Hessian::Zero();
+      for (std::size_t o = 0; o < taped.size(); ++o) {
+        const double w = o == 3 ? 0.0 : weight(rng);
+        EXPECT_NEAR(taped[o].value(), reference[o].v,
+                    1e-14 * std::max(1.0, std::abs(reference[o].v)));
+        tape.seed(taped[o], w);
+        expected += w * reference[o].h;
+      }
+      H::Hessian got;
+      tape.hessian(got);
+      const double scale = std::max(1.0, expected.cwiseAbs().maxCoeff());
+      for (int i = 0; i < kStageVars; ++i) {
+        for (int j = 0; j < kStageVars; ++j) {
+          EXPECT_NEAR(got(i, j), expected(i, j), 1e-12 * scale)
+              << "d2/d" << i << "d" << j << " trial " << trial;
+        }
       }
     }
   }

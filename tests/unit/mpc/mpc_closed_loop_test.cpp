@@ -114,6 +114,25 @@ TEST(MpcCurvClosedLoop, FlyingLapOnFsgOnTheFullPlantStaysOnTrack) {
   EXPECT_LT(r.lap_times_s[0], 1.15 * lto.lap_time_s);
 }
 
+// The car model at both levels (LTO and MPC-Curv) on the full plant, which shares none of the
+// model's code: the lap completes within the tolerance, near the car model's own optimum. When
+// this was written the first flying lap was 3-6% above the car's LTO lap of 19.02 s (19.58 s
+// from the LTO result, 20.13 s from its TUM export: the lap moves with small changes of the
+// line; docs/mpc.md "The car model").
+TEST(MpcCurvClosedLoop, CarModelAtBothLevelsLapsFsgOnTheFullPlant) {
+  const FsgSetup& f = fsg();
+  LtoOptions lto_options;
+  lto_options.model = ModelKind::Car;
+  lto_options.nodes = defaultLtoNodes(f.track, lto_options.scheme);
+  const LtoResult lto = solveLto(f.track, f.vehicle, lto_options);
+  ASSERT_TRUE(lto.solved()) << lto.message;
+  ClosedLoopOptions o = fullPlantOptions();
+  o.mpc.model = ModelKind::Car;
+  const SimResult r = runClosedLoop(f.track, f.vehicle, raceLineFromResult(lto), o);
+  expectCleanLap(r);
+  EXPECT_LT(r.lap_times_s[0], 1.10 * lto.lap_time_s);
+}
+
 // A car whose actuators take the controller's targets (a position-controlled steering motor
 // behind a dead time and a lag): the same laps as the rate-integrating ECU. With targets rebuilt
 // from the measured angle (delta + dt rate) the outside plant left FSG within 3 s (issue 26).

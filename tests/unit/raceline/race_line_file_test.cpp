@@ -80,6 +80,15 @@ TEST(RaceLineFile, TumExportRoundTrips) {
   const RaceLine direct = raceLineFromResult(lto);
   EXPECT_NEAR(line.length_m, direct.length_m, 1e-6);
   EXPECT_NEAR(line.lap_time_s, lto.lap_time_s, 1e-4);  // the comment keeps 6 digits
+  // The header says which model planned the line, and says it for either model.
+  ASSERT_TRUE(line.model.has_value());
+  EXPECT_EQ(*line.model, lto.model);
+  LtoResult car = lto;
+  car.model = ModelKind::Car;
+  std::ostringstream car_out;
+  writeTumRaceLine(car_out, car);
+  EXPECT_NE(car_out.str().find("\n# model: car\n"), std::string::npos);
+  EXPECT_EQ(parseRaceLine(car_out.str(), "traj_race_cl.csv").model, ModelKind::Car);
 }
 
 TEST(RaceLineFile, JsonExportRoundTripsExactly) {
@@ -98,6 +107,29 @@ TEST(RaceLineFile, JsonExportRoundTripsExactly) {
   EXPECT_EQ(line.ax, direct.ax);
   EXPECT_DOUBLE_EQ(line.length_m, direct.length_m);
   EXPECT_DOUBLE_EQ(line.lap_time_s, lto.lap_time_s);
+  EXPECT_EQ(line.model, lto.model);
+}
+
+// A file that records no model (older exports) has none; one that records another is refused.
+TEST(RaceLineFile, ModelIsReadWhenRecordedAndCheckedWhenPresent) {
+  const LtoResult& lto = test::fsgLto();
+  ASSERT_TRUE(lto.solved()) << lto.message;
+  nlohmann::json doc = raceLineToJson(lto);
+  doc["model"] = "car";
+  EXPECT_EQ(parseRaceLine(doc.dump(), "a.json").model, ModelKind::Car);
+  doc.erase("model");
+  EXPECT_FALSE(parseRaceLine(doc.dump(), "a.json").model.has_value());
+  doc["model"] = "bicycle";
+  expectRejected(doc.dump(), "a.json", "\"model\" must be \"car\" or \"paper\"", std::nullopt);
+  doc["model"] = 3;
+  expectRejected(doc.dump(), "a.json", "\"model\" must be", std::nullopt);
+  std::ostringstream out;
+  writeTumRaceLine(out, lto);
+  std::string text = out.str();
+  const std::string recorded = std::string("# model: ") + toString(lto.model) + "\n";
+  ASSERT_NE(text.find(recorded), std::string::npos);
+  text.erase(text.find(recorded), recorded.size());
+  EXPECT_FALSE(parseRaceLine(text, "traj_race_cl.csv").model.has_value());
 }
 
 TEST(RaceLineFile, TumHeadingIsConvertedFromNorth) {

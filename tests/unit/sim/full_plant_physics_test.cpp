@@ -5,9 +5,9 @@
 #include <gtest/gtest.h>
 
 #include "sim_test_support.hpp"
+#include "solver/model/magic_formula.hpp"
 #include "solver/sim/combined_slip.hpp"
 #include "solver/sim/full_plant_dynamics.hpp"
-#include "solver/sim/magic_formula.hpp"
 #include "solver/sim/wheel_loads.hpp"
 
 namespace pitwall {
