@@ -16,6 +16,7 @@ nlohmann::json normalizeLtoOptions(const nlohmann::json& options) {
   FieldReader in(options, "options");
   nlohmann::json out;
   out["scheme"] = in.oneOf("scheme", {"hermite-simpson", "euler"}).value_or("hermite-simpson");
+  out["model"] = in.oneOf("model", {"paper", "car"}).value_or("paper");
   out["refine"] = in.boolean("refine").value_or(true);
   out["nodes"] = in.integer("nodes", 0, 20000).value_or(0);
   const std::optional<double> vmax = in.number("vx_max_mps", 1.0, 100.0);
@@ -45,6 +46,7 @@ nlohmann::json normalizeSimOptions(const nlohmann::json& options) {
   const std::optional<double> margin = in.number("track_margin_m", 0.0, 2.0);
   out["track_margin_m"] = margin ? nlohmann::json(*margin) : nlohmann::json();
   out["actuator"] = in.oneOf("actuator", {"rates", "targets"}).value_or("rates");
+  out["model"] = in.oneOf("model", {"paper", "car"}).value_or("paper");
   const auto plant_vehicle = in.integer("plant_vehicle_id", 1, INT64_MAX);
   out["plant_vehicle_id"] = plant_vehicle ? nlohmann::json(*plant_vehicle) : nlohmann::json();
   in.rejectUnknown();
@@ -55,6 +57,8 @@ LtoOptions ltoOptionsFromJson(const nlohmann::json& normalized, const Track& tra
   LtoOptions o;
   // Jobs stored before the option existed were solved with the paper's Euler.
   o.scheme = parseLtoScheme(normalized.value("scheme", std::string("euler")));
+  // Jobs stored before the option existed were solved with the paper's model.
+  o.model = *parseModelKind(normalized.value("model", std::string("paper")));
   o.refine = normalized.value("refine", true);
   const int nodes = normalized.at("nodes").get<int>();
   o.nodes = nodes > 0 ? nodes : defaultLtoNodes(track, o.scheme);
@@ -88,6 +92,10 @@ SimJobOptions simOptionsFromJson(const nlohmann::json& normalized) {
   const auto actuator = parseActuatorInput(normalized.value("actuator", std::string("rates")));
   o.sim.actuator = actuator ? *actuator : ActuatorInput::Rates;
   o.mpc.actuator = o.sim.actuator;
+  // The controller's model, and with it the `model` plant's (runClosedLoop); jobs stored before
+  // the option existed predicted with the paper's.
+  o.mpc.model = *parseModelKind(normalized.value("model", std::string("paper")));
+  o.sim.model = o.mpc.model;
   return o;
 }
 

@@ -29,6 +29,9 @@ nlohmann::json caseResult(const nlohmann::json& item, std::size_t index) {
   if (!name || name->empty()) throw invalidField(where + ".case", "required");
   out["case"] = *name;
   out["status"] = in.string("status", 100).value_or("");
+  // The model the case was planned with (null in runs recorded before it was: the paper's).
+  const auto model = in.oneOf("model", {"paper", "car"});
+  out["model"] = model ? nlohmann::json(*model) : nlohmann::json(nullptr);
   for (const char* key : {"lap_time_s", "solve_time_s", "sim_lap_time_s"}) {
     const auto v = in.number(key, 0.0, 1e6);
     out[key] = v ? nlohmann::json(*v) : nlohmann::json(nullptr);

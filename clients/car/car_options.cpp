@@ -9,7 +9,7 @@ namespace pitwall::car {
 const char* const kCarUsage = R"(usage:
   mpc-curv --track TRACK --raceline FILE [--vehicle FILE] [--reference raceline|centerline]
            [--horizon N] [--no-terminal] [--settings car|paper] [--actuator targets|rates]
-           [--stale-ms MS] [--replay LOG] [--stats-every K]
+           [--model paper|car] [--stale-ms MS] [--replay LOG] [--stats-every K]
 
 Reads one JSON state estimate per line on stdin (or from LOG with --replay, as fast as possible)
 and writes one JSON command per line on stdout; deadline statistics go to stderr as the last line.
@@ -19,6 +19,9 @@ margin, the wheels' inertia and the steering lag from the vehicle file, 10x stee
 --actuator targets (default): the car's actuators take delta_cmd and T_cmd as set points and it
 reports the measured steering angle as delta; rates: its ECU integrates steer_rate and
 throttle_rate. Every command carries both.
+--model paper (default): the controller predicts with the paper's bicycle model; car: with the
+vehicle file's whole car (aero, load transfer, the Magic Formula with E, wheel inertia, and with
+--settings car the steering and motor lags), docs/vehicle.md "Models".
 See docs/car.md for the protocol.
 exit codes: 0 stream ended, 2 usage, 3 bad track/race line/vehicle/replay file, 4 stdout closed,
             1 internal error
@@ -84,6 +87,11 @@ CarOptions parseCarOptions(const std::vector<std::string>& args) {
       o.actuator = value();
       if (o.actuator != "targets" && o.actuator != "rates") {
         throw UsageError("--actuator must be targets or rates, got '" + o.actuator + "'");
+      }
+    } else if (a == "--model") {
+      o.model = value();
+      if (o.model != "paper" && o.model != "car") {
+        throw UsageError("--model must be paper or car, got '" + o.model + "'");
       }
     } else if (a == "--stale-ms") {
       o.stale_ms = parsePositive(a, value());

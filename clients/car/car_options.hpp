@@ -8,7 +8,7 @@ namespace pitwall::car {
 
 // mpc-curv --track TRACK --raceline FILE [--vehicle FILE] [--reference raceline|centerline]
 //          [--horizon N] [--no-terminal] [--settings car|paper] [--actuator targets|rates]
-//          [--stale-ms MS] [--replay LOG] [--stats-every K]
+//          [--model paper|car] [--stale-ms MS] [--replay LOG] [--stats-every K]
 struct CarOptions {
   std::string track;
   std::string raceline;
@@ -23,6 +23,10 @@ struct CarOptions {
   // integrates. Both get the same commands; the controller's delay compensation models the
   // steering lag on the one the car uses (docs/car.md).
   std::string actuator = "targets";
+  // The equations the controller predicts with (docs/vehicle.md "Models"): paper, the paper's
+  // model, or car, the vehicle file's whole car. Independent of --settings, which chooses how
+  // the controller treats a car that is not its model.
+  std::string model = "paper";
   double stale_ms = 100.0;
   std::string replay;         // empty: live on stdin
   long long stats_every = 0;  // 0: statistics only at the end

@@ -29,6 +29,7 @@
 #include "solver/track/track_source.hpp"
 #include "solver/vehicle/corridor.hpp"
 #include "solver/vehicle/default_vehicle.hpp"
+#include "solver/vehicle/model_kind.hpp"
 #include "solver/vehicle/vehicle_json.hpp"
 
 namespace {
@@ -122,6 +123,7 @@ int run(const CarOptions& options) {
   mpc_options.horizon = options.horizon;
   mpc_options.terminal_speed_constraint = options.terminal;
   mpc_options.actuator = *parseActuatorInput(options.actuator);
+  mpc_options.model = *parseModelKind(options.model);
   std::unique_ptr<MpcCurv> controller;
   try {
     controller = std::make_unique<MpcCurv>(setup.vehicle, *setup.reference, mpc_options);
@@ -136,6 +138,9 @@ int run(const CarOptions& options) {
   Corridor corridor = corridorOf(setup.vehicle);
   corridor.edge_margin_m = controller->trackMargin();
   if (const auto mismatch = corridorMismatch(setup.line.corridor, corridor)) {
+    std::fprintf(stderr, "mpc-curv: warning: %s\n", mismatch->c_str());
+  }
+  if (const auto mismatch = modelMismatch(setup.line.model, mpc_options.model)) {
     std::fprintf(stderr, "mpc-curv: warning: %s\n", mismatch->c_str());
   }
   // The first plan is built now, for a car on the grid, so that no reply (the first included)
@@ -155,6 +160,7 @@ int run(const CarOptions& options) {
     ready["dt_s"] = mpc_options.dt;
     ready["terminal_speed_constraint"] = mpc_options.terminal_speed_constraint;
     ready["settings"] = options.settings;
+    ready["model"] = options.model;
     ready["delay_steps"] = mpc_options.delay_steps;
     ready["track_margin_m"] = controller->trackMargin();
     ready["actuator"] = options.actuator;

@@ -25,9 +25,11 @@ const std::vector<CommandText>& commandTexts() {
        "  pitwall lto --track TRACK [--vehicle FILE] [--scheme hermite-simpson|euler] [--nodes N]\n"
        "              [--no-refine] [--vmax MPS] --out FILE [--format tum|csv|json] [--max-iter "
        "K]\n"
-       "              [--progress] [--linear-solver block-chain|mumps]\n",
+       "              [--progress] [--linear-solver block-chain|mumps] [--model paper|car]\n",
        "Solves the minimum-lap-time race line and writes it to --out (only when solved).\n"
        "  --scheme     hermite-simpson (default) or euler (the paper's)\n"
+       "  --model      paper (default: the paper's bicycle model) or car (the vehicle file's\n"
+       "               aero, load transfer, Magic Formula with E, wheel inertia, rate limits)\n"
        "  --nodes      the paper's N; 0 or omitted = the scheme's default grid\n"
        "  --no-refine  no grid refinement where the line asks for more grip than the model gives\n"
        "  --vmax       upper bound on v_x [m/s]\n"
@@ -43,9 +45,11 @@ const std::vector<CommandText>& commandTexts() {
        "              [--track-margin M] [--laps K] [--start flying|rest] [--max-time S]\n"
        "              [--actuator targets|rates] [--no-wheel-inertia] [--no-steering-lag]\n"
        "              [--steering-weight-scale W] [--qp-kernel auto|generic|avx2] [--seed N]\n"
-       "              [--out LOG.csv]\n",
+       "              [--model paper|car] [--out LOG.csv]\n",
        "Runs MPC-Curv in closed loop on the simulator; exit 0 only when the laps completed.\n"
        "  --plant          full (default: aero, load transfer, lags, noise) or model\n"
+       "  --model          the controller's (and the model plant's) equations: paper (default)\n"
+       "                   or car (the vehicle file's whole car, with the lags on full)\n"
        "  --actuator       how the car takes the command: rates (default: its ECU integrates\n"
        "                   them) or targets (angle and torque set points, the angle reported)\n"
        "  --start          flying (on the race line at its speed, default) or rest (v = 0)\n"

@@ -19,10 +19,10 @@
 namespace pitwall::cli {
 
 int runLtoCommand(const std::vector<std::string>& args) {
-  const CommandLine cl(
-      args,
-      {"track", "vehicle", "nodes", "vmax", "out", "format", "max-iter", "scheme", "linear-solver"},
-      {"progress", "no-refine"});
+  const CommandLine cl(args,
+                       {"track", "vehicle", "nodes", "vmax", "out", "format", "max-iter", "scheme",
+                        "linear-solver", "model"},
+                       {"progress", "no-refine"});
   if (!cl.positional().empty())
     throw UsageError("unexpected argument '" + cl.positional()[0] + "'");
   const std::string track_path = cl.required("track");
@@ -34,6 +34,9 @@ int runLtoCommand(const std::vector<std::string>& args) {
     throw UsageError(e.what());
   }
   LtoOptions options;
+  const auto model = parseModelKind(cl.option("model").value_or("paper"));
+  if (!model) throw UsageError("--model must be car or paper");
+  options.model = *model;
   try {
     options.scheme = parseLtoScheme(cl.option("scheme").value_or("hermite-simpson"));
     options.linear_solver =

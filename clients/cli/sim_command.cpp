@@ -20,17 +20,20 @@
 #include "solver/track/track_source.hpp"
 #include "solver/vehicle/corridor.hpp"
 #include "solver/vehicle/default_vehicle.hpp"
+#include "solver/vehicle/model_kind.hpp"
 #include "solver/vehicle/vehicle_json.hpp"
 
 namespace pitwall::cli {
 
 int runSimCommand(const std::vector<std::string>& args) {
-  const CommandLine cl(
-      args,
-      {"track", "raceline", "vehicle", "plant", "plant-vehicle", "reference", "horizon", "laps",
-       "out", "start", "max-time", "track-margin", "delay-steps", "grip-scale", "qp-cap",
-       "qp-kernel", "seed", "steering-weight-scale", "actuator"},
-      {"no-terminal", "no-wheel-inertia", "no-steering-lag"});
+  const CommandLine cl(args, {"track",       "raceline",      "vehicle",
+                              "plant",       "plant-vehicle", "reference",
+                              "horizon",     "laps",          "out",
+                              "start",       "max-time",      "track-margin",
+                              "delay-steps", "grip-scale",    "qp-cap",
+                              "qp-kernel",   "seed",          "steering-weight-scale",
+                              "actuator",    "model"},
+                       {"no-terminal", "no-wheel-inertia", "no-steering-lag"});
   if (!cl.positional().empty())
     throw UsageError("unexpected argument '" + cl.positional()[0] + "'");
   const std::string reference_kind = cl.option("reference").value_or("raceline");
@@ -40,6 +43,9 @@ int runSimCommand(const std::vector<std::string>& args) {
   const std::string start = cl.option("start").value_or("flying");
   if (start != "flying" && start != "rest") throw UsageError("--start must be flying or rest");
   MpcOptions mpc_options;
+  const auto model = parseModelKind(cl.option("model").value_or("paper"));
+  if (!model) throw UsageError("--model must be car or paper");
+  mpc_options.model = *model;
   if (auto h = cl.integer("horizon")) {
     if (*h < 2 || *h > 400) throw UsageError("--horizon must be between 2 and 400 steps");
     mpc_options.horizon = *h;
@@ -121,6 +127,8 @@ int runSimCommand(const std::vector<std::string>& args) {
     corridor.edge_margin_m = track_margin;
     const std::optional<std::string> corridor_warning = corridorMismatch(line.corridor, corridor);
     if (corridor_warning) std::cerr << "pitwall: warning: " << *corridor_warning << "\n";
+    const std::optional<std::string> model_warning = modelMismatch(line.model, mpc_options.model);
+    if (model_warning) std::cerr << "pitwall: warning: " << *model_warning << "\n";
     ClosedLoopOptions closed_loop;
     closed_loop.centerline_reference = reference_kind == "centerline";
     closed_loop.flying_start = start == "flying";
@@ -144,6 +152,9 @@ int runSimCommand(const std::vector<std::string>& args) {
     summary["actuator"] = toString(*actuator);
     summary["corridor_warning"] =
         corridor_warning ? nlohmann::json(*corridor_warning) : nlohmann::json();
+    summary["model"] = toString(mpc_options.model);
+    summary["raceline_model"] =
+        line.model ? nlohmann::json(toString(*line.model)) : nlohmann::json();
     summary["model_wheel_inertia"] = mpc_options.model_wheel_inertia;
     summary["model_steering_lag"] = mpc_options.model_steering_lag;
     summary["steering_rate_weight_scale"] = mpc_options.steering_rate_weight_scale;

@@ -100,6 +100,12 @@ std::vector<Verdict> compare(const Suite& suite, const std::vector<CaseResult>& 
     }
     v.failures = failuresOf(*cur, base->second, c.tolerances);
     v.passed = v.failures.empty();
+    // A baseline recorded before the model was recorded was solved with the paper's.
+    const std::string base_model = base->second.model.empty() ? "paper" : base->second.model;
+    if (!cur->model.empty() && cur->model != base_model) {
+      v.notes.push_back("planned with the " + cur->model + " model, the baseline with the " +
+                        base_model + " model: re-record the baseline");
+    }
     if (cur->lap_time_s && base->second.lap_time_s) {
       v.lap_delta_s = *cur->lap_time_s - *base->second.lap_time_s;
       v.lap_delta_rel = *v.lap_delta_s / *base->second.lap_time_s;

@@ -35,6 +35,7 @@ CaseResult solveLocally(const RegressCase& c) {
     checkTrackFitsCar(track, corridorWidth(corridorOf(vehicle)));
     const LtoOptions options =
         api::ltoOptionsFromJson(api::normalizeLtoOptions(c.lto_options), track);
+    r.model = toString(options.model);
     const LtoResult lto = solveLto(track, vehicle, options);
     r.status = toString(lto.status);
     r.solve_time_s = lto.solve_time_s;
@@ -68,6 +69,7 @@ std::vector<CaseResult> runLocal(const Suite& suite, const CaseLog& log) {
     const CaseResult& r = out.back();
     std::ostringstream line;
     line << c.name << ": " << r.status;
+    if (!r.model.empty()) line << " (model " << r.model << ")";
     if (r.lap_time_s) line << ", lap " << *r.lap_time_s << " s";
     if (r.solve_time_s) line << ", solve " << *r.solve_time_s << " s";
     if (r.sim_lap_time_s) line << ", closed-loop lap " << *r.sim_lap_time_s << " s";
@@ -124,6 +126,9 @@ std::vector<CaseResult> runOnServer(cli::ServerClient& client, const Suite& suit
     r.status = result.is_object() ? result.value("status", job.at("state").get<std::string>())
                                   : job.at("state").get<std::string>();
     if (result.is_object()) {
+      if (const auto m = result.find("model"); m != result.end() && m->is_string()) {
+        r.model = m->get<std::string>();
+      }
       if (result.contains("solve_time_s")) r.solve_time_s = result.at("solve_time_s").get<double>();
       if (result.contains("iterations")) r.iterations = result.at("iterations").get<int>();
       if (result.contains("max_path_accel_excess") &&
@@ -150,6 +155,7 @@ std::vector<CaseResult> runOnServer(cli::ServerClient& client, const Suite& suit
     }
     std::ostringstream line;
     line << r.name << ": " << r.status << " (job " << p.job_id << ")";
+    if (!r.model.empty()) line << " (model " << r.model << ")";
     if (r.lap_time_s) line << ", lap " << *r.lap_time_s << " s";
     if (r.solve_time_s) line << ", solve " << *r.solve_time_s << " s";
     if (r.sim_lap_time_s) line << ", closed-loop lap " << *r.sim_lap_time_s << " s";

@@ -124,6 +124,7 @@ Suite loadSuite(const std::string& path, const std::optional<std::string>& data_
 nlohmann::json toJson(const CaseResult& r) {
   return {{"case", r.name},
           {"status", r.status},
+          {"model", r.model.empty() ? nlohmann::json() : nlohmann::json(r.model)},
           {"lap_time_s", orNull(r.lap_time_s)},
           {"solve_time_s", orNull(r.solve_time_s)},
           {"iterations", orNull(r.iterations)},
@@ -137,6 +138,8 @@ CaseResult caseResultFromJson(const nlohmann::json& j) {
   CaseResult r;
   r.name = j.at("case").get<std::string>();
   r.status = j.value("status", "");
+  if (const auto m = j.find("model"); m != j.end() && m->is_string())
+    r.model = m->get<std::string>();
   r.lap_time_s = optional<double>(j, "lap_time_s");
   r.solve_time_s = optional<double>(j, "solve_time_s");
   r.iterations = optional<int>(j, "iterations");

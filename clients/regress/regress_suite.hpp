@@ -47,6 +47,9 @@ Suite loadSuite(const std::string& path, const std::optional<std::string>& data_
 struct CaseResult {
   std::string name;
   std::string status;  // "solved" or the LTO status / error kind
+  // The model the LTO (and the sim's controller) planned with, "paper" | "car"; empty in records
+  // written before it was recorded (those were the paper's).
+  std::string model;
   std::optional<double> lap_time_s;
   std::optional<double> solve_time_s;
   std::optional<int> iterations;

@@ -16,21 +16,25 @@ TEST(CarOptions, Defaults) {
   EXPECT_EQ(o.horizon, 40);
   EXPECT_TRUE(o.terminal);
   EXPECT_EQ(o.settings, "car");
+  EXPECT_EQ(o.model, "paper");
   EXPECT_DOUBLE_EQ(o.stale_ms, 100.0);
   EXPECT_TRUE(o.replay.empty());
   EXPECT_EQ(o.stats_every, 0);
 }
 
 TEST(CarOptions, Everything) {
-  const CarOptions o =
-      parseCarOptions({"--track", "t", "--raceline", "r", "--vehicle", "v.json", "--reference",
-                       "centerline", "--horizon", "80", "--no-terminal", "--settings", "paper",
-                       "--stale-ms", "62.5", "--replay", "log.ndjson", "--stats-every", "400"});
+  const CarOptions o = parseCarOptions({"--track",   "t",        "--raceline",    "r",
+                                        "--vehicle", "v.json",   "--reference",   "centerline",
+                                        "--horizon", "80",       "--no-terminal", "--settings",
+                                        "paper",     "--model",  "car",           "--stale-ms",
+                                        "62.5",      "--replay", "log.ndjson",    "--stats-every",
+                                        "400"});
   EXPECT_EQ(o.vehicle, "v.json");
   EXPECT_EQ(o.reference, "centerline");
   EXPECT_EQ(o.horizon, 80);
   EXPECT_FALSE(o.terminal);
   EXPECT_EQ(o.settings, "paper");
+  EXPECT_EQ(o.model, "car");
   EXPECT_DOUBLE_EQ(o.stale_ms, 62.5);
   EXPECT_EQ(o.replay, "log.ndjson");
   EXPECT_EQ(o.stats_every, 400);
@@ -55,6 +59,8 @@ TEST(CarOptions, Refusals) {
   EXPECT_THROW(parseCarOptions(with({"--udp"})), UsageError);
   EXPECT_THROW(parseCarOptions(with({"--settings", "full"})), UsageError);
   EXPECT_THROW(parseCarOptions(with({"--settings"})), UsageError);
+  EXPECT_THROW(parseCarOptions(with({"--model", "full"})), UsageError);
+  EXPECT_THROW(parseCarOptions(with({"--model"})), UsageError);
   EXPECT_TRUE(parseCarOptions({"--help"}).help);
 }
 

@@ -1,5 +1,6 @@
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "api/deployment_handlers.hpp"
 #include "api/job_handlers.hpp"
@@ -319,6 +320,50 @@ TEST_F(ApiJobsTest, SimOptionsDefaultToTheFullPlantWithDelayCompensation) {
                 400)
                 .at("field"),
             "options.actuator");
+}
+
+// The model option of both job types: paper by default, car on request, paper for jobs stored
+// before it existed, anything else refused naming the field.
+TEST_F(ApiJobsTest, ModelOptionChoosesTheEquationsOfBothLevels) {
+  std::vector<CenterlinePoint> circle;
+  for (int i = 0; i < 120; ++i) {
+    const double a = 2.0 * M_PI * i / 120;
+    circle.push_back({20.0 * std::cos(a), 20.0 * std::sin(a), 2.0, 2.0});
+  }
+  const Track track = Track::fromCenterline(circle);
+  const json lto_defaults = api::normalizeLtoOptions(json::object());
+  EXPECT_EQ(lto_defaults.at("model"), "paper");
+  EXPECT_EQ(api::ltoOptionsFromJson(lto_defaults, track).model, ModelKind::Paper);
+  EXPECT_EQ(api::ltoOptionsFromJson(api::normalizeLtoOptions({{"model", "car"}}), track).model,
+            ModelKind::Car);
+  json old_lto = lto_defaults;
+  old_lto.erase("model");
+  EXPECT_EQ(api::ltoOptionsFromJson(old_lto, track).model, ModelKind::Paper);
+  EXPECT_EQ(problemOf(
+                [] {
+                  api::normalizeLtoOptions({{"model", "bicycle"}});
+                },
+                400)
+                .at("field"),
+            "options.model");
+
+  const json sim_defaults = api::normalizeSimOptions(json::object());
+  EXPECT_EQ(sim_defaults.at("model"), "paper");
+  EXPECT_EQ(api::simOptionsFromJson(sim_defaults).mpc.model, ModelKind::Paper);
+  const api::SimJobOptions car =
+      api::simOptionsFromJson(api::normalizeSimOptions({{"model", "car"}}));
+  EXPECT_EQ(car.mpc.model, ModelKind::Car);
+  EXPECT_EQ(car.sim.model, ModelKind::Car);
+  json old_sim = sim_defaults;
+  old_sim.erase("model");
+  EXPECT_EQ(api::simOptionsFromJson(old_sim).mpc.model, ModelKind::Paper);
+  EXPECT_EQ(problemOf(
+                [] {
+                  api::normalizeSimOptions({{"model", 1}});
+                },
+                400)
+                .at("field"),
+            "options.model");
 }
 
 }  // namespace
