@@ -1,7 +1,7 @@
 // LTO benchmark: solve time, iterations and lap time per track, repeated; prints one JSON line
 // per track with the median and worst solve time, the grid and the consistency figure.
 //   build/bin/bench_lto [--repeat K] [--nodes N] [--scheme S] [--no-refine]
-//                     [--linear-solver block-chain|mumps] [TRACK ...]
+//                     [--linear-solver block-chain|mumps] [--model paper|car] [TRACK ...]
 // (default: FSG, the scheme's default grid, K = 5). Where the time goes inside Ipopt:
 // PITWALL_IPOPT_OPTIONS_FILE with "print_timing_statistics yes" (docs/lto.md).
 #include <algorithm>
@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   LtoScheme scheme = LtoScheme::HermiteSimpson;
   bool refine = true;
   LtoLinearSolver linear_solver = LtoLinearSolver::BlockChain;
+  ModelKind model = LtoOptions{}.model;
   std::vector<std::string> tracks;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -35,6 +36,13 @@ int main(int argc, char** argv) {
       scheme = parseLtoScheme(argv[++i]);
     } else if (a == "--linear-solver" && i + 1 < argc) {
       linear_solver = parseLtoLinearSolver(argv[++i]);
+    } else if (a == "--model" && i + 1 < argc) {
+      const auto kind = parseModelKind(argv[++i]);
+      if (!kind) {
+        std::cerr << "--model must be paper or car\n";
+        return 2;
+      }
+      model = *kind;
     } else if (a == "--no-refine") {
       refine = false;
     } else {
@@ -48,6 +56,7 @@ int main(int argc, char** argv) {
   for (const std::string& path : tracks) {
     nlohmann::json row = {{"track", path},
                           {"scheme", toString(scheme)},
+                          {"model", toString(model)},
                           {"linear_solver", toString(linear_solver)},
                           {"repeat", repeat}};
     try {
@@ -56,6 +65,7 @@ int main(int argc, char** argv) {
       opt.scheme = scheme;
       opt.refine = refine;
       opt.linear_solver = linear_solver;
+      opt.model = model;
       opt.nodes = nodes > 0 ? nodes : defaultLtoNodes(track, scheme);
       row["initial_nodes"] = opt.nodes;
       std::vector<double> times;

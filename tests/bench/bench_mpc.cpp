@@ -37,8 +37,9 @@ constexpr const char* kUsage =
     "                 [--qp-tol TOL] [--warm-mu MU] [--warm-slack T] [--no-warm-duals]\n"
     "                 [--reference raceline|centerline] [--race-line FILE]\n"
     "                 [--qp-kernel auto|generic|avx2] [--start flying|rest]\n"
-    "                 [--actuator rates|targets] [TRACK]\n"
-    "TRACK defaults to FSG; without --race-line the LTO line is solved first (default grid).\n";
+    "                 [--actuator rates|targets] [--model paper|car] [TRACK]\n"
+    "TRACK defaults to FSG; without --race-line the LTO line is solved first (default grid),\n"
+    "with the same --model as the controller (and the model plant).\n";
 
 int run(int argc, char** argv) {
   using namespace pitwall;
@@ -56,6 +57,7 @@ int run(int argc, char** argv) {
   std::string race_line_path;
   bool rest = false;
   ActuatorInput actuator = ActuatorInput::Rates;
+  ModelKind model = MpcOptions{}.model;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--help" || a == "-h") {
@@ -103,6 +105,13 @@ int run(int argc, char** argv) {
         return 2;
       }
       actuator = *input;
+    } else if (a == "--model" && i + 1 < argc) {
+      const auto kind = parseModelKind(argv[++i]);
+      if (!kind) {
+        std::cerr << "--model must be paper or car\n";
+        return 2;
+      }
+      model = *kind;
     } else if (a == "--delay-steps" && i + 1 < argc) {
       delay_steps = std::atoi(argv[++i]);
     } else if (!a.empty() && a[0] == '-') {
@@ -118,6 +127,7 @@ int run(int argc, char** argv) {
   if (race_line_path.empty()) {
     LtoOptions lto_options;
     lto_options.nodes = defaultLtoNodes(track, lto_options.scheme);
+    lto_options.model = model;
     const LtoResult lto = solveLto(track, vehicle, lto_options);
     if (!lto.solved()) {
       std::cerr << "LTO not solved: " << lto.message << "\n";
@@ -138,6 +148,7 @@ int run(int argc, char** argv) {
   options.qp = qp_settings;
   options.qp_kernel = qp_kernel;
   options.actuator = actuator;
+  options.model = model;
   MpcCurv mpc(vehicle, reference, options);
 
   SimOptions sim;
@@ -145,6 +156,7 @@ int run(int argc, char** argv) {
   sim.laps = laps;
   sim.max_time_s = options.dt * steps;
   sim.actuator = actuator;
+  sim.model = model;
   sim.start = rest ? StartMode::Rest : StartMode::Flying;
   if (!rest) sim.initial_state = flyingStart(line, vehicle);
   const SimResult result = runSimulation(track, vehicle, mpc, sim);
@@ -159,6 +171,7 @@ int run(int argc, char** argv) {
   }
   nlohmann::json row = {{"track", path},
                         {"plant", toString(plant)},
+                        {"model", toString(model)},
                         {"horizon", horizon},
                         {"delay_steps", options.delay_steps},
                         {"recovery", shifted_recovery ? "shifted" : "rollout"},
