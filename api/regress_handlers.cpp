@@ -46,6 +46,8 @@ nlohmann::json caseResult(const nlohmann::json& item, std::size_t index) {
   if (!name || name->empty()) throw invalidField(where + ".case", "required");
   out["case"] = *name;
   if (const auto status = in.string("status", 100)) out["status"] = *status;
+  // The model the case was planned with (absent in runs recorded before it was: the paper's).
+  if (const auto model = in.oneOf("model", {"paper", "car"})) out["model"] = *model;
   for (const char* key : {"lap_time_s", "solve_time_s", "sim_lap_time_s"}) {
     if (const auto v = in.number(key, 0.0, 1e6)) out[key] = *v;
   }
