@@ -52,6 +52,7 @@ add_library(pitwall_fuzz_request_parsers STATIC
   ${CMAKE_SOURCE_DIR}/solver/lto/lto_scheme.cpp
   ${CMAKE_SOURCE_DIR}/solver/sim/actuator_input.cpp
   ${CMAKE_SOURCE_DIR}/solver/sim/plant_kind.cpp
+  ${CMAKE_SOURCE_DIR}/solver/vehicle/model_kind.cpp
 )
 target_link_libraries(pitwall_fuzz_request_parsers PUBLIC pitwall_fuzz_parsers)
 target_compile_options(pitwall_fuzz_request_parsers PRIVATE -fsanitize=fuzzer-no-link,address,undefined
