@@ -19,8 +19,14 @@ add_library(pitwall_api STATIC
   routes.cpp
   deployment_handlers.cpp
   regress_handlers.cpp
+  sector_json.cpp
   comparison_json.cpp
   compare_handlers.cpp
+  job_laps.cpp
+  sector_choice.cpp
+  lap_context.cpp
+  lap_analysis_json.cpp
+  analysis_handlers.cpp
   request_guard.cpp
   client_identity.cpp
   client_quotas.cpp

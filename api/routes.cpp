@@ -2,6 +2,7 @@
 
 #include <set>
 
+#include "api/analysis_handlers.hpp"
 #include "api/compare_handlers.hpp"
 #include "api/deployment_handlers.hpp"
 #include "api/job_handlers.hpp"
@@ -198,14 +199,36 @@ const std::vector<Route>& apiRoutes() {
        "200",
        "text/csv"},
       {"GET",
+       R"(/v1/jobs/(\d+)/analysis)",
+       "/v1/jobs/{id}/analysis",
+       {"id"},
+       getJobAnalysis,
+       false,
+       "A lap of a succeeded LTO job or a finished sim job (?lap=, ?sectors=, ?sector_starts=): "
+       "channels over s, its plan and the time difference to it, the g-g points with the car's "
+       "friction envelope, the sector table, the run's summary",
+       "200",
+       "application/json"},
+      {"POST",
+       "/v1/analysis",
+       "/v1/analysis",
+       {},
+       analyseUploadedLog,
+       true,
+       "The lap analysis of an uploaded log in the sim log's CSV format (a car's own) against "
+       "?lto_job_id='s race line; nothing is stored",
+       "200",
+       "application/json"},
+      {"GET",
        "/v1/compare",
        "/v1/compare",
        {},
        compareJobs,
        false,
-       "Two succeeded LTO jobs of one track (?a=&b=, ?sectors=3..100, ?samples=10..5000): lap "
-       "times, delta, v_x(s) of both and t_b(s) - t_a(s) on one centre-line s grid, the sectors "
-       "that differ most",
+       "Two laps of one track, each of a succeeded LTO job or a finished sim job (?a=&b=, "
+       "?lap_a=&lap_b=, ?sectors=corners|3..100 or ?sector_starts=, ?samples=10..5000): lap "
+       "times, delta, v_x(s) of both and t_b(s) - t_a(s) on one centre-line s grid, every "
+       "sector's times and speeds, what differs between the jobs",
        "200",
        "application/json"},
       {"GET",

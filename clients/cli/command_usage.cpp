@@ -83,10 +83,15 @@ const std::vector<CommandText>& commandTexts() {
       {"jobs",
        "  pitwall jobs [--state S] [--type lto|sim] [--track-id N] [--vehicle-id N] [--limit N]\n",
        "Lists jobs, newest first (a table on stderr, JSON on stdout).\n"},
-      {"compare", "  pitwall compare JOB_A JOB_B [--sectors K]\n",
-       "Compares the race lines of two succeeded LTO jobs on the same track (GET /v1/compare):\n"
-       "both lap times, the delta (B - A) and the three sectors (of K equal-length sectors of the\n"
-       "centre line, default 10) where the time difference changes most.\n"},
+      {"compare",
+       "  pitwall compare JOB_A JOB_B [--sectors corners|K | --sector-starts S1,S2,...]\n"
+       "                  [--lap-a N] [--lap-b N]\n",
+       "Compares two laps of one track (GET /v1/compare), each a succeeded LTO job's race line or\n"
+       "a lap of a finished sim job (--lap-a/--lap-b; default its fastest): both lap times, the\n"
+       "delta (B - A), what differs between the jobs (options, vehicle, solver) and every "
+       "sector's\n"
+       "times and slowest speeds, as a table on stdout. Sectors: the corners found from the\n"
+       "curvature (default), K equal-length ones, or ones starting at the given s [m].\n"},
       {"regress",
        "  pitwall regress --suite SUITE.json (--local | --server URL) (--baseline FILE | "
        "--against-db)\n"

@@ -236,37 +236,64 @@ int runJobsCommand(const std::vector<std::string>& args) {
 }
 
 int runCompareCommand(const std::vector<std::string>& args) {
-  const CommandLine cl(args, {"server", "token", "sectors"});
-  if (cl.positional().size() != 2) throw UsageError("compare needs two LTO job ids: JOB_A JOB_B");
+  const CommandLine cl(args, {"server", "token", "sectors", "sector-starts", "lap-a", "lap-b"});
+  if (cl.positional().size() != 2) {
+    throw UsageError("compare needs two job ids (LTO or sim): JOB_A JOB_B");
+  }
   const std::int64_t a = jobId(cl.positional()[0]);
   const std::int64_t b = jobId(cl.positional()[1]);
   std::string query = "/v1/compare?a=" + std::to_string(a) + "&b=" + std::to_string(b);
-  if (auto sectors = cl.integer("sectors")) query += "&sectors=" + std::to_string(*sectors);
+  // The server judges the values (and names the parameter it refuses).
+  for (const auto& [flag, parameter] :
+       std::vector<std::pair<std::string, std::string>>{{"sectors", "sectors"},
+                                                        {"sector-starts", "sector_starts"},
+                                                        {"lap-a", "lap_a"},
+                                                        {"lap-b", "lap_b"}}) {
+    if (auto v = cl.option(flag)) query += "&" + parameter + "=" + *v;
+  }
   return remote([&] {
     ServerClient client = connect(cl);
     const nlohmann::json c = client.getJson(query);
     const double delta = c.at("delta_s").get<double>();
-    std::fprintf(stderr, "A  job %lld: %.3f s\nB  job %lld: %.3f s\ndelta B - A: %+.3f s (%s)\n",
-                 static_cast<long long>(a), c.at("a").at("lap_time_s").get<double>(),
-                 static_cast<long long>(b), c.at("b").at("lap_time_s").get<double>(), delta,
-                 delta < 0   ? "B faster"
-                 : delta > 0 ? "A faster"
-                             : "equal");
-    std::fprintf(stderr, "sectors that differ most (of %d equal-length ones):\n",
-                 c.at("sector_count").get<int>());
-    nlohmann::json sectors = nlohmann::json::array();
-    for (const nlohmann::json& d : c.at("largest_sectors")) {
-      std::fprintf(stderr, "  sector %2d  s %7.1f-%7.1f m  A %.3f s  B %.3f s  B - A %+.3f s\n",
-                   d.at("index").get<int>() + 1, d.at("s_start_m").get<double>(),
-                   d.at("s_end_m").get<double>(), d.at("time_a_s").get<double>(),
-                   d.at("time_b_s").get<double>(), d.at("delta_s").get<double>());
-      sectors.push_back(d);
+    // The table on stdout for a person, the JSON as its last line for a script.
+    const auto side = [](const char* name, const nlohmann::json& s) {
+      std::string lap = s.value("type", std::string("lto")) == "sim"
+                            ? " lap " + std::to_string(s.value("lap", 1))
+                            : std::string();
+      std::printf("%s  %s job %lld%s: %.3f s\n", name, s.value("type", std::string("lto")).c_str(),
+                  static_cast<long long>(s.at("job_id").get<std::int64_t>()), lap.c_str(),
+                  s.at("lap_time_s").get<double>());
+    };
+    side("A", c.at("a"));
+    side("B", c.at("b"));
+    std::printf("delta B - A: %+.3f s (%s)\n", delta,
+                delta < 0   ? "B faster"
+                : delta > 0 ? "A faster"
+                            : "equal");
+    for (const nlohmann::json& d : c.at("differences")) {
+      std::printf("differs: %s %s -> %s\n", d.at("name").get<std::string>().c_str(),
+                  d.at("a").dump().c_str(), d.at("b").dump().c_str());
+    }
+    std::printf("%d sectors (%s):\n", c.at("sector_count").get<int>(),
+                c.at("sector_source").get<std::string>().c_str());
+    std::printf(
+        "  sector     name        s [m]          A [s]    B [s]  B - A [s]  min A/B [m/s]\n");
+    for (const nlohmann::json& d : c.at("sectors")) {
+      std::printf("  sector %2d  %-9s %6.1f-%6.1f  %7.3f  %7.3f  %+9.3f  %5.1f / %5.1f\n",
+                  d.at("number").get<int>(), d.at("name").get<std::string>().c_str(),
+                  d.at("s_start_m").get<double>(), d.at("s_end_m").get<double>(),
+                  d.at("time_a_s").get<double>(), d.at("time_b_s").get<double>(),
+                  d.at("delta_s").get<double>(), d.at("a").at("v_min_mps").get<double>(),
+                  d.at("b").at("v_min_mps").get<double>());
     }
     std::cout << nlohmann::json{{"status", "ok"},
                                 {"a", c.at("a")},
                                 {"b", c.at("b")},
                                 {"delta_s", delta},
-                                {"largest_sectors", sectors}}
+                                {"differences", c.at("differences")},
+                                {"sector_source", c.at("sector_source")},
+                                {"sectors", c.at("sectors")},
+                                {"largest_sectors", c.at("largest_sectors")}}
                      .dump()
               << std::endl;
     return static_cast<int>(kExitOk);

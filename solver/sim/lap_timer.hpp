@@ -18,6 +18,9 @@ class LapTimer {
 
   int lapsCompleted() const { return laps_; }
   bool timing() const { return timing_; }
+  // While timing: when the lap under way began, and the unwrapped s of the line it began at.
+  double lapStartTime() const { return lap_start_time_; }
+  double lapStartS() const { return next_line_ - length_; }
 
  private:
   double length_;

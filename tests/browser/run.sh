@@ -34,7 +34,7 @@ if [ "$node_major" -lt 18 ]; then
 fi
 
 # A relative screenshot path means one relative to where the script was called from.
-for var in PITWALL_SCREENSHOT PITWALL_COMPARE_SCREENSHOT; do
+for var in PITWALL_SCREENSHOT PITWALL_COMPARE_SCREENSHOT PITWALL_ANALYSIS_SCREENSHOT; do
   if [ -n "${!var:-}" ]; then export "$var=$(realpath -m "${!var}")"; fi
 done
 

@@ -8,6 +8,7 @@
 // PITWALL_SCREENSHOT where to save the screenshot after the LTO job (default: a temp file);
 //                   PITWALL_SCREENSHOT=docs/web-page.png refreshes the one in the docs
 // PITWALL_COMPARE_SCREENSHOT the same for the comparison view (docs/web-compare.png)
+// PITWALL_ANALYSIS_SCREENSHOT the same for a sim's lap analysis (docs/web-analysis.png)
 import assert from 'node:assert/strict';
 import { readFile } from 'node:fs/promises';
 import { tmpdir } from 'node:os';
@@ -25,6 +26,9 @@ const screenshotPath = path.resolve(
 );
 const compareScreenshotPath = path.resolve(
   process.env.PITWALL_COMPARE_SCREENSHOT || path.join(tmpdir(), 'pitwall-web-compare.png'),
+);
+const analysisScreenshotPath = path.resolve(
+  process.env.PITWALL_ANALYSIS_SCREENSHOT || path.join(tmpdir(), 'pitwall-web-analysis.png'),
 );
 const SOLVE_TIMEOUT_MS = 300000; // ~2 s on an idle machine; CI shares two cores with builds
 
@@ -143,6 +147,16 @@ test('upload FSG, solve the race line, see it drawn, download what the API serve
   assert.ok(json.equals(await apiBytes(`/v1/jobs/${jobId}/raceline?format=json`)),
     'JSON download differs from the API race line');
 
+  // The LTO's own lap analysis: its channels, its g-g with the car's envelope, its corners.
+  await page.waitForSelector('#analysis-plot[data-layers~="steering"]');
+  const ltoAnalysis = (await apiJson('GET', `/v1/jobs/${jobId}/analysis`)).body;
+  assert.equal(ltoAnalysis.sectors.source, 'corners');
+  assert.equal(await page.$$eval('#analysis-sectors tr', (trs) => trs.length), ltoAnalysis.sectors.items.length);
+  assert.equal(await page.textContent('#analysis-sectors tr:first-child td:first-child'),
+    ltoAnalysis.sectors.items[0].name);
+  assert.match(await page.getAttribute('#gg-plot', 'data-layers'), /points envelopes-[1-6]/);
+  assert.equal(await page.isVisible('#download-log'), false, 'an LTO has no sim log');
+
   // The job table lists the job with its lap time.
   await page.waitForSelector(`#jobs-body tr[data-job-id="${jobId}"] .state-succeeded`);
   assert.match(await page.textContent(`#jobs-body tr[data-job-id="${jobId}"]`), /19\.\d{3}/);
@@ -232,8 +246,55 @@ test('simulate on the race line: lap times or the reason it stopped, and the dri
     assert.match(await page.getAttribute('#profile', 'data-layers'), /\bsim\b/);
     assert.notEqual(await page.textContent('#sim-laps'), '–');
   }
+  const analysis = await apiJson('GET', `/v1/jobs/${jobId}/analysis`);
+  if (analysis.status === 200) await checkSimAnalysis(jobId, analysis.body);
   assert.deepEqual(pageErrors, []);
 });
+
+// The sim's lap analysis as the page shows it: the lap against its plan on one s axis, the
+// summary the API computes, a lap selector, zoom and cursor, the log download.
+async function checkSimAnalysis(jobId, expected) {
+  await page.waitForFunction((id) => document.getElementById('download-log').getAttribute('href') ===
+    `/v1/jobs/${id}/log`, jobId);
+  const lap = expected.laps.find((l) => l.lap === expected.lap);
+  // The time to the plan needs a finished lap.
+  const layers = lap.complete ? 'vx delta_t steering throttle n ay solve' : 'vx steering throttle n ay solve';
+  await page.waitForSelector(`#analysis-plot[data-layers="${layers}"]`);
+  assert.equal(await page.$$eval('#analysis-lap option', (o) => o.length), expected.laps.length);
+  const summary = await page.textContent('#analysis-summary');
+  assert.ok(summary.includes(`${lap.lap_time_s.toFixed(3)} s`), summary);
+  if (lap.complete) assert.match(summary, /gap to the LTO [+-]\d+\.\d{3} s/);
+  assert.match(summary, new RegExp(`${lap.deadline_misses} deadline misses`));
+  assert.equal(await page.$$eval('#analysis-sectors tr', (trs) => trs.length), expected.sectors.items.length);
+  // The lap (magenta) and its plan (blue) both drawn.
+  assert.ok(await pixelsNear(page, '#analysis-plot', [0xd0, 0x10, 0x8a]) > 200, 'the lap drawn');
+  assert.ok(await pixelsNear(page, '#analysis-plot', [0x15, 0x65, 0xc0]) > 200, 'its plan drawn');
+
+  // Drag across the middle of the plot: every panel shows the s range dragged over.
+  // Mouse positions are the viewport's: the plot is below the fold until scrolled to.
+  await page.locator('#analysis-plot').scrollIntoViewIfNeeded();
+  const box = await page.locator('#analysis-plot').boundingBox();
+  const full = await page.getAttribute('#analysis-plot', 'data-range');
+  assert.equal(full, `0.0,${expected.track_length_m.toFixed(1)}`);
+  await page.mouse.move(box.x + box.width * 0.4, box.y + 100);
+  await page.mouse.down();
+  await page.mouse.move(box.x + box.width * 0.6, box.y + 100, { steps: 4 });
+  await page.mouse.up();
+  await page.waitForFunction((f) => document.getElementById('analysis-plot').dataset.range !== f, full);
+  const [s0, s1] = (await page.getAttribute('#analysis-plot', 'data-range')).split(',').map(Number);
+  assert.ok(s0 > 0.25 * expected.track_length_m && s1 < 0.75 * expected.track_length_m && s1 - s0 > 10,
+    `zoomed to ${s0}..${s1}`);
+  // The readout names the channels at the cursor.
+  assert.match(await page.textContent('#analysis-readout'), /^s \d+\.\d m · vₓ \d+\.\d{2} \(plan \d+\.\d{2}\)/);
+  await page.dblclick('#analysis-plot');
+  await page.waitForFunction((f) => document.getElementById('analysis-plot').dataset.range === f, full);
+
+  // The picture: the cursor in the zoomed-out lap, over the slowest corner of the plan.
+  await page.mouse.move(box.x + box.width * 0.3, box.y + 100);
+  await page.locator('#analysis-view').screenshot({ path: analysisScreenshotPath });
+  const log = await download('#download-log');
+  assert.ok(log.equals(await apiBytes(`/v1/jobs/${jobId}/log`)), 'log download differs from the API log');
+}
 
 async function apiJson(method, urlPath, body, headers = {}) {
   const response = await fetch(server.baseUrl + urlPath, {
@@ -443,8 +504,13 @@ test('compare two race lines: both on the map, both speeds, where time is won an
   assert.match(await page.textContent('#compare-delta'), new RegExp(`B − A = \\${sign}?${expected.delta_s.toFixed(3).replace('-', '\\-')} s`));
   assert.match(await page.textContent('#compare-summary'), new RegExp(`${a.result.lap_time_s.toFixed(3)} s`));
   assert.match(await page.textContent('#compare-summary'), new RegExp(`${b.result.lap_time_s.toFixed(3)} s`));
-  const rows = await page.$$eval('#compare-sectors tr', (trs) => trs.map((tr) => tr.lastChild.textContent));
-  assert.deepEqual(rows, expected.largest_sectors.map((d) => `${d.delta_s > 0 ? '+' : ''}${d.delta_s.toFixed(3)}`));
+  // Every sector, by the API's names, with its delta.
+  const rows = await page.$$eval('#compare-sectors tr', (trs) => trs.map((tr) =>
+    `${tr.children[0].textContent} ${tr.children[4].textContent}`));
+  assert.deepEqual(rows, expected.sectors.map((d) => `${d.name} ${d.delta_s > 0 ? '+' : ''}${d.delta_s.toFixed(3)}`));
+  // The scheme is what differs, and the summary says so.
+  assert.ok(expected.differences.some((d) => d.name === 'options.scheme'), JSON.stringify(expected.differences));
+  assert.match(await page.textContent('#compare-differences'), /options\.scheme "hermite-simpson" → "euler"/);
 
   // Pixels: line A blue and line B orange on the map; won (green) or lost (red) shading.
   assert.ok(await pixelsNear(page, '#track-map', [0x15, 0x65, 0xc0]) > 300, 'line A drawn');
@@ -471,12 +537,22 @@ test('compare two race lines: both on the map, both speeds, where time is won an
   const linked = await newPage(`${server.baseUrl}/#compare=${a.id},${b.id}`);
   await linked.waitForSelector('#compare-plot[data-layers~="delta"]');
   assert.equal(await linked.textContent('#compare-delta'), await page.textContent('#compare-delta'));
-  const sim = (await apiJson('GET', '/v1/jobs?type=sim&limit=1')).body.items[0];
-  const refused = await apiJson('GET', `/v1/compare?a=${a.id}&b=${sim.id}`);
-  assert.equal(refused.status, 422);
-  await linked.evaluate((hash) => { location.hash = hash; }, `#compare=${a.id},${sim.id}`);
+  const refused = await apiJson('GET', `/v1/compare?a=${a.id}&b=999999`);
+  assert.equal(refused.status, 404);
+  await linked.evaluate((hash) => { location.hash = hash; }, `#compare=${a.id},999999`);
   await linked.waitForSelector('#error:not([hidden])');
   assert.equal(await linked.textContent('#error-detail'), refused.body.detail);
+  // A driven lap against its plan: the sim of the simulation test, when it completed a lap.
+  // (A succeeded sim completed its laps: the simulator's lap times finish the last one.)
+  const sim = (await apiJson('GET', '/v1/jobs?type=sim&state=succeeded&limit=1')).body.items[0];
+  if (sim) {
+    const driven = (await apiJson('GET', `/v1/compare?a=${sim.lto_job_id}&b=${sim.id}`)).body;
+    await linked.evaluate((hash) => { location.hash = hash; }, `#compare=${sim.lto_job_id},${sim.id}`);
+    await linked.waitForFunction((text) => document.getElementById('compare-delta').textContent.includes(text),
+      `${driven.delta_s > 0 ? '+' : ''}${driven.delta_s.toFixed(3)} s`);
+    assert.match(await linked.textContent('#compare-summary'), new RegExp(`B = sim job #${sim.id} lap ${driven.b.lap}`));
+    assert.match(await linked.getAttribute('#track-map', 'data-layers'), /compare-a compare-b/);
+  }
   await linked.close();
   assert.deepEqual(pageErrors, []);
 });

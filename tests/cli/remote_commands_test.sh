@@ -28,10 +28,10 @@ echo '{"t": 0.0, "x": 5.99, "y": 0.59, "psi": -1.47, "vx": 20.0, "vy": 0.0, "r":
 grep -q '"delta_cmd"' "$work/cmd.ndjson" || fail "mpc-curv answered nothing: $(cat "$work/mpc.err")"
 "$pitwall" jobs --state succeeded 2>/dev/null | grep -q "\"id\":$job" || fail "jobs"
 # compare: a second line of the same track on a coarser grid; lap times as the jobs say, the
-# delta their difference, three sectors.
+# delta their difference, the corner sectors in a table on stdout, the JSON its last line.
 out2=$("$pitwall" submit --track-id 1 --nodes 200 --wait 2>/dev/null) || fail "second submit exit $?"
 job2=$(echo "$out2" | sed -n 's/.*"id":\([0-9]*\).*/\1/p')
-cmp=$("$pitwall" compare "$job" "$job2" 2> "$work/compare.txt") || fail "compare exit $?"
+cmp=$("$pitwall" compare "$job" "$job2" 2>/dev/null) || fail "compare exit $?"
 # jq, not python3: a pristine Debian 12 has no python3 until the browser test's npm pulls it in.
 last_line() { printf '%s\n' "$1" | tail -n 1; }
 jq -en --argjson c "$(last_line "$cmp")" --argjson a "$(last_line "$out")" \
@@ -39,9 +39,14 @@ jq -en --argjson c "$(last_line "$cmp")" --argjson a "$(last_line "$out")" \
   (($c.a.lap_time_s - $a.lap_time_s) | fabs) < 1e-9 and
   (($c.b.lap_time_s - $b.lap_time_s) | fabs) < 1e-9 and
   (($c.delta_s - ($b.lap_time_s - $a.lap_time_s)) | fabs) < 1e-9 and
-  ($c.largest_sectors | length) == 3' > /dev/null || fail "compare: $cmp"
-grep -q "delta B - A" "$work/compare.txt" || fail "compare prints no summary: $(cat "$work/compare.txt")"
-[ "$(grep -c '^  sector' "$work/compare.txt")" -eq 3 ] || fail "compare does not list three sectors"
+  ($c.largest_sectors | length) == 3 and $c.sector_source == "corners" and
+  ([$c.sectors[] | select(.kind == "corner")] | length) >= 5 and
+  ($c.differences | map(.name) | index("options.nodes")) != null' > /dev/null || fail "compare: $cmp"
+echo "$cmp" | grep -q "delta B - A" || fail "compare prints no summary: $cmp"
+echo "$cmp" | grep -q "differs: options.nodes 300 -> 200" || fail "compare does not name the option: $cmp"
+sectors=$(jq -n --argjson c "$(last_line "$cmp")" '$c.sectors | length')
+[ "$(echo "$cmp" | grep -cE '^  sector +[0-9]')" -eq "$sectors" ] || fail "compare does not list its $sectors sectors: $cmp"
+"$pitwall" compare "$job" "$job2" --sectors 4 2>/dev/null | tail -n 1 | jq -e '.sectors | length == 4' > /dev/null || fail "compare --sectors 4"
 
 set +e
 "$pitwall" status 999 > /dev/null 2>&1; [ $? -eq 3 ] || fail "unknown job must exit 3"

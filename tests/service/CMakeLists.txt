@@ -15,6 +15,7 @@ add_executable(pitwall_service_tests
   api_handlers_test.cpp
   api_jobs_test.cpp
   api_compare_test.cpp
+  api_analysis_test.cpp
   request_guard_test.cpp
 )
 target_link_libraries(pitwall_service_tests PRIVATE pitwall_api pitwall_test_postgres

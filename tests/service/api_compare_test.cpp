@@ -4,28 +4,21 @@
 #include "api/job_handlers.hpp"
 #include "api/result_handlers.hpp"
 #include "storage/job_store.hpp"
+#include "storage/track_store.hpp"
 #include "tests/service/api_test_fixture.hpp"
+#include "tests/service/race_line_json.hpp"
 
 namespace pitwall::testing {
 namespace {
 
 using nlohmann::json;
 
-constexpr double kLength = 300.0;
-
-// A race-line JSON as the worker stores it, of a car at `speed` all the way round.
-std::string constantSpeedLine(double speed) {
-  json points = json::array();
-  for (int i = 0; i < 300; ++i) {
-    const double s = i;
-    points.push_back({{"s", s}, {"time", s / speed}, {"vx", speed}});
-  }
-  return json{{"lap_time_s", kLength / speed}, {"track_length_m", kLength}, {"points", points}}
-      .dump();
-}
-
 class ApiCompareTest : public ApiTest {
  protected:
+  double lengthOf(std::int64_t track) {
+    const auto record = storage::TrackStore(ctx_.db()).find(track);
+    return json::parse(record->facts).at("length_m").get<double>();
+  }
   std::int64_t submit(const json& body) {
     return json::parse(api::createJob(ctx_, jsonRequest(body)).body).at("id").get<std::int64_t>();
   }
@@ -37,8 +30,8 @@ class ApiCompareTest : public ApiTest {
     EXPECT_EQ(claimed->id, id);
     storage::JobOutcome outcome;
     outcome.state = "succeeded";
-    outcome.result = json{{"lap_time_s", kLength / speed}, {"scheme", "euler"}}.dump();
-    const std::string line = constantSpeedLine(speed);
+    outcome.result = json{{"lap_time_s", lengthOf(track) / speed}, {"scheme", "euler"}}.dump();
+    const std::string line = constantSpeedRaceLineJson(lengthOf(track), speed);
     outcome.files.push_back({api::kRaceLineJsonFile, "application/json", line, "hash"});
     EXPECT_TRUE(jobs.finish(claimed->id, claimed->attempts, outcome));
     return id;
@@ -54,15 +47,17 @@ class ApiCompareTest : public ApiTest {
 
 TEST_F(ApiCompareTest, TwoConstantSpeedLapsGiveTheAnalyticDelta) {
   const std::int64_t track = uploadFsg();
-  const std::int64_t a = solvedLto(track, 10.0);  // 30 s
-  const std::int64_t b = solvedLto(track, 12.0);  // 25 s
-  const json c =
-      json::parse(api::compareJobs(ctx_, compare(std::to_string(a), std::to_string(b))).body);
-  EXPECT_DOUBLE_EQ(c.at("a").at("lap_time_s"), 30.0);
-  EXPECT_DOUBLE_EQ(c.at("b").at("lap_time_s"), 25.0);
+  const double length = lengthOf(track);
+  const std::int64_t a = solvedLto(track, 10.0);
+  const std::int64_t b = solvedLto(track, 12.0);
+  api::ApiRequest request = compare(std::to_string(a), std::to_string(b));
+  request.query["sectors"] = "10";
+  const json c = json::parse(api::compareJobs(ctx_, request).body);
+  EXPECT_DOUBLE_EQ(c.at("a").at("lap_time_s"), length / 10.0);
+  EXPECT_DOUBLE_EQ(c.at("b").at("lap_time_s"), length / 12.0);
   EXPECT_EQ(c.at("a").at("job_id"), a);
   EXPECT_EQ(c.at("a").at("scheme"), "euler");
-  EXPECT_NEAR(c.at("delta_s").get<double>(), -5.0, 1e-12);
+  EXPECT_NEAR(c.at("delta_s").get<double>(), -length / 60.0, 1e-9);
   EXPECT_EQ(c.at("faster"), "b");
   const json& samples = c.at("samples");
   ASSERT_EQ(samples.at("s_m").size(), 500u);
@@ -73,9 +68,15 @@ TEST_F(ApiCompareTest, TwoConstantSpeedLapsGiveTheAnalyticDelta) {
     EXPECT_NEAR(samples.at("vx_b_mps")[k].get<double>(), 12.0, 1e-12);
   }
   EXPECT_EQ(c.at("sectors").size(), 10u);
+  EXPECT_EQ(c.at("sector_source"), "equal");
   EXPECT_EQ(c.at("largest_sectors").size(), 3u);
-  EXPECT_NEAR(c.at("sectors")[4].at("delta_s").get<double>(), -0.5, 1e-9);  // 30 m: 3 s vs 2.5 s
+  // A tenth of the lap: length/100 s against length/120 s.
+  EXPECT_NEAR(c.at("sectors")[4].at("delta_s").get<double>(), -length / 600.0, 1e-9);
+  EXPECT_EQ(c.at("sectors")[4].at("number"), 5);
+  EXPECT_EQ(c.at("sectors")[4].at("name"), "S5");
   EXPECT_EQ(c.at("track_id"), track);
+  // No options and one car: nothing differs but the laps.
+  EXPECT_TRUE(c.at("differences").empty()) << c.at("differences").dump();
 
   api::ApiRequest sectors = compare(std::to_string(a), std::to_string(b));
   sectors.query["sectors"] = "4";
@@ -100,8 +101,10 @@ TEST_F(ApiCompareTest, PairsThatCannotBeComparedAreNamedProblems) {
   EXPECT_EQ(p.at("parameter"), "a");
   p = problemOf([&] { api::compareJobs(ctx_, compare(A, "999")); }, 404);
   EXPECT_EQ(p.at("parameter"), "b");
-  p = problemOf([&] { api::compareJobs(ctx_, compare(A, std::to_string(sim))); }, 422);
-  EXPECT_EQ(p.at("type"), "/problems/not_an_lto_job");
+  // A sim compares once it has finished and stored its log.
+  p = problemOf([&] { api::compareJobs(ctx_, compare(A, std::to_string(sim))); }, 409);
+  EXPECT_EQ(p.at("type"), "/problems/job_not_finished");
+  EXPECT_EQ(p.at("parameter"), "b");
   p = problemOf([&] { api::compareJobs(ctx_, compare(std::to_string(queued), A)); }, 409);
   EXPECT_EQ(p.at("type"), "/problems/lto_not_succeeded");
   EXPECT_EQ(p.at("state"), "queued");

@@ -61,6 +61,7 @@ export const api = {
   compare: (a, b) => request('GET', `/v1/compare?a=${a}&b=${b}`),
   raceLine: (id) => request('GET', `/v1/jobs/${id}/raceline?format=json`),
   simLog: (id) => request('GET', `/v1/jobs/${id}/log`, { as: 'text' }),
+  analysis: (id, lap) => request('GET', `/v1/jobs/${id}/analysis${lap ? `?lap=${lap}` : ''}`),
 
   // Multipart with the file's own name: the server tells the format partly by the extension.
   uploadTrack(file, name) {

@@ -14,6 +14,7 @@ import {
 } from './job_options_form.js';
 import { drawComparePlot, LINE_COLORS } from './compare_plot.js';
 import { renderJobsTable } from './jobs_table.js';
+import { drawGG, drawLapChannels, readout } from './lap_analysis_plot.js';
 import { watchJob } from './job_watch.js';
 import { drawProfile } from './profile_plot.js';
 import { parseSimLog } from './sim_log.js';
@@ -29,7 +30,11 @@ const state = {
   speedRange: null,
   simLog: null, // {s, vx, x, y} of the simulation drawn
   compare: null, // {data (GET /v1/compare), lineA, lineB (points)} while comparing
+  // The lap analysis of the job shown (GET /v1/jobs/{id}/analysis): {data, jobId, range (the
+  // s range every channel panel shows), cursor (s or null)}.
+  analysis: null,
 };
+let analysisGeometry = null; // what drawLapChannels returned: mouse x → s
 
 // ---- messages -------------------------------------------------------------------------------
 
@@ -81,6 +86,12 @@ function redraw() {
     $('profile-view').hidden = Boolean(c);
     if (c) drawComparePlot($('compare-plot'), c.data);
     else drawProfile($('profile'), state);
+    const a = state.analysis;
+    $('analysis-view').hidden = !a || Boolean(c);
+    if (a && !c) {
+      analysisGeometry = drawLapChannels($('analysis-plot'), a.data, a);
+      drawGG($('gg-plot'), a.data.gg);
+    }
     $('speed-legend').hidden = !state.raceLine || Boolean(c);
     for (const key of document.querySelectorAll('.key-lto')) key.hidden = !state.raceLine;
     for (const key of document.querySelectorAll('.key-sim')) key.hidden = !state.simLog || Boolean(c);
@@ -105,7 +116,7 @@ async function loadTracks(selectedId) {
 
 async function selectTrack(id) {
   state.track = null;
-  state.ltoJob = state.raceLine = state.speedRange = state.simLog = null;
+  state.ltoJob = state.raceLine = state.speedRange = state.simLog = state.analysis = null;
   for (const section of Object.values(sections)) {
     releaseSection(section);
     $(section.status).textContent = '';
@@ -284,6 +295,7 @@ async function showLto(job) {
   setDownload($('download-tum'), job.id, 'tum', `pitwall-job-${job.id}-raceline.csv`);
   setDownload($('download-json'), job.id, 'json', `pitwall-job-${job.id}-raceline.json`);
   $('downloads').hidden = false;
+  await showAnalysisOrSay(job.id);
   await loadCompareChoices();
   updateButtons();
   redraw();
@@ -322,7 +334,121 @@ async function showSim(job) {
   const laps = (r.lap_times_s || []).map((t) => `${t.toFixed(3)} s`);
   $('sim-laps').textContent = laps.length ? laps.join(', ') : 'no lap completed';
   state.simLog = parseSimLog(await api.simLog(job.id));
+  await showAnalysisOrSay(job.id);
   redraw();
+}
+
+// The analysis of a job whose line or log is drawn anyway: a run that ended before its first
+// timed lap has no lap to analyse (422), said nowhere; any other refusal is shown in the banner,
+// the rest of the job stays on screen.
+async function showAnalysisOrSay(jobId) {
+  try {
+    await showAnalysis(jobId);
+  } catch (e) {
+    state.analysis = null;
+    if (!(e instanceof ApiError && e.status === 422)) showError(e);
+  }
+}
+
+// ---- the lap analysis: channels, g-g, sectors -----------------------------------------------
+
+function fixed(v, digits) {
+  return typeof v === 'number' ? v.toFixed(digits) : '–';
+}
+
+function analysisSummary(data) {
+  const lap = data.laps.find((l) => l.lap === data.lap);
+  const parts = [`lap ${lap.lap}: ${lap.lap_time_s.toFixed(3)} s${lap.complete ? '' : ' (not finished)'}`];
+  if (data.kind !== 'lto' && lap.gap_to_plan_s != null) {
+    const sign = lap.gap_to_plan_s >= 0 ? '+' : '';
+    parts.push(`gap to the LTO ${sign}${lap.gap_to_plan_s.toFixed(3)} s ` +
+      `(${sign}${lap.gap_to_plan_pct.toFixed(1)} %, plan ${data.summary.plan_lap_time_s.toFixed(3)} s)`);
+  }
+  if (lap.deadline_misses != null) {
+    parts.push(`${lap.deadline_misses} deadline misses, solve max ${lap.solve_ms_max.toFixed(2)} ms`);
+  }
+  parts.push(`max |n| ${lap.max_abs_n_m.toFixed(2)} m`);
+  if (typeof data.summary.max_track_violation_m === 'number') {
+    parts.push(`edge excess ${data.summary.max_track_violation_m.toFixed(3)} m`);
+  }
+  return parts.join(' · ');
+}
+
+function analysisSectorRow(item) {
+  const tr = document.createElement('tr');
+  const plan = item.plan;
+  const cells = [
+    item.name,
+    `${item.s_start_m.toFixed(0)}–${item.s_end_m.toFixed(0)}`,
+    fixed(item.time_s, 3),
+    plan ? plan.time_s.toFixed(3) : '–',
+    item.delta_s != null ? `${item.delta_s > 0 ? '+' : ''}${item.delta_s.toFixed(3)}` : '–',
+    item.time_s != null
+      ? `${item.v_entry_mps.toFixed(1)} / ${item.v_min_mps.toFixed(1)} / ${item.v_exit_mps.toFixed(1)}`
+      : '–',
+  ];
+  for (const text of cells) {
+    const td = document.createElement('td');
+    td.textContent = text;
+    tr.append(td);
+  }
+  if (item.delta_s != null) tr.children[4].className = item.delta_s < 0 ? 'gain' : 'loss';
+  return tr;
+}
+
+// Loads and shows the analysis of a job's lap (the fastest complete one unless `lap`); the s
+// range is kept when the lap changes, so a zoomed corner stays zoomed.
+async function showAnalysis(jobId, lap) {
+  const data = await api.analysis(jobId, lap);
+  const keep = state.analysis && state.analysis.jobId === jobId ? state.analysis.range : null;
+  state.analysis = { data, jobId, range: keep || [0, data.track_length_m], cursor: null };
+  const select = $('analysis-lap');
+  select.replaceChildren(...data.laps.map((l) => new Option(
+    `${l.lap}: ${l.lap_time_s.toFixed(3)} s${l.complete ? '' : ' (unfinished)'}`, l.lap)));
+  select.value = String(data.lap);
+  $('analysis-summary').textContent = analysisSummary(data);
+  $('analysis-sectors').replaceChildren(...data.sectors.items.map(analysisSectorRow));
+  const log = $('download-log');
+  log.hidden = data.kind !== 'sim';
+  log.href = `/v1/jobs/${jobId}/log`;
+  log.download = `pitwall-job-${jobId}-sim-log.csv`;
+  for (const key of document.querySelectorAll('.key-plan')) key.hidden = !data.plan;
+  redraw();
+}
+
+// Drag across the channels to zoom into that s range (every panel), double-click for the whole
+// lap; the cursor's s marks every panel and the readout gives every channel's value there.
+function wireAnalysisPlot(canvas) {
+  let dragFrom = null;
+  const sOf = (ev) => {
+    if (!analysisGeometry || !state.analysis) return null;
+    const rect = canvas.getBoundingClientRect();
+    const [lo, hi] = state.analysis.range;
+    return Math.min(hi, Math.max(lo, analysisGeometry.sAt(ev.clientX - rect.left)));
+  };
+  canvas.addEventListener('mousedown', (ev) => {
+    dragFrom = sOf(ev);
+  });
+  canvas.addEventListener('mousemove', (ev) => {
+    const s = sOf(ev);
+    if (s == null) return;
+    state.analysis.cursor = s;
+    $('analysis-readout').textContent = readout(state.analysis.data, s);
+    redraw();
+  });
+  canvas.addEventListener('mouseup', (ev) => {
+    const s = sOf(ev);
+    if (dragFrom != null && s != null && Math.abs(s - dragFrom) > 1) {
+      state.analysis.range = [Math.min(s, dragFrom), Math.max(s, dragFrom)];
+      redraw();
+    }
+    dragFrom = null;
+  });
+  canvas.addEventListener('dblclick', () => {
+    if (!state.analysis) return;
+    state.analysis.range = [0, state.analysis.data.track_length_m];
+    redraw();
+  });
 }
 
 async function showSimJob(job, lto) {
@@ -389,6 +515,12 @@ function ltoLabel(job) {
   return `#${job.id} ${lap} ${r.scheme || ''}, vehicle ${job.vehicle_id}`;
 }
 
+function simLabel(job) {
+  const laps = ((job.result || {}).lap_times_s || []).filter((l) => typeof l === 'number');
+  const best = laps.length ? `${Math.min(...laps).toFixed(3)} s` : '';
+  return `#${job.id} sim ${best} on #${job.lto_job_id}, vehicle ${job.vehicle_id}`;
+}
+
 // The succeeded LTO jobs of the selected track, newest first: A defaults to the second newest,
 // B to the newest, the usual question being "what did the last change do".
 async function loadCompareChoices(chosen = {}) {
@@ -399,14 +531,24 @@ async function loadCompareChoices(chosen = {}) {
   a.replaceChildren();
   b.replaceChildren();
   if (state.track) {
-    const { items } = await api.jobs({ type: 'lto', state: 'succeeded', track_id: state.track.id, limit: 200 });
-    for (const job of items) {
-      a.append(new Option(ltoLabel(job), job.id));
-      b.append(new Option(ltoLabel(job), job.id));
+    const [{ items }, sims] = await Promise.all([
+      api.jobs({ type: 'lto', state: 'succeeded', track_id: state.track.id, limit: 200 }),
+      api.jobs({ type: 'sim', state: 'succeeded', track_id: state.track.id, limit: 200 }),
+    ]);
+    for (const select of [a, b]) {
+      const lines = document.createElement('optgroup');
+      lines.label = 'race lines (LTO)';
+      lines.append(...items.map((job) => new Option(ltoLabel(job), job.id)));
+      // A driven lap (its fastest) against a race line, or against another sim's.
+      const driven = document.createElement('optgroup');
+      driven.label = 'driven laps (sim)';
+      driven.append(...sims.items.map((job) => new Option(simLabel(job), job.id)));
+      select.append(lines, driven);
     }
     const ids = items.map((j) => String(j.id));
-    a.value = ids.includes(keepA) ? keepA : ids[1] || ids[0] || '';
-    b.value = ids.includes(keepB) ? keepB : ids[0] || '';
+    const all = [...ids, ...sims.items.map((j) => String(j.id))];
+    a.value = all.includes(keepA) ? keepA : ids[1] || ids[0] || '';
+    b.value = all.includes(keepB) ? keepB : ids[0] || '';
   }
   updateButtons();
 }
@@ -420,24 +562,26 @@ function hideCompare() {
 function sectorRow(sector) {
   const tr = document.createElement('tr');
   const cells = [
-    `S${sector.index + 1}`,
+    sector.name,
     `${sector.s_start_m.toFixed(0)}–${sector.s_end_m.toFixed(0)}`,
     sector.time_a_s.toFixed(3),
     sector.time_b_s.toFixed(3),
     `${sector.delta_s > 0 ? '+' : ''}${sector.delta_s.toFixed(3)}`,
+    `${sector.a.v_min_mps.toFixed(1)} / ${sector.b.v_min_mps.toFixed(1)}`,
   ];
   for (const text of cells) {
     const td = document.createElement('td');
     td.textContent = text;
     tr.append(td);
   }
-  tr.lastChild.className = sector.delta_s < 0 ? 'gain' : 'loss';
+  tr.children[4].className = sector.delta_s < 0 ? 'gain' : 'loss';
   return tr;
 }
 
 function showCompareSummary(data) {
   const summary = $('compare-summary');
-  const side = (label, d) => `${label} = job #${d.job_id} (vehicle ${d.vehicle_id}` +
+  const side = (label, d) => `${label} = ${d.type} job #${d.job_id}` +
+    `${d.type === 'sim' ? ' lap ' + d.lap : ''} (${d.vehicle || 'vehicle'} #${d.vehicle_id}` +
     `${d.scheme ? ', ' + d.scheme : ''}): ${d.lap_time_s.toFixed(3)} s`;
   const verdict = data.delta_s < 0 ? 'B is faster' : data.delta_s > 0 ? 'A is faster' : 'equal';
   summary.replaceChildren();
@@ -451,17 +595,32 @@ function showCompareSummary(data) {
   delta.id = 'compare-delta';
   delta.textContent = `B − A = ${data.delta_s > 0 ? '+' : ''}${data.delta_s.toFixed(3)} s (${verdict})`;
   summary.append(delta);
-  $('compare-sectors').replaceChildren(...data.largest_sectors.map(sectorRow));
+  // What differs besides the laps, so a changed parameter is named, not only the ids.
+  const differences = document.createElement('div');
+  differences.className = 'differences';
+  differences.id = 'compare-differences';
+  const value = (v) => (v == null ? '–' : typeof v === 'number' ? String(v) : JSON.stringify(v));
+  differences.textContent = data.differences.length
+    ? `differs: ${data.differences.map((d) => `${d.name} ${value(d.a)} → ${value(d.b)}`).join('; ')}`
+    : 'same car, options and solver';
+  summary.append(differences);
+  $('compare-sectors').replaceChildren(...data.sectors.map(sectorRow));
 }
 
 // Both lines on the map, both v_x(s) and t_B − t_A over s; the API refuses pairs that cannot
-// be compared (a sim job, an unfinished job, two tracks) in its own words.
+// be compared (an unfinished job, two tracks) in its own words.
 async function openCompare(a, b) {
   const data = await api.compare(a, b);
-  const [lineA, lineB] = await Promise.all([api.raceLine(a), api.raceLine(b)]);
+  // A race line's points, or where the car drove the compared lap (its analysis channels).
+  const lineOf = async (side) => {
+    if (side.type === 'lto') return (await api.raceLine(side.job_id)).points;
+    const { channels } = await api.analysis(side.job_id, side.lap);
+    return channels.x_m.map((x, i) => ({ x, y: channels.y_m[i] }));
+  };
+  const [pointsA, pointsB] = await Promise.all([lineOf(data.a), lineOf(data.b)]);
   if (!state.track || state.track.id !== data.track_id) await selectTrack(data.track_id);
   await loadCompareChoices({ a, b });
-  state.compare = { data, lineA: lineA.points, lineB: lineB.points };
+  state.compare = { data, lineA: pointsA, lineB: pointsB };
   showCompareSummary(data);
   redraw();
 }
@@ -605,11 +764,18 @@ function init() {
   clearErrorsOnEdit($('sim-options'));
   wireDownload($('download-tum'));
   wireDownload($('download-json'));
+  wireDownload($('download-log'));
+  wireAnalysisPlot($('analysis-plot'));
+  $('analysis-lap').addEventListener(
+    'change',
+    guarded((ev) => showAnalysis(state.analysis.jobId, Number(ev.target.value))),
+  );
   window.addEventListener('hashchange', guarded(followAddress));
   window.addEventListener('popstate', guarded(followAddress));
 
   new ResizeObserver(redraw).observe($('track-map'));
   new ResizeObserver(redraw).observe($('compare-plot'));
+  new ResizeObserver(redraw).observe($('analysis-plot'));
   guarded(async () => {
     const [defaults] = await Promise.all([api.jobOptions(), loadTracks(), loadVehicles()]);
     fillDefaults($('lto-options'), defaults.lto);

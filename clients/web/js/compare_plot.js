@@ -42,7 +42,7 @@ function markSectors(ctx, box, scale, sectors) {
     ctx.fillRect(x0, box.y, x1 - x0, box.h);
     ctx.fillStyle = sector.delta_s < 0 ? '#2e7d32' : '#c62828';
     const sign = sector.delta_s > 0 ? '+' : '';
-    ctx.fillText(`S${sector.index + 1} ${sign}${sector.delta_s.toFixed(3)} s`, (x0 + x1) / 2,
+    ctx.fillText(`${sector.name} ${sign}${sector.delta_s.toFixed(3)} s`, (x0 + x1) / 2,
       box.y + 12);
   }
   ctx.restore();

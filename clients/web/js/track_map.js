@@ -122,7 +122,7 @@ function drawComparedLines(ctx, g, view, compared) {
     let i = g.s.findIndex((s) => s >= middle);
     if (i < 0) i = g.s.length - 1;
     ctx.fillStyle = sector.delta_s < 0 ? '#2e7d32' : '#c62828';
-    ctx.fillText(`S${sector.index + 1}`, view.px(g.x[i]), view.py(g.y[i]) - 6);
+    ctx.fillText(sector.name, view.px(g.x[i]), view.py(g.y[i]) - 6);
   }
 }
 

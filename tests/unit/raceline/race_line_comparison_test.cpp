@@ -42,7 +42,7 @@ TEST(RaceLineComparison, ConstantSpeedsGiveTheAnalyticDelta) {
   // gives B 0.5 s.
   const LapProfile a = lapAt(tenEverywhere);
   const LapProfile b = lapAt([](double) { return 20.0; });
-  const RaceLineComparison c = compareRaceLines(a, b, 100.0, {201, 10});
+  const RaceLineComparison c = compareRaceLines(a, b, 100.0, {201, equalSectors(100.0, 10)});
   EXPECT_NEAR(c.lap_time_a_s, 10.0, 1e-12);
   EXPECT_NEAR(c.lap_time_b_s, 5.0, 1e-12);
   EXPECT_NEAR(c.delta_s, -5.0, 1e-12);
@@ -55,10 +55,12 @@ TEST(RaceLineComparison, ConstantSpeedsGiveTheAnalyticDelta) {
   }
   ASSERT_EQ(c.sectors.size(), 10u);
   for (const SectorDelta& d : c.sectors) {
-    EXPECT_NEAR(d.s_end_m - d.s_start_m, 10.0, 1e-12);
-    EXPECT_NEAR(d.time_a_s, 1.0, 1e-9);
-    EXPECT_NEAR(d.time_b_s, 0.5, 1e-9);
+    EXPECT_NEAR(d.sector.s_end_m - d.sector.s_start_m, 10.0, 1e-12);
+    EXPECT_NEAR(d.a.time_s, 1.0, 1e-9);
+    EXPECT_NEAR(d.b.time_s, 0.5, 1e-9);
     EXPECT_NEAR(d.delta_s, -0.5, 1e-9);
+    EXPECT_NEAR(d.a.v_entry_mps, 10.0, 1e-12);
+    EXPECT_NEAR(d.b.v_min_mps, 20.0, 1e-12);
   }
 }
 
@@ -67,16 +69,21 @@ TEST(RaceLineComparison, LargestSectorsAreWhereTimeIsWonAndLost) {
   // Sector 2: 0.5 s instead of 1 s; sector 6: 2 s; sector 8: 0.8 s. Lap: 10 - 0.5 + 1 - 0.2.
   EXPECT_NEAR(c.delta_s, 0.3, 1e-9);
   ASSERT_EQ(c.largest.size(), 3u);
-  EXPECT_EQ(c.largest[0].index, 6);
+  // Sectors are numbered from 1 at the start line: 60..70 m is the seventh, S7.
+  EXPECT_EQ(c.largest[0].sector.number, 7);
+  EXPECT_EQ(c.largest[0].sector.name, "S7");
   EXPECT_NEAR(c.largest[0].delta_s, 1.0, 1e-9);
-  EXPECT_NEAR(c.largest[0].s_start_m, 60.0, 1e-12);
-  EXPECT_EQ(c.largest[1].index, 2);
+  EXPECT_NEAR(c.largest[0].sector.s_start_m, 60.0, 1e-12);
+  // B's slowest point in it: 5 m/s from its start.
+  EXPECT_NEAR(c.largest[0].b.v_min_mps, 5.0, 1e-12);
+  EXPECT_NEAR(c.largest[0].b.s_min_m, 60.0, 0.5 + 1e-12);
+  EXPECT_EQ(c.largest[1].sector.number, 3);
   EXPECT_NEAR(c.largest[1].delta_s, -0.5, 1e-9);
-  EXPECT_EQ(c.largest[2].index, 8);
+  EXPECT_EQ(c.largest[2].sector.number, 9);
   EXPECT_NEAR(c.largest[2].delta_s, -0.2, 1e-9);
   // The cumulative difference: flat, down 0.5 s through sector 2, up 1 s through sector 6.
   const RaceLineComparison fine =
-      compareRaceLines(lapAt(tenEverywhere), lapAt(variedB), 100.0, {101, 10});
+      compareRaceLines(lapAt(tenEverywhere), lapAt(variedB), 100.0, {101, {}});
   EXPECT_NEAR(fine.delta_t[20], 0.0, 1e-9);
   EXPECT_NEAR(fine.delta_t[30], -0.5, 1e-9);
   EXPECT_NEAR(fine.delta_t[60], -0.5, 1e-9);
@@ -101,7 +108,7 @@ TEST(RaceLineComparison, WrapsAcrossTheStartLineWhenTheFirstPointIsPastIt) {
   for (double& t : b.time) t = (t - 7.0) * 2.0;
   for (double& v : b.vx) v = 5.0;
   b.lap_time_s = 20.0;
-  const RaceLineComparison c = compareRaceLines(a, b, 100.0, {11, 4});
+  const RaceLineComparison c = compareRaceLines(a, b, 100.0, {11, equalSectors(100.0, 4)});
   for (std::size_t k = 0; k < c.s.size(); ++k) EXPECT_NEAR(c.delta_t[k], c.s[k] / 10.0, 1e-9);
   EXPECT_NEAR(c.sectors[0].delta_s, 2.5, 1e-9);
 }
@@ -126,8 +133,8 @@ TEST(RaceLineComparison, RefusesWhatIsNotALapOfThisTrack) {
   LapProfile no_lap = good;
   no_lap.lap_time_s = 0.0;
   EXPECT_NE(message(no_lap).find("lap time"), std::string::npos);
-  EXPECT_THROW(compareRaceLines(good, good, 100.0, {1, 10}), std::invalid_argument);
-  EXPECT_THROW(compareRaceLines(good, good, 100.0, {100, 0}), std::invalid_argument);
+  EXPECT_THROW(compareRaceLines(good, good, 100.0, {1, {}}), std::invalid_argument);
+  EXPECT_THROW(equalSectors(100.0, 0), std::invalid_argument);
 }
 
 }  // namespace
