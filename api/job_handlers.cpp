@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "api/client_quotas.hpp"
+#include "api/job_option_table.hpp"
 #include "api/job_options.hpp"
 #include "api/json_body.hpp"
 #include "api/pagination.hpp"
@@ -227,10 +228,14 @@ ApiResponse cancelJob(ServiceContext& ctx, const ApiRequest& request) {
 
 ApiResponse jobOptionDefaults(ServiceContext& ctx, const ApiRequest&) {
   // The validators themselves, given nothing: the defaults cannot drift from what a job stores.
+  // The fields are the option table itself, from which clients build their forms.
+  const WorkerBounds& bounds = ctx.limits().worker;
   ApiResponse response;
-  response.body =
-      dumpJson({{"lto", normalizeLtoOptions(nlohmann::json::object(), ctx.limits().worker)},
-                {"sim", normalizeSimOptions(nlohmann::json::object())}});
+  response.body = dumpJson({{"lto", normalizeLtoOptions(nlohmann::json::object(), bounds)},
+                            {"sim", normalizeSimOptions(nlohmann::json::object())},
+                            {"fields",
+                             {{"lto", jobOptionFieldsJson("lto", bounds)},
+                              {"sim", jobOptionFieldsJson("sim", bounds)}}}});
   return response;
 }
 

@@ -1,73 +1,17 @@
 #include "api/job_options.hpp"
 
 #include <algorithm>
-#include <cstdint>
-#include <optional>
-#include <sstream>
 
-#include "solver/mpc/inputs_in_flight.hpp"
+#include "api/job_option_table.hpp"
+#include "api/problem.hpp"
+#include "solver/lto/lto_grid.hpp"
 #include "solver/mpc/mpc_options.hpp"
 #include "solver/sim/actuator_input.hpp"
 
-#include "api/json_body.hpp"
-#include "api/problem.hpp"
-#include "solver/lto/lto_grid.hpp"
-#include "solver/lto/lto_memory.hpp"
-
 namespace pitwall::api {
 
-namespace {
-
-std::string seconds(double s) {
-  std::ostringstream out;
-  out << s;
-  return out.str();
-}
-
-// A grid of `intervals` does not fit the worker: what it needs, what the worker has, and the
-// largest grid that fits.
-std::string gridTooLarge(int intervals, LtoScheme scheme, const WorkerBounds& bounds) {
-  return "a grid of " + std::to_string(intervals) + " intervals needs about " +
-         std::to_string((ltoMemoryBytes(intervals, scheme) >> 20) + kWorkerBaseMib) +
-         " MiB, more than a worker's " + std::to_string(bounds.memory_mib) +
-         " MiB (the server's --worker-memory-mb); at most " +
-         std::to_string(maxLtoIntervals(bounds, scheme) - 1) + " nodes with this scheme";
-}
-
-}  // namespace
-
-int maxLtoIntervals(const WorkerBounds& bounds, LtoScheme scheme) {
-  const std::size_t lto_mib =
-      bounds.memory_mib > kWorkerBaseMib ? bounds.memory_mib - kWorkerBaseMib : 0;
-  return std::min(LtoOptions{}.max_intervals, ltoIntervalsWithin(lto_mib << 20, scheme));
-}
-
 nlohmann::json normalizeLtoOptions(const nlohmann::json& options, const WorkerBounds& bounds) {
-  FieldReader in(options, "options");
-  nlohmann::json out;
-  out["scheme"] = in.oneOf("scheme", {"hermite-simpson", "euler"}).value_or("hermite-simpson");
-  out["refine"] = in.boolean("refine").value_or(true);
-  const std::int64_t nodes = in.integer("nodes", 0, 20000).value_or(0);
-  const LtoScheme scheme = parseLtoScheme(out["scheme"].get<std::string>());
-  if (nodes + 1 > maxLtoIntervals(bounds, scheme)) {
-    throw invalidField("options.nodes", gridTooLarge(static_cast<int>(nodes) + 1, scheme, bounds));
-  }
-  out["nodes"] = nodes;
-  const std::optional<double> vmax = in.number("vx_max_mps", 1.0, 100.0);
-  out["vx_max_mps"] = vmax ? nlohmann::json(*vmax) : nlohmann::json(nullptr);
-  out["max_iterations"] = in.integer("max_iterations", 1, 5000).value_or(1000);
-  out["tolerance"] = in.number("tolerance", 1e-10, 1e-2).value_or(1e-6);
-  // Ipopt's CPU limit cannot outlast the worker, which is killed at the job time limit.
-  const double cpu_limit = std::min(3600.0, bounds.job_time_limit_s);
-  const std::optional<double> cpu = in.number("max_cpu_time_s", 1.0, 3600.0);
-  if (cpu && *cpu > cpu_limit) {
-    throw invalidField("options.max_cpu_time_s",
-                       "must be at most " + seconds(cpu_limit) +
-                           " s, the server's --job-time-limit, after which the worker is stopped");
-  }
-  out["max_cpu_time_s"] = cpu.value_or(std::min(600.0, cpu_limit));
-  in.rejectUnknown();
-  return out;
+  return normalizeJobOptions("lto", options, bounds);
 }
 
 void checkLtoGridFits(const nlohmann::json& normalized, double track_length_m,
@@ -78,34 +22,14 @@ void checkLtoGridFits(const nlohmann::json& normalized, double track_length_m,
   if (intervals <= maxLtoIntervals(bounds, scheme)) return;
   throw ApiError(422, "exceeds_worker_limits", "Job too large for a worker",
                  "options.nodes: this track's default grid has " + std::to_string(intervals - 1) +
-                     " nodes; " + gridTooLarge(intervals, scheme, bounds),
+                     " nodes; " + gridTooLargeText(intervals, scheme, bounds),
                  nlohmann::json{{"field", "options.nodes"},
                                 {"limit_mib", bounds.memory_mib},
                                 {"max_nodes", maxLtoIntervals(bounds, scheme) - 1}});
 }
 
 nlohmann::json normalizeSimOptions(const nlohmann::json& options) {
-  FieldReader in(options, "options");
-  nlohmann::json out;
-  out["reference"] = in.oneOf("reference", {"raceline", "centerline"}).value_or("raceline");
-  out["horizon"] = in.integer("horizon", 2, 400).value_or(40);
-  out["terminal_constraint"] = in.boolean("terminal_constraint").value_or(true);
-  out["laps"] = in.integer("laps", 1, 20).value_or(1);
-  out["start"] = in.oneOf("start", {"flying", "rest"}).value_or("flying");
-  out["max_time_s"] = in.number("max_time_s", 1.0, 3600.0).value_or(300.0);
-  out["plant"] = in.oneOf("plant", {"full", "model"}).value_or("full");
-  out["grip_scale"] = in.number("grip_scale", 0.05, 1.5).value_or(1.0);
-  // The full plant's dead time and latency want the controller's delay compensation (docs/mpc.md).
-  out["delay_steps"] = in.integer("delay_steps", 0, InputsInFlight::kMaxSteps)
-                           .value_or(out["plant"] == "full" ? kFullPlantDelaySteps : 0);
-  // null: the vehicle's edge_margin_m, the corridor its race line was planned in.
-  const std::optional<double> margin = in.number("track_margin_m", 0.0, 2.0);
-  out["track_margin_m"] = margin ? nlohmann::json(*margin) : nlohmann::json();
-  out["actuator"] = in.oneOf("actuator", {"rates", "targets"}).value_or("rates");
-  const auto plant_vehicle = in.integer("plant_vehicle_id", 1, INT64_MAX);
-  out["plant_vehicle_id"] = plant_vehicle ? nlohmann::json(*plant_vehicle) : nlohmann::json();
-  in.rejectUnknown();
-  return out;
+  return normalizeJobOptions("sim", options, WorkerBounds{});
 }
 
 LtoOptions ltoOptionsFromJson(const nlohmann::json& normalized, const Track& track,

@@ -4,30 +4,18 @@
 
 #include <nlohmann/json.hpp>
 
+#include "api/worker_bounds.hpp"
 #include "solver/lto/lto_options.hpp"
 #include "solver/mpc/closed_loop.hpp"
 #include "solver/track/track.hpp"
 
 namespace pitwall::api {
 
-// What a job may ask of a worker process: one attempt's wall-clock limit (--job-time-limit) and
-// the memory a worker may use (--worker-memory-mb, its RLIMIT_AS and watchdog).
-struct WorkerBounds {
-  double job_time_limit_s = 900;
-  std::size_t memory_mib = 4096;
-};
-// What a worker holds besides the LTO's grid: the binary, its libraries, the track (a 100 000
-// point centre line is the largest) and the result files.
-inline constexpr std::size_t kWorkerBaseMib = 256;
-// The most intervals an LTO of `scheme` may have in such a worker, refined grids included
-// (never more than the solver's own cap of 40 000).
-int maxLtoIntervals(const WorkerBounds& bounds, LtoScheme scheme);
-
-// Job options as the API accepts them (docs/api.md). normalize* validate a request's "options"
-// object (ApiError naming "options.<key>") and return it with every default filled in, which is
-// what is stored and what the worker reads back, so a stored job says exactly how it was solved.
-// Options a worker within `bounds` cannot honour are refused: max_cpu_time_s past the time
-// limit, a grid past the memory.
+// Job options as the API accepts them (docs/api.md), by the one table of api/job_option_table.hpp.
+// normalize* validate a request's "options" object (ApiError naming "options.<key>") and return
+// it with every default filled in, which is what is stored and what the worker reads back, so a
+// stored job says exactly how it was solved. Options a worker within `bounds` cannot honour are
+// refused: max_cpu_time_s past the time limit, a grid past the memory.
 nlohmann::json normalizeLtoOptions(const nlohmann::json& options, const WorkerBounds& bounds = {});
 nlohmann::json normalizeSimOptions(const nlohmann::json& options);
 

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "api/job_options.hpp"
+#include "api/job_progress_estimate.hpp"
 #include "api/result_handlers.hpp"
 #include "pitwall_version.hpp"
 #include "solver/lto/lto_solver.hpp"
@@ -52,13 +53,21 @@ JobOutcome runLto(storage::JobStore& jobs, const storage::JobRecord& job, const 
   // A cancelled solve stops at its next iteration and stores "cancelled" itself; the
   // supervisor's kill is the fallback for a hung worker.
   storage::ProgressWriter writer(jobs, job.id, job.attempts);
+  api::LtoProgressBar bar(options.tolerance);
+  const auto finite = [](double v) { return std::isfinite(v) ? json(v) : json(); };
   const LtoProgressCallback progress = [&](const LtoProgress& p) {
-    // Ipopt does not know how many iterations it will need; most FS tracks take 25-60.
-    const double fraction = std::min(0.99, 1.0 - std::exp(-p.iteration / 30.0));
+    const double fraction = bar.update(p);
+    // "iteration" counts as the result does; the grid says which solve it belongs to.
     const json data = {{"iteration", p.iteration},
-                       {"objective", std::isfinite(p.objective) ? json(p.objective) : json()},
-                       {"inf_pr", p.primal_infeasibility},
-                       {"inf_du", p.dual_infeasibility},
+                       {"solve_iteration", p.solve_iteration},
+                       {"objective", finite(p.objective)},
+                       {"inf_pr", finite(p.primal_infeasibility)},
+                       {"inf_du", finite(p.dual_infeasibility)},
+                       {"mu", finite(p.barrier_parameter)},
+                       {"grid", p.grid},
+                       {"max_grids", p.max_grids},
+                       {"grid_nodes", p.grid_nodes},
+                       {"stage", p.stage},
                        {"progress", fraction}};
     if (!writer.write(fraction, "iteration", data.dump())) return false;
     return !writer.cancelRequested();
@@ -91,7 +100,10 @@ JobOutcome runLto(storage::JobStore& jobs, const storage::JobRecord& job, const 
   outcome.final_event_data = json{
       {"state", outcome.state},
       {"lap_time_s", result.solved() ? json(result.lap_time_s) : json()},
+      {"objective", finite(result.objective)},
       {"iterations", result.iterations},
+      {"nodes", result.nodes},
+      {"refinements", result.refinements},
       {"solve_time_s", result.solve_time_s},
       {"error", outcome.error
                     ? json(*outcome.error)
@@ -114,14 +126,16 @@ JobOutcome runSim(storage::Database& db, storage::JobStore& jobs, const storage:
     throw std::runtime_error("LTO job " + std::to_string(*job.lto_job_id) +
                              " has no stored race line");
   const RaceLine line = parseRaceLine(line_file->content, "raceline.json");
-  const double expected_s = std::max(1.0, o.sim.laps * line.lap_time_s * 1.1);
   storage::ProgressWriter writer(jobs, job.id, job.attempts);
   const SimProgressCallback progress = [&](const SimProgress& p) {
-    const json data = {{"sim_time_s", p.sim_time_s},
-                       {"laps_completed", p.laps_completed},
-                       {"s_m", p.s},
-                       {"last_lap_s", p.last_lap_s},
-                       {"progress", std::min(0.99, p.sim_time_s / expected_s)}};
+    const json data = {
+        {"sim_time_s", p.sim_time_s},
+        {"laps_completed", p.laps_completed},
+        {"laps", o.sim.laps},
+        {"s_m", p.s},
+        {"last_lap_s", p.last_lap_s},
+        {"lto_lap_time_s", line.lap_time_s},
+        {"progress", api::simProgressFraction(p.laps_completed, p.s, track.length(), o.sim.laps)}};
     const double fraction = data.at("progress").get<double>();
     if (!writer.write(fraction, "progress", data.dump())) return false;
     return !writer.cancelRequested();

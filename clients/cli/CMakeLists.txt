@@ -8,10 +8,13 @@ add_executable(pitwall
   lto_command.cpp
   sim_command.cpp
   remote_commands.cpp
+  job_option_flags.cpp
+  result_summary.cpp
   regress_command.cpp
 )
 target_include_directories(pitwall PRIVATE ${CMAKE_SOURCE_DIR})
-target_link_libraries(pitwall PRIVATE pitwall_solver pitwall_server_client pitwall_regress)
+target_link_libraries(pitwall PRIVATE pitwall_solver pitwall_job_options pitwall_server_client
+  pitwall_regress)
 pitwall_precompile_headers(pitwall EIGEN JSON HTTPLIB)
 
 # The client side of the HTTP API, shared by the remote commands and `pitwall regress`.

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <vector>
 
+#include "clients/cli/job_option_flags.hpp"
+
 namespace pitwall::cli {
 
 namespace {
@@ -43,8 +45,10 @@ const std::vector<CommandText>& commandTexts() {
        "              [--track-margin M] [--laps K] [--start flying|rest] [--max-time S]\n"
        "              [--actuator targets|rates] [--no-wheel-inertia] [--no-steering-lag]\n"
        "              [--steering-weight-scale W] [--qp-kernel auto|generic|avx2] [--seed N]\n"
-       "              [--out LOG.csv]\n",
+       "              [--out LOG.csv] [--quiet]\n",
        "Runs MPC-Curv in closed loop on the simulator; exit 0 only when the laps completed.\n"
+       "Progress on stderr (each lap, and every 5 simulated seconds; --quiet: none), then one\n"
+       "line of result in words; the JSON summary is the last stdout line.\n"
        "  --plant          full (default: aero, load transfer, lags, noise) or model\n"
        "  --actuator       how the car takes the command: rates (default: its ECU integrates\n"
        "                   them) or targets (angle and torque set points, the angle reported)\n"
@@ -66,12 +70,12 @@ const std::vector<CommandText>& commandTexts() {
       {"submit",
        "  pitwall submit (--track FILE [--name N] | --track-id N) [--vehicle FILE | --vehicle-id "
        "N]\n"
-       "                 [--nodes N] [--vmax MPS] [--max-iter K] [--idempotency-key K] [--wait]\n"
-       "                 [--timeout S]\n"
-       "  pitwall submit --lto-job N [--vehicle-id N] [--horizon N] [--no-terminal] [--laps K]\n"
-       "                 [--reference raceline|centerline] [--start flying|rest] [--wait]\n",
+       "                 [LTO OPTIONS] [--idempotency-key K] [--wait [--quiet]] [--timeout S]\n"
+       "  pitwall submit --lto-job N [--vehicle-id N] [SIM OPTIONS] [--wait]\n",
        "Queues an LTO job (uploading the track or vehicle file first when given) or, with\n"
-       "--lto-job, a sim job on that job's race line. --wait follows it to its end.\n"},
+       "--lto-job, a sim job on that job's race line. --wait follows it to its end.\n"
+       "Every job option is a flag (the API's option table, docs/api.md \"Job options\"; the\n"
+       "server judges the values; none = null):\n"},
       {"status", "  pitwall status JOB\n",
        "Prints the job's state, progress and result summary.\n"},
       {"wait", "  pitwall wait JOB [--timeout S] [--quiet]\n",
@@ -120,7 +124,9 @@ constexpr const char* kCommonNotes =
     "usage,\n"
     "            3 bad track or vehicle input (or the server refused the request), 4 output not "
     "written,\n"
-    "            5 server unreachable or server error, 6 wait timed out\n";
+    "            5 server unreachable or server error, 6 wait timed out, 7 fetch --track-id: "
+    "nothing\n"
+    "            deployed (the newest succeeded race line was written)\n";
 
 }  // namespace
 
@@ -128,6 +134,10 @@ std::string commandUsage(const std::string& command) {
   for (const CommandText& t : commandTexts()) {
     if (command != t.name) continue;
     std::string text = std::string("usage:\n") + t.synopsis + "\n" + t.details;
+    if (command == "submit") {
+      text += "LTO OPTIONS\n" + jobOptionFlagsUsage("lto") + "SIM OPTIONS\n" +
+              jobOptionFlagsUsage("sim");
+    }
     if (isRemote(command)) text += std::string("\n") + kServerNote;
     return text + "\n" + kCommonNotes;
   }

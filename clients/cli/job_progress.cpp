@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -24,23 +25,13 @@ class ProgressDisplay {
   }
   void show(const std::string& event, const nlohmann::json& data) {
     if (quiet_) return;
-    std::string text = event;
+    const std::string text = progressText(event, data);
+    // The server's own estimate of the work done (api/job_progress_estimate.hpp).
     double fraction = -1;
-    if (event == "iteration" && data.is_object()) {
-      const int it = data.value("iteration", 0);
-      char line[160];
-      std::snprintf(line, sizeof(line), "Ipopt iteration %d, objective %.4f, inf_pr %.1e", it,
-                    data.value("objective", 0.0), data.value("inf_pr", 0.0));
-      text = line;
-      fraction = 1.0 - std::exp(-it / 30.0);
-    } else if (event == "progress" && data.is_object()) {
-      char line[160];
-      std::snprintf(line, sizeof(line), "simulated %.1f s, %d lap(s)",
-                    data.value("sim_time_s", 0.0), data.value("laps_completed", 0));
-      text = line;
-    } else if (data.is_object() && data.contains("reason")) {
-      text += ": " + data.at("reason").get<std::string>();
+    if (data.is_object() && data.contains("progress") && data.at("progress").is_number()) {
+      fraction = data.at("progress").get<double>();
     }
+    if (isFinal(event)) fraction = 1.0;
     if (!tty_) {
       std::fprintf(stderr, "job %lld: %s\n", static_cast<long long>(job_id_), text.c_str());
       return;
@@ -62,7 +53,66 @@ class ProgressDisplay {
   bool drawn_ = false;
 };
 
+std::string fixed(double v, int digits) {
+  char text[64];
+  std::snprintf(text, sizeof text, "%.*f", digits, v);
+  return text;
+}
+
+double number(const nlohmann::json& j, const char* key) {
+  const auto it = j.find(key);
+  return it != j.end() && it->is_number() ? it->get<double>() : 0.0;
+}
+
 }  // namespace
+
+std::string ltoProgressText(const nlohmann::json& d) {
+  const int grid = d.value("grid", 1);
+  const std::string stage = d.value("stage", std::string("start"));
+  std::string where;
+  if (grid == 0) {
+    where = "coarse start grid, " + std::to_string(d.value("grid_nodes", 0)) + " nodes";
+  } else {
+    where = "grid " + std::to_string(grid) + " of at most " +
+            std::to_string(d.value("max_grids", 1)) + ", " +
+            std::to_string(d.value("grid_nodes", 0)) + " nodes";
+    if (stage == "retry") where += ", again from another start";
+    if (stage == "fallback") where += ", again with MUMPS";
+  }
+  char numbers[160];
+  std::snprintf(numbers, sizeof numbers, "objective %.4f, inf_pr %.1e", number(d, "objective"),
+                number(d, "inf_pr"));
+  return where + ": Ipopt iteration " + std::to_string(d.value("iteration", 0)) + " (" +
+         std::to_string(d.value("solve_iteration", 0)) + " on this grid), " + numbers;
+}
+
+std::string simProgressText(const nlohmann::json& d) {
+  const int done = d.value("laps_completed", 0);
+  const int laps = d.value("laps", 0);
+  std::string text = "lap " + std::to_string(std::min(done + 1, std::max(laps, done + 1)));
+  if (laps > 0) text += " of " + std::to_string(laps);
+  text +=
+      ", s = " + fixed(number(d, "s_m"), 0) + " m, t = " + fixed(number(d, "sim_time_s"), 1) + " s";
+  if (done > 0) {
+    text += "; lap " + std::to_string(done) + ": " + fixed(number(d, "last_lap_s"), 3) + " s";
+    const double lto = number(d, "lto_lap_time_s");
+    if (lto > 0.0) {
+      const double gap = 100.0 * (number(d, "last_lap_s") - lto) / lto;
+      text += " (LTO " + fixed(lto, 3) + " s, " + (gap >= 0 ? "+" : "") + fixed(gap, 1) + "%)";
+    }
+  }
+  return text;
+}
+
+std::string progressText(const std::string& event, const nlohmann::json& data) {
+  if (!data.is_object()) return event;
+  if (event == "iteration") return ltoProgressText(data);
+  if (event == "progress") return simProgressText(data);
+  if (data.contains("reason") && data.at("reason").is_string()) {
+    return event + ": " + data.at("reason").get<std::string>();
+  }
+  return event;
+}
 
 nlohmann::json jobSummary(const nlohmann::json& job) {
   nlohmann::json s = {{"id", job.at("id")},
@@ -86,6 +136,9 @@ nlohmann::json waitForJob(ServerClient& client, std::int64_t job_id,
   const auto deadline =
       timeout ? std::optional(std::chrono::steady_clock::now() + *timeout) : std::nullopt;
   const std::string job_path = "/v1/jobs/" + std::to_string(job_id);
+  // A job that has ended is its outcome: there is nothing to follow.
+  const nlohmann::json before = client.getJson(job_path);
+  if (isFinal(before.at("state").get<std::string>())) return before;
   ProgressDisplay display(job_id, quiet);
   std::int64_t last_event = 0;
   bool timed_out = false;

@@ -8,6 +8,8 @@
 #include "clients/cli/command_line.hpp"
 #include "clients/cli/commands.hpp"
 #include "clients/cli/input_error.hpp"
+#include "clients/cli/job_progress.hpp"
+#include "clients/cli/result_summary.hpp"
 #include "solver/lto/lto_solver.hpp"
 #include "solver/lto/race_line_export.hpp"
 #include "solver/track/track.hpp"
@@ -75,9 +77,17 @@ int runLtoCommand(const std::vector<std::string>& args) {
 
     LtoProgressCallback progress;
     if (show_progress) {
+      // The words the server's progress stream gives, from the same fields.
       progress = [](const LtoProgress& p) {
-        std::fprintf(stderr, "iter %4d  objective %.6f  inf_pr %.2e  inf_du %.2e\n", p.iteration,
-                     p.objective, p.primal_infeasibility, p.dual_infeasibility);
+        const nlohmann::json data = {{"iteration", p.iteration},
+                                     {"solve_iteration", p.solve_iteration},
+                                     {"objective", p.objective},
+                                     {"inf_pr", p.primal_infeasibility},
+                                     {"grid", p.grid},
+                                     {"max_grids", p.max_grids},
+                                     {"grid_nodes", p.grid_nodes},
+                                     {"stage", p.stage}};
+        std::cerr << "pitwall: " << ltoProgressText(data) << "\n";
         return true;
       };
     }
@@ -85,8 +95,8 @@ int runLtoCommand(const std::vector<std::string>& args) {
     nlohmann::json summary = ltoSummaryJson(result);
     summary["track"] = track_path;
     summary["vehicle"] = vehicle.name;
+    std::cerr << "pitwall: " << ltoResultLine(summary) << "\n";
     if (!result.solved()) {
-      std::cerr << "pitwall: LTO not solved: " << result.message << "\n";
       std::cout << summary.dump() << std::endl;
       return static_cast<int>(kExitNotSolved);
     }

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "clients/cli/command_line.hpp"
+#include "clients/cli/job_option_flags.hpp"
 #include "clients/cli/job_progress.hpp"
 #include "clients/cli/remote_commands.hpp"
 #include "clients/cli/server_client.hpp"
@@ -67,30 +68,30 @@ int exitForState(const nlohmann::json& job) {
   return job.at("state") == "succeeded" ? kExitOk : kExitNotSolved;
 }
 
+// The flags of submit: its own, and one per job option of the API's table.
+std::vector<std::string> submitValueFlags() {
+  std::vector<std::string> flags = {"server",          "token",   "type",       "track",
+                                    "track-id",        "vehicle", "vehicle-id", "lto-job",
+                                    "idempotency-key", "timeout", "name"};
+  for (const std::string& f : jobOptionValueFlags()) flags.push_back(f);
+  return flags;
+}
+
+std::vector<std::string> submitSwitches() {
+  std::vector<std::string> flags = {"wait", "quiet"};
+  for (const std::string& f : jobOptionSwitches()) flags.push_back(f);
+  return flags;
+}
+
 }  // namespace
 
 int runSubmitCommand(const std::vector<std::string>& args) {
-  const CommandLine cl(args,
-                       {"server", "token", "type", "track", "track-id", "vehicle", "vehicle-id",
-                        "lto-job", "nodes", "vmax", "max-iter", "horizon", "laps", "reference",
-                        "start", "idempotency-key", "timeout", "name"},
-                       {"wait", "no-terminal", "quiet"});
+  const CommandLine cl(args, submitValueFlags(), submitSwitches());
   if (!cl.positional().empty())
     throw UsageError("unexpected argument '" + cl.positional()[0] + "'");
   const std::string type = cl.option("type").value_or(cl.option("lto-job") ? "sim" : "lto");
   if (type != "lto" && type != "sim") throw UsageError("--type must be lto or sim");
-  nlohmann::json options = nlohmann::json::object();
-  if (type == "lto") {
-    if (auto v = cl.integer("nodes")) options["nodes"] = *v;
-    if (auto v = cl.number("vmax")) options["vx_max_mps"] = *v;
-    if (auto v = cl.integer("max-iter")) options["max_iterations"] = *v;
-  } else {
-    if (auto v = cl.integer("horizon")) options["horizon"] = *v;
-    if (auto v = cl.integer("laps")) options["laps"] = *v;
-    if (auto v = cl.option("reference")) options["reference"] = *v;
-    if (auto v = cl.option("start")) options["start"] = *v;
-    if (cl.flag("no-terminal")) options["terminal_constraint"] = false;
-  }
+  const nlohmann::json options = jobOptionsFromFlags(cl, type);
   const std::optional<int> timeout = cl.integer("timeout");
   return remote([&] {
     ServerClient client = connect(cl);
@@ -183,16 +184,28 @@ int runFetchCommand(const std::vector<std::string>& args) {
     writeAtomically(out, reply.body);
     nlohmann::json line = {
         {"status", "ok"}, {"out", out}, {"format", format}, {"bytes", reply.body.size()}};
-    for (const auto& [header, key] : std::vector<std::pair<std::string, std::string>>{
-             {"X-Pitwall-Job-Id", "job_id"},
-             {"X-Content-SHA256", "sha256"},
-             {"X-Pitwall-Solver-Version", "solver_version"},
-             {"X-Pitwall-Deployed", "deployed"}}) {
-      const auto it = reply.headers.find(header);
-      if (it != reply.headers.end()) line[key] = it->second;
+    const auto header = [&](const char* name) -> std::optional<std::string> {
+      const auto it = reply.headers.find(name);
+      return it == reply.headers.end() ? std::nullopt : std::optional(it->second);
+    };
+    // Typed as the API's JSON types them: the job id a number, deployed a boolean.
+    if (auto id = header("X-Pitwall-Job-Id")) line["job_id"] = std::stoll(*id);
+    if (auto sha = header("X-Content-SHA256")) line["sha256"] = *sha;
+    if (auto version = header("X-Pitwall-Solver-Version")) line["solver_version"] = *version;
+    const std::optional<std::string> deployed = header("X-Pitwall-Deployed");
+    if (deployed) line["deployed"] = *deployed == "true";
+    int exit_code = kExitOk;
+    if (cl.integer("track-id") && deployed && *deployed != "true") {
+      // The car gets a line either way; whoever fetched for it must know it is not a pinned one.
+      std::cerr << "pitwall: warning: nothing is deployed for track " << *cl.integer("track-id")
+                << "; wrote the newest succeeded race line (job "
+                << line.value("job_id", std::int64_t{0})
+                << "). Pin one with POST /v1/tracks/{id}/deployment (exit 7)\n";
+      line["warning"] = "nothing deployed";
+      exit_code = kExitNotDeployed;
     }
     std::cout << line.dump() << std::endl;
-    return static_cast<int>(kExitOk);
+    return exit_code;
   });
 }
 

@@ -20,6 +20,7 @@ enum RemoteExitCode : int {
   kExitRejected = 3,     // the server refused the request (4xx); its problem detail is printed
   kExitUnreachable = 5,  // no server, a network error, or a 5xx
   kExitTimeout = 6,      // `wait` ran out of time
+  kExitNotDeployed = 7,  // `fetch --track-id`: nothing is deployed, the newest line was written
 };
 
 // A failed request: the exit code, and the server's problem+json when it sent one.

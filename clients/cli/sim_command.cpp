@@ -8,6 +8,8 @@
 #include "clients/cli/command_line.hpp"
 #include "clients/cli/commands.hpp"
 #include "clients/cli/input_error.hpp"
+#include "clients/cli/job_progress.hpp"
+#include "clients/cli/result_summary.hpp"
 #include "solver/mpc/closed_loop.hpp"
 #include "solver/mpc/inputs_in_flight.hpp"
 #include "solver/mpc/qp_kernel.hpp"
@@ -30,7 +32,7 @@ int runSimCommand(const std::vector<std::string>& args) {
       {"track", "raceline", "vehicle", "plant", "plant-vehicle", "reference", "horizon", "laps",
        "out", "start", "max-time", "track-margin", "delay-steps", "grip-scale", "qp-cap",
        "qp-kernel", "seed", "steering-weight-scale", "actuator"},
-      {"no-terminal", "no-wheel-inertia", "no-steering-lag"});
+      {"no-terminal", "no-wheel-inertia", "no-steering-lag", "quiet"});
   if (!cl.positional().empty())
     throw UsageError("unexpected argument '" + cl.positional()[0] + "'");
   const std::string reference_kind = cl.option("reference").value_or("raceline");
@@ -129,7 +131,22 @@ int runSimCommand(const std::vector<std::string>& args) {
     if (auto plant_vehicle = cl.option("plant-vehicle")) {
       closed_loop.plant_vehicle = loadVehicleFile(*plant_vehicle);
     }
-    const SimResult result = runClosedLoop(track, vehicle, line, closed_loop);
+    // Progress on stderr: every completed lap, and where the car is every 5 simulated seconds.
+    SimProgressCallback progress;
+    if (!cl.flag("quiet")) {
+      progress = [&, shown_laps = 0, shown_time = 0.0](const SimProgress& p) mutable {
+        if (p.laps_completed == shown_laps && p.sim_time_s < shown_time + 5.0) return true;
+        shown_laps = p.laps_completed;
+        shown_time = p.sim_time_s;
+        const nlohmann::json data = {
+            {"sim_time_s", p.sim_time_s}, {"laps_completed", p.laps_completed},
+            {"laps", sim_options.laps},   {"s_m", p.s},
+            {"last_lap_s", p.last_lap_s}, {"lto_lap_time_s", line.lap_time_s}};
+        std::cerr << "pitwall: " << simProgressText(data) << "\n";
+        return true;
+      };
+    }
+    const SimResult result = runClosedLoop(track, vehicle, line, closed_loop, progress);
     nlohmann::json summary = simSummaryJson(result, sim_options.control_period_s);
     summary["track"] = track_path;
     summary["raceline"] = raceline_path;
@@ -159,6 +176,7 @@ int runSimCommand(const std::vector<std::string>& args) {
         summary["log_error"] = "cannot write " + *out_path;
       }
     }
+    std::cerr << "pitwall: " << simResultLine(summary) << "\n";
     std::cout << summary.dump() << std::endl;
     return summary.value("status", "") == "completed" ? static_cast<int>(kExitOk)
                                                       : static_cast<int>(kExitNotSolved);

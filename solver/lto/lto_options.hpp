@@ -42,13 +42,27 @@ struct LtoOptions {
   int print_level = 0;  // Ipopt's own console output, 0 = silent
 };
 
-// One Ipopt iteration, as reported by its intermediate callback.
+// One Ipopt iteration, as reported by its intermediate callback, and where the solve is.
 struct LtoProgress {
+  // Ipopt iterations so far over every solve of this LTO, as LtoResult::iterations counts them:
+  // a solve's starting point (its iterate 0) has the number its predecessor ended with.
   int iteration = 0;
+  // The objective: the lap time plus the regularisation of the input rates and of the slip
+  // angle (LtoWeights), so a little above the lap time the solve reports.
   double objective = 0.0;
   double primal_infeasibility = 0.0;
   double dual_infeasibility = 0.0;
   double barrier_parameter = 0.0;
+  int solve_iteration = 0;  // within the current Ipopt solve, 0 = its starting point
+  // The grid being solved: 1 is the grid asked for, each refinement round adds one, at most
+  // max_grids; 0 is the coarser grid a hard start is solved on first. grid_nodes is its N.
+  int grid = 1;
+  int max_grids = 1;
+  int grid_nodes = 0;
+  // "start" (the first solve of a grid), "retry" (the same grid from another initial guess,
+  // after a solve that did not converge), "coarse" (grid 0), "fallback" (the same solve with
+  // MUMPS after the block-chain solver refused the system).
+  const char* stage = "start";
 };
 
 // Called once per iteration; return false to cancel the solve.

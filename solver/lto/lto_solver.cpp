@@ -254,17 +254,23 @@ struct IpoptRun {
   bool linear_solver_failed = false;
 };
 
-// One Ipopt solve of the LTO on `grid` from `guess`. Progress iterations are reported with
-// `iteration_offset` added, so a multi-grid solve reports one increasing sequence.
+// One Ipopt solve of the LTO on `grid` from `guess`. Progress is reported as `where` says (the
+// grid, the stage, and in `iteration` the iterations of the solves before this one), so a
+// multi-grid solve reports one sequence that ends at the result's iteration count.
 IpoptRun runIpopt(const VehicleParams& vehicle, const LtoGrid& grid, double vx_max,
                   std::vector<double> guess, const LtoOptions& options,
-                  const LtoProgressCallback& progress, int iteration_offset, int max_iterations,
+                  const LtoProgressCallback& progress, const LtoProgress& where, int max_iterations,
                   LtoLinearSolver linear_solver, const LtoMultipliers* warm) {
   LtoProgressCallback shifted;
   if (progress) {
-    shifted = [&progress, iteration_offset](const LtoProgress& p) {
-      LtoProgress q = p;
-      q.iteration += iteration_offset;
+    shifted = [&progress, where](const LtoProgress& p) {
+      LtoProgress q = where;
+      q.solve_iteration = p.iteration;
+      q.iteration = where.iteration + p.iteration;
+      q.objective = p.objective;
+      q.primal_infeasibility = p.primal_infeasibility;
+      q.dual_infeasibility = p.dual_infeasibility;
+      q.barrier_parameter = p.barrier_parameter;
       return progress(q);
     };
   }
@@ -435,22 +441,33 @@ LtoResult solveLto(const Track& track, const VehicleParams& vehicle, const LtoOp
   const auto start = std::chrono::steady_clock::now();
   IpoptRun run;
   int iterations = 0;  // Ipopt iterations over all attempts
-  int offset = 0;      // next progress iteration number (each attempt also reports its iterate 0)
+  // Where the progress reports are: the grid (0 the coarse start, 1 the grid asked for, + 1 per
+  // refinement round) and the stage of its solve.
+  LtoProgress where;
+  where.max_grids =
+      1 + (options.refine && options.scheme != LtoScheme::Euler ? options.max_refinements : 0);
   auto attempt = [&](const LtoGrid& g, std::vector<double> guess, int max_iter,
                      const LtoMultipliers* warm = nullptr) {
     const bool chain = options.linear_solver == LtoLinearSolver::BlockChain;
+    where.iteration = iterations;
+    where.grid_nodes = g.intervalCount() - 1;
     IpoptRun r = runIpopt(vehicle, g, vx_max, chain ? guess : std::move(guess), options, progress,
-                          offset, max_iter, options.linear_solver, warm);
+                          where, max_iter, options.linear_solver, warm);
     iterations += r.iterations;
-    offset += r.iterations + 1;
     if (r.linear_solver_failed && !stopped(r.status)) {
       ++result.linear_solver_fallbacks;
-      r = runIpopt(vehicle, g, vx_max, std::move(guess), options, progress, offset, max_iter,
+      where.iteration = iterations;
+      where.stage = "fallback";
+      r = runIpopt(vehicle, g, vx_max, std::move(guess), options, progress, where, max_iter,
                    LtoLinearSolver::Mumps, warm);
       iterations += r.iterations;
-      offset += r.iterations + 1;
     }
+    where.stage = "retry";  // what another solve of this grid would be
     return r;
+  };
+  auto onGrid = [&](int number, const char* stage) {
+    where.grid = number;
+    where.stage = stage;
   };
   // Direct solve from the quasi-steady-state guess: enough for most tracks. When it does not
   // converge within a short budget (Ipopt sometimes strays: an early long step into high
@@ -463,11 +480,14 @@ LtoResult solveLto(const Track& track, const VehicleParams& vehicle, const LtoOp
   const bool can_coarsen = options.nodes > 2 * coarse_nodes;
   const int direct_budget = std::min(options.max_iterations, kDirectIterationBudget);
   const bool budget_left = options.max_iterations > direct_budget;
+  onGrid(1, "start");
   run = attempt(grid, ltoInitialGuess(vehicle, grid, vx_max), direct_budget);
   if (can_coarsen && budget_left && !converged(run.status) && !stopped(run.status)) {
     const LtoGrid coarse = makeLtoGrid(track, coarse_nodes, options.scheme, grid.inset);
+    onGrid(0, "coarse");
     const IpoptRun first =
         attempt(coarse, ltoInitialGuess(vehicle, coarse, vx_max), options.max_iterations);
+    onGrid(1, "retry");
     if (converged(first.status)) {
       run = attempt(grid, interpolateStages(coarse, first.solution, grid), options.max_iterations);
     } else if (stopped(first.status)) {
@@ -505,6 +525,7 @@ LtoResult solveLto(const Track& track, const VehicleParams& vehicle, const LtoOp
     // So it gets a short budget, then the usual guess on the refined grid is a fresh try.
     const int refined_budget = std::min(options.max_iterations, kRefinedIterationBudget);
     const LtoMultipliers warm = resampleMultipliers(grid, run.multipliers, fine);
+    onGrid(result.refinements + 2, "start");
     IpoptRun refined =
         attempt(fine, resampleSolution(vehicle, grid, run.solution, fine), refined_budget, &warm);
     if (!converged(refined.status) && !stopped(refined.status)) {

@@ -12,16 +12,35 @@ grep -q "Ipopt iteration" "$work/progress.txt" || fail "no plain progress lines 
 job=$(echo "$out" | sed -n 's/.*"id":\([0-9]*\).*/\1/p')
 
 "$pitwall" status "$job" | grep -q '"progress":1' || fail "status"
+# wait on a job that has ended: its outcome only, no replay of its events.
+"$pitwall" wait "$job" > "$work/wait.json" 2> "$work/wait.txt" || fail "wait on a finished job exit $?"
+grep -q '"state":"succeeded"' "$work/wait.json" || fail "wait on a finished job: $(cat "$work/wait.json")"
+if grep -q "Ipopt iteration" "$work/wait.txt"; then fail "wait replays a finished job's events: $(cat "$work/wait.txt")"; fi
+# Every job option of the server's table is a flag of submit, and reaches the job typed.
+help=$("$pitwall" submit --help)
+for flag in $(curl -s "$url/v1/job-options" | jq -r '.fields[][] | .cli_flag'); do
+  grep -q -- "$flag" <<< "$help" || fail "submit --help lacks $flag"
+done
+queued=$("$pitwall" submit --track-id 1 --scheme euler --no-refine --vx-max-mps 17 --max-cpu-time-s 30 2>/dev/null |
+  sed -n 's/.*"id":\([0-9]*\).*/\1/p')
+curl -s -X POST "$url/v1/jobs/$queued/cancel" > /dev/null
+curl -s "$url/v1/jobs/$queued" | jq -e '.options.scheme == "euler" and .options.refine == false and
+  .options.vx_max_mps == 17 and .options.max_cpu_time_s == 30' > /dev/null || fail "submit flags: $(curl -s "$url/v1/jobs/$queued")"
 fetched=$("$pitwall" fetch "$job" --out "$work/line.csv") || fail "fetch exit $?"
 sha=$(sha256sum "$work/line.csv" | cut -d' ' -f1)
 echo "$fetched" | grep -q "\"sha256\":\"$sha\"" || fail "fetched bytes do not match the server's hash: $fetched"
 head -3 "$work/line.csv" | grep -q "s_m; x_m; y_m" || fail "not a TUM race line"
 # --version is the solver version the server stamps on the race line it serves.
 echo "$fetched" | grep -q "\"solver_version\":\"$("$pitwall" --version)\"" || fail "pitwall --version $("$pitwall" --version) is not the race line's: $fetched"
-"$pitwall" fetch --track-id 1 --vehicle-id 1 --format json --out "$work/line.json" | grep -q '"job_id":"'"$job"'"' || fail "fetch by track"
+by_track=$("$pitwall" fetch --track-id 1 --vehicle-id 1 --format json --out "$work/line.json" 2>/dev/null || true)
+echo "$by_track" | grep -q '"job_id":'"$job"'[,}]' || fail "fetch by track: $by_track"
 # Deployment: pin the job, the car's fetch says so, and the car binary drives the fetched file.
-car_fetch=$("$pitwall" fetch --track-id 1 --out "$work/car.csv") || fail "car fetch"
-echo "$car_fetch" | grep -q '"deployed":"false"' || fail "nothing pinned yet: $car_fetch"
+set +e
+car_fetch=$("$pitwall" fetch --track-id 1 --out "$work/car.csv" 2> "$work/car_fetch.txt"); rc=$?
+set -e
+[ $rc -eq 7 ] || fail "a fetch with nothing deployed must exit 7, not $rc"
+grep -q "warning: nothing is deployed for track 1" "$work/car_fetch.txt" || fail "no warning: $(cat "$work/car_fetch.txt")"
+echo "$car_fetch" | jq -e '.deployed == false and (.job_id | type) == "number"' > /dev/null || fail "nothing pinned yet: $car_fetch"
 mpc=$(dirname "$pitwall")/mpc-curv
 echo '{"t": 0.0, "x": 5.99, "y": 0.59, "psi": -1.47, "vx": 20.0, "vy": 0.0, "r": 0.0, "delta": 0.0, "T": 0.2}' |
   "$mpc" --track "$fsg" --raceline "$work/car.csv" > "$work/cmd.ndjson" 2> "$work/mpc.err" || fail "mpc-curv on the fetched race line: $(cat "$work/mpc.err")"
@@ -49,6 +68,10 @@ sectors=$(jq -n --argjson c "$(last_line "$cmp")" '$c.sectors | length')
 "$pitwall" compare "$job" "$job2" --sectors 4 2>/dev/null | tail -n 1 | jq -e '.sectors | length == 4' > /dev/null || fail "compare --sectors 4"
 
 set +e
+"$pitwall" submit --track-id 1 --horizon 10 > /dev/null 2> "$work/usage.txt"; [ $? -eq 2 ] || fail "a sim option on an LTO job must exit 2"
+grep -q -- "--horizon is an option of sim jobs" "$work/usage.txt" || fail "the usage error must name the flag: $(cat "$work/usage.txt")"
+"$pitwall" submit --track-id 1 --nodes many > /dev/null 2> "$work/usage.txt"; [ $? -eq 2 ] || fail "a non-integer --nodes must exit 2"
+grep -q -- "--nodes must be an integer" "$work/usage.txt" || fail "$(cat "$work/usage.txt")"
 "$pitwall" status 999 > /dev/null 2>&1; [ $? -eq 3 ] || fail "unknown job must exit 3"
 "$pitwall" submit --track-id 1 --nodes -3 > "$work/bad.json" 2>&1; [ $? -eq 3 ] || fail "bad option must exit 3"
 grep -q "options.nodes" "$work/bad.json" || fail "the server's problem must name the field"

@@ -45,19 +45,30 @@ TEST_F(JobsTest, LtoJobStreamsIterationEventsToTheFinalEventAndResumesFromLastEv
   }
   EXPECT_EQ(all.events.front().event, "queued");
   EXPECT_EQ(all.events[1].event, "started");
-  int iterations = 0;
+  // Iterations count as the result does: one more per event, except that a new solve (a
+  // refined grid) starts at its iterate 0 with the number the solve before it ended with.
+  int events = 0;
+  int iteration = 0;
+  double progress = 0.0;
   for (const SseEvent& e : all.events) {
     if (e.event != "iteration") continue;
     const json data = json::parse(e.data);
-    EXPECT_EQ(data["iteration"].get<int>(), iterations) << e.data;
+    const int solve_iteration = data["solve_iteration"].get<int>();
+    const int expected = events == 0 || solve_iteration == 0 ? iteration : iteration + 1;
+    EXPECT_EQ(data["iteration"].get<int>(), expected) << e.data;
     EXPECT_TRUE(data.contains("objective") && data.contains("inf_pr")) << e.data;
-    ++iterations;
+    EXPECT_GE(data["grid"].get<int>(), 0) << e.data;
+    EXPECT_GE(data["progress"].get<double>(), progress) << "the bar moved back: " << e.data;
+    progress = data["progress"].get<double>();
+    iteration = data["iteration"].get<int>();
+    ++events;
   }
-  EXPECT_GT(iterations, 3);
+  EXPECT_GT(events, 3);
   const SseEvent& last = all.events.back();
   EXPECT_EQ(last.event, "succeeded");
   const json outcome = json::parse(last.data);
   EXPECT_EQ(outcome["state"], "succeeded");
+  EXPECT_EQ(outcome["iterations"].get<int>(), iteration) << last.data;
   EXPECT_GT(outcome["lap_time_s"].get<double>(), 10.0);
 
   // Resume in the middle: exactly the events after K, nothing twice, nothing lost.

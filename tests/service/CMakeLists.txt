@@ -16,10 +16,13 @@ add_executable(pitwall_service_tests
   api_jobs_test.cpp
   api_compare_test.cpp
   api_analysis_test.cpp
+  job_progress_estimate_test.cpp
+  job_option_table_test.cpp
   request_guard_test.cpp
 )
 target_link_libraries(pitwall_service_tests PRIVATE pitwall_api pitwall_test_postgres
   GTest::gtest_main)
-target_compile_definitions(pitwall_service_tests PRIVATE PITWALL_DATA_DIR="${PITWALL_DATA_DIR}")
+target_compile_definitions(pitwall_service_tests PRIVATE PITWALL_DATA_DIR="${PITWALL_DATA_DIR}"
+  PITWALL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 pitwall_precompile_headers(pitwall_service_tests EIGEN JSON GTEST)
 gtest_discover_tests(pitwall_service_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit TIMEOUT 300)

@@ -177,12 +177,16 @@ function progressText(kind, d) {
       return 'queued';
     case 'started':
       return `running (attempt ${d.attempt ?? 1})`;
-    case 'iteration':
-      return `Ipopt iteration ${d.iteration}: objective ${Number(d.objective).toFixed(3)}, ` +
-        `primal infeasibility ${Number(d.inf_pr).toExponential(1)}`;
+    case 'iteration': {
+      // Which grid (refinement round) the solve is on, as the API names it.
+      const grid = d.grid === 0 ? `coarse start grid, ${d.grid_nodes} nodes`
+        : d.grid ? `grid ${d.grid} of at most ${d.max_grids}, ${d.grid_nodes} nodes` : '';
+      return `${grid ? grid + ': ' : ''}Ipopt iteration ${d.iteration}: objective ` +
+        `${Number(d.objective).toFixed(3)}, primal infeasibility ${Number(d.inf_pr).toExponential(1)}`;
+    }
     case 'progress':
-      return `t = ${d.sim_time_s.toFixed(1)} s, s = ${d.s_m.toFixed(0)} m, ` +
-        `${d.laps_completed} lap(s) done`;
+      return `lap ${Math.min(d.laps_completed + 1, d.laps || Infinity)}${d.laps ? ' of ' + d.laps : ''}, ` +
+        `t = ${d.sim_time_s.toFixed(1)} s, s = ${d.s_m.toFixed(0)} m, ${d.laps_completed} lap(s) done`;
     default:
       return kind;
   }

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -18,7 +19,9 @@
 namespace pitwall {
 namespace {
 
-const Track& fsg() { return test::fsgTrack(); }
+const Track& fsg() {
+  return test::fsgTrack();
+}
 
 const LtoResult& fsgSolution() {
   static const LtoResult result = [] {
@@ -150,6 +153,44 @@ TEST(LtoTrack, ProgressCallbackReportsEveryIterationAndCanCancel) {
   });
   EXPECT_EQ(r.status, LtoStatus::Cancelled);
   EXPECT_EQ(calls, 5);
+}
+
+// Progress counts iterations as the result does and says which grid it is on: FSG's default
+// Hermite-Simpson solve with its refinement rounds.
+TEST(LtoTrack, ProgressCountsAsTheResultAndNamesTheGrid) {
+  const LtoOptions opt;
+  std::vector<LtoProgress> seen;
+  const LtoResult r = solveLto(fsg(), defaultVehicle(), opt, [&](const LtoProgress& p) {
+    seen.push_back(p);
+    return true;
+  });
+  ASSERT_TRUE(r.solved()) << r.message;
+  ASSERT_FALSE(seen.empty());
+  EXPECT_EQ(seen.back().iteration, r.iterations);
+  EXPECT_EQ(seen.back().grid, r.refinements + 1);
+  EXPECT_EQ(seen.back().grid_nodes, r.nodes);
+  EXPECT_EQ(seen.front().grid, 1);
+  EXPECT_EQ(seen.front().iteration, 0);
+  for (std::size_t k = 0; k < seen.size(); ++k) {
+    const LtoProgress& p = seen[k];
+    EXPECT_EQ(p.max_grids, 1 + opt.max_refinements);
+    EXPECT_GE(p.grid, 0);
+    EXPECT_LE(p.grid, p.max_grids);
+    EXPECT_GT(p.grid_nodes, 0);
+    if (k == 0) continue;
+    const LtoProgress& before = seen[k - 1];
+    if (p.solve_iteration == 0) {
+      // A new solve starts from where the one before ended: its iterate 0 is no iteration.
+      EXPECT_EQ(p.iteration, before.iteration) << "call " << k;
+    } else {
+      EXPECT_EQ(p.iteration, before.iteration + 1) << "call " << k;
+      EXPECT_EQ(p.solve_iteration, before.solve_iteration + 1) << "call " << k;
+      EXPECT_EQ(p.grid, before.grid) << "call " << k;
+    }
+    if (p.grid > before.grid) {
+      EXPECT_GT(p.grid_nodes, before.grid_nodes) << "call " << k;
+    }
+  }
 }
 
 TEST(LtoTrack, ImpossibleCarIsReportedNotSolved) {
