@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <vector>
 
+#include "clients/cli/job_option_flags.hpp"
+
 namespace pitwall::cli {
 
 namespace {
@@ -45,8 +47,10 @@ const std::vector<CommandText>& commandTexts() {
        "              [--track-margin M] [--laps K] [--start flying|rest] [--max-time S]\n"
        "              [--actuator targets|rates] [--no-wheel-inertia] [--no-steering-lag]\n"
        "              [--steering-weight-scale W] [--qp-kernel auto|generic|avx2] [--seed N]\n"
-       "              [--model paper|car] [--out LOG.csv]\n",
+       "              [--model paper|car] [--out LOG.csv] [--quiet]\n",
        "Runs MPC-Curv in closed loop on the simulator; exit 0 only when the laps completed.\n"
+       "Progress on stderr (each lap, and every 5 simulated seconds; --quiet: none), then one\n"
+       "line of result in words; the JSON summary is the last stdout line.\n"
        "  --plant          full (default: aero, load transfer, lags, noise) or model\n"
        "  --model          the controller's (and the model plant's) equations: paper (default)\n"
        "                   or car (the vehicle file's whole car, with the lags on full)\n"
@@ -70,12 +74,12 @@ const std::vector<CommandText>& commandTexts() {
       {"submit",
        "  pitwall submit (--track FILE [--name N] | --track-id N) [--vehicle FILE | --vehicle-id "
        "N]\n"
-       "                 [--nodes N] [--vmax MPS] [--max-iter K] [--idempotency-key K] [--wait]\n"
-       "                 [--timeout S]\n"
-       "  pitwall submit --lto-job N [--vehicle-id N] [--horizon N] [--no-terminal] [--laps K]\n"
-       "                 [--reference raceline|centerline] [--start flying|rest] [--wait]\n",
+       "                 [LTO OPTIONS] [--idempotency-key K] [--wait [--quiet]] [--timeout S]\n"
+       "  pitwall submit --lto-job N [--vehicle-id N] [SIM OPTIONS] [--wait]\n",
        "Queues an LTO job (uploading the track or vehicle file first when given) or, with\n"
-       "--lto-job, a sim job on that job's race line. --wait follows it to its end.\n"},
+       "--lto-job, a sim job on that job's race line. --wait follows it to its end.\n"
+       "Every job option is a flag (the API's option table, docs/api.md \"Job options\"; the\n"
+       "server judges the values; none = null):\n"},
       {"status", "  pitwall status JOB\n",
        "Prints the job's state, progress and result summary.\n"},
       {"wait", "  pitwall wait JOB [--timeout S] [--quiet]\n",
@@ -87,10 +91,15 @@ const std::vector<CommandText>& commandTexts() {
       {"jobs",
        "  pitwall jobs [--state S] [--type lto|sim] [--track-id N] [--vehicle-id N] [--limit N]\n",
        "Lists jobs, newest first (a table on stderr, JSON on stdout).\n"},
-      {"compare", "  pitwall compare JOB_A JOB_B [--sectors K]\n",
-       "Compares the race lines of two succeeded LTO jobs on the same track (GET /v1/compare):\n"
-       "both lap times, the delta (B - A) and the three sectors (of K equal-length sectors of the\n"
-       "centre line, default 10) where the time difference changes most.\n"},
+      {"compare",
+       "  pitwall compare JOB_A JOB_B [--sectors corners|K | --sector-starts S1,S2,...]\n"
+       "                  [--lap-a N] [--lap-b N]\n",
+       "Compares two laps of one track (GET /v1/compare), each a succeeded LTO job's race line or\n"
+       "a lap of a finished sim job (--lap-a/--lap-b; default its fastest): both lap times, the\n"
+       "delta (B - A), what differs between the jobs (options, vehicle, solver) and every "
+       "sector's\n"
+       "times and slowest speeds, as a table on stdout. Sectors: the corners found from the\n"
+       "curvature (default), K equal-length ones, or ones starting at the given s [m].\n"},
       {"regress",
        "  pitwall regress --suite SUITE.json (--local | --server URL) (--baseline FILE | "
        "--against-db)\n"
@@ -119,7 +128,9 @@ constexpr const char* kCommonNotes =
     "usage,\n"
     "            3 bad track or vehicle input (or the server refused the request), 4 output not "
     "written,\n"
-    "            5 server unreachable or server error, 6 wait timed out\n";
+    "            5 server unreachable or server error, 6 wait timed out, 7 fetch --track-id: "
+    "nothing\n"
+    "            deployed (the newest succeeded race line was written)\n";
 
 }  // namespace
 
@@ -127,6 +138,10 @@ std::string commandUsage(const std::string& command) {
   for (const CommandText& t : commandTexts()) {
     if (command != t.name) continue;
     std::string text = std::string("usage:\n") + t.synopsis + "\n" + t.details;
+    if (command == "submit") {
+      text += "LTO OPTIONS\n" + jobOptionFlagsUsage("lto") + "SIM OPTIONS\n" +
+              jobOptionFlagsUsage("sim");
+    }
     if (isRemote(command)) text += std::string("\n") + kServerNote;
     return text + "\n" + kCommonNotes;
   }

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "clients/cli/command_line.hpp"
+#include "clients/cli/job_option_flags.hpp"
 #include "clients/cli/job_progress.hpp"
 #include "clients/cli/remote_commands.hpp"
 #include "clients/cli/server_client.hpp"
@@ -67,30 +68,30 @@ int exitForState(const nlohmann::json& job) {
   return job.at("state") == "succeeded" ? kExitOk : kExitNotSolved;
 }
 
+// The flags of submit: its own, and one per job option of the API's table.
+std::vector<std::string> submitValueFlags() {
+  std::vector<std::string> flags = {"server",          "token",   "type",       "track",
+                                    "track-id",        "vehicle", "vehicle-id", "lto-job",
+                                    "idempotency-key", "timeout", "name"};
+  for (const std::string& f : jobOptionValueFlags()) flags.push_back(f);
+  return flags;
+}
+
+std::vector<std::string> submitSwitches() {
+  std::vector<std::string> flags = {"wait", "quiet"};
+  for (const std::string& f : jobOptionSwitches()) flags.push_back(f);
+  return flags;
+}
+
 }  // namespace
 
 int runSubmitCommand(const std::vector<std::string>& args) {
-  const CommandLine cl(args,
-                       {"server", "token", "type", "track", "track-id", "vehicle", "vehicle-id",
-                        "lto-job", "nodes", "vmax", "max-iter", "horizon", "laps", "reference",
-                        "start", "idempotency-key", "timeout", "name"},
-                       {"wait", "no-terminal", "quiet"});
+  const CommandLine cl(args, submitValueFlags(), submitSwitches());
   if (!cl.positional().empty())
     throw UsageError("unexpected argument '" + cl.positional()[0] + "'");
   const std::string type = cl.option("type").value_or(cl.option("lto-job") ? "sim" : "lto");
   if (type != "lto" && type != "sim") throw UsageError("--type must be lto or sim");
-  nlohmann::json options = nlohmann::json::object();
-  if (type == "lto") {
-    if (auto v = cl.integer("nodes")) options["nodes"] = *v;
-    if (auto v = cl.number("vmax")) options["vx_max_mps"] = *v;
-    if (auto v = cl.integer("max-iter")) options["max_iterations"] = *v;
-  } else {
-    if (auto v = cl.integer("horizon")) options["horizon"] = *v;
-    if (auto v = cl.integer("laps")) options["laps"] = *v;
-    if (auto v = cl.option("reference")) options["reference"] = *v;
-    if (auto v = cl.option("start")) options["start"] = *v;
-    if (cl.flag("no-terminal")) options["terminal_constraint"] = false;
-  }
+  const nlohmann::json options = jobOptionsFromFlags(cl, type);
   const std::optional<int> timeout = cl.integer("timeout");
   return remote([&] {
     ServerClient client = connect(cl);
@@ -183,16 +184,28 @@ int runFetchCommand(const std::vector<std::string>& args) {
     writeAtomically(out, reply.body);
     nlohmann::json line = {
         {"status", "ok"}, {"out", out}, {"format", format}, {"bytes", reply.body.size()}};
-    for (const auto& [header, key] : std::vector<std::pair<std::string, std::string>>{
-             {"X-Pitwall-Job-Id", "job_id"},
-             {"X-Content-SHA256", "sha256"},
-             {"X-Pitwall-Solver-Version", "solver_version"},
-             {"X-Pitwall-Deployed", "deployed"}}) {
-      const auto it = reply.headers.find(header);
-      if (it != reply.headers.end()) line[key] = it->second;
+    const auto header = [&](const char* name) -> std::optional<std::string> {
+      const auto it = reply.headers.find(name);
+      return it == reply.headers.end() ? std::nullopt : std::optional(it->second);
+    };
+    // Typed as the API's JSON types them: the job id a number, deployed a boolean.
+    if (auto id = header("X-Pitwall-Job-Id")) line["job_id"] = std::stoll(*id);
+    if (auto sha = header("X-Content-SHA256")) line["sha256"] = *sha;
+    if (auto version = header("X-Pitwall-Solver-Version")) line["solver_version"] = *version;
+    const std::optional<std::string> deployed = header("X-Pitwall-Deployed");
+    if (deployed) line["deployed"] = *deployed == "true";
+    int exit_code = kExitOk;
+    if (cl.integer("track-id") && deployed && *deployed != "true") {
+      // The car gets a line either way; whoever fetched for it must know it is not a pinned one.
+      std::cerr << "pitwall: warning: nothing is deployed for track " << *cl.integer("track-id")
+                << "; wrote the newest succeeded race line (job "
+                << line.value("job_id", std::int64_t{0})
+                << "). Pin one with POST /v1/tracks/{id}/deployment (exit 7)\n";
+      line["warning"] = "nothing deployed";
+      exit_code = kExitNotDeployed;
     }
     std::cout << line.dump() << std::endl;
-    return static_cast<int>(kExitOk);
+    return exit_code;
   });
 }
 
@@ -236,37 +249,64 @@ int runJobsCommand(const std::vector<std::string>& args) {
 }
 
 int runCompareCommand(const std::vector<std::string>& args) {
-  const CommandLine cl(args, {"server", "token", "sectors"});
-  if (cl.positional().size() != 2) throw UsageError("compare needs two LTO job ids: JOB_A JOB_B");
+  const CommandLine cl(args, {"server", "token", "sectors", "sector-starts", "lap-a", "lap-b"});
+  if (cl.positional().size() != 2) {
+    throw UsageError("compare needs two job ids (LTO or sim): JOB_A JOB_B");
+  }
   const std::int64_t a = jobId(cl.positional()[0]);
   const std::int64_t b = jobId(cl.positional()[1]);
   std::string query = "/v1/compare?a=" + std::to_string(a) + "&b=" + std::to_string(b);
-  if (auto sectors = cl.integer("sectors")) query += "&sectors=" + std::to_string(*sectors);
+  // The server judges the values (and names the parameter it refuses).
+  for (const auto& [flag, parameter] :
+       std::vector<std::pair<std::string, std::string>>{{"sectors", "sectors"},
+                                                        {"sector-starts", "sector_starts"},
+                                                        {"lap-a", "lap_a"},
+                                                        {"lap-b", "lap_b"}}) {
+    if (auto v = cl.option(flag)) query += "&" + parameter + "=" + *v;
+  }
   return remote([&] {
     ServerClient client = connect(cl);
     const nlohmann::json c = client.getJson(query);
     const double delta = c.at("delta_s").get<double>();
-    std::fprintf(stderr, "A  job %lld: %.3f s\nB  job %lld: %.3f s\ndelta B - A: %+.3f s (%s)\n",
-                 static_cast<long long>(a), c.at("a").at("lap_time_s").get<double>(),
-                 static_cast<long long>(b), c.at("b").at("lap_time_s").get<double>(), delta,
-                 delta < 0   ? "B faster"
-                 : delta > 0 ? "A faster"
-                             : "equal");
-    std::fprintf(stderr, "sectors that differ most (of %d equal-length ones):\n",
-                 c.at("sector_count").get<int>());
-    nlohmann::json sectors = nlohmann::json::array();
-    for (const nlohmann::json& d : c.at("largest_sectors")) {
-      std::fprintf(stderr, "  sector %2d  s %7.1f-%7.1f m  A %.3f s  B %.3f s  B - A %+.3f s\n",
-                   d.at("index").get<int>() + 1, d.at("s_start_m").get<double>(),
-                   d.at("s_end_m").get<double>(), d.at("time_a_s").get<double>(),
-                   d.at("time_b_s").get<double>(), d.at("delta_s").get<double>());
-      sectors.push_back(d);
+    // The table on stdout for a person, the JSON as its last line for a script.
+    const auto side = [](const char* name, const nlohmann::json& s) {
+      std::string lap = s.value("type", std::string("lto")) == "sim"
+                            ? " lap " + std::to_string(s.value("lap", 1))
+                            : std::string();
+      std::printf("%s  %s job %lld%s: %.3f s\n", name, s.value("type", std::string("lto")).c_str(),
+                  static_cast<long long>(s.at("job_id").get<std::int64_t>()), lap.c_str(),
+                  s.at("lap_time_s").get<double>());
+    };
+    side("A", c.at("a"));
+    side("B", c.at("b"));
+    std::printf("delta B - A: %+.3f s (%s)\n", delta,
+                delta < 0   ? "B faster"
+                : delta > 0 ? "A faster"
+                            : "equal");
+    for (const nlohmann::json& d : c.at("differences")) {
+      std::printf("differs: %s %s -> %s\n", d.at("name").get<std::string>().c_str(),
+                  d.at("a").dump().c_str(), d.at("b").dump().c_str());
+    }
+    std::printf("%d sectors (%s):\n", c.at("sector_count").get<int>(),
+                c.at("sector_source").get<std::string>().c_str());
+    std::printf(
+        "  sector     name        s [m]          A [s]    B [s]  B - A [s]  min A/B [m/s]\n");
+    for (const nlohmann::json& d : c.at("sectors")) {
+      std::printf("  sector %2d  %-9s %6.1f-%6.1f  %7.3f  %7.3f  %+9.3f  %5.1f / %5.1f\n",
+                  d.at("number").get<int>(), d.at("name").get<std::string>().c_str(),
+                  d.at("s_start_m").get<double>(), d.at("s_end_m").get<double>(),
+                  d.at("time_a_s").get<double>(), d.at("time_b_s").get<double>(),
+                  d.at("delta_s").get<double>(), d.at("a").at("v_min_mps").get<double>(),
+                  d.at("b").at("v_min_mps").get<double>());
     }
     std::cout << nlohmann::json{{"status", "ok"},
                                 {"a", c.at("a")},
                                 {"b", c.at("b")},
                                 {"delta_s", delta},
-                                {"largest_sectors", sectors}}
+                                {"differences", c.at("differences")},
+                                {"sector_source", c.at("sector_source")},
+                                {"sectors", c.at("sectors")},
+                                {"largest_sectors", c.at("largest_sectors")}}
                      .dump()
               << std::endl;
     return static_cast<int>(kExitOk);
