@@ -383,14 +383,17 @@ TEST_P(JobStoreTest, AnExpiredLeaseIsRequeuedAndItsNodeCanNoLongerWrite) {
 TEST_P(JobStoreTest, ARenewedLeaseIsNotRequeuedAndLastAttemptFails) {
   using std::chrono::milliseconds;
   const std::int64_t id = jobs().create(newJob()).first.id;  // max_attempts 2
-  ASSERT_TRUE(jobs().claimNext("node-a", milliseconds(200)));
-  for (int i = 0; i < 3; ++i) {
-    std::this_thread::sleep_for(milliseconds(100));
-    ASSERT_TRUE(jobs().renewLease(id, 1, milliseconds(200)));
+  // Leases of 2 s renewed every 0.5 s for 2.5 s: the job outlives its first lease only by the
+  // renewals, and each renewal comes 1.5 s early, which a loaded machine under the sanitizers
+  // needs (with 0.2 s leases renewed every 0.1 s a renewal once came too late there).
+  ASSERT_TRUE(jobs().claimNext("node-a", milliseconds(2000)));
+  for (int i = 0; i < 5; ++i) {
+    std::this_thread::sleep_for(milliseconds(500));
+    ASSERT_TRUE(jobs().renewLease(id, 1, milliseconds(2000)));
     EXPECT_EQ(jobs().requeueExpiredLeases(), 0);
   }
   EXPECT_EQ(jobs().find(id)->state, "running");
-  std::this_thread::sleep_for(milliseconds(300));
+  std::this_thread::sleep_for(milliseconds(2300));
   EXPECT_EQ(jobs().requeueExpiredLeases(), 1);
   ASSERT_TRUE(jobs().claimNext("node-b", milliseconds(50)));
   std::this_thread::sleep_for(milliseconds(150));
