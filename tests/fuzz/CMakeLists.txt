@@ -42,11 +42,13 @@ target_compile_options(pitwall_fuzz_parsers PRIVATE -fsanitize=fuzzer-no-link,ad
 add_library(pitwall_fuzz_request_parsers STATIC
   ${CMAKE_SOURCE_DIR}/api/api_types.cpp
   ${CMAKE_SOURCE_DIR}/api/decimal_id.cpp
+  ${CMAKE_SOURCE_DIR}/api/job_option_table.cpp
   ${CMAKE_SOURCE_DIR}/api/job_options.cpp
   ${CMAKE_SOURCE_DIR}/api/json_body.cpp
   ${CMAKE_SOURCE_DIR}/api/last_event_id.cpp
   ${CMAKE_SOURCE_DIR}/api/pagination.cpp
   ${CMAKE_SOURCE_DIR}/api/problem.cpp
+  ${CMAKE_SOURCE_DIR}/api/worker_bounds.cpp
   ${CMAKE_SOURCE_DIR}/solver/lto/lto_grid.cpp
   ${CMAKE_SOURCE_DIR}/solver/lto/lto_memory.cpp
   ${CMAKE_SOURCE_DIR}/solver/lto/lto_scheme.cpp
