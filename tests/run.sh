@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # The project's test command (README, .ci/run): installs the Debian packages, builds Release
 # (warnings as errors) and runs every test, the browser test among them; then builds the unit
-# tests with ASan+UBSan and runs them again under the sanitizers; then a short libFuzzer run of
-# the parsers (tests/fuzz). Ends with the time of each stage (also when a stage fails).
+# tests with ASan+UBSan and runs them again under the sanitizers. A short libFuzzer run of the
+# parsers (tests/fuzz) comes first, right after the packages. Ends with the time of each stage (also when a stage fails).
 # PITWALL_SKIP_SANITIZERS=1 / PITWALL_SKIP_FUZZ=1 leave those stages out;
 # PITWALL_CHECK_PRISTINE=1 / PITWALL_CHECK_IMAGE=1 add the checks on a pristine Debian 12
 # (docker/check-pristine.sh, docker/check-image.sh) at the end.
@@ -44,6 +44,16 @@ trap summary EXIT
 stage "Debian packages (docker/install-deps.sh)"
 docker/install-deps.sh
 
+# The fuzz build comes first: it compiles the parsers from a source list of its own
+# (tests/fuzz/CMakeLists.txt), and a source that list misses fails its link two minutes in,
+# not after the half hour the other stages take.
+if [ "${PITWALL_SKIP_FUZZ:-0}" != "1" ]; then
+  stage "Fuzz (libFuzzer + ASan/UBSan, clang; a short run per parser, tests/fuzz/README.md)"
+  CXX=clang++ cmake -S . -B build-fuzz -DPITWALL_FUZZ=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
+  cmake --build build-fuzz -j"$jobs"
+  ctest --test-dir build-fuzz --output-on-failure -j"$jobs"
+fi
+
 stage "Release build"
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build -j"$jobs"
@@ -66,13 +76,6 @@ if [ "${PITWALL_SKIP_SANITIZERS:-0}" != "1" ]; then
   # MUMPS/gfortran allocate at start-up in ways LeakSanitizer reports but we do not own.
   ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     ctest --test-dir build-asan --output-on-failure -j"$jobs" -L '^unit$'
-fi
-
-if [ "${PITWALL_SKIP_FUZZ:-0}" != "1" ]; then
-  stage "Fuzz (libFuzzer + ASan/UBSan, clang; a short run per parser, tests/fuzz/README.md)"
-  CXX=clang++ cmake -S . -B build-fuzz -DPITWALL_FUZZ=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
-  cmake --build build-fuzz -j"$jobs"
-  ctest --test-dir build-fuzz --output-on-failure -j"$jobs"
 fi
 
 # Opt-in, as root, before a release (README): the README's commands in a pristine Debian 12
