@@ -2,7 +2,8 @@
 
 // Normal loads of the four wheels of the `full` plant: static weight split by the CoG position,
 // aerodynamic downforce split by the aero balance, longitudinal load transfer m a_x h / L and
-// lateral load transfer m a_y h / w shared by the axles in proportion to their static load
+// lateral load transfer (each side gains or loses m a_y h / w, the roll-moment balance) shared
+// by the axles in proportion to their static load
 // (equal roll stiffness distribution). A wheel whose load would go negative has lifted: 0.
 
 #include "solver/vehicle/vehicle_params.hpp"

@@ -149,8 +149,11 @@ TEST(MpcCurvClosedLoop, TargetsActuatorLapsFsgOnTheFullPlantLikeTheRatesOne) {
   ASSERT_EQ(t.status, SimStatus::Completed) << t.message;
   ASSERT_EQ(r.status, SimStatus::Completed) << r.message;
   EXPECT_LE(t.max_track_violation_m, SimOptions{}.off_track_tolerance_m);
-  // The second (flying) laps: issue 26 asks for 0.5%.
-  EXPECT_NEAR(t.lap_times_s[1], r.lap_times_s[1], 0.005 * r.lap_times_s[1]);
+  // The second (flying) laps: the targets wiring may lose at most 0.5% against the rates one
+  // (issue 26). One-sided: the rates lap alone moves by +-0.6% with the noise seed (FSG, seeds
+  // 1-3: 19.85-20.08 s), so a faster targets lap is no defect and a two-sided check tests noise.
+  EXPECT_LE(t.lap_times_s[1], 1.005 * r.lap_times_s[1]);
+  EXPECT_LT(r.lap_times_s[1], 1.05 * lto.lap_time_s);
 }
 
 // From a standstill (v_x = 0, the grid) on the full plant with either actuator: the controller

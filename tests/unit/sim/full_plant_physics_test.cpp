@@ -94,10 +94,12 @@ TEST(FullPlantPhysics, LoadTransferMovesMaTimesHOverLengthOrWidth) {
   EXPECT_NEAR(still.front() - accelerating.front(), longitudinal, 1e-9);
   EXPECT_NEAR(accelerating.rear() - still.rear(), longitudinal, 1e-9);
   const WheelLoads cornering = wheelLoads(p, 0.0, 0.0, ay);  // left turn loads the right wheels
-  const double lateral = p.mass * ay * p.plant.cog_height / p.plant.track_width;  // 373 N
+  // The roll-moment balance about the contact patches: (outer - inner) w/2 = m a_y h.
+  const double moment = p.mass * ay * p.plant.cog_height;  // 448 N m
   const double outer = cornering.front_right + cornering.rear_right;
   const double inner = cornering.front_left + cornering.rear_left;
-  EXPECT_NEAR(outer - inner, lateral, 1e-9);
+  EXPECT_NEAR((outer - inner) * 0.5 * p.plant.track_width, moment, 1e-9);
+  EXPECT_NEAR(outer - inner, 2.0 * moment / p.plant.track_width, 1e-9);  // 747 N
   EXPECT_NEAR(cornering.total(), p.mass * p.gravity, 1e-9);
 }
 
