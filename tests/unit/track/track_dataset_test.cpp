@@ -178,6 +178,9 @@ TEST(TrackDataset, ConeTracksRunWithBlueOnTheLeft) {
     const ConeMap map =
         path.substr(path.size() - 5) == ".yaml" ? parseFssimYaml(content) : parseConeCsv(content);
     const Track track = Track::fromSource(parseTrack(content, path));
+    // A map without left cones would pass the count below: both maps have dozens.
+    ASSERT_GE(map.left.size(), 20u);
+    ASSERT_GE(map.right.size(), 20u);
     int left_side = 0;
     for (const Cone& cone : map.left) left_side += track.project(cone.position).n > 0.0 ? 1 : 0;
     EXPECT_EQ(left_side, static_cast<int>(map.left.size()));
