@@ -8,6 +8,7 @@ add_library(pitwall_car STATIC
   line_reader.cpp
   car_options.cpp
   car_loop.cpp
+  first_states.cpp
 )
 target_include_directories(pitwall_car PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(pitwall_car PUBLIC pitwall_solver)

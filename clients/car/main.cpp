@@ -18,6 +18,7 @@
 
 #include "clients/car/car_loop.hpp"
 #include "clients/car/car_options.hpp"
+#include "clients/car/first_states.hpp"
 #include "clients/car/line_reader.hpp"
 #include "clients/car/state_csv.hpp"
 #include "clients/car/state_message.hpp"
@@ -83,15 +84,6 @@ Setup load(const CarOptions& o) {
   return s;
 }
 
-// A car on the grid: at rest on the race line's start, the first state the binary expects.
-CarState gridState(const RaceLine& line) {
-  CarState car;
-  car.x = line.x[0];
-  car.y = line.y[0];
-  car.psi = line.psi[0];
-  return car;
-}
-
 bool writeCommand(const Command& command) {
   char buf[kCommandBufferBytes];
   const std::size_t n = formatCommand(command, buf, sizeof buf);
@@ -143,10 +135,11 @@ int run(const CarOptions& options) {
   if (const auto mismatch = modelMismatch(setup.line.model, mpc_options.model)) {
     std::fprintf(stderr, "mpc-curv: warning: %s\n", mismatch->c_str());
   }
-  // The first plan is built now, for a car on the grid, so that no reply (the first included)
-  // waits for a cold start; a first state elsewhere starts cold within the step's cap.
+  // The first plans are built now, for the places a car starts from, so that no reply (the first
+  // included) waits for a cold start; a first state far from all of them starts cold within the
+  // step's cap.
   const auto prepare_start = std::chrono::steady_clock::now();
-  controller->prepare(gridState(setup.line));
+  controller->prepare(expectedFirstStates(setup.line, *setup.track, setup.vehicle));
   const double prepare_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - prepare_start)
           .count();
@@ -164,7 +157,10 @@ int run(const CarOptions& options) {
     ready["delay_steps"] = mpc_options.delay_steps;
     ready["track_margin_m"] = controller->trackMargin();
     ready["actuator"] = options.actuator;
-    ready["prepared"] = "at rest on the race line's start";
+    ready["prepared"] = nlohmann::ordered_json::array(
+        {"at rest on the race line's start", "at rest on the centre line there",
+         "flying on the race line's start"});
+    ready["prepared_plans"] = controller->preparedPlans();
     ready["prepare_ms"] = prepare_ms;
     ready["qp_kernel"] = qpKernelName(controller->qpKernel());
     ready["stale_ms"] = options.stale_ms;

@@ -103,6 +103,7 @@ MpcCurv::MpcCurv(const VehicleParams& vehicle, const ReferencePath& reference,
       in_flight_(options.delay_steps) {}
 
 void MpcCurv::reset() {
+  prepared_pending_ = false;
   in_flight_.clear();
   has_commanded_ = false;
   restartPlan();
@@ -488,12 +489,40 @@ State MpcCurv::planStart(const State& measured, double& s0) const {
   return x0;
 }
 
-bool MpcCurv::nearPreparedStart(const State& x0, double s0) const {
+bool MpcCurv::adoptPreparedPlan(const State& x0, double s0) {
   const double length = reference_.path().length();
-  const double ds = std::remainder(s0 - prepared_s0_, length);
-  return std::abs(ds) < 1.0 && std::abs(x0.n - prepared_x0_.n) < 0.5 &&
-         std::abs(wrapAngle(x0.mu - prepared_x0_.mu)) < 0.1 &&
-         std::abs(x0.vx - prepared_x0_.vx) < 1.0;
+  PreparedPlan* best = nullptr;
+  double best_distance = 1.0;
+  for (PreparedPlan& p : prepared_plans_) {
+    // The largest offset as a fraction of its limit: below 1 the plan may be taken.
+    const double distance = std::max(
+        {std::abs(std::remainder(s0 - p.s0, length)) / options_.prepared_progress_m,
+         std::abs(x0.n - p.x0.n) / options_.prepared_lateral_m,
+         std::abs(wrapAngle(x0.mu - p.x0.mu)) / options_.prepared_heading_rad,
+         std::abs(x0.vx - p.x0.vx) / options_.prepared_speed_mps});
+    if (distance < best_distance) {
+      best = &p;
+      best_distance = distance;
+    }
+  }
+  if (best == nullptr) return false;
+  std::swap(solver_, best->engine);
+  // The plan and the QP's warm start are moved by the state's offset from the prepared one: the
+  // car beside, behind or faster than the prepared state follows the same plan that much
+  // beside, behind or faster. Re-projecting it (a rollout of its inputs from the state) took the
+  // same QP iterations on FSG and costs 40 model steps.
+  const StateVector offset = toVector(x0) - toVector(best->x0);
+  for (int k = 0; k <= options_.horizon; ++k) {
+    x_bar_[k] = State::fromVector(toVector(best->x[k]) + offset);
+    const InputVector u = k < options_.horizon ? toVector(best->u[k]) : InputVector::Zero();
+    if (k < options_.horizon) u_bar_[k] = best->u[k];
+    solver_->setWarmPrimal(k, toVector(x_bar_[k]), u);
+  }
+  has_solution_ = true;
+  prepared_ = true;
+  prepared_moved_ = offset.cwiseAbs().maxCoeff() > 0.0;
+  cold_sqp_left_ = 0;
+  return true;
 }
 
 MpcCurv::StepResult MpcCurv::plan(const State& x0, double s0, bool bounded) {
@@ -503,12 +532,17 @@ MpcCurv::StepResult MpcCurv::plan(const State& x0, double s0, bool bounded) {
   // The fallback after a failure is the last good plan's next input, so shift it first; a plan
   // that prepare() made for this state is already where it must be.
   if (has_solution_ && !prepared_) shiftTrajectory();
+  last_start_ = prepared_ ? PlanStart::Prepared : PlanStart::Continued;
+  const bool moved = prepared_ && prepared_moved_;
   prepared_ = false;
+  prepared_moved_ = false;
   const Input planned = u_bar_[0];
   // A step that starts the plan cold gets the larger budget: a QP started cold needs more
   // iterations than a warm one, and a budget it cannot finish in fails again.
   int budget = options_.qp_iterations_per_step;
-  if (!has_solution_ || restart_) {
+  // So does a prepared plan moved to another state: its first QP starts from a plan that is
+  // not this state's.
+  if (!has_solution_ || restart_ || moved) {
     budget = std::max(budget, options_.recovery_qp_iterations_per_step);
   }
   if (!has_solution_ || (restart_ && !options_.recover_from_shifted_plan)) {
@@ -516,9 +550,11 @@ MpcCurv::StepResult MpcCurv::plan(const State& x0, double s0, bool bounded) {
     // its tail had spun out, which is why the QP failed): start again from a rollout.
     initialiseTrajectory(x0);
     sqp_iterations = options_.cold_start_iterations;
+    last_start_ = PlanStart::Cold;
   } else if (restart_) {
     // Bounded recovery: the shifted plan (already in x_bar_, u_bar_), the QP started cold.
     sqp_iterations = options_.recovery_sqp_iterations;
+    last_start_ = PlanStart::Recovered;
   } else if (cold_sqp_left_ > 0) {
     // A cold start whose SQP iterations did not fit into its step's budget goes on here. Cut
     // short, it had left plans whose tail braked to a standstill (a car started away from its
@@ -559,6 +595,11 @@ MpcCurv::StepResult MpcCurv::plan(const State& x0, double s0, bool bounded) {
     updateProgress(s0);
   }
   cold_sqp_left_ = completing && solved ? std::max(0, sqp_iterations - done) : 0;
+  // A moved plan is one real-time iteration from this state's: the SQP iterations a cold start
+  // would do go on in the next steps, within their budgets.
+  if (moved && solved) {
+    cold_sqp_left_ = std::max(0, options_.cold_start_iterations - options_.sqp_iterations);
+  }
   if (solved) {
     out.u = u_bar_[0];
     out.ok = true;
@@ -588,23 +629,34 @@ MpcCurv::StepResult MpcCurv::plan(const State& x0, double s0, bool bounded) {
 }
 
 void MpcCurv::prepare(const CarState& expected) {
+  prepare(std::vector<CarState>{expected});
+}
+
+void MpcCurv::prepare(const std::vector<CarState>& expected) {
   reset();
-  double s0 = 0.0;
-  const State measured = toPathState(expected, s0);
-  commanded_ = {measured.delta, measured.T};
-  const State x0 = planStart(measured, s0);
-  // Start-up: nothing is waiting for this plan, so it is not capped.
-  const StepResult result = plan(x0, s0, false);
-  // Nothing was sent: the commands and the steps in flight stay as they were.
-  has_commanded_ = false;
-  in_flight_.clear();
-  if (result.ok) {
-    prepared_ = true;
-    prepared_x0_ = x0;
-    prepared_s0_ = s0;
-  } else {
+  prepared_plans_.clear();
+  for (const CarState& car : expected) {
+    double s0 = 0.0;
+    const State measured = toPathState(car, s0);
+    commanded_ = {measured.delta, measured.T};
+    const State x0 = planStart(measured, s0);
+    // Start-up: nothing is waiting for this plan, so it is not capped.
+    if (plan(x0, s0, false).ok) {
+      PreparedPlan prepared;
+      prepared.x0 = x0;
+      prepared.s0 = s0;
+      prepared.x = x_bar_;
+      prepared.u = u_bar_;
+      prepared.engine = std::move(solver_);
+      prepared_plans_.push_back(std::move(prepared));
+      solver_ = makeMpcQpEngine(options_.horizon, options_.qp, options_.qp_kernel);
+    }
+    // Nothing was sent: the commands and the steps in flight stay as they were.
+    has_commanded_ = false;
+    in_flight_.clear();
     restartPlan();
   }
+  prepared_pending_ = !prepared_plans_.empty();
 }
 
 ControlOutput MpcCurv::control(const CarState& state) {
@@ -617,7 +669,11 @@ ControlOutput MpcCurv::control(const CarState& state) {
     has_commanded_ = true;
   }
   const State x0 = planStart(measured, s0);
-  if (prepared_ && !nearPreparedStart(x0, s0)) restartPlan();
+  if (prepared_pending_) {
+    // The plans were made for the first state only.
+    prepared_pending_ = false;
+    if (!has_solution_) adoptPreparedPlan(x0, s0);
+  }
   // Every reply is bounded, the first too: a cold start gets the recovery budget.
   const StepResult result = plan(x0, s0, true);
 

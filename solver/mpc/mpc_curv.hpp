@@ -38,6 +38,21 @@ class MpcCurv : public Controller {
   // Builds the first plan for `expected` now (uncapped, at start-up): when the first state comes
   // close to it (docs/mpc.md, "The first reply"), that reply is a warm, capped step.
   void prepare(const CarState& expected) override;
+  // The same for several places the car may be when it sends its first state (on the grid, on
+  // the line, rolling): the first state takes the prepared plan nearest to it, moved to it, if
+  // one is near enough; any other first state starts cold within the recovery cap.
+  void prepare(const std::vector<CarState>& expected);
+
+  // How the last control step's plan began.
+  enum class PlanStart {
+    Continued,  // the previous step's plan, shifted (every step of a run but the first)
+    Prepared,   // a plan prepare() built, moved to the first state
+    Cold,       // a rollout (no plan, or a restart after failed QPs)
+    Recovered,  // the shifted plan after a failed QP, its QP started cold
+  };
+  PlanStart lastPlanStart() const { return last_start_; }
+  // The plans the last prepare() built (one per expected state whose plan solved).
+  int preparedPlans() const { return static_cast<int>(prepared_plans_.size()); }
 
   // The back-off from the edges it plans with: MpcOptions::track_margin_m, else the vehicle's
   // edge margin (the corridor its race line was planned in).
@@ -92,7 +107,18 @@ class MpcCurv : public Controller {
   void restartPlan();  // forget the plan (after too many failed QPs), stay initialised
   void updateProgress(double s0);
   Input brakingInput(const State& x0) const;
-  bool nearPreparedStart(const State& x0, double s0) const;
+  // A plan prepare() built, aside until the first state: the trajectory and the QP engine that
+  // holds its solution (the warm start).
+  struct PreparedPlan {
+    State x0;
+    double s0 = 0.0;
+    std::vector<State> x;
+    std::vector<Input> u;
+    std::unique_ptr<MpcQpEngine> engine;
+  };
+  // The prepared plan for the first state x0 at s0, moved to it, in x_bar_ and solver_; false
+  // (and nothing changed) when none is near enough.
+  bool adoptPreparedPlan(const State& x0, double s0);
 
   VehicleParams vehicle_;  // the vehicle with MpcOptions::grip_scale and model applied
   // The same without the actuators' lags: the delay compensation rolls the steering's lag itself.
@@ -111,8 +137,10 @@ class MpcCurv : public Controller {
   bool restart_ = false;  // the last QP failed: re-initialise the plan
   // The plan in x_bar_ was made by prepare() for the coming state: use it unshifted.
   bool prepared_ = false;
-  State prepared_x0_;
-  double prepared_s0_ = 0.0;
+  std::vector<PreparedPlan> prepared_plans_;
+  bool prepared_pending_ = false;  // the first state has yet to come
+  bool prepared_moved_ = false;    // the plan in x_bar_ was moved to the state from another
+  PlanStart last_start_ = PlanStart::Cold;
   // SQP iterations of the last cold start that its budget had no room for: done in the next
   // steps, within their budgets.
   int cold_sqp_left_ = 0;

@@ -127,6 +127,14 @@ struct MpcOptions {
   double projection_window_m = 10.0;
   // After this many consecutive failed QPs the controller reports ok = false every step.
   int max_fallback_steps = 10;
+  // How far the first state may be from a plan prepare() built for it to be taken, moved to the
+  // state, as a warm step (beyond: a cold start). On FSG with the car settings the moved plans'
+  // first QPs took 10-24 iterations within these, against 37-48 for a cold start
+  // (tests/bench/bench_first_reply.cpp, docs/mpc.md "The first reply").
+  double prepared_progress_m = 5.0;    // along the reference path
+  double prepared_lateral_m = 1.0;     // n
+  double prepared_heading_rad = 0.2;   // mu
+  double prepared_speed_mps = 3.0;     // v_x
   // The QP's own cap of 50 iterations cut plans off before convergence in the FSG closed loop;
   // 200 took the car from 45 m to 138 m before it left the track (docs/mpc.md).
   // Complementarity is the last test a warm-started QP meets, but loosening it costs laps: at

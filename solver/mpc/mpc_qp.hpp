@@ -44,6 +44,8 @@ class MpcQpEngine {
   virtual ~MpcQpEngine() = default;
   virtual const OcpQpInfo& solve(const MpcQp& qp) = 0;
   virtual void shiftSolution() = 0;
+  // The stored primal of stage k, the point the next warm-started solve starts from.
+  virtual void setWarmPrimal(int k, const StateVector& x, const InputVector& u) = 0;
   virtual const MpcQpSolution& solution() const = 0;
   virtual const OcpQpSettings& settings() const = 0;
   virtual void setSettings(const OcpQpSettings& settings) = 0;

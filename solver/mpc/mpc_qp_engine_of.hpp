@@ -14,6 +14,9 @@ class MpcQpEngineOf final : public MpcQpEngine {
   MpcQpEngineOf(int horizon, const OcpQpSettings& settings) : solver_(horizon, settings) {}
   const OcpQpInfo& solve(const MpcQp& qp) override { return solver_.solve(qp); }
   void shiftSolution() override { solver_.shiftSolution(); }
+  void setWarmPrimal(int k, const StateVector& x, const InputVector& u) override {
+    solver_.setWarmPrimal(k, x, u);
+  }
   const MpcQpSolution& solution() const override { return solver_.solution(); }
   const OcpQpSettings& settings() const override { return solver_.settings(); }
   void setSettings(const OcpQpSettings& settings) override { solver_.setSettings(settings); }

@@ -70,6 +70,15 @@ class OcpQpSolver {
     stages[n - 1].x = stages[n].x;
   }
 
+  // Replaces the stored primal of stage k (the warm start's point; its multipliers stay): for a
+  // plan moved to another initial state before a warm-started solve.
+  void setWarmPrimal(int k, const Eigen::Matrix<double, NX, 1>& x,
+                     const Eigen::Matrix<double, NU, 1>& u) {
+    auto& stage = solution_.stages.at(static_cast<std::size_t>(k));
+    stage.x = x;
+    stage.u = k < horizon_ ? u : Eigen::Matrix<double, NU, 1>::Zero();
+  }
+
  private:
   using Layout = ocp_qp_detail::RowLayout<NX, NU, NG, NBX>;
   using RowArray = typename Layout::RowArray;

@@ -21,6 +21,10 @@ target_include_directories(bench_car_latency PRIVATE ${CMAKE_SOURCE_DIR})
 target_link_libraries(bench_car_latency PRIVATE pitwall_solver nlohmann_json::nlohmann_json)
 add_dependencies(bench_car_latency mpc-curv)
 
+# The car binary's first reply from starts on and off the plans it prepares (docs/car.md).
+add_executable(bench_first_reply bench_first_reply.cpp)
+target_link_libraries(bench_first_reply PRIVATE pitwall_car nlohmann_json::nlohmann_json)
+
 add_executable(bench_queue_claims bench_queue_claims.cpp)
 target_link_libraries(bench_queue_claims PRIVATE pitwall_storage pitwall_test_postgres)
 

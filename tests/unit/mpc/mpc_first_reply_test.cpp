@@ -1,0 +1,200 @@
+// The first reply from plans prepared at start-up (MpcCurv::prepare with several expected
+// states): a first state near one of them is a warm step on that plan moved to the state, and
+// drives as a controller whose plan was converged for exactly that state does; a first state far
+// from all of them starts cold; no prepared plan outlives the first state.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "solver/mpc/mpc_curv.hpp"
+#include "solver/raceline/reference_path.hpp"
+#include "solver/sim/plant.hpp"
+#include "solver/sim/simulator.hpp"
+#include "tests/unit/mpc/fsg_fixture.hpp"
+
+namespace pitwall {
+namespace {
+
+using test::fsg;
+using test::FsgSetup;
+
+constexpr int kDriveSteps = 80;  // 2 s
+
+CarState onTheGrid(const RaceLine& line) {
+  CarState car;
+  car.x = line.x[0];
+  car.y = line.y[0];
+  car.psi = line.psi[0];
+  return car;
+}
+
+// `car` moved by ds along the track's centre line, dn across it and dpsi in heading.
+CarState moved(CarState car, const Track& track, double ds, double dn, double dpsi) {
+  const Track::Frenet f = track.project({car.x, car.y});
+  const Eigen::Vector2d p = track.toCartesian(f.s + ds, f.n + dn);
+  car.x = p.x();
+  car.y = p.y();
+  car.psi += dpsi;
+  return car;
+}
+
+// 2 s on the model plant from `start`, the first command already given; the states it passes.
+std::vector<PlantState> drive(MpcCurv& mpc, const Track& track, const VehicleParams& v,
+                              const CarState& start, Input u) {
+  std::vector<PlantState> states;
+  PlantState ps = plantFromCarState(track, start);
+  const double dt = mpc.options().dt;
+  for (int step = 1; step <= kDriveSteps; ++step) {
+    ps = stepPlant(track, v, ps, u, dt, 10);
+    states.push_back(ps);
+    // The closed loop's bound (issue 26: never more than 0.1 m past an edge); a flying car
+    // 0.5 m beside the line passes the right edge by up to 0.06 m in the first corner from any
+    // of the three first replies.
+    EXPECT_LE(trackViolation(track, v, ps), 0.1) << "step " << step;
+    const ControlOutput out = mpc.control(carStateFromPlant(track, ps, step * dt));
+    EXPECT_TRUE(out.ok) << "step " << step;
+    EXPECT_EQ(mpc.lastPlanStart(), MpcCurv::PlanStart::Continued) << "step " << step;
+    u = out.u;
+  }
+  return states;
+}
+
+// How a run differs from the converged one: the largest distance across the track on the way,
+// and the progress at its end (positive: ahead).
+struct Deviation {
+  double n = 0.0;
+  double s = 0.0;
+};
+
+Deviation deviation(const std::vector<PlantState>& run, const std::vector<PlantState>& converged) {
+  Deviation d;
+  for (std::size_t k = 0; k < run.size(); ++k) {
+    d.n = std::max(d.n, std::abs(run[k].x.n - converged[k].x.n));
+  }
+  d.s = run.back().s - converged.back().s;
+  return d;
+}
+
+// FSG with the car settings, and the two states mpc-curv prepares on the line (on the grid and
+// flying; the third, the centre line, is another grid state).
+class MpcFirstReply : public ::testing::Test {
+ protected:
+  const FsgSetup& f = fsg();
+  const ReferencePath ref = ReferencePath::fromRaceLine(f.line, f.track);
+  const MpcOptions options = withCarSettings(MpcOptions{});
+  const CarState grid = onTheGrid(f.line);
+  const CarState flying = flyingStart(f.line, f.vehicle);
+};
+
+struct Case {
+  std::string name;
+  CarState state;
+};
+
+// Off the prepared states by up to half the region in each direction (MpcOptions::prepared_*),
+// the first step takes the plan nearest to the state, moved to it: a warm QP, fewer iterations
+// than a cold start's. Judged against the controller's converged answer (a plan prepared,
+// uncapped, for exactly that state): the plan starts from the same state, and the car driven for
+// 2 s from the warm first reply stays inside the track and within a few decimetres of the
+// converged run, as one driven from a cold first reply does.
+TEST_F(MpcFirstReply, AStateNearAPreparedOneTakesThatPlanMovedToIt) {
+  const std::vector<Case> cases = {
+      {"on the grid, 0.5 m across", moved(grid, f.track, 0.0, -0.5, 0.0)},
+      {"on the grid, 2 m behind, 0.1 rad off", moved(grid, f.track, -2.0, 0.0, 0.1)},
+      {"flying, 0.5 m across", moved(flying, f.track, 0.0, -0.5, 0.0)},
+      {"flying 1.5 m/s slower, 0.05 rad off", [&] {
+         CarState c = moved(flying, f.track, 0.0, 0.0, 0.05);
+         c.vx -= 1.5;
+         return c;
+       }()},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    MpcCurv exact(f.vehicle, ref, options);
+    exact.prepare(c.state);
+    const ControlOutput converged = exact.control(c.state);
+    ASSERT_TRUE(converged.ok);
+    const std::vector<State> converged_plan = exact.predictedStates();
+    const auto converged_run = drive(exact, f.track, f.vehicle, c.state, converged.u);
+
+    MpcCurv mpc(f.vehicle, ref, options);
+    mpc.prepare(std::vector<CarState>{grid, flying});
+    ASSERT_EQ(mpc.preparedPlans(), 2);
+    const ControlOutput out = mpc.control(c.state);
+    EXPECT_EQ(mpc.lastPlanStart(), MpcCurv::PlanStart::Prepared);
+    EXPECT_TRUE(out.ok);
+    // A moved plan's first QP may take the cold start's cap: it starts from another state's.
+    EXPECT_LE(out.iterations, options.recovery_qp_iterations_per_step);
+    // The plan starts at the state (rolled through the commands in flight), not at the prepared
+    // one; its first stage moves on from there.
+    const State& x0 = mpc.predictedStates()[0];
+    const State& truth0 = converged_plan[0];
+    EXPECT_NEAR(x0.n, truth0.n, 1e-9);
+    EXPECT_NEAR(x0.mu, truth0.mu, 1e-9);
+    EXPECT_NEAR(x0.vx, truth0.vx, 1e-9);
+    EXPECT_NEAR(mpc.predictedStates()[1].n, converged_plan[1].n, 0.02);
+    EXPECT_NEAR(mpc.predictedStates()[1].vx, converged_plan[1].vx, 0.1);
+    EXPECT_NEAR(out.s_reference, converged.s_reference, 1e-9);
+    const auto warm_run = drive(mpc, f.track, f.vehicle, c.state, out.u);
+
+    MpcCurv cold(f.vehicle, ref, options);
+    const ControlOutput cold_out = cold.control(c.state);
+    EXPECT_EQ(cold.lastPlanStart(), MpcCurv::PlanStart::Cold);
+    const auto cold_run = drive(cold, f.track, f.vehicle, c.state, cold_out.u);
+
+    const Deviation warm = deviation(warm_run, converged_run);
+    const Deviation baseline = deviation(cold_run, converged_run);
+    std::printf("[ first reply ] %s: %d QP iterations (cold %d); over 2 s n within %.3f m of the "
+                "converged run, progress %+.2f m (cold: %.3f m, %+.2f m)\n",
+                c.name.c_str(), out.iterations, cold_out.iterations, warm.n, warm.s, baseline.n,
+                baseline.s);
+    EXPECT_LT(out.iterations, cold_out.iterations);
+    // Even the cold start's run is up to 0.17 m across and 0.25 m of progress from the
+    // converged one here: both are answers the controller converges from.
+    EXPECT_LT(warm.n, 0.3);
+    EXPECT_GT(warm.s, -0.5);
+  }
+}
+
+// A first state beyond the region of every prepared plan starts cold within the recovery cap, as
+// without a prepared plan; the prepared plans serve the first state only, so neither the next
+// steps nor a run after a reset() can take one.
+TEST_F(MpcFirstReply, AStateFarFromEveryPreparedOneStartsCold) {
+  CarState slow = flying;
+  slow.vx -= 1.5 * options.prepared_speed_mps;
+  const std::vector<Case> cases = {
+      {"flying, 100 m down the track", moved(flying, f.track, 100.0, 0.0, 0.0)},
+      {"on the grid, 12 m behind", moved(grid, f.track, -12.0, 0.0, 0.0)},
+      {"on the grid, 1.5 m across", moved(grid, f.track, 0.0, -1.5, 0.0)},
+      {"on the grid, 0.3 rad off", moved(grid, f.track, 0.0, 0.0, 0.3)},
+      {"flying, 4.5 m/s slower", slow},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    MpcCurv mpc(f.vehicle, ref, options);
+    mpc.prepare(std::vector<CarState>{grid, flying});
+    const ControlOutput out = mpc.control(c.state);
+    EXPECT_EQ(mpc.lastPlanStart(), MpcCurv::PlanStart::Cold);
+    EXPECT_TRUE(out.ok);
+    EXPECT_LE(out.iterations, options.recovery_qp_iterations_per_step);
+    // The whole path was searched: the reply is for where the car is.
+    EXPECT_NEAR(out.s_reference, ref.path().project({c.state.x, c.state.y}).s, 2.0);
+  }
+  // After the first state, a car back on the grid gets the running plan, not a prepared one.
+  MpcCurv mpc(f.vehicle, ref, options);
+  mpc.prepare(std::vector<CarState>{grid, flying});
+  mpc.control(flying);
+  EXPECT_EQ(mpc.lastPlanStart(), MpcCurv::PlanStart::Prepared);
+  mpc.control(grid);
+  EXPECT_NE(mpc.lastPlanStart(), MpcCurv::PlanStart::Prepared);
+  mpc.reset();
+  mpc.control(grid);
+  EXPECT_EQ(mpc.lastPlanStart(), MpcCurv::PlanStart::Cold);
+}
+
+}  // namespace
+}  // namespace pitwall
