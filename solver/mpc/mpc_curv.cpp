@@ -596,7 +596,9 @@ MpcCurv::StepResult MpcCurv::plan(const State& x0, double s0, bool bounded) {
   }
   cold_sqp_left_ = completing && solved ? std::max(0, sqp_iterations - done) : 0;
   // A moved plan is one real-time iteration from this state's: the SQP iterations a cold start
-  // would do go on in the next steps, within their budgets.
+  // would do go on in the next steps, within their budgets. With real-time iterations alone a
+  // flying car 0.5 m beside FSG's line was 0.51 m across from the converged run and 0.73 m behind
+  // it after 2 s; with them 0.27 m and 0.33 m, as from a cold start (docs/mpc.md).
   if (moved && solved) {
     cold_sqp_left_ = std::max(0, options_.cold_start_iterations - options_.sqp_iterations);
   }

@@ -129,8 +129,9 @@ struct MpcOptions {
   int max_fallback_steps = 10;
   // How far the first state may be from a plan prepare() built for it to be taken, moved to the
   // state, as a warm step (beyond: a cold start). On FSG with the car settings the moved plans'
-  // first QPs took 10-24 iterations within these, against 37-48 for a cold start
-  // (tests/bench/bench_first_reply.cpp, docs/mpc.md "The first reply").
+  // first QPs took 7-29 iterations within these, against 37-48 for a cold start, and the car
+  // drove on as from a cold start (tests/bench/bench_first_reply.cpp, docs/mpc.md "The first
+  // reply").
   double prepared_progress_m = 5.0;    // along the reference path
   double prepared_lateral_m = 1.0;     // n
   double prepared_heading_rad = 0.2;   // mu

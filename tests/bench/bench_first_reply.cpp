@@ -197,6 +197,7 @@ int run(int argc, char** argv) {
     row["n_m"] = reference.path().project({start.state.x, start.state.y}).n;
     row["run_max_dn_m"] = run_dn;
     row["run_max_dvx_mps"] = run_dvx;
+    row["converged_run_progress_m"] = truth_run.back().s - truth_run.front().s;
     row["run_ds_m"] = run_ds;
     row["cold_run_ds_m"] = cold_ds;
     row["cold_run_max_dn_m"] = cold_dn;
