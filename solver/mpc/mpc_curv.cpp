@@ -27,6 +27,12 @@ constexpr double kStartAcceleration = 2.0;
 // A warm QP of a cold start's later SQP iteration takes 8-15 interior-point iterations on FSG:
 // with fewer left in the step's budget it would be cut off, so it waits for the next step.
 constexpr int kCompletionMinimumIterations = 12;
+// A first state within this fraction of MpcOptions::prepared_* of a prepared state takes its
+// plan unmoved (0.5 m along, 0.1 m across, 0.02 rad, 0.3 m/s with the defaults): the offset is
+// the estimate's noise, and moving the plan by it (with the SQP iterations that follow a moved
+// plan) changed the simulator's full-plant runs, e.g. FSG with the car model at both levels
+// passed the left edge by 0.1007 m where it had kept inside 0.1 m.
+constexpr double kPreparedAsIs = 0.1;
 
 double frictionCapFront(const VehicleParams& p) {
   return p.ellipse_scale * std::abs(p.tire_front.D) * p.normalLoadFront();
@@ -507,21 +513,25 @@ bool MpcCurv::adoptPreparedPlan(const State& x0, double s0) {
   }
   if (best == nullptr) return false;
   std::swap(solver_, best->engine);
-  // The plan and the QP's warm start are moved by the state's offset from the prepared one: the
-  // car beside, behind or faster than the prepared state follows the same plan that much
-  // beside, behind or faster. Re-projecting it (a rollout of its inputs from the state) took the
-  // same QP iterations on FSG and costs 40 model steps.
-  const StateVector offset = toVector(x0) - toVector(best->x0);
-  for (int k = 0; k <= options_.horizon; ++k) {
-    x_bar_[k] = State::fromVector(toVector(best->x[k]) + offset);
-    const InputVector u = k < options_.horizon ? toVector(best->u[k]) : InputVector::Zero();
-    if (k < options_.horizon) u_bar_[k] = best->u[k];
-    solver_->setWarmPrimal(k, toVector(x_bar_[k]), u);
-  }
+  std::copy(best->x.begin(), best->x.end(), x_bar_.begin());
+  std::copy(best->u.begin(), best->u.end(), u_bar_.begin());
   has_solution_ = true;
   prepared_ = true;
-  prepared_moved_ = offset.cwiseAbs().maxCoeff() > 0.0;
   cold_sqp_left_ = 0;
+  // Within the estimate's noise of the prepared state (the simulator's first state is its
+  // prepared state plus the full plant's estimation noise) the plan is taken as it is.
+  prepared_moved_ = best_distance > kPreparedAsIs;
+  if (!prepared_moved_) return true;
+  // Otherwise the plan and the QP's warm start are moved by the state's offset from the
+  // prepared one: the car beside, behind or faster than the prepared state follows the same plan
+  // that much beside, behind or faster. Re-projecting it (a rollout of its inputs from the state)
+  // took the same QP iterations on FSG and costs 40 model steps.
+  const StateVector offset = toVector(x0) - toVector(best->x0);
+  for (int k = 0; k <= options_.horizon; ++k) {
+    x_bar_[k] = State::fromVector(toVector(x_bar_[k]) + offset);
+    const InputVector u = k < options_.horizon ? toVector(u_bar_[k]) : InputVector::Zero();
+    solver_->setWarmPrimal(k, toVector(x_bar_[k]), u);
+  }
   return true;
 }
 
