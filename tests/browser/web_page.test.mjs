@@ -230,6 +230,12 @@ test('simulate on the race line: lap times or the reason it stopped, and the dri
   timeout: SOLVE_TIMEOUT_MS,
 }, async () => {
   await page.click('#error-close');
+  // The actuator wiring (docs/car.md): the field's choice is what the job is submitted with.
+  const simOptionsOpen = (open) => page.$eval('details:has(#sim-options)', (d, o) => { d.open = o; }, open);
+  await simOptionsOpen(true);
+  assert.equal(await page.inputValue('#sim-options [data-option="actuator"]'), 'rates');
+  await page.selectOption('#sim-options [data-option="actuator"]', 'targets');
+  await simOptionsOpen(false);
   await page.click('#start-sim');
   await page.waitForFunction(
     () => /job #\d+ (succeeded|failed|cancelled)/.test(document.getElementById('sim-status').textContent),
@@ -239,6 +245,10 @@ test('simulate on the race line: lap times or the reason it stopped, and the dri
   const status = await page.textContent('#sim-status');
   const jobId = status.match(/job #(\d+)/)[1];
   const job = await (await fetch(`${server.baseUrl}/v1/jobs/${jobId}`)).json();
+  assert.equal(job.options.actuator, 'targets', JSON.stringify(job.options));
+  await simOptionsOpen(true); // back to the default for the tests below
+  await page.selectOption('#sim-options [data-option="actuator"]', 'rates');
+  await simOptionsOpen(false);
   assert.ok(status.includes(job.state));
   if (job.error) assert.ok(status.includes(job.error), `${status} lacks ${job.error}`);
   if (job.result) {
