@@ -31,6 +31,12 @@ add_test(NAME cli.sim_bad_raceline_exit_3 COMMAND sh -c "echo 'not a race line' 
 add_test(NAME cli.remote_commands COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/remote_commands_test.sh
          $<TARGET_FILE:pitwall> $<TARGET_FILE:pitwall-server> ${FSG})
 set_tests_properties(cli.remote_commands PROPERTIES TIMEOUT 300)
+# The README's curl section as written, against a fresh server: each answer checked (ids, HTTP
+# codes, the fields its jq filters pick); a command the test has no check for fails it too.
+# Two FSG solves, an Euler solve and a two-lap sim: about 15 s in Release on the loaded VM.
+add_test(NAME cli.readme_curl_section COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/readme_curl_test.sh
+         ${CMAKE_SOURCE_DIR}/README.md $<TARGET_FILE_DIR:pitwall> ${PITWALL_DATA_DIR})
+set_tests_properties(cli.readme_curl_section PROPERTIES TIMEOUT 300 LABELS "cli;readme")
 # pitwall regress: the shipped CI suite passes against its baseline; a worsened car fails (exit 1)
 # naming the case and by how much; against a server, history and "since which run".
 set(REGRESS_DIR ${CMAKE_SOURCE_DIR}/tests/regress)
