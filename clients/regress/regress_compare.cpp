@@ -15,6 +15,10 @@ std::string format(const char* fmt, double a, double b = 0, double c = 0, double
 
 }  // namespace
 
+double lapTimeAllowance(double base_lap_s, const Tolerances& tol) {
+  return std::max(tol.lap_time_rel * base_lap_s, tol.lap_time_abs_s);
+}
+
 std::vector<std::string> failuresOf(const CaseResult& cur, const CaseResult& base,
                                     const Tolerances& tol) {
   std::vector<std::string> out;
@@ -27,7 +31,7 @@ std::vector<std::string> failuresOf(const CaseResult& cur, const CaseResult& bas
   }
   if (base.lap_time_s) {
     const double delta = *cur.lap_time_s - *base.lap_time_s;
-    const double allowed = std::max(tol.lap_time_rel * *base.lap_time_s, tol.lap_time_abs_s);
+    const double allowed = lapTimeAllowance(*base.lap_time_s, tol);
     if (delta > allowed) {
       out.push_back(format("lap time %.3f s vs baseline %.3f s: %+.3f s (%+.2f%%)", *cur.lap_time_s,
                            *base.lap_time_s, delta, 100.0 * delta / *base.lap_time_s) +
@@ -62,7 +66,7 @@ std::vector<std::string> failuresOf(const CaseResult& cur, const CaseResult& bas
           (cur.error.empty() ? "" : ": " + cur.error));
     } else {
       const double delta = *cur.sim_lap_time_s - *base.sim_lap_time_s;
-      const double allowed = std::max(tol.lap_time_rel * *base.sim_lap_time_s, tol.lap_time_abs_s);
+      const double allowed = lapTimeAllowance(*base.sim_lap_time_s, tol);
       if (delta > allowed) {
         out.push_back(
             format("closed-loop lap %.3f s vs baseline %.3f s: %+.3f s, tolerance +%.3f s",
@@ -107,13 +111,11 @@ std::vector<Verdict> compare(const Suite& suite, const std::vector<CaseResult>& 
                         base_model + " model: re-record the baseline");
     }
     if (cur->lap_time_s && base->second.lap_time_s) {
-      v.lap_delta_s = *cur->lap_time_s - *base->second.lap_time_s;
-      v.lap_delta_rel = *v.lap_delta_s / *base->second.lap_time_s;
-      const double allowed = std::max(c.tolerances.lap_time_rel * *base->second.lap_time_s,
-                                      c.tolerances.lap_time_abs_s);
-      if (*v.lap_delta_s < -allowed) {
+      const double delta = *cur->lap_time_s - *base->second.lap_time_s;
+      const double allowed = lapTimeAllowance(*base->second.lap_time_s, c.tolerances);
+      if (delta < -allowed) {
         v.notes.push_back(
-            format("faster than the baseline by %.3f s: update the baseline", -*v.lap_delta_s));
+            format("faster than the baseline by %.3f s: update the baseline", -delta));
       }
     }
     if (!v.passed) {

@@ -13,8 +13,6 @@ struct Verdict {
   bool passed = true;
   std::vector<std::string> failures;  // one sentence each: what, by how much, the tolerance
   std::vector<std::string> notes;     // improvements, new cases
-  std::optional<double> lap_delta_s;
-  std::optional<double> lap_delta_rel;
   std::string since;  // when the regression first appeared ("run #12, 2026-12-10T…")
 };
 
@@ -22,6 +20,9 @@ struct Verdict {
 // first, may be empty) lets the verdict say since which run a regression has been there.
 std::vector<Verdict> compare(const Suite& suite, const std::vector<CaseResult>& current,
                              const RunRecord& baseline, const std::vector<RunRecord>& history);
+
+// How much a lap (LTO or closed loop) may grow over the baseline's `base_lap_s`.
+double lapTimeAllowance(double base_lap_s, const Tolerances& tolerances);
 
 // The failures of one result against the baseline (empty: within tolerance).
 std::vector<std::string> failuresOf(const CaseResult& current, const CaseResult& baseline,

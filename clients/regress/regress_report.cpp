@@ -52,9 +52,12 @@ const CaseResult* findResult(const std::vector<CaseResult>& results, const std::
   return nullptr;
 }
 
+using LapPoints = std::vector<std::pair<std::string, std::optional<double>>>;
+
 // Lap time over runs as an inline SVG: grey band = baseline + tolerance, red dots = regressed.
-std::string lapTimePlot(const std::vector<std::pair<std::string, std::optional<double>>>& points,
-                        std::optional<double> base, double allowed) {
+std::string lapTimePlot(const LapPoints& points, std::optional<double> base,
+                        const Tolerances& tol) {
+  const double allowed = base ? lapTimeAllowance(*base, tol) : 0.0;
   const double w = 360, h = 110, pad = 34;
   double lo = 1e300, hi = -1e300;
   for (const auto& [label, v] : points) {
@@ -104,6 +107,33 @@ std::string lapTimePlot(const std::vector<std::pair<std::string, std::optional<d
       << escape(points.front().first) << "</text><text x='" << w - 8 << "' y='" << h - 2
       << "' font-size='10' text-anchor='end'>" << escape(points.back().first) << "</text></svg>";
   return svg.str();
+}
+
+// One case's lap (LTO or closed loop, by `lap`) in each past run, oldest first, then this run.
+LapPoints lapsOverRuns(const std::string& name, std::optional<double> CaseResult::*lap,
+                       const std::vector<RunRecord>& history, const CaseResult* current) {
+  LapPoints points;
+  for (auto it = history.rbegin(); it != history.rend(); ++it) {
+    const auto past = it->results.find(name);
+    if (past != it->results.end()) points.emplace_back(it->label, past->second.*lap);
+  }
+  points.emplace_back("this run", current ? current->*lap : std::nullopt);
+  return points;
+}
+
+// Three cells of the verdict table: this run's lap, the baseline's, and the difference.
+// `kind` ("lto" or "sim") names the cells' class, so the columns can be told apart.
+std::string lapCells(const std::string& kind, std::optional<double> lap,
+                     std::optional<double> base) {
+  const std::string open = "<td class='" + kind;
+  std::string cells = open + "-lap'>" + (lap ? number(*lap) : "–") + "</td>" + open +
+                      "-baseline'>" + (base ? number(*base) : "–") + "</td>" + open + "-delta'>";
+  if (lap && base) {
+    cells += number(*lap - *base) + " s (" + number(100.0 * (*lap - *base) / *base, 2) + "%)";
+  } else {
+    cells += "–";
+  }
+  return cells + "</td>";
 }
 
 }  // namespace
@@ -164,52 +194,45 @@ void writeHtmlReport(const std::string& path, const Suite& suite,
                          " cases within tolerance")
       << "</p><p>Compared with " << escape(baseline.label) << " (" << escape(baseline.created_at)
       << ", solver " << escape(baseline.solver_version) << ").</p>";
-  html << "<table><tr><th>case</th><th>verdict</th><th>lap s</th><th>baseline s</th><th>Δ</th>"
-       << "<th>solve s</th><th>what</th><th>since</th></tr>";
+  html << "<table><tr><th>case</th><th>verdict</th><th>LTO lap s</th><th>baseline s</th>"
+       << "<th>Δ</th><th>closed-loop lap s</th><th>baseline s</th><th>Δ</th><th>solve s</th>"
+       << "<th>what</th><th>since</th></tr>";
   for (const Verdict& v : verdicts) {
     const CaseResult* r = findResult(current, v.name);
     const auto base = baseline.results.find(v.name);
+    const CaseResult* b = base != baseline.results.end() ? &base->second : nullptr;
     html << "<tr><td>" << escape(v.name) << "</td><td class='"
-         << (v.passed ? "pass'>ok" : "fail'>REGRESSED") << "</td><td>"
-         << (r && r->lap_time_s ? number(*r->lap_time_s) : "–") << "</td><td>"
-         << (base != baseline.results.end() && base->second.lap_time_s
-                 ? number(*base->second.lap_time_s)
-                 : "–")
-         << "</td><td>"
-         << (v.lap_delta_s
-                 ? number(*v.lap_delta_s) + " s (" + number(100 * *v.lap_delta_rel, 2) + "%)"
-                 : "–")
-         << "</td><td>" << (r && r->solve_time_s ? number(*r->solve_time_s, 2) : "–")
-         << "</td><td>";
+         << (v.passed ? "pass'>ok" : "fail'>REGRESSED") << "</td>"
+         << lapCells("lto", r ? r->lap_time_s : std::nullopt, b ? b->lap_time_s : std::nullopt)
+         << lapCells("sim", r ? r->sim_lap_time_s : std::nullopt,
+                     b ? b->sim_lap_time_s : std::nullopt)
+         << "<td>" << (r && r->solve_time_s ? number(*r->solve_time_s, 2) : "–") << "</td><td>";
     for (const std::string& f : v.failures) html << escape(f) << "<br>";
-    if (!v.passed && server_url && r && r->job_id && base != baseline.results.end() &&
-        base->second.job_id && *base->second.job_id != *r->job_id) {
+    if (!v.passed && server_url && r && r->job_id && b && b->job_id && *b->job_id != *r->job_id) {
       html << "<a class='compare' href='"
-           << escape(compareLink(*server_url, *base->second.job_id, *r->job_id))
-           << "'>compare race lines: baseline job " << *base->second.job_id << " vs job "
-           << *r->job_id << "</a><br>";
+           << escape(compareLink(*server_url, *b->job_id, *r->job_id))
+           << "'>compare race lines: baseline job " << *b->job_id << " vs job " << *r->job_id
+           << "</a><br>";
     }
     for (const std::string& n : v.notes) html << "<i>" << escape(n) << "</i><br>";
     html << "</td><td>" << escape(v.since) << "</td></tr>";
   }
-  html << "</table><h2>Lap time over runs</h2><p>Grey band: baseline + tolerance. Red: regressed. "
-       << "× : not solved.</p><div class='plots'>";
+  html << "</table><h2>Lap time over runs</h2><p>The LTO's lap, and for a case with a sim the "
+       << "closed-loop MPC-Curv lap beside it. Grey band: baseline + tolerance. Red: regressed. "
+       << "× : not solved (LTO) or not completed (closed loop).</p><div class='plots'>";
   for (const RegressCase& c : suite.cases) {
-    std::vector<std::pair<std::string, std::optional<double>>> points;
-    for (auto it = history.rbegin(); it != history.rend(); ++it) {
-      const auto past = it->results.find(c.name);
-      if (past != it->results.end()) points.emplace_back(it->label, past->second.lap_time_s);
-    }
-    const CaseResult* r = findResult(current, c.name);
-    points.emplace_back("this run", r ? r->lap_time_s : std::nullopt);
     const auto base = baseline.results.find(c.name);
-    const std::optional<double> base_lap =
-        base != baseline.results.end() ? base->second.lap_time_s : std::nullopt;
-    const double allowed =
-        base_lap ? std::max(c.tolerances.lap_time_rel * *base_lap, c.tolerances.lap_time_abs_s)
-                 : 0.0;
-    html << "<div><b>" << escape(c.name) << "</b><br>" << lapTimePlot(points, base_lap, allowed)
-         << "</div>";
+    const CaseResult* b = base != baseline.results.end() ? &base->second : nullptr;
+    const CaseResult* r = findResult(current, c.name);
+    html << "<div><b>" << escape(c.name) << "</b><br>"
+         << lapTimePlot(lapsOverRuns(c.name, &CaseResult::lap_time_s, history, r),
+                        b ? b->lap_time_s : std::nullopt, c.tolerances);
+    if (c.sim_options) {
+      html << "<br>closed loop<br>"
+           << lapTimePlot(lapsOverRuns(c.name, &CaseResult::sim_lap_time_s, history, r),
+                          b ? b->sim_lap_time_s : std::nullopt, c.tolerances);
+    }
+    html << "</div>";
   }
   html << "</div></body></html>\n";
   writeFile(path, html.str());

@@ -1,4 +1,4 @@
-# Storage and API handlers, tested without sockets. The storage contract runs on SQLite and on a
+# Storage and API handlers (and the regress report), tested without sockets. The storage contract runs on SQLite and on a
 # throwaway PostgreSQL server that the tests start themselves (postgres_test_server.hpp).
 # The throwaway PostgreSQL server of the storage contract and the integration tests.
 add_library(pitwall_test_postgres STATIC postgres_test_server.cpp)
@@ -19,8 +19,9 @@ add_executable(pitwall_service_tests
   job_progress_estimate_test.cpp
   job_option_table_test.cpp
   request_guard_test.cpp
+  regress_report_test.cpp
 )
-target_link_libraries(pitwall_service_tests PRIVATE pitwall_api pitwall_test_postgres
+target_link_libraries(pitwall_service_tests PRIVATE pitwall_api pitwall_regress pitwall_test_postgres
   GTest::gtest_main)
 target_compile_definitions(pitwall_service_tests PRIVATE PITWALL_DATA_DIR="${PITWALL_DATA_DIR}"
   PITWALL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
