@@ -98,9 +98,11 @@ int runSubmitCommand(const std::vector<std::string>& args) {
     nlohmann::json request = {{"type", type}, {"options", options}};
     if (type == "lto") {
       if (auto path = cl.option("track")) {
-        const nlohmann::json track = client.uploadTrackFile(*path, cl.option("name").value_or(""));
-        request["track_id"] = track.at("id");
-        std::cerr << "pitwall: uploaded " << *path << " as track " << track.at("id") << "\n";
+        const TrackUpload upload = client.uploadTrackFile(*path, cl.option("name").value_or(""));
+        request["track_id"] = upload.track.at("id");
+        std::cerr << "pitwall: "
+                  << (upload.found_stored ? "found stored track " : "uploaded track ")
+                  << upload.track.at("id") << " for " << *path << "\n";
       } else if (auto id = cl.integer("track-id")) {
         request["track_id"] = *id;
       } else {

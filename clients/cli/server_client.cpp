@@ -102,8 +102,8 @@ nlohmann::json ServerClient::postJson(const std::string& path, const nlohmann::j
   return nlohmann::json::parse(check("POST " + path, res->status, res->body, "", false).body);
 }
 
-nlohmann::json ServerClient::uploadTrack(const std::string& filename, const std::string& content,
-                                         const std::string& name) {
+TrackUpload ServerClient::uploadTrack(const std::string& filename, const std::string& content,
+                                      const std::string& name) {
   httplib::MultipartFormDataItems items = {{"file", content, filename, "application/octet-stream"},
                                            {"name", name, "", ""}};
   auto res = client_->Post("/v1/tracks", headersWith(token_), items);
@@ -111,10 +111,11 @@ nlohmann::json ServerClient::uploadTrack(const std::string& filename, const std:
     throw RemoteError(kExitUnreachable,
                       "POST " + base_url_ + "/v1/tracks: " + httplib::to_string(res.error()));
   }
-  return nlohmann::json::parse(check("upload " + filename, res->status, res->body, "", false).body);
+  const HttpReply reply = check("upload " + filename, res->status, res->body, "", false);
+  return {nlohmann::json::parse(reply.body), reply.status == 200};
 }
 
-nlohmann::json ServerClient::uploadTrackFile(const std::string& path, const std::string& name) {
+TrackUpload ServerClient::uploadTrackFile(const std::string& path, const std::string& name) {
   return uploadTrack(baseName(path), readFileBytes(path), name.empty() ? baseName(path) : name);
 }
 

@@ -43,6 +43,13 @@ struct HttpReply {
   std::map<std::string, std::string> headers;
 };
 
+// A track upload's answer: the track, and whether the server had its content stored already
+// (it answers 200 with the stored track then, 201 for a new one).
+struct TrackUpload {
+  nlohmann::json track;
+  bool found_stored = false;
+};
+
 // The Pitwall API from the client side: base URL and bearer token from --server/--token or
 // PITWALL_SERVER/PITWALL_TOKEN. Non-2xx replies become RemoteError naming what the server said.
 class ServerClient {
@@ -56,11 +63,11 @@ class ServerClient {
   nlohmann::json postJson(const std::string& path, const nlohmann::json& body,
                           const std::string& idempotency_key = "");
   // Raw upload; the filename's extension is passed as the format hint.
-  nlohmann::json uploadTrack(const std::string& filename, const std::string& content,
-                             const std::string& name);
+  TrackUpload uploadTrack(const std::string& filename, const std::string& content,
+                          const std::string& name);
   // Reads the file (RemoteError kExitIoError if it cannot) and uploads it under its base name;
   // an empty `name` means the base name.
-  nlohmann::json uploadTrackFile(const std::string& path, const std::string& name);
+  TrackUpload uploadTrackFile(const std::string& path, const std::string& name);
   // Reads a vehicle JSON file (kExitIoError / kExitBadInput) and POSTs it to /v1/vehicles.
   nlohmann::json uploadVehicleFile(const std::string& path);
   HttpReply get(const std::string& path, bool allow_not_modified = false);

@@ -100,8 +100,8 @@ std::vector<CaseResult> runOnServer(cli::ServerClient& client, const Suite& suit
     const std::string content = cli::readFileBytes(c.track_path);
     const std::string hash = storage::sha256Hex(content);
     if (!tracks_by_hash.count(hash)) {
-      const nlohmann::json t = client.uploadTrackFile(c.track_path, c.name);
-      tracks_by_hash[hash] = t.at("id").get<std::int64_t>();
+      tracks_by_hash[hash] =
+          client.uploadTrackFile(c.track_path, c.name).track.at("id").get<std::int64_t>();
     }
     nlohmann::json request = {
         {"type", "lto"}, {"track_id", tracks_by_hash[hash]}, {"options", c.lto_options}};

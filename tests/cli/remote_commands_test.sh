@@ -9,6 +9,7 @@ server_flags="--workers 1"
 out=$("$pitwall" submit --track "$fsg" --nodes 300 --wait 2> "$work/progress.txt") || fail "submit --wait exit $?"
 echo "$out" | grep -q '"state":"succeeded"' || fail "submit --wait: $out"
 grep -q "Ipopt iteration" "$work/progress.txt" || fail "no plain progress lines when not a TTY"
+grep -q "^pitwall: uploaded track 1 for $fsg$" "$work/progress.txt" || fail "a new track must say uploaded: $(head -n 3 "$work/progress.txt")"
 job=$(echo "$out" | sed -n 's/.*"id":\([0-9]*\).*/\1/p')
 
 "$pitwall" status "$job" | grep -q '"progress":1' || fail "status"
@@ -46,9 +47,11 @@ echo '{"t": 0.0, "x": 5.99, "y": 0.59, "psi": -1.47, "vx": 20.0, "vy": 0.0, "r":
   "$mpc" --track "$fsg" --raceline "$work/car.csv" > "$work/cmd.ndjson" 2> "$work/mpc.err" || fail "mpc-curv on the fetched race line: $(cat "$work/mpc.err")"
 grep -q '"delta_cmd"' "$work/cmd.ndjson" || fail "mpc-curv answered nothing: $(cat "$work/mpc.err")"
 "$pitwall" jobs --state succeeded 2>/dev/null | grep -q "\"id\":$job" || fail "jobs"
-# compare: a second line of the same track on a coarser grid; lap times as the jobs say, the
-# delta their difference, the corner sectors in a table on stdout, the JSON its last line.
-out2=$("$pitwall" submit --track-id 1 --nodes 200 --wait 2>/dev/null) || fail "second submit exit $?"
+# compare: a second line of the same track (the same file again: the server's stored track) on a
+# coarser grid; lap times as the jobs say, the delta their difference, the corner sectors in a
+# table on stdout, the JSON its last line.
+out2=$("$pitwall" submit --track "$fsg" --nodes 200 --wait 2> "$work/second.txt") || fail "second submit exit $?"
+grep -q "^pitwall: found stored track 1 for $fsg$" "$work/second.txt" || fail "the same file again must find track 1: $(head -n 3 "$work/second.txt")"
 job2=$(echo "$out2" | sed -n 's/.*"id":\([0-9]*\).*/\1/p')
 cmp=$("$pitwall" compare "$job" "$job2" 2>/dev/null) || fail "compare exit $?"
 # jq, not python3: a pristine Debian 12 has no python3 until the browser test's npm pulls it in.
