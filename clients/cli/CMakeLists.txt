@@ -8,6 +8,8 @@ add_executable(pitwall
   lto_command.cpp
   sim_command.cpp
   remote_commands.cpp
+  remote_command_support.cpp
+  lap_commands.cpp
   job_option_flags.cpp
   result_summary.cpp
   regress_command.cpp

@@ -100,6 +100,18 @@ const std::vector<CommandText>& commandTexts() {
        "sector's\n"
        "times and slowest speeds, as a table on stdout. Sectors: the corners found from the\n"
        "curvature (default), K equal-length ones, or ones starting at the given s [m].\n"},
+      {"log", "  pitwall log JOB [--out FILE]\n",
+       "Downloads a finished sim job's log (docs/sim.md: one row per 25 ms control period) to\n"
+       "FILE, or writes the CSV on stdout without --out (then it is the only output). An LTO job\n"
+       "has no log: its race line is `pitwall fetch`.\n"},
+      {"analysis",
+       "  pitwall analysis JOB [--lap N] [--sectors corners|K | --sector-starts S1,S2,...] "
+       "[--json]\n",
+       "The lap analysis of a finished sim job or a succeeded LTO job (GET "
+       "/v1/jobs/{id}/analysis):\n"
+       "every lap's time, gap to the plan, deadline misses and largest |n|, then the sectors of\n"
+       "one lap (--lap, default the fastest complete one) against the plan, as tables on stdout;\n"
+       "the last line the same as JSON. --json: the whole analysis (channels over s, g-g) only.\n"},
       {"regress",
        "  pitwall regress --suite SUITE.json (--local | --server URL) (--baseline FILE | "
        "--against-db)\n"
@@ -111,8 +123,8 @@ const std::vector<CommandText>& commandTexts() {
 }
 
 bool isRemote(const std::string& name) {
-  static const std::vector<std::string> remote = {"submit", "status", "wait",
-                                                  "fetch",  "jobs",   "compare"};
+  static const std::vector<std::string> remote = {"submit", "status",  "wait", "fetch",
+                                                  "jobs",   "compare", "log",  "analysis"};
   return std::find(remote.begin(), remote.end(), name) != remote.end();
 }
 

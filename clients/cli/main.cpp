@@ -41,6 +41,8 @@ int main(int argc, char** argv) {
     if (command == "fetch") return runFetchCommand(rest);
     if (command == "jobs") return runJobsCommand(rest);
     if (command == "compare") return runCompareCommand(rest);
+    if (command == "log") return runLogCommand(rest);
+    if (command == "analysis") return runAnalysisCommand(rest);
     throw UsageError("unknown command '" + command + "' (pitwall --help lists them)");
   } catch (const UsageError& e) {
     std::cerr << "pitwall: " << e.what() << "\n\n" << (usage.empty() ? fullUsage() : usage);

@@ -1,4 +1,5 @@
-// The commands that talk to a pitwall-server: submit, status, wait, fetch, jobs, compare.
+// The commands that talk to a pitwall-server: submit, status, wait, fetch, jobs, compare
+// (log and analysis: lap_commands.cpp).
 #include <cstdio>
 #include <fstream>
 #include <functional>
@@ -8,61 +9,13 @@
 #include "clients/cli/command_line.hpp"
 #include "clients/cli/job_option_flags.hpp"
 #include "clients/cli/job_progress.hpp"
+#include "clients/cli/remote_command_support.hpp"
 #include "clients/cli/remote_commands.hpp"
 #include "clients/cli/server_client.hpp"
 
 namespace pitwall::cli {
 
 namespace {
-
-std::int64_t jobId(const std::string& text) {
-  char* end = nullptr;
-  const long long id = std::strtoll(text.c_str(), &end, 10);
-  if (text.empty() || *end != '\0' || id <= 0) {
-    throw UsageError("JOB must be a positive job id, got '" + text + "'");
-  }
-  return id;
-}
-
-std::int64_t jobIdArgument(const CommandLine& cl, const char* command) {
-  if (cl.positional().size() != 1) throw UsageError(std::string(command) + " needs one JOB id");
-  return jobId(cl.positional()[0]);
-}
-
-ServerClient connect(const CommandLine& cl) {
-  return ServerClient(serverUrl(cl.option("server")), serverToken(cl.option("token")));
-}
-
-// Runs a remote command; failures print their reason and a JSON line, like the local commands.
-int remote(const std::function<int()>& body) {
-  try {
-    return body();
-  } catch (const RemoteError& e) {
-    std::cerr << "pitwall: " << e.what() << "\n";
-    nlohmann::json line = {{"status", e.exitCode() == kExitTimeout ? "timeout" : "error"},
-                           {"error", e.what()}};
-    if (e.problem().is_object()) line["problem"] = e.problem();
-    std::cout << line.dump() << std::endl;
-    return e.exitCode();
-  }
-}
-
-void writeAtomically(const std::string& path, const std::string& bytes) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << bytes;
-    out.flush();
-    if (!out) {
-      std::remove(tmp.c_str());
-      throw RemoteError(kExitIoError, "cannot write " + path);
-    }
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw RemoteError(kExitIoError, "cannot write " + path);
-  }
-}
 
 int exitForState(const nlohmann::json& job) {
   return job.at("state") == "succeeded" ? kExitOk : kExitNotSolved;
@@ -257,15 +210,11 @@ int runCompareCommand(const std::vector<std::string>& args) {
   }
   const std::int64_t a = jobId(cl.positional()[0]);
   const std::int64_t b = jobId(cl.positional()[1]);
-  std::string query = "/v1/compare?a=" + std::to_string(a) + "&b=" + std::to_string(b);
-  // The server judges the values (and names the parameter it refuses).
-  for (const auto& [flag, parameter] :
-       std::vector<std::pair<std::string, std::string>>{{"sectors", "sectors"},
-                                                        {"sector-starts", "sector_starts"},
-                                                        {"lap-a", "lap_a"},
-                                                        {"lap-b", "lap_b"}}) {
-    if (auto v = cl.option(flag)) query += "&" + parameter + "=" + *v;
-  }
+  const std::string query = "/v1/compare?a=" + std::to_string(a) + "&b=" + std::to_string(b) +
+                            queryFromFlags(cl, {{"sectors", "sectors"},
+                                                {"sector-starts", "sector_starts"},
+                                                {"lap-a", "lap_a"},
+                                                {"lap-b", "lap_b"}});
   return remote([&] {
     ServerClient client = connect(cl);
     const nlohmann::json c = client.getJson(query);

@@ -11,6 +11,10 @@ int runStatusCommand(const std::vector<std::string>& args);
 int runWaitCommand(const std::vector<std::string>& args);
 int runFetchCommand(const std::vector<std::string>& args);
 int runJobsCommand(const std::vector<std::string>& args);
+// A sim job's log (GET /v1/jobs/{id}/log): to --out FILE, or the CSV on stdout.
+int runLogCommand(const std::vector<std::string>& args);
+// A lap's analysis (GET /v1/jobs/{id}/analysis): laps and sectors as tables, or --json.
+int runAnalysisCommand(const std::vector<std::string>& args);
 // Two LTO jobs' race lines (GET /v1/compare): lap times, delta, the sectors that differ most.
 int runCompareCommand(const std::vector<std::string>& args);
 

@@ -31,6 +31,10 @@ add_test(NAME cli.sim_bad_raceline_exit_3 COMMAND sh -c "echo 'not a race line' 
 add_test(NAME cli.remote_commands COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/remote_commands_test.sh
          $<TARGET_FILE:pitwall> $<TARGET_FILE:pitwall-server> ${FSG})
 set_tests_properties(cli.remote_commands PROPERTIES TIMEOUT 300)
+# pitwall log and pitwall analysis against a real server: an FSG solve and a one-lap sim.
+add_test(NAME cli.lap_commands COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/lap_commands_test.sh
+         $<TARGET_FILE:pitwall> $<TARGET_FILE:pitwall-server> ${FSG})
+set_tests_properties(cli.lap_commands PROPERTIES TIMEOUT 300)
 # The README's curl section as written, against a fresh server: each answer checked (ids, HTTP
 # codes, the fields its jq filters pick); a command the test has no check for fails it too.
 # Two FSG solves, an Euler solve and a two-lap sim: about 15 s in Release on the loaded VM.
