@@ -94,6 +94,36 @@ async function download(selector) {
 }
 
 // Pixels far from grey: the race line's colours (the track itself is drawn in greys).
+// Drags across a plot over s from fraction f0 to f1 of its width; returns the s range it then
+// shows (its data-range), once it differs from the one before.
+async function dragAcross(p, selector, f0, f1) {
+  // Mouse positions are the viewport's: a plot below the fold must be scrolled to first.
+  await p.locator(selector).scrollIntoViewIfNeeded();
+  const box = await p.locator(selector).boundingBox();
+  const before = await p.getAttribute(selector, 'data-range');
+  const y = box.y + Math.min(100, box.height * 0.3);
+  await p.mouse.move(box.x + box.width * f0, y);
+  await p.mouse.down();
+  await p.mouse.move(box.x + box.width * f1, y, { steps: 4 });
+  await p.mouse.up();
+  await p.waitForFunction(([sel, b]) => document.querySelector(sel).dataset.range !== b, [selector, before]);
+  return (await p.getAttribute(selector, 'data-range')).split(',').map(Number);
+}
+
+// The selected option's label of every visible select in `scope` fits the select (text width,
+// in the select's own font, plus the room of its arrow): nothing is cut off.
+function cutSelects(p, scope) {
+  return p.$$eval(`${scope} select`, (selects) => {
+    const ctx = document.createElement('canvas').getContext('2d');
+    return selects.filter((s) => s.offsetParent !== null && s.selectedIndex >= 0).map((s) => {
+      const style = getComputedStyle(s);
+      ctx.font = `${style.fontWeight} ${style.fontSize} ${style.fontFamily}`;
+      const text = s.options[s.selectedIndex].text;
+      return { id: s.id, text, need: ctx.measureText(text).width + 28, has: s.clientWidth };
+    }).filter((s) => s.need > s.has);
+  });
+}
+
 function colouredPixels(canvasSelector) {
   return page.$eval(canvasSelector, (canvas) => {
     const { data } = canvas.getContext('2d').getImageData(0, 0, canvas.width, canvas.height);
@@ -156,6 +186,43 @@ test('upload FSG, solve the race line, see it drawn, download what the API serve
     ltoAnalysis.sectors.items[0].name);
   assert.match(await page.getAttribute('#gg-plot', 'data-layers'), /points envelopes-[1-6]/);
   assert.equal(await page.isVisible('#download-log'), false, 'an LTO has no sim log');
+
+  // Zoom: a drag across the speed profile zooms every plot over s into that range, the LTO's
+  // analysis too; a double-click shows the whole lap again.
+  const length = ltoAnalysis.track_length_m;
+  const whole = `0.0,${length.toFixed(1)}`;
+  assert.equal(await page.getAttribute('#profile', 'data-range'), whole);
+  const [z0, z1] = await dragAcross(page, '#profile', 0.3, 0.5);
+  assert.ok(z0 > 0.2 * length && z1 < 0.6 * length && z1 - z0 > 10, `profile zoomed to ${z0}..${z1}`);
+  await page.waitForFunction(() => document.getElementById('analysis-plot').dataset.range ===
+    document.getElementById('profile').dataset.range);
+  await page.dblclick('#profile');
+  await page.waitForFunction((w) => document.getElementById('profile').dataset.range === w &&
+    document.getElementById('analysis-plot').dataset.range === w, whole);
+  // The LTO's own sectors from the user's starts: the field sends them, the table shows the API's.
+  const starts = (await apiJson('GET', `/v1/jobs/${jobId}/analysis?sector_starts=60,160`)).body;
+  await page.fill('#analysis-sector-starts', '60, 160');
+  await page.press('#analysis-sector-starts', 'Enter');
+  await page.waitForFunction((n) => document.querySelectorAll('#analysis-sectors tr').length === n,
+    starts.sectors.items.length);
+  assert.deepEqual(await page.$$eval('#analysis-sectors tr td:first-child', (tds) => tds.map((td) => td.textContent)),
+    starts.sectors.items.map((s) => s.name));
+  assert.deepEqual(starts.sectors.items.map((s) => s.s_start_m), [0, 60, 160]);
+  // Starts the API refuses: its words under the field, the table as it was, no banner.
+  const refusedStarts = await fetch(`${server.baseUrl}/v1/jobs/${jobId}/analysis?sector_starts=${length + 5}`);
+  assert.equal(refusedStarts.status, 400);
+  await page.fill('#analysis-sector-starts', String(length + 5));
+  await page.press('#analysis-sector-starts', 'Enter');
+  await page.waitForSelector('.sector-starts.invalid #analysis-sector-starts');
+  assert.equal(await page.textContent('#analysis-sector-starts-error'), (await refusedStarts.json()).detail);
+  assert.equal(await page.$$eval('#analysis-sectors tr', (trs) => trs.length), starts.sectors.items.length);
+  assert.equal(await page.isVisible('#error'), false, 'a refused field is shown at the field only');
+  // Back to the corners for the pictures.
+  await page.fill('#analysis-sector-starts', '');
+  await page.press('#analysis-sector-starts', 'Enter');
+  await page.waitForFunction((n) => document.querySelectorAll('#analysis-sectors tr').length === n,
+    ltoAnalysis.sectors.items.length);
+  assert.equal(await page.isVisible('.sector-starts.invalid'), false);
 
   // The job table lists the job with its lap time.
   await page.waitForSelector(`#jobs-body tr[data-job-id="${jobId}"] .state-succeeded`);
@@ -271,17 +338,10 @@ async function checkSimAnalysis(jobId, expected) {
   assert.ok(await pixelsNear(page, '#analysis-plot', [0x15, 0x65, 0xc0]) > 200, 'its plan drawn');
 
   // Drag across the middle of the plot: every panel shows the s range dragged over.
-  // Mouse positions are the viewport's: the plot is below the fold until scrolled to.
-  await page.locator('#analysis-plot').scrollIntoViewIfNeeded();
-  const box = await page.locator('#analysis-plot').boundingBox();
   const full = await page.getAttribute('#analysis-plot', 'data-range');
   assert.equal(full, `0.0,${expected.track_length_m.toFixed(1)}`);
-  await page.mouse.move(box.x + box.width * 0.4, box.y + 100);
-  await page.mouse.down();
-  await page.mouse.move(box.x + box.width * 0.6, box.y + 100, { steps: 4 });
-  await page.mouse.up();
-  await page.waitForFunction((f) => document.getElementById('analysis-plot').dataset.range !== f, full);
-  const [s0, s1] = (await page.getAttribute('#analysis-plot', 'data-range')).split(',').map(Number);
+  const [s0, s1] = await dragAcross(page, '#analysis-plot', 0.4, 0.6);
+  const box = await page.locator('#analysis-plot').boundingBox();
   assert.ok(s0 > 0.25 * expected.track_length_m && s1 < 0.75 * expected.track_length_m && s1 - s0 > 10,
     `zoomed to ${s0}..${s1}`);
   // The readout names the channels at the cursor.
@@ -494,6 +554,8 @@ test('compare two race lines: both on the map, both speeds, where time is won an
   await page.waitForSelector(`#compare-b option[value="${b.id}"]`, { state: 'attached' });
   await page.selectOption('#compare-a', String(a.id));
   await page.selectOption('#compare-b', String(b.id));
+  // Their labels (job, lap time, scheme, car) are not cut off, nor any other control's.
+  assert.deepEqual(await cutSelects(page, '.controls'), []);
   await page.click('#start-compare');
   await page.waitForSelector('#compare-plot[data-layers~="delta"]');
   assert.equal(await page.evaluate(() => location.hash), `#compare=${a.id},${b.id}`);
@@ -532,6 +594,27 @@ test('compare two race lines: both on the map, both speeds, where time is won an
   await page.waitForFunction(() => [...document.querySelectorAll('#jobs-body tr[data-job-id]')]
     .every((tr) => tr.dataset.state === 'succeeded'));
   await page.screenshot({ path: compareScreenshotPath, fullPage: true });
+
+  // Zoom in the comparison: a drag zooms both panels; a double-click shows the whole lap.
+  const [c0, c1] = await dragAcross(page, '#compare-plot', 0.5, 0.7);
+  assert.ok(c0 > 0.4 * expected.track_length_m && c1 < 0.8 * expected.track_length_m && c1 - c0 > 10,
+    `comparison zoomed to ${c0}..${c1}`);
+  await page.dblclick('#compare-plot');
+  await page.waitForFunction((w) => document.getElementById('compare-plot').dataset.range === w,
+    `0.0,${expected.track_length_m.toFixed(1)}`);
+  // The user's own sector starts: every sector of the API's answer for them, by name and delta.
+  const own = (await apiJson('GET', `/v1/compare?a=${a.id}&b=${b.id}&sector_starts=50,150,250`)).body;
+  await page.fill('#compare-sector-starts', '50 150 250');
+  await page.press('#compare-sector-starts', 'Enter');
+  await page.waitForFunction(() => document.querySelector('#compare-sectors tr td')?.textContent === 'S1');
+  const ownRows = await page.$$eval('#compare-sectors tr', (trs) => trs.map((tr) =>
+    `${tr.children[0].textContent} ${tr.children[4].textContent}`));
+  assert.deepEqual(ownRows, own.sectors.map((d) => `${d.name} ${d.delta_s > 0 ? '+' : ''}${d.delta_s.toFixed(3)}`));
+  assert.equal(own.sectors.length, 4);
+  await page.fill('#compare-sector-starts', '');
+  await page.press('#compare-sector-starts', 'Enter');
+  await page.waitForFunction((n) => document.querySelectorAll('#compare-sectors tr').length === n,
+    expected.sectors.length);
 
   // The same view from a link, and the API's words for a pair it refuses.
   const linked = await newPage(`${server.baseUrl}/#compare=${a.id},${b.id}`);

@@ -43,6 +43,16 @@ export async function request(method, path, { body, contentType, as = 'json' } =
   return as === 'blob' ? response.blob() : response.text();
 }
 
+// The query of a comparison or an analysis; the server judges sector_starts and names it when
+// it refuses them.
+function lapQuery(params, sectorStarts) {
+  const query = new URLSearchParams();
+  for (const [key, value] of Object.entries(params)) if (value) query.set(key, String(value));
+  const starts = (sectorStarts || '').split(/[\s,;]+/).filter(Boolean).join(',');
+  if (starts) query.set('sector_starts', starts);
+  return query.toString();
+}
+
 export const api = {
   vehicles: () => request('GET', '/v1/vehicles?limit=100'),
   tracks: () => request('GET', '/v1/tracks?limit=100'),
@@ -58,10 +68,12 @@ export const api = {
   job: (id) => request('GET', `/v1/jobs/${id}`),
   jobOptions: () => request('GET', '/v1/job-options'),
   cancelJob: (id) => request('POST', `/v1/jobs/${id}/cancel`),
-  compare: (a, b) => request('GET', `/v1/compare?a=${a}&b=${b}`),
+  // sectorStarts: the user's own sector starts ("50, 150"), empty for the corners.
+  compare: (a, b, sectorStarts) => request('GET', `/v1/compare?${lapQuery({ a, b }, sectorStarts)}`),
   raceLine: (id) => request('GET', `/v1/jobs/${id}/raceline?format=json`),
   simLog: (id) => request('GET', `/v1/jobs/${id}/log`, { as: 'text' }),
-  analysis: (id, lap) => request('GET', `/v1/jobs/${id}/analysis${lap ? `?lap=${lap}` : ''}`),
+  analysis: (id, lap, sectorStarts) =>
+    request('GET', `/v1/jobs/${id}/analysis?${lapQuery({ lap }, sectorStarts)}`),
 
   // Multipart with the file's own name: the server tells the format partly by the extension.
   uploadTrack(file, name) {

@@ -17,6 +17,7 @@ import { renderJobsTable } from './jobs_table.js';
 import { drawGG, drawLapChannels, readout } from './lap_analysis_plot.js';
 import { watchJob } from './job_watch.js';
 import { drawProfile } from './profile_plot.js';
+import { wireSZoom } from './s_zoom.js';
 import { parseSimLog } from './sim_log.js';
 import { drawTrackMap } from './track_map.js';
 
@@ -30,11 +31,15 @@ const state = {
   speedRange: null,
   simLog: null, // {s, vx, x, y} of the simulation drawn
   compare: null, // {data (GET /v1/compare), lineA, lineB (points)} while comparing
-  // The lap analysis of the job shown (GET /v1/jobs/{id}/analysis): {data, jobId, range (the
-  // s range every channel panel shows), cursor (s or null)}.
+  // The lap analysis of the job shown (GET /v1/jobs/{id}/analysis): {data, jobId, cursor (s or
+  // null)}.
   analysis: null,
+  // The s range every plot over s shows (profile, comparison, lap analysis), null for the whole
+  // lap: zoomed in one, zoomed in all; kept when the lap or the comparison changes.
+  sRange: null,
 };
-let analysisGeometry = null; // what drawLapChannels returned: mouse x → s
+// What each plot over s last drew: mouse x → s (s_zoom.js).
+const plotGeometry = { profile: null, compare: null, analysis: null };
 
 // ---- messages -------------------------------------------------------------------------------
 
@@ -64,6 +69,10 @@ function guarded(action) {
 
 // ---- drawing --------------------------------------------------------------------------------
 
+function shownRange(length) {
+  return state.sRange || [0, length];
+}
+
 let redrawQueued = false;
 function redraw() {
   if (redrawQueued) return;
@@ -84,12 +93,17 @@ function redraw() {
     drawTrackMap($('track-map'), { ...state, driven, compared });
     $('compare-view').hidden = !c;
     $('profile-view').hidden = Boolean(c);
-    if (c) drawComparePlot($('compare-plot'), c.data);
-    else drawProfile($('profile'), state);
+    const length = state.track ? state.track.facts.length_m : 0;
+    if (c) {
+      plotGeometry.compare = drawComparePlot($('compare-plot'), c.data, shownRange(c.data.track_length_m));
+    } else {
+      plotGeometry.profile = drawProfile($('profile'), state, shownRange(length));
+    }
     const a = state.analysis;
     $('analysis-view').hidden = !a || Boolean(c);
     if (a && !c) {
-      analysisGeometry = drawLapChannels($('analysis-plot'), a.data, a);
+      plotGeometry.analysis = drawLapChannels($('analysis-plot'), a.data,
+        { range: shownRange(a.data.track_length_m), cursor: a.cursor });
       drawGG($('gg-plot'), a.data.gg);
     }
     $('speed-legend').hidden = !state.raceLine || Boolean(c);
@@ -117,6 +131,7 @@ async function loadTracks(selectedId) {
 async function selectTrack(id) {
   state.track = null;
   state.ltoJob = state.raceLine = state.speedRange = state.simLog = state.analysis = null;
+  state.sRange = null;
   for (const section of Object.values(sections)) {
     releaseSection(section);
     $(section.status).textContent = '';
@@ -400,12 +415,34 @@ function analysisSectorRow(item) {
   return tr;
 }
 
+// Runs a request with the sector starts typed into the field `id` (empty: the corners); when the
+// API refuses them, its words go under that field only, the field is marked, and the answer is
+// null (the view keeps what it shows).
+async function withSectorStarts(id, request) {
+  const field = $(id);
+  const error = $(`${id}-error`);
+  try {
+    const data = await request(field.value);
+    field.parentElement.classList.remove('invalid');
+    error.textContent = '';
+    return data;
+  } catch (e) {
+    if (e instanceof ApiError && e.problem && e.problem.parameter === 'sector_starts') {
+      field.parentElement.classList.add('invalid');
+      error.textContent = e.problem.detail;
+      return null;
+    }
+    throw e;
+  }
+}
+
 // Loads and shows the analysis of a job's lap (the fastest complete one unless `lap`); the s
-// range is kept when the lap changes, so a zoomed corner stays zoomed.
+// range is the page's, so a zoomed corner stays zoomed when the lap changes.
 async function showAnalysis(jobId, lap) {
-  const data = await api.analysis(jobId, lap);
-  const keep = state.analysis && state.analysis.jobId === jobId ? state.analysis.range : null;
-  state.analysis = { data, jobId, range: keep || [0, data.track_length_m], cursor: null };
+  const data = await withSectorStarts('analysis-sector-starts',
+    (starts) => api.analysis(jobId, lap, starts));
+  if (!data) return;
+  state.analysis = { data, jobId, cursor: null };
   const select = $('analysis-lap');
   select.replaceChildren(...data.laps.map((l) => new Option(
     `${l.lap}: ${l.lap_time_s.toFixed(3)} s${l.complete ? '' : ' (unfinished)'}`, l.lap)));
@@ -420,38 +457,34 @@ async function showAnalysis(jobId, lap) {
   redraw();
 }
 
-// Drag across the channels to zoom into that s range (every panel), double-click for the whole
-// lap; the cursor's s marks every panel and the readout gives every channel's value there.
-function wireAnalysisPlot(canvas) {
-  let dragFrom = null;
-  const sOf = (ev) => {
-    if (!analysisGeometry || !state.analysis) return null;
-    const rect = canvas.getBoundingClientRect();
-    const [lo, hi] = state.analysis.range;
-    return Math.min(hi, Math.max(lo, analysisGeometry.sAt(ev.clientX - rect.left)));
+// Drag across any plot over s to zoom every one of them into that s range, double-click for the
+// whole lap; over the channels, the cursor's s marks every panel and the readout gives every
+// channel's value there.
+function wireZoom() {
+  const setRange = (range) => {
+    state.sRange = range;
+    redraw();
   };
-  canvas.addEventListener('mousedown', (ev) => {
-    dragFrom = sOf(ev);
+  const range = (length) => () => shownRange(length());
+  wireSZoom($('profile'), {
+    geometry: () => plotGeometry.profile,
+    range: range(() => (state.track ? state.track.facts.length_m : 0)),
+    setRange,
   });
-  canvas.addEventListener('mousemove', (ev) => {
-    const s = sOf(ev);
-    if (s == null) return;
-    state.analysis.cursor = s;
-    $('analysis-readout').textContent = readout(state.analysis.data, s);
-    redraw();
+  wireSZoom($('compare-plot'), {
+    geometry: () => (state.compare ? plotGeometry.compare : null),
+    range: range(() => (state.compare ? state.compare.data.track_length_m : 0)),
+    setRange,
   });
-  canvas.addEventListener('mouseup', (ev) => {
-    const s = sOf(ev);
-    if (dragFrom != null && s != null && Math.abs(s - dragFrom) > 1) {
-      state.analysis.range = [Math.min(s, dragFrom), Math.max(s, dragFrom)];
+  wireSZoom($('analysis-plot'), {
+    geometry: () => (state.analysis ? plotGeometry.analysis : null),
+    range: range(() => (state.analysis ? state.analysis.data.track_length_m : 0)),
+    setRange,
+    onHover: (s) => {
+      state.analysis.cursor = s;
+      $('analysis-readout').textContent = readout(state.analysis.data, s);
       redraw();
-    }
-    dragFrom = null;
-  });
-  canvas.addEventListener('dblclick', () => {
-    if (!state.analysis) return;
-    state.analysis.range = [0, state.analysis.data.track_length_m];
-    redraw();
+    },
   });
 }
 
@@ -516,13 +549,13 @@ async function openJob(id) {
 function ltoLabel(job) {
   const r = job.result || {};
   const lap = typeof r.lap_time_s === 'number' ? `${r.lap_time_s.toFixed(3)} s` : '';
-  return `#${job.id} ${lap} ${r.scheme || ''}, vehicle ${job.vehicle_id}`;
+  return `#${job.id} ${lap} ${r.scheme || ''}, car ${job.vehicle_id}`;
 }
 
 function simLabel(job) {
   const laps = ((job.result || {}).lap_times_s || []).filter((l) => typeof l === 'number');
   const best = laps.length ? `${Math.min(...laps).toFixed(3)} s` : '';
-  return `#${job.id} sim ${best} on #${job.lto_job_id}, vehicle ${job.vehicle_id}`;
+  return `#${job.id} sim ${best} on #${job.lto_job_id}, car ${job.vehicle_id}`;
 }
 
 // The succeeded LTO jobs of the selected track, newest first: A defaults to the second newest,
@@ -614,7 +647,8 @@ function showCompareSummary(data) {
 // Both lines on the map, both v_x(s) and t_B − t_A over s; the API refuses pairs that cannot
 // be compared (an unfinished job, two tracks) in its own words.
 async function openCompare(a, b) {
-  const data = await api.compare(a, b);
+  const data = await withSectorStarts('compare-sector-starts', (starts) => api.compare(a, b, starts));
+  if (!data) return;
   // A race line's points, or where the car drove the compared lap (its analysis channels).
   const lineOf = async (side) => {
     if (side.type === 'lto') return (await api.raceLine(side.job_id)).points;
@@ -769,16 +803,21 @@ function init() {
   wireDownload($('download-tum'));
   wireDownload($('download-json'));
   wireDownload($('download-log'));
-  wireAnalysisPlot($('analysis-plot'));
+  wireZoom();
   $('analysis-lap').addEventListener(
     'change',
     guarded((ev) => showAnalysis(state.analysis.jobId, Number(ev.target.value))),
   );
+  $('analysis-sector-starts').addEventListener('change', guarded(() =>
+    (state.analysis ? showAnalysis(state.analysis.jobId, state.analysis.data.lap) : null)));
+  $('compare-sector-starts').addEventListener('change', guarded(() =>
+    (state.compare ? openCompare(state.compare.data.a.job_id, state.compare.data.b.job_id) : null)));
   window.addEventListener('hashchange', guarded(followAddress));
   window.addEventListener('popstate', guarded(followAddress));
 
   new ResizeObserver(redraw).observe($('track-map'));
   new ResizeObserver(redraw).observe($('compare-plot'));
+  new ResizeObserver(redraw).observe($('profile'));
   new ResizeObserver(redraw).observe($('analysis-plot'));
   guarded(async () => {
     const [defaults] = await Promise.all([api.jobOptions(), loadTracks(), loadVehicles()]);

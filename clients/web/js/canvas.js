@@ -40,6 +40,18 @@ export function extent(values) {
   return [lo, hi];
 }
 
+// The extent of the values whose s lies in range (all of them if none does): a zoomed plot
+// scales its y axis to what it shows.
+export function extentWithin(values, s, range) {
+  const inside = values.filter((_, i) => s[i] >= range[0] && s[i] <= range[1]);
+  return extent(inside.length ? inside : values);
+}
+
+// The s range a plot shows, as its data-range attribute ("s0,s1", 0.1 m), for tests and readers.
+export function markRange(canvas, range) {
+  canvas.dataset.range = `${range[0].toFixed(1)},${range[1].toFixed(1)}`;
+}
+
 export function strokePath(ctx, xs, ys, { color, width = 1, closed = false, dash = [] }) {
   if (xs.length < 2) return;
   ctx.beginPath();

@@ -1,9 +1,11 @@
 // Two race lines of one track compared on the centre-line s axis (GET /v1/compare): both
 // v_x(s) above the cumulative time difference t_B(s) − t_A(s), the way race engineers read a
 // time-variance plot. Where the difference falls B gains time (green), where it rises B loses
-// it (red); the sectors that differ most are marked on both panels.
-import { extent, prepare } from './canvas.js';
+// it (red); the sectors that differ most are marked on both panels. The s range is the page's
+// (drag to zoom, double-click for the whole lap: s_zoom.js).
+import { extent, extentWithin, markRange, prepare } from './canvas.js';
 import { panel } from './profile_plot.js';
+import { sAxis } from './s_zoom.js';
 
 const MARGIN = { left: 52, right: 12, top: 10, bottom: 28, gap: 26 };
 export const LINE_COLORS = { a: '#1565c0', b: '#ef6c00' };
@@ -33,6 +35,9 @@ function shadeWonAndLost(ctx, box, scale, s, delta) {
 
 function markSectors(ctx, box, scale, sectors) {
   ctx.save();
+  ctx.beginPath();
+  ctx.rect(box.x, box.y, box.w, box.h);
+  ctx.clip();
   ctx.font = '11px system-ui, sans-serif';
   ctx.textAlign = 'center';
   for (const sector of sectors) {
@@ -48,12 +53,12 @@ function markSectors(ctx, box, scale, sectors) {
   ctx.restore();
 }
 
-// comparison: the GET /v1/compare body.
-export function drawComparePlot(canvas, comparison) {
+// comparison: the GET /v1/compare body; range: the s range shown. Returns { sAt(x) }.
+export function drawComparePlot(canvas, comparison, range) {
   const { ctx, width, height } = prepare(canvas);
   const { samples } = comparison;
   const s = samples.s_m;
-  const xRange = [0, comparison.track_length_m];
+  const xRange = range;
   const w = width - MARGIN.left - MARGIN.right;
   const h = (height - MARGIN.top - MARGIN.bottom - MARGIN.gap) / 2;
   const top = { x: MARGIN.left, y: MARGIN.top, w, h };
@@ -65,11 +70,13 @@ export function drawComparePlot(canvas, comparison) {
     { s, v: samples.vx_b_mps, color: LINE_COLORS.b, width: 2 },
   ], 'vₓ [m/s]', '');
 
-  const [lo, hi] = extent(samples.delta_t_s);
+  const [lo, hi] = extentWithin(samples.delta_t_s, s, xRange);
   const reach = Math.max(Math.abs(lo), Math.abs(hi), 1e-3) * 1.15;
   const scale = panel(ctx, bottom, xRange, [-reach, reach],
     [{ s, v: samples.delta_t_s, color: '#222', width: 1.5 }], 't_B − t_A [s]', 's [m]');
   shadeWonAndLost(ctx, bottom, scale, s, samples.delta_t_s);
   markSectors(ctx, bottom, scale, comparison.largest_sectors);
   canvas.dataset.layers = 'speed-a speed-b delta sectors';
+  markRange(canvas, xRange);
+  return sAxis(MARGIN.left, w, xRange);
 }

@@ -3,9 +3,10 @@
 // steering, throttle, lateral offset n, a_y and the controller's solve time. The s range is the
 // caller's (drag to zoom, double-click for the whole lap), the same for every panel; a cursor
 // at s marks every panel and `readout` gives the values there.
-import { extent, prepare } from './canvas.js';
+import { extent, extentWithin, markRange, prepare } from './canvas.js';
 import { panel } from './profile_plot.js';
 import { rampColor } from './colormap.js';
+import { sAxis } from './s_zoom.js';
 
 const MARGIN = { left: 56, right: 12, top: 8, bottom: 28, gap: 8 };
 export const DRIVEN_COLOR = '#d0108a';
@@ -48,13 +49,8 @@ function valueAt(s, v, at) {
   return v[lo] + w * (v[hi] - v[lo]);
 }
 
-function rangeWithin(values, s, range) {
-  const inside = values.filter((_, i) => s[i] >= range[0] && s[i] <= range[1]);
-  return extent(inside.length ? inside : values);
-}
-
 // view: { range: [s0, s1], cursor: s | null }. Returns the geometry the caller needs to turn a
-// mouse position into an s: { box (of the panels' x extent), sAt(x) }.
+// mouse position into an s: { sAt(x) }.
 export function drawLapChannels(canvas, analysis, view) {
   const { ctx, width, height } = prepare(canvas);
   const rows = panelsOf(analysis);
@@ -69,9 +65,9 @@ export function drawLapChannels(canvas, analysis, view) {
     const series = [];
     if (row.plan && planS) series.push({ s: planS, v: row.plan, color: PLAN_COLOR, width: 1.5 });
     series.push({ s: rowS, v: row.v, color: DRIVEN_COLOR, width: 1.5 });
-    let [lo, hi] = rangeWithin(row.v, rowS, range);
+    let [lo, hi] = extentWithin(row.v, rowS, range);
     if (row.plan && planS) {
-      const [plo, phi] = rangeWithin(row.plan, planS, range);
+      const [plo, phi] = extentWithin(row.plan, planS, range);
       lo = Math.min(lo, plo);
       hi = Math.max(hi, phi);
     }
@@ -93,11 +89,8 @@ export function drawLapChannels(canvas, analysis, view) {
     }
   });
   canvas.dataset.layers = rows.map((r) => r.key).join(' ');
-  canvas.dataset.range = `${range[0].toFixed(1)},${range[1].toFixed(1)}`;
-  return {
-    box: { x: MARGIN.left, w },
-    sAt: (x) => range[0] + ((x - MARGIN.left) / w) * (range[1] - range[0]),
-  };
+  markRange(canvas, range);
+  return sAxis(MARGIN.left, w, range);
 }
 
 // The values of every channel at s, for the readout beside the plot: "vₓ 12.31 (plan 12.80)".

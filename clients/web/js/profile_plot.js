@@ -1,7 +1,9 @@
 // Speed profile v_x(s) above the track's curvature κ(s), two stacked panels on one shared s
 // axis, so a reader sees the car brake where the curvature peaks. Both use the centre-line
-// arc length s, the coordinate the track's curvature is given in.
-import { extent, formatTick, prepare, ticks } from './canvas.js';
+// arc length s, the coordinate the track's curvature is given in. The s range is the page's
+// (drag to zoom, double-click for the whole lap: s_zoom.js).
+import { extent, formatTick, markRange, prepare, ticks } from './canvas.js';
+import { sAxis } from './s_zoom.js';
 
 const MARGIN = { left: 52, right: 12, top: 10, bottom: 28, gap: 26 };
 
@@ -60,14 +62,14 @@ export function panel(ctx, box, xRange, yRange, series, yLabel, xLabel) {
   return { sx, sy };
 }
 
-// scene: { track, raceLine (points) | null, simLog ({s, vx}) | null }
-export function drawProfile(canvas, scene) {
+// scene: { track, raceLine (points) | null, simLog ({s, vx}) | null }; range: the s range shown.
+// Returns { sAt(x) }, or null with no track.
+export function drawProfile(canvas, scene, range) {
   const { ctx, width, height } = prepare(canvas);
   canvas.dataset.layers = '';
-  if (!scene.track) return;
+  if (!scene.track) return null;
   const g = scene.track.geometry;
-  const length = scene.track.facts.length_m;
-  const xRange = [0, length];
+  const xRange = range;
   const w = width - MARGIN.left - MARGIN.right;
   const h = (height - MARGIN.top - MARGIN.bottom - MARGIN.gap) / 2;
   const top = { x: MARGIN.left, y: MARGIN.top, w, h };
@@ -101,4 +103,6 @@ export function drawProfile(canvas, scene) {
   );
   canvas.dataset.layers = ['curvature', ...(scene.raceLine ? ['speed'] : []),
     ...(scene.simLog ? ['sim'] : [])].join(' ');
+  markRange(canvas, xRange);
+  return sAxis(MARGIN.left, w, xRange);
 }
