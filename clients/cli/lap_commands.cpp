@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <iostream>
+#include <string>
 
 #include "clients/cli/remote_command_support.hpp"
 #include "clients/cli/remote_commands.hpp"
@@ -11,9 +12,14 @@ namespace pitwall::cli {
 
 namespace {
 
-double number(const nlohmann::json& object, const char* key) {
+// The number at `key` in `format` (one conversion), or "-" where the analysis has none: an LTO's
+// lap has no deadline misses, a sector of an unfinished lap no time, an LTO's sector no plan.
+std::string cell(const nlohmann::json& object, const char* key, const char* format) {
   const auto it = object.find(key);
-  return it != object.end() && it->is_number() ? it->get<double>() : 0.0;
+  if (it == object.end() || !it->is_number()) return "-";
+  char buffer[64];
+  std::snprintf(buffer, sizeof(buffer), format, it->get<double>());
+  return buffer;
 }
 
 void printLaps(const nlohmann::json& analysis) {
@@ -22,9 +28,9 @@ void printLaps(const nlohmann::json& analysis) {
   std::printf("%s job %lld", analysis.at("kind").get<std::string>().c_str(),
               static_cast<long long>(analysis.at("job_id").get<std::int64_t>()));
   if (sim) {
-    std::printf(" on LTO job %lld (plan %.3f s)",
+    std::printf(" on LTO job %lld (plan %s s)",
                 static_cast<long long>(analysis.at("plan_job_id").get<std::int64_t>()),
-                number(summary, "plan_lap_time_s"));
+                cell(summary, "plan_lap_time_s", "%.3f").c_str());
   }
   std::printf(", track %lld, vehicle %lld: %s\n",
               static_cast<long long>(analysis.at("track_id").get<std::int64_t>()),
@@ -32,19 +38,21 @@ void printLaps(const nlohmann::json& analysis) {
               summary.value("message", summary.value("status", std::string())).c_str());
   if (sim) {
     const nlohmann::json solve = summary.value("solve_ms", nlohmann::json::object());
-    std::printf("plant %s, edge excess %.3f m, solve ms median %.2f / p99 %.2f / max %.2f\n",
-                summary.value("plant", std::string("?")).c_str(),
-                number(summary, "max_track_violation_m"), number(solve, "median"),
-                number(solve, "p99"), number(solve, "max"));
+    std::printf("plant %s, edge excess %s m, solve ms median %s / p99 %s / max %s\n",
+                summary.value("plant", std::string("-")).c_str(),
+                cell(summary, "max_track_violation_m", "%.3f").c_str(),
+                cell(solve, "median", "%.2f").c_str(), cell(solve, "p99", "%.2f").c_str(),
+                cell(solve, "max", "%.2f").c_str());
   }
   std::printf("  lap    time [s]  gap to plan [s]  gap [%%]  deadline misses  max |n| [m]  done\n");
   const int chosen = analysis.at("lap").get<int>();
   for (const nlohmann::json& lap : analysis.at("laps")) {
     const int n = lap.at("lap").get<int>();
-    std::printf("%s %3d  %10.3f  %+15.3f  %+7.2f  %15d  %11.2f  %s\n", n == chosen ? "*" : " ", n,
-                number(lap, "lap_time_s"), number(lap, "gap_to_plan_s"),
-                number(lap, "gap_to_plan_pct"), lap.value("deadline_misses", 0),
-                number(lap, "max_abs_n_m"), lap.value("complete", false) ? "yes" : "no");
+    std::printf(
+        "%s %3d  %10s  %15s  %7s  %15s  %11s  %s\n", n == chosen ? "*" : " ", n,
+        cell(lap, "lap_time_s", "%.3f").c_str(), cell(lap, "gap_to_plan_s", "%+.3f").c_str(),
+        cell(lap, "gap_to_plan_pct", "%+.2f").c_str(), cell(lap, "deadline_misses", "%.0f").c_str(),
+        cell(lap, "max_abs_n_m", "%.2f").c_str(), lap.value("complete", false) ? "yes" : "no");
   }
 }
 
@@ -57,15 +65,16 @@ void printSectors(const nlohmann::json& analysis) {
   std::printf("  sector  name       s [m]          time [s]%s  v entry/min/exit [m/s]\n",
               against_plan ? "  plan [s]  delta [s]" : "");
   for (const nlohmann::json& s : sectors.at("items")) {
-    std::printf("  %6d  %-9s  %6.1f-%6.1f  %8.3f", s.at("number").get<int>(),
-                s.at("name").get<std::string>().c_str(), number(s, "s_start_m"),
-                number(s, "s_end_m"), number(s, "time_s"));
+    std::printf("  %6d  %-9s  %6.1f-%6.1f  %8s", s.at("number").get<int>(),
+                s.at("name").get<std::string>().c_str(), s.at("s_start_m").get<double>(),
+                s.at("s_end_m").get<double>(), cell(s, "time_s", "%.3f").c_str());
     if (against_plan) {
-      std::printf("  %8.3f  %+9.3f", number(s.value("plan", nlohmann::json::object()), "time_s"),
-                  number(s, "delta_s"));
+      std::printf("  %8s  %9s",
+                  cell(s.value("plan", nlohmann::json::object()), "time_s", "%.3f").c_str(),
+                  cell(s, "delta_s", "%+.3f").c_str());
     }
-    std::printf("  %5.1f / %5.1f / %5.1f\n", number(s, "v_entry_mps"), number(s, "v_min_mps"),
-                number(s, "v_exit_mps"));
+    std::printf("  %5s / %5s / %5s\n", cell(s, "v_entry_mps", "%.1f").c_str(),
+                cell(s, "v_min_mps", "%.1f").c_str(), cell(s, "v_exit_mps", "%.1f").c_str());
   }
 }
 
