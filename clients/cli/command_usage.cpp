@@ -27,7 +27,8 @@ const std::vector<CommandText>& commandTexts() {
        "  pitwall lto --track TRACK [--vehicle FILE] [--scheme hermite-simpson|euler] [--nodes N]\n"
        "              [--no-refine] [--vmax MPS] --out FILE [--format tum|csv|json] [--max-iter "
        "K]\n"
-       "              [--progress] [--linear-solver block-chain|mumps] [--model paper|car]\n",
+       "              [--progress] [--linear-solver block-chain|mumps] [--model paper|car]\n"
+       "              [--sensitivities]\n",
        "Solves the minimum-lap-time race line and writes it to --out (only when solved).\n"
        "  --scheme     hermite-simpson (default) or euler (the paper's)\n"
        "  --model      paper (default: the paper's bicycle model) or car (the vehicle file's\n"
@@ -38,6 +39,8 @@ const std::vector<CommandText>& commandTexts() {
        "  --format     tum (traj_race_cl.csv, default), csv (every state), json (summary + nodes)\n"
        "  --max-iter   Ipopt iteration limit (default 1000)\n"
        "  --progress   one line per Ipopt iteration on stderr\n"
+       "  --sensitivities  the lap-time value of each vehicle parameter as a table on stderr\n"
+       "               (the JSON on stdout always has them: \"sensitivities\")\n"
        "  --linear-solver  Ipopt's KKT solver: block-chain (default, the LTO's structure) or\n"
        "               mumps (general sparse; the same line, about twice the time)\n"},
       {"sim",

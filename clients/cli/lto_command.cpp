@@ -24,7 +24,7 @@ int runLtoCommand(const std::vector<std::string>& args) {
   const CommandLine cl(args,
                        {"track", "vehicle", "nodes", "vmax", "out", "format", "max-iter", "scheme",
                         "linear-solver", "model"},
-                       {"progress", "no-refine"});
+                       {"progress", "no-refine", "sensitivities"});
   if (!cl.positional().empty())
     throw UsageError("unexpected argument '" + cl.positional()[0] + "'");
   const std::string track_path = cl.required("track");
@@ -99,6 +99,7 @@ int runLtoCommand(const std::vector<std::string>& args) {
     summary["track"] = track_path;
     summary["vehicle"] = vehicle.name;
     std::cerr << "pitwall: " << ltoResultLine(summary) << "\n";
+    if (cl.flag("sensitivities")) std::cerr << sensitivityTable(summary);
     if (!result.solved()) {
       std::cout << summary.dump() << std::endl;
       return static_cast<int>(kExitNotSolved);

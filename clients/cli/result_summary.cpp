@@ -45,6 +45,33 @@ std::string ltoResultLine(const nlohmann::json& r) {
   return line;
 }
 
+std::string sensitivityTable(const nlohmann::json& r) {
+  const auto it = r.find("sensitivities");
+  if (it == r.end() || !it->is_object() || !it->contains("parameters")) {
+    return "no lap-time sensitivities (the solve did not converge)\n";
+  }
+  std::string text = "lap-time sensitivities (largest effect of 1% first):\n";
+  char row[160];
+  std::snprintf(row, sizeof row, "  %-38s %14s %-10s %14s %14s\n", "parameter", "value", "unit",
+                "s per unit", "s per 1%");
+  text += row;
+  for (const nlohmann::json& p : it->at("parameters")) {
+    const nlohmann::json& percent = p.value("s_per_percent", nlohmann::json());
+    std::snprintf(row, sizeof row, "  %-38s %14.6g %-10s %14.4e %14s\n",
+                  p.value("key", std::string("?")).c_str(), number(p, "value"),
+                  p.value("unit", std::string("?")).c_str(), number(p, "s_per_unit"),
+                  percent.is_number() ? fixed(percent.get<double>(), 5).c_str() : "-");
+    text += row;
+  }
+  const nlohmann::json absent = it->value("not_in_model", nlohmann::json::array());
+  if (!absent.empty()) {
+    text += "  not in this model:";
+    for (const nlohmann::json& key : absent) text += " " + key.get<std::string>();
+    text += "\n";
+  }
+  return text;
+}
+
 std::string simResultLine(const nlohmann::json& r) {
   const nlohmann::json laps = r.value("lap_times_s", nlohmann::json::array());
   const double lto = number(r, "lto_lap_time_s");

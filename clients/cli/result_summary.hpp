@@ -15,6 +15,8 @@ std::string ltoResultLine(const nlohmann::json& result);
 // "completed 2 laps on the full plant: 19.981, 19.970 s (LTO 19.455 s: +2.7%, +2.6%); solve
 // median 0.42 ms, p99 0.91 ms, max 1.9 ms, 0 deadline misses; largest edge excess 0.000 m".
 std::string simResultLine(const nlohmann::json& result);
+// The result's "sensitivities" as a text table, one parameter per line, as the JSON sorts them.
+std::string sensitivityTable(const nlohmann::json& result);
 // A job as GET /v1/jobs/{id} gives it: "job 3 succeeded: <result line>", or its error.
 std::string jobOutcomeLine(const nlohmann::json& job);
 

@@ -11,5 +11,8 @@ target_sources(pitwall_solver PRIVATE
   race_line_sampling.cpp
   stage_sparsity.cpp
   lto_solver.cpp
+  lto_vehicle.cpp
+  lap_time_sensitivity.cpp
+  regularization_adjoint.cpp
   race_line_export.cpp
 )

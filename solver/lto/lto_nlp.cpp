@@ -53,8 +53,7 @@ LtoNlp::LtoNlp(const VehicleParams& vehicle, const LtoGrid& grid, double vx_max,
       vx_max_(vx_max),
       initial_guess_(std::move(initial_guess)),
       progress_(std::move(progress)) {
-  rows_per_interval_ =
-      table_.defect_blocks * State::kSize + table_.points_per_interval * ineq_count_;
+  rows_per_interval_ = ltoRowsPerInterval(table_, ineq_count_);
   int entries = 0;
   for (int d = 0; d < table_.defect_blocks; ++d) {
     const DefectBlock& block = table_.block[d];
@@ -115,30 +114,10 @@ bool LtoNlp::get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag
 }
 
 bool LtoNlp::get_bounds_info(Index, Number* x_l, Number* x_u, Index, Number* g_l, Number* g_u) {
-  const VehicleParams& p = vehicle_;
   for (int q = 0; q < points(); ++q) {
-    const StageData& d = grid_.stages[q];
-    Number* lo = x_l + q * kStageVars;
-    Number* hi = x_u + q * kStageVars;
-    // The track constraints bound n sharply; these boxes only keep Ipopt's iterates sane.
-    lo[0] = -d.width_right;
-    hi[0] = d.width_left;
-    lo[1] = -1.2;
-    hi[1] = 1.2;
-    lo[2] = p.vx_min;
-    hi[2] = vx_max_;
-    lo[3] = -0.5 * vx_max_;
-    hi[3] = 0.5 * vx_max_;
-    lo[4] = -8.0;
-    hi[4] = 8.0;
-    lo[5] = -p.steering_max;
-    hi[5] = p.steering_max;
-    lo[6] = p.throttle_min;
-    hi[6] = p.throttle_max;
-    lo[7] = -p.steering_rate_max;
-    hi[7] = p.steering_rate_max;
-    lo[8] = -p.throttle_rate_max;
-    hi[8] = p.throttle_rate_max;
+    const StageBounds box = stageVariableBounds(vehicle_, grid_.stages[q], vx_max_);
+    std::copy(box.lower.begin(), box.lower.end(), x_l + q * kStageVars);
+    std::copy(box.upper.begin(), box.upper.end(), x_u + q * kStageVars);
   }
   const int defect_rows = table_.defect_blocks * State::kSize;
   for (int k = 0; k < intervals(); ++k) {
@@ -284,24 +263,7 @@ bool LtoNlp::eval_h(Index, const Number* z, bool, Number obj_factor, Index, cons
     }
     return e == nele_hess;
   }
-  // Each point's rates enter the defects of its own interval and of the one before; gather the
-  // weight b_t Delta s lambda_row of every rate first.
-  std::fill(rate_weight_.begin(), rate_weight_.end(), 0.0);
-  for (int k = 0; k < intervals(); ++k) {
-    const Number* lk = lambda + k * rows_per_interval_;
-    for (int d = 0; d < table_.defect_blocks; ++d) {
-      const DefectBlock& block = table_.block[d];
-      for (int t = 0; t < block.terms; ++t) {
-        const DefectTerm& term = block.term[t];
-        if (term.rate_coeff == 0.0) continue;
-        const int p = termPoint(grid_, k, term);
-        const double b = term.rate_coeff * grid_.interval_ds[k];
-        for (int i = 0; i < State::kSize; ++i) {
-          rate_weight_[at(p, i, State::kSize)] += b * lk[d * State::kSize + i];
-        }
-      }
-    }
-  }
+  gatherRateWeights(grid_, table_, rows_per_interval_, lambda, rate_weight_);
   Index e = 0;
   HessianTape<kStageVars>::Hessian hess;
   for (int p = 0; p < points(); ++p) {

@@ -46,6 +46,10 @@ struct LtoOptions {
   // Ipopt 3.11 has max_cpu_time only (no wall-time limit). The service also kills the worker.
   double max_cpu_time_s = 600.0;
   int print_level = 0;  // Ipopt's own console output, 0 = silent
+  // The lap-time value of each vehicle parameter at the solution (LtoResult::sensitivities):
+  // on by default, it costs a few percent of the solve (docs/lto.md "Sensitivities"). Off for
+  // the re-solves that check them.
+  bool sensitivities = true;
 };
 
 // One Ipopt iteration, as reported by its intermediate callback, and where the solve is.

@@ -6,6 +6,7 @@
 
 #include "solver/lto/lto_options.hpp"
 #include "solver/lto/lto_scheme.hpp"
+#include "solver/lto/lto_sensitivities.hpp"
 #include "solver/vehicle/corridor.hpp"
 
 namespace pitwall {
@@ -92,6 +93,9 @@ struct LtoResult {
   double max_periodicity_error = 0.0;   // max |x_0 - f_s^d(x_N, u_N)| over the state
   double max_defect = 0.0;              // max dynamics defect over all nodes
   std::vector<RaceLinePoint> points;
+  // d(lap time)/d(parameter) for the vehicle file's parameters, from the solution's multipliers
+  // (lap_time_sensitivity.hpp); computed when LtoOptions::sensitivities and the solve converged.
+  LtoSensitivities sensitivities;
 
   bool solved() const { return status == LtoStatus::Solved; }
 };

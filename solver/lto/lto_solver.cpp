@@ -16,6 +16,7 @@
 
 #include "solver/kkt/ma27_bridge.hpp"
 #include "solver/lto/collocation_interpolant.hpp"
+#include "solver/lto/lap_time_sensitivity.hpp"
 #include "solver/lto/lto_defects.hpp"
 #include "solver/lto/lto_initial_guess.hpp"
 #include "solver/lto/lto_nlp.hpp"
@@ -145,17 +146,8 @@ State pointState(const RaceLinePoint& pt) {
   return {pt.n, pt.mu, pt.vx, pt.vy, pt.r, pt.delta, pt.T};
 }
 
-// The rows of a Hermite-Simpson line between its collocation points pass the bounds the points
-// keep by up to 2 mm once refined (kRefineTrackViolation; 1.9 mm on FSG and Norisring, 0.7 mm on
-// track_1). So its bounds sit this much inside the corridor, and no exported row leaves the
-// corridor the controller keeps. Euler's rows are its nodes: no allowance.
-constexpr double kCorridorAllowanceM = 0.005;
 // An exported row may pass the corridor by Ipopt's tolerance on the constraints, not more.
 constexpr double kCorridorToleranceM = 1e-6;
-
-double ltoInset(const VehicleParams& p, LtoScheme scheme) {
-  return p.edge_margin + (scheme == LtoScheme::Euler ? 0.0 : kCorridorAllowanceM);
-}
 
 // What the car drives between collocation points counts too: against the LTO's own bounds
 // (max_track_violation_m) and against the corridor (min_corridor_clearance_m).
@@ -237,10 +229,6 @@ const char* toString(LtoStatus status) {
       return "failed";
   }
   return "failed";
-}
-
-double ltoSpeedLimit(const VehicleParams& vehicle, const LtoOptions& options) {
-  return options.vx_max ? std::min(*options.vx_max, vehicle.vx_max) : vehicle.vx_max;
 }
 
 namespace {
@@ -420,14 +408,68 @@ std::vector<int> intervalsToRefine(const Track& track, const VehicleParams& p, c
   return pieces;
 }
 
+// A result that so far says what was asked for.
+LtoResult resultFor(const LtoGrid& grid, const LtoOptions& options) {
+  LtoResult result;
+  result.track_length_m = grid.length;
+  result.scheme = options.scheme;
+  result.model = options.model;
+  result.linear_solver = options.linear_solver;
+  return result;
+}
+
+// The result's figures, checks and sensitivities from the last run on `grid`.
+void finishResult(const Track& track, const VehicleParams& file_vehicle,
+                  const VehicleParams& vehicle, const LtoOptions& options, const LtoGrid& grid,
+                  const IpoptRun& run, int iterations, double solve_time_s, LtoResult& result) {
+  result.nodes = grid.intervalCount() - 1;
+  result.collocation_points = grid.pointCount();
+  result.ds_m = grid.meanIntervalLength();
+  result.ds_min_m = *std::min_element(grid.interval_ds.begin(), grid.interval_ds.end());
+  result.ds_max_m = *std::max_element(grid.interval_ds.begin(), grid.interval_ds.end());
+  result.solve_time_s = solve_time_s;
+  result.iterations = iterations;
+  result.ipopt_status = ipoptReturnName(run.status);
+  result.status = statusFor(run.status);
+  result.message = messageFor(result.status, result.ipopt_status, options);
+
+  double collocation_track_violation = 0.0;
+  if (run.solution.size() == grid.s.size() * kStageVars) {
+    describeSolution(track, vehicle, grid, run.solution, result);
+    collocation_track_violation = result.max_track_violation_m;
+    trackFiguresOfSamples(track, vehicle, grid.inset, result);
+  }
+  if (result.status == LtoStatus::Solved) {
+    // Ipopt's acceptable level is a looser test; never hand out a line that breaks the model.
+    bool finite = std::isfinite(result.lap_time_s);
+    for (const RaceLinePoint& pt : result.points) finite = finite && std::isfinite(pt.x + pt.vx);
+    if (!finite || collocation_track_violation > 1e-3 || result.max_defect > 1e-3 ||
+        result.max_friction_violation > 1e-3) {
+      result.status = LtoStatus::Failed;
+      result.message = "the solution Ipopt returned violates the model (track " +
+                       std::to_string(collocation_track_violation) + " m, defect " +
+                       std::to_string(result.max_defect) + ", friction " +
+                       std::to_string(result.max_friction_violation) + ")";
+    } else if (result.min_corridor_clearance_m < -kCorridorToleranceM) {
+      result.status = LtoStatus::Failed;
+      result.message = "the race line leaves the corridor (" + describeCorridor(result.corridor) +
+                       ") by " + std::to_string(-result.min_corridor_clearance_m) +
+                       " m between collocation points: the grid is too coarse for this track (" +
+                       std::to_string(result.ds_m) + " m steps); use more nodes";
+    }
+  }
+  if (result.solved() && options.sensitivities) {
+    result.sensitivities =
+        lapTimeSensitivities(file_vehicle, options, grid, run.solution, run.multipliers);
+  }
+}
+
 }  // namespace
 
 LtoResult solveLto(const Track& track, const VehicleParams& file_vehicle, const LtoOptions& options,
-                   const LtoProgressCallback& progress) {
+                   const LtoProgressCallback& progress, LtoSolutionPoint* last) {
   // The LTO's car: the lags stay out (its time scale), the wheels' inertia and rate limits in.
-  VehicleParams vehicle = withModel(file_vehicle, options.model);
-  vehicle.model_steering_lag = 0.0;
-  vehicle.model_motor_lag = 0.0;
+  const VehicleParams vehicle = ltoVehicle(file_vehicle, options);
   if (options.vx_max && !(*options.vx_max > vehicle.vx_min)) {
     throw std::invalid_argument("vmax must exceed the vehicle's vx_min of " +
                                 std::to_string(vehicle.vx_min) + " m/s");
@@ -437,11 +479,7 @@ LtoResult solveLto(const Track& track, const VehicleParams& file_vehicle, const 
       makeLtoGrid(track, options.nodes, options.scheme, ltoInset(vehicle, options.scheme));
   const double vx_max = ltoSpeedLimit(vehicle, options);
 
-  LtoResult result;
-  result.track_length_m = grid.length;
-  result.scheme = options.scheme;
-  result.model = options.model;
-  result.linear_solver = options.linear_solver;
+  LtoResult result = resultFor(grid, options);
 
   std::lock_guard<std::mutex> lock(ipoptMutex());
   const auto start = std::chrono::steady_clock::now();
@@ -548,43 +586,48 @@ LtoResult solveLto(const Track& track, const VehicleParams& file_vehicle, const 
     grid = std::move(fine);
     ++result.refinements;
   }
-  result.nodes = grid.intervalCount() - 1;
-  result.collocation_points = grid.pointCount();
-  result.ds_m = grid.meanIntervalLength();
-  result.ds_min_m = *std::min_element(grid.interval_ds.begin(), grid.interval_ds.end());
-  result.ds_max_m = *std::max_element(grid.interval_ds.begin(), grid.interval_ds.end());
-  result.solve_time_s =
+  const double solve_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  result.iterations = iterations;
-  result.ipopt_status = ipoptReturnName(run.status);
-  result.status = statusFor(run.status);
-  result.message = messageFor(result.status, result.ipopt_status, options);
+  finishResult(track, file_vehicle, vehicle, options, grid, run, iterations, solve_time_s, result);
+  if (last) *last = LtoSolutionPoint{grid, run.solution, run.multipliers};
+  return result;
+}
 
-  double collocation_track_violation = 0.0;
-  if (run.solution.size() == grid.s.size() * kStageVars) {
-    describeSolution(track, vehicle, grid, run.solution, result);
-    collocation_track_violation = result.max_track_violation_m;
-    trackFiguresOfSamples(track, vehicle, grid.inset, result);
+LtoResult resolveLto(const Track& track, const VehicleParams& file_vehicle,
+                     const LtoOptions& options, const LtoSolutionPoint& from) {
+  const VehicleParams vehicle = ltoVehicle(file_vehicle, options);
+  LtoGrid grid = from.grid;
+  if (grid.scheme != options.scheme) {
+    throw std::invalid_argument("resolveLto: the options' scheme is not the solution's");
   }
-  if (result.status == LtoStatus::Solved) {
-    // Ipopt's acceptable level is a looser test; never hand out a line that breaks the model.
-    bool finite = std::isfinite(result.lap_time_s);
-    for (const RaceLinePoint& pt : result.points) finite = finite && std::isfinite(pt.x + pt.vx);
-    if (!finite || collocation_track_violation > 1e-3 || result.max_defect > 1e-3 ||
-        result.max_friction_violation > 1e-3) {
-      result.status = LtoStatus::Failed;
-      result.message = "the solution Ipopt returned violates the model (track " +
-                       std::to_string(collocation_track_violation) + " m, defect " +
-                       std::to_string(result.max_defect) + ", friction " +
-                       std::to_string(result.max_friction_violation) + ")";
-    } else if (result.min_corridor_clearance_m < -kCorridorToleranceM) {
-      result.status = LtoStatus::Failed;
-      result.message = "the race line leaves the corridor (" + describeCorridor(result.corridor) +
-                       ") by " + std::to_string(-result.min_corridor_clearance_m) +
-                       " m between collocation points: the grid is too coarse for this track (" +
-                       std::to_string(result.ds_m) + " m steps); use more nodes";
-    }
+  const double inset_change = ltoInset(vehicle, options.scheme) - grid.inset;
+  grid.inset += inset_change;
+  for (StageData& d : grid.stages) {
+    d.width_left -= inset_change;
+    d.width_right -= inset_change;
   }
+  if (from.z.size() != grid.s.size() * kStageVars) {
+    throw std::invalid_argument("resolveLto: the solution does not match its grid");
+  }
+  const double vx_max = ltoSpeedLimit(vehicle, options);
+  LtoResult result = resultFor(grid, options);
+
+  std::lock_guard<std::mutex> lock(ipoptMutex());
+  const auto start = std::chrono::steady_clock::now();
+  LtoProgress where;
+  where.grid_nodes = grid.intervalCount() - 1;
+  IpoptRun run = runIpopt(vehicle, grid, vx_max, from.z, options, {}, where, options.max_iterations,
+                          options.linear_solver, &from.multipliers);
+  int iterations = run.iterations;
+  if (run.linear_solver_failed && !stopped(run.status)) {
+    ++result.linear_solver_fallbacks;
+    run = runIpopt(vehicle, grid, vx_max, from.z, options, {}, where, options.max_iterations,
+                   LtoLinearSolver::Mumps, &from.multipliers);
+    iterations += run.iterations;
+  }
+  const double solve_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  finishResult(track, file_vehicle, vehicle, options, grid, run, iterations, solve_time_s, result);
   return result;
 }
 

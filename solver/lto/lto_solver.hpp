@@ -3,19 +3,33 @@
 #include "solver/lto/lto_grid.hpp"
 #include "solver/lto/lto_options.hpp"
 #include "solver/lto/lto_result.hpp"
+#include "solver/lto/lto_vehicle.hpp"
+#include "solver/lto/multiplier_resampling.hpp"
 #include "solver/vehicle/vehicle_params.hpp"
 
 namespace pitwall {
 
 class Track;
 
+// The last grid of a solve and the primal-dual point Ipopt ended at on it.
+struct LtoSolutionPoint {
+  LtoGrid grid;
+  std::vector<double> z;
+  LtoMultipliers multipliers;
+};
+
 // Solves the paper's minimum-lap-time problem on the track's centre line. Never throws for a
 // solver failure: the status says what happened. Throws std::invalid_argument for bad options.
 // Ipopt 3.11's MUMPS is not thread-safe, so concurrent calls in one process are serialised.
+// `last`, when given, receives the last grid's solution point (for resolveLto).
 LtoResult solveLto(const Track& track, const VehicleParams& vehicle, const LtoOptions& options,
-                   const LtoProgressCallback& progress = {});
+                   const LtoProgressCallback& progress = {}, LtoSolutionPoint* last = nullptr);
 
-// The effective v_x upper bound: the option if given, else the vehicle's.
-double ltoSpeedLimit(const VehicleParams& vehicle, const LtoOptions& options);
+// One solve of a nearby car on the grid of `from`, warm-started there in the primal and the dual
+// variables, without refinement: what the sensitivities' finite-difference check re-solves
+// (the same grid, so that the difference is the car's, not the mesh's). Track bounds follow the
+// car's edge margin; options.nodes and refine are not used.
+LtoResult resolveLto(const Track& track, const VehicleParams& vehicle, const LtoOptions& options,
+                     const LtoSolutionPoint& from);
 
 }  // namespace pitwall

@@ -103,4 +103,18 @@ inline std::array<double, kMaxStageInequalities> stageInequalityUpperBounds(cons
   return {d.width_left, d.width_left, d.width_right, d.width_right, 1.0, 1.0, 1.0, 1.0};
 }
 
+// The box on a point's variables z_p. The track constraints bound n sharply; the boxes on n, mu,
+// v_y and r only keep Ipopt's iterates sane. The others are the car's: speed (vx_max the LTO's
+// limit, ltoSpeedLimit), steering and throttle and their rates.
+struct StageBounds {
+  std::array<double, kStageVars> lower;
+  std::array<double, kStageVars> upper;
+};
+inline StageBounds stageVariableBounds(const VehicleParams& p, const StageData& d, double vx_max) {
+  return {{-d.width_right, -1.2, p.vx_min, -0.5 * vx_max, -8.0, -p.steering_max, p.throttle_min,
+           -p.steering_rate_max, -p.throttle_rate_max},
+          {d.width_left, 1.2, vx_max, 0.5 * vx_max, 8.0, p.steering_max, p.throttle_max,
+           p.steering_rate_max, p.throttle_rate_max}};
+}
+
 }  // namespace pitwall

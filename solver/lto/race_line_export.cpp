@@ -85,6 +85,28 @@ void writeFullCsvRaceLine(std::ostream& out, const LtoResult& result) {
   }
 }
 
+nlohmann::json sensitivitiesToJson(const LtoSensitivities& s) {
+  auto finiteOrNull = [](double v) {
+    return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json();
+  };
+  nlohmann::json parameters = nlohmann::json::array();
+  for (const ParameterSensitivity& p : s.parameters) {
+    parameters.push_back(
+        {{"key", p.key},
+         {"unit", p.unit},
+         {"value", finiteOrNull(p.value)},
+         {"s_per_unit", finiteOrNull(p.seconds_per_unit)},
+         {"s_per_percent",
+          p.seconds_per_percent ? finiteOrNull(*p.seconds_per_percent) : nlohmann::json()},
+         {"objective_s_per_unit", finiteOrNull(p.objective_seconds_per_unit)}});
+  }
+  return {{"quantity", "lap_time_s"},
+          {"regularization_removed", s.regularization_removed},
+          {"compute_time_s", s.compute_time_s},
+          {"parameters", std::move(parameters)},
+          {"not_in_model", s.not_in_model}};
+}
+
 nlohmann::json ltoSummaryJson(const LtoResult& r) {
   nlohmann::json j;
   j["status"] = toString(r.status);
@@ -119,6 +141,7 @@ nlohmann::json ltoSummaryJson(const LtoResult& r) {
   j["max_friction_violation"] = finiteOrNull(r.max_friction_violation);
   j["max_periodicity_error"] = finiteOrNull(r.max_periodicity_error);
   j["max_defect"] = finiteOrNull(r.max_defect);
+  if (r.sensitivities.computed) j["sensitivities"] = sensitivitiesToJson(r.sensitivities);
   return j;
 }
 

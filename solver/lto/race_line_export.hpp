@@ -24,6 +24,10 @@ void writeFullCsvRaceLine(std::ostream& out, const LtoResult& result);
 // would silently write null).
 nlohmann::json raceLineToJson(const LtoResult& result);
 nlohmann::json ltoSummaryJson(const LtoResult& result);
+// {"quantity": "lap_time_s", "regularization_removed": .., "compute_time_s": .., "parameters":
+// [{"key", "unit", "value", "s_per_unit", "s_per_percent", "objective_s_per_unit"}, ..] largest
+// effect first, "not_in_model": [keys]}: the summary's "sensitivities" when they were computed.
+nlohmann::json sensitivitiesToJson(const LtoSensitivities& sensitivities);
 
 void writeRaceLine(std::ostream& out, const LtoResult& result, RaceLineFormat format);
 

@@ -36,3 +36,8 @@ add_dependencies(bench_hardening pitwall-server)
 add_executable(bench_ocp_qp bench_ocp_qp.cpp)
 target_include_directories(bench_ocp_qp PRIVATE ${CMAKE_SOURCE_DIR})
 target_link_libraries(bench_ocp_qp PRIVATE pitwall_solver nlohmann_json::nlohmann_json)
+
+add_executable(bench_lto_sensitivity bench_lto_sensitivity.cpp)
+target_include_directories(bench_lto_sensitivity PRIVATE ${CMAKE_SOURCE_DIR})
+target_link_libraries(bench_lto_sensitivity PRIVATE pitwall_solver)
+target_compile_definitions(bench_lto_sensitivity PRIVATE PITWALL_DATA_DIR="${PITWALL_DATA_DIR}")

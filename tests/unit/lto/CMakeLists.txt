@@ -7,4 +7,5 @@ target_sources(pitwall_unit_tests PRIVATE
   lto_consistency_test.cpp
   lto_linear_solver_test.cpp
   multiplier_resampling_test.cpp
+  lap_time_sensitivity_test.cpp
 )

@@ -1,0 +1,152 @@
+#include "solver/lto/regularization_adjoint.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstddef>
+
+#include <IpTNLP.hpp>
+
+#include "solver/kkt/block_chain_kkt.hpp"
+#include "solver/kkt/lto_kkt_layout.hpp"
+#include "solver/lto/lto_nlp.hpp"
+#include "solver/model/jet.hpp"
+
+namespace pitwall {
+namespace {
+
+// Ipopt relaxes every bound by this much of max(1, |bound|) (its bound_relax_factor default),
+// so the final iterate's distance to a bound is measured from the relaxed one.
+constexpr double kBoundRelax = 1e-8;
+// The smallest distance to a bound a Sigma is taken over: a point on or past a relaxed bound
+// (Ipopt stops within its tolerance) counts as strongly active.
+constexpr double kMinDistance = 1e-14;
+constexpr double kNoBound = 1e19;  // Ipopt's "no bound" (lto_nlp.cpp)
+
+double relaxed(double bound, double direction) {
+  return bound + direction * kBoundRelax * std::max(1.0, std::abs(bound));
+}
+
+double barrierDiagonal(double multiplier, double distance) {
+  return std::max(0.0, multiplier) / std::max(distance, kMinDistance);
+}
+
+// The triplets of K in Ipopt's order, 0-based.
+struct Triplets {
+  std::vector<int> rows;
+  std::vector<int> cols;
+  std::vector<double> values;
+  void add(int r, int c, double v) {
+    rows.push_back(r);
+    cols.push_back(c);
+    values.push_back(v);
+  }
+};
+
+}  // namespace
+
+std::optional<RegularizationAdjoint> regularizationAdjoint(const VehicleParams& vehicle,
+                                                           const LtoGrid& grid, double vx_max,
+                                                           const std::vector<double>& z,
+                                                           const LtoMultipliers& m) {
+  using Index = Ipopt::Index;
+  // The NLP the solve built: its Jacobian, Hessian and bounds are K's, from the same code.
+  Ipopt::SmartPtr<LtoNlp> nlp = new LtoNlp(vehicle, grid, vx_max, {}, {});
+  Index n = 0, mrows = 0, nnz_jac = 0, nnz_h = 0;
+  Ipopt::TNLP::IndexStyleEnum style = Ipopt::TNLP::C_STYLE;
+  nlp->get_nlp_info(n, mrows, nnz_jac, nnz_h, style);
+  const auto un = static_cast<std::size_t>(n);
+  const auto um = static_cast<std::size_t>(mrows);
+  std::vector<double> x_l(un), x_u(un), g_l(um), g_u(um), g(um);
+  nlp->get_bounds_info(n, x_l.data(), x_u.data(), mrows, g_l.data(), g_u.data());
+  nlp->eval_g(n, z.data(), true, mrows, g.data());
+  std::vector<Index> jr(static_cast<std::size_t>(nnz_jac)), jc(jr.size());
+  std::vector<double> jv(jr.size());
+  nlp->eval_jac_g(n, z.data(), true, mrows, nnz_jac, jr.data(), jc.data(), nullptr);
+  nlp->eval_jac_g(n, z.data(), false, mrows, nnz_jac, nullptr, nullptr, jv.data());
+  std::vector<Index> hr(static_cast<std::size_t>(nnz_h)), hc(hr.size());
+  std::vector<double> hv(hr.size());
+  nlp->eval_h(n, z.data(), true, 1.0, mrows, m.lambda.data(), true, nnz_h, hr.data(), hc.data(),
+              nullptr);
+  nlp->eval_h(n, z.data(), false, 1.0, mrows, m.lambda.data(), false, nnz_h, nullptr, nullptr,
+              hv.data());
+
+  // Rows: equalities (g_l == g_u) become y_c, the others (upper bounds only) y_d and a slack.
+  std::vector<int> kkt_row(um);
+  int equalities = 0;
+  int inequalities = 0;
+  for (std::size_t r = 0; r < um; ++r) {
+    kkt_row[r] = g_l[r] == g_u[r] ? equalities++ : inequalities++;
+  }
+  const int slack0 = n;
+  const int eq0 = n + inequalities;
+  const int ineq0 = eq0 + equalities;
+  const int dimension = ineq0 + inequalities;
+
+  RegularizationAdjoint adj;
+  adj.sigma_lower.resize(un);
+  adj.sigma_upper.resize(un);
+  adj.sigma_slack.resize(static_cast<std::size_t>(inequalities));
+  Triplets k;
+  for (std::size_t e = 0; e < hv.size(); ++e) k.add(hr[e], hc[e], hv[e]);
+  for (std::size_t v = 0; v < un; ++v) {
+    adj.sigma_lower[v] = barrierDiagonal(m.z_lower[v], z[v] - relaxed(x_l[v], -1.0));
+    adj.sigma_upper[v] = barrierDiagonal(m.z_upper[v], relaxed(x_u[v], 1.0) - z[v]);
+    k.add(static_cast<int>(v), static_cast<int>(v), adj.sigma_lower[v] + adj.sigma_upper[v]);
+  }
+  for (std::size_t e = 0; e < jv.size(); ++e) {
+    const auto r = static_cast<std::size_t>(jr[e]);
+    const int row = g_l[r] == g_u[r] ? eq0 + kkt_row[r] : ineq0 + kkt_row[r];
+    k.add(row, jc[e], jv[e]);
+  }
+  for (std::size_t r = 0; r < um; ++r) {
+    if (g_l[r] == g_u[r]) continue;
+    const int d = kkt_row[r];
+    const double upper = g_u[r] < kNoBound ? relaxed(g_u[r], 1.0) : kNoBound;
+    const double sigma = barrierDiagonal(m.lambda[r], upper - g[r]);
+    adj.sigma_slack[static_cast<std::size_t>(d)] = sigma;
+    k.add(slack0 + d, slack0 + d, sigma);
+    k.add(ineq0 + d, slack0 + d, -1.0);
+  }
+
+  const SchemeTable& table = schemeTable(grid.scheme);
+  const LtoKktShape shape{grid.pointCount(),
+                          grid.intervalCount(),
+                          table.points_per_interval,
+                          table.defect_blocks * State::kSize,
+                          inequalities / grid.pointCount(),
+                          kStageVars};
+  std::optional<BlockChainLayout> layout = ltoKktLayout(shape, dimension);
+  if (!layout) return std::nullopt;
+  BlockChainKkt solver(std::move(*layout), static_cast<int>(k.values.size()), k.rows.data(),
+                       k.cols.data(), false);
+  if (!solver.factor(k.values.data())) return std::nullopt;
+  const Inertia& inertia = solver.inertia();
+  if (inertia.zero != 0 || inertia.positive != n + inequalities ||
+      inertia.negative != equalities + inequalities) {
+    return std::nullopt;
+  }
+
+  // grad_x R: the regulariser's share of each point's cost.
+  std::vector<double> rhs(static_cast<std::size_t>(dimension), 0.0);
+  for (int p = 0; p < grid.pointCount(); ++p) {
+    std::array<Jet<kStageVars>, kStageVars> zp;
+    for (int i = 0; i < kStageVars; ++i) {
+      zp[i] = Jet<kStageVars>::variable(z[static_cast<std::size_t>(p) * kStageVars + i], i);
+    }
+    const auto out = evaluateStage(vehicle, zp, grid.stages[p]);
+    const double w = grid.regularization_weight[p];
+    for (int i = 0; i < kStageVars; ++i) {
+      rhs[static_cast<std::size_t>(p) * kStageVars + i] = w * out.regularization.g[i];
+    }
+  }
+  solver.solve(rhs.data());
+  const auto begin = rhs.begin();
+  adj.x.assign(begin, begin + n);
+  adj.slack.assign(begin + slack0, begin + eq0);
+  adj.equality.assign(begin + eq0, begin + ineq0);
+  adj.inequality.assign(begin + ineq0, begin + dimension);
+  return adj;
+}
+
+}  // namespace pitwall

@@ -1,0 +1,175 @@
+// The lap-time sensitivities of an LTO result (lap_time_sensitivity.hpp) against what the code
+// did not compute them from: central differences of re-solves of the perturbed car at +-1%, on
+// the solve's last grid, warm-started and at a tight tolerance (resolveLto). Within 2% or, for a
+// tiny effect, 1e-4 s on the effect of 1%. Also: which keys count as entering each model, and the
+// paths where there is nothing to report.
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "solver/lto/lap_time_sensitivity.hpp"
+#include "solver/lto/lto_solver.hpp"
+#include "solver/lto/race_line_export.hpp"
+#include "solver/track/track.hpp"
+#include "solver/vehicle/default_vehicle.hpp"
+#include "solver/vehicle/vehicle_schema.hpp"
+#include "tests/unit/raceline/fsg_race_line.hpp"
+
+namespace pitwall {
+namespace {
+
+struct NominalFsg {
+  LtoOptions options;
+  LtoResult result;
+  LtoSolutionPoint point;
+};
+
+// FSG on its default grid, refined: the result a user gets.
+const NominalFsg& nominal() {
+  static const NominalFsg n = [] {
+    NominalFsg out;
+    out.options.nodes = defaultLtoNodes(test::fsgTrack(), out.options.scheme);
+    out.result = solveLto(test::fsgTrack(), defaultVehicle(), out.options, {}, &out.point);
+    return out;
+  }();
+  return n;
+}
+
+const ParameterSensitivity* find(const LtoSensitivities& s, const std::string& key) {
+  for (const ParameterSensitivity& p : s.parameters) {
+    if (p.key == key) return &p;
+  }
+  return nullptr;
+}
+
+bool listed(const std::vector<std::string>& keys, const std::string& key) {
+  return std::find(keys.begin(), keys.end(), key) != keys.end();
+}
+
+TEST(LapTimeSensitivity, MatchesCentralDifferencesOfResolvesOnFsg) {
+  const NominalFsg& n = nominal();
+  ASSERT_TRUE(n.result.solved()) << n.result.message;
+  const LtoSensitivities& s = n.result.sensitivities;
+  ASSERT_TRUE(s.computed);
+  EXPECT_TRUE(s.regularization_removed);
+  LtoOptions check = n.options;
+  check.sensitivities = false;
+  check.tolerance = 1e-10;
+  for (const std::string key : {"mass_kg", "motor_force_n", "tire_front.D", "tire_rear.D",
+                                "drag_coefficient_kg_per_m", "car_width_m"}) {
+    SCOPED_TRACE(key);
+    const ParameterSensitivity* p = find(s, key);
+    ASSERT_NE(p, nullptr);
+    ASSERT_TRUE(p->seconds_per_percent.has_value());
+    double lap[2] = {0.0, 0.0};
+    for (int side = 0; side < 2; ++side) {
+      VehicleParams car = defaultVehicle();
+      findVehicleField(key)->member(car) = p->value * (side == 0 ? 1.01 : 0.99);
+      const LtoResult r = resolveLto(test::fsgTrack(), car, check, n.point);
+      ASSERT_TRUE(r.solved()) << r.message;
+      lap[side] = r.lap_time_s;
+    }
+    const double fd = (lap[0] - lap[1]) / 2.0;  // the effect of 1%
+    EXPECT_NEAR(*p->seconds_per_percent, fd, std::max(0.02 * std::abs(fd), 1e-4))
+        << "per unit " << p->seconds_per_unit;
+  }
+}
+
+// The objective's regulariser is not negligible for every parameter: motor force buys a calmer
+// throttle as much as time. The reported value must be the lap time's, not the objective's.
+TEST(LapTimeSensitivity, RemovesTheRegularisersShare) {
+  const ParameterSensitivity* p = find(nominal().result.sensitivities, "motor_force_n");
+  ASSERT_NE(p, nullptr);
+  EXPECT_GT(std::abs(p->objective_seconds_per_unit - p->seconds_per_unit),
+            0.5 * std::abs(p->seconds_per_unit));
+}
+
+TEST(LapTimeSensitivity, ListsWhatEntersThePapersModel) {
+  const LtoSensitivities& s = nominal().result.sensitivities;
+  for (const char* key : {"mass_kg", "yaw_inertia_kgm2", "cog_to_front_axle_m", "tire_rear.C",
+                          "edge_margin_m", "steering_rate_max_rad_per_s", "vx_max_mps"}) {
+    EXPECT_NE(find(s, key), nullptr) << key;
+  }
+  // The plant section is the simulator's (and the car model's), not the paper's model.
+  EXPECT_TRUE(listed(s.not_in_model, "plant.cog_height_m"));
+  EXPECT_TRUE(listed(s.not_in_model, "plant.downforce_coefficient_kg_per_m"));
+  EXPECT_EQ(find(s, "plant.cog_height_m"), nullptr);
+  // The controllers' weights are neither: they are not the car.
+  for (const ParameterSensitivity& p : s.parameters) {
+    EXPECT_EQ(p.key.find("_weights."), std::string::npos) << p.key;
+  }
+  EXPECT_EQ(s.parameters.size() + s.not_in_model.size(), physicalVehicleKeys().size());
+  // Largest effect of 1% first.
+  for (std::size_t i = 1; i < s.parameters.size(); ++i) {
+    if (!s.parameters[i].seconds_per_percent) continue;
+    ASSERT_TRUE(s.parameters[i - 1].seconds_per_percent);
+    EXPECT_GE(std::abs(*s.parameters[i - 1].seconds_per_percent),
+              std::abs(*s.parameters[i].seconds_per_percent));
+  }
+}
+
+TEST(LapTimeSensitivity, TheCarModelSeesAeroAndCogHeight) {
+  LtoOptions options;
+  options.model = ModelKind::Car;
+  options.nodes = 200;
+  const LtoResult r = solveLto(test::fsgTrack(), defaultVehicle(), options);
+  ASSERT_TRUE(r.solved()) << r.message;
+  const LtoSensitivities& s = r.sensitivities;
+  ASSERT_TRUE(s.computed);
+  for (const char* key :
+       {"plant.cog_height_m", "plant.downforce_coefficient_kg_per_m", "plant.wheel_inertia_kgm2"}) {
+    const ParameterSensitivity* p = find(s, key);
+    ASSERT_NE(p, nullptr) << key;
+    EXPECT_NE(p->seconds_per_unit, 0.0) << key;
+  }
+  // The model's lags are the MPC's; the LTO leaves them out.
+  EXPECT_TRUE(listed(s.not_in_model, "plant.steering_time_constant_s"));
+}
+
+TEST(LapTimeSensitivity, JsonCarriesTheSortedTable) {
+  const nlohmann::json j = ltoSummaryJson(nominal().result);
+  ASSERT_TRUE(j.contains("sensitivities"));
+  const nlohmann::json& s = j["sensitivities"];
+  EXPECT_EQ(s["quantity"], "lap_time_s");
+  ASSERT_TRUE(s["parameters"].is_array());
+  ASSERT_FALSE(s["parameters"].empty());
+  const nlohmann::json& first = s["parameters"][0];
+  for (const char* member : {"key", "unit", "value", "s_per_unit", "s_per_percent"}) {
+    EXPECT_TRUE(first.contains(member)) << member;
+  }
+  EXPECT_TRUE(s["not_in_model"].is_array());
+}
+
+TEST(LapTimeSensitivity, NoneWithoutAConvergedSolveOrWhenSwitchedOff) {
+  LtoOptions options;
+  options.nodes = 200;
+  options.max_iterations = 2;
+  EXPECT_FALSE(solveLto(test::fsgTrack(), defaultVehicle(), options).sensitivities.computed);
+  options.max_iterations = 1000;
+  options.sensitivities = false;
+  const LtoResult off = solveLto(test::fsgTrack(), defaultVehicle(), options);
+  ASSERT_TRUE(off.solved());
+  EXPECT_FALSE(off.sensitivities.computed);
+  EXPECT_FALSE(ltoSummaryJson(off).contains("sensitivities"));
+}
+
+TEST(LapTimeSensitivity, RejectsMultipliersOfAnotherGrid) {
+  const NominalFsg& n = nominal();
+  LtoMultipliers short_lambda = n.point.multipliers;
+  short_lambda.lambda.pop_back();
+  EXPECT_THROW(
+      lapTimeSensitivities(defaultVehicle(), n.options, n.point.grid, n.point.z, short_lambda),
+      std::invalid_argument);
+  std::vector<double> short_z = n.point.z;
+  short_z.pop_back();
+  EXPECT_THROW(
+      lapTimeSensitivities(defaultVehicle(), n.options, n.point.grid, short_z, n.point.multipliers),
+      std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace pitwall
