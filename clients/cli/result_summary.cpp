@@ -57,10 +57,13 @@ std::string sensitivityTable(const nlohmann::json& r) {
   text += row;
   for (const nlohmann::json& p : it->at("parameters")) {
     const nlohmann::json& percent = p.value("s_per_percent", nlohmann::json());
+    char per_percent[32] = "-";
+    if (percent.is_number()) {
+      std::snprintf(per_percent, sizeof per_percent, "%.3e", percent.get<double>());
+    }
     std::snprintf(row, sizeof row, "  %-38s %14.6g %-10s %14.4e %14s\n",
                   p.value("key", std::string("?")).c_str(), number(p, "value"),
-                  p.value("unit", std::string("?")).c_str(), number(p, "s_per_unit"),
-                  percent.is_number() ? fixed(percent.get<double>(), 5).c_str() : "-");
+                  p.value("unit", std::string("?")).c_str(), number(p, "s_per_unit"), per_percent);
     text += row;
   }
   const nlohmann::json absent = it->value("not_in_model", nlohmann::json::array());

@@ -132,6 +132,10 @@ test('upload FSG, solve the race line, see it drawn, download what the API serve
 
   const lapTime = parseFloat(await page.textContent('#lap-time'));
   assert.ok(Math.abs(lapTime - 19.3) < 0.3, `lap time ${lapTime} s, expected about 19.3 s`);
+  // The lap-time value of each parameter: the job's own sensitivities, as its result sorts them.
+  assert.ok(!(await page.$eval('#sensitivities', (d) => d.hidden)), 'sensitivity table hidden');
+  const tableKeys = await page.$$eval('#sensitivity-table tbody tr', (rows) => rows.map((r) => r.dataset.key));
+  assert.ok(tableKeys.includes('mass_kg'), tableKeys.join(', '));
   const drawn = await colouredPixels('#track-map');
   assert.ok(drawn > 1000, `race line drawn with ${drawn} coloured pixels`);
   assert.match(await page.getAttribute('#profile', 'data-layers'), /\bspeed\b/);
@@ -139,6 +143,8 @@ test('upload FSG, solve the race line, see it drawn, download what the API serve
 
   const href = await page.getAttribute('#download-tum', 'href');
   const jobId = href.match(/\/v1\/jobs\/(\d+)\/raceline/)[1];
+  const stored = (await apiJson('GET', `/v1/jobs/${jobId}`)).body;
+  assert.deepEqual(tableKeys, stored.result.sensitivities.parameters.map((p) => p.key));
   const tum = await download('#download-tum');
   assert.ok(tum.length > 1000);
   assert.ok(tum.equals(await apiBytes(`/v1/jobs/${jobId}/raceline?format=tum`)),

@@ -13,6 +13,9 @@ add_test(NAME cli.lto_not_solved_exit_1 COMMAND sh -c "$<TARGET_FILE:pitwall> lt
 add_test(NAME cli.usage_exit_2 COMMAND sh -c "$<TARGET_FILE:pitwall> lto --track ${FSG} --nodes x --out /tmp/x.csv; test $? -eq 2")
 add_test(NAME cli.unwritable_output_exit_4 COMMAND sh -c "$<TARGET_FILE:pitwall> lto --track ${FSG} --nodes 100 --out /nonexistent-dir/x.csv; test $? -eq 4")
 add_test(NAME cli.bad_vehicle_exit_3 COMMAND sh -c "echo '{\"mass_kg\": -1}' > ${CMAKE_CURRENT_BINARY_DIR}/bad_vehicle.json && $<TARGET_FILE:pitwall> lto --track ${FSG} --vehicle ${CMAKE_CURRENT_BINARY_DIR}/bad_vehicle.json --out /tmp/x.csv | grep -q '\"key\":\"mass_kg\"'")
+# Every solved result carries its sensitivities; --sensitivities prints them as a table on
+# stderr, mass first among the car's inertia (jq: the JSON's largest effect comes first).
+add_test(NAME cli.lto_sensitivities COMMAND sh -c "$<TARGET_FILE:pitwall> lto --track ${FSG} --nodes 150 --sensitivities --out ${CMAKE_CURRENT_BINARY_DIR}/sens.csv 2> ${CMAKE_CURRENT_BINARY_DIR}/sens.err | tail -n 1 | jq -e '.sensitivities.quantity == \"lap_time_s\" and (.sensitivities.parameters | map(.key) | index(\"mass_kg\")) != null and (.sensitivities.parameters[0].s_per_percent | fabs) >= (.sensitivities.parameters[1].s_per_percent | fabs) and (.sensitivities.not_in_model | index(\"plant.cog_height_m\")) != null' && grep -q '^  mass_kg ' ${CMAKE_CURRENT_BINARY_DIR}/sens.err")
 add_test(NAME cli.lto_json_export COMMAND sh -c "$<TARGET_FILE:pitwall> lto --track ${FSG} --nodes 150 --format json --out ${CMAKE_CURRENT_BINARY_DIR}/fsg.json && grep -q '\"points\"' ${CMAKE_CURRENT_BINARY_DIR}/fsg.json")
 # --model: the LTO's line records the model in its JSON line and its TUM header; pitwall sim
 # names the controller's model and the line's, and warns when they differ; a bad name is exit 2.

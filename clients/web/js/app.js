@@ -14,6 +14,7 @@ import {
 } from './job_options_form.js';
 import { drawComparePlot, LINE_COLORS } from './compare_plot.js';
 import { renderJobsTable } from './jobs_table.js';
+import { renderSensitivityTable } from './sensitivity_table.js';
 import { drawGG, drawLapChannels, readout } from './lap_analysis_plot.js';
 import { watchJob } from './job_watch.js';
 import { drawProfile } from './profile_plot.js';
@@ -296,6 +297,7 @@ async function showLto(job) {
   state.simLog = null;
   $('sim-laps').textContent = '–';
   showLapTime(line.lap_time_s);
+  $('sensitivities').hidden = !renderSensitivityTable($('sensitivity-table'), line.sensitivities);
   setDownload($('download-tum'), job.id, 'tum', `pitwall-job-${job.id}-raceline.csv`);
   setDownload($('download-json'), job.id, 'json', `pitwall-job-${job.id}-raceline.json`);
   $('downloads').hidden = false;
