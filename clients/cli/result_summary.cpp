@@ -47,8 +47,11 @@ std::string ltoResultLine(const nlohmann::json& r) {
 
 std::string sensitivityTable(const nlohmann::json& r) {
   const auto it = r.find("sensitivities");
-  if (it == r.end() || !it->is_object() || !it->contains("parameters")) {
+  if (it == r.end() || !it->is_object()) {
     return "no lap-time sensitivities (the solve did not converge)\n";
+  }
+  if (!it->contains("parameters")) {
+    return "no lap-time sensitivities: " + it->value("error", std::string("?")) + "\n";
   }
   std::string text = "lap-time sensitivities (largest effect of 1% first):\n";
   char row[160];

@@ -281,6 +281,10 @@ LtoSensitivities lapTimeSensitivities(const VehicleParams& file_vehicle, const L
   if (adjoint) evaluator.evaluate(file_vehicle, true, nominal_along);
   LtoSensitivities result;
   result.regularization_removed = adjoint.has_value();
+  if (adjoint) {
+    result.adjoint_delta_x = adjoint->delta_x;
+    result.adjoint_delta_c = adjoint->delta_c;
+  }
   for (const VehicleField& field : vehicleFields()) {
     if (isControllerWeight(field.path)) continue;
     VehicleParams car = file_vehicle;

@@ -33,7 +33,13 @@ struct LtoSensitivities {
   // Whether the regulariser's share was taken off (RegularizationAdjoint); when its KKT system
   // has no unique solution, seconds_per_unit is the objective's.
   bool regularization_removed = false;
-  double compute_time_s = 0.0;  // wall time of the computation, beside LtoResult::solve_time_s
+  // The regularisation that system needed (RegularizationAdjoint::delta_x, delta_c; 0 and 0 at
+  // a regular solution).
+  double adjoint_delta_x = 0.0;
+  double adjoint_delta_c = 0.0;
+  double compute_time_s = 0.0;
+  // Why they could not be computed for a solved line (computed false), else empty.
+  std::string error;  // wall time of the computation, beside LtoResult::solve_time_s
 };
 
 }  // namespace pitwall

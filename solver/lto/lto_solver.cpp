@@ -459,8 +459,15 @@ void finishResult(const Track& track, const VehicleParams& file_vehicle,
     }
   }
   if (result.solved() && options.sensitivities) {
-    result.sensitivities =
-        lapTimeSensitivities(file_vehicle, options, grid, run.solution, run.multipliers);
+    // An extra on a race line that is already good: a failure here (memory in a worker near its
+    // limit) must not lose the line.
+    try {
+      result.sensitivities =
+          lapTimeSensitivities(file_vehicle, options, grid, run.solution, run.multipliers);
+    } catch (const std::exception& e) {
+      result.sensitivities = LtoSensitivities{};
+      result.sensitivities.error = e.what();
+    }
   }
 }
 

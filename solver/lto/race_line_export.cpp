@@ -102,6 +102,8 @@ nlohmann::json sensitivitiesToJson(const LtoSensitivities& s) {
   }
   return {{"quantity", "lap_time_s"},
           {"regularization_removed", s.regularization_removed},
+          {"adjoint_delta_x", s.adjoint_delta_x},
+          {"adjoint_delta_c", s.adjoint_delta_c},
           {"compute_time_s", s.compute_time_s},
           {"parameters", std::move(parameters)},
           {"not_in_model", s.not_in_model}};
@@ -141,7 +143,11 @@ nlohmann::json ltoSummaryJson(const LtoResult& r) {
   j["max_friction_violation"] = finiteOrNull(r.max_friction_violation);
   j["max_periodicity_error"] = finiteOrNull(r.max_periodicity_error);
   j["max_defect"] = finiteOrNull(r.max_defect);
-  if (r.sensitivities.computed) j["sensitivities"] = sensitivitiesToJson(r.sensitivities);
+  if (r.sensitivities.computed) {
+    j["sensitivities"] = sensitivitiesToJson(r.sensitivities);
+  } else if (!r.sensitivities.error.empty()) {
+    j["sensitivities"] = {{"error", r.sensitivities.error}};
+  }
   return j;
 }
 

@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <utility>
 
 #include <IpTNLP.hpp>
 
@@ -22,6 +23,13 @@ constexpr double kBoundRelax = 1e-8;
 // (Ipopt stops within its tolerance) counts as strongly active.
 constexpr double kMinDistance = 1e-14;
 constexpr double kNoBound = 1e19;  // Ipopt's "no bound" (lto_nlp.cpp)
+// (delta_x, delta_c) tried in turn until K factorises with the inertia of a local minimum. A
+// degenerate solution (an active constraint whose gradient depends on the others', a
+// multiplier at 0 on an active bound) makes K singular; Ipopt's own last iterations then solved
+// with a delta_c of this order. The sensitivity is then that of the slightly regularised system;
+// the finite-difference check (docs/lto.md) measures what that costs.
+constexpr std::array<std::pair<double, double>, 5> kRegularizations = {
+    {{0.0, 0.0}, {0.0, 1e-9}, {1e-8, 1e-9}, {1e-6, 1e-8}, {1e-4, 1e-8}}};
 
 double relaxed(double bound, double direction) {
   return bound + direction * kBoundRelax * std::max(1.0, std::abs(bound));
@@ -118,14 +126,29 @@ std::optional<RegularizationAdjoint> regularizationAdjoint(const VehicleParams& 
                           kStageVars};
   std::optional<BlockChainLayout> layout = ltoKktLayout(shape, dimension);
   if (!layout) return std::nullopt;
+  // Where a regularisation goes, as Ipopt adds it when K is singular or has the wrong inertia:
+  // +delta_x on the variables, -delta_c on the multipliers' diagonal.
+  const std::size_t x_diagonal = hv.size();  // the Sigma_x entries follow the Hessian's
+  const std::size_t y_diagonal = k.values.size();
+  for (int r = eq0; r < dimension; ++r) k.add(r, r, 0.0);
+  const std::vector<double> base = k.values;
   BlockChainKkt solver(std::move(*layout), static_cast<int>(k.values.size()), k.rows.data(),
                        k.cols.data(), false);
-  if (!solver.factor(k.values.data())) return std::nullopt;
-  const Inertia& inertia = solver.inertia();
-  if (inertia.zero != 0 || inertia.positive != n + inequalities ||
-      inertia.negative != equalities + inequalities) {
-    return std::nullopt;
+  bool factored = false;
+  for (const auto& [delta_x, delta_c] : kRegularizations) {
+    for (std::size_t v = 0; v < un; ++v) k.values[x_diagonal + v] = base[x_diagonal + v] + delta_x;
+    for (std::size_t e = y_diagonal; e < k.values.size(); ++e) k.values[e] = -delta_c;
+    if (!solver.factor(k.values.data())) continue;
+    const Inertia& inertia = solver.inertia();
+    if (inertia.zero == 0 && inertia.positive == n + inequalities &&
+        inertia.negative == equalities + inequalities) {
+      adj.delta_x = delta_x;
+      adj.delta_c = delta_c;
+      factored = true;
+      break;
+    }
   }
+  if (!factored) return std::nullopt;
 
   // grad_x R: the regulariser's share of each point's cost.
   std::vector<double> rhs(static_cast<std::size_t>(dimension), 0.0);

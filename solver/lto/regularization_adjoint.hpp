@@ -35,12 +35,16 @@ struct RegularizationAdjoint {
   std::vector<double> sigma_lower;
   std::vector<double> sigma_upper;
   std::vector<double> sigma_slack;
+  // The regularisation K needed to factorise with the inertia of a local minimum (0 and 0 for a
+  // regular solution): +delta_x on the variables, -delta_c on the multipliers.
+  double delta_x = 0.0;
+  double delta_c = 0.0;
 };
 
 // The adjoint at the solution z (multipliers m) of the LTO NLP for `vehicle` (the LTO's car,
-// ltoVehicle) on `grid` with speed limit vx_max; nullopt when K is singular or its inertia is not
-// that of a strict local minimum (n + m_d positive, m_c + m_d negative eigenvalues): then the
-// solution has no unique sensitivity and the regulariser's share is not removed.
+// ltoVehicle) on `grid` with speed limit vx_max; nullopt when K, even regularised as Ipopt does,
+// is singular or its inertia is not that of a strict local minimum (n + m_d positive, m_c + m_d
+// negative eigenvalues): then the regulariser's share is not removed.
 std::optional<RegularizationAdjoint> regularizationAdjoint(const VehicleParams& vehicle,
                                                            const LtoGrid& grid, double vx_max,
                                                            const std::vector<double>& z,

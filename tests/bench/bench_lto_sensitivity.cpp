@@ -70,6 +70,8 @@ int main(int argc, char** argv) {
       summary["sensitivity_cost"] = nominal.sensitivities.compute_time_s / nominal.solve_time_s;
       summary["not_in_model"] = nominal.sensitivities.not_in_model;
       summary["regularization_removed"] = nominal.sensitivities.regularization_removed;
+      summary["adjoint_delta_x"] = nominal.sensitivities.adjoint_delta_x;
+      summary["adjoint_delta_c"] = nominal.sensitivities.adjoint_delta_c;
       if (!nominal.solved()) {
         ++failures;
         std::cout << summary.dump() << std::endl;

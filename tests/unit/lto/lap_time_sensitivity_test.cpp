@@ -15,6 +15,7 @@
 #include "solver/lto/lto_solver.hpp"
 #include "solver/lto/race_line_export.hpp"
 #include "solver/track/track.hpp"
+#include "solver/track/track_source.hpp"
 #include "solver/vehicle/default_vehicle.hpp"
 #include "solver/vehicle/vehicle_schema.hpp"
 #include "tests/unit/raceline/fsg_race_line.hpp"
@@ -77,6 +78,39 @@ TEST(LapTimeSensitivity, MatchesCentralDifferencesOfResolvesOnFsg) {
     EXPECT_NEAR(*p->seconds_per_percent, fd, std::max(0.02 * std::abs(fd), 1e-4))
         << "per unit " << p->seconds_per_unit;
   }
+}
+
+// On the 21_05_2023 centre line the solution is degenerate (K is singular as it stands; Ipopt's
+// regularisation delta_c = 1e-9 makes it factorise): the regulariser's share is still removed,
+// and the mass's value still matches the re-solves.
+TEST(LapTimeSensitivity, RemovesTheRegularisersShareAtADegenerateSolution) {
+  const Track track = Track::fromSource(
+      loadTrackFile(std::string(PITWALL_DATA_DIR) +
+                    "/tracks/epfl_track_database/21_05_2023/21_05_2023_center_line.csv"));
+  LtoOptions options;
+  options.nodes = defaultLtoNodes(track, options.scheme);
+  LtoSolutionPoint point;
+  const LtoResult r = solveLto(track, defaultVehicle(), options, {}, &point);
+  ASSERT_TRUE(r.solved()) << r.message;
+  ASSERT_TRUE(r.sensitivities.regularization_removed);
+  const ParameterSensitivity* mass = find(r.sensitivities, "mass_kg");
+  ASSERT_NE(mass, nullptr);
+  LtoOptions check = options;
+  check.sensitivities = false;
+  check.tolerance = 1e-10;
+  double lap[2] = {0.0, 0.0};
+  for (int side = 0; side < 2; ++side) {
+    VehicleParams car = defaultVehicle();
+    car.mass = mass->value * (side == 0 ? 1.01 : 0.99);
+    const LtoResult re = resolveLto(track, car, check, point);
+    ASSERT_TRUE(re.solved()) << re.message;
+    lap[side] = re.lap_time_s;
+  }
+  const double fd = (lap[0] - lap[1]) / 2.0;
+  EXPECT_NEAR(*mass->seconds_per_percent, fd, std::max(0.02 * std::abs(fd), 1e-4));
+  // The objective's derivative differs from it by more than the tolerance: the check can fail.
+  EXPECT_GT(std::abs(mass->objective_seconds_per_unit * mass->value / 100.0 - fd),
+            0.02 * std::abs(fd));
 }
 
 // The objective's regulariser is not negligible for every parameter: motor force buys a calmer
