@@ -1,11 +1,14 @@
 #include "solver/lto/lap_time_sensitivity.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstddef>
 #include <optional>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "solver/lto/lto_defects.hpp"
 #include "solver/lto/lto_stage.hpp"
@@ -19,7 +22,7 @@ namespace {
 
 // Forward differences (one model pass per parameter): the step's truncation error is ~1e-7 of
 // the derivative, its rounding error ~1e-16 / 1e-7 = 1e-9 of each term; central differences
-// agreed to 1e-6 at twice the cost (docs/lto.md "Sensitivities").
+// gave the same five digits on FSG at twice the cost (docs/lto.md "Sensitivities").
 constexpr double kRelativeStep = 1e-7;
 // The step of a parameter at 0 (rolling resistance, torque vectoring), in its own unit.
 constexpr double kStepAtZero = 1e-7;
@@ -46,8 +49,8 @@ class PointTermEvaluator {
                      const std::vector<double>* direction)
       : options_(options), grid_(grid), z_(z), direction_(direction) {}
 
-  // along_direction: the model with its derivative along w_x (a Jet pass, about three times a
-  // plain one), else its values only (gradient parts 0).
+  // along_direction: the model with its derivative along w_x (a Jet pass, dearer than a plain
+  // one), else its values only (gradient parts 0).
   void evaluate(const VehicleParams& file_vehicle, bool along_direction,
                 std::vector<PointTerms>& terms) const {
     const VehicleParams vehicle = ltoVehicle(file_vehicle, options_);
@@ -243,8 +246,14 @@ TermWeights adjointWeights(const VehicleParams& vehicle, const LtoGrid& grid,
   return w;
 }
 
+// |x| for sorting, -1 for a value that is not a number (a model pass that gave none), so the
+// order stays a strict weak one and such values come last.
+double sortMagnitude(double x) {
+  return std::isfinite(x) ? std::abs(x) : -1.0;
+}
+
 double effectOfOnePercent(const ParameterSensitivity& s) {
-  return s.seconds_per_percent ? std::abs(*s.seconds_per_percent) : -1.0;
+  return s.seconds_per_percent ? sortMagnitude(*s.seconds_per_percent) : -1.0;
 }
 
 }  // namespace
@@ -322,7 +331,7 @@ LtoSensitivities lapTimeSensitivities(const VehicleParams& file_vehicle, const L
                      const double ea = effectOfOnePercent(a);
                      const double eb = effectOfOnePercent(b);
                      if (ea != eb) return ea > eb;
-                     return std::abs(a.seconds_per_unit) > std::abs(b.seconds_per_unit);
+                     return sortMagnitude(a.seconds_per_unit) > sortMagnitude(b.seconds_per_unit);
                    });
   result.computed = true;
   result.compute_time_s =

@@ -67,17 +67,20 @@ std::optional<RegularizationAdjoint> regularizationAdjoint(const VehicleParams& 
   const auto um = static_cast<std::size_t>(mrows);
   std::vector<double> x_l(un), x_u(un), g_l(um), g_u(um), g(um);
   nlp->get_bounds_info(n, x_l.data(), x_u.data(), mrows, g_l.data(), g_u.data());
-  nlp->eval_g(n, z.data(), true, mrows, g.data());
   std::vector<Index> jr(static_cast<std::size_t>(nnz_jac)), jc(jr.size());
   std::vector<double> jv(jr.size());
-  nlp->eval_jac_g(n, z.data(), true, mrows, nnz_jac, jr.data(), jc.data(), nullptr);
-  nlp->eval_jac_g(n, z.data(), false, mrows, nnz_jac, nullptr, nullptr, jv.data());
   std::vector<Index> hr(static_cast<std::size_t>(nnz_h)), hc(hr.size());
   std::vector<double> hv(hr.size());
-  nlp->eval_h(n, z.data(), true, 1.0, mrows, m.lambda.data(), true, nnz_h, hr.data(), hc.data(),
-              nullptr);
-  nlp->eval_h(n, z.data(), false, 1.0, mrows, m.lambda.data(), false, nnz_h, nullptr, nullptr,
-              hv.data());
+  // Each evaluation says false on a non-finite value: then there is no system to solve.
+  const bool finite =
+      nlp->eval_g(n, z.data(), true, mrows, g.data()) &&
+      nlp->eval_jac_g(n, z.data(), true, mrows, nnz_jac, jr.data(), jc.data(), nullptr) &&
+      nlp->eval_jac_g(n, z.data(), false, mrows, nnz_jac, nullptr, nullptr, jv.data()) &&
+      nlp->eval_h(n, z.data(), true, 1.0, mrows, m.lambda.data(), true, nnz_h, hr.data(), hc.data(),
+                  nullptr) &&
+      nlp->eval_h(n, z.data(), false, 1.0, mrows, m.lambda.data(), false, nnz_h, nullptr, nullptr,
+                  hv.data());
+  if (!finite) return std::nullopt;
 
   // Rows: equalities (g_l == g_u) become y_c, the others (upper bounds only) y_d and a slack.
   std::vector<int> kkt_row(um);
