@@ -30,6 +30,8 @@ end_stage() {
 }
 summary() {
   local rc=$?
+  # A failed stage must not leave the background sanitizer build running.
+  if [ -n "${asan_pid:-}" ]; then kill -- -"$asan_pid" 2>/dev/null || true; fi
   if [ -n "$stage_name" ] && [ "$rc" -ne 0 ]; then stage_name="$stage_name (FAILED)"; fi
   end_stage
   echo "== Stage times (load average at the end: $(cut -d' ' -f1-3 /proc/loadavg))"
@@ -57,25 +59,55 @@ fi
 stage "Release build"
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build -j"$jobs"
+sanitizers=1
+[ "${PITWALL_SKIP_SANITIZERS:-0}" = "1" ] && sanitizers=0
+# The sanitizer build runs in the background, niced, while the Release tests and the browser
+# test run: those wait on servers, PostgreSQL and Chromium for much of their time, and the
+# build fills those gaps (about 4 of its 9 min on 2 cores) instead of waiting for them. The
+# sanitizers run every unit test (ctest label `unit`: the solver's, the storage and API
+# handlers', the car binary's parts); the integration, CLI, car-binary and browser tests run
+# in Release only. -O1 without debug info keeps the sanitizers' reports useful (frame pointers
+# are kept) at a fraction of -O2 -g's compile time.
+asan_pid=""
+asan_log=build/asan-build.log
+if [ "$sanitizers" = 1 ]; then
+  echo "== ASan+UBSan build of the unit tests: started in the background (log: $asan_log)"
+  setsid bash -c '
+    start=$(date +%s)
+    cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1" \
+          -DPITWALL_SANITIZE=ON -DPITWALL_BUILD_BENCHMARKS=OFF >/dev/null &&
+      nice -n 10 cmake --build build-asan -j"$1" \
+        --target pitwall_unit_tests pitwall_service_tests car_unit_tests
+    rc=$?
+    echo "$(( $(date +%s) - start ))" > build/asan-build.seconds
+    exit $rc' asan_build "$jobs" >"$asan_log" 2>&1 &
+  asan_pid=$!
+fi
+
 stage "Release tests (every ctest)"
 ctest --test-dir build --output-on-failure -j"$jobs"
 stage "Browser test (headless Chromium, playwright-core)"
 tests/browser/run.sh build/bin/pitwall-server
 
-if [ "${PITWALL_SKIP_SANITIZERS:-0}" != "1" ]; then
-  stage "ASan+UBSan build of the unit tests"
-  # The sanitizers run every unit test (ctest label `unit`: the solver's, the storage and API
-  # handlers', the car binary's parts); the integration, CLI, car-binary and browser tests ran
-  # above, in Release.
-  # -O1 without debug info keeps the sanitizers' reports useful (frame pointers are kept) at a
-  # fraction of -O2 -g's compile time.
-  cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1" \
-        -DPITWALL_SANITIZE=ON -DPITWALL_BUILD_BENCHMARKS=OFF >/dev/null
-  cmake --build build-asan -j"$jobs" --target pitwall_unit_tests pitwall_service_tests car_unit_tests
+if [ "$sanitizers" = 1 ]; then
+  stage "ASan+UBSan build of the unit tests: the rest after the tests above"
+  asan_rc=0
+  wait "$asan_pid" || asan_rc=$?
+  asan_pid=""
+  echo "(the whole build took $(cat build/asan-build.seconds 2>/dev/null || echo '?') s wall, in the background from the Release tests on)"
+  if [ "$asan_rc" -ne 0 ]; then
+    tail -n 60 "$asan_log"
+    echo "ASan+UBSan build failed (rc $asan_rc); whole log: $asan_log" >&2
+    exit "$asan_rc"
+  fi
   stage "ASan+UBSan unit tests"
   # MUMPS/gfortran allocate at start-up in ways LeakSanitizer reports but we do not own.
+  # Left out: three laps of a minute each under the sanitizers whose code the shorter laps of
+  # the same suites run too (a standing start, the targets actuator, the speed cap); they run
+  # in Release above.
   ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-    ctest --test-dir build-asan --output-on-failure -j"$jobs" -L '^unit$'
+    ctest --test-dir build-asan --output-on-failure -j"$jobs" -L '^unit$' \
+      -E '^(MpcCurvClosedLoop\.StandingStartOnTheFullPlantDrivesOffAndLaps|MpcCurvClosedLoop\.TargetsActuatorLapsFsgOnTheFullPlantLikeTheRatesOne|MpcCurvTracking\.StraightAtTheSpeedCap)$'
 fi
 
 # Opt-in, as root, before a release (README): the README's commands in a pristine Debian 12
