@@ -5,14 +5,15 @@
 #include <ostream>
 #include <stdexcept>
 
+#include "solver/track/periodic_coordinate.hpp"
+
 namespace pitwall {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
 double tumHeading(double psi) {
-  const double a = psi - 0.5 * kPi;  // TUM: zero along +y
-  return std::atan2(std::sin(a), std::cos(a));
+  return wrapAngle(psi - 0.5 * kPi);  // TUM: zero along +y
 }
 
 double requireFinite(double v, const char* field, size_t index) {

@@ -7,6 +7,7 @@
 
 #include "solver/lto/collocation_interpolant.hpp"
 #include "solver/lto/path_consistency.hpp"
+#include "solver/track/periodic_coordinate.hpp"
 #include "solver/track/track.hpp"
 
 namespace pitwall {
@@ -32,7 +33,7 @@ RaceLinePoint describePoint(const Track& track, const VehicleParams& p, double s
   pt.y = xy.y();
   bodyAccelerations(p, x, pt.ax, pt.ay);
   const double heading = track.heading(s) + x.mu + std::atan2(x.vy, x.vx);
-  pt.psi = std::atan2(std::sin(heading), std::cos(heading));
+  pt.psi = wrapAngle(heading);
   const double v = pt.speed();
   pt.kappa = pt.normalAcceleration() / (v * v);
   return pt;

@@ -9,6 +9,7 @@
 #include "solver/model/constraints.hpp"
 #include "solver/model/jet.hpp"
 #include "solver/mpc/rk4_step.hpp"
+#include "solver/track/periodic_coordinate.hpp"
 
 namespace pitwall {
 namespace {
@@ -46,10 +47,6 @@ double frictionThrottleLimit(const VehicleParams& p) {
   const double share = 0.5 * p.ellipse_long_weight * p.motor_force;
   if (share <= 0.0) return kNoBound;
   return std::min(frictionCapFront(p), frictionCapRear(p)) / share;
-}
-
-double wrapAngle(double a) {
-  return std::atan2(std::sin(a), std::cos(a));
 }
 
 VehicleParams withGripScale(VehicleParams v, double grip_scale) {

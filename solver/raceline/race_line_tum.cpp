@@ -7,6 +7,7 @@
 #include "solver/raceline/race_line_error.hpp"
 #include "solver/raceline/race_line_formats.hpp"
 #include "solver/track/delimited_text.hpp"
+#include "solver/track/periodic_coordinate.hpp"
 
 namespace pitwall {
 namespace {
@@ -30,8 +31,7 @@ std::optional<double> toNumber(std::string_view field) {
 
 // TUM measures heading from north (+y); ours from +x.
 double fromTumHeading(double psi_tum) {
-  const double a = psi_tum + 0.5 * kPi;
-  return std::atan2(std::sin(a), std::cos(a));
+  return wrapAngle(psi_tum + 0.5 * kPi);
 }
 
 // "# pitwall LTO race line, lap time 21.34 s": the LTO's own lap time, kept when present.

@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "solver/raceline/race_line_error.hpp"
+#include "solver/track/periodic_coordinate.hpp"
 #include "solver/track/track_error.hpp"
 
 namespace pitwall {
@@ -89,7 +90,7 @@ ReferencePath ReferencePath::fromRaceLine(const RaceLine& line, const Track& tra
     for (std::size_t i = 0; i < on_path.size(); ++i) {
       s[i] = on_path[i].s;
       const double d = path.heading(on_path[i].s) - track.heading(on_track[i].s);
-      offset[i] = std::atan2(std::sin(d), std::cos(d));
+      offset[i] = wrapAngle(d);
     }
     PeriodicProfile edge_heading(s, offset, path.length(), path.nodeSpacing());
     return ReferencePath(std::move(path), std::move(speed), std::move(edge_heading),

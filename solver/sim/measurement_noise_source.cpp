@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "solver/track/periodic_coordinate.hpp"
+
 namespace pitwall {
 
 MeasurementNoiseSource::MeasurementNoiseSource(const MeasurementNoise& noise, std::uint32_t seed)
@@ -16,7 +18,7 @@ CarState MeasurementNoiseSource::apply(const CarState& truth) {
   m.x += draw(noise_.x);
   m.y += draw(noise_.y);
   m.psi += draw(noise_.psi);
-  m.psi = std::atan2(std::sin(m.psi), std::cos(m.psi));
+  m.psi = wrapAngle(m.psi);
   m.vx += draw(noise_.vx);
   m.vy += draw(noise_.vy);
   m.r += draw(noise_.r);

@@ -5,6 +5,7 @@
 
 #include "solver/model/bicycle_model.hpp"
 #include "solver/model/low_speed_branch.hpp"
+#include "solver/track/periodic_coordinate.hpp"
 
 namespace pitwall {
 namespace {
@@ -78,7 +79,7 @@ CarState carStateFromPlant(const Track& track, const PlantState& state, double t
   car.x = position.x();
   car.y = position.y();
   const double psi = track.heading(state.s) + state.x.mu;
-  car.psi = std::atan2(std::sin(psi), std::cos(psi));
+  car.psi = wrapAngle(psi);
   car.vx = state.x.vx;
   car.vy = state.x.vy;
   car.r = state.x.r;
@@ -92,7 +93,7 @@ PlantState plantFromCarState(const Track& track, const CarState& car) {
   const double mu = car.psi - track.heading(f.s);
   PlantState state;
   state.s = f.s;
-  state.x = {f.n, std::atan2(std::sin(mu), std::cos(mu)), car.vx, car.vy, car.r, car.delta, car.T};
+  state.x = {f.n, wrapAngle(mu), car.vx, car.vy, car.r, car.delta, car.T};
   return state;
 }
 

@@ -13,6 +13,7 @@
 #include "solver/sim/measurement_noise_source.hpp"
 #include "solver/sim/plant.hpp"
 #include "solver/sim/sim_plant.hpp"
+#include "solver/track/periodic_coordinate.hpp"
 
 namespace pitwall {
 namespace {
@@ -25,12 +26,6 @@ constexpr std::size_t kMaxReservedRows = 1'000'000;
 
 double seconds(Clock::duration d) {
   return std::chrono::duration<double>(d).count();
-}
-
-double wrap(double s, double period) {
-  double u = std::fmod(s, period);
-  if (u < 0.0) u += period;
-  return u >= period ? 0.0 : u;
 }
 
 void checkOptions(const SimOptions& o) {
@@ -80,7 +75,7 @@ SimLogRow logRow(const Track& track, const PlantState& state, const CarState& tr
                  const Input& applied, const ControlOutput& out, double solve_s) {
   SimLogRow row;
   row.time = time;
-  row.s = wrap(state.s, track.length());
+  row.s = wrapPeriodic(state.s, track.length());
   row.n = state.x.n;
   row.mu = state.x.mu;
   row.vx = state.x.vx;
@@ -156,7 +151,7 @@ class Run {
       } else if (time_ - moving_since_ > options_.stall_time_s + 1e-9) {
         return end(result, SimStatus::SolverFailed,
                    "the car stood still (v_x = " + std::to_string(state.x.vx) +
-                       " m/s at s = " + std::to_string(wrap(state.s, track_.length())) +
+                       " m/s at s = " + std::to_string(wrapPeriodic(state.s, track_.length())) +
                        " m) for " + std::to_string(options_.stall_time_s) + " s");
       }
       bool left = false;
@@ -164,7 +159,7 @@ class Run {
       result.max_track_violation_m = std::max(result.max_track_violation_m, violation);
       if (violation > options_.off_track_tolerance_m) {
         const CarState pose = carStateFromPlant(track_, state, time_);
-        OffTrackEvent event{time_, wrap(state.s, track_.length()), pose.x, pose.y, violation, left};
+        OffTrackEvent event{time_, wrapPeriodic(state.s, track_.length()), pose.x, pose.y, violation, left};
         result.off_track = event;
         return end(result, SimStatus::OffTrack,
                    "off track at t = " + std::to_string(time_) + " s, s = " +
@@ -303,7 +298,7 @@ SimResult runSimulation(const Track& track, const VehicleParams& plant, Controll
     }
     running = run.advance(applied, result);
     if (running && progress && run.progressDue()) {
-      const SimProgress report{run.time(), run.lapsCompleted(), wrap(run.state().s, track.length()),
+      const SimProgress report{run.time(), run.lapsCompleted(), wrapPeriodic(run.state().s, track.length()),
                                result.lap_times_s.empty() ? 0.0 : result.lap_times_s.back()};
       if (!progress(report)) {
         running = run.end(result, SimStatus::Cancelled,

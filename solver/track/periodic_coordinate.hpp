@@ -11,4 +11,9 @@ inline double wrapPeriodic(double s, double period) {
   return u >= period ? 0.0 : u;
 }
 
+// An angle wrapped into [-pi, pi]: a heading difference, whatever turns lie between.
+inline double wrapAngle(double a) {
+  return std::atan2(std::sin(a), std::cos(a));
+}
+
 }  // namespace pitwall
