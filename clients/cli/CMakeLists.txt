@@ -5,6 +5,7 @@ add_executable(pitwall
   input_error.cpp
   track_command.cpp
   vehicle_command.cpp
+  identify_command.cpp
   lto_command.cpp
   sim_command.cpp
   remote_commands.cpp

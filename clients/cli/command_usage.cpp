@@ -50,7 +50,7 @@ const std::vector<CommandText>& commandTexts() {
        "              [--track-margin M] [--laps K] [--start flying|rest] [--max-time S]\n"
        "              [--actuator targets|rates] [--no-wheel-inertia] [--no-steering-lag]\n"
        "              [--steering-weight-scale W] [--qp-kernel auto|generic|avx2] [--seed N]\n"
-       "              [--model paper|car] [--out LOG.csv] [--quiet]\n",
+       "              [--model paper|car] [--adapt] [--out LOG.csv] [--quiet]\n",
        "Runs MPC-Curv in closed loop on the simulator; exit 0 only when the laps completed.\n"
        "Progress on stderr (each lap, and every 5 simulated seconds; --quiet: none), then one\n"
        "line of result in words; the JSON summary is the last stdout line.\n"
@@ -73,7 +73,21 @@ const std::vector<CommandText>& commandTexts() {
        "  --no-wheel-inertia       plan without the wheels' inertia (with it on full)\n"
        "  --no-steering-lag        plan without the steering's lag (with it on full)\n"
        "  --steering-weight-scale  factor on the steering-rate weight (10 on full, 1 on model)\n"
-       "  --seed           seed of the plant's estimation noise (1)\n"},
+       "  --seed           seed of the plant's estimation noise (1)\n"
+       "  --adapt          lap 1 on the line as given, then the car identified from its log\n"
+       "                   (pitwall identify), its LTO re-solved and the next laps driven on\n"
+       "                   the new line with the identified car (--laps default 3)\n"},
+      {"identify",
+       "  pitwall identify --log LOG.csv [--vehicle FILE] [--model car|paper]\n"
+       "                   [--out-vehicle FILE] [--track TRACK --out RACELINE]\n",
+       "Identifies the car a logged lap was driven with (the sim's log format, docs/sim.md):\n"
+       "the grip D of each axle and the mass, by least squares on the model's accelerations,\n"
+       "each with a 95% interval (a table on stderr, JSON on stdout). A log that does not\n"
+       "determine them (too short, no corner near the limit) is exit 3 naming which.\n"
+       "  --model        the equations of the fit: car (default, the vehicle file's whole car)\n"
+       "                 or paper\n"
+       "  --out-vehicle  the vehicle file with the identified values\n"
+       "  --track/--out  also solve the identified car's race line on TRACK into RACELINE (TUM)\n"},
       {"submit",
        "  pitwall submit (--track FILE [--name N] | --track-id N) [--vehicle FILE | --vehicle-id "
        "N]\n"

@@ -11,5 +11,6 @@ int runVehicleCommand(const std::vector<std::string>& args);
 int runLtoCommand(const std::vector<std::string>& args);
 int runSimCommand(const std::vector<std::string>& args);
 int runRegressCommand(const std::vector<std::string>& args);
+int runIdentifyCommand(const std::vector<std::string>& args);
 
 }  // namespace pitwall::cli

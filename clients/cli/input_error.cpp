@@ -5,6 +5,8 @@
 #include <nlohmann/json.hpp>
 
 #include "clients/cli/command_line.hpp"
+#include "solver/analysis/driven_log.hpp"
+#include "solver/identify/vehicle_identification.hpp"
 #include "solver/track/track_error.hpp"
 #include "solver/vehicle/vehicle_error.hpp"
 
@@ -23,6 +25,13 @@ int withInputErrors(const std::function<int()>& body) {
   } catch (const VehicleError& e) {
     report["input"] = "vehicle";
     report["key"] = e.key();
+    report["error"] = e.what();
+  } catch (const DrivenLogError& e) {
+    report["input"] = "log";
+    report["error"] = e.what();
+    if (e.line()) report["line"] = *e.line();
+  } catch (const IdentificationError& e) {
+    report["input"] = "log";
     report["error"] = e.what();
   }
   std::cerr << "pitwall: " << report["error"].get<std::string>() << "\n";

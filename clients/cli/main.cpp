@@ -35,6 +35,7 @@ int main(int argc, char** argv) {
     if (command == "lto") return runLtoCommand(rest);
     if (command == "sim") return runSimCommand(rest);
     if (command == "regress") return runRegressCommand(rest);
+    if (command == "identify") return runIdentifyCommand(rest);
     if (command == "submit") return runSubmitCommand(rest);
     if (command == "status") return runStatusCommand(rest);
     if (command == "wait") return runWaitCommand(rest);

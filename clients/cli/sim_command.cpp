@@ -1,5 +1,6 @@
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -10,6 +11,9 @@
 #include "clients/cli/input_error.hpp"
 #include "clients/cli/job_progress.hpp"
 #include "clients/cli/result_summary.hpp"
+#include "solver/identify/adaptive_closed_loop.hpp"
+#include "solver/identify/identification_json.hpp"
+#include "solver/lto/race_line_export.hpp"
 #include "solver/mpc/closed_loop.hpp"
 #include "solver/mpc/inputs_in_flight.hpp"
 #include "solver/mpc/qp_kernel.hpp"
@@ -26,14 +30,33 @@
 #include "solver/vehicle/vehicle_json.hpp"
 
 namespace pitwall::cli {
+namespace {
+
+// What --adapt learnt after lap 1 and the line it drove on afterwards.
+nlohmann::json adaptSummaryJson(const AdaptiveRun& run) {
+  nlohmann::json out = {
+      {"identification_lap_s", run.identification_lap.lap_times_s.empty()
+                                   ? nlohmann::json()
+                                   : nlohmann::json(run.identification_lap.lap_times_s[0])},
+      {"replan_wall_s", run.replan_wall_s}};
+  out["identification"] =
+      run.identification ? identificationJson(*run.identification) : nlohmann::json();
+  if (!run.identification_error.empty()) out["identification_error"] = run.identification_error;
+  out["lto"] = run.replanned ? ltoSummaryJson(*run.replanned) : nlohmann::json();
+  return out;
+}
+
+}  // namespace
 
 int runSimCommand(const std::vector<std::string>& args) {
-  const CommandLine cl(
-      args,
-      {"track", "raceline", "vehicle", "plant", "plant-vehicle", "reference", "horizon", "laps",
-       "out", "start", "max-time", "track-margin", "delay-steps", "grip-scale", "qp-cap",
-       "qp-kernel", "seed", "steering-weight-scale", "actuator", "model"},
-      {"no-terminal", "no-wheel-inertia", "no-steering-lag", "quiet"});
+  const CommandLine cl(args, {"track",       "raceline",      "vehicle",
+                              "plant",       "plant-vehicle", "reference",
+                              "horizon",     "laps",          "out",
+                              "start",       "max-time",      "track-margin",
+                              "delay-steps", "grip-scale",    "qp-cap",
+                              "qp-kernel",   "seed",          "steering-weight-scale",
+                              "actuator",    "model"},
+                       {"no-terminal", "no-wheel-inertia", "no-steering-lag", "quiet", "adapt"});
   if (!cl.positional().empty())
     throw UsageError("unexpected argument '" + cl.positional()[0] + "'");
   const std::string reference_kind = cl.option("reference").value_or("raceline");
@@ -103,6 +126,16 @@ int runSimCommand(const std::vector<std::string>& args) {
     if (*seed < 0) throw UsageError("--seed must be a non-negative integer");
     sim_options.seed = static_cast<std::uint32_t>(*seed);
   }
+  const bool adapt = cl.flag("adapt");
+  if (adapt && !cl.option("laps")) sim_options.laps = 3;
+  if (adapt && sim_options.laps < 2) {
+    throw UsageError(
+        "--adapt needs --laps 2 or more: lap 1 identifies the car, the next drive its line");
+  }
+  if (adapt && reference_kind == "centerline") {
+    throw UsageError(
+        "--adapt re-plans the race line: it follows the race line, not the centre line");
+  }
   const std::string track_path = cl.required("track");
   const std::string raceline_path = cl.required("raceline");
 
@@ -152,8 +185,14 @@ int runSimCommand(const std::vector<std::string>& args) {
         return true;
       };
     }
-    const SimResult result = runClosedLoop(track, vehicle, line, closed_loop, progress);
+    std::optional<AdaptiveRun> adaptive;
+    if (adapt) {
+      adaptive = runAdaptiveClosedLoop(track, vehicle, line, closed_loop, LtoOptions{}, progress);
+    }
+    const SimResult result =
+        adaptive ? adaptive->combined : runClosedLoop(track, vehicle, line, closed_loop, progress);
     nlohmann::json summary = simSummaryJson(result, sim_options.control_period_s);
+    if (adaptive) summary["adapt"] = adaptSummaryJson(*adaptive);
     summary["track"] = track_path;
     summary["raceline"] = raceline_path;
     summary["reference"] = reference_kind;

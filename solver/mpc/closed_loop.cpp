@@ -17,7 +17,7 @@ SimResult runClosedLoop(const Track& track, const VehicleParams& vehicle, const 
   sim.model = options.mpc.model;
   if (options.flying_start) {
     sim.start = StartMode::Flying;
-    sim.initial_state = flyingStart(line, vehicle);
+    sim.initial_state = options.start_state ? *options.start_state : flyingStart(line, vehicle);
   } else {
     sim.start = StartMode::Rest;
   }

@@ -21,6 +21,9 @@ struct ClosedLoopOptions {
   // The car the plant simulates when it is not the controller's (model mismatch); else the
   // controller's vehicle.
   std::optional<VehicleParams> plant_vehicle;
+  // With flying_start: start from this state (where an earlier run ended) instead of the
+  // line's first point at its speed.
+  std::optional<CarState> start_state;
 };
 
 // MPC-Curv on the simulator along `line`: the one place that sets this up, for `pitwall sim`,

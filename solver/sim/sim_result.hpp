@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "solver/sim/car_state.hpp"
 #include "solver/sim/plant_kind.hpp"
 
 namespace pitwall {
@@ -52,6 +53,9 @@ struct SimResult {
   // Largest excess of a corner beyond an edge over the run, >= 0 [m].
   double max_track_violation_m = 0.0;
   std::optional<OffTrackEvent> off_track;
+  // The car's true state when the run ended: where a following run takes over (the lap-2
+  // pipeline's laps on a new line start from it).
+  CarState final_state;
 };
 
 }  // namespace pitwall

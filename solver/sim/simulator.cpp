@@ -182,6 +182,7 @@ class Run {
   bool end(SimResult& result, SimStatus status, std::string message) {
     result.status = status;
     result.message = std::move(message);
+    result.final_state = truth();
     return false;
   }
 

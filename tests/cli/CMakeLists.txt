@@ -82,4 +82,9 @@ if(NOT PITWALL_SANITIZE)
   set_tests_properties(cli.lto_refined_grid_retries_from_the_guess PROPERTIES TIMEOUT 300)
 endif()
 
+# pitwall identify on a lap of the full plant with less grip than the vehicle file's.
+add_test(NAME cli.identify COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/identify_test.sh
+         $<TARGET_FILE:pitwall> ${FSG})
+set_tests_properties(cli.identify PROPERTIES TIMEOUT 300)
+
 pitwall_default_test_timeout(300)

@@ -6,7 +6,7 @@ set -euo pipefail
 pitwall=$1 server=$2 car=$3
 fail() { echo "FAIL: $*" >&2; exit 1; }
 
-commands="track vehicle lto sim submit status wait fetch jobs compare log analysis regress"
+commands="track vehicle lto sim identify submit status wait fetch jobs compare log analysis regress"
 all=$("$pitwall" --help) || fail "pitwall --help exit $?"
 for c in $commands; do
   for h in --help -h; do

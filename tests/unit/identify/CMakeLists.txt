@@ -1,0 +1,1 @@
+target_sources(pitwall_unit_tests PRIVATE adaptive_closed_loop_test.cpp motion_samples_test.cpp vehicle_identification_test.cpp)

@@ -1,0 +1,69 @@
+#include "solver/identify/adaptive_closed_loop.hpp"
+
+#include <gtest/gtest.h>
+
+#include "solver/lto/lto_solver.hpp"
+#include "solver/mpc/mpc_curv.hpp"
+#include "tests/unit/mpc/fsg_fixture.hpp"
+
+namespace pitwall {
+namespace {
+
+using test::fsg;
+
+ClosedLoopOptions fullPlantLaps(const VehicleParams& plant, int laps) {
+  ClosedLoopOptions o;
+  o.mpc = withCarSettings(o.mpc);
+  o.sim.plant = PlantKind::Full;
+  o.sim.laps = laps;
+  o.sim.max_time_s = 30.0 * laps;
+  o.plant_vehicle = plant;
+  return o;
+}
+
+// The plant carries 15% more mass than the vehicle file says (ballast the controller is not
+// told of). Without adapting, lap 2 is as slow as lap 1; with --adapt's pipeline lap 2 runs on
+// the line of the identified car and is close to the true car's LTO (the paper's model with the
+// true mass), judged against an LTO the pipeline did not solve.
+TEST(AdaptiveClosedLoop, MoreMassThanTheFileIsLearntOnLapOneAndLapTwoIsNearTheTrueCarsLto) {
+  VehicleParams truth = fsg().vehicle;
+  truth.mass *= 1.15;
+  LtoOptions lto_options;
+  lto_options.nodes = defaultLtoNodes(fsg().track, lto_options.scheme);
+  const LtoResult true_lto = solveLto(fsg().track, truth, lto_options);
+  ASSERT_TRUE(true_lto.solved()) << true_lto.message;
+
+  const SimResult nominal =
+      runClosedLoop(fsg().track, fsg().vehicle, fsg().line, fullPlantLaps(truth, 2));
+  ASSERT_EQ(nominal.status, SimStatus::Completed) << nominal.message;
+  const AdaptiveRun adaptive = runAdaptiveClosedLoop(fsg().track, fsg().vehicle, fsg().line,
+                                                     fullPlantLaps(truth, 2), LtoOptions{});
+  ASSERT_EQ(adaptive.combined.status, SimStatus::Completed) << adaptive.combined.message;
+  ASSERT_EQ(adaptive.combined.lap_times_s.size(), 2u);
+  ASSERT_TRUE(adaptive.identification.has_value());
+  ASSERT_TRUE(adaptive.replanned && adaptive.replanned->solved());
+  // Lap 1 is the same run in both.
+  EXPECT_DOUBLE_EQ(adaptive.combined.lap_times_s[0], nominal.lap_times_s[0]);
+  // The controller's paper model takes effective values: a mass above the file's (the ballast
+  // and the wheels' inertia) and a grip above it too (the aero downforce the paper's model does
+  // not have), so the new line is faster than the file's although the car is heavier.
+  EXPECT_GT(adaptive.identification->vehicle.mass, 1.05 * fsg().vehicle.mass);
+  const double adapted = adaptive.combined.lap_times_s[1];
+  EXPECT_LT(adapted, 0.98 * nominal.lap_times_s[1]) << "adapting gained less than 2%";
+  EXPECT_LT(adapted, 1.02 * true_lto.lap_time_s);
+  EXPECT_LE(adaptive.combined.max_track_violation_m, 0.1);
+  // One log over both runs, times continuing.
+  ASSERT_GT(adaptive.combined.log.size(), adaptive.identification_lap.log.size());
+  for (std::size_t k = 1; k < adaptive.combined.log.size(); ++k) {
+    ASSERT_GT(adaptive.combined.log[k].time, adaptive.combined.log[k - 1].time) << "row " << k;
+  }
+}
+
+TEST(AdaptiveClosedLoop, OneLapIsNotEnoughToLearnAndDrive) {
+  EXPECT_THROW(runAdaptiveClosedLoop(fsg().track, fsg().vehicle, fsg().line,
+                                     fullPlantLaps(fsg().vehicle, 1), LtoOptions{}),
+               std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace pitwall
