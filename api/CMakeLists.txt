@@ -6,6 +6,7 @@ add_library(pitwall_job_options STATIC
   json_body.cpp
   worker_bounds.cpp
   job_option_table.cpp
+  sweep_options.cpp
 )
 target_include_directories(pitwall_job_options PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(pitwall_job_options PUBLIC pitwall_solver nlohmann_json::nlohmann_json)
@@ -25,6 +26,8 @@ add_library(pitwall_api STATIC
   vehicle_handlers.cpp
   job_handlers.cpp
   result_handlers.cpp
+  sweep_table.cpp
+  sweep_handlers.cpp
   system_handlers.cpp
   routes.cpp
   deployment_handlers.cpp

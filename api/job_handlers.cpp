@@ -10,6 +10,7 @@
 #include "api/problem.hpp"
 #include "api/resource_json.hpp"
 #include "api/stored_track_summary.hpp"
+#include "api/sweep_options.hpp"
 #include "solver/vehicle/corridor.hpp"
 #include "solver/vehicle/vehicle_json.hpp"
 #include "storage/content_hash.hpp"
@@ -69,8 +70,8 @@ ApiResponse jobResponse(int status, const storage::JobRecord& job) {
 ApiResponse createJob(ServiceContext& ctx, const ApiRequest& request) {
   const nlohmann::json body = parseJsonObject(request.body);
   FieldReader in(body, "");
-  const std::string type = in.oneOf("type", {"lto", "sim"}).value_or("");
-  if (type.empty()) throw invalidField("type", "required: \"lto\" or \"sim\"");
+  const std::string type = in.oneOf("type", {"lto", "sim", "sweep"}).value_or("");
+  if (type.empty()) throw invalidField("type", "required: \"lto\", \"sim\" or \"sweep\"");
   std::optional<std::int64_t> track_id = in.integer("track_id", 1, INT64_MAX);
   std::optional<std::int64_t> vehicle_id = in.integer("vehicle_id", 1, INT64_MAX);
   const std::optional<std::int64_t> lto_job_id = in.integer("lto_job_id", 1, INT64_MAX);
@@ -111,15 +112,25 @@ ApiResponse createJob(ServiceContext& ctx, const ApiRequest& request) {
   } else {
     if (lto_job_id) throw invalidField("lto_job_id", "only for sim jobs");
     if (!track_id) throw invalidField("track_id", "required");
-    job.options = dumpJson(normalizeLtoOptions(raw_options, ctx.limits().worker));
+    if (type == "lto") job.options = dumpJson(normalizeLtoOptions(raw_options, ctx.limits().worker));
   }
   if (!vehicle_id) vehicle_id = ctx.defaultVehicleId();
   const auto track = storage::TrackStore(db).find(*track_id);
   if (!track) throw unknownReference("track_id", *track_id);
   const auto vehicle = storage::VehicleStore(db).find(*vehicle_id);
   if (!vehicle) throw unknownReference("vehicle_id", *vehicle_id);
+  if (type == "sweep") {
+    // The parameters' ranges are the job's car's: known only now.
+    const VehicleParams car = vehicleFromJson(nlohmann::json::parse(vehicle->params));
+    const nlohmann::json sweep = normalizeSweepOptions(raw_options, car, ctx.limits().worker);
+    job.options = dumpJson(sweep);
+    const SweepSpec spec = sweepSpecFromJson(sweep);
+    for (const std::vector<int>& chain : sweepChains(spec.sizes())) {
+      job.part_options.push_back(dumpJson({{"points", chain}}));
+    }
+  }
   checkFits(ctx, *track, *vehicle);
-  if (type == "lto") {
+  if (type == "lto" || type == "sweep") {
     const nlohmann::json facts = nlohmann::json::parse(track->facts, nullptr, false);
     if (facts.is_object() && facts.value("length_m", nlohmann::json()).is_number() &&
         facts.value("max_abs_curvature_per_m", nlohmann::json()).is_number()) {
@@ -161,10 +172,18 @@ ApiResponse createJob(ServiceContext& ctx, const ApiRequest& request) {
     if (!created) response.headers.emplace_back("Idempotent-Replayed", "true");
     return response;
   } catch (const storage::QueueQuotaExceeded& e) {
+    const std::string sweep_share =
+        job.part_options.empty()
+            ? ""
+            : " (this sweep would queue " + std::to_string(1 + job.part_options.size()) +
+                  ": itself and " + std::to_string(job.part_options.size()) + " parts of at most " +
+                  std::to_string(kMaxPointsPerChain) + " points)";
     throw quotaExceeded("queued_jobs", e.limit(),
                         "this client has " + std::to_string(e.queued()) +
-                            " jobs waiting for a worker, its quota (the server's "
-                            "--max-queued-jobs); submit more once some have started",
+                            " jobs waiting for a worker, its quota is " +
+                            std::to_string(e.limit()) +
+                            " (the server's --max-queued-jobs)" + sweep_share +
+                            "; submit more once some have started",
                         30);
   } catch (const storage::IdempotencyConflict& e) {
     throw ApiError(422, "idempotency_key_reused", "Idempotency-Key reused",
@@ -189,9 +208,9 @@ ApiResponse listJobs(ServiceContext& ctx, const ApiRequest& request) {
     filter.state = *state;
   }
   if (auto type = request.queryValue("type")) {
-    if (*type != "lto" && *type != "sim") {
+    if (*type != "lto" && *type != "sim" && *type != "sweep" && *type != "sweep_part") {
       throw ApiError(400, "invalid_parameter", "Invalid query parameter",
-                     "type must be lto or sim, got '" + *type + "'",
+                     "type must be lto, sim, sweep or sweep_part, got '" + *type + "'",
                      nlohmann::json{{"parameter", "type"}});
     }
     filter.type = *type;

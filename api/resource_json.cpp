@@ -46,12 +46,15 @@ nlohmann::json jobJson(const storage::JobRecord& j) {
       {"self", self}, {"events", self + "/events"}, {"cancel", self + "/cancel"}};
   if (j.type == "lto") links["raceline"] = self + "/raceline";
   if (j.type == "sim") links["log"] = self + "/log";
+  links["result"] = self + "/result";
+  if (j.parent_job_id) links["sweep"] = "/v1/jobs/" + std::to_string(*j.parent_job_id);
   return {{"id", j.id},
           {"type", j.type},
           {"state", j.state},
           {"track_id", j.track_id},
           {"vehicle_id", j.vehicle_id},
           {"lto_job_id", orNull(j.lto_job_id)},
+          {"parent_job_id", orNull(j.parent_job_id)},
           {"options", nlohmann::json::parse(j.options, nullptr, false)},
           {"attempts", j.attempts},
           {"max_attempts", j.max_attempts},

@@ -8,6 +8,7 @@
 #include "api/job_handlers.hpp"
 #include "api/regress_handlers.hpp"
 #include "api/result_handlers.hpp"
+#include "api/sweep_handlers.hpp"
 #include "api/track_handlers.hpp"
 #include "api/vehicle_handlers.hpp"
 
@@ -189,6 +190,35 @@ const std::vector<Route>& apiRoutes() {
        "The race line of a succeeded LTO job: ?format=tum|csv|json, ETag",
        "200",
        "text/csv"},
+      {"GET",
+       R"(/v1/jobs/(\d+)/result)",
+       "/v1/jobs/{id}/result",
+       {"id"},
+       getJobResult,
+       false,
+       "The job's result: a sweep's table of points (lap time, sensitivities of the swept "
+       "parameters, solve figures; ?format=json|csv or Accept: text/csv, filled in while it "
+       "runs), an LTO or sim job's summary",
+       "200",
+       "application/json"},
+      {"GET",
+       R"(/v1/jobs/(\d+)/points/(\d+))",
+       "/v1/jobs/{id}/points/{point}",
+       {"id", "point"},
+       getSweepPoint,
+       false,
+       "One point of a sweep (0-based, axis 0 major): its LTO summary with every sensitivity",
+       "200",
+       "application/json"},
+      {"GET",
+       R"(/v1/jobs/(\d+)/points/(\d+)/raceline)",
+       "/v1/jobs/{id}/points/{point}/raceline",
+       {"id", "point"},
+       getSweepPointRaceLine,
+       false,
+       "The race line of one point of a sweep (JSON, as an LTO job's ?format=json)",
+       "200",
+       "application/json"},
       {"GET",
        R"(/v1/jobs/(\d+)/log)",
        "/v1/jobs/{id}/log",

@@ -10,6 +10,7 @@ add_library(pitwall_server_core STATIC
   http_server.cpp
   job_supervisor.cpp
   job_worker.cpp
+  sweep_worker.cpp
   process_memory.cpp
   server_config.cpp
   track_parse_protocol.cpp

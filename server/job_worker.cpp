@@ -11,6 +11,7 @@
 #include "api/job_progress_estimate.hpp"
 #include "api/result_handlers.hpp"
 #include "pitwall_version.hpp"
+#include "server/sweep_worker.hpp"
 #include "solver/lto/lto_solver.hpp"
 #include "solver/lto/race_line_export.hpp"
 #include "solver/mpc/qp_kernel.hpp"
@@ -183,8 +184,11 @@ int runWorker(const std::string& db_path, std::int64_t job_id, int attempt,
     const Track track = Track::fromSource(parseTrack(track_record->source, track_record->filename));
     const VehicleParams vehicle = vehicleFromJson(json::parse(vehicle_record->params));
     checkTrackFitsCar(track, corridorWidth(corridorOf(vehicle)));
-    const JobOutcome outcome = job->type == "lto" ? runLto(jobs, *job, track, vehicle, memory_mib)
-                                                  : runSim(db, jobs, *job, track, vehicle);
+    const JobOutcome outcome =
+        job->type == "lto"          ? runLto(jobs, *job, track, vehicle, memory_mib)
+        : job->type == "sweep"      ? runSweep(jobs, *job, track, vehicle, memory_mib)
+        : job->type == "sweep_part" ? runSweepPart(jobs, *job, track, vehicle, memory_mib)
+                                    : runSim(db, jobs, *job, track, vehicle);
     // The outcome is the work of the whole attempt: a lock held past the busy timeout, or a
     // database restart (about 13 s of retries), must not throw it away.
     const bool stored = storage::retryOnBusy([&] { return jobs.finish(job_id, attempt, outcome); },

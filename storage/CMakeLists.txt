@@ -18,6 +18,7 @@ add_library(pitwall_storage STATIC
   vehicle_store.cpp
   job_store.cpp
   progress_writer.cpp
+  sweep_point_store.cpp
   deployment_store.cpp
   regress_store.cpp
   client_usage.cpp

@@ -11,7 +11,7 @@ namespace {
 constexpr const char* kJobColumns =
     "id, type, state, track_id, vehicle_id, lto_job_id, options, idempotency_key, attempts, "
     "max_attempts, cancel_requested, worker_pid, progress, error, result, created_at, started_at, "
-    "finished_at, worker_node";
+    "finished_at, worker_node, parent_job_id";
 
 JobRecord readJob(const Statement& st) {
   JobRecord j;
@@ -34,6 +34,7 @@ JobRecord readJob(const Statement& st) {
   j.started_at = st.columnOptionalText(16);
   j.finished_at = st.columnOptionalText(17);
   j.worker_node = st.columnOptionalText(18);
+  j.parent_job_id = st.columnOptionalInt(19);
   return j;
 }
 
@@ -94,6 +95,34 @@ std::optional<std::pair<JobRecord, bool>> JobStore::replay(const NewJob& job) {
   return std::make_pair(*find(id), false);
 }
 
+std::int64_t JobStore::insertQueued(const NewJob& job, const std::string& type,
+                                    const std::string& options,
+                                    std::optional<std::int64_t> parent_id) {
+  // A request racing this one with the same new key inserts first: ON CONFLICT waits for it to
+  // commit, inserts nothing, and the key's job is then the one to replay (0 here).
+  // The job's turn (start-time fair queuing): one after its client's last queued job, or, for a
+  // client with none queued, the queue's head, so clients take turns; above every turn so far
+  // when the queue is empty (ids only grow, and no turn is larger than its job's id).
+  Statement st = db_.prepare(
+      std::string("INSERT INTO jobs (type, state, track_id, vehicle_id, lto_job_id, options, "
+                  "idempotency_key, request_sha256, max_attempts, client, parent_job_id, turn, "
+                  "created_at) VALUES (?1, 'queued', ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, "
+                  "COALESCE((SELECT MAX(turn) + 1 FROM jobs WHERE client = ?9 AND state = "
+                  "'queued'), (SELECT MIN(turn) FROM jobs WHERE state = 'queued'), (SELECT "
+                  "COALESCE(MAX(id), 0) + 1 FROM jobs)), ") +
+      db_.nowSql() + ") ON CONFLICT (idempotency_key) DO NOTHING RETURNING id");
+  const bool part = parent_id.has_value();
+  st.bind(1, type).bind(2, job.track_id).bind(3, job.vehicle_id).bind(4, job.lto_job_id);
+  st.bind(5, options).bind(6, part ? std::nullopt : job.idempotency_key);
+  st.bind(7, job.request_sha256).bind(8, job.max_attempts).bind(9, job.client);
+  st.bind(10, parent_id);
+  if (!st.step()) return 0;
+  const std::int64_t id = st.columnInt(0);
+  st.run();
+  appendEvent(id, "queued", "{\"state\":\"queued\"}");
+  return id;
+}
+
 std::pair<JobRecord, bool> JobStore::create(const NewJob& job) {
   WriteTransaction tx(db_);
   if (job.idempotency_key) {
@@ -102,32 +131,16 @@ std::pair<JobRecord, bool> JobStore::create(const NewJob& job) {
   if (job.max_queued) {
     db_.lockName("queue:" + job.client);
     const int queued = ClientUsage(db_).queuedJobs(job.client);
-    if (queued >= *job.max_queued) throw QueueQuotaExceeded(queued, *job.max_queued);
+    const int adding = 1 + static_cast<int>(job.part_options.size());
+    if (queued + adding > *job.max_queued) throw QueueQuotaExceeded(queued, *job.max_queued);
   }
-  // A request racing this one with the same new key inserts first: ON CONFLICT waits for it to
-  // commit, inserts nothing, and the key's job is then the one to replay.
-  // The job's turn (start-time fair queuing): one after its client's last queued job, or, for a
-  // client with none queued, the queue's head, so clients take turns; above every turn so far
-  // when the queue is empty (ids only grow, and no turn is larger than its job's id).
-  Statement st = db_.prepare(
-      std::string("INSERT INTO jobs (type, state, track_id, vehicle_id, lto_job_id, options, "
-                  "idempotency_key, request_sha256, max_attempts, client, turn, created_at) "
-                  "VALUES (?1, 'queued', ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, COALESCE((SELECT "
-                  "MAX(turn) + 1 FROM jobs WHERE client = ?9 AND state = 'queued'), (SELECT "
-                  "MIN(turn) FROM jobs WHERE state = 'queued'), (SELECT COALESCE(MAX(id), 0) + 1 "
-                  "FROM jobs)), ") +
-      db_.nowSql() + ") ON CONFLICT (idempotency_key) DO NOTHING RETURNING id");
-  st.bind(1, job.type).bind(2, job.track_id).bind(3, job.vehicle_id).bind(4, job.lto_job_id);
-  st.bind(5, job.options).bind(6, job.idempotency_key).bind(7, job.request_sha256);
-  st.bind(8, job.max_attempts).bind(9, job.client);
-  if (!st.step()) {
+  const std::int64_t id = insertQueued(job, job.type, job.options, std::nullopt);
+  if (id == 0) {
     auto earlier = replay(job);
     if (!earlier) throw StorageError(Failure::Other, "job with a conflicting key vanished");
     return *earlier;
   }
-  const std::int64_t id = st.columnInt(0);
-  st.run();
-  appendEvent(id, "queued", "{\"state\":\"queued\"}");
+  for (const std::string& options : job.part_options) insertQueued(job, "sweep_part", options, id);
   tx.commit();
   return {*find(id), true};
 }
@@ -159,25 +172,50 @@ std::vector<JobRecord> JobStore::list(const JobFilter& filter,
   return out;
 }
 
-std::optional<JobRecord> JobStore::claimNext(const std::string& node,
-                                             std::chrono::milliseconds lease) {
-  WriteTransaction tx(db_);
+std::optional<JobRecord> JobStore::claimWhere(const std::string& where,
+                                              std::optional<std::int64_t> bound,
+                                              const std::string& node,
+                                              std::chrono::milliseconds lease) {
   Statement st = db_.prepare(std::string("UPDATE jobs SET state = 'running', attempts = attempts "
-                                         "+ 1, worker_pid = NULL, progress = 0, worker_node = ?, "
+                                         "+ 1, worker_pid = NULL, progress = 0, worker_node = ?1, "
                                          "lease_until_ms = ") +
-                             db_.epochMsSql() + " + ?, started_at = " + db_.nowSql() +
+                             db_.epochMsSql() + " + ?2, started_at = " + db_.nowSql() +
                              " WHERE id = (SELECT id FROM jobs WHERE state = 'queued' AND "
-                             "cancel_requested = 0 ORDER BY turn, id LIMIT 1" +
+                             "cancel_requested = 0" + where + " ORDER BY turn, id LIMIT 1" +
                              db_.lockRowsSkipLockedSql() + ") RETURNING id");
   st.bind(1, node).bind(2, static_cast<std::int64_t>(lease.count()));
+  if (bound) st.bind(3, *bound);
   if (!st.step()) return std::nullopt;
   const std::int64_t id = st.columnInt(0);
   st.run();
   JobRecord job = *find(id);
   appendEvent(id, "started",
               "{\"state\":\"running\",\"attempt\":" + std::to_string(job.attempts) + "}");
+  return job;
+}
+
+std::optional<JobRecord> JobStore::claimNext(const std::string& node,
+                                             std::chrono::milliseconds lease) {
+  WriteTransaction tx(db_);
+  std::optional<JobRecord> job = claimWhere("", std::nullopt, node, lease);
   tx.commit();
   return job;
+}
+
+std::optional<JobRecord> JobStore::claimPart(std::int64_t parent_id, const std::string& node,
+                                             std::chrono::milliseconds lease) {
+  WriteTransaction tx(db_);
+  std::optional<JobRecord> job = claimWhere(" AND parent_job_id = ?3", parent_id, node, lease);
+  tx.commit();
+  return job;
+}
+
+std::vector<JobRecord> JobStore::parts(std::int64_t parent_id) {
+  Statement st = db_.prepare(select("WHERE parent_job_id = ? ORDER BY id"));
+  st.bind(1, parent_id);
+  std::vector<JobRecord> out;
+  while (st.step()) out.push_back(readJob(st));
+  return out;
 }
 
 bool JobStore::renewLease(std::int64_t id, int attempt, std::chrono::milliseconds lease) {
@@ -265,10 +303,9 @@ bool JobStore::recordProgress(std::int64_t id, int attempt, double progress,
   return true;
 }
 
-std::optional<JobRecord> JobStore::requestCancel(std::int64_t id) {
-  WriteTransaction tx(db_);
+void JobStore::cancelInTransaction(std::int64_t id) {
   std::optional<JobRecord> job = findLocked(id);
-  if (!job) return std::nullopt;
+  if (!job) return;
   if (job->state == "queued") {
     markCancelled(id, "cancelled by request");
   } else if (job->state == "running") {
@@ -276,6 +313,21 @@ std::optional<JobRecord> JobStore::requestCancel(std::int64_t id) {
     st.bind(1, id);
     st.run();
   }
+}
+
+std::optional<JobRecord> JobStore::requestCancel(std::int64_t id) {
+  WriteTransaction tx(db_);
+  if (!findLocked(id)) return std::nullopt;
+  cancelInTransaction(id);
+  std::vector<std::int64_t> open_parts;
+  {
+    Statement st = db_.prepare(
+        "SELECT id FROM jobs WHERE parent_job_id = ? AND state IN ('queued', 'running') "
+        "ORDER BY id");
+    st.bind(1, id);
+    while (st.step()) open_parts.push_back(st.columnInt(0));
+  }
+  for (const std::int64_t part : open_parts) cancelInTransaction(part);
   tx.commit();
   return find(id);
 }

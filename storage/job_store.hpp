@@ -22,8 +22,11 @@ struct NewJob {
   std::optional<std::string> idempotency_key;
   std::string request_sha256;  // fingerprint of the request, to tell a retry from a new request
   std::string client;          // the quota key (api/client_identity.hpp); the queue is fair by it
-  // At most this many of the client's jobs may be queued, this one included.
+  // At most this many of the client's jobs may be queued, this one and its parts included.
   std::optional<int> max_queued;
+  // A sweep's part jobs (type sweep_part, parent_job_id this job), queued with it in one
+  // transaction: the options of each.
+  std::vector<std::string> part_options;
 };
 
 // The client has max_queued jobs queued already.
@@ -72,6 +75,7 @@ struct JobOutcome {
 class JobStore {
  public:
   explicit JobStore(Database& db) : db_(db) {}
+  Database& database() { return db_; }
 
   // Returns the job and whether it was created now (false: an idempotent retry of an earlier
   // request with the same key and fingerprint). Throws IdempotencyConflict, QueueQuotaExceeded.
@@ -93,6 +97,12 @@ class JobStore {
   // lease holds for `lease` unless renewed.
   std::optional<JobRecord> claimNext(const std::string& node = "",
                                      std::chrono::milliseconds lease = std::chrono::seconds(30));
+  // The same for the next queued part of sweep `parent_id` only: what the sweep's own worker
+  // takes on while parts are left, so a sweep never waits for a free worker.
+  std::optional<JobRecord> claimPart(std::int64_t parent_id, const std::string& node,
+                                     std::chrono::milliseconds lease);
+  // A sweep's parts, in id order.
+  std::vector<JobRecord> parts(std::int64_t parent_id);
   // Extends the lease of a running attempt; false when the attempt is no longer running (another
   // node re-queued it after the lease ran out): its worker must stop.
   bool renewLease(std::int64_t id, int attempt, std::chrono::milliseconds lease);
@@ -108,7 +118,8 @@ class JobStore {
                       const std::string& data);
 
   // Queued: cancelled at once. Running: flags it for the supervisor, which stops the worker.
-  // Finished: unchanged. Returns the job after the call, nullopt if unknown.
+  // Finished: unchanged. A sweep's unfinished parts go the same way. Returns the job after the
+  // call, nullopt if unknown.
   std::optional<JobRecord> requestCancel(std::int64_t id);
   std::vector<JobRecord> runningWithCancelRequest();
 
@@ -155,7 +166,14 @@ class JobStore {
   std::optional<std::pair<JobRecord, bool>> replay(const NewJob& job);
   // In the caller's transaction: state cancelled with the reason, and the final event.
   void markCancelled(std::int64_t id, const std::string& reason);
+  // In the caller's transaction: the claim of the first queued job that `where` selects.
+  std::optional<JobRecord> claimWhere(const std::string& where, std::optional<std::int64_t> bound,
+                                      const std::string& node, std::chrono::milliseconds lease);
+  void cancelInTransaction(std::int64_t id);
+  std::int64_t insertQueued(const NewJob& job, const std::string& type, const std::string& options,
+                            std::optional<std::int64_t> parent_id);
   std::int64_t appendEvent(std::int64_t id, const std::string& kind, const std::string& data);
+  friend class SweepPointStore;  // a point's event goes on the sweep's stream
   Database& db_;
 };
 

@@ -152,6 +152,24 @@ ALTER TABLE regress_runs ADD COLUMN stored_bytes BIGINT NOT NULL DEFAULT 0;
 UPDATE regress_runs SET stored_bytes = octet_length(results);
 CREATE INDEX regress_runs_by_client ON regress_runs(client);
 )sql",
+      // 8: parameter sweeps: part jobs (parent_job_id) and every point's result.
+      R"sql(
+ALTER TABLE jobs DROP CONSTRAINT jobs_type_check;
+ALTER TABLE jobs ADD CONSTRAINT jobs_type_check
+  CHECK (type IN ('lto', 'sim', 'sweep', 'sweep_part'));
+ALTER TABLE jobs ADD COLUMN parent_job_id BIGINT REFERENCES jobs(id);
+CREATE INDEX jobs_by_parent ON jobs(parent_job_id, state, id);
+CREATE TABLE sweep_points (
+  sweep_job_id BIGINT NOT NULL REFERENCES jobs(id),
+  point INTEGER NOT NULL,
+  part_job_id BIGINT NOT NULL REFERENCES jobs(id),
+  state TEXT NOT NULL CHECK (state IN ('solved', 'failed')),
+  lap_time_s DOUBLE PRECISION,
+  summary TEXT NOT NULL,
+  race_line TEXT,
+  PRIMARY KEY (sweep_job_id, point)
+);
+)sql",
   };
   return list;
 }

@@ -140,6 +140,31 @@ ALTER TABLE regress_runs ADD COLUMN stored_bytes INTEGER NOT NULL DEFAULT 0;
 UPDATE regress_runs SET stored_bytes = length(CAST(results AS BLOB));
 CREATE INDEX regress_runs_by_client ON regress_runs(client);
 )sql",
+      // 8: parameter sweeps. A sweep job fans out into part jobs (parent_job_id), each a chain
+      // of points that any worker claims; every point's result and race line is a row of
+      // sweep_points. The type CHECK grows by the two types: SQLite cannot alter a CHECK, and
+      // widening one leaves every row valid, so the table's stored SQL is edited in place (the
+      // procedure of SQLite's ALTER TABLE documentation, section 7); RESET makes this
+      // connection re-read it, the CREATE TABLE below bumps the schema cookie for the others.
+      R"sql(
+PRAGMA writable_schema=ON;
+UPDATE sqlite_schema SET sql = replace(sql, 'CHECK (type IN (''lto'', ''sim''))',
+  'CHECK (type IN (''lto'', ''sim'', ''sweep'', ''sweep_part''))')
+  WHERE type = 'table' AND name = 'jobs';
+PRAGMA writable_schema=RESET;
+ALTER TABLE jobs ADD COLUMN parent_job_id INTEGER REFERENCES jobs(id);
+CREATE INDEX jobs_by_parent ON jobs(parent_job_id, state, id);
+CREATE TABLE sweep_points (
+  sweep_job_id INTEGER NOT NULL REFERENCES jobs(id),
+  point INTEGER NOT NULL,
+  part_job_id INTEGER NOT NULL REFERENCES jobs(id),
+  state TEXT NOT NULL CHECK (state IN ('solved', 'failed')),
+  lap_time_s REAL,
+  summary TEXT NOT NULL,
+  race_line TEXT,
+  PRIMARY KEY (sweep_job_id, point)
+) WITHOUT ROWID;
+)sql",
   };
   return list;
 }

@@ -8,6 +8,7 @@ add_executable(pitwall
   lto_command.cpp
   sim_command.cpp
   remote_commands.cpp
+  sweep_command.cpp
   remote_command_support.cpp
   lap_commands.cpp
   job_option_flags.cpp

@@ -28,13 +28,17 @@ CommandLine::CommandLine(const std::vector<std::string>& args,
       continue;
     }
     if (!contains(known, key)) throw UsageError("unknown option --" + key);
-    if (inline_value) {
-      options_[key] = *inline_value;
-    } else {
-      if (i + 1 >= args.size()) throw UsageError("option --" + key + " needs a value");
-      options_[key] = args[++i];
+    if (!inline_value && i + 1 >= args.size()) {
+      throw UsageError("option --" + key + " needs a value");
     }
+    options_[key] = inline_value ? *inline_value : args[++i];
+    repeated_[key].push_back(options_[key]);
   }
+}
+
+std::vector<std::string> CommandLine::options(const std::string& key) const {
+  const auto it = repeated_.find(key);
+  return it == repeated_.end() ? std::vector<std::string>{} : it->second;
 }
 
 std::optional<std::string> CommandLine::option(const std::string& key) const {

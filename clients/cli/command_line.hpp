@@ -29,7 +29,9 @@ class CommandLine {
   CommandLine(const std::vector<std::string>& args, const std::vector<std::string>& known,
               const std::vector<std::string>& flags = {});
 
+  // The last value given for the key; options() every value, in order (a repeated option).
   std::optional<std::string> option(const std::string& key) const;
+  std::vector<std::string> options(const std::string& key) const;
   std::string required(const std::string& key) const;
   bool flag(const std::string& key) const;
   std::optional<double> number(const std::string& key) const;
@@ -38,6 +40,7 @@ class CommandLine {
 
  private:
   std::map<std::string, std::string> options_;
+  std::map<std::string, std::vector<std::string>> repeated_;
   std::vector<std::string> flags_set_;
   std::vector<std::string> positional_;
 };

@@ -94,6 +94,16 @@ const std::vector<CommandText>& commandTexts() {
       {"jobs",
        "  pitwall jobs [--state S] [--type lto|sim] [--track-id N] [--vehicle-id N] [--limit N]\n",
        "Lists jobs, newest first (a table on stderr, JSON on stdout).\n"},
+      {"sweep",
+       "  pitwall sweep (--track FILE | --track-id N) [--vehicle FILE | --vehicle-id N]\n"
+       "                --param KEY=FROM:TO:POINTS [--param KEY=FROM:TO:POINTS] [LTO OPTIONS]\n"
+       "                [--csv FILE] [--timeout S] [--quiet]\n",
+       "Queues a sweep job: the LTO at every point of one or two parameters' linspaces (KEY a\n"
+       "vehicle field such as mass_kg or tire_front.D, or a numeric LTO option such as\n"
+       "vx_max_mps; at most 400 points), each point warm-started from its neighbour, the points\n"
+       "spread over the server's workers. Follows it to its end and prints the table (point,\n"
+       "values, state, lap time, dT/d of each swept parameter); --csv FILE writes its CSV form.\n"
+       "exit 0 succeeded, 1 failed or cancelled, 6 timed out.\n"},
       {"compare",
        "  pitwall compare JOB_A JOB_B [--sectors corners|K | --sector-starts S1,S2,...]\n"
        "                  [--lap-a N] [--lap-b N]\n",
@@ -126,8 +136,8 @@ const std::vector<CommandText>& commandTexts() {
 }
 
 bool isRemote(const std::string& name) {
-  static const std::vector<std::string> remote = {"submit", "status",  "wait", "fetch",
-                                                  "jobs",   "compare", "log",  "analysis"};
+  static const std::vector<std::string> remote = {"submit",  "status", "wait",     "fetch", "jobs",
+                                                  "compare", "log",    "analysis", "sweep"};
   return std::find(remote.begin(), remote.end(), name) != remote.end();
 }
 
@@ -153,6 +163,7 @@ std::string commandUsage(const std::string& command) {
   for (const CommandText& t : commandTexts()) {
     if (command != t.name) continue;
     std::string text = std::string("usage:\n") + t.synopsis + "\n" + t.details;
+    if (command == "sweep") text += "LTO OPTIONS\n" + jobOptionFlagsUsage("lto");
     if (command == "submit") {
       text += "LTO OPTIONS\n" + jobOptionFlagsUsage("lto") + "SIM OPTIONS\n" +
               jobOptionFlagsUsage("sim");

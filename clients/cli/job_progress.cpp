@@ -108,6 +108,23 @@ std::string progressText(const std::string& event, const nlohmann::json& data) {
   if (!data.is_object()) return event;
   if (event == "iteration") return ltoProgressText(data);
   if (event == "progress") return simProgressText(data);
+  if (event == "point" && data.contains("summary") && data.at("summary").is_object()) {
+    // A sweep's point: its values and lap time.
+    const nlohmann::json& s = data.at("summary");
+    std::string text = "point " + std::to_string(data.value("stored", 0)) + "/" +
+                       std::to_string(data.value("total", 0));
+    if (s.contains("values") && s.at("values").is_object()) {
+      for (auto it = s.at("values").begin(); it != s.at("values").end(); ++it) {
+        if (it.value().is_number()) text += " " + it.key() + "=" + fixed(it.value().get<double>(), 4);
+      }
+    }
+    if (s.value("lap_time_s", nlohmann::json()).is_number()) {
+      text += ": " + fixed(s.at("lap_time_s").get<double>(), 4) + " s";
+    } else {
+      text += ": " + s.value("status", std::string("failed"));
+    }
+    return text;
+  }
   if (data.contains("reason") && data.at("reason").is_string()) {
     return event + ": " + data.at("reason").get<std::string>();
   }

@@ -41,6 +41,7 @@ int main(int argc, char** argv) {
     if (command == "fetch") return runFetchCommand(rest);
     if (command == "jobs") return runJobsCommand(rest);
     if (command == "compare") return runCompareCommand(rest);
+    if (command == "sweep") return runSweepCommand(rest);
     if (command == "log") return runLogCommand(rest);
     if (command == "analysis") return runAnalysisCommand(rest);
     throw UsageError("unknown command '" + command + "' (pitwall --help lists them)");

@@ -17,5 +17,8 @@ int runLogCommand(const std::vector<std::string>& args);
 int runAnalysisCommand(const std::vector<std::string>& args);
 // Two LTO jobs' race lines (GET /v1/compare): lap times, delta, the sectors that differ most.
 int runCompareCommand(const std::vector<std::string>& args);
+// A sweep job (one or two --param KEY=FROM:TO:POINTS), followed to its end: the table of lap
+// times on stdout, --csv FILE for the CSV form.
+int runSweepCommand(const std::vector<std::string>& args);
 
 }  // namespace pitwall::cli

@@ -11,6 +11,7 @@ target_sources(pitwall_solver PRIVATE
   race_line_sampling.cpp
   stage_sparsity.cpp
   lto_solver.cpp
+  sweep_plan.cpp
   lto_vehicle.cpp
   lap_time_sensitivity.cpp
   regularization_adjoint.cpp

@@ -471,6 +471,124 @@ void finishResult(const Track& track, const VehicleParams& file_vehicle,
   }
 }
 
+
+// The Ipopt solves of one LTO call and the bookkeeping they share: the LTO's car, the
+// iterations over every solve, where the progress reports are, the linear solver's fallback.
+class GridSolves {
+ public:
+  GridSolves(const Track& track, const VehicleParams& vehicle, const LtoOptions& options,
+             const LtoProgressCallback& progress, LtoResult& result)
+      : track_(track), vehicle_(vehicle), options_(options), progress_(progress), result_(result) {
+    vx_max_ = ltoSpeedLimit(vehicle, options);
+  }
+
+  double vxMax() const { return vx_max_; }
+  int iterations() const { return iterations_; }
+  LtoProgress& where() { return where_; }
+
+  // Grid `number` (0 the coarse start, 1 the grid asked for, + 1 per refinement round) and the
+  // stage of its next solve.
+  void onGrid(int number, const char* stage) {
+    where_.grid = number;
+    where_.stage = stage;
+  }
+
+  IpoptRun attempt(const LtoGrid& g, std::vector<double> guess, int max_iter,
+                   const LtoMultipliers* warm = nullptr) {
+    const bool chain = options_.linear_solver == LtoLinearSolver::BlockChain;
+    where_.iteration = iterations_;
+    where_.grid_nodes = g.intervalCount() - 1;
+    IpoptRun r = runIpopt(vehicle_, g, vx_max_, chain ? guess : std::move(guess), options_,
+                          progress_, where_, max_iter, options_.linear_solver, warm);
+    iterations_ += r.iterations;
+    if (r.linear_solver_failed && !stopped(r.status)) {
+      ++result_.linear_solver_fallbacks;
+      where_.iteration = iterations_;
+      where_.stage = "fallback";
+      r = runIpopt(vehicle_, g, vx_max_, std::move(guess), options_, progress_, where_, max_iter,
+                   LtoLinearSolver::Mumps, warm);
+      iterations_ += r.iterations;
+    }
+    where_.stage = "retry";  // what another solve of this grid would be
+    return r;
+  }
+
+  // Mesh refinement: halve the intervals where the line between the collocation points asks
+  // for more than the model gives, and solve again from the interpolated solution, at most
+  // options.max_refinements rounds from `grid`.
+  void refine(LtoGrid& grid, IpoptRun& run) {
+    for (int round = 0; options_.refine && options_.scheme != LtoScheme::Euler &&
+                        round < options_.max_refinements && converged(run.status);
+         ++round) {
+      LtoResult trial;
+      describeSolution(track_, vehicle_, grid, run.solution, trial);
+      const std::vector<int> pieces = intervalsToRefine(track_, vehicle_, grid, trial.points);
+      const int total = std::accumulate(pieces.begin(), pieces.end(), 0);
+      if (total == grid.intervalCount() || total > options_.max_intervals) break;
+      LtoGrid fine = refineLtoGrid(track_, grid, pieces);
+      // From the coarser solution a refined grid usually converges in 7-20 iterations. When it
+      // does not, Ipopt has strayed (an early step into high infeasibility): on the 21_05_2023
+      // centre line with D = 1.8 and m = 190 kg it ended at a point of local infeasibility
+      // after 933 iterations, and the coarse line, 2 cm past an edge between its points,
+      // failed; on berlin_2018 with D = 1.6, m = 150 kg two refined grids wandered 527 and 910
+      // iterations. So it gets a short budget, then the usual guess on the refined grid is a
+      // fresh try.
+      const int refined_budget = std::min(options_.max_iterations, kRefinedIterationBudget);
+      const LtoMultipliers warm =
+          resampleMultipliers(grid, run.multipliers, fine, stageInequalityCount(vehicle_));
+      onGrid(result_.refinements + 2, "start");
+      IpoptRun refined = attempt(fine, resampleSolution(vehicle_, grid, run.solution, fine),
+                                 refined_budget, &warm);
+      if (!converged(refined.status) && !stopped(refined.status)) {
+        refined = attempt(fine, ltoInitialGuess(vehicle_, fine, vx_max_), options_.max_iterations);
+      }
+      if (stopped(refined.status)) {
+        run = std::move(refined);
+        grid = std::move(fine);
+        break;
+      }
+      if (!converged(refined.status)) break;  // keep the last converged grid
+      run = std::move(refined);
+      grid = std::move(fine);
+      ++result_.refinements;
+    }
+  }
+
+ private:
+  const Track& track_;
+  const VehicleParams& vehicle_;
+  const LtoOptions& options_;
+  LtoProgressCallback progress_;  // a copy: callers pass temporaries
+  LtoResult& result_;
+  double vx_max_ = 0.0;
+  int iterations_ = 0;  // Ipopt iterations over all attempts
+  LtoProgress where_;
+};
+
+// The grid of a solution for a car whose edge margin (and so the LTO's inset) may differ.
+LtoGrid gridForCar(const LtoSolutionPoint& from, const VehicleParams& vehicle,
+                   const LtoOptions& options, const char* caller) {
+  LtoGrid grid = from.grid;
+  if (grid.scheme != options.scheme) {
+    throw std::invalid_argument(std::string(caller) +
+                                ": the options' scheme is not the solution's");
+  }
+  const double inset_change = ltoInset(vehicle, options.scheme) - grid.inset;
+  grid.inset += inset_change;
+  for (StageData& d : grid.stages) {
+    d.width_left -= inset_change;
+    d.width_right -= inset_change;
+  }
+  if (from.z.size() != grid.s.size() * kStageVars) {
+    throw std::invalid_argument(std::string(caller) + ": the solution does not match its grid");
+  }
+  return grid;
+}
+
+double secondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
 }  // namespace
 
 LtoResult solveLto(const Track& track, const VehicleParams& file_vehicle, const LtoOptions& options,
@@ -484,42 +602,16 @@ LtoResult solveLto(const Track& track, const VehicleParams& file_vehicle, const 
   if (options.max_iterations < 1) throw std::invalid_argument("max_iterations must be >= 1");
   LtoGrid grid =
       makeLtoGrid(track, options.nodes, options.scheme, ltoInset(vehicle, options.scheme));
-  const double vx_max = ltoSpeedLimit(vehicle, options);
 
   LtoResult result = resultFor(grid, options);
+  GridSolves solves(track, vehicle, options, progress, result);
+  const double vx_max = solves.vxMax();
 
   std::lock_guard<std::mutex> lock(ipoptMutex());
   const auto start = std::chrono::steady_clock::now();
   IpoptRun run;
-  int iterations = 0;  // Ipopt iterations over all attempts
-  // Where the progress reports are: the grid (0 the coarse start, 1 the grid asked for, + 1 per
-  // refinement round) and the stage of its solve.
-  LtoProgress where;
-  where.max_grids =
+  solves.where().max_grids =
       1 + (options.refine && options.scheme != LtoScheme::Euler ? options.max_refinements : 0);
-  auto attempt = [&](const LtoGrid& g, std::vector<double> guess, int max_iter,
-                     const LtoMultipliers* warm = nullptr) {
-    const bool chain = options.linear_solver == LtoLinearSolver::BlockChain;
-    where.iteration = iterations;
-    where.grid_nodes = g.intervalCount() - 1;
-    IpoptRun r = runIpopt(vehicle, g, vx_max, chain ? guess : std::move(guess), options, progress,
-                          where, max_iter, options.linear_solver, warm);
-    iterations += r.iterations;
-    if (r.linear_solver_failed && !stopped(r.status)) {
-      ++result.linear_solver_fallbacks;
-      where.iteration = iterations;
-      where.stage = "fallback";
-      r = runIpopt(vehicle, g, vx_max, std::move(guess), options, progress, where, max_iter,
-                   LtoLinearSolver::Mumps, warm);
-      iterations += r.iterations;
-    }
-    where.stage = "retry";  // what another solve of this grid would be
-    return r;
-  };
-  auto onGrid = [&](int number, const char* stage) {
-    where.grid = number;
-    where.stage = stage;
-  };
   // Direct solve from the quasi-steady-state guess: enough for most tracks. When it does not
   // converge within a short budget (Ipopt sometimes strays: an early long step into high
   // infeasibility), a grid with room for a coarser one solves that first and starts from it;
@@ -531,71 +623,36 @@ LtoResult solveLto(const Track& track, const VehicleParams& file_vehicle, const 
   const bool can_coarsen = options.nodes > 2 * coarse_nodes;
   const int direct_budget = std::min(options.max_iterations, kDirectIterationBudget);
   const bool budget_left = options.max_iterations > direct_budget;
-  onGrid(1, "start");
-  run = attempt(grid, ltoInitialGuess(vehicle, grid, vx_max), direct_budget);
+  solves.onGrid(1, "start");
+  run = solves.attempt(grid, ltoInitialGuess(vehicle, grid, vx_max), direct_budget);
   if (can_coarsen && budget_left && !converged(run.status) && !stopped(run.status)) {
     const LtoGrid coarse = makeLtoGrid(track, coarse_nodes, options.scheme, grid.inset);
-    onGrid(0, "coarse");
+    solves.onGrid(0, "coarse");
     const IpoptRun first =
-        attempt(coarse, ltoInitialGuess(vehicle, coarse, vx_max), options.max_iterations);
-    onGrid(1, "retry");
+        solves.attempt(coarse, ltoInitialGuess(vehicle, coarse, vx_max), options.max_iterations);
+    solves.onGrid(1, "retry");
     if (converged(first.status)) {
-      run = attempt(grid, interpolateStages(coarse, first.solution, grid), options.max_iterations);
+      run = solves.attempt(grid, interpolateStages(coarse, first.solution, grid),
+                           options.max_iterations);
     } else if (stopped(first.status)) {
       run = first;
     } else {
-      run = attempt(grid, ltoInitialGuess(vehicle, grid, vx_max), options.max_iterations);
+      run = solves.attempt(grid, ltoInitialGuess(vehicle, grid, vx_max), options.max_iterations);
     }
   }
   // Ipopt can end "infeasible" at a local point from a fast guess (track_1_cones with D = 1.8,
   // m = 150 kg, a car with more grip than the default); a slower guess starts further from the
   // friction limit.
   if (!converged(run.status) && !stopped(run.status)) {
-    run = attempt(grid, ltoInitialGuess(vehicle, grid, vx_max, kCautiousGuessGrip),
-                  options.max_iterations);
+    run = solves.attempt(grid, ltoInitialGuess(vehicle, grid, vx_max, kCautiousGuessGrip),
+                         options.max_iterations);
   }
   if (!can_coarsen && budget_left && !converged(run.status) && !stopped(run.status)) {
-    run = attempt(grid, ltoInitialGuess(vehicle, grid, vx_max), options.max_iterations);
+    run = solves.attempt(grid, ltoInitialGuess(vehicle, grid, vx_max), options.max_iterations);
   }
-  // Mesh refinement: halve the intervals where the line between the collocation points asks
-  // for more than the model gives, and solve again from the interpolated solution.
-  for (int round = 0; options.refine && options.scheme != LtoScheme::Euler &&
-                      round < options.max_refinements && converged(run.status);
-       ++round) {
-    LtoResult trial;
-    describeSolution(track, vehicle, grid, run.solution, trial);
-    const std::vector<int> pieces = intervalsToRefine(track, vehicle, grid, trial.points);
-    const int total = std::accumulate(pieces.begin(), pieces.end(), 0);
-    if (total == grid.intervalCount() || total > options.max_intervals) break;
-    LtoGrid fine = refineLtoGrid(track, grid, pieces);
-    // From the coarser solution a refined grid usually converges in 7-20 iterations. When it
-    // does not, Ipopt has strayed (an early step into high infeasibility): on the 21_05_2023
-    // centre line with D = 1.8 and m = 190 kg it ended at a point of local infeasibility after
-    // 933 iterations, and the coarse line, 2 cm past an edge between its points, failed; on
-    // berlin_2018 with D = 1.6, m = 150 kg two refined grids wandered 527 and 910 iterations.
-    // So it gets a short budget, then the usual guess on the refined grid is a fresh try.
-    const int refined_budget = std::min(options.max_iterations, kRefinedIterationBudget);
-    const LtoMultipliers warm =
-        resampleMultipliers(grid, run.multipliers, fine, stageInequalityCount(vehicle));
-    onGrid(result.refinements + 2, "start");
-    IpoptRun refined =
-        attempt(fine, resampleSolution(vehicle, grid, run.solution, fine), refined_budget, &warm);
-    if (!converged(refined.status) && !stopped(refined.status)) {
-      refined = attempt(fine, ltoInitialGuess(vehicle, fine, vx_max), options.max_iterations);
-    }
-    if (stopped(refined.status)) {
-      run = std::move(refined);
-      grid = std::move(fine);
-      break;
-    }
-    if (!converged(refined.status)) break;  // keep the last converged grid
-    run = std::move(refined);
-    grid = std::move(fine);
-    ++result.refinements;
-  }
-  const double solve_time_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  finishResult(track, file_vehicle, vehicle, options, grid, run, iterations, solve_time_s, result);
+  solves.refine(grid, run);
+  finishResult(track, file_vehicle, vehicle, options, grid, run, solves.iterations(),
+               secondsSince(start), result);
   if (last) *last = LtoSolutionPoint{grid, run.solution, run.multipliers};
   return result;
 }
@@ -603,39 +660,52 @@ LtoResult solveLto(const Track& track, const VehicleParams& file_vehicle, const 
 LtoResult resolveLto(const Track& track, const VehicleParams& file_vehicle,
                      const LtoOptions& options, const LtoSolutionPoint& from) {
   const VehicleParams vehicle = ltoVehicle(file_vehicle, options);
-  LtoGrid grid = from.grid;
-  if (grid.scheme != options.scheme) {
-    throw std::invalid_argument("resolveLto: the options' scheme is not the solution's");
-  }
-  const double inset_change = ltoInset(vehicle, options.scheme) - grid.inset;
-  grid.inset += inset_change;
-  for (StageData& d : grid.stages) {
-    d.width_left -= inset_change;
-    d.width_right -= inset_change;
-  }
-  if (from.z.size() != grid.s.size() * kStageVars) {
-    throw std::invalid_argument("resolveLto: the solution does not match its grid");
-  }
-  const double vx_max = ltoSpeedLimit(vehicle, options);
+  const LtoGrid grid = gridForCar(from, vehicle, options, "resolveLto");
   LtoResult result = resultFor(grid, options);
+  GridSolves solves(track, vehicle, options, {}, result);
 
   std::lock_guard<std::mutex> lock(ipoptMutex());
   const auto start = std::chrono::steady_clock::now();
-  LtoProgress where;
-  where.grid_nodes = grid.intervalCount() - 1;
-  IpoptRun run = runIpopt(vehicle, grid, vx_max, from.z, options, {}, where, options.max_iterations,
-                          options.linear_solver, &from.multipliers);
-  int iterations = run.iterations;
-  if (run.linear_solver_failed && !stopped(run.status)) {
-    ++result.linear_solver_fallbacks;
-    run = runIpopt(vehicle, grid, vx_max, from.z, options, {}, where, options.max_iterations,
-                   LtoLinearSolver::Mumps, &from.multipliers);
-    iterations += run.iterations;
-  }
-  const double solve_time_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  finishResult(track, file_vehicle, vehicle, options, grid, run, iterations, solve_time_s, result);
+  const IpoptRun run = solves.attempt(grid, from.z, options.max_iterations, &from.multipliers);
+  finishResult(track, file_vehicle, vehicle, options, grid, run, solves.iterations(),
+               secondsSince(start), result);
   return result;
+}
+
+LtoResult continueLto(const Track& track, const VehicleParams& file_vehicle,
+                      const LtoOptions& options, const LtoSolutionPoint& from,
+                      const LtoProgressCallback& progress, LtoSolutionPoint* last) {
+  const VehicleParams vehicle = ltoVehicle(file_vehicle, options);
+  if (options.vx_max && !(*options.vx_max > vehicle.vx_min)) {
+    throw std::invalid_argument("vmax must exceed the vehicle's vx_min of " +
+                                std::to_string(vehicle.vx_min) + " m/s");
+  }
+  LtoGrid grid = gridForCar(from, vehicle, options, "continueLto");
+  LtoResult result = resultFor(grid, options);
+  GridSolves solves(track, vehicle, options, progress, result);
+  {
+    std::lock_guard<std::mutex> lock(ipoptMutex());
+    const auto start = std::chrono::steady_clock::now();
+    solves.where().max_grids = 1 + (options.refine && options.scheme != LtoScheme::Euler
+                                        ? options.max_refinements
+                                        : 0);
+    solves.onGrid(1, "start");
+    IpoptRun run = solves.attempt(grid, from.z,
+                                  std::min(options.max_iterations, kRefinedIterationBudget),
+                                  &from.multipliers);
+    if (converged(run.status) || stopped(run.status)) {
+      solves.refine(grid, run);
+      finishResult(track, file_vehicle, vehicle, options, grid, run, solves.iterations(),
+                   secondsSince(start), result);
+      if (last) *last = LtoSolutionPoint{grid, run.solution, run.multipliers};
+      return result;
+    }
+  }
+  // The neighbour's point led Ipopt astray (a car far from it): the cold solve decides.
+  const int spent = solves.iterations();
+  LtoResult cold = solveLto(track, file_vehicle, options, progress, last);
+  cold.iterations += spent;
+  return cold;
 }
 
 }  // namespace pitwall

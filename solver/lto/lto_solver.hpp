@@ -32,4 +32,13 @@ LtoResult solveLto(const Track& track, const VehicleParams& vehicle, const LtoOp
 LtoResult resolveLto(const Track& track, const VehicleParams& vehicle, const LtoOptions& options,
                      const LtoSolutionPoint& from);
 
+// A solve of a nearby car that starts where `from` ended: on its grid, warm-started in the
+// primal and the dual variables, then refined by this car's own criterion as solveLto refines
+// (so the grid only gains the intervals this car asks for). A sweep walks from one point to the
+// next with it. When the warm start does not converge within the refined grids' short budget,
+// the result is that of a cold solveLto. `last` as for solveLto.
+LtoResult continueLto(const Track& track, const VehicleParams& vehicle, const LtoOptions& options,
+                      const LtoSolutionPoint& from, const LtoProgressCallback& progress = {},
+                      LtoSolutionPoint* last = nullptr);
+
 }  // namespace pitwall

@@ -45,3 +45,9 @@ add_executable(bench_lto_sensitivity bench_lto_sensitivity.cpp)
 target_include_directories(bench_lto_sensitivity PRIVATE ${CMAKE_SOURCE_DIR})
 target_link_libraries(bench_lto_sensitivity PRIVATE pitwall_solver)
 target_compile_definitions(bench_lto_sensitivity PRIVATE PITWALL_DATA_DIR="${PITWALL_DATA_DIR}")
+
+# A sweep's warm-started chains against cold solves of every point (docs/lto.md "Sweeps").
+add_executable(bench_lto_sweep bench_lto_sweep.cpp)
+target_include_directories(bench_lto_sweep PRIVATE ${CMAKE_SOURCE_DIR})
+target_link_libraries(bench_lto_sweep PRIVATE pitwall_solver)
+target_compile_definitions(bench_lto_sweep PRIVATE PITWALL_DATA_DIR="${PITWALL_DATA_DIR}")

@@ -702,3 +702,57 @@ test('with --reads-need-token the download links send the token and save what th
   }
   assert.deepEqual(pageErrors, []);
 });
+
+// A sweep from the page: lap time against one parameter as a line, against two as a heat map,
+// each drawn from the API's table (the plot's points are its solved rows), the caption naming
+// its fastest point, and the CSV download the bytes the API serves.
+test('a parameter sweep is plotted: a line for one parameter, a heat map for two', {
+  timeout: 2 * SOLVE_TIMEOUT_MS,
+}, async () => {
+  const tracks = (await apiJson('GET', '/v1/tracks')).body.items;
+  const fsg = tracks.find((t) => t.name === 'FSG');
+  assert.ok(fsg, 'FSG was uploaded by the first test');
+  await page.goto(`${server.baseUrl}/`);
+  await page.waitForSelector('body[data-ready="true"]');
+  await page.selectOption('#track-select', String(fsg.id));
+  await page.waitForSelector('#start-sweep:not([disabled])');
+  await page.fill('#lto-options [data-option="nodes"]', '300');
+  const runSweep = async (kind, points) => {
+    await page.click('#start-sweep');
+    await page.waitForFunction(() => /job #\d+ (succeeded|failed|cancelled)/.test(
+      document.getElementById('sweep-status').textContent), null, { timeout: SOLVE_TIMEOUT_MS });
+    assert.match(await page.textContent('#sweep-status'), /job #\d+ succeeded/);
+    await page.waitForSelector(`#sweep-plot[data-kind="${kind}"][data-points="${points}"]`);
+    const id = (await page.getAttribute('#download-sweep', 'href')).match(/\/v1\/jobs\/(\d+)\/result/)[1];
+    const table = (await apiJson('GET', `/v1/jobs/${id}/result`)).body;
+    assert.equal(table.solved, points);
+    const fastest = Math.min(...table.points.map((p) => p.lap_time_s));
+    assert.match(await page.textContent('#sweep-caption'), new RegExp(`fastest ${fastest.toFixed(3)} s`));
+    const drawn = await colouredPixels('#sweep-plot');
+    return { id, drawn };
+  };
+  await page.fill('#sweep-name-0', 'mass_kg');
+  await page.fill('#sweep-from-0', '170');
+  await page.fill('#sweep-to-0', '230');
+  await page.fill('#sweep-points-0', '4');
+  const line = await runSweep('line', 4);
+  assert.ok(line.drawn > 200, `the line has ${line.drawn} coloured pixels`);
+  const csv = await download('#download-sweep');
+  assert.ok(csv.equals(await apiBytes(`/v1/jobs/${line.id}/result?format=csv`)), 'CSV download differs');
+
+  await page.fill('#sweep-points-0', '2');
+  await page.fill('#sweep-name-1', 'tire_front.D');
+  await page.fill('#sweep-from-1', '1.3');
+  await page.fill('#sweep-to-1', '1.5');
+  await page.fill('#sweep-points-1', '2');
+  const heat = await runSweep('heatmap', 4);
+  // Four cells fill most of the plot's area in the ramp's colours.
+  assert.ok(heat.drawn > 20000, `the heat map has ${heat.drawn} coloured pixels`);
+  await page.locator('#sweep-plot').scrollIntoViewIfNeeded();
+  await page.screenshot({ path: path.join(tmpdir(), 'pitwall-web-sweep.png'), fullPage: true });
+  // The page opens a sweep at its address too.
+  await page.goto(`${server.baseUrl}/#job=${line.id}`);
+  await page.waitForSelector('body[data-ready="true"]');
+  await page.waitForSelector('#sweep-plot[data-kind="line"][data-points="4"]');
+  assert.deepEqual(pageErrors, []);
+});

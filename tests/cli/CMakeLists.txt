@@ -34,6 +34,10 @@ add_test(NAME cli.sim_bad_raceline_exit_3 COMMAND sh -c "echo 'not a race line' 
 add_test(NAME cli.remote_commands COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/remote_commands_test.sh
          $<TARGET_FILE:pitwall> $<TARGET_FILE:pitwall-server> ${FSG})
 set_tests_properties(cli.remote_commands PROPERTIES TIMEOUT 300)
+# pitwall sweep against a real server: a 2 x 2 sweep's table and CSV, its exit codes. ~5 s.
+add_test(NAME cli.sweep_command COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_command_test.sh
+         $<TARGET_FILE:pitwall> $<TARGET_FILE:pitwall-server> ${FSG})
+set_tests_properties(cli.sweep_command PROPERTIES TIMEOUT 120)
 # pitwall log and pitwall analysis against a real server: an FSG solve and a one-lap sim.
 add_test(NAME cli.lap_commands COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/lap_commands_test.sh
          $<TARGET_FILE:pitwall> $<TARGET_FILE:pitwall-server> ${FSG})

@@ -185,6 +185,27 @@ expect_code "$i" 200
 expect_json "$i" '(.delta_s | type) == "number" and (.delta_s | fabs) < 0.5 and (.largest_sectors | length) == 3
   and all(.largest_sectors[]; (.name | type) == "string" and (.delta_s | type) == "number")'
 
+submitted SWEEP
+sweep=$job
+server_json "/v1/jobs/$sweep" '.type == "sweep" and .state == "succeeded" and .result.solved == 11
+  and .result.fastest.values.mass_kg == 250'
+followed SWEEP
+find_cmd '$S/v1/jobs/$SWEEP/result | jq'
+expect_code "$i" 200
+# Eleven rows, the masses as asked, every lap time solved; in the paper's model a heavier car is
+# faster (grip grows with the load, drag does not): the lap time falls along the sweep.
+[ "$(grep -c . "$work/out/$i")" -eq 11 ] || fail "the sweep's table has not 11 rows: $(out "$i")"
+jq -se 'map(.mass_kg) == [150,160,170,180,190,200,210,220,230,240,250]
+  and all(.[]; (.lap_time_s | type) == "number" and (.s_per_unit.mass_kg | type) == "number")
+  and ([.[].lap_time_s] | . == (sort | reverse))' "$work/out/$i" > /dev/null ||
+  fail "the sweep's rows: $(out "$i")"
+find_cmd 'sweep.csv "$S/v1/jobs/$SWEEP/result?format=csv"'
+expect_code "$i" 200
+head -n 1 "$work/repo/sweep.csv" | grep -q '^point,mass_kg,state,lap_time_s,s_per_unit:mass_kg,' &&
+  [ "$(grep -c ',solved,' "$work/repo/sweep.csv")" -eq 11 ] || fail "sweep.csv: $(head -c 600 "$work/repo/sweep.csv")"
+find_cmd 'point_0.json $S/v1/jobs/$SWEEP/points/0/raceline'
+expect_code "$i" 200
+jq -e '(.points | length) > 100' "$work/repo/point_0.json" > /dev/null || fail "point_0.json has no points"
 find_cmd '$S/v1/jobs?state=running&type=lto&limit=10'
 expect_code "$i" 200
 expect_json "$i" '(.items | type) == "array" and all(.items[]; .state == "running" and .type == "lto")'

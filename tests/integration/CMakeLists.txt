@@ -22,6 +22,7 @@ add_executable(pitwall_integration_tests
   secrets_test.cpp
   small_findings_test.cpp
   stream_wakeup_test.cpp
+  sweep_test.cpp
   system_test.cpp
   track_parse_budget_test.cpp
   tracks_test.cpp

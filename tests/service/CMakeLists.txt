@@ -18,6 +18,7 @@ add_executable(pitwall_service_tests
   api_analysis_test.cpp
   job_progress_estimate_test.cpp
   job_option_table_test.cpp
+  sweep_options_test.cpp
   request_guard_test.cpp
   regress_report_test.cpp
 )

@@ -71,6 +71,8 @@ export const api = {
   // sectorStarts: the user's own sector starts ("50, 150"), empty for the corners.
   compare: (a, b, sectorStarts) => request('GET', `/v1/compare?${lapQuery({ a, b }, sectorStarts)}`),
   raceLine: (id) => request('GET', `/v1/jobs/${id}/raceline?format=json`),
+  // A sweep's table: every point, solved or not yet.
+  result: (id) => request('GET', `/v1/jobs/${id}/result`),
   simLog: (id) => request('GET', `/v1/jobs/${id}/log`, { as: 'text' }),
   analysis: (id, lap, sectorStarts) =>
     request('GET', `/v1/jobs/${id}/analysis?${lapQuery({ lap }, sectorStarts)}`),

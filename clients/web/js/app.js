@@ -18,6 +18,7 @@ import { renderSensitivityTable } from './sensitivity_table.js';
 import { drawGG, drawLapChannels, readout } from './lap_analysis_plot.js';
 import { watchJob } from './job_watch.js';
 import { drawProfile } from './profile_plot.js';
+import { drawSweepPlot } from './sweep_plot.js';
 import { wireSZoom } from './s_zoom.js';
 import { parseSimLog } from './sim_log.js';
 import { drawTrackMap } from './track_map.js';
@@ -38,6 +39,7 @@ const state = {
   // The s range every plot over s shows (profile, comparison, lap analysis), null for the whole
   // lap: zoomed in one, zoomed in all; kept when the lap or the comparison changes.
   sRange: null,
+  sweep: null, // {job, table (GET /v1/jobs/{id}/result)} of the sweep shown
 };
 // What each plot over s last drew: mouse x → s (s_zoom.js).
 const plotGeometry = { profile: null, compare: null, analysis: null };
@@ -92,6 +94,8 @@ function redraw() {
       }
       : null;
     drawTrackMap($('track-map'), { ...state, driven, compared });
+    $('sweep-view').hidden = !state.sweep;
+    if (state.sweep) $('sweep-caption').textContent = drawSweepPlot($('sweep-plot'), state.sweep.table);
     $('compare-view').hidden = !c;
     $('profile-view').hidden = Boolean(c);
     const length = state.track ? state.track.facts.length_m : 0;
@@ -200,6 +204,12 @@ function progressText(kind, d) {
       return `${grid ? grid + ': ' : ''}Ipopt iteration ${d.iteration}: objective ` +
         `${Number(d.objective).toFixed(3)}, primal infeasibility ${Number(d.inf_pr).toExponential(1)}`;
     }
+    case 'point': {
+      const s = d.summary || {};
+      const at = Object.entries(s.values || {}).map(([k, v]) => `${k} = ${v}`).join(', ');
+      const lap = typeof s.lap_time_s === 'number' ? `${s.lap_time_s.toFixed(3)} s` : s.status;
+      return `point ${d.stored} of ${d.total} (${at}): ${lap}`;
+    }
     case 'progress':
       return `lap ${Math.min(d.laps_completed + 1, d.laps || Infinity)}${d.laps ? ' of ' + d.laps : ''}, ` +
         `t = ${d.sim_time_s.toFixed(1)} s, s = ${d.s_m.toFixed(0)} m, ${d.laps_completed} lap(s) done`;
@@ -212,6 +222,7 @@ function progressText(kind, d) {
 const sections = {
   lto: { bar: 'lto-progress', status: 'lto-status', cancel: 'cancel-lto', job: null, watch: null },
   sim: { bar: 'sim-progress', status: 'sim-status', cancel: 'cancel-sim', job: null, watch: null },
+  sweep: { bar: 'sweep-progress', status: 'sweep-status', cancel: 'cancel-sweep', job: null, watch: null },
 };
 
 function finishedText(job) {
@@ -219,8 +230,9 @@ function finishedText(job) {
 }
 
 function updateButtons() {
-  const following = sections.lto.watch || sections.sim.watch;
+  const following = sections.lto.watch || sections.sim.watch || sections.sweep.watch;
   $('start-lto').disabled = !state.track || Boolean(following);
+  $('start-sweep').disabled = !state.track || Boolean(following);
   $('start-sim').disabled = !state.ltoJob || Boolean(following);
   $('start-compare').disabled = !$('compare-a').value || !$('compare-b').value ||
     $('compare-a').value === $('compare-b').value;
@@ -239,7 +251,7 @@ function releaseSection(section) {
 
 // Follows a queued or running job in its section; resolves with the final job, or null when
 // the user moved to another job first.
-async function follow(kind, job, estimate) {
+async function follow(kind, job, estimate, onEvent = null) {
   const section = sections[kind];
   releaseSection(section);
   const watch = new AbortController();
@@ -261,6 +273,7 @@ async function follow(kind, job, estimate) {
           updateButtons();
         }
         status.textContent = `job #${job.id}: ${progressText(event, data)}`;
+        if (onEvent) onEvent(event, data);
       },
       estimate,
       watch.signal,
@@ -347,6 +360,64 @@ async function startLto() {
     vehicle_id: Number($('vehicle-select').value),
   });
   if (job && job.state === 'succeeded') await showLto(job);
+}
+
+// ---- parameter sweeps -----------------------------------------------------------------------
+
+function sweepParams() {
+  const params = [];
+  for (const i of [0, 1]) {
+    const name = $(`sweep-name-${i}`).value.trim();
+    if (!name) continue;
+    const number = (field) => Number($(`sweep-${field}-${i}`).value);
+    params.push({ name, from: number('from'), to: number('to'), points: number('points') });
+  }
+  return params;
+}
+
+// The sweep's table, drawn; fetched again as its points come in.
+async function showSweepTable(job) {
+  state.sweep = { job, table: await api.result(job.id) };
+  const csv = $('download-sweep');
+  csv.href = `/v1/jobs/${job.id}/result?format=csv`;
+  csv.download = `pitwall-job-${job.id}-sweep.csv`;
+  redraw();
+}
+
+async function showSweepJob(job) {
+  const section = sections.sweep;
+  releaseSection(section);
+  section.job = job;
+  $('sweep-progress').value = job.state === 'succeeded' ? 1 : job.progress || 0;
+  $('sweep-status').textContent = finishedText(job);
+  await showSweepTable(job);
+  if (job.state === 'queued' || job.state === 'running') {
+    let fetching = null;
+    follow('sweep', job, {}, (event) => {
+      // One fetch at a time: points may come faster than the table's round trip.
+      if (event === 'point' && !fetching) fetching = showSweepTable(job).finally(() => { fetching = null; });
+    })
+      .then((done) => (done ? showSweepTable(done) : null))
+      .catch(showError);
+  }
+  updateButtons();
+}
+
+async function startSweep() {
+  clearError();
+  const fieldset = $('lto-options');
+  clearFieldErrors(fieldset);
+  if (placeUnreadableNumbers(fieldset)) return;
+  const job = await api.createJob({
+    type: 'sweep',
+    track_id: state.track.id,
+    vehicle_id: Number($('vehicle-select').value),
+    options: { ...readOptions(fieldset), params: sweepParams() },
+  });
+  showAddress({ view: 'job', job: job.id });
+  route = addressOf({ view: 'job', job: job.id });
+  refreshJobs();
+  await showSweepJob(job);
 }
 
 // A failed simulation (the car left the track) still has a log: it is drawn as far as it got.
@@ -537,6 +608,12 @@ async function cancelJob(job) {
 async function openJob(id) {
   hideCompare();
   const job = await api.job(id);
+  if (job.type === 'sweep_part') return openJob(job.parent_job_id);
+  if (job.type === 'sweep') {
+    if (!state.track || state.track.id !== job.track_id) await selectTrack(job.track_id);
+    return showSweepJob(job);
+  }
+  state.sweep = null;
   const lto = job.type === 'lto' ? job : await api.job(job.lto_job_id);
   if (!state.track || state.track.id !== job.track_id) await selectTrack(job.track_id);
   releaseSection(sections.sim);
@@ -791,6 +868,8 @@ function init() {
   );
   $('start-lto').addEventListener('click', guarded(startLto));
   $('start-sim').addEventListener('click', guarded(startSim));
+  $('start-sweep').addEventListener('click', guarded(startSweep));
+  $('cancel-sweep').addEventListener('click', guarded(() => cancelJob(sections.sweep.job)));
   $('cancel-lto').addEventListener('click', guarded(() => cancelJob(sections.lto.job)));
   $('cancel-sim').addEventListener('click', guarded(() => cancelJob(sections.sim.job)));
   $('refresh-jobs').addEventListener('click', refreshJobs);
@@ -805,6 +884,7 @@ function init() {
   wireDownload($('download-tum'));
   wireDownload($('download-json'));
   wireDownload($('download-log'));
+  wireDownload($('download-sweep'));
   wireZoom();
   $('analysis-lap').addEventListener(
     'change',
@@ -820,6 +900,7 @@ function init() {
   new ResizeObserver(redraw).observe($('track-map'));
   new ResizeObserver(redraw).observe($('compare-plot'));
   new ResizeObserver(redraw).observe($('profile'));
+  new ResizeObserver(redraw).observe($('sweep-plot'));
   new ResizeObserver(redraw).observe($('analysis-plot'));
   guarded(async () => {
     const [defaults] = await Promise.all([api.jobOptions(), loadTracks(), loadVehicles()]);

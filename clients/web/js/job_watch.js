@@ -3,7 +3,7 @@
 import { api } from './api.js';
 
 const FINAL = ['succeeded', 'failed', 'cancelled'];
-const PROGRESS_EVENTS = ['queued', 'started', 'iteration', 'progress'];
+const PROGRESS_EVENTS = ['queued', 'started', 'iteration', 'progress', 'point'];
 
 // The events carry no fraction; these mirror how the worker estimates the job's "progress"
 // (server/job_worker.cpp), so the bar moves with each event without polling the job.

@@ -5,7 +5,19 @@ function lapTimes(job) {
   const r = job.result;
   if (!r) return '';
   if (job.type === 'lto') return typeof r.lap_time_s === 'number' ? r.lap_time_s.toFixed(3) : '';
+  if (job.type === 'sweep') {
+    const fastest = r.fastest && r.fastest.lap_time_s;
+    return typeof fastest === 'number' ? `fastest ${fastest.toFixed(3)}` : '';
+  }
+  if (job.type === 'sweep_part') return '';
   return (r.lap_times_s || []).map((t) => (t == null ? '–' : t.toFixed(3))).join(', ');
+}
+
+function typeName(job) {
+  if (job.type === 'lto') return 'LTO';
+  if (job.type === 'sweep') return 'sweep';
+  if (job.type === 'sweep_part') return `part of #${job.parent_job_id}`;
+  return `sim of #${job.lto_job_id}`;
 }
 
 function cell(text, className) {
@@ -21,7 +33,7 @@ function row(job, tracks, onCancel) {
   tr.dataset.state = job.state;
   tr.append(
     cell(String(job.id)),
-    cell(job.type === 'lto' ? 'LTO' : `sim of #${job.lto_job_id}`),
+    cell(typeName(job)),
     cell(tracks.get(job.track_id) || `#${job.track_id}`),
     cell(String(job.vehicle_id)),
     cell(job.state, `state state-${job.state}`),
