@@ -112,7 +112,8 @@ ApiResponse createJob(ServiceContext& ctx, const ApiRequest& request) {
   } else {
     if (lto_job_id) throw invalidField("lto_job_id", "only for sim jobs");
     if (!track_id) throw invalidField("track_id", "required");
-    if (type == "lto") job.options = dumpJson(normalizeLtoOptions(raw_options, ctx.limits().worker));
+    if (type == "lto")
+      job.options = dumpJson(normalizeLtoOptions(raw_options, ctx.limits().worker));
   }
   if (!vehicle_id) vehicle_id = ctx.defaultVehicleId();
   const auto track = storage::TrackStore(db).find(*track_id);
@@ -181,9 +182,8 @@ ApiResponse createJob(ServiceContext& ctx, const ApiRequest& request) {
     throw quotaExceeded("queued_jobs", e.limit(),
                         "this client has " + std::to_string(e.queued()) +
                             " jobs waiting for a worker, its quota is " +
-                            std::to_string(e.limit()) +
-                            " (the server's --max-queued-jobs)" + sweep_share +
-                            "; submit more once some have started",
+                            std::to_string(e.limit()) + " (the server's --max-queued-jobs)" +
+                            sweep_share + "; submit more once some have started",
                         30);
   } catch (const storage::IdempotencyConflict& e) {
     throw ApiError(422, "idempotency_key_reused", "Idempotency-Key reused",

@@ -79,21 +79,21 @@ ApiResponse getJobResult(ServiceContext& ctx, const ApiRequest& request) {
     }
     if (!job->result) {
       throw ApiError(404, "no_result", "No result yet",
-                     "job " + std::to_string(id) + " is " + job->state + "; it has a result once "
-                     "it has finished", json{{"state", job->state}});
+                     "job " + std::to_string(id) + " is " + job->state +
+                         "; it has a result once "
+                         "it has finished",
+                     json{{"state", job->state}});
     }
     response.body = *job->result;
     return response;
   }
   const SweepSpec spec = sweepSpecFromJson(json::parse(job->options));
-  const json table =
-      sweepTableJson(*job, spec, storage::SweepPointStore(ctx.db()).list(job->id));
+  const json table = sweepTableJson(*job, spec, storage::SweepPointStore(ctx.db()).list(job->id));
   if (csv) {
     response.content_type = "text/csv";
     response.body = sweepTableCsv(table);
     response.headers.emplace_back(
-        "Content-Disposition",
-        "attachment; filename=\"job-" + std::to_string(id) + "-sweep.csv\"");
+        "Content-Disposition", "attachment; filename=\"job-" + std::to_string(id) + "-sweep.csv\"");
   } else {
     response.body = dumpJson(table);
   }

@@ -18,8 +18,11 @@ namespace {
 
 using nlohmann::json;
 
+// A numeric option of the problem. Not `nodes`: it is the grid, which each point takes from its
+// neighbour (a convergence study is tests/bench/lto_convergence.sh).
 bool sweepableOption(const JobOption& option) {
-  return option.kind == OptionKind::Number || option.kind == OptionKind::Integer;
+  return (option.kind == OptionKind::Number || option.kind == OptionKind::Integer) &&
+         option.name != "nodes";
 }
 
 std::vector<KnownKey> sweepableKeys() {
@@ -85,13 +88,12 @@ void checkOptionRange(const JobOption& option, const SweepAxis& axis, const std:
     if (v >= option.min && v <= option.max && whole) continue;
     const std::string unit = option.unit.empty() ? "" : " " + option.unit;
     const std::string range = "[" + text(option.min) + ", " + text(option.max) + "]" + unit;
-    throw ApiError(400, "out_of_range", "Sweep value out of range",
-                   field + ": " + option.name + " = " + text(v) +
-                       (whole ? " is out of range: must be in " + range
-                              : " is not a whole number (the option is an integer in " + range +
-                                    ")"),
-                   json{{"field", field}, {"key", option.name}, {"min", option.min},
-                        {"max", option.max}});
+    throw ApiError(
+        400, "out_of_range", "Sweep value out of range",
+        field + ": " + option.name + " = " + text(v) +
+            (whole ? " is out of range: must be in " + range
+                   : " is not a whole number (the option is an integer in " + range + ")"),
+        json{{"field", field}, {"key", option.name}, {"min", option.min}, {"max", option.max}});
   }
 }
 
@@ -116,7 +118,12 @@ SweepParameter parameterFrom(const json& item, const std::string& field) {
     return p;
   }
   const JobOption* option = findJobOption("lto", *name);
-  if (!option || !sweepableOption(*option)) throw unknownParameter(field + ".name", *name);
+  if (!option) throw unknownParameter(field + ".name", *name);
+  if (!sweepableOption(*option)) {
+    throw invalidField(field + ".name", "the LTO option '" + *name +
+                                            "' cannot be swept: only numeric options of the "
+                                            "problem (not a choice, a switch or the grid's nodes)");
+  }
   checkOptionRange(*option, p.axis, field);
   p.vehicle_field = false;
   p.unit = option->unit;
@@ -161,11 +168,11 @@ json normalizeSweepOptions(const json& options, const VehicleParams& vehicle,
   long long total = 1;
   for (const SweepParameter& p : parameters) total *= static_cast<long long>(p.axis.values.size());
   if (total > kMaxSweepPoints) {
-    throw ApiError(400, "too_many_points", "Sweep too large",
-                   "options.params: " + std::to_string(total) + " points; a sweep has at most " +
-                       std::to_string(kMaxSweepPoints) + " (20 x 20)",
-                   json{{"field", "options.params"}, {"points", total},
-                        {"max_points", kMaxSweepPoints}});
+    throw ApiError(
+        400, "too_many_points", "Sweep too large",
+        "options.params: " + std::to_string(total) + " points; a sweep has at most " +
+            std::to_string(kMaxSweepPoints) + " (20 x 20)",
+        json{{"field", "options.params"}, {"points", total}, {"max_points", kMaxSweepPoints}});
   }
   checkVehicleCorners(parameters, vehicle);
   json stored_params = json::array();
@@ -186,9 +193,9 @@ SweepSpec sweepSpecFromJson(const json& normalized) {
   SweepSpec spec;
   for (const json& p : normalized.at("params")) {
     SweepParameter parameter;
-    parameter.axis = {p.at("name").get<std::string>(),
-                      linspace(p.at("from").get<double>(), p.at("to").get<double>(),
-                               p.at("points").get<int>())};
+    parameter.axis = {
+        p.at("name").get<std::string>(),
+        linspace(p.at("from").get<double>(), p.at("to").get<double>(), p.at("points").get<int>())};
     parameter.vehicle_field = p.at("kind").get<std::string>() == "vehicle";
     parameter.unit = p.value("unit", "");
     spec.parameters.push_back(std::move(parameter));

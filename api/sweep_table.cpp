@@ -43,9 +43,12 @@ std::string csvCell(const json& v) {
   if (text.find_first_of(",\"\r\n") == std::string::npos) return text;
   std::string cell = "\"";
   for (const char c : text) {
-    if (c == '"') cell += "\"\"";
-    else if (c == '\n' || c == '\r') cell += ' ';
-    else cell += c;
+    if (c == '"')
+      cell += "\"\"";
+    else if (c == '\n' || c == '\r')
+      cell += ' ';
+    else
+      cell += c;
   }
   return cell + "\"";
 }
@@ -120,7 +123,8 @@ std::string sweepTableCsv(const json& table) {
     for (const std::string& n : names) out << "," << csvCell(row.at("values").at(n));
     out << "," << csvCell(row.at("state")) << "," << csvCell(row.at("lap_time_s"));
     for (const std::string& n : names) {
-      out << "," << csvCell(row.contains("s_per_unit") ? row["s_per_unit"].value(n, json()) : json());
+      out << ","
+          << csvCell(row.contains("s_per_unit") ? row["s_per_unit"].value(n, json()) : json());
     }
     for (const char* key : {"iterations", "nodes", "solve_time_s", "warm_start", "error"}) {
       out << "," << csvCell(row.value(key, json()));
@@ -135,7 +139,8 @@ json sweepSummaryJson(const json& table) {
   json failures = json::array();
   for (const json& row : table.at("points")) {
     if (row.at("state") == "solved") {
-      if (best.is_null() || row.at("lap_time_s").get<double>() < best.at("lap_time_s").get<double>())
+      if (best.is_null() ||
+          row.at("lap_time_s").get<double>() < best.at("lap_time_s").get<double>())
         best = {{"point", row.at("point")},
                 {"values", row.at("values")},
                 {"lap_time_s", row.at("lap_time_s")}};
@@ -143,12 +148,9 @@ json sweepSummaryJson(const json& table) {
       failures.push_back({{"point", row.at("point")}, {"error", row.value("error", json())}});
     }
   }
-  return {{"points", table.at("total")},
-          {"solved", table.at("solved")},
-          {"failed", table.at("failed")},
-          {"pending", table.at("pending")},
-          {"params", table.at("params")},
-          {"fastest", best},
+  return {{"points", table.at("total")},  {"solved", table.at("solved")},
+          {"failed", table.at("failed")}, {"pending", table.at("pending")},
+          {"params", table.at("params")}, {"fastest", best},
           {"failures", failures}};
 }
 

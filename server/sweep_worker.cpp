@@ -73,15 +73,14 @@ json pointSummary(const LtoResult& result, const api::SweepSpec& spec, int point
 
 }  // namespace
 
-JobOutcome runSweepPart(storage::JobStore& jobs, const storage::JobRecord& part,
-                        const Track& track, const VehicleParams& vehicle, std::size_t memory_mib,
-                        bool lease_renewal) {
+JobOutcome runSweepPart(storage::JobStore& jobs, const storage::JobRecord& part, const Track& track,
+                        const VehicleParams& vehicle, std::size_t memory_mib, bool lease_renewal) {
   if (!part.parent_job_id) throw std::runtime_error("sweep part without its sweep");
   const auto sweep = jobs.find(*part.parent_job_id);
   if (!sweep) throw std::runtime_error("the sweep of this part is missing");
   if (sweep->terminal()) {
-    return endedOutcome("cancelled", "sweep " + std::to_string(sweep->id) + " is " +
-                                         sweep->state + "; its part was not run");
+    return endedOutcome("cancelled", "sweep " + std::to_string(sweep->id) + " is " + sweep->state +
+                                         "; its part was not run");
   }
   const api::SweepSpec spec = api::sweepSpecFromJson(json::parse(sweep->options));
   const std::vector<int> chain = json::parse(part.options).at("points").get<std::vector<int>>();
@@ -211,18 +210,17 @@ JobOutcome runSweep(storage::JobStore& jobs, const storage::JobRecord& job, cons
               (part.error ? ": " + *part.error : "");
       }
     }
-    outcome.error = pending > 0 ? std::to_string(pending) + " of " +
-                                      std::to_string(spec.points()) + " points have no result" + why
+    outcome.error = pending > 0 ? std::to_string(pending) + " of " + std::to_string(spec.points()) +
+                                      " points have no result" + why
                                 : "no point of the sweep solved";
   }
   outcome.result = summary.dump(-1, ' ', false, json::error_handler_t::replace);
-  outcome.final_event_data =
-      json{{"state", outcome.state},
-           {"solved", solved},
-           {"points", spec.points()},
-           {"fastest", summary.at("fastest")},
-           {"error", outcome.error ? json(*outcome.error) : json()}}
-          .dump(-1, ' ', false, json::error_handler_t::replace);
+  outcome.final_event_data = json{{"state", outcome.state},
+                                  {"solved", solved},
+                                  {"points", spec.points()},
+                                  {"fastest", summary.at("fastest")},
+                                  {"error", outcome.error ? json(*outcome.error) : json()}}
+                                 .dump(-1, ' ', false, json::error_handler_t::replace);
   return outcome;
 }
 

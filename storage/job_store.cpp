@@ -181,8 +181,9 @@ std::optional<JobRecord> JobStore::claimWhere(const std::string& where,
                                          "lease_until_ms = ") +
                              db_.epochMsSql() + " + ?2, started_at = " + db_.nowSql() +
                              " WHERE id = (SELECT id FROM jobs WHERE state = 'queued' AND "
-                             "cancel_requested = 0" + where + " ORDER BY turn, id LIMIT 1" +
-                             db_.lockRowsSkipLockedSql() + ") RETURNING id");
+                             "cancel_requested = 0" +
+                             where + " ORDER BY turn, id LIMIT 1" + db_.lockRowsSkipLockedSql() +
+                             ") RETURNING id");
   st.bind(1, node).bind(2, static_cast<std::int64_t>(lease.count()));
   if (bound) st.bind(3, *bound);
   if (!st.step()) return std::nullopt;

@@ -52,18 +52,17 @@ bool SweepPointStore::store(const SweepPointRecord& point, int part_attempt,
   const std::int64_t stored = count.columnInt(0);
   count.reset();
   const double progress = total > 0 ? static_cast<double>(stored) / total : 1.0;
-  Statement sweep = db_.prepare(
-      "UPDATE jobs SET progress = ? WHERE id = ? AND state IN ('queued', 'running')");
+  Statement sweep =
+      db_.prepare("UPDATE jobs SET progress = ? WHERE id = ? AND state IN ('queued', 'running')");
   sweep.bind(1, progress).bind(2, point.sweep_job_id);
   sweep.run();
   if (db_.changes() > 0) {
     // The point's summary is the event: a watcher plots it without asking for the table.
-    JobStore(db_).appendEvent(point.sweep_job_id, "point",
-                              "{\"point\":" + std::to_string(point.point) +
-                                  ",\"stored\":" + std::to_string(stored) +
-                                  ",\"total\":" + std::to_string(total) +
-                                  ",\"progress\":" + std::to_string(progress) +
-                                  ",\"summary\":" + point.summary + "}");
+    JobStore(db_).appendEvent(
+        point.sweep_job_id, "point",
+        "{\"point\":" + std::to_string(point.point) + ",\"stored\":" + std::to_string(stored) +
+            ",\"total\":" + std::to_string(total) + ",\"progress\":" + std::to_string(progress) +
+            ",\"summary\":" + point.summary + "}");
   }
   tx.commit();
   return true;

@@ -115,7 +115,8 @@ std::string progressText(const std::string& event, const nlohmann::json& data) {
                        std::to_string(data.value("total", 0));
     if (s.contains("values") && s.at("values").is_object()) {
       for (auto it = s.at("values").begin(); it != s.at("values").end(); ++it) {
-        if (it.value().is_number()) text += " " + it.key() + "=" + fixed(it.value().get<double>(), 4);
+        if (it.value().is_number())
+          text += " " + it.key() + "=" + fixed(it.value().get<double>(), 4);
       }
     }
     if (s.value("lap_time_s", nlohmann::json()).is_number()) {

@@ -16,9 +16,9 @@ namespace pitwall::cli {
 namespace {
 
 std::vector<std::string> sweepValueFlags() {
-  std::vector<std::string> flags = {"server",  "token",      "track",   "track-id", "vehicle",
-                                    "vehicle-id", "param",   "csv",     "timeout",  "name",
-                                    "idempotency-key"};
+  std::vector<std::string> flags = {"server",  "token",      "track",          "track-id",
+                                    "vehicle", "vehicle-id", "param",          "csv",
+                                    "timeout", "name",       "idempotency-key"};
   for (const std::string& f : jobOptionValueFlags()) flags.push_back(f);
   return flags;
 }
@@ -60,7 +60,8 @@ void printTable(const nlohmann::json& table) {
   std::printf("\n");
   for (const nlohmann::json& row : table.at("points")) {
     std::printf("%6d", row.at("point").get<int>());
-    for (const std::string& n : names) std::printf("  %14.6g", row.at("values").at(n).get<double>());
+    for (const std::string& n : names)
+      std::printf("  %14.6g", row.at("values").at(n).get<double>());
     std::printf("  %8s", row.at("state").get<std::string>().c_str());
     if (row.at("lap_time_s").is_number()) {
       std::printf("  %11.4f", row.at("lap_time_s").get<double>());
@@ -120,7 +121,8 @@ int runSweepCommand(const std::vector<std::string>& args) {
     printTable(table);
     nlohmann::json line = jobSummary(job);
     for (const char* key : {"total", "solved", "failed", "pending"}) line[key] = table.at(key);
-    if (job.at("result").is_object()) line["fastest"] = job.at("result").value("fastest", nlohmann::json());
+    if (job.at("result").is_object())
+      line["fastest"] = job.at("result").value("fastest", nlohmann::json());
     if (auto csv = cl.option("csv")) {
       writeAtomically(*csv, client.get(result + "?format=csv").body);
       line["csv"] = *csv;

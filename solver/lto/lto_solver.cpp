@@ -471,7 +471,6 @@ void finishResult(const Track& track, const VehicleParams& file_vehicle,
   }
 }
 
-
 // The Ipopt solves of one LTO call and the bookkeeping they share: the LTO's car, the
 // iterations over every solve, where the progress reports are, the linear solver's fallback.
 class GridSolves {
@@ -686,13 +685,11 @@ LtoResult continueLto(const Track& track, const VehicleParams& file_vehicle,
   {
     std::lock_guard<std::mutex> lock(ipoptMutex());
     const auto start = std::chrono::steady_clock::now();
-    solves.where().max_grids = 1 + (options.refine && options.scheme != LtoScheme::Euler
-                                        ? options.max_refinements
-                                        : 0);
+    solves.where().max_grids =
+        1 + (options.refine && options.scheme != LtoScheme::Euler ? options.max_refinements : 0);
     solves.onGrid(1, "start");
-    IpoptRun run = solves.attempt(grid, from.z,
-                                  std::min(options.max_iterations, kRefinedIterationBudget),
-                                  &from.multipliers);
+    IpoptRun run = solves.attempt(
+        grid, from.z, std::min(options.max_iterations, kRefinedIterationBudget), &from.multipliers);
     if (converged(run.status) || stopped(run.status)) {
       solves.refine(grid, run);
       finishResult(track, file_vehicle, vehicle, options, grid, run, solves.iterations(),

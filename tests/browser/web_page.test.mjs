@@ -709,9 +709,10 @@ test('with --reads-need-token the download links send the token and save what th
 test('a parameter sweep is plotted: a line for one parameter, a heat map for two', {
   timeout: 2 * SOLVE_TIMEOUT_MS,
 }, async () => {
-  const tracks = (await apiJson('GET', '/v1/tracks')).body.items;
-  const fsg = tracks.find((t) => t.name === 'FSG');
-  assert.ok(fsg, 'FSG was uploaded by the first test');
+  // FSG as the first test uploaded it (an identical upload is the stored track).
+  const fsg = await (await uploadTrack(server.baseUrl,
+    [{ name: 'file', value: await readFile(fsgTrack), filename: 'FSG.yaml' }])).json();
+  assert.ok(fsg.id, JSON.stringify(fsg));
   await page.goto(`${server.baseUrl}/`);
   await page.waitForSelector('body[data-ready="true"]');
   await page.selectOption('#track-select', String(fsg.id));

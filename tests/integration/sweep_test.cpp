@@ -26,7 +26,9 @@ json massSweep(std::int64_t track_id, double from, double to, int points, int no
 }
 
 json withParams(std::int64_t track_id, const json& params) {
-  return {{"type", "sweep"}, {"track_id", track_id}, {"options", {{"nodes", kNodes}, {"params", params}}}};
+  return {{"type", "sweep"},
+          {"track_id", track_id},
+          {"options", {{"nodes", kNodes}, {"params", params}}}};
 }
 
 // The sweep's table and CSV once it has finished, checked against each other and against a cold
@@ -50,7 +52,8 @@ void expectFinishedMassSweep(httplib::Client& c, std::int64_t track_id, std::int
   EXPECT_TRUE(table["points"][2]["warm_start"].get<bool>());
   EXPECT_EQ(table["points"][2]["values"]["mass_kg"], 190.0);
 
-  const json cold = submitJob(c, {{"type", "lto"}, {"track_id", track_id}, {"options", {{"nodes", kNodes}}}});
+  const json cold =
+      submitJob(c, {{"type", "lto"}, {"track_id", track_id}, {"options", {{"nodes", kNodes}}}});
   const json cold_done = waitForTerminal(c, cold["id"].get<std::int64_t>());
   ASSERT_EQ(cold_done["state"], "succeeded") << cold_done.dump();
   const double cold_lap = cold_done["result"]["lap_time_s"].get<double>();
@@ -126,23 +129,35 @@ TEST_F(SweepTest, EveryBadRequestIsRefusedBeforeAnythingIsQueued) {
       "unknown_parameter", "did you mean 'mass_kg'");
   EXPECT_EQ(unknown["nearest_key"], "mass_kg");
   EXPECT_EQ(unknown["field"], "options.params[0].name");
-  expectProblem(withParams(track_id_, {{{"name", "tire_front.D"}, {"from", 1.2}, {"to", 9.0}, {"points", 3}}}),
+  expectProblem(withParams(track_id_,
+                           {{{"name", "tire_front.D"}, {"from", 1.2}, {"to", 9.0}, {"points", 3}}}),
                 400, "out_of_range", "tire_front.D");
-  expectProblem(withParams(track_id_, {{{"name", "mass_kg"}, {"from", -10}, {"to", 250}, {"points", 3}}}),
-                400, "out_of_range", "must be in (0, 5000] kg");
-  expectProblem(withParams(track_id_, {{{"name", "vx_max_mps"}, {"from", 10}, {"to", 200}, {"points", 3}}}),
-                400, "out_of_range", "must be in [1, 100] m/s");
-  expectProblem(withParams(track_id_, {{{"name", "mass_kg"}, {"from", 150}, {"to", 250}, {"points", 21}},
-                                       {{"name", "tire_front.D"}, {"from", 1.2}, {"to", 1.8}, {"points", 20}}}),
-                400, "too_many_points", "at most 400");
-  expectProblem(withParams(track_id_, {{{"name", "mass_kg"}, {"from", 150}, {"to", 250}, {"points", 2}},
-                                       {{"name", "mass_kg"}, {"from", 1}, {"to", 2}, {"points", 2}}}),
-                400, "invalid_field", "swept twice");
-  expectProblem(withParams(track_id_, json::array()), 400, "invalid_field", "one or two parameters");
-  expectProblem(withParams(track_id_, {{{"name", "mass_kg"}, {"from", 150}, {"to", 250}, {"points", 1}}}),
-                400, "invalid_field", "points >= 2");
-  expectProblem(withParams(track_id_, {{{"name", "scheme"}, {"from", 1}, {"to", 2}, {"points", 2}}}), 400,
-                "unknown_parameter", "numeric LTO option");
+  expectProblem(
+      withParams(track_id_, {{{"name", "mass_kg"}, {"from", -10}, {"to", 250}, {"points", 3}}}),
+      400, "out_of_range", "must be in (0, 5000] kg");
+  expectProblem(
+      withParams(track_id_, {{{"name", "vx_max_mps"}, {"from", 10}, {"to", 200}, {"points", 3}}}),
+      400, "out_of_range", "must be in [1, 100] m/s");
+  expectProblem(
+      withParams(track_id_,
+                 {{{"name", "mass_kg"}, {"from", 150}, {"to", 250}, {"points", 21}},
+                  {{"name", "tire_front.D"}, {"from", 1.2}, {"to", 1.8}, {"points", 20}}}),
+      400, "too_many_points", "at most 400");
+  expectProblem(
+      withParams(track_id_, {{{"name", "mass_kg"}, {"from", 150}, {"to", 250}, {"points", 2}},
+                             {{"name", "mass_kg"}, {"from", 1}, {"to", 2}, {"points", 2}}}),
+      400, "invalid_field", "swept twice");
+  expectProblem(withParams(track_id_, json::array()), 400, "invalid_field",
+                "one or two parameters");
+  expectProblem(
+      withParams(track_id_, {{{"name", "mass_kg"}, {"from", 150}, {"to", 250}, {"points", 1}}}),
+      400, "invalid_field", "points >= 2");
+  expectProblem(
+      withParams(track_id_, {{{"name", "scheme"}, {"from", 1}, {"to", 2}, {"points", 2}}}), 400,
+      "invalid_field", "cannot be swept");
+  expectProblem(
+      withParams(track_id_, {{{"name", "nodes"}, {"from", 100}, {"to", 200}, {"points", 2}}}), 400,
+      "invalid_field", "cannot be swept");
   EXPECT_TRUE(listItems(client(), "/v1/jobs").empty());
   EXPECT_TRUE(isProblem(client().Get("/v1/jobs/1/result?format=xml"), 400, "invalid_parameter"));
 }
@@ -169,7 +184,8 @@ TEST_F(SweepQuotaTest, ASweepCountsItselfAndItsPartsInTheQueueShare) {
   // 13 points: the sweep and 3 parts, 4 queued jobs for a quota of 3.
   const auto r = postJob(client(), massSweep(track_id_, 150, 250, 13, 4000));
   ASSERT_TRUE(isProblem(r, 429, "quota_exceeded")) << describe(r);
-  EXPECT_NE(r->body.find("this sweep would queue 4: itself and 3 parts"), std::string::npos) << r->body;
+  EXPECT_NE(r->body.find("this sweep would queue 4: itself and 3 parts"), std::string::npos)
+      << r->body;
   EXPECT_TRUE(listItems(client(), "/v1/jobs").empty());
 }
 

@@ -1,0 +1,71 @@
+#!/usr/bin/env bash
+# Sweep jobs through a real pitwall-server with --workers 2 (tests/bench/README.md "Sweeps"): the
+# wall time from POST /v1/jobs to the sweep's final event, over --repeat runs of each sweep (a
+# fresh server per run, so nothing is cached), median and worst, with the load average before
+# each run; then every point of the last run against a cold solve of the same car
+# (bench_lto_sweep's cold_lap_time_s, an in-process solveLto per point).
+#   tests/bench/sweep_timing.sh [--repeat 3] [--sweep 'mass_kg=150:250:11'] ...
+# Default sweeps: the issue's two, an 11-point mass sweep and a 7 x 7 grip x mass sweep on FSG.
+set -euo pipefail
+here=$(cd "$(dirname "$0")" && pwd)
+bin=${PITWALL_BIN:-$here/../../build/bin}
+fsg=${PITWALL_FSG:-$here/../../../shared/data/tracks/amz_fssim/FSG.yaml}
+repeat=3
+sweeps=()
+while [ $# -gt 0 ]; do
+  case $1 in
+    --repeat) repeat=$2; shift 2 ;;
+    --sweep) sweeps+=("$2"); shift 2 ;;
+    *) echo "usage: $0 [--repeat N] [--sweep 'KEY=A:B:N[ KEY=A:B:N]']..." >&2; exit 2 ;;
+  esac
+done
+[ ${#sweeps[@]} -gt 0 ] || sweeps=('mass_kg=150:250:11' 'tire_front.D=1.2:1.8:7 mass_kg=150:250:7')
+work=$(mktemp -d)
+pid=""
+cleanup() { [ -n "$pid" ] && kill "$pid" 2> /dev/null; wait 2> /dev/null; rm -rf "$work"; }
+trap cleanup EXIT
+
+start_server() {
+  rm -rf "$work/data"
+  "$bin/pitwall-server" --port 0 --data-dir "$work/data" --workers 2 > "$work/out" 2> "$work/err" &
+  pid=$!
+  for _ in $(seq 100); do grep -q "listening on" "$work/out" 2> /dev/null && break; sleep 0.1; done
+  url=$(sed -n 's/.*listening on \(http:[^ ]*\).*/\1/p' "$work/out")
+  curl -sf -F file=@"$fsg" -F name=FSG "$url/v1/tracks" > /dev/null
+}
+
+for sweep in "${sweeps[@]}"; do
+  params=$(for p in $sweep; do
+    key=${p%%=*} range=${p#*=}
+    IFS=: read -r from to n <<< "$range"
+    printf '{"name":"%s","from":%s,"to":%s,"points":%s}\n' "$key" "$from" "$to" "$n"
+  done | jq -sc .)
+  times=()
+  for run in $(seq "$repeat"); do
+    start_server
+    load=$(cut -d' ' -f1-3 /proc/loadavg)
+    t0=$(date +%s.%N)
+    id=$(curl -sf -H 'Content-Type: application/json' \
+      -d "{\"type\":\"sweep\",\"track_id\":1,\"options\":{\"params\":$params}}" "$url/v1/jobs" | jq .id)
+    curl -sfN "$url/v1/jobs/$id/events" > /dev/null
+    t1=$(date +%s.%N)
+    state=$(curl -sf "$url/v1/jobs/$id" | jq -r .state)
+    wall=$(echo "$t1 - $t0" | bc -l)
+    times+=("$wall")
+    curl -sf "$url/v1/jobs/$id/result" > "$work/table.json"
+    echo "{\"sweep\":\"$sweep\",\"run\":$run,\"state\":\"$state\",\"wall_s\":$wall,\"load_before\":\"$load\",\"solved\":$(jq .solved "$work/table.json"),\"points\":$(jq .total "$work/table.json")}"
+    kill "$pid"; wait "$pid" 2> /dev/null || true; pid=""
+  done
+  sorted=$(printf '%s\n' "${times[@]}" | sort -g)
+  median=$(sed -n "$(( (repeat + 1) / 2 ))p" <<< "$sorted")
+  worst=$(tail -n 1 <<< "$sorted")
+  # Every point of the last run against a cold solve of its car.
+  bench_args=()
+  for p in $sweep; do bench_args+=(--param "$p"); done
+  "$bin/bench_lto_sweep" "${bench_args[@]}" "$fsg" > "$work/cold.jsonl" || true
+  worst_rel=$(jq -s --slurpfile t "$work/table.json" '
+    [ .[] | select(.point != null) | . as $c
+      | ($t[0].points[$c.point].lap_time_s) as $lap
+      | (($lap - $c.cold_lap_time_s) / $c.cold_lap_time_s | fabs) ] | max' "$work/cold.jsonl")
+  echo "{\"sweep\":\"$sweep\",\"runs\":$repeat,\"median_wall_s\":$median,\"worst_wall_s\":$worst,\"max_relative_difference_to_cold\":$worst_rel}"
+done
