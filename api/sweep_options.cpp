@@ -25,6 +25,14 @@ bool sweepableOption(const JobOption& option) {
          option.name != "nodes";
 }
 
+// "options.vx_max_mps" names the LTO option where a vehicle field has the same name.
+constexpr const char* kOptionPrefix = "options.";
+
+std::string optionName(const std::string& key) {
+  const std::string prefix = kOptionPrefix;
+  return key.rfind(prefix, 0) == 0 ? key.substr(prefix.size()) : key;
+}
+
 std::vector<KnownKey> sweepableKeys() {
   std::vector<KnownKey> keys;
   for (const VehicleField& field : vehicleFields()) keys.push_back({field.path, field.aliases});
@@ -113,11 +121,12 @@ SweepParameter parameterFrom(const json& item, const std::string& field) {
   }
   SweepParameter p;
   p.axis = {*name, linspace(*from, to, points)};
-  if (const VehicleField* vehicle_field = findVehicleField(*name)) {
+  const bool explicit_option = optionName(*name) != *name;
+  if (const VehicleField* vehicle_field = explicit_option ? nullptr : findVehicleField(*name)) {
     p.unit = vehicle_field->unit == "-" ? "" : vehicle_field->unit;
     return p;
   }
-  const JobOption* option = findJobOption("lto", *name);
+  const JobOption* option = findJobOption("lto", optionName(*name));
   if (!option) throw unknownParameter(field + ".name", *name);
   if (!sweepableOption(*option)) {
     throw invalidField(field + ".name", "the LTO option '" + *name +
@@ -214,10 +223,10 @@ void applySweepPoint(const SweepSpec& spec, int point, VehicleParams& vehicle, j
     const SweepParameter& p = spec.parameters[i];
     if (p.vehicle_field) {
       findVehicleField(p.axis.key)->member(vehicle) = values[i];
-    } else if (findJobOption("lto", p.axis.key)->kind == OptionKind::Integer) {
-      lto_options[p.axis.key] = static_cast<std::int64_t>(std::llround(values[i]));
+    } else if (findJobOption("lto", optionName(p.axis.key))->kind == OptionKind::Integer) {
+      lto_options[optionName(p.axis.key)] = static_cast<std::int64_t>(std::llround(values[i]));
     } else {
-      lto_options[p.axis.key] = values[i];
+      lto_options[optionName(p.axis.key)] = values[i];
     }
   }
 }

@@ -1,8 +1,8 @@
 #pragma once
 
 // The options of a sweep job (docs/api.md "Sweeps"): one or two parameters, each a vehicle field
-// (a dotted path of the vehicle file, "tire_front.D") or a numeric LTO option ("vx_max_mps"),
-// over a linspace; the LTO options every point is solved with. Everything a worker could refuse
+// (a dotted path of the vehicle file, "tire_front.D") or a numeric LTO option ("tolerance";
+// "options.vx_max_mps" where a vehicle field has the option's name), over a linspace; the LTO options every point is solved with. Everything a worker could refuse
 // is refused here, before anything is queued: an unknown name (400, naming the nearest key), a
 // value outside the vehicle schema's range or the option's (400, naming the range), too many
 // points (400, naming the limit).

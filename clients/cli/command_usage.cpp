@@ -101,10 +101,11 @@ const std::vector<CommandText>& commandTexts() {
        "                --param KEY=FROM:TO:POINTS [--param KEY=FROM:TO:POINTS] [LTO OPTIONS]\n"
        "                [--csv FILE] [--timeout S] [--quiet]\n",
        "Queues a sweep job: the LTO at every point of one or two parameters' linspaces (KEY a\n"
-       "vehicle field such as mass_kg or tire_front.D, or a numeric LTO option such as\n"
-       "vx_max_mps; at most 400 points), each point warm-started from its neighbour, the points\n"
-       "spread over the server's workers. Follows it to its end and prints the table (point,\n"
-       "values, state, lap time, dT/d of each swept parameter); --csv FILE writes its CSV form.\n"
+       "vehicle field such as mass_kg or tire_front.D, or a numeric LTO option such as tolerance;\n"
+       "options.vx_max_mps for the option that shares a vehicle field's name; at most 400\n"
+       "points), each point warm-started from its neighbour, the points spread over the server's\n"
+       "workers. Follows it to its end and prints the table (point, values, state, lap time, dT/d\n"
+       "of each swept parameter); --csv FILE writes its CSV form.\n"
        "exit 0 succeeded, 1 failed or cancelled, 6 timed out.\n"},
       {"compare",
        "  pitwall compare JOB_A JOB_B [--sectors corners|K | --sector-starts S1,S2,...]\n"

@@ -121,7 +121,9 @@ TEST_F(SweepTest, EveryBadRequestIsRefusedBeforeAnythingIsQueued) {
                                  const std::string& text) {
     const auto r = postJob(client(), body);
     EXPECT_TRUE(isProblem(r, status, type)) << body.dump() << " -> " << describe(r);
-    if (r) EXPECT_NE(r->body.find(text), std::string::npos) << r->body;
+    if (r) {
+      EXPECT_NE(r->body.find(text), std::string::npos) << r->body;
+    }
     return r ? json::parse(r->body, nullptr, false) : json();
   };
   const json unknown = expectProblem(
@@ -136,7 +138,8 @@ TEST_F(SweepTest, EveryBadRequestIsRefusedBeforeAnythingIsQueued) {
       withParams(track_id_, {{{"name", "mass_kg"}, {"from", -10}, {"to", 250}, {"points", 3}}}),
       400, "out_of_range", "must be in (0, 5000] kg");
   expectProblem(
-      withParams(track_id_, {{{"name", "vx_max_mps"}, {"from", 10}, {"to", 200}, {"points", 3}}}),
+      withParams(track_id_,
+                 {{{"name", "options.vx_max_mps"}, {"from", 10}, {"to", 200}, {"points", 3}}}),
       400, "out_of_range", "must be in [1, 100] m/s");
   expectProblem(
       withParams(track_id_,

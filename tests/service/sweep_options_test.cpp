@@ -46,7 +46,7 @@ TEST(SweepOptions, AnIntegerOptionTakesWholeValuesOnly) {
 
 TEST(SweepOptions, AnLtoOptionIsSweptInTheOptionsAVehicleFieldInTheCar) {
   const json stored = normalizeSweepOptions(
-      sweepOf({{{"name", "vx_max_mps"}, {"from", 15}, {"to", 25}, {"points", 3}},
+      sweepOf({{{"name", "options.vx_max_mps"}, {"from", 15}, {"to", 25}, {"points", 3}},
                {{"name", "tire_rear.D"}, {"from", 1.2}, {"to", 1.6}, {"points", 2}}}),
       defaultVehicle(), WorkerBounds{});
   EXPECT_EQ(stored["params"][0]["kind"], "lto_option");
@@ -61,6 +61,11 @@ TEST(SweepOptions, AnLtoOptionIsSweptInTheOptionsAVehicleFieldInTheCar) {
   EXPECT_EQ(car.tire_rear.D, 1.6);
   EXPECT_EQ(car.tire_front.D, defaultVehicle().tire_front.D);
   EXPECT_FALSE(lto.contains("params"));
+  // Without the prefix the name is the vehicle's own field (vx_max_mps is both).
+  const json vehicle_field = normalizeSweepOptions(
+      sweepOf({{{"name", "vx_max_mps"}, {"from", 15}, {"to", 25}, {"points", 3}}}),
+      defaultVehicle(), WorkerBounds{});
+  EXPECT_EQ(vehicle_field["params"][0]["kind"], "vehicle");
 }
 
 TEST(SweepTable, PendingPointsAreRowsAndTextWithCommasIsQuoted) {
