@@ -2,7 +2,9 @@
 # Sweep jobs through a real pitwall-server with --workers 2 (tests/bench/README.md "Sweeps"): the
 # wall time from POST /v1/jobs to the sweep's final event, over --repeat runs of each sweep (a
 # fresh server per run, so nothing is cached), median and worst, with the load average before
-# each run; then every point of the last run against a cold solve of the same car
+# each run, and the CPU seconds the server and its workers spent on the sweep (cpu_s: on an idle
+# 2-core machine the wall time is about cpu_s / 2 plus the chains' imbalance); then every point
+# of the last run against a cold solve of the same car
 # (bench_lto_sweep's cold_lap_time_s, an in-process solveLto per point).
 #   tests/bench/sweep_timing.sh [--repeat 3] [--sweep 'mass_kg=150:250:11'] ...
 # Default sweeps: the issue's two, an 11-point mass sweep and a 7 x 7 grip x mass sweep on FSG.
@@ -25,8 +27,14 @@ pid=""
 cleanup() { [ -n "$pid" ] && kill "$pid" 2> /dev/null; wait 2> /dev/null; rm -rf "$work"; }
 trap cleanup EXIT
 
+# CPU seconds of the server and its reaped children (the workers) so far.
+cpu_seconds() {
+  awk -v hz="$(getconf CLK_TCK)" '{ print ($14 + $15 + $16 + $17) / hz }' "/proc/$pid/stat"
+}
+
 start_server() {
-  rm -rf "$work/data"
+  # The old server's "listening on" line must not be read for the new one.
+  rm -rf "$work/data" "$work/out"
   "$bin/pitwall-server" --port 0 --data-dir "$work/data" --workers 2 > "$work/out" 2> "$work/err" &
   pid=$!
   for _ in $(seq 100); do grep -q "listening on" "$work/out" 2> /dev/null && break; sleep 0.1; done
@@ -44,16 +52,19 @@ for sweep in "${sweeps[@]}"; do
   for run in $(seq "$repeat"); do
     start_server
     load=$(cut -d' ' -f1-3 /proc/loadavg)
+    cpu0=$(cpu_seconds)
     t0=$(date +%s.%N)
     id=$(curl -sf -H 'Content-Type: application/json' \
       -d "{\"type\":\"sweep\",\"track_id\":1,\"options\":{\"params\":$params}}" "$url/v1/jobs" | jq .id)
     curl -sfN "$url/v1/jobs/$id/events" > /dev/null
     t1=$(date +%s.%N)
+    sleep 0.3  # the supervisor reaps the last worker within a poll
+    cpu=$(echo "$(cpu_seconds) - $cpu0" | bc -l)
     state=$(curl -sf "$url/v1/jobs/$id" | jq -r .state)
     wall=$(echo "$t1 - $t0" | bc -l)
     times+=("$wall")
     curl -sf "$url/v1/jobs/$id/result" > "$work/table.json"
-    echo "{\"sweep\":\"$sweep\",\"run\":$run,\"state\":\"$state\",\"wall_s\":$wall,\"load_before\":\"$load\",\"solved\":$(jq .solved "$work/table.json"),\"points\":$(jq .total "$work/table.json")}"
+    echo "{\"sweep\":\"$sweep\",\"run\":$run,\"state\":\"$state\",\"wall_s\":$wall,\"cpu_s\":$cpu,\"load_before\":\"$load\",\"solved\":$(jq .solved "$work/table.json"),\"points\":$(jq .total "$work/table.json")}"
     kill "$pid"; wait "$pid" 2> /dev/null || true; pid=""
   done
   sorted=$(printf '%s\n' "${times[@]}" | sort -g)
