@@ -106,8 +106,21 @@ const std::vector<CommandText>& commandTexts() {
        "  pitwall fetch (JOB | --track-id N [--vehicle-id N]) [--format tum|csv|json] --out FILE\n",
        "Downloads a job's race line, or the one deployed for a track and car.\n"},
       {"jobs",
-       "  pitwall jobs [--state S] [--type lto|sim] [--track-id N] [--vehicle-id N] [--limit N]\n",
+       "  pitwall jobs [--state S] [--type lto|sim|sweep|sweep_part] [--track-id N] [--vehicle-id "
+       "N]\n"
+       "               [--limit N]\n",
        "Lists jobs, newest first (a table on stderr, JSON on stdout).\n"},
+      {"sweep",
+       "  pitwall sweep (--track FILE | --track-id N) [--vehicle FILE | --vehicle-id N]\n"
+       "                --param KEY=FROM:TO:POINTS [--param KEY=FROM:TO:POINTS] [LTO OPTIONS]\n"
+       "                [--csv FILE] [--timeout S] [--quiet]\n",
+       "Queues a sweep job: the LTO at every point of one or two parameters' linspaces (KEY a\n"
+       "vehicle field such as mass_kg or tire_front.D, or a numeric LTO option such as tolerance;\n"
+       "options.vx_max_mps for the option that shares a vehicle field's name; at most 400\n"
+       "points), each point warm-started from its neighbour, the points spread over the server's\n"
+       "workers. Follows it to its end and prints the table (point, values, state, lap time, dT/d\n"
+       "of each swept parameter); --csv FILE writes its CSV form.\n"
+       "exit 0 succeeded, 1 failed or cancelled, 6 timed out.\n"},
       {"compare",
        "  pitwall compare JOB_A JOB_B [--sectors corners|K | --sector-starts S1,S2,...]\n"
        "                  [--lap-a N] [--lap-b N]\n",
@@ -140,8 +153,8 @@ const std::vector<CommandText>& commandTexts() {
 }
 
 bool isRemote(const std::string& name) {
-  static const std::vector<std::string> remote = {"submit", "status",  "wait", "fetch",
-                                                  "jobs",   "compare", "log",  "analysis"};
+  static const std::vector<std::string> remote = {"submit",  "status", "wait",     "fetch", "jobs",
+                                                  "compare", "log",    "analysis", "sweep"};
   return std::find(remote.begin(), remote.end(), name) != remote.end();
 }
 
@@ -167,6 +180,7 @@ std::string commandUsage(const std::string& command) {
   for (const CommandText& t : commandTexts()) {
     if (command != t.name) continue;
     std::string text = std::string("usage:\n") + t.synopsis + "\n" + t.details;
+    if (command == "sweep") text += "LTO OPTIONS\n" + jobOptionFlagsUsage("lto");
     if (command == "submit") {
       text += "LTO OPTIONS\n" + jobOptionFlagsUsage("lto") + "SIM OPTIONS\n" +
               jobOptionFlagsUsage("sim");
