@@ -102,6 +102,11 @@ std::vector<JobOption> ltoOptions() {
                           "paper used 17 m/s); null: the vehicle's.");
   vmax.cli_aliases = {"vmax"};
   t.push_back(vmax);
+  t.push_back(ranged("lto", "energy_per_lap_kwh", OptionKind::Number, 0.001, 100.0, nullptr, "kWh",
+                     "energy per lap [kWh] (empty = none)",
+                     "The accumulator energy one lap may take: drive power over the drivetrain "
+                     "efficiency, less regenerated braking (docs/lto.md \"Power and energy\"); "
+                     "the result gives seconds_per_kwh. null: no budget."));
   JobOption iterations =
       ranged("lto", "max_iterations", OptionKind::Integer, 1, 5000, 1000, "", "iteration limit",
              "Ipopt's iteration limit for the solve of one grid.");

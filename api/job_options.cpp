@@ -44,6 +44,11 @@ LtoOptions ltoOptionsFromJson(const nlohmann::json& normalized, const Track& tra
   const int nodes = normalized.at("nodes").get<int>();
   o.nodes = nodes > 0 ? nodes : defaultLtoNodes(track, o.scheme);
   if (!normalized.at("vx_max_mps").is_null()) o.vx_max = normalized.at("vx_max_mps").get<double>();
+  // Jobs stored before the option existed had no budget.
+  const auto budget = normalized.find("energy_per_lap_kwh");
+  if (budget != normalized.end() && budget->is_number()) {
+    o.energy_per_lap_kwh = budget->get<double>();
+  }
   o.max_iterations = normalized.at("max_iterations").get<int>();
   o.tolerance = normalized.at("tolerance").get<double>();
   o.max_cpu_time_s = normalized.at("max_cpu_time_s").get<double>();

@@ -28,7 +28,7 @@ const std::vector<CommandText>& commandTexts() {
        "              [--no-refine] [--vmax MPS] --out FILE [--format tum|csv|json] [--max-iter "
        "K]\n"
        "              [--progress] [--linear-solver block-chain|mumps] [--model paper|car]\n"
-       "              [--sensitivities]\n",
+       "              [--sensitivities] [--energy-per-lap-kwh KWH]\n",
        "Solves the minimum-lap-time race line and writes it to --out (only when solved).\n"
        "  --scheme     hermite-simpson (default) or euler (the paper's)\n"
        "  --model      paper (default: the paper's bicycle model) or car (the vehicle file's\n"
@@ -36,6 +36,8 @@ const std::vector<CommandText>& commandTexts() {
        "  --nodes      the paper's N; 0 or omitted = the scheme's default grid\n"
        "  --no-refine  no grid refinement where the line asks for more grip than the model gives\n"
        "  --vmax       upper bound on v_x [m/s]\n"
+       "  --energy-per-lap-kwh  the accumulator energy one lap may take [kWh]; the JSON gives\n"
+       "               energy_per_lap_kwh (used) and seconds_per_kwh (d lap time / d budget)\n"
        "  --format     tum (traj_race_cl.csv, default), csv (every state), json (summary + nodes)\n"
        "  --max-iter   Ipopt iteration limit (default 1000)\n"
        "  --progress   one line per Ipopt iteration on stderr\n"

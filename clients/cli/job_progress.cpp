@@ -78,6 +78,7 @@ std::string ltoProgressText(const nlohmann::json& d) {
             std::to_string(d.value("grid_nodes", 0)) + " nodes";
     if (stage == "retry") where += ", again from another start";
     if (stage == "fallback") where += ", again with MUMPS";
+    if (stage == "energy") where += ", the energy budget narrowed";
   }
   char numbers[160];
   std::snprintf(numbers, sizeof numbers, "objective %.4f, inf_pr %.1e", number(d, "objective"),

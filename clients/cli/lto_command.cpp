@@ -23,7 +23,7 @@ namespace pitwall::cli {
 int runLtoCommand(const std::vector<std::string>& args) {
   const CommandLine cl(args,
                        {"track", "vehicle", "nodes", "vmax", "out", "format", "max-iter", "scheme",
-                        "linear-solver", "model"},
+                        "linear-solver", "model", "energy-per-lap-kwh"},
                        {"progress", "no-refine", "sensitivities"});
   if (!cl.positional().empty())
     throw UsageError("unexpected argument '" + cl.positional()[0] + "'");
@@ -57,6 +57,10 @@ int runLtoCommand(const std::vector<std::string>& args) {
   if (auto v = cl.number("vmax")) {
     if (*v <= 0.0) throw UsageError("--vmax must be positive (m/s)");
     options.vx_max = *v;
+  }
+  if (auto e = cl.number("energy-per-lap-kwh")) {
+    if (!(*e > 0.0)) throw UsageError("--energy-per-lap-kwh must be positive (kWh)");
+    options.energy_per_lap_kwh = *e;
   }
   const bool show_progress = cl.flag("progress");
   options.refine = !cl.flag("no-refine");

@@ -12,6 +12,7 @@ target_sources(pitwall_solver PRIVATE
   stage_sparsity.cpp
   lto_solver.cpp
   lto_vehicle.cpp
+  lap_energy.cpp
   lap_time_sensitivity.cpp
   regularization_adjoint.cpp
   race_line_export.cpp

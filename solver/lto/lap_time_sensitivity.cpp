@@ -77,6 +77,7 @@ class PointTermEvaluator {
         std::copy(out.rate.begin(), out.rate.end(), t.out.rate.begin());
         t.out.time_rate = out.time_rate;
         t.out.regularization = out.regularization;
+        t.out.energy_rate = out.energy_rate;
         std::copy(out.inequalities.begin(), out.inequalities.end(), t.out.inequalities.begin());
       }
       t.box = stageVariableBounds(vehicle, d, vx_max);
@@ -101,6 +102,7 @@ struct TermWeights {
   std::vector<double> row_upper;   // the same, on their upper bounds
   std::vector<double> lower;       // per variable, on its lower bound
   std::vector<double> upper;       // per variable, on its upper bound
+  double energy = 0.0;             // on the energy budget's row, sum_p w_p energy_rate_p
 };
 
 // Which part of the terms a form reads: their values, or their derivatives along w_x (where the
@@ -137,6 +139,10 @@ Difference formDifference(const LtoGrid& grid, const TermWeights& w, Part which,
     const auto q = static_cast<std::size_t>(p);
     const PointTerms& ta = a[q];
     const PointTerms& tb = b[q];
+    if (w.energy != 0.0) {
+      add(w.energy * grid.time_weight[q], part(ta.out.energy_rate, which),
+          part(tb.out.energy_rate, which));
+    }
     if (w.cost) {
       add(grid.time_weight[q], part(ta.out.time_rate, which), part(tb.out.time_rate, which));
       add(grid.regularization_weight[q], part(ta.out.regularization, which),
@@ -213,6 +219,7 @@ TermWeights lagrangianWeights(const VehicleParams& vehicle, const LtoGrid& grid,
   w.lower = m.z_lower;
   w.upper.resize(variables);
   std::transform(m.z_upper.begin(), m.z_upper.end(), w.upper.begin(), [](double u) { return -u; });
+  w.energy = m.energy;
   return w;
 }
 
@@ -276,7 +283,8 @@ LtoSensitivities lapTimeSensitivities(const VehicleParams& file_vehicle, const L
   const VehicleParams vehicle = ltoVehicle(file_vehicle, options);
   const TermWeights lagrangian = lagrangianWeights(vehicle, grid, multipliers);
   const std::optional<RegularizationAdjoint> adjoint =
-      regularizationAdjoint(vehicle, grid, ltoSpeedLimit(vehicle, options), z, multipliers);
+      regularizationAdjoint(vehicle, grid, ltoSpeedLimit(vehicle, options), z, multipliers,
+                            options.energy_per_lap_kwh);
   const std::optional<TermWeights> adjoint_weights =
       adjoint ? std::optional<TermWeights>(adjointWeights(vehicle, grid, *adjoint)) : std::nullopt;
   const PointTermEvaluator evaluator(options, grid, z, adjoint ? &adjoint->x : nullptr);

@@ -44,13 +44,15 @@ std::size_t at(int p, int row, int rows) {
 }  // namespace
 
 LtoNlp::LtoNlp(const VehicleParams& vehicle, const LtoGrid& grid, double vx_max,
-               std::vector<double> initial_guess, LtoProgressCallback progress)
+               std::vector<double> initial_guess, LtoProgressCallback progress,
+               std::optional<double> energy_budget_kwh)
     : vehicle_(vehicle),
-      sparsity_(detectStageSparsity(vehicle)),
+      sparsity_(detectStageSparsity(vehicle, energy_budget_kwh.has_value())),
       ineq_count_(stageInequalityCount(vehicle)),
       grid_(grid),
       table_(schemeTable(grid.scheme)),
       vx_max_(vx_max),
+      energy_budget_kwh_(energy_budget_kwh),
       initial_guess_(std::move(initial_guess)),
       progress_(std::move(progress)) {
   rows_per_interval_ = ltoRowsPerInterval(table_, ineq_count_);
@@ -74,11 +76,14 @@ LtoNlp::LtoNlp(const VehicleParams& vehicle, const LtoGrid& grid, double vx_max,
   rate_grad_.resize(n * State::kSize * kStageVars);
   ineq_grad_.resize(n * ineq_count_ * kStageVars);
   rate_weight_.resize(n * State::kSize);
+  if (hasEnergyRow()) energy_grad_.resize(n * kStageVars);
 }
 
 void LtoNlp::evaluatePoints(const Number* z) {
+  energy_kwh_ = 0.0;
   for (int p = 0; p < points(); ++p) {
     const auto out = evaluateStage(vehicle_, stageVariables<double>(z, p), grid_.stages[p]);
+    energy_kwh_ += grid_.time_weight[p] * out.energy_rate;
     for (int i = 0; i < State::kSize; ++i) rates_[at(p, i, State::kSize)] = out.rate[i];
     for (int i = 0; i < ineq_count_; ++i) {
       ineq_[at(p, i, ineq_count_)] = out.inequalities[i];
@@ -100,14 +105,21 @@ void LtoNlp::evaluatePointGradients(const Number* z) {
         ineq_grad_[at(p, i, ineq_count_) * kStageVars + c] = out.inequalities[i].g[c];
       }
     }
+    if (hasEnergyRow()) {
+      for (int c = 0; c < kStageVars; ++c) {
+        energy_grad_[static_cast<std::size_t>(p) * kStageVars + c] =
+            grid_.time_weight[p] * out.energy_rate.g[c];
+      }
+    }
   }
 }
 
 bool LtoNlp::get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag,
                           IndexStyleEnum& index_style) {
   n = points() * kStageVars;
-  m = intervals() * rows_per_interval_;
-  nnz_jac_g = intervals() * jacobian_entries_per_interval_;
+  m = intervalRows() + (hasEnergyRow() ? 1 : 0);
+  nnz_jac_g = intervals() * jacobian_entries_per_interval_ +
+              (hasEnergyRow() ? points() * static_cast<int>(sparsity_.energy_columns.size()) : 0);
   nnz_h_lag = points() * hessianEntriesPerPoint();
   index_style = C_STYLE;
   return true;
@@ -133,6 +145,10 @@ bool LtoNlp::get_bounds_info(Index, Number* x_l, Number* x_u, Index, Number* g_l
       }
     }
   }
+  if (hasEnergyRow()) {
+    g_l[intervalRows()] = -kHugeBound;
+    g_u[intervalRows()] = *energy_budget_kwh_;
+  }
   return true;
 }
 
@@ -146,8 +162,9 @@ bool LtoNlp::get_starting_point(Index n, bool init_x, Number* x, bool init_z, Nu
     std::copy_n(w.z_upper.begin(), n, z_U);
   }
   if (init_lambda) {
-    if (w.lambda.size() != static_cast<std::size_t>(m)) return false;
-    std::copy_n(w.lambda.begin(), m, lambda);
+    if (w.lambda.size() != static_cast<std::size_t>(intervalRows())) return false;
+    std::copy_n(w.lambda.begin(), intervalRows(), lambda);
+    if (hasEnergyRow()) lambda[m - 1] = w.energy;
   }
   return true;
 }
@@ -189,6 +206,7 @@ bool LtoNlp::eval_g(Index, const Number* z, bool, Index m, Number* g) {
       }
     }
   }
+  if (hasEnergyRow()) g[intervalRows()] = energy_kwh_;
   return allFinite(g, m);
 }
 
@@ -246,6 +264,19 @@ bool LtoNlp::eval_jac_g(Index, const Number* z, bool, Index, Index nele_jac, Ind
       }
     }
   }
+  if (hasEnergyRow()) {
+    for (int p = 0; p < points(); ++p) {
+      for (int c : sparsity_.energy_columns) {
+        if (structure) {
+          iRow[e] = intervalRows();
+          jCol[e] = p * kStageVars + c;
+        } else {
+          values[e] = energy_grad_[static_cast<std::size_t>(p) * kStageVars + c];
+        }
+        ++e;
+      }
+    }
+  }
   return e == nele_jac && (structure || allFinite(values, nele_jac));
 }
 
@@ -280,6 +311,9 @@ bool LtoNlp::eval_h(Index, const Number* z, bool, Number obj_factor, Index, cons
       hessian_tape_.seed(out.rate[i], rate_weight_[at(p, i, State::kSize)]);
     }
     for (int i = 0; i < ineq_count_; ++i) hessian_tape_.seed(out.inequalities[i], lg[i]);
+    if (hasEnergyRow()) {
+      hessian_tape_.seed(out.energy_rate, grid_.time_weight[p] * lambda[intervalRows()]);
+    }
     hessian_tape_.hessian(hess);
     for (const auto& [a, b] : sparsity_.hessian) values[e++] = hess(a, b);
   }
@@ -295,7 +329,8 @@ void LtoNlp::finalize_solution(Ipopt::SolverReturn status, Index n, const Number
   solution_.assign(x, x + n);
   multipliers_.z_lower.assign(z_L, z_L + n);
   multipliers_.z_upper.assign(z_U, z_U + n);
-  multipliers_.lambda.assign(lambda, lambda + m);
+  multipliers_.lambda.assign(lambda, lambda + intervalRows());
+  multipliers_.energy = hasEnergyRow() ? lambda[m - 1] : 0.0;
 }
 
 bool LtoNlp::intermediate_callback(Ipopt::AlgorithmMode, Index iter, Number obj_value,

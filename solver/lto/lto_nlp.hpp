@@ -3,9 +3,12 @@
 // The LTO as an Ipopt TNLP: variables z = [x_p, u_p] for every collocation point p of the grid,
 // and per interval k the rows [the scheme's defect blocks (7 rows each, lto_scheme.hpp; the
 // interval after the last wraps to node 0: periodicity), then 4 track and the model's 2 or 4
-// friction rows for each of the interval's points]. Every Hessian block is point-local and every
-// Jacobian row touches one interval, so the KKT matrix is banded plus the one periodic coupling.
+// friction rows (and the power row, with a power limit) for each of the interval's points]. Every
+// Hessian block is point-local and every Jacobian row touches one interval, so the KKT matrix is
+// banded plus the one periodic coupling. With an energy budget one more row follows them all: the
+// lap's accumulator energy sum_p w_p P_acc,p / s-dot_p [kWh] <= budget, a row over every point.
 
+#include <optional>
 #include <vector>
 
 #include <IpTNLP.hpp>
@@ -25,7 +28,8 @@ class LtoNlp : public Ipopt::TNLP {
   using Number = Ipopt::Number;
 
   LtoNlp(const VehicleParams& vehicle, const LtoGrid& grid, double vx_max,
-         std::vector<double> initial_guess, LtoProgressCallback progress);
+         std::vector<double> initial_guess, LtoProgressCallback progress,
+         std::optional<double> energy_budget_kwh = std::nullopt);
 
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag,
                     IndexStyleEnum& index_style) override;
@@ -66,6 +70,8 @@ class LtoNlp : public Ipopt::TNLP {
  private:
   int points() const { return grid_.pointCount(); }
   int intervals() const { return grid_.intervalCount(); }
+  int intervalRows() const { return intervals() * rows_per_interval_; }
+  bool hasEnergyRow() const { return energy_budget_kwh_.has_value(); }
   // Rates f(z_p) (and their gradients with `Jet`) of every point into rates_ / rate_grad_, the
   // inequalities into ineq_ / ineq_grad_.
   void evaluatePoints(const Number* z);
@@ -85,9 +91,12 @@ class LtoNlp : public Ipopt::TNLP {
   std::vector<double> rate_grad_;
   std::vector<double> ineq_grad_;
   std::vector<double> rate_weight_;
+  std::vector<double> energy_grad_;  // per point kStageVars: d(energy_rate)/dz_p
   // Records each point's model evaluation for the Hessian of its share of the Lagrangian.
   HessianTape<kStageVars> hessian_tape_;
   double vx_max_;
+  std::optional<double> energy_budget_kwh_;
+  double energy_kwh_ = 0.0;  // the energy row's value at the last evaluatePoints
   std::vector<double> initial_guess_;
   LtoMultipliers starting_multipliers_;
   LtoProgressCallback progress_;

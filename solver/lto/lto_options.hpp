@@ -34,6 +34,11 @@ struct LtoOptions {
   int nodes = 1000;
   // Upper bound on v_x [m/s], tighter than the vehicle's own (the paper used 17 m/s for safety).
   std::optional<double> vx_max;
+  // The accumulator energy one lap may take [kWh] (docs/lto.md "Power and energy"): an integral
+  // constraint over the lap of the drive power over the drivetrain efficiency, less what braking
+  // regenerates. None: no budget. A budget below what the track's losses alone take at the
+  // vehicle's minimum speed is refused before the solve (std::invalid_argument).
+  std::optional<double> energy_per_lap_kwh;
   // Halve the intervals where the exported line is not consistent with the model (path
   // acceleration vs the model's) and solve again, up to max_refinements times. Euler: never.
   bool refine = true;
@@ -71,7 +76,8 @@ struct LtoProgress {
   int grid_nodes = 0;
   // "start" (the first solve of a grid), "retry" (the same grid from another initial guess,
   // after a solve that did not converge), "coarse" (grid 0), "fallback" (the same solve with
-  // MUMPS after the block-chain solver refused the system).
+  // MUMPS after the block-chain solver refused the system), "energy" (the energy budget's
+  // smoothing narrowed, warm from the solve before; docs/lto.md "Power and energy").
   const char* stage = "start";
 };
 

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cmath>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -92,6 +93,17 @@ struct LtoResult {
   double max_friction_violation = 0.0;  // max over nodes of (ellipse value - 1), >= 0
   double max_periodicity_error = 0.0;   // max |x_0 - f_s^d(x_N, u_N)| over the state
   double max_defect = 0.0;              // max dynamics defect over all nodes
+  // The accumulator energy of the lap [kWh]: the integral over the collocation points of the
+  // drive power / drivetrain efficiency less the regenerated braking power (powertrain.hpp,
+  // without the NLP's smoothing of the kink), and the largest power drawn [kW].
+  double energy_per_lap_kwh = 0.0;
+  double max_accumulator_power_kw = 0.0;
+  // With an energy budget (LtoOptions::energy_per_lap_kwh): the budget, and what one more kWh
+  // of it is worth, -d(lap time)/d(budget) from the budget row's multiplier [s/kWh] (0 when the
+  // budget does not bind). It is the objective's derivative; the regulariser's share of it is
+  // small against the lap time's (docs/lto.md).
+  std::optional<double> energy_budget_kwh;
+  std::optional<double> seconds_per_kwh;
   std::vector<RaceLinePoint> points;
   // d(lap time)/d(parameter) for the vehicle file's parameters, from the solution's multipliers
   // (lap_time_sensitivity.hpp); computed when LtoOptions::sensitivities and the solve converged.

@@ -4,18 +4,22 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <iterator>
 #include <limits>
 #include <mutex>
 #include <numeric>
 #include <optional>
+#include <sstream>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <IpIpoptApplication.hpp>
 #include <IpSolveStatistics.hpp>
 
 #include "solver/kkt/ma27_bridge.hpp"
 #include "solver/lto/collocation_interpolant.hpp"
+#include "solver/lto/lap_energy.hpp"
 #include "solver/lto/lap_time_sensitivity.hpp"
 #include "solver/lto/lto_defects.hpp"
 #include "solver/lto/lto_initial_guess.hpp"
@@ -94,11 +98,24 @@ LtoStatus statusFor(Ipopt::ApplicationReturnStatus s) {
   }
 }
 
+std::string kwhText(double kwh) {
+  std::ostringstream out;
+  out.precision(4);
+  out << kwh << " kWh";
+  return out.str();
+}
+
 std::string messageFor(LtoStatus status, const std::string& ipopt_name, const LtoOptions& o) {
   switch (status) {
     case LtoStatus::Solved:
       return "";
     case LtoStatus::Infeasible:
+      if (o.energy_per_lap_kwh) {
+        return "Ipopt found no race line within the energy budget of " +
+               kwhText(*o.energy_per_lap_kwh) + " per lap (" + ipopt_name +
+               "): the budget is probably below what a lap of this track takes; raise "
+               "energy_per_lap_kwh";
+      }
       return "Ipopt found no race line that satisfies the constraints (" + ipopt_name +
              "): the track is probably too narrow or too tight for this car";
     case LtoStatus::IterationLimit:
@@ -109,6 +126,12 @@ std::string messageFor(LtoStatus status, const std::string& ipopt_name, const Lt
     case LtoStatus::Cancelled:
       return "cancelled";
     case LtoStatus::Failed:
+      if (o.energy_per_lap_kwh) {
+        return "Ipopt failed: " + ipopt_name + " (with the energy budget of " +
+               kwhText(*o.energy_per_lap_kwh) +
+               " per lap: a budget near the least a lap of this track takes leaves Ipopt "
+               "little room; raise energy_per_lap_kwh)";
+      }
       return "Ipopt failed: " + ipopt_name;
   }
   return ipopt_name;
@@ -182,7 +205,7 @@ void describeSolution(const Track& track, const VehicleParams& p, const LtoGrid&
     result.max_track_violation_m =
         std::max(result.max_track_violation_m, trackExcess(p, stageState(zk), d));
     const auto upper = stageInequalityUpperBounds(d);
-    for (int i = kTrackConstraints; i < stageInequalityCount(p); ++i) {
+    for (int i = kTrackConstraints; i < powerRowIndex(p); ++i) {
       result.max_friction_violation =
           std::max(result.max_friction_violation, out.inequalities[i] - upper[i]);
     }
@@ -201,6 +224,9 @@ void describeSolution(const Track& track, const VehicleParams& p, const LtoGrid&
     }
   }
   result.objective = objective;
+  const LapEnergy energy = lapEnergy(p, grid, z);
+  result.energy_per_lap_kwh = energy.energy_kwh;
+  result.max_accumulator_power_kw = energy.max_accumulator_power_kw;
   SampledRaceLine line = sampleRaceLine(track, p, grid, z, kMaxExportSpacing, kRefineExcess);
   result.lap_time_s = line.lap_time_s;
   result.points = std::move(line.points);
@@ -263,14 +289,17 @@ IpoptRun runIpopt(const VehicleParams& vehicle, const LtoGrid& grid, double vx_m
     };
   }
   // Ipopt owns its TNLP through an intrusive SmartPtr, which must be handed a new'd object.
-  Ipopt::SmartPtr<LtoNlp> nlp = new LtoNlp(vehicle, grid, vx_max, std::move(guess), shifted);
+  Ipopt::SmartPtr<LtoNlp> nlp =
+      new LtoNlp(vehicle, grid, vx_max, std::move(guess), shifted, options.energy_per_lap_kwh);
   if (warm) nlp->setStartingMultipliers(*warm);
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   auto opts = app->Options();
   opts->SetIntegerValue("print_level", options.print_level);
   opts->SetStringValue("sb", "yes");
   std::optional<BlockChainMa27Scope> chain;
-  if (linear_solver == LtoLinearSolver::BlockChain) {
+  // The energy budget's row reaches every point, which the block chain's fronts do not carry:
+  // MUMPS solves those NLPs (docs/lto.md "Power and energy").
+  if (linear_solver == LtoLinearSolver::BlockChain && !options.energy_per_lap_kwh) {
     const SchemeTable& table = schemeTable(grid.scheme);
     chain.emplace(LtoKktShape{grid.pointCount(), grid.intervalCount(), table.points_per_interval,
                               table.defect_blocks * State::kSize, stageInequalityCount(vehicle),
@@ -408,6 +437,63 @@ std::vector<int> intervalsToRefine(const Track& track, const VehicleParams& p, c
   return pieces;
 }
 
+// An energy budget's row carries the accumulator power's kink, smoothed over
+// VehicleParams::accumulator_kink_w. Solved at 100 W from the start, Ipopt cycled on FSG at
+// 0.06 kWh (1000 iterations without convergence: its Newton steps jump across the kink at the
+// many points where the line lifts and coasts); with 1 kW it took 671 iterations, with 3 kW 44,
+// but 3 kW overstates the energy by 5% there. So the solve starts wide and narrows, each step
+// warm from the last: 3000, 1000, then the car's 300 W (a last step to 100 W still cycled at
+// 0.0597 kWh) took 75 iterations in all on FSG at 80% of its free lap's energy.
+constexpr double kWideKinkW = 3000.0;
+constexpr double kNarrowingKinksW[] = {1000.0};
+
+// The car an energy-budget solve starts with: the wide kink (the others: the car itself).
+VehicleParams startingCar(const VehicleParams& vehicle, const LtoOptions& options) {
+  VehicleParams v = vehicle;
+  if (options.energy_per_lap_kwh) v.accumulator_kink_w = std::max(kWideKinkW, v.accumulator_kink_w);
+  return v;
+}
+
+// The budget's kink narrowed from the wide start to the car's own width, each solve warm from
+// the last on the same grid; a solve that does not converge ends it as the result.
+void narrowKink(const VehicleParams& vehicle, const LtoGrid& grid, double vx_max,
+                const LtoOptions& options, const LtoProgressCallback& progress, LtoProgress where,
+                IpoptRun& run, int& iterations) {
+  if (!options.energy_per_lap_kwh) return;
+  std::vector<double> widths(std::begin(kNarrowingKinksW), std::end(kNarrowingKinksW));
+  widths.push_back(vehicle.accumulator_kink_w);
+  VehicleParams car = startingCar(vehicle, options);
+  where.stage = "energy";
+  for (const double w : widths) {
+    if (!converged(run.status)) return;
+    if (w >= car.accumulator_kink_w) continue;
+    car.accumulator_kink_w = w;
+    where.iteration = iterations;
+    IpoptRun next = runIpopt(car, grid, vx_max, run.solution, options, progress, where,
+                             options.max_iterations, options.linear_solver, &run.multipliers);
+    iterations += next.iterations;
+    run = std::move(next);
+  }
+}
+
+// A budget no lap can keep is refused before Ipopt spends its iterations finding that out.
+void checkEnergyBudget(const VehicleParams& vehicle, const LtoGrid& grid,
+                       const LtoOptions& options) {
+  if (!options.energy_per_lap_kwh) return;
+  const double budget = *options.energy_per_lap_kwh;
+  if (!(std::isfinite(budget) && budget > 0.0)) {
+    throw std::invalid_argument("energy_per_lap_kwh must be a positive number of kWh");
+  }
+  const double least = minimumLapEnergyKwh(vehicle, grid);
+  if (budget < least) {
+    throw std::invalid_argument(
+        "energy_per_lap_kwh: the budget of " + kwhText(budget) +
+        " per lap is below the " + kwhText(least) +
+        " that the rolling resistance and drag alone take over this track's shortest path at "
+        "the vehicle's minimum speed (vx_min_mps) with its drivetrain efficiency");
+  }
+}
+
 // A result that so far says what was asked for.
 LtoResult resultFor(const LtoGrid& grid, const LtoOptions& options) {
   LtoResult result;
@@ -429,6 +515,10 @@ void finishResult(const Track& track, const VehicleParams& file_vehicle,
   result.ds_max_m = *std::max_element(grid.interval_ds.begin(), grid.interval_ds.end());
   result.solve_time_s = solve_time_s;
   result.iterations = iterations;
+  result.energy_budget_kwh = options.energy_per_lap_kwh;
+  if (options.energy_per_lap_kwh && converged(run.status)) {
+    result.seconds_per_kwh = -run.multipliers.energy;
+  }
   result.ipopt_status = ipoptReturnName(run.status);
   result.status = statusFor(run.status);
   result.message = messageFor(result.status, result.ipopt_status, options);
@@ -485,6 +575,8 @@ LtoResult solveLto(const Track& track, const VehicleParams& file_vehicle, const 
   LtoGrid grid =
       makeLtoGrid(track, options.nodes, options.scheme, ltoInset(vehicle, options.scheme));
   const double vx_max = ltoSpeedLimit(vehicle, options);
+  checkEnergyBudget(vehicle, grid, options);
+  const VehicleParams starting = startingCar(vehicle, options);
 
   LtoResult result = resultFor(grid, options);
 
@@ -502,14 +594,14 @@ LtoResult solveLto(const Track& track, const VehicleParams& file_vehicle, const 
     const bool chain = options.linear_solver == LtoLinearSolver::BlockChain;
     where.iteration = iterations;
     where.grid_nodes = g.intervalCount() - 1;
-    IpoptRun r = runIpopt(vehicle, g, vx_max, chain ? guess : std::move(guess), options, progress,
+    IpoptRun r = runIpopt(starting, g, vx_max, chain ? guess : std::move(guess), options, progress,
                           where, max_iter, options.linear_solver, warm);
     iterations += r.iterations;
     if (r.linear_solver_failed && !stopped(r.status)) {
       ++result.linear_solver_fallbacks;
       where.iteration = iterations;
       where.stage = "fallback";
-      r = runIpopt(vehicle, g, vx_max, std::move(guess), options, progress, where, max_iter,
+      r = runIpopt(starting, g, vx_max, std::move(guess), options, progress, where, max_iter,
                    LtoLinearSolver::Mumps, warm);
       iterations += r.iterations;
     }
@@ -593,6 +685,8 @@ LtoResult solveLto(const Track& track, const VehicleParams& file_vehicle, const 
     grid = std::move(fine);
     ++result.refinements;
   }
+  where.grid = result.refinements + 1;
+  narrowKink(vehicle, grid, vx_max, options, progress, where, run, iterations);
   const double solve_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   finishResult(track, file_vehicle, vehicle, options, grid, run, iterations, solve_time_s, result);
@@ -617,20 +711,35 @@ LtoResult resolveLto(const Track& track, const VehicleParams& file_vehicle,
     throw std::invalid_argument("resolveLto: the solution does not match its grid");
   }
   const double vx_max = ltoSpeedLimit(vehicle, options);
+  checkEnergyBudget(vehicle, grid, options);
   LtoResult result = resultFor(grid, options);
 
   std::lock_guard<std::mutex> lock(ipoptMutex());
   const auto start = std::chrono::steady_clock::now();
   LtoProgress where;
   where.grid_nodes = grid.intervalCount() - 1;
-  IpoptRun run = runIpopt(vehicle, grid, vx_max, from.z, options, {}, where, options.max_iterations,
-                          options.linear_solver, &from.multipliers);
-  int iterations = run.iterations;
-  if (run.linear_solver_failed && !stopped(run.status)) {
-    ++result.linear_solver_fallbacks;
-    run = runIpopt(vehicle, grid, vx_max, from.z, options, {}, where, options.max_iterations,
-                   LtoLinearSolver::Mumps, &from.multipliers);
+  // A point that kept a budget itself (a neighbour along the budget) is near enough to solve
+  // at the car's own kink at once; from any other the budget starts wide (narrowKink).
+  const bool near_budget = options.energy_per_lap_kwh && from.multipliers.energy != 0.0;
+  IpoptRun run;
+  int iterations = 0;
+  if (near_budget) {
+    run = runIpopt(vehicle, grid, vx_max, from.z, options, {}, where, kRefinedIterationBudget,
+                   options.linear_solver, &from.multipliers);
+    iterations = run.iterations;
+  }
+  if (!near_budget || (!converged(run.status) && !stopped(run.status))) {
+    const VehicleParams starting = startingCar(vehicle, options);
+    run = runIpopt(starting, grid, vx_max, from.z, options, {}, where, options.max_iterations,
+                   options.linear_solver, &from.multipliers);
     iterations += run.iterations;
+    if (run.linear_solver_failed && !stopped(run.status)) {
+      ++result.linear_solver_fallbacks;
+      run = runIpopt(starting, grid, vx_max, from.z, options, {}, where, options.max_iterations,
+                     LtoLinearSolver::Mumps, &from.multipliers);
+      iterations += run.iterations;
+    }
+    narrowKink(vehicle, grid, vx_max, options, {}, where, run, iterations);
   }
   const double solve_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -8,15 +8,20 @@
 
 #include "solver/model/bicycle_model.hpp"
 #include "solver/model/constraints.hpp"
+#include "solver/model/powertrain.hpp"
 
 namespace pitwall {
 
 constexpr int kStageVars = State::kSize + Input::kSize;  // 9
 // The inequality rows of a point: the 4 track rows, then the model's friction rows (2 axles in
-// the paper's model, 4 wheels in the car model; frictionRowCount). Arrays hold the most.
-constexpr int kMaxStageInequalities = kTrackConstraints + kMaxFrictionRows;  // 8
-inline int stageInequalityCount(const VehicleParams& p) {
+// the paper's model, 4 wheels in the car model; frictionRowCount), then the power limit's row
+// when the car has one (powertrain.hpp). Arrays hold the most.
+constexpr int kMaxStageInequalities = kTrackConstraints + kMaxFrictionRows + 1;  // 9
+inline int powerRowIndex(const VehicleParams& p) {
   return kTrackConstraints + frictionRowCount(p);
+}
+inline int stageInequalityCount(const VehicleParams& p) {
+  return powerRowIndex(p) + (p.hasPowerLimit() ? 1 : 0);
 }
 
 // Data of the reference path at node s_k.
@@ -31,6 +36,9 @@ struct StageOutputs {
   std::array<S, State::kSize> rate;  // f_s(x, u) = dx/ds at this point
   S time_rate;                       // dt/ds = 1 / s-dot
   S regularization;                  // u^T R u + q_beta (beta_dyn - beta_kin)^2
+  // The accumulator's energy per metre of s, P_acc / s-dot [kWh/m] (powertrain.hpp, smoothed):
+  // the integrand of the energy budget (LtoOptions::energy_per_lap_kwh).
+  S energy_rate;
   // track (<= widths), friction (<= 1); the first stageInequalityCount(p) are the point's
   std::array<S, kMaxStageInequalities> inequalities;
 };
@@ -95,12 +103,17 @@ StageOutputs<S> evaluateStage(const VehicleParams& p, const std::array<S, kStage
   const std::array<S, kMaxFrictionRows> friction = frictionRows(p, forces);
   for (int i = 0; i < kTrackConstraints; ++i) out.inequalities[i] = track[i];
   for (int i = 0; i < kMaxFrictionRows; ++i) out.inequalities[kTrackConstraints + i] = friction[i];
+  const S wheel_power = wheelDrivePower(forces, x);
+  out.inequalities[kMaxStageInequalities - 1] = S(0.0);
+  if (p.hasPowerLimit()) out.inequalities[powerRowIndex(p)] = powerLimitRow(p, wheel_power);
+  out.energy_rate = accumulatorPower(p, wheel_power) * inv_sdot * (1.0 / kJoulesPerKwh);
   return out;
 }
 
-// Upper bounds of the stage inequalities (lower bounds are -inf).
+// Upper bounds of the stage inequalities (lower bounds are -inf): the track's widths, then 1 for
+// the normalised friction and power rows.
 inline std::array<double, kMaxStageInequalities> stageInequalityUpperBounds(const StageData& d) {
-  return {d.width_left, d.width_left, d.width_right, d.width_right, 1.0, 1.0, 1.0, 1.0};
+  return {d.width_left, d.width_left, d.width_right, d.width_right, 1.0, 1.0, 1.0, 1.0, 1.0};
 }
 
 // The box on a point's variables z_p. The track constraints bound n sharply; the boxes on n, mu,

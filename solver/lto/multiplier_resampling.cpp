@@ -115,6 +115,7 @@ LtoMultipliers resampleMultipliers(const LtoGrid& from, const LtoMultipliers& m,
   }
 
   LtoMultipliers out;
+  out.energy = m.energy;  // a whole-lap row: the same on any grid
   out.z_lower.resize(static_cast<std::size_t>(to.pointCount()) * kStageVars);
   out.z_upper.resize(out.z_lower.size());
   out.lambda.resize(static_cast<std::size_t>(to.intervalCount()) * rows.rows_per_interval);

@@ -21,7 +21,10 @@ namespace pitwall {
 struct LtoMultipliers {
   std::vector<double> z_lower;
   std::vector<double> z_upper;
-  std::vector<double> lambda;
+  std::vector<double> lambda;  // the rows of the intervals (lto_nlp.hpp)
+  // The energy budget's row, the NLP's last when it has one (LtoOptions::energy_per_lap_kwh):
+  // d(objective)/d(budget) = -energy [s/kWh]. 0 without a budget.
+  double energy = 0.0;
 };
 
 // The multipliers `m` of a solution on `from`, resampled onto `to` (same scheme and length);

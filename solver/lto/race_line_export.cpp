@@ -143,6 +143,12 @@ nlohmann::json ltoSummaryJson(const LtoResult& r) {
   j["max_friction_violation"] = finiteOrNull(r.max_friction_violation);
   j["max_periodicity_error"] = finiteOrNull(r.max_periodicity_error);
   j["max_defect"] = finiteOrNull(r.max_defect);
+  j["energy_per_lap_kwh"] = finiteOrNull(r.energy_per_lap_kwh);
+  j["max_accumulator_power_kw"] = finiteOrNull(r.max_accumulator_power_kw);
+  if (r.energy_budget_kwh) {
+    j["energy_budget_kwh"] = *r.energy_budget_kwh;
+    j["seconds_per_kwh"] = r.seconds_per_kwh ? finiteOrNull(*r.seconds_per_kwh) : nlohmann::json();
+  }
   if (r.sensitivities.computed) {
     j["sensitivities"] = sensitivitiesToJson(r.sensitivities);
   } else if (!r.sensitivities.error.empty()) {

@@ -56,7 +56,9 @@ struct Triplets {
 std::optional<RegularizationAdjoint> regularizationAdjoint(const VehicleParams& vehicle,
                                                            const LtoGrid& grid, double vx_max,
                                                            const std::vector<double>& z,
-                                                           const LtoMultipliers& m) {
+                                                           const LtoMultipliers& m,
+                                                           std::optional<double> energy_budget_kwh) {
+  if (energy_budget_kwh) return std::nullopt;
   using Index = Ipopt::Index;
   // The NLP the solve built: its Jacobian, Hessian and bounds are K's, from the same code.
   Ipopt::SmartPtr<LtoNlp> nlp = new LtoNlp(vehicle, grid, vx_max, {}, {});

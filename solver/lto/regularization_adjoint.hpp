@@ -44,10 +44,13 @@ struct RegularizationAdjoint {
 // The adjoint at the solution z (multipliers m) of the LTO NLP for `vehicle` (the LTO's car,
 // ltoVehicle) on `grid` with speed limit vx_max; nullopt when K, even regularised as Ipopt does,
 // is singular or its inertia is not that of a strict local minimum (n + m_d positive, m_c + m_d
-// negative eigenvalues): then the regulariser's share is not removed.
+// negative eigenvalues): then the regulariser's share is not removed. Also nullopt for an NLP with
+// an energy budget (energy_budget_kwh): its row reaches every point, which the block chain's
+// fronts do not carry.
 std::optional<RegularizationAdjoint> regularizationAdjoint(const VehicleParams& vehicle,
                                                            const LtoGrid& grid, double vx_max,
                                                            const std::vector<double>& z,
-                                                           const LtoMultipliers& m);
+                                                           const LtoMultipliers& m,
+                                                           std::optional<double> energy_budget_kwh);
 
 }  // namespace pitwall

@@ -6,12 +6,13 @@
 
 namespace pitwall {
 
-StageSparsity detectStageSparsity(const VehicleParams& vehicle) {
+StageSparsity detectStageSparsity(const VehicleParams& vehicle, bool energy_row) {
   using H = HessianJet<kStageVars>;
   std::array<std::array<bool, kStageVars>, State::kSize> rate{};
   std::array<std::array<bool, kStageVars>, kMaxStageInequalities> ineq{};
   const int inequalities = stageInequalityCount(vehicle);
   std::array<std::array<bool, kStageVars>, kStageVars> hess{};
+  std::array<bool, kStageVars> energy{};
   std::mt19937 rng(20261212);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
   for (int sample = 0; sample < 3; ++sample) {
@@ -33,6 +34,7 @@ StageSparsity detectStageSparsity(const VehicleParams& vehicle) {
     for (int i = 0; i < State::kSize; ++i) mark(out.rate[i], &rate[i]);
     mark(out.time_rate, nullptr);
     mark(out.regularization, nullptr);
+    if (energy_row) mark(out.energy_rate, &energy);
     for (int i = 0; i < inequalities; ++i) mark(out.inequalities[i], &ineq[i]);
   }
 
@@ -47,6 +49,9 @@ StageSparsity detectStageSparsity(const VehicleParams& vehicle) {
     for (int col = 0; col < kStageVars; ++col) {
       if (ineq[row][col]) s.inequality.emplace_back(row, col);
     }
+  }
+  for (int col = 0; col < kStageVars; ++col) {
+    if (energy[col]) s.energy_columns.push_back(col);
   }
   for (int i = 0; i < kStageVars; ++i) {
     for (int j = 0; j <= i; ++j) {

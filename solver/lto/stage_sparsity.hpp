@@ -21,10 +21,13 @@ struct StageSparsity {
   std::array<std::vector<int>, State::kSize> rate_columns;
   // (row, column) of the inequalities, rows 0 .. stageInequalityCount - 1.
   std::vector<std::pair<int, int>> inequality;
-  // Lower triangle (row >= column) of a point's Lagrangian Hessian: cost, rates, inequalities.
+  // Columns of the energy rate (StageOutputs::energy_rate), for the energy budget's row.
+  std::vector<int> energy_columns;
+  // Lower triangle (row >= column) of a point's Lagrangian Hessian: cost, rates, inequalities,
+  // and the energy rate when the NLP has the energy budget's row.
   std::vector<std::pair<int, int>> hessian;
 };
 
-StageSparsity detectStageSparsity(const VehicleParams& vehicle);
+StageSparsity detectStageSparsity(const VehicleParams& vehicle, bool energy_row);
 
 }  // namespace pitwall

@@ -8,6 +8,7 @@
 
 #include "solver/model/constraints.hpp"
 #include "solver/model/jet.hpp"
+#include "solver/model/powertrain.hpp"
 #include "solver/mpc/rk4_step.hpp"
 
 namespace pitwall {
@@ -212,6 +213,7 @@ void MpcCurv::buildQp(const State& x0) {
       } else {
         addFrictionRows(k, xj);
       }
+      if (vehicle_.hasPowerLimit()) addPowerRow(k);
     }
     if (k < options_.horizon) addDynamics(k, kappa);
   }
@@ -361,27 +363,33 @@ void MpcCurv::addFrictionRows(int k, const ModelState<Jet<kNx>>& xj) {
   }
 }
 
-void MpcCurv::addCarFrictionRows(int k) {
+MpcCurv::StagePoint MpcCurv::stagePoint(int k) const {
   using J9 = Jet<kNx + kNu>;
-  const VehicleParams& p = vehicle_;
-  auto& st = qp_.stages[k];
   const State& xb = x_bar_[k];
   // The terminal stage has no input: its rows see the lags' inputs as 0.
   const bool has_input = k < options_.horizon;
   const Input ub = has_input ? u_bar_[k] : Input{};
-  const ModelState<J9> xz{J9::variable(xb.n, State::kN),   J9::variable(xb.mu, State::kMu),
-                          J9::variable(xb.vx, State::kVx), J9::variable(xb.vy, State::kVy),
-                          J9::variable(xb.r, State::kR),   J9::variable(xb.delta, State::kDelta),
-                          J9::variable(xb.T, State::kT)};
-  const ModelInput<J9> uz{J9(ub.steer_rate), J9(ub.throttle_rate)};
-  ModelInput<J9> uv = uz;
+  StagePoint point{{J9::variable(xb.n, State::kN), J9::variable(xb.mu, State::kMu),
+                    J9::variable(xb.vx, State::kVx), J9::variable(xb.vy, State::kVy),
+                    J9::variable(xb.r, State::kR), J9::variable(xb.delta, State::kDelta),
+                    J9::variable(xb.T, State::kT)},
+                   {J9(ub.steer_rate), J9(ub.throttle_rate)},
+                   {}};
   if (has_input) {
-    uv = {J9::variable(ub.steer_rate, kNx), J9::variable(ub.throttle_rate, kNx + 1)};
+    point.u = {J9::variable(ub.steer_rate, kNx), J9::variable(ub.throttle_rate, kNx + 1)};
   }
-  const auto forces = modelForces(p, lowSpeedEvaluationState(p, low_speed_, xz), uv);
+  point.z << toVector(xb), toVector(ub);
+  return point;
+}
+
+void MpcCurv::addCarFrictionRows(int k) {
+  using J9 = Jet<kNx + kNu>;
+  const VehicleParams& p = vehicle_;
+  auto& st = qp_.stages[k];
+  const StagePoint point = stagePoint(k);
+  const auto forces = modelForces(p, lowSpeedEvaluationState(p, low_speed_, point.x), point.u);
   const auto wheels = frictionRows(p, forces);
-  Eigen::Matrix<double, kNx + kNu, 1> zv;
-  zv << toVector(xb), toVector(ub);
+  const auto& zv = point.z;
   const J9 lateral[kFrictionRows] = {
       forces.lateral_per_load_front / (p.ellipse_scale * std::abs(p.tire_front.D)),
       forces.lateral_per_load_rear / (p.ellipse_scale * std::abs(p.tire_rear.D))};
@@ -407,6 +415,27 @@ void MpcCurv::addCarFrictionRows(int k) {
     st.lg[side] = -1.0 + offset;
     st.ug[side] = 1.0 + offset;
   }
+}
+
+// The power limit P_w / (eta P_max) <= 1 (powertrain.hpp), linearised at the plan like the
+// friction rows, on the motor force of the model (the car model's lagged one takes the rate).
+// Soft with the friction rows' weights: a measured state a little past the limit (speed noise
+// at full power) must not make the QP infeasible.
+void MpcCurv::addPowerRow(int k) {
+  using J9 = Jet<kNx + kNu>;
+  const VehicleParams& p = vehicle_;
+  auto& st = qp_.stages[k];
+  const StagePoint point = stagePoint(k);
+  const J9 row = powerLimitRow(p, wheelDrivePower(modelForces(p, point.x, point.u), point.x));
+  const auto& zv = point.z;
+  const int at = st.ng++;
+  st.C.row(at) = row.g.template head<kNx>().transpose();
+  st.D.row(at) = row.g.template tail<kNu>().transpose();
+  st.lg[at] = -kNoBound;
+  st.ug[at] = 1.0 - row.v + row.g.dot(zv);
+  st.soft_g[at] = true;
+  st.z_g[at] = options_.friction_slack_l1;
+  st.Z_g[at] = options_.friction_slack_l2;
 }
 
 // x_{k+1} = A x + B u + b, the RK4 step linearised at (x_bar, u_bar), and the input cost.

@@ -98,7 +98,16 @@ class MpcCurv : public Controller {
   void addFrictionRows(int k, const ModelState<Jet<kNx>>& xj);
   // The car model's rows: each axle's wheel with the least grip to spare (at the linearisation
   // point), linearised in the state and the stage's input (the lags make the forces depend on it).
+  // The plan's state and input at stage k as variables of a Jet over [x, u] (the terminal
+  // stage's input: constants 0), and their values.
+  struct StagePoint {
+    ModelState<Jet<kNx + kNu>> x;
+    ModelInput<Jet<kNx + kNu>> u;
+    Eigen::Matrix<double, kNx + kNu, 1> z;
+  };
+  StagePoint stagePoint(int k) const;
   void addCarFrictionRows(int k);
+  void addPowerRow(int k);
   // |T| within which the motor's share alone stays on the friction ellipse at stage k.
   double throttleLimit(int k) const;
   void addDynamics(int k, double kappa);

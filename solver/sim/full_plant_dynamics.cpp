@@ -5,6 +5,7 @@
 
 #include "solver/model/bicycle_model.hpp"
 #include "solver/model/magic_formula.hpp"
+#include "solver/model/powertrain.hpp"
 #include "solver/sim/combined_slip.hpp"
 
 namespace pitwall {
@@ -43,7 +44,9 @@ void tireForces(const VehicleParams& p, const State& x, FullPlantForces& f) {
   const double fy_rear_per_load = magicFormulaPerLoad(p.tire_rear, a.tire_E, f.alpha_rear);
   // 4WD with one motor per wheel: a quarter of F_M each, and the torque-vectoring moment
   // p_tv (r_t - r) asked of a left/right split d = M / (2 w) (right wheels forward turn left).
-  const double motor_force = p.motor_force * x.T * (x.T < 0.0 ? rollingSign(x.vx) : 1.0);
+  // The inverter caps the drive force at the power limit (powertrain.hpp).
+  const double motor_force = powerLimitedMotorForce(
+      p, p.motor_force * x.T * (x.T < 0.0 ? rollingSign(x.vx) : 1.0), x.vx);
   const double yaw_rate_target = std::tan(x.delta) * x.vx / p.wheelbase();
   const double tv_request = p.torque_vectoring_gain * (yaw_rate_target - x.r);
   const double split = tv_request / (2.0 * a.track_width);

@@ -5,6 +5,7 @@
 
 #include "solver/model/bicycle_model.hpp"
 #include "solver/model/low_speed_branch.hpp"
+#include "solver/model/powertrain.hpp"
 
 namespace pitwall {
 namespace {
@@ -42,8 +43,12 @@ PlantState plantDerivative(const Track& track, const VehicleParams& p, const Pla
                         stopAtBound(u.throttle_rate, state.x.T, p.throttle_min, p.throttle_max)};
   PlantState d;
   d.s = progressRate(state.x, kappa);
-  // The controller's own equations, low-speed branch included: the car can stand and start.
-  d.x = lowSpeedTimeDerivative(p, lowSpeedBranchOf(p), state.x, effective, kappa);
+  // The controller's own equations, low-speed branch included: the car can stand and start. The
+  // motor gives what the power limit lets through of the command (powertrain.hpp); T itself,
+  // the command, still follows its rate.
+  State driven = state.x;
+  driven.T = powerLimitedThrottle(p, state.x.T, state.x.vx);
+  d.x = lowSpeedTimeDerivative(p, lowSpeedBranchOf(p), driven, effective, kappa);
   return d;
 }
 

@@ -35,6 +35,14 @@ VehicleParams defaultVehicle() {
   // fssim's torque-vectoring K_p (its public getMTv() returns 0, the gain is still the one used).
   v.torque_vectoring_gain = 500.0;
 
+  // FS rules cap the power drawn from the accumulator at 80 kW. Ours, the efficiency: motor times
+  // inverter from the slopes of TUM's loss fits (racecar.ini machine_simple_b 1.046,
+  // inverter_simple_b 1.140: 1/(1.046 * 1.140) = 0.84), rounded to 0.85 for an FS drivetrain.
+  // No regeneration: braking is by the friction brakes (no source gives an FS regen figure).
+  v.max_power_kw = 80.0;
+  v.drivetrain_efficiency = 0.85;
+  v.regen_efficiency = 0.0;
+
   // Ours: a friction circle (the motor force per axle uses the same mu F_N as the lateral force),
   // shrunk by 20% so the traction controller keeps a margin; lambda D g = 12.6 m/s^2 lateral,
   // close to the paper's GG plot.

@@ -75,6 +75,17 @@ struct VehicleParams {
   double drag_coefficient = 0.0;       // C_r2 [N s^2/m^2] = [kg/m]
   double torque_vectoring_gain = 0.0;  // p_tv [N m s/rad]
 
+  // powertrain limit at the accumulator (solver/model/powertrain.hpp): the drive power at the
+  // wheels F_M v_x is at most max_power_kw * drivetrain_efficiency; 0 = no power limit.
+  double max_power_kw = 0.0;            // P_max, drawn from the accumulator [kW]
+  double drivetrain_efficiency = 1.0;   // eta: wheel power / accumulator power when driving [-]
+  double regen_efficiency = 0.0;        // eta_r: accumulator power / wheel power when braking [-]
+  // Not a vehicle-file key: the width w [W] over which the LTO's energy budget smooths the kink
+  // of the accumulator power at zero wheel power (powertrain.hpp). The LTO solves with a wide
+  // kink first and narrows it to this one (lto_solver.cpp).
+  double accumulator_kink_w = 300.0;
+  bool hasPowerLimit() const { return max_power_kw > 0.0; }
+
   // friction ellipse per axle: (rho_long F_M/2)^2 + F_y^2 <= (lambda D F_N)^2
   double ellipse_long_weight = 1.0;  // rho_long [-]
   double ellipse_scale = 1.0;        // lambda [-]

@@ -8,4 +8,5 @@ target_sources(pitwall_unit_tests PRIVATE
   lto_linear_solver_test.cpp
   multiplier_resampling_test.cpp
   lap_time_sensitivity_test.cpp
+  lto_power_test.cpp
 )

@@ -82,14 +82,7 @@ TEST(MpcCurvClosedLoop, FlyingLapOnFsgStaysOnTrack) {
 // the controller alone the car left FSG at s = 42 m (0.102 m past the left edge) on the default
 // Hermite-Simpson line.
 ClosedLoopOptions fullPlantOptions(ActuatorInput actuator = ActuatorInput::Rates) {
-  ClosedLoopOptions o;
-  o.mpc = withCarSettings(o.mpc);
-  o.mpc.actuator = actuator;
-  o.sim.plant = PlantKind::Full;
-  o.sim.actuator = actuator;
-  o.sim.laps = 1;
-  o.sim.max_time_s = 40.0;
-  return o;
+  return test::fullPlantLap(actuator, 40.0);
 }
 
 const LtoResult& defaultFsgLine() {

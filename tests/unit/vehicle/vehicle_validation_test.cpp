@@ -49,6 +49,12 @@ const std::vector<BadValue> kBadValues = {
     {"rolling_resistance_n", -1.0, "[0, 10000] N"},
     {"drag_coefficient_kg_per_m", -0.7, "[0, 100] kg/m"},
     {"torque_vectoring_gain_nms_per_rad", -500.0, "[0, 100000] N m s/rad"},
+    {"max_power_kw", -80.0, "[0, 2000] kW"},
+    {"max_power_kw", 80000.0, "looks like wrong units"},
+    {"drivetrain_efficiency", 0.0, "(0, 1]"},
+    {"drivetrain_efficiency", 85.0, "looks like wrong units"},
+    {"regen_efficiency", -0.1, "[0, 1]"},
+    {"regen_efficiency", 60.0, "looks like wrong units"},
     {"friction_ellipse_long_weight", 0.0, "> 0"},
     {"friction_ellipse_scale", 0.0, "(0, 1.5]"},
     {"friction_ellipse_scale", 1.6, "(0, 1.5]"},
@@ -128,7 +134,8 @@ TEST(VehicleValidation, EveryNumericFieldHasARule) {
 TEST(VehicleValidation, BoundaryValuesAreAccepted) {
   EXPECT_NO_THROW(parseVehicleJson(R"({"mass_kg": 5000, "car_length_m": 10,
       "friction_ellipse_scale": 1.5, "steering_max_rad": 1.2, "tire_front": {"C": -0.01},
-      "tire_rear": {"C": -2}, "lto_weights": {"slip_angle": 0}, "throttle_min": 0.99})"));
+      "tire_rear": {"C": -2}, "lto_weights": {"slip_angle": 0}, "throttle_min": 0.99,
+      "max_power_kw": 0, "drivetrain_efficiency": 1, "regen_efficiency": 1})"));
 }
 
 TEST(VehicleValidation, ParamsBuiltInCodeAreChecked) {

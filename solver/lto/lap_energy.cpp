@@ -1,0 +1,48 @@
+#include "solver/lto/lap_energy.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cstddef>
+
+#include "solver/lto/lto_stage.hpp"
+#include "solver/model/bicycle_model.hpp"
+#include "solver/model/powertrain.hpp"
+
+namespace pitwall {
+
+LapEnergy lapEnergy(const VehicleParams& vehicle, const LtoGrid& grid,
+                    const std::vector<double>& z) {
+  LapEnergy e;
+  double joules = 0.0;
+  for (int p = 0; p < grid.pointCount(); ++p) {
+    std::array<double, kStageVars> zp;
+    std::copy_n(z.begin() + static_cast<std::ptrdiff_t>(p) * kStageVars, kStageVars, zp.begin());
+    const State x = stageState(zp);
+    const ModelForces<double> f = modelForces(vehicle, x, stageInput(zp));
+    const double power = accumulatorPowerExact(vehicle, wheelDrivePower(f, x));
+    joules += grid.time_weight[p] * power / progressRate(x, grid.stages[p].kappa);
+    e.max_accumulator_power_kw = std::max(e.max_accumulator_power_kw, power / kWattsPerKilowatt);
+  }
+  e.energy_kwh = joules / kJoulesPerKwh;
+  return e;
+}
+
+double minimumLapEnergyKwh(const VehicleParams& vehicle, const LtoGrid& grid) {
+  const double drag =
+      vehicle.model == ModelKind::Car ? vehicle.plant.drag_coefficient : vehicle.drag_coefficient;
+  const double force = vehicle.rolling_resistance + drag * vehicle.vx_min * vehicle.vx_min;
+  double path = 0.0;
+  for (int k = 0; k < grid.intervalCount(); ++k) {
+    // The interval's points (its nodes and midpoint): the least 1 - n kappa among them.
+    double shortest = 1.0;
+    for (int j = 0; j <= grid.points_per_interval; ++j) {
+      const int p = (k * grid.points_per_interval + j) % grid.pointCount();
+      const StageData& d = grid.stages[static_cast<std::size_t>(p)];
+      shortest = std::min({shortest, 1.0 - d.width_left * d.kappa, 1.0 + d.width_right * d.kappa});
+    }
+    path += grid.interval_ds[static_cast<std::size_t>(k)] * std::max(0.0, shortest);
+  }
+  return force * path / vehicle.drivetrain_efficiency / kJoulesPerKwh;
+}
+
+}  // namespace pitwall
