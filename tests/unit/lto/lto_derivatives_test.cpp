@@ -33,7 +33,9 @@ Problem makeProblem(LtoScheme scheme) {
   const LtoGrid grid = smallGrid(scheme);
   Problem pr;
   // Ipopt's SmartPtr takes ownership of a new'd TNLP; that is its only construction idiom.
-  pr.nlp = new LtoNlp(p, grid, 25.0, ltoInitialGuess(p, grid, 25.0), {});
+  // With an energy budget, so its row over every point (and the default car's power row at each)
+  // is checked too.
+  pr.nlp = new LtoNlp(p, grid, 25.0, ltoInitialGuess(p, grid, 25.0), {}, 0.05);
   Ipopt::TNLP::IndexStyleEnum style;
   pr.nlp->get_nlp_info(pr.n, pr.m, pr.nnz_jac, pr.nnz_h, style);
   return pr;
