@@ -151,9 +151,11 @@ TEST(LtoPower, SecondsPerKwhFromTheMultiplierMatchFiniteDifferencesOnFsg) {
 TEST(LtoPower, TheLapTimeDoesNotRiseWithTheBudgetOnFsg) {
   const FsgBudget& b = fsgBudget();
   ASSERT_TRUE(b.free_lap.solved()) << b.free_lap.message;
+  ASSERT_TRUE(b.budget_lap.solved()) << b.budget_lap.message;
   const double free_energy = b.free_lap.energy_per_lap_kwh;
-  double last = HUGE_VAL;
-  for (const double share : {0.75, 0.9, 1.1}) {
+  // From the fixture's 80% on: each re-solve warm from it (a wider step took 10 s).
+  double last = b.budget_lap.lap_time_s;
+  for (const double share : {0.9, 1.1}) {
     SCOPED_TRACE(share);
     const LtoResult r = resolveAtBudget(b, share * free_energy, b.budget_point);
     ASSERT_TRUE(r.solved()) << r.message;

@@ -68,7 +68,7 @@ TEST(Powertrain, TheSmoothAccumulatorPowerStaysWithinItsStatedBound) {
   EXPECT_GT(worst, 0.5 * bound);  // the bound is where the kink is, not a loose one
   EXPECT_NEAR(accumulatorPowerExact(v, 20e3), 20e3 / 0.85, 1e-9);
   EXPECT_NEAR(accumulatorPowerExact(v, -20e3), -0.6 * 20e3, 1e-9);
-  EXPECT_NEAR(accumulatorPower(v, 20e3), 20e3 / 0.85, 0.2);
+  EXPECT_NEAR(accumulatorPower(v, 20e3), 20e3 / 0.85, 1.0);  // (1/eta - eta_r) w^2 / (4 P_w) = 0.65 W
 }
 
 }  // namespace

@@ -62,9 +62,9 @@ void expectLapWithinTheLimit(ActuatorInput actuator) {
   EXPECT_LT(r.lap_times_s[0], 1.15 * lto.lap_time_s);
   const double share = largestPowerShare(car, r);
   EXPECT_LT(share, 1.05) << "the commands ask for more power than the car has";
-  RecordProperty("lap_time_s", std::to_string(r.lap_times_s[0]));
-  RecordProperty("lto_lap_time_s", std::to_string(lto.lap_time_s));
-  RecordProperty("largest_power_share", std::to_string(share));
+  ::testing::Test::RecordProperty("lap_time_s", std::to_string(r.lap_times_s[0]));
+  ::testing::Test::RecordProperty("lto_lap_time_s", std::to_string(lto.lap_time_s));
+  ::testing::Test::RecordProperty("largest_power_share", std::to_string(share));
 }
 
 TEST(MpcPowerLimit, FullPlantLapOnFsgWithRatesStaysWithinTheLimit) {
