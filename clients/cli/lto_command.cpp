@@ -2,6 +2,7 @@
 #include <fstream>
 #include <iostream>
 #include <optional>
+#include <stdexcept>
 
 #include <nlohmann/json.hpp>
 
@@ -98,7 +99,13 @@ int runLtoCommand(const std::vector<std::string>& args) {
         return true;
       };
     }
-    const LtoResult result = solveLto(track, vehicle, options, progress);
+    LtoResult result;
+    try {
+      result = solveLto(track, vehicle, options, progress);
+    } catch (const std::invalid_argument& e) {
+      // An option that does not fit this track and car (an energy budget no lap can keep).
+      throw UsageError(e.what());
+    }
     nlohmann::json summary = ltoSummaryJson(result);
     summary["track"] = track_path;
     summary["vehicle"] = vehicle.name;

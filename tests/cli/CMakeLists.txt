@@ -10,6 +10,8 @@ add_test(NAME cli.lto_bad_track COMMAND pitwall lto --track ${PITWALL_DATA_DIR}/
 set_tests_properties(cli.lto_bad_track PROPERTIES WILL_FAIL TRUE)
 add_test(NAME cli.lto_bad_track_message COMMAND sh -c "$<TARGET_FILE:pitwall> lto --track ${PITWALL_DATA_DIR}/tracks/amz_fssim/skidpad.yaml --out /tmp/never.csv; test $? -eq 3")
 add_test(NAME cli.lto_not_solved_exit_1 COMMAND sh -c "$<TARGET_FILE:pitwall> lto --track ${FSG} --nodes 100 --max-iter 2 --out ${CMAKE_CURRENT_BINARY_DIR}/limit.csv; test $? -eq 1 && test ! -e ${CMAKE_CURRENT_BINARY_DIR}/limit.csv")
+# A budget below what the track's losses alone take: refused before the solve, exit 2, naming it.
+add_test(NAME cli.lto_energy_budget_too_small COMMAND sh -c "$<TARGET_FILE:pitwall> lto --track ${FSG} --energy-per-lap-kwh 0.01 --out ${CMAKE_CURRENT_BINARY_DIR}/budget.csv 2> ${CMAKE_CURRENT_BINARY_DIR}/budget.err; test $? -eq 2 && grep -q 'energy_per_lap_kwh: the budget of 0.01 kWh' ${CMAKE_CURRENT_BINARY_DIR}/budget.err && test ! -e ${CMAKE_CURRENT_BINARY_DIR}/budget.csv")
 add_test(NAME cli.usage_exit_2 COMMAND sh -c "$<TARGET_FILE:pitwall> lto --track ${FSG} --nodes x --out /tmp/x.csv; test $? -eq 2")
 add_test(NAME cli.unwritable_output_exit_4 COMMAND sh -c "$<TARGET_FILE:pitwall> lto --track ${FSG} --nodes 100 --out /nonexistent-dir/x.csv; test $? -eq 4")
 add_test(NAME cli.bad_vehicle_exit_3 COMMAND sh -c "echo '{\"mass_kg\": -1}' > ${CMAKE_CURRENT_BINARY_DIR}/bad_vehicle.json && $<TARGET_FILE:pitwall> lto --track ${FSG} --vehicle ${CMAKE_CURRENT_BINARY_DIR}/bad_vehicle.json --out /tmp/x.csv | grep -q '\"key\":\"mass_kg\"'")
