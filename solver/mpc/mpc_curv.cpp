@@ -213,7 +213,6 @@ void MpcCurv::buildQp(const State& x0) {
       } else {
         addFrictionRows(k, xj);
       }
-      if (vehicle_.hasPowerLimit()) addPowerRow(k);
     }
     if (k < options_.horizon) addDynamics(k, kappa);
   }
@@ -266,8 +265,13 @@ void MpcCurv::addStateBoxes(int k, double s) {
   st.lbx[kBoxSteer] = -p.steering_max;
   st.ubx[kBoxSteer] = p.steering_max;
   // A driver command beyond the friction limit only spins or locks the wheels: plan within it.
+  // The power limit (powertrain.hpp) bounds the drive force at the plan's speed, C_m T <=
+  // eta P / v_x: in the same soft box, so it changes the QP only where it is the tighter bound.
+  // (A row of its own, even inactive, moves the interior point's iterates, and a first reply
+  // capped in QP iterations with them.)
   st.lbx[kBoxThrottle] = std::max(p.throttle_min, -throttle_limit);
-  st.ubx[kBoxThrottle] = std::min(p.throttle_max, throttle_limit);
+  st.ubx[kBoxThrottle] = std::min(
+      {p.throttle_max, throttle_limit, powerLimitedThrottle(p, p.throttle_max, x_bar_[k].vx)});
   // The low-speed branch models the car down to standstill, but a racing plan must not choose
   // to stand still: at v_x >= 0 the car stopped in the autoX_Vaudoise_Sponso hairpin on the full
   // plant (standing kept the terminal cost on n and mu lower than any way round the lock). So the
@@ -415,27 +419,6 @@ void MpcCurv::addCarFrictionRows(int k) {
     st.lg[side] = -1.0 + offset;
     st.ug[side] = 1.0 + offset;
   }
-}
-
-// The power limit P_w / (eta P_max) <= 1 (powertrain.hpp), linearised at the plan like the
-// friction rows, on the motor force of the model (the car model's lagged one takes the rate).
-// Soft with the friction rows' weights: a measured state a little past the limit (speed noise
-// at full power) must not make the QP infeasible.
-void MpcCurv::addPowerRow(int k) {
-  using J9 = Jet<kNx + kNu>;
-  const VehicleParams& p = vehicle_;
-  auto& st = qp_.stages[k];
-  const StagePoint point = stagePoint(k);
-  const J9 row = powerLimitRow(p, wheelDrivePower(modelForces(p, point.x, point.u), point.x));
-  const auto& zv = point.z;
-  const int at = st.ng++;
-  st.C.row(at) = row.g.template head<kNx>().transpose();
-  st.D.row(at) = row.g.template tail<kNu>().transpose();
-  st.lg[at] = -kNoBound;
-  st.ug[at] = 1.0 - row.v + row.g.dot(zv);
-  st.soft_g[at] = true;
-  st.z_g[at] = options_.friction_slack_l1;
-  st.Z_g[at] = options_.friction_slack_l2;
 }
 
 // x_{k+1} = A x + B u + b, the RK4 step linearised at (x_bar, u_bar), and the input cost.

@@ -107,7 +107,6 @@ class MpcCurv : public Controller {
   };
   StagePoint stagePoint(int k) const;
   void addCarFrictionRows(int k);
-  void addPowerRow(int k);
   // |T| within which the motor's share alone stays on the friction ellipse at stage k.
   double throttleLimit(int k) const;
   void addDynamics(int k, double kappa);

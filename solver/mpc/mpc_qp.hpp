@@ -22,8 +22,7 @@ namespace pitwall {
 
 inline constexpr int kMpcQpNx = State::kSize;
 inline constexpr int kMpcQpNu = Input::kSize;
-// 4 track rows, 2 friction cuts, 2 lateral-force rows, the power limit's row (with a limit).
-inline constexpr int kMpcQpNg = 9;
+inline constexpr int kMpcQpNg = 8;
 inline constexpr int kMpcQpNbx = 3;  // steering, throttle, v_x
 using MpcQp = OcpQp<kMpcQpNx, kMpcQpNu, kMpcQpNg, kMpcQpNbx>;
 using MpcQpStage = OcpQpStage<kMpcQpNx, kMpcQpNu, kMpcQpNg, kMpcQpNbx>;
