@@ -266,9 +266,8 @@ void MpcCurv::addStateBoxes(int k, double s) {
   st.ubx[kBoxSteer] = p.steering_max;
   // A driver command beyond the friction limit only spins or locks the wheels: plan within it.
   // The power limit (powertrain.hpp) bounds the drive force at the plan's speed, C_m T <=
-  // eta P / v_x: in the same soft box, so it changes the QP only where it is the tighter bound.
-  // (A row of its own, even inactive, moves the interior point's iterates, and a first reply
-  // capped in QP iterations with them.)
+  // eta P / v_x: in the same soft box, so it changes the QP only where it is the tighter bound
+  // and needs no row of its own.
   st.lbx[kBoxThrottle] = std::max(p.throttle_min, -throttle_limit);
   st.ubx[kBoxThrottle] = std::min(
       {p.throttle_max, throttle_limit, powerLimitedThrottle(p, p.throttle_max, x_bar_[k].vx)});

@@ -2,6 +2,7 @@
 
 // FSG, the default car and a 300-node LTO race line, solved once per test binary (about 1 s).
 #include <string>
+#include <utility>
 
 #include "solver/lto/lto_solver.hpp"
 #include "solver/mpc/closed_loop.hpp"
@@ -17,7 +18,8 @@ struct FsgSetup {
   VehicleParams vehicle = defaultVehicle();
   LtoResult lto;
   RaceLine line;
-  FsgSetup() {
+  FsgSetup() : FsgSetup(defaultVehicle()) {}
+  explicit FsgSetup(VehicleParams car) : vehicle(std::move(car)) {
     LtoOptions o;
     o.nodes = 300;
     lto = solveLto(track, vehicle, o);
