@@ -2,6 +2,7 @@
 #include <fstream>
 #include <iostream>
 #include <optional>
+#include <stdexcept>
 
 #include <nlohmann/json.hpp>
 
@@ -23,7 +24,7 @@ namespace pitwall::cli {
 int runLtoCommand(const std::vector<std::string>& args) {
   const CommandLine cl(args,
                        {"track", "vehicle", "nodes", "vmax", "out", "format", "max-iter", "scheme",
-                        "linear-solver", "model"},
+                        "linear-solver", "model", "energy-per-lap-kwh"},
                        {"progress", "no-refine", "sensitivities"});
   if (!cl.positional().empty())
     throw UsageError("unexpected argument '" + cl.positional()[0] + "'");
@@ -57,6 +58,10 @@ int runLtoCommand(const std::vector<std::string>& args) {
   if (auto v = cl.number("vmax")) {
     if (*v <= 0.0) throw UsageError("--vmax must be positive (m/s)");
     options.vx_max = *v;
+  }
+  if (auto e = cl.number("energy-per-lap-kwh")) {
+    if (!(*e > 0.0)) throw UsageError("--energy-per-lap-kwh must be positive (kWh)");
+    options.energy_per_lap_kwh = *e;
   }
   const bool show_progress = cl.flag("progress");
   options.refine = !cl.flag("no-refine");
@@ -94,7 +99,13 @@ int runLtoCommand(const std::vector<std::string>& args) {
         return true;
       };
     }
-    const LtoResult result = solveLto(track, vehicle, options, progress);
+    LtoResult result;
+    try {
+      result = solveLto(track, vehicle, options, progress);
+    } catch (const std::invalid_argument& e) {
+      // An option that does not fit this track and car (an energy budget no lap can keep).
+      throw UsageError(e.what());
+    }
     nlohmann::json summary = ltoSummaryJson(result);
     summary["track"] = track_path;
     summary["vehicle"] = vehicle.name;

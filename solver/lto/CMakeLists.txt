@@ -13,6 +13,7 @@ target_sources(pitwall_solver PRIVATE
   lto_solver.cpp
   sweep_plan.cpp
   lto_vehicle.cpp
+  lap_energy.cpp
   lap_time_sensitivity.cpp
   regularization_adjoint.cpp
   race_line_export.cpp

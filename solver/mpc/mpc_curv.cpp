@@ -8,6 +8,7 @@
 
 #include "solver/model/constraints.hpp"
 #include "solver/model/jet.hpp"
+#include "solver/model/powertrain.hpp"
 #include "solver/mpc/rk4_step.hpp"
 #include "solver/track/periodic_coordinate.hpp"
 
@@ -261,8 +262,12 @@ void MpcCurv::addStateBoxes(int k, double s) {
   st.lbx[kBoxSteer] = -p.steering_max;
   st.ubx[kBoxSteer] = p.steering_max;
   // A driver command beyond the friction limit only spins or locks the wheels: plan within it.
+  // The power limit (powertrain.hpp) bounds the drive force at the plan's speed, C_m T <=
+  // eta P / v_x: in the same soft box, so it changes the QP only where it is the tighter bound
+  // and needs no row of its own.
   st.lbx[kBoxThrottle] = std::max(p.throttle_min, -throttle_limit);
-  st.ubx[kBoxThrottle] = std::min(p.throttle_max, throttle_limit);
+  st.ubx[kBoxThrottle] = std::min(
+      {p.throttle_max, throttle_limit, powerLimitedThrottle(p, p.throttle_max, x_bar_[k].vx)});
   // The low-speed branch models the car down to standstill, but a racing plan must not choose
   // to stand still: at v_x >= 0 the car stopped in the autoX_Vaudoise_Sponso hairpin on the full
   // plant (standing kept the terminal cost on n and mu lower than any way round the lock). So the
@@ -358,27 +363,33 @@ void MpcCurv::addFrictionRows(int k, const ModelState<Jet<kNx>>& xj) {
   }
 }
 
-void MpcCurv::addCarFrictionRows(int k) {
+MpcCurv::StagePoint MpcCurv::stagePoint(int k) const {
   using J9 = Jet<kNx + kNu>;
-  const VehicleParams& p = vehicle_;
-  auto& st = qp_.stages[k];
   const State& xb = x_bar_[k];
   // The terminal stage has no input: its rows see the lags' inputs as 0.
   const bool has_input = k < options_.horizon;
   const Input ub = has_input ? u_bar_[k] : Input{};
-  const ModelState<J9> xz{J9::variable(xb.n, State::kN),   J9::variable(xb.mu, State::kMu),
-                          J9::variable(xb.vx, State::kVx), J9::variable(xb.vy, State::kVy),
-                          J9::variable(xb.r, State::kR),   J9::variable(xb.delta, State::kDelta),
-                          J9::variable(xb.T, State::kT)};
-  const ModelInput<J9> uz{J9(ub.steer_rate), J9(ub.throttle_rate)};
-  ModelInput<J9> uv = uz;
+  StagePoint point{{J9::variable(xb.n, State::kN), J9::variable(xb.mu, State::kMu),
+                    J9::variable(xb.vx, State::kVx), J9::variable(xb.vy, State::kVy),
+                    J9::variable(xb.r, State::kR), J9::variable(xb.delta, State::kDelta),
+                    J9::variable(xb.T, State::kT)},
+                   {J9(ub.steer_rate), J9(ub.throttle_rate)},
+                   {}};
   if (has_input) {
-    uv = {J9::variable(ub.steer_rate, kNx), J9::variable(ub.throttle_rate, kNx + 1)};
+    point.u = {J9::variable(ub.steer_rate, kNx), J9::variable(ub.throttle_rate, kNx + 1)};
   }
-  const auto forces = modelForces(p, lowSpeedEvaluationState(p, low_speed_, xz), uv);
+  point.z << toVector(xb), toVector(ub);
+  return point;
+}
+
+void MpcCurv::addCarFrictionRows(int k) {
+  using J9 = Jet<kNx + kNu>;
+  const VehicleParams& p = vehicle_;
+  auto& st = qp_.stages[k];
+  const StagePoint point = stagePoint(k);
+  const auto forces = modelForces(p, lowSpeedEvaluationState(p, low_speed_, point.x), point.u);
   const auto wheels = frictionRows(p, forces);
-  Eigen::Matrix<double, kNx + kNu, 1> zv;
-  zv << toVector(xb), toVector(ub);
+  const auto& zv = point.z;
   const J9 lateral[kFrictionRows] = {
       forces.lateral_per_load_front / (p.ellipse_scale * std::abs(p.tire_front.D)),
       forces.lateral_per_load_rear / (p.ellipse_scale * std::abs(p.tire_rear.D))};

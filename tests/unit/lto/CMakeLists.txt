@@ -9,4 +9,5 @@ target_sources(pitwall_unit_tests PRIVATE
   multiplier_resampling_test.cpp
   lap_time_sensitivity_test.cpp
   sweep_plan_test.cpp
+  lto_power_test.cpp
 )
