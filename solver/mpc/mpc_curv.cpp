@@ -148,27 +148,33 @@ void MpcCurv::updateProgress(double s0) {
   }
 }
 
-void MpcCurv::initialiseTrajectory(const State& x0) {
-  // A rollout of a plausible driver rather than of zero input: steer towards the path's
-  // kinematic angle and drive towards the speed profile with half the grip. With zero input a
-  // car at v_x,min rolls backwards within the horizon (drag and rolling resistance), which puts
-  // the first linearisation where the slip angles are meaningless and the cold QP fails.
+double MpcCurv::speedTarget(double s) const {
+  return std::min(vehicle_.vx_max,
+                  (1.0 - options_.terminal_speed_margin) * speed_scale_ * reference_.speedLimit(s));
+}
+
+Input MpcCurv::driverInput(const State& x, double s) const {
   const VehicleParams& p = vehicle_;
-  const Track& path = reference_.path();
   const double throttle = 0.5 * std::min(frictionThrottleLimit(p), p.throttle_max);
+  const double steer_target = std::clamp(std::atan(p.wheelbase() * reference_.path().curvature(s)),
+                                         -p.steering_max, p.steering_max);
+  const double throttle_target = x.vx < speedTarget(s) ? throttle : -throttle;
+  return {
+      std::clamp((steer_target - x.delta) / options_.dt, -p.steering_rate_max, p.steering_rate_max),
+      std::clamp((throttle_target - x.T) / options_.dt, -p.throttle_rate_max, p.throttle_rate_max)};
+}
+
+void MpcCurv::initialiseTrajectory(const State& x0) {
+  // A rollout of the driver (driverInput) rather than of zero input: with zero input a car at
+  // v_x,min rolls backwards within the horizon (drag and rolling resistance), which puts the
+  // first linearisation where the slip angles are meaningless and the cold QP fails.
+  const Track& path = reference_.path();
   double s = last_s_;
   x_bar_[0] = x0;
   for (int k = 0; k < options_.horizon; ++k) {
     const State& xk = x_bar_[k];
-    const double kappa = path.curvature(s);
-    const double steer_target =
-        std::clamp(std::atan(p.wheelbase() * kappa), -p.steering_max, p.steering_max);
-    const double throttle_target = xk.vx < reference_.speedLimit(s) ? throttle : -throttle;
-    u_bar_[k] = {std::clamp((steer_target - xk.delta) / options_.dt, -p.steering_rate_max,
-                            p.steering_rate_max),
-                 std::clamp((throttle_target - xk.T) / options_.dt, -p.throttle_rate_max,
-                            p.throttle_rate_max)};
-    const auto step = rk4Step(p, xk, u_bar_[k], kappa, options_.dt);
+    u_bar_[k] = driverInput(xk, s);
+    const auto step = rk4Step(vehicle_, xk, u_bar_[k], path.curvature(s), options_.dt);
     x_bar_[k + 1] = step.next;
     x_bar_[k + 1].vx = std::max(x_bar_[k + 1].vx, 0.0);
     s += std::max(step.progress, 0.0);
@@ -179,10 +185,16 @@ void MpcCurv::shiftTrajectory() {
   const int n = options_.horizon;
   for (int k = 0; k < n; ++k) x_bar_[k] = x_bar_[k + 1];
   for (int k = 0; k + 1 < n; ++k) u_bar_[k] = u_bar_[k + 1];
-  // The last stage repeats its predecessor's input: the cheapest consistent guess.
-  const Track& path = reference_.path();
-  const auto step =
-      rk4Step(vehicle_, x_bar_[n - 1], u_bar_[n - 1], path.curvature(s_bar_[n]), options_.dt);
+  // The new last stage starts where the old plan ended (s_bar_[n]). Repeating its predecessor's
+  // input there hands every step a tail that continues the plan's last braking, and one
+  // proximal QP per step need not lift it: on Sochi's long left-hander the plan braked along its
+  // whole horizon for 6 s with no row active and the terminal bound free, where a plan
+  // converged for the same state accelerated (docs/mpc.md). The driver's input heads for the
+  // speed the plan's end may have, so a tail the QP no longer holds down comes back up.
+  const double s_last = s_bar_[n];
+  if (options_.driver_tail) u_bar_[n - 1] = driverInput(x_bar_[n - 1], s_last);
+  const auto step = rk4Step(vehicle_, x_bar_[n - 1], u_bar_[n - 1],
+                            reference_.path().curvature(s_last), options_.dt);
   x_bar_[n] = step.next;
   solver_->shiftSolution();
 }
@@ -277,8 +289,7 @@ void MpcCurv::addStateBoxes(int k, double s) {
   // rise no faster than a car starting from the plan's speed at kStartAcceleration can follow.
   const bool terminal = k == options_.horizon && options_.terminal_speed_constraint;
   const double profile = speed_scale_ * reference_.speedLimit(s);
-  st.ubx[kBoxSpeed] =
-      terminal ? std::min(p.vx_max, (1.0 - options_.terminal_speed_margin) * profile) : p.vx_max;
+  st.ubx[kBoxSpeed] = terminal ? speedTarget(s) : p.vx_max;
   const double floor =
       terminal ? std::max(p.vx_min, options_.terminal_speed_floor * profile) : p.vx_min;
   st.lbx[kBoxSpeed] =
@@ -501,11 +512,11 @@ bool MpcCurv::adoptPreparedPlan(const State& x0, double s0) {
   double best_distance = 1.0;
   for (PreparedPlan& p : prepared_plans_) {
     // The largest offset as a fraction of its limit: below 1 the plan may be taken.
-    const double distance = std::max(
-        {std::abs(std::remainder(s0 - p.s0, length)) / options_.prepared_progress_m,
-         std::abs(x0.n - p.x0.n) / options_.prepared_lateral_m,
-         std::abs(wrapAngle(x0.mu - p.x0.mu)) / options_.prepared_heading_rad,
-         std::abs(x0.vx - p.x0.vx) / options_.prepared_speed_mps});
+    const double distance =
+        std::max({std::abs(std::remainder(s0 - p.s0, length)) / options_.prepared_progress_m,
+                  std::abs(x0.n - p.x0.n) / options_.prepared_lateral_m,
+                  std::abs(wrapAngle(x0.mu - p.x0.mu)) / options_.prepared_heading_rad,
+                  std::abs(x0.vx - p.x0.vx) / options_.prepared_speed_mps});
     if (distance < best_distance) {
       best = &p;
       best_distance = distance;

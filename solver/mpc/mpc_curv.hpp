@@ -84,6 +84,13 @@ class MpcCurv : public Controller {
     double max_slack = 0.0;
   };
 
+  // The speed a plan heads for at progress s: the terminal speed bound, min(v_x,max,
+  // (1 - terminal_speed_margin) sqrt(grip_scale) V̄_x(s)).
+  double speedTarget(double s) const;
+  // What a plausible driver does from x at progress s: steer towards the path's kinematic angle
+  // and drive towards speedTarget(s) with half the grip, each at most at its rate limit.
+  Input driverInput(const State& x, double s) const;
+  // The rollout of driverInput from x0: the first plan, and the plan after a restart.
   void initialiseTrajectory(const State& x0);
   double steeringLag() const;  // the lag modelled in the delay compensation [s], 0 = none
   // The plan's start: the measured state rolled through the commands in flight, with the
@@ -103,6 +110,7 @@ class MpcCurv : public Controller {
   double throttleLimit(int k) const;
   void addDynamics(int k, double kappa);
   bool solveOnce(const State& x0, int& iterations);
+  // The previous plan one step on; its new last stage takes driverInput (MpcOptions::driver_tail).
   void shiftTrajectory();
   void restartPlan();  // forget the plan (after too many failed QPs), stay initialised
   void updateProgress(double s0);

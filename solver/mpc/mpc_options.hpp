@@ -88,7 +88,12 @@ struct MpcOptions {
   // modelled, the rates integrate to a ramp of the set point over each step in flight; targets
   // are a set point held from the start of the step.
   ActuatorInput actuator = ActuatorInput::Rates;
-  int sqp_iterations = 1;         // real-time iteration: one QP per control step
+  int sqp_iterations = 1;  // real-time iteration: one QP per control step
+  // The new last stage of the shifted plan each step: true = the input of a driver heading for
+  // the terminal speed bound (as the cold start's rollout); false = its predecessor's input
+  // repeated, which handed braking tails on from step to step that one QP per step did not lift
+  // (Sochi's long left-hander with the targets wiring, docs/mpc.md).
+  bool driver_tail = true;
   int cold_start_iterations = 8;  // SQP iterations on the first call / after reset()
   // After a failed QP: true = re-linearise on the shifted previous plan (QP started cold) for
   // recovery_sqp_iterations; false = a fresh rollout with cold_start_iterations, whose work the
@@ -132,10 +137,10 @@ struct MpcOptions {
   // first QPs took 7-29 iterations within these, against 37-48 for a cold start, and the car
   // drove on as from a cold start (tests/bench/bench_first_reply.cpp, docs/mpc.md "The first
   // reply").
-  double prepared_progress_m = 5.0;    // along the reference path
-  double prepared_lateral_m = 1.0;     // n
-  double prepared_heading_rad = 0.2;   // mu
-  double prepared_speed_mps = 3.0;     // v_x
+  double prepared_progress_m = 5.0;   // along the reference path
+  double prepared_lateral_m = 1.0;    // n
+  double prepared_heading_rad = 0.2;  // mu
+  double prepared_speed_mps = 3.0;    // v_x
   // The QP's own cap of 50 iterations cut plans off before convergence in the FSG closed loop;
   // 200 took the car from 45 m to 138 m before it left the track (docs/mpc.md).
   // Complementarity is the last test a warm-started QP meets, but loosening it costs laps: at
