@@ -189,8 +189,9 @@ void MpcCurv::shiftTrajectory() {
   // input there hands every step a tail that continues the plan's last braking, and one
   // proximal QP per step need not lift it: on Sochi's long left-hander the plan braked along its
   // whole horizon for 6 s with no row active and the terminal bound free, where a plan
-  // converged for the same state accelerated (docs/mpc.md). The driver's input heads for the
-  // speed the plan's end may have, so a tail the QP no longer holds down comes back up.
+  // converged for the same state accelerated (docs/mpc.md). The driver's input
+  // (MpcOptions::driver_tail) heads for the speed the plan's end may have, so a tail the QP no
+  // longer holds down comes back up.
   const double s_last = s_bar_[n];
   if (options_.driver_tail) u_bar_[n - 1] = driverInput(x_bar_[n - 1], s_last);
   const auto step = rk4Step(vehicle_, x_bar_[n - 1], u_bar_[n - 1],

@@ -91,9 +91,12 @@ struct MpcOptions {
   int sqp_iterations = 1;  // real-time iteration: one QP per control step
   // The new last stage of the shifted plan each step: true = the input of a driver heading for
   // the terminal speed bound (as the cold start's rollout); false = its predecessor's input
-  // repeated, which handed braking tails on from step to step that one QP per step did not lift
-  // (Sochi's long left-hander with the targets wiring, docs/mpc.md).
-  bool driver_tail = true;
+  // repeated, which hands braking tails on from step to step that one QP per step does not lift
+  // (Sochi's long left-hander with the targets wiring). With true the full-plant suite laps 0.4%
+  // faster (F1 circuits 0.9%), but a QP of the car binary's fault replay fails and a first reply
+  // from a moved plan strays 0.37 m from the converged run (0.27 m with false): not yet the
+  // default (docs/mpc.md, "The shifted plan's last stage").
+  bool driver_tail = false;
   int cold_start_iterations = 8;  // SQP iterations on the first call / after reset()
   // After a failed QP: true = re-linearise on the shifted previous plan (QP started cold) for
   // recovery_sqp_iterations; false = a fresh rollout with cold_start_iterations, whose work the

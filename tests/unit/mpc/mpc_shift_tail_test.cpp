@@ -1,8 +1,9 @@
 // The shifted plan's new last stage. A real-time iteration solves one QP a step from the previous
 // plan shifted by a step, so the new last stage's input is a guess. Repeating its predecessor's
-// braking handed each step a tail that braked further than anything asked, and one proximal QP
-// a step did not lift it (Sochi's long left-hander, docs/mpc.md). Judged against the plan the
-// same controller converges to for the same state (prepare()), and the terminal speed bound.
+// braking (the default) hands each step a tail that brakes further than anything asks, and one
+// proximal QP a step does not lift it (Sochi's long left-hander, docs/mpc.md); the driver's
+// input (MpcOptions::driver_tail) does. Judged against the plan the same controller converges to
+// for the same state (prepare()).
 #include <algorithm>
 #include <cmath>
 
