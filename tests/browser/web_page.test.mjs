@@ -719,9 +719,14 @@ test('a parameter sweep is plotted: a line for one parameter, a heat map for two
   await page.waitForSelector('#start-sweep:not([disabled])');
   await page.fill('#lto-options [data-option="nodes"]', '300');
   const runSweep = async (kind, points) => {
+    // The status still names the last sweep's end until the new one is queued: wait for a
+    // new end, not that one.
+    const before = await page.textContent('#sweep-status');
     await page.click('#start-sweep');
-    await page.waitForFunction(() => /job #\d+ (succeeded|failed|cancelled)/.test(
-      document.getElementById('sweep-status').textContent), null, { timeout: SOLVE_TIMEOUT_MS });
+    await page.waitForFunction((previous) => {
+      const status = document.getElementById('sweep-status').textContent;
+      return status !== previous && /job #\d+ (succeeded|failed|cancelled)/.test(status);
+    }, before, { timeout: SOLVE_TIMEOUT_MS });
     assert.match(await page.textContent('#sweep-status'), /job #\d+ succeeded/);
     await page.waitForSelector(`#sweep-plot[data-kind="${kind}"][data-points="${points}"]`);
     const id = (await page.getAttribute('#download-sweep', 'href')).match(/\/v1\/jobs\/(\d+)\/result/)[1];
