@@ -23,3 +23,9 @@ add_subdirectory(docker)
 add_test(NAME ctest.every_test_has_a_timeout
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/every_test_has_a_timeout.sh ${CMAKE_BINARY_DIR})
 set_tests_properties(ctest.every_test_has_a_timeout PROPERTIES TIMEOUT 60)
+
+# The sanitizer stage leaves out the tests of tests/sanitizer_skip.txt; a renamed test must not
+# leave a stale name there.
+add_test(NAME ctest.sanitizer_skip_list_names_real_tests
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sanitizer_skip_list.sh check ${CMAKE_BINARY_DIR})
+set_tests_properties(ctest.sanitizer_skip_list_names_real_tests PROPERTIES TIMEOUT 60)
