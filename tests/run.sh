@@ -102,11 +102,11 @@ if [ "$sanitizers" = 1 ]; then
   fi
   stage "ASan+UBSan unit tests"
   # MUMPS/gfortran allocate at start-up in ways LeakSanitizer reports but we do not own.
-  # Left out: the laps and solves of tests/sanitizer_skip.txt, 20 s to over a minute each under the
-  # sanitizers, whose code shorter tests run too; they run in Release above.
+  # The sanitizer build registers one ctest per test suite, without the laps and solves of
+  # tests/sanitizer_skip.txt (20 s to over a minute each under the sanitizers, whose code
+  # shorter tests run too; they run in Release above): cmake/PitwallUnitTests.cmake.
   ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-    ctest --test-dir build-asan --output-on-failure -j"$jobs" -L '^unit$' \
-      -E "$(tests/sanitizer_skip_list.sh regex)"
+    ctest --test-dir build-asan --output-on-failure -j"$jobs" -L '^unit$'
 fi
 
 # Opt-in, as root, before a release (README): the README's commands in a pristine Debian 12

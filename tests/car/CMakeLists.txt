@@ -11,7 +11,7 @@ add_executable(car_unit_tests
 )
 target_link_libraries(car_unit_tests PRIVATE pitwall_car GTest::gtest_main)
 pitwall_precompile_headers(car_unit_tests EIGEN JSON GTEST)
-gtest_discover_tests(car_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit TIMEOUT 60)
+pitwall_unit_tests(car_unit_tests TIMEOUT 60)
 
 add_executable(car_stream_test car_stream_test.cpp)
 target_link_libraries(car_stream_test PRIVATE pitwall_solver)

@@ -27,4 +27,4 @@ target_link_libraries(pitwall_service_tests PRIVATE pitwall_api pitwall_regress 
 target_compile_definitions(pitwall_service_tests PRIVATE PITWALL_DATA_DIR="${PITWALL_DATA_DIR}"
   PITWALL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 pitwall_precompile_headers(pitwall_service_tests EIGEN JSON GTEST)
-gtest_discover_tests(pitwall_service_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit TIMEOUT 300)
+pitwall_unit_tests(pitwall_service_tests TIMEOUT 300)

@@ -1,0 +1,47 @@
+# Run by ctest (a TEST_INCLUDE_FILES script of cmake/PitwallUnitTests.cmake): one ctest per test
+# suite of ${binary}, each without the tests named in ${skip_list}.
+
+function(pitwall_add_suite_tests target timeout)
+  if(NOT EXISTS "${binary}")
+    add_test(${target}_NOT_BUILT "${binary}")
+    set_tests_properties(${target}_NOT_BUILT PROPERTIES LABELS unit TIMEOUT 60)
+    return()
+  endif()
+  execute_process(COMMAND "${binary}" --gtest_list_tests
+                  OUTPUT_VARIABLE listing RESULT_VARIABLE rc TIMEOUT 60)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "${binary} --gtest_list_tests failed (${rc}):\n${listing}")
+  endif()
+
+  file(STRINGS "${skip_list}" skip_lines)
+  set(skipped "")
+  foreach(line IN LISTS skip_lines)
+    string(REGEX REPLACE "#.*" "" line "${line}")
+    string(STRIP "${line}" line)
+    if(line)
+      list(APPEND skipped "${line}")
+    endif()
+  endforeach()
+
+  # Suite lines are flush left and end in '.' (a "# TypeParam" comment may follow); test lines
+  # are indented.
+  string(REPLACE "\n" ";" lines "${listing}")
+  foreach(line IN LISTS lines)
+    if(line MATCHES "^([^ #][^ ]*)\\.( |$)")
+      set(suite "${CMAKE_MATCH_1}")
+      set(filter "${suite}.*")
+      set(left_out "")
+      foreach(test IN LISTS skipped)
+        if(test MATCHES "^([^.]+)\\." AND CMAKE_MATCH_1 STREQUAL suite)
+          list(APPEND left_out "${test}")
+        endif()
+      endforeach()
+      if(left_out)
+        list(JOIN left_out ":" negative)
+        set(filter "${filter}:-${negative}")
+      endif()
+      add_test("${suite}" "${binary}" "--gtest_filter=${filter}")
+      set_tests_properties("${suite}" PROPERTIES LABELS unit TIMEOUT ${timeout})
+    endif()
+  endforeach()
+endfunction()
