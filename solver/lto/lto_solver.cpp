@@ -695,17 +695,23 @@ double secondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-}  // namespace
-
-LtoResult solveLto(const Track& track, const VehicleParams& file_vehicle, const LtoOptions& options,
-                   const LtoProgressCallback& progress, LtoSolutionPoint* last) {
-  // The LTO's car: the lags stay out (its time scale), the wheels' inertia and rate limits in.
-  const VehicleParams vehicle = ltoVehicle(file_vehicle, options);
+// The LTO's car (the lags stay out, its time scale; the wheels' inertia and rate limits in),
+// with the options every entry point refuses before a solve.
+VehicleParams checkedLtoVehicle(const VehicleParams& file_vehicle, const LtoOptions& options) {
+  VehicleParams vehicle = ltoVehicle(file_vehicle, options);
   if (options.vx_max && !(*options.vx_max > vehicle.vx_min)) {
     throw std::invalid_argument("vmax must exceed the vehicle's vx_min of " +
                                 std::to_string(vehicle.vx_min) + " m/s");
   }
   if (options.max_iterations < 1) throw std::invalid_argument("max_iterations must be >= 1");
+  return vehicle;
+}
+
+}  // namespace
+
+LtoResult solveLto(const Track& track, const VehicleParams& file_vehicle, const LtoOptions& options,
+                   const LtoProgressCallback& progress, LtoSolutionPoint* last) {
+  const VehicleParams vehicle = checkedLtoVehicle(file_vehicle, options);
   LtoGrid grid =
       makeLtoGrid(track, options.nodes, options.scheme, ltoInset(vehicle, options.scheme));
   checkEnergyBudget(vehicle, grid, options);
@@ -767,7 +773,7 @@ LtoResult solveLto(const Track& track, const VehicleParams& file_vehicle, const 
 
 LtoResult resolveLto(const Track& track, const VehicleParams& file_vehicle,
                      const LtoOptions& options, const LtoSolutionPoint& from) {
-  const VehicleParams vehicle = ltoVehicle(file_vehicle, options);
+  const VehicleParams vehicle = checkedLtoVehicle(file_vehicle, options);
   const LtoGrid grid = gridForCar(from, vehicle, options, "resolveLto");
   checkEnergyBudget(vehicle, grid, options);
   LtoResult result = resultFor(grid, options);
@@ -795,12 +801,9 @@ LtoResult resolveLto(const Track& track, const VehicleParams& file_vehicle,
 LtoResult continueLto(const Track& track, const VehicleParams& file_vehicle,
                       const LtoOptions& options, const LtoSolutionPoint& from,
                       const LtoProgressCallback& progress, LtoSolutionPoint* last) {
-  const VehicleParams vehicle = ltoVehicle(file_vehicle, options);
-  if (options.vx_max && !(*options.vx_max > vehicle.vx_min)) {
-    throw std::invalid_argument("vmax must exceed the vehicle's vx_min of " +
-                                std::to_string(vehicle.vx_min) + " m/s");
-  }
+  const VehicleParams vehicle = checkedLtoVehicle(file_vehicle, options);
   LtoGrid grid = gridForCar(from, vehicle, options, "continueLto");
+  checkEnergyBudget(vehicle, grid, options);
   LtoResult result = resultFor(grid, options);
   GridSolves solves(track, vehicle, options, progress, result);
   {

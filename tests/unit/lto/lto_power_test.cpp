@@ -184,6 +184,38 @@ TEST(LtoPower, ABudgetNoLapCanKeepIsRefusedNamingIt) {
   EXPECT_THROW(solveLto(test::fsgTrack(), defaultVehicle(), options), std::invalid_argument);
 }
 
+// A sweep or frontier continues from its neighbour (continueLto) and an adaptive re-plan
+// re-solves (resolveLto): both refuse what a cold solve refuses, before any solve.
+TEST(LtoPower, TheWarmStartedEntryPointsRefuseWhatAColdSolveRefuses) {
+  LtoOptions options;
+  options.nodes = 200;
+  options.sensitivities = false;
+  LtoSolutionPoint from;
+  ASSERT_TRUE(solveLto(test::fsgTrack(), defaultVehicle(), options, {}, &from).solved());
+  const auto refusal = [&](const LtoOptions& bad, const char* what) {
+    for (int entry = 0; entry < 2; ++entry) {
+      try {
+        if (entry == 0)
+          continueLto(test::fsgTrack(), defaultVehicle(), bad, from);
+        else
+          resolveLto(test::fsgTrack(), defaultVehicle(), bad, from);
+        ADD_FAILURE() << what << ": accepted by " << (entry == 0 ? "continueLto" : "resolveLto");
+      } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+      }
+    }
+  };
+  LtoOptions budget = options;
+  budget.energy_per_lap_kwh = 0.001;
+  refusal(budget, "energy_per_lap_kwh");
+  LtoOptions vmax = options;
+  vmax.vx_max = 0.5;
+  refusal(vmax, "vx_min");
+  LtoOptions iterations = options;
+  iterations.max_iterations = 0;
+  refusal(iterations, "max_iterations");
+}
+
 TEST(LtoPower, TheResultReportsEnergyAndThePowerSensitivities) {
   const LtoResult& r = test::fsgLto();
   ASSERT_TRUE(r.solved()) << r.message;
