@@ -9,6 +9,8 @@ add_library(pitwall_car STATIC
   car_options.cpp
   car_loop.cpp
   first_states.cpp
+  line_command.cpp
+  race_line_controller.cpp
 )
 target_include_directories(pitwall_car PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(pitwall_car PUBLIC pitwall_solver)

@@ -36,6 +36,9 @@ class CarLoop {
 
   // Answers one input line, parsed or not. Never throws for any message content.
   const Command& step(const StateMessage& message);
+  // An input line that is no state (a command message, answered by the caller): it takes the
+  // next seq, which is returned, and changes nothing else.
+  long long countOtherLine() { return ++seq_; }
 
   // What the last step has to say to the operator (empty: nothing): the reason for a stop, or the
   // start of a run of fallback commands.

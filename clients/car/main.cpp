@@ -18,17 +18,17 @@
 
 #include "clients/car/car_loop.hpp"
 #include "clients/car/car_options.hpp"
-#include "clients/car/first_states.hpp"
+#include "clients/car/line_command.hpp"
 #include "clients/car/line_reader.hpp"
+#include "clients/car/race_line_controller.hpp"
 #include "clients/car/state_csv.hpp"
 #include "clients/car/state_message.hpp"
 #include "solver/mpc/mpc_curv.hpp"
+#include "solver/raceline/race_line_error.hpp"
 #include "solver/raceline/race_line_file.hpp"
-#include "solver/raceline/reference_path.hpp"
 #include "solver/sim/actuator_input.hpp"
 #include "solver/track/track.hpp"
 #include "solver/track/track_source.hpp"
-#include "solver/vehicle/corridor.hpp"
 #include "solver/vehicle/default_vehicle.hpp"
 #include "solver/vehicle/model_kind.hpp"
 #include "solver/vehicle/vehicle_json.hpp"
@@ -68,7 +68,6 @@ struct Setup {
   VehicleParams vehicle;
   std::optional<Track> track;
   RaceLine line;
-  std::optional<ReferencePath> reference;
 };
 
 Setup load(const CarOptions& o) {
@@ -76,12 +75,48 @@ Setup load(const CarOptions& o) {
   s.vehicle = o.vehicle.empty() ? defaultVehicle() : loadVehicleFile(o.vehicle);
   s.track.emplace(Track::fromSource(loadTrackFile(o.track)));
   s.line = loadRaceLineFile(o.raceline);
-  if (o.reference == "centerline") {
-    s.reference.emplace(ReferencePath::fromCenterline(*s.track, s.line));
-  } else {
-    s.reference.emplace(ReferencePath::fromRaceLine(s.line, *s.track));
-  }
   return s;
+}
+
+bool writeText(const std::string& text) {
+  if (std::fwrite(text.data(), 1, text.size(), stdout) != text.size()) return false;
+  return std::fputc('\n', stdout) != EOF && std::fflush(stdout) == 0;
+}
+
+// {"type":"load_line"}: the reply line, in input order like every command; the old line stays
+// in use unless the new one loaded.
+std::string answerLoadLine(RaceLineController& controller, const LoadLineRequest& request,
+                           long long seq) {
+  nlohmann::ordered_json reply;
+  std::string error = request.error;
+  LineLoad loaded;
+  if (error.empty()) {
+    try {
+      loaded = controller.load(request.path);
+    } catch (const std::exception& e) {
+      error = e.what();
+    }
+  }
+  reply["type"] = error.empty() ? "line_loaded" : "line_rejected";
+  reply["seq"] = seq;
+  reply["ok"] = error.empty();
+  reply["path"] = request.path;
+  if (error.empty()) {
+    reply["points"] = loaded.points;
+    reply["length_m"] = loaded.length_m;
+    reply["lap_time_s"] = loaded.lap_time_s;
+    reply["load_ms"] = loaded.load_ms;
+    for (const std::string& w : loaded.warnings) {
+      std::fprintf(stderr, "mpc-curv: seq %lld: warning: %s\n", seq, w.c_str());
+    }
+    std::fprintf(stderr, "mpc-curv: seq %lld: race line '%s' loaded (%zu points, %.1f ms)\n", seq,
+                 request.path.c_str(), loaded.points, loaded.load_ms);
+  } else {
+    reply["error"] = error;
+    std::fprintf(stderr, "mpc-curv: seq %lld: race line not loaded, the old one stays: %s\n", seq,
+                 error.c_str());
+  }
+  return reply.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace);
 }
 
 bool writeCommand(const Command& command) {
@@ -116,9 +151,14 @@ int run(const CarOptions& options) {
   mpc_options.terminal_speed_constraint = options.terminal;
   mpc_options.actuator = *parseActuatorInput(options.actuator);
   mpc_options.model = *parseModelKind(options.model);
-  std::unique_ptr<MpcCurv> controller;
+  std::unique_ptr<RaceLineController> controller;
   try {
-    controller = std::make_unique<MpcCurv>(setup.vehicle, *setup.reference, mpc_options);
+    controller = std::make_unique<RaceLineController>(setup.vehicle, *setup.track, mpc_options,
+                                                      options.reference == "centerline",
+                                                      setup.line);
+  } catch (const RaceLineError& e) {
+    std::fprintf(stderr, "mpc-curv: %s\n", e.what());
+    return kExitBadInput;
   } catch (const std::invalid_argument& e) {
     // A setting the controller refuses, e.g. PITWALL_QP_KERNEL naming no kernel it has.
     std::fprintf(stderr, "mpc-curv: %s\n", e.what());
@@ -127,19 +167,14 @@ int run(const CarOptions& options) {
   CarLoop loop(setup.vehicle, *controller, LoopSettings{mpc_options.dt, options.stale_ms / 1000.0});
 
   // One corridor for both levels: a line planned for another car or margin is worth a warning.
-  Corridor corridor = corridorOf(setup.vehicle);
-  corridor.edge_margin_m = controller->trackMargin();
-  if (const auto mismatch = corridorMismatch(setup.line.corridor, corridor)) {
-    std::fprintf(stderr, "mpc-curv: warning: %s\n", mismatch->c_str());
-  }
-  if (const auto mismatch = modelMismatch(setup.line.model, mpc_options.model)) {
-    std::fprintf(stderr, "mpc-curv: warning: %s\n", mismatch->c_str());
+  for (const std::string& mismatch : controller->mismatches()) {
+    std::fprintf(stderr, "mpc-curv: warning: %s\n", mismatch.c_str());
   }
   // The first plans are built now, for the places a car starts from, so that no reply (the first
   // included) waits for a cold start; a first state far from all of them starts cold within the
   // step's cap.
   const auto prepare_start = std::chrono::steady_clock::now();
-  controller->prepare(expectedFirstStates(setup.line, *setup.track, setup.vehicle));
+  controller->prepareFirstStates();
   const double prepare_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - prepare_start)
           .count();
@@ -148,21 +183,21 @@ int run(const CarOptions& options) {
     nlohmann::ordered_json ready;
     ready["event"] = "ready";
     ready["reference"] = options.reference;
-    ready["reference_length_m"] = setup.reference->length();
+    ready["reference_length_m"] = controller->reference().length();
     ready["horizon"] = mpc_options.horizon;
     ready["dt_s"] = mpc_options.dt;
     ready["terminal_speed_constraint"] = mpc_options.terminal_speed_constraint;
     ready["settings"] = options.settings;
     ready["model"] = options.model;
     ready["delay_steps"] = mpc_options.delay_steps;
-    ready["track_margin_m"] = controller->trackMargin();
+    ready["track_margin_m"] = controller->mpc().trackMargin();
     ready["actuator"] = options.actuator;
     ready["prepared"] = nlohmann::ordered_json::array(
         {"at rest on the race line's start", "at rest on the centre line there",
          "flying on the race line's start"});
-    ready["prepared_plans"] = controller->preparedPlans();
+    ready["prepared_plans"] = controller->mpc().preparedPlans();
     ready["prepare_ms"] = prepare_ms;
-    ready["qp_kernel"] = qpKernelName(controller->qpKernel());
+    ready["qp_kernel"] = qpKernelName(controller->mpc().qpKernel());
     ready["stale_ms"] = options.stale_ms;
     ready["input"] = options.replay.empty() ? "stdin" : options.replay;
     std::fprintf(stderr, "%s\n", ready.dump().c_str());
@@ -200,6 +235,16 @@ int run(const CarOptions& options) {
       }
     }
     first = false;
+    if (!csv && result == LineReader::Result::Line) {
+      if (const auto request = parseLineCommand(line)) {
+        if (!writeText(answerLoadLine(*controller, *request, loop.countOtherLine()))) {
+          std::fprintf(stderr, "mpc-curv: cannot write to stdout: %s\n", std::strerror(errno));
+          output_closed = true;
+          break;
+        }
+        continue;
+      }
+    }
     if (result == LineReader::Result::TooLong) {
       message = StateMessage{};
       message.error = "line longer than " + std::to_string(kMaxStateLineBytes) + " bytes";

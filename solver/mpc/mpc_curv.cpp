@@ -660,6 +660,15 @@ MpcCurv::StepResult MpcCurv::plan(const State& x0, double s0, bool bounded) {
   return out;
 }
 
+void MpcCurv::continueCommandsOf(const MpcCurv& previous) {
+  if (previous.options_.delay_steps != options_.delay_steps) {
+    throw std::invalid_argument("continueCommandsOf: the controllers' delay steps differ");
+  }
+  commanded_ = previous.commanded_;
+  has_commanded_ = previous.has_commanded_;
+  in_flight_ = previous.in_flight_;
+}
+
 void MpcCurv::prepare(const CarState& expected) {
   prepare(std::vector<CarState>{expected});
 }

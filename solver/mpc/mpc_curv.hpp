@@ -43,6 +43,11 @@ class MpcCurv : public Controller {
   // one is near enough; any other first state starts cold within the recovery cap.
   void prepare(const std::vector<CarState>& expected);
 
+  // Takes over the commands `previous` has sent (its actuator targets and the steps in flight)
+  // for a controller that replaces it between two periods (the car loading a new race line):
+  // its first step continues from what the actuators were told rather than from a reset.
+  void continueCommandsOf(const MpcCurv& previous);
+
   // How the last control step's plan began.
   enum class PlanStart {
     Continued,  // the previous step's plan, shifted (every step of a run but the first)

@@ -8,6 +8,7 @@ add_executable(car_unit_tests
   line_reader_test.cpp
   car_loop_test.cpp
   car_options_test.cpp
+  line_command_test.cpp
 )
 target_link_libraries(car_unit_tests PRIVATE pitwall_car GTest::gtest_main)
 pitwall_precompile_headers(car_unit_tests EIGEN JSON GTEST)
@@ -63,6 +64,15 @@ add_test(NAME car.no_corridor_warning_for_its_own_line
          COMMAND sh -c "out=$($<TARGET_FILE:mpc-curv> --track ${CAR_FSG} --raceline ${CAR_RACELINE} < /dev/null 2>&1 >/dev/null); echo \"$out\" | grep -q '\"event\":\"ready\"' && ! echo \"$out\" | grep -q warning")
 set_tests_properties(car.corridor_warning_for_another_margin car.corridor_warning_for_a_line_without_one
                      car.no_corridor_warning_for_its_own_line
+                     PROPERTIES FIXTURES_REQUIRED car_raceline TIMEOUT 60)
+
+# The load_line message (docs/car.md, "Loading a new race line") answers in order with its seq:
+# a request without a path is refused naming the field, a good line is loaded.
+add_test(NAME car.load_line_without_path_is_refused
+         COMMAND sh -c "printf '{\"type\":\"load_line\"}\\n' | $<TARGET_FILE:mpc-curv> --track ${CAR_FSG} --raceline ${CAR_RACELINE} 2>/dev/null | grep -q '^{\"type\":\"line_rejected\",\"seq\":1,\"ok\":false,\"path\":\"\",\"error\":\"field .path. is missing'")
+add_test(NAME car.load_line_loads_a_line
+         COMMAND sh -c "printf '{\"type\":\"load_line\",\"path\":\"${CAR_RACELINE}\"}\\n' | $<TARGET_FILE:mpc-curv> --track ${CAR_FSG} --raceline ${CAR_RACELINE} 2>/dev/null | grep -q '^{\"type\":\"line_loaded\",\"seq\":1,\"ok\":true'")
+set_tests_properties(car.load_line_without_path_is_refused car.load_line_loads_a_line
                      PROPERTIES FIXTURES_REQUIRED car_raceline TIMEOUT 60)
 
 add_subdirectory(outside_plant)

@@ -81,3 +81,37 @@ add_test(NAME outside.bad_vehicle_file_names_the_key
          COMMAND sh -c "echo '{}' > ${OUTSIDE_DIR}/empty.json; out=$($<TARGET_FILE:outside_plant> --controller $<TARGET_FILE:mpc-curv> --track ${OUTSIDE_DATA}/amz_fssim/FSG.yaml --raceline ${OUTSIDE_DIR}/FSG.tum --vehicle ${OUTSIDE_DIR}/empty.json 2>&1); rc=$?; echo \"$out\"; test $rc -eq 3 && echo \"$out\" | grep -q \"key 'mass_kg' is missing\"")
 set_tests_properties(outside.bad_vehicle_file_names_the_key PROPERTIES
                      FIXTURES_REQUIRED "outside_setup;outside_FSG" TIMEOUT 60)
+
+# A new race line between laps (docs/car.md, "Loading a new race line"): on FSG the car laps on
+# the file's line, then sends load_line for a line whose LTO was capped at 12 m/s (a tighter
+# path: about 0.6 m from the first on average). The last lap must follow the new line (the body's
+# mean distance from it under half that from the old one, by the plant's own reading of both
+# files) at its lower speeds (top speed under 20 m/s, the old line's laps reach 25), while the
+# first lap is the old line's (within 4% of its LTO). A file that cannot be read, and a race line
+# of another track, are refused with the old line kept: every lap within 4% of the old line's LTO
+# and the last one still at its speeds.
+add_test(NAME outside.lto_FSG_slow
+         COMMAND $<TARGET_FILE:pitwall> lto --track ${OUTSIDE_DATA}/amz_fssim/FSG.yaml --vmax 12
+                 --format tum --out ${OUTSIDE_DIR}/FSG_slow.tum)
+set_tests_properties(outside.lto_FSG_slow PROPERTIES FIXTURES_SETUP outside_FSG_slow
+                     FIXTURES_REQUIRED outside_setup TIMEOUT 300
+                     PASS_REGULAR_EXPRESSION "\"status\":\"solved\"")
+set(OUTSIDE_FSG_RUN --controller $<TARGET_FILE:mpc-curv> --track ${OUTSIDE_DATA}/amz_fssim/FSG.yaml
+    --raceline ${OUTSIDE_DIR}/FSG.tum --vehicle ${OUTSIDE_DIR}/car.json --laps 3
+    --load-after-lap 1 --expect-laps 3 --max-excess 0.1 --max-gap-pct 4)
+add_test(NAME outside.FSG.load_line_between_laps
+         COMMAND outside_plant ${OUTSIDE_FSG_RUN} --load-line ${OUTSIDE_DIR}/FSG_slow.tum
+                 --expect-load loaded --last-lap-follows new --max-speed-last-lap 20
+                 --log ${OUTSIDE_DIR}/FSG-load-line.csv)
+set_tests_properties(outside.FSG.load_line_between_laps PROPERTIES
+                     FIXTURES_REQUIRED "outside_setup;outside_FSG;outside_FSG_slow" TIMEOUT 300)
+add_test(NAME outside.FSG.load_missing_file_keeps_the_line
+         COMMAND outside_plant ${OUTSIDE_FSG_RUN} --load-line ${OUTSIDE_DIR}/no_such_line.tum
+                 --expect-load rejected --min-speed-last-lap 23)
+set_tests_properties(outside.FSG.load_missing_file_keeps_the_line PROPERTIES
+                     FIXTURES_REQUIRED "outside_setup;outside_FSG" TIMEOUT 300)
+add_test(NAME outside.FSG.load_other_track_line_keeps_the_line
+         COMMAND outside_plant ${OUTSIDE_FSG_RUN} --load-line ${OUTSIDE_DIR}/Norisring.tum
+                 --expect-load rejected --min-speed-last-lap 23)
+set_tests_properties(outside.FSG.load_other_track_line_keeps_the_line PROPERTIES
+                     FIXTURES_REQUIRED "outside_setup;outside_FSG;outside_Norisring" TIMEOUT 300)

@@ -10,6 +10,16 @@
 //                 [--steering-lag S] [--dead-time S] [--motor-lag S] [--max-time S]
 //                 [--end-excess M] [--log FILE.csv] [--controller-arg ARG]...
 //                 [--expect-laps K] [--max-excess M] [--max-gap-pct P] [--max-zigzag RAD]
+//                 [--load-line FILE [--load-after-lap K] [--expect-load loaded|rejected]
+//                  [--max-gap-pct-on-new-line P] [--last-lap-follows old|new]]
+//                 [--max-speed-last-lap V] [--min-speed-last-lap V]
+//
+// --load-line: after lap K (default 1) the car sends {"type":"load_line","path":FILE} between two
+// states, as a car's supervisor would between laps, and reads the reply. The laps up to K are
+// judged against --raceline's LTO lap (--max-gap-pct), the laps after the next one (which has
+// the change in it) against FILE's (--max-gap-pct-on-new-line). --last-lap-follows: over the last
+// lap the body's mean distance from that line must be under half its mean distance from the
+// other one.
 //
 // The last line on stdout is one JSON object (status, laps, gaps, excess, zigzag, replies).
 // Exit 0: ran and every --expect/--max check held; 1: a check failed (each is named on stderr);
@@ -61,6 +71,11 @@ struct Options {
   double end_excess_m = 1.0;
   std::optional<int> expect_laps;
   std::optional<double> max_excess_m, max_gap_pct, max_zigzag_rad;
+  std::string load_line;
+  int load_after_lap = 1;
+  std::string expect_load;  // "loaded" | "rejected" | "" (no check)
+  std::optional<double> max_gap_pct_on_new_line, max_speed_last_lap, min_speed_last_lap;
+  std::string last_lap_follows;  // "old" | "new" | "" (no check)
 };
 
 struct UsageError : std::runtime_error {
@@ -131,6 +146,26 @@ Options parse(int argc, char** argv) {
       o.max_gap_pct = numberOf(a, value());
     else if (a == "--max-zigzag")
       o.max_zigzag_rad = numberOf(a, value());
+    else if (a == "--load-line")
+      o.load_line = value();
+    else if (a == "--load-after-lap")
+      o.load_after_lap = static_cast<int>(numberOf(a, value()));
+    else if (a == "--expect-load") {
+      o.expect_load = value();
+      if (o.expect_load != "loaded" && o.expect_load != "rejected") {
+        throw UsageError("--expect-load must be loaded or rejected");
+      }
+    } else if (a == "--max-gap-pct-on-new-line")
+      o.max_gap_pct_on_new_line = numberOf(a, value());
+    else if (a == "--last-lap-follows") {
+      o.last_lap_follows = value();
+      if (o.last_lap_follows != "old" && o.last_lap_follows != "new") {
+        throw UsageError("--last-lap-follows must be old or new");
+      }
+    } else if (a == "--max-speed-last-lap")
+      o.max_speed_last_lap = numberOf(a, value());
+    else if (a == "--min-speed-last-lap")
+      o.min_speed_last_lap = numberOf(a, value());
     else
       throw UsageError("unknown option '" + a + "'");
   }
@@ -138,6 +173,9 @@ Options parse(int argc, char** argv) {
     throw UsageError("--controller, --track, --raceline and --vehicle are required");
   }
   if (o.laps < 1 || o.laps > 50) throw UsageError("--laps must be in [1, 50]");
+  if (!o.load_line.empty() && (o.load_after_lap < 1 || o.load_after_lap >= o.laps)) {
+    throw UsageError("--load-after-lap must be at least 1 and below --laps");
+  }
   if (!(o.car.grip > 0.0) || o.car.steering_lag_s < 0.0 || o.car.motor_lag_s < 0.0 ||
       o.dead_time_s < 0.0 || o.dead_time_s > 1.0) {
     throw UsageError("--grip must be > 0, the lags and the dead time in [0, 1] s");
@@ -237,7 +275,46 @@ int run(const Options& o) {
   double distance = 0.0;
   std::string child_error;
 
+  // The line load: sent once, in the first period after lap `load_after_lap` ends.
+  nlohmann::json load_reply;
+  double load_reply_ms = 0.0;
+  bool load_sent = false;
+  std::size_t laps_at_load = 0;
+  std::vector<double> lap_max_speed;
+  double lap_speed = 0.0;  // the largest v_x of the lap under way
+  // The loaded file's line, and the body's summed distance from either line over the lap under
+  // way, sampled once a period.
+  std::optional<RaceLineStart> new_line_file;
+  if (!o.load_line.empty() && !o.last_lap_follows.empty()) {
+    new_line_file = readRaceLineStart(o.load_line);
+  }
+  double lap_distance_old = 0.0, lap_distance_new = 0.0;
+  int lap_distance_samples = 0;
+  double last_lap_distance_old = -1.0, last_lap_distance_new = -1.0;
+
   for (long k = 0; time < max_time - 1e-9; ++k) {
+    if (!o.load_line.empty() && !load_sent &&
+        static_cast<int>(laps.size()) >= o.load_after_lap) {
+      load_sent = true;
+      const auto asked = std::chrono::steady_clock::now();
+      try {
+        child.writeLine(nlohmann::json{{"type", "load_line"}, {"path", o.load_line}}.dump());
+        load_reply = nlohmann::json::parse(child.readLine(30.0));
+      } catch (const std::exception& e) {
+        child_error = std::string("load_line: ") + e.what();
+        status = "controller_failed";
+        break;
+      }
+      load_reply_ms =
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - asked)
+              .count();
+      laps_at_load = laps.size();
+    }
+    if (new_line_file) {
+      lap_distance_old += line.distanceTo({x.X, x.Y});
+      lap_distance_new += new_line_file->distanceTo({x.X, x.Y});
+      ++lap_distance_samples;
+    }
     const double reported_T = actuators.throttleSetPoint();
     const auto sent = std::chrono::steady_clock::now();
     nlohmann::json reply;
@@ -273,6 +350,7 @@ int run(const Options& o) {
       model.step(x, {actuators.steeringTarget(), actuators.throttleTarget()}, kStep);
       time = static_cast<double>(k * kStepsPerPeriod + i + 1) * kStep;
       const Point now{x.X, x.Y};
+      lap_speed = std::max(lap_speed, x.vx);
       const double moved = std::hypot(now.x - before.x, now.y - before.y);
       travelled += moved;
       distance += moved;
@@ -300,6 +378,14 @@ int run(const Options& o) {
           travelled > 0.5 * line.length) {
         const double crossing = time - kStep * a1 / (a1 - a0);
         laps.push_back(crossing - lap_start);
+        lap_max_speed.push_back(lap_speed);
+        lap_speed = 0.0;
+        if (lap_distance_samples > 0) {
+          last_lap_distance_old = lap_distance_old / lap_distance_samples;
+          last_lap_distance_new = lap_distance_new / lap_distance_samples;
+        }
+        lap_distance_old = lap_distance_new = 0.0;
+        lap_distance_samples = 0;
         lap_start = crossing;
         travelled = 0.0;
         if (static_cast<int>(laps.size()) >= o.laps) {
@@ -332,6 +418,7 @@ int run(const Options& o) {
   nlohmann::json gaps = nlohmann::json::array();
   for (double lap : laps) gaps.push_back(line.lto_lap_s > 0.0 ? 100.0 * (lap / lto - 1.0) : 0.0);
   out["gaps_pct"] = gaps;
+  out["lap_max_speed_mps"] = lap_max_speed;
   out["sim_time_s"] = time;
   out["max_excess_m"] = std::max(0.0, max_excess);
   out["first_off_time_s"] =
@@ -342,10 +429,64 @@ int run(const Options& o) {
   if (!child_error.empty()) out["controller_error"] = child_error;
 
   std::vector<std::string> failed;
-  // Flying laps: all of a flying start, the laps after the first of a standing start.
+  // Flying laps: all of a flying start, the laps after the first of a standing start; those on
+  // a line loaded later are judged against that line's LTO lap.
+  const bool new_line = load_reply.is_object() && load_reply.value("type", "") == "line_loaded";
+  // The lap under way at the load has the change in it: neither line's. A refused load changes
+  // nothing: every lap is the old line's.
+  const std::size_t old_line_laps = new_line ? laps_at_load : laps.size();
+  const std::size_t new_line_from = laps_at_load + 1;
   double worst_gap = -1e9;
-  for (std::size_t i = o.rest ? 1 : 0; i < laps.size(); ++i) {
+  for (std::size_t i = o.rest ? 1 : 0; i < std::min(laps.size(), old_line_laps); ++i) {
     worst_gap = std::max(worst_gap, 100.0 * (laps[i] / lto - 1.0));
+  }
+  if (!o.load_line.empty()) {
+    out["line_load"] = load_reply;
+    out["line_load_reply_ms"] = load_reply_ms;
+    const std::string got = load_reply.is_object() ? load_reply.value("type", "?") : "none";
+    if (!o.expect_load.empty() && got != "line_" + o.expect_load) {
+      failed.push_back("line load: expected line_" + o.expect_load + ", got " + got + " " +
+                       load_reply.dump());
+    }
+  }
+  if (new_line) {
+    const double new_lto = readRaceLineStart(o.load_line).lto_lap_s;
+    double worst_new = -1e9;
+    for (std::size_t i = new_line_from; i < laps.size(); ++i) {
+      worst_new = std::max(worst_new, 100.0 * (laps[i] / new_lto - 1.0));
+    }
+    out["new_line_lto_lap_s"] = new_lto;
+    out["laps_on_new_line"] = laps.size() > new_line_from ? laps.size() - new_line_from : 0;
+    if (o.max_gap_pct_on_new_line && (worst_new < -1e8 || worst_new > *o.max_gap_pct_on_new_line)) {
+      failed.push_back("gap on the loaded line " + std::to_string(worst_new) + "% > " +
+                       std::to_string(*o.max_gap_pct_on_new_line) + "% (or no lap on it)");
+    }
+  }
+  if (new_line_file) {
+    out["last_lap_mean_distance_m"] = {{"old_line", last_lap_distance_old},
+                                       {"new_line", last_lap_distance_new}};
+    const bool follows_new = last_lap_distance_new >= 0.0 &&
+                             last_lap_distance_new < 0.5 * last_lap_distance_old;
+    const bool follows_old = last_lap_distance_old >= 0.0 &&
+                             last_lap_distance_old < 0.5 * last_lap_distance_new;
+    if ((o.last_lap_follows == "new" && !follows_new) ||
+        (o.last_lap_follows == "old" && !follows_old)) {
+      failed.push_back("the last lap does not follow the " + o.last_lap_follows +
+                       " line: mean distance " + std::to_string(last_lap_distance_old) +
+                       " m from the old, " + std::to_string(last_lap_distance_new) +
+                       " m from the new");
+    }
+  }
+  if (o.max_speed_last_lap || o.min_speed_last_lap) {
+    const double v = lap_max_speed.empty() ? -1.0 : lap_max_speed.back();
+    if (o.max_speed_last_lap && !(v >= 0.0 && v <= *o.max_speed_last_lap)) {
+      failed.push_back("last lap's top speed " + std::to_string(v) + " m/s > " +
+                       std::to_string(*o.max_speed_last_lap) + " m/s (or no lap)");
+    }
+    if (o.min_speed_last_lap && !(v >= *o.min_speed_last_lap)) {
+      failed.push_back("last lap's top speed " + std::to_string(v) + " m/s < " +
+                       std::to_string(*o.min_speed_last_lap) + " m/s (or no lap)");
+    }
   }
   if (o.expect_laps && static_cast<int>(laps.size()) < *o.expect_laps) {
     failed.push_back("laps: " + std::to_string(laps.size()) + " < " +

@@ -55,7 +55,22 @@ RaceLineStart readRaceLineStart(const std::string& path) {
   out.heading = std::atan2(next.y - prev.y, next.x - prev.x);
   out.speed = speed[0];
   out.curvature = curvature[0];
+  out.points = std::move(points);
   return out;
+}
+
+double RaceLineStart::distanceTo(const Point& p) const {
+  double best = INFINITY;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const Point& a = points[i];
+    const Point& b = points[(i + 1) % points.size()];
+    const double dx = b.x - a.x, dy = b.y - a.y;
+    const double len2 = dx * dx + dy * dy;
+    const double t =
+        len2 > 0.0 ? std::clamp(((p.x - a.x) * dx + (p.y - a.y) * dy) / len2, 0.0, 1.0) : 0.0;
+    best = std::min(best, std::hypot(p.x - (a.x + t * dx), p.y - (a.y + t * dy)));
+  }
+  return best;
 }
 
 }  // namespace outside

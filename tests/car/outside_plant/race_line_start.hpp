@@ -7,6 +7,7 @@
 // file's psi convention plays no part.
 
 #include <string>
+#include <vector>
 
 #include "tests/car/outside_plant/track_edges.hpp"
 
@@ -19,6 +20,10 @@ struct RaceLineStart {
   double curvature = 0.0;
   double length = 0.0;     // closed polyline length [m]
   double lto_lap_s = 0.0;  // from the "lap time X s" comment, 0 if there is none
+  std::vector<Point> points;  // the closed line (the repeated first row dropped)
+
+  // The distance from p to the closed polyline [m].
+  double distanceTo(const Point& p) const;
 };
 
 // Throws naming the file and line.

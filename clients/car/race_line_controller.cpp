@@ -1,0 +1,74 @@
+#include "clients/car/race_line_controller.hpp"
+
+#include <chrono>
+
+#include "clients/car/first_states.hpp"
+#include "solver/raceline/race_line_file.hpp"
+#include "solver/vehicle/corridor.hpp"
+#include "solver/vehicle/model_kind.hpp"
+
+namespace pitwall::car {
+
+RaceLineController::RaceLineController(const VehicleParams& vehicle, const Track& track,
+                                       const MpcOptions& options, bool centerline_reference,
+                                       RaceLine line)
+    : vehicle_(vehicle),
+      track_(track),
+      options_(options),
+      centerline_reference_(centerline_reference),
+      active_(build(std::move(line))) {}
+
+std::unique_ptr<RaceLineController::Active> RaceLineController::build(RaceLine line) const {
+  auto next = std::make_unique<Active>();
+  next->line = std::move(line);
+  next->reference = std::make_unique<ReferencePath>(
+      centerline_reference_ ? ReferencePath::fromCenterline(track_, next->line)
+                            : ReferencePath::fromRaceLine(next->line, track_));
+  next->mpc = std::make_unique<MpcCurv>(vehicle_, *next->reference, options_);
+  return next;
+}
+
+ControlOutput RaceLineController::control(const CarState& state) {
+  return active_->mpc->control(state);
+}
+
+void RaceLineController::reset() {
+  active_->mpc->reset();
+}
+
+void RaceLineController::prepare(const CarState& expected) {
+  active_->mpc->prepare(expected);
+}
+
+void RaceLineController::prepareFirstStates() {
+  active_->mpc->prepare(expectedFirstStates(active_->line, track_, vehicle_));
+}
+
+std::vector<std::string> RaceLineController::mismatches() const {
+  std::vector<std::string> out;
+  Corridor corridor = corridorOf(vehicle_);
+  corridor.edge_margin_m = active_->mpc->trackMargin();
+  if (const auto m = corridorMismatch(active_->line.corridor, corridor)) out.push_back(*m);
+  if (const auto m = modelMismatch(active_->line.model, options_.model)) out.push_back(*m);
+  return out;
+}
+
+LineLoad RaceLineController::load(const std::string& path) {
+  const auto start = std::chrono::steady_clock::now();
+  std::unique_ptr<Active> next = build(loadRaceLineFile(path));
+  // No plan is prepared here: that solve is not capped, and the car's next state waits for this
+  // reply. The next control() starts the new line's plan cold, within the step's cap (docs/mpc.md,
+  // "The first reply"), from the commands sent so far.
+  next->mpc->continueCommandsOf(*active_->mpc);
+  LineLoad out;
+  out.points = next->line.size();
+  out.length_m = next->line.length_m;
+  out.lap_time_s = next->line.lap_time_s;
+  active_ = std::move(next);
+  out.warnings = mismatches();
+  out.load_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  return out;
+}
+
+}  // namespace pitwall::car
