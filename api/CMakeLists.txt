@@ -22,6 +22,8 @@ add_library(pitwall_api STATIC
   job_options.cpp
   job_progress_estimate.cpp
   track_handlers.cpp
+  uploaded_file.cpp
+  log_handlers.cpp
   track_summary.cpp
   vehicle_handlers.cpp
   job_handlers.cpp

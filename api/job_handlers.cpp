@@ -6,6 +6,7 @@
 #include "api/job_option_table.hpp"
 #include "api/job_options.hpp"
 #include "api/json_body.hpp"
+#include "api/log_handlers.hpp"
 #include "api/pagination.hpp"
 #include "api/problem.hpp"
 #include "api/resource_json.hpp"
@@ -15,6 +16,7 @@
 #include "solver/vehicle/vehicle_json.hpp"
 #include "storage/content_hash.hpp"
 #include "storage/job_store.hpp"
+#include "storage/log_store.hpp"
 #include "storage/track_store.hpp"
 #include "storage/vehicle_store.hpp"
 
@@ -57,6 +59,35 @@ void checkFits(ServiceContext& ctx, const storage::TrackRecord& track,
       nlohmann::json{{"code", "too_narrow"}, {"field", "vehicle_id"}, {"index", at.at("node")}});
 }
 
+// The log must exist and be one of this track: every s in [0, length). Found from the stored
+// facts; only a log that fails reads its rows again, to name the first row off the track.
+void checkLogFitsTrack(storage::Database& db, std::int64_t log_id,
+                       const storage::TrackRecord& track) {
+  const auto log = storage::LogStore(db).find(log_id);
+  if (!log) throw unknownReference("log_id", log_id);
+  const nlohmann::json facts = nlohmann::json::parse(log->facts, nullptr, false);
+  const nlohmann::json track_facts = nlohmann::json::parse(track.facts, nullptr, false);
+  if (!track_facts.is_object() || !track_facts.value("length_m", nlohmann::json()).is_number()) {
+    return;  // the worker checks it against the track it builds
+  }
+  const double length = track_facts["length_m"].get<double>();
+  if (facts.is_object() && facts.value("s_max_m", nlohmann::json()).is_number() &&
+      facts["s_max_m"].get<double>() < length) {
+    return;
+  }
+  const auto stored = storage::LogStore(db).findWithSource(log_id);
+  try {
+    parseDrivenLog(stored->source, length, kMaxLogRows);
+  } catch (const DrivenLogError& e) {
+    nlohmann::json extra = {{"field", "log_id"}};
+    if (e.line()) extra["line"] = *e.line();
+    throw ApiError(422, "log_not_of_track", "Log not of this track",
+                   "log_id: log " + std::to_string(log_id) + " does not fit track " +
+                       std::to_string(track.id) + ": " + e.what(),
+                   std::move(extra));
+  }
+}
+
 ApiResponse jobResponse(int status, const storage::JobRecord& job) {
   ApiResponse response;
   response.status = status;
@@ -70,11 +101,14 @@ ApiResponse jobResponse(int status, const storage::JobRecord& job) {
 ApiResponse createJob(ServiceContext& ctx, const ApiRequest& request) {
   const nlohmann::json body = parseJsonObject(request.body);
   FieldReader in(body, "");
-  const std::string type = in.oneOf("type", {"lto", "sim", "sweep"}).value_or("");
-  if (type.empty()) throw invalidField("type", "required: \"lto\", \"sim\" or \"sweep\"");
+  const std::string type = in.oneOf("type", {"lto", "sim", "sweep", "identify"}).value_or("");
+  if (type.empty()) {
+    throw invalidField("type", "required: \"lto\", \"sim\", \"sweep\" or \"identify\"");
+  }
   std::optional<std::int64_t> track_id = in.integer("track_id", 1, INT64_MAX);
   std::optional<std::int64_t> vehicle_id = in.integer("vehicle_id", 1, INT64_MAX);
   const std::optional<std::int64_t> lto_job_id = in.integer("lto_job_id", 1, INT64_MAX);
+  const std::optional<std::int64_t> log_id = in.integer("log_id", 1, INT64_MAX);
   const nlohmann::json raw_options = in.object("options").value_or(nlohmann::json::object());
   in.rejectUnknown();
 
@@ -82,6 +116,7 @@ ApiResponse createJob(ServiceContext& ctx, const ApiRequest& request) {
   storage::JobStore jobs(db);
   storage::NewJob job;
   job.type = type;
+  if (log_id && type != "identify") throw invalidField("log_id", "only for identify jobs");
   if (type == "sim") {
     if (!lto_job_id)
       throw invalidField("lto_job_id",
@@ -114,6 +149,15 @@ ApiResponse createJob(ServiceContext& ctx, const ApiRequest& request) {
     if (!track_id) throw invalidField("track_id", "required");
     if (type == "lto")
       job.options = dumpJson(normalizeLtoOptions(raw_options, ctx.limits().worker));
+    if (type == "identify") {
+      if (!log_id) {
+        throw invalidField("log_id",
+                           "required for an identify job: the log (POST /v1/logs) "
+                           "of the lap the car is identified from");
+      }
+      job.log_id = *log_id;
+      job.options = dumpJson(normalizeJobOptions("identify", raw_options, ctx.limits().worker));
+    }
   }
   if (!vehicle_id) vehicle_id = ctx.defaultVehicleId();
   const auto track = storage::TrackStore(db).find(*track_id);
@@ -131,11 +175,18 @@ ApiResponse createJob(ServiceContext& ctx, const ApiRequest& request) {
     }
   }
   checkFits(ctx, *track, *vehicle);
-  if (type == "lto" || type == "sweep") {
+  if (type == "identify") checkLogFitsTrack(db, *job.log_id, *track);
+  if (type == "lto" || type == "sweep" || type == "identify") {
+    // An identify job solves the identified car's LTO on the default grid of its model.
+    const nlohmann::json lto_options =
+        type == "identify"
+            ? normalizeLtoOptions({{"model", nlohmann::json::parse(job.options).at("model")}},
+                                  ctx.limits().worker)
+            : nlohmann::json::parse(job.options);
     const nlohmann::json facts = nlohmann::json::parse(track->facts, nullptr, false);
     if (facts.is_object() && facts.value("length_m", nlohmann::json()).is_number() &&
         facts.value("max_abs_curvature_per_m", nlohmann::json()).is_number()) {
-      checkLtoGridFits(nlohmann::json::parse(job.options), facts["length_m"].get<double>(),
+      checkLtoGridFits(lto_options, facts["length_m"].get<double>(),
                        facts["max_abs_curvature_per_m"].get<double>(), ctx.limits().worker);
     }
   }
@@ -165,6 +216,7 @@ ApiResponse createJob(ServiceContext& ctx, const ApiRequest& request) {
                 {"track_id", job.track_id},
                 {"vehicle_id", job.vehicle_id},
                 {"lto_job_id", job.lto_job_id ? nlohmann::json(*job.lto_job_id) : nullptr},
+                {"log_id", job.log_id ? nlohmann::json(*job.log_id) : nullptr},
                 {"options", nlohmann::json::parse(job.options)}}));
   try {
     const auto [record, created] = jobs.create(job);
@@ -208,9 +260,10 @@ ApiResponse listJobs(ServiceContext& ctx, const ApiRequest& request) {
     filter.state = *state;
   }
   if (auto type = request.queryValue("type")) {
-    if (*type != "lto" && *type != "sim" && *type != "sweep" && *type != "sweep_part") {
+    if (*type != "lto" && *type != "sim" && *type != "sweep" && *type != "sweep_part" &&
+        *type != "identify") {
       throw ApiError(400, "invalid_parameter", "Invalid query parameter",
-                     "type must be lto, sim, sweep or sweep_part, got '" + *type + "'",
+                     "type must be lto, sim, sweep, sweep_part or identify, got '" + *type + "'",
                      nlohmann::json{{"parameter", "type"}});
     }
     filter.type = *type;
@@ -250,11 +303,14 @@ ApiResponse jobOptionDefaults(ServiceContext& ctx, const ApiRequest&) {
   // The fields are the option table itself, from which clients build their forms.
   const WorkerBounds& bounds = ctx.limits().worker;
   ApiResponse response;
-  response.body = dumpJson({{"lto", normalizeLtoOptions(nlohmann::json::object(), bounds)},
-                            {"sim", normalizeSimOptions(nlohmann::json::object())},
-                            {"fields",
-                             {{"lto", jobOptionFieldsJson("lto", bounds)},
-                              {"sim", jobOptionFieldsJson("sim", bounds)}}}});
+  response.body =
+      dumpJson({{"lto", normalizeLtoOptions(nlohmann::json::object(), bounds)},
+                {"sim", normalizeSimOptions(nlohmann::json::object())},
+                {"identify", normalizeJobOptions("identify", nlohmann::json::object(), bounds)},
+                {"fields",
+                 {{"lto", jobOptionFieldsJson("lto", bounds)},
+                  {"sim", jobOptionFieldsJson("sim", bounds)},
+                  {"identify", jobOptionFieldsJson("identify", bounds)}}}});
   return response;
 }
 

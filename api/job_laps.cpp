@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 
+#include "api/log_handlers.hpp"
 #include "api/problem.hpp"
 #include "api/result_handlers.hpp"
 
@@ -174,10 +175,7 @@ JobLaps lapsOfLog(storage::JobStore& jobs, const std::string& csv, std::int64_t 
   try {
     readLog(csv, out);
   } catch (const DrivenLogError& e) {
-    json extra = json::object();
-    if (e.line()) extra["line"] = *e.line();
-    throw ApiError(400, "unreadable_log", "Log unreadable", std::string("log: ") + e.what(),
-                   std::move(extra));
+    throw unreadableLog(e);
   }
   if (out.laps.empty()) {
     throw ApiError(422, "no_lap", "No lap in the log",

@@ -194,9 +194,19 @@ std::vector<JobOption> simOptions() {
   return t;
 }
 
+std::vector<JobOption> identifyOptions() {
+  std::vector<JobOption> t;
+  t.push_back(choice("identify", "model", {"car", "paper"}, "model",
+                     "The equations the residuals are taken with, and the LTO of the identified "
+                     "car solved with: the vehicle file's whole car (physical values), or the "
+                     "paper's bicycle model (effective values; docs/identify.md)."));
+  return t;
+}
+
 std::vector<JobOption> buildTable() {
   std::vector<JobOption> t = ltoOptions();
   for (JobOption& o : simOptions()) t.push_back(std::move(o));
+  for (JobOption& o : identifyOptions()) t.push_back(std::move(o));
   return t;
 }
 
@@ -345,7 +355,7 @@ json jobOptionFieldsJson(const std::string& job_type, const WorkerBounds& bounds
 std::string jobOptionsMarkdown(const WorkerBounds& bounds) {
   (void)bounds;  // the defaults that depend on the server are given in words
   std::ostringstream md;
-  for (const char* type : {"lto", "sim"}) {
+  for (const char* type : {"lto", "sim", "identify"}) {
     md << "| " << type << " option | values | default | unit | what | `pitwall submit` |\n"
        << "|---|---|---|---|---|---|\n";
     for (const JobOption* o : jobOptionsOf(type)) {

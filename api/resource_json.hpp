@@ -10,6 +10,7 @@ namespace pitwall::api {
 nlohmann::json trackJson(const storage::TrackRecord& track);
 nlohmann::json vehicleJson(const storage::VehicleRecord& vehicle);
 nlohmann::json jobJson(const storage::JobRecord& job);
+nlohmann::json logJson(const storage::LogRecord& log);
 
 // 201 with the stored resource as the body and its URL in Location.
 ApiResponse createdResponse(const nlohmann::json& body, const std::string& location);

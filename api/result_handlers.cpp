@@ -70,10 +70,12 @@ ApiResponse getJobRaceLine(ServiceContext& ctx, const ApiRequest& request) {
   const char* name = raceLineFile(request);
   storage::JobStore jobs(ctx.db());
   const storage::JobRecord job = requireJob(jobs, pathId(request));
-  if (job.type != "lto") {
-    throw notFound("race line", "job " + std::to_string(job.id) +
-                                    " is a sim job; its race line is that of LTO job " +
-                                    std::to_string(job.lto_job_id.value_or(0)));
+  if (job.type != "lto" && job.type != "identify") {
+    throw notFound("race line", "job " + std::to_string(job.id) + " is a " + job.type +
+                                    " job; race lines are for LTO and identify jobs" +
+                                    (job.lto_job_id ? "; it follows that of LTO job " +
+                                                          std::to_string(*job.lto_job_id)
+                                                    : std::string()));
   }
   const auto file = jobs.file(job.id, name);
   if (!file) {
@@ -112,20 +114,36 @@ ApiResponse getTrackRaceLine(ServiceContext& ctx, const ApiRequest& request) {
   return response;
 }
 
-ApiResponse getSimLog(ServiceContext& ctx, const ApiRequest& request) {
+namespace {
+
+// A CSV a finished job of `type` stored under `name`; `what` names it in the errors.
+ApiResponse storedJobFile(ServiceContext& ctx, const ApiRequest& request, const char* type,
+                          const char* name, const std::string& what) {
   storage::JobStore jobs(ctx.db());
   const storage::JobRecord job = requireJob(jobs, pathId(request));
-  if (job.type != "sim") {
-    throw notFound("log",
-                   "job " + std::to_string(job.id) + " is an LTO job; logs are for sim jobs");
+  if (job.type != type) {
+    throw notFound(what, "job " + std::to_string(job.id) + " is a " + job.type + " job; the " +
+                             what + " is for " + type + " jobs");
   }
-  const auto file = jobs.file(job.id, kSimLogFile);
+  const auto file = jobs.file(job.id, name);
   if (!file) {
-    throw ApiError(404, "no_result", "No log",
-                   "job " + std::to_string(job.id) + " is " + job.state + "; no log stored yet",
+    throw ApiError(404, "no_result", "No " + what,
+                   "job " + std::to_string(job.id) + " is " + job.state +
+                       (job.state == "failed" ? ": " + job.error.value_or("") : "") + "; no " +
+                       what + " stored",
                    nlohmann::json{{"state", job.state}});
   }
   return fileResponse(request, *file, job);
+}
+
+}  // namespace
+
+ApiResponse getSimLog(ServiceContext& ctx, const ApiRequest& request) {
+  return storedJobFile(ctx, request, "sim", kSimLogFile, "log");
+}
+
+ApiResponse getIdentifyResiduals(ServiceContext& ctx, const ApiRequest& request) {
+  return storedJobFile(ctx, request, "identify", kIdentifyResidualsFile, "residuals");
 }
 
 }  // namespace pitwall::api

@@ -84,7 +84,8 @@ ApiResponse getJobResult(ServiceContext& ctx, const ApiRequest& request) {
                          "it has finished",
                      json{{"state", job->state}});
     }
-    response.body = *job->result;
+    // An identify job's result names the vehicle stored with it (the job row holds the link).
+    response.body = job->type == "identify" ? dumpJson(jobJson(*job).at("result")) : *job->result;
     return response;
   }
   const SweepSpec spec = sweepSpecFromJson(json::parse(job->options));

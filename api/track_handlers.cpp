@@ -6,36 +6,13 @@
 #include "api/resource_json.hpp"
 #include "api/stored_track_summary.hpp"
 #include "api/track_summary.hpp"
+#include "api/uploaded_file.hpp"
 #include "storage/content_hash.hpp"
 #include "storage/track_store.hpp"
 
 namespace pitwall::api {
 
 namespace {
-
-std::string defaultFilename(const ApiRequest& request) {
-  const std::string type = request.header("content-type").value_or("");
-  if (type.find("json") != std::string::npos) return "upload.json";
-  if (type.find("yaml") != std::string::npos) return "upload.yaml";
-  return "upload.csv";
-}
-
-std::string stem(const std::string& filename) {
-  const std::size_t slash = filename.find_last_of("/\\");
-  std::string base = slash == std::string::npos ? filename : filename.substr(slash + 1);
-  const std::size_t dot = base.find_last_of('.');
-  return dot == std::string::npos || dot == 0 ? base : base.substr(0, dot);
-}
-
-void checkName(const std::string& name, const std::string& field) {
-  if (name.empty()) throw invalidField(field, "must not be empty");
-  if (name.size() > 200) throw invalidField(field, "longer than 200 characters");
-  for (const char c : name) {
-    if (static_cast<unsigned char>(c) < 0x20) {
-      throw invalidField(field, "must not contain control characters");
-    }
-  }
-}
 
 // An upload whose content is stored already: 200 with that track (its id, name and facts).
 ApiResponse storedTrackResponse(const storage::TrackRecord& track) {
@@ -48,28 +25,10 @@ ApiResponse storedTrackResponse(const storage::TrackRecord& track) {
 }  // namespace
 
 ApiResponse createTrack(ServiceContext& ctx, const ApiRequest& request) {
-  std::string content, filename, name;
-  if (!request.form.empty()) {
-    const auto file = request.form.find("file");
-    if (file == request.form.end()) {
-      throw invalidField("file", "multipart upload needs a part named \"file\"");
-    }
-    filename = file->second.first.empty() ? defaultFilename(request) : file->second.first;
-    content = file->second.second;
-    const auto n = request.form.find("name");
-    name = n != request.form.end() && !n->second.second.empty() ? n->second.second : stem(filename);
-  } else {
-    content = request.body;
-    filename = request.queryValue("filename").value_or(defaultFilename(request));
-    name = request.queryValue("name").value_or(stem(filename));
-  }
-  checkName(name, "name");
-  if (filename.size() > 255) throw invalidField("filename", "longer than 255 characters");
-  if (content.empty()) {
-    throw badRequest("empty_upload",
-                     "the upload is empty: send the track file as the body or "
-                     "as the multipart part \"file\"");
-  }
+  UploadedFile upload = readUploadedFile(request, "track file", ".csv");
+  std::string& content = upload.content;
+  const std::string& filename = upload.filename;
+  const std::string& name = upload.name;
   // An identical file (canonical bytes, storage/content_hash.hpp) is the track stored already:
   // found before it is parsed again or counted against a quota.
   const std::string content_sha256 = storage::canonicalTextSha256(content);

@@ -11,6 +11,8 @@ add_library(pitwall_server_core STATIC
   job_supervisor.cpp
   job_worker.cpp
   sweep_worker.cpp
+  identify_worker.cpp
+  lto_job_steps.cpp
   process_memory.cpp
   server_config.cpp
   track_parse_protocol.cpp

@@ -11,6 +11,8 @@
 #include "api/job_progress_estimate.hpp"
 #include "api/result_handlers.hpp"
 #include "pitwall_version.hpp"
+#include "server/identify_worker.hpp"
+#include "server/lto_job_steps.hpp"
 #include "server/sweep_worker.hpp"
 #include "solver/lto/lto_solver.hpp"
 #include "solver/lto/race_line_export.hpp"
@@ -34,17 +36,7 @@ namespace pitwall::server {
 namespace {
 
 using nlohmann::json;
-using storage::JobFile;
 using storage::JobOutcome;
-
-JobFile makeFile(const std::string& name, const std::string& type, std::string content) {
-  JobFile f;
-  f.name = name;
-  f.content_type = type;
-  f.sha256 = storage::sha256Hex(content);
-  f.content = std::move(content);
-  return f;
-}
 
 JobOutcome runLto(storage::JobStore& jobs, const storage::JobRecord& job, const Track& track,
                   const VehicleParams& vehicle, std::size_t memory_mib) {
@@ -53,39 +45,14 @@ JobOutcome runLto(storage::JobStore& jobs, const storage::JobRecord& job, const 
   const LtoOptions options = api::ltoOptionsFromJson(json::parse(job.options), track, bounds);
   // A cancelled solve stops at its next iteration and stores "cancelled" itself; the
   // supervisor's kill is the fallback for a hung worker.
-  storage::ProgressWriter writer(jobs, job.id, job.attempts);
-  api::LtoProgressBar bar(options.tolerance);
+  const LtoResult result = solveLtoWithProgress(jobs, job, track, vehicle, options);
   const auto finite = [](double v) { return std::isfinite(v) ? json(v) : json(); };
-  const LtoProgressCallback progress = [&](const LtoProgress& p) {
-    const double fraction = bar.update(p);
-    // "iteration" counts as the result does; the grid says which solve it belongs to.
-    const json data = {{"iteration", p.iteration},
-                       {"solve_iteration", p.solve_iteration},
-                       {"objective", finite(p.objective)},
-                       {"inf_pr", finite(p.primal_infeasibility)},
-                       {"inf_du", finite(p.dual_infeasibility)},
-                       {"mu", finite(p.barrier_parameter)},
-                       {"grid", p.grid},
-                       {"max_grids", p.max_grids},
-                       {"grid_nodes", p.grid_nodes},
-                       {"stage", p.stage},
-                       {"progress", fraction}};
-    if (!writer.write(fraction, "iteration", data.dump())) return false;
-    return !writer.cancelRequested();
-  };
-  const LtoResult result = solveLto(track, vehicle, options, progress);
   JobOutcome outcome;
   json summary = ltoSummaryJson(result);
   summary["vehicle"] = vehicle.name;
   summary["solver_version"] = PITWALL_VERSION;
   if (result.solved()) {
-    std::ostringstream tum, csv;
-    writeTumRaceLine(tum, result);
-    writeFullCsvRaceLine(csv, result);
-    outcome.files.push_back(makeFile(api::kRaceLineTumFile, "text/csv", tum.str()));
-    outcome.files.push_back(makeFile(api::kRaceLineCsvFile, "text/csv", csv.str()));
-    outcome.files.push_back(
-        makeFile(api::kRaceLineJsonFile, "application/json", raceLineToJson(result).dump()));
+    addRaceLineFiles(result, outcome);
     outcome.lap_times_s.push_back(result.lap_time_s);
     outcome.state = "succeeded";
   } else {
@@ -152,7 +119,7 @@ JobOutcome runSim(storage::Database& db, storage::JobStore& jobs, const storage:
   JobOutcome outcome;
   std::ostringstream log;
   writeSimLogCsv(log, result);
-  outcome.files.push_back(makeFile(api::kSimLogFile, "text/csv", log.str()));
+  outcome.files.push_back(makeJobFile(api::kSimLogFile, "text/csv", log.str()));
   outcome.lap_times_s = result.lap_times_s;
   if (result.status == SimStatus::Completed) {
     outcome.state = "succeeded";
@@ -188,7 +155,8 @@ int runWorker(const std::string& db_path, std::int64_t job_id, int attempt,
         job->type == "lto"          ? runLto(jobs, *job, track, vehicle, memory_mib)
         : job->type == "sweep"      ? runSweep(jobs, *job, track, vehicle, memory_mib)
         : job->type == "sweep_part" ? runSweepPart(jobs, *job, track, vehicle, memory_mib)
-                                    : runSim(db, jobs, *job, track, vehicle);
+        : job->type == "identify" ? runIdentify(db, jobs, *job, track, *vehicle_record, memory_mib)
+                                  : runSim(db, jobs, *job, track, vehicle);
     // The outcome is the work of the whole attempt: a lock held past the busy timeout, or a
     // database restart (about 13 s of retries), must not throw it away.
     const bool stored = storage::retryOnBusy([&] { return jobs.finish(job_id, attempt, outcome); },

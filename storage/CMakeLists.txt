@@ -16,6 +16,7 @@ add_library(pitwall_storage STATIC
   content_hash.cpp
   track_store.cpp
   vehicle_store.cpp
+  log_store.cpp
   job_store.cpp
   progress_writer.cpp
   sweep_point_store.cpp

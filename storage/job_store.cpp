@@ -1,6 +1,7 @@
 #include "storage/job_store.hpp"
 
 #include "storage/client_usage.hpp"
+#include "storage/vehicle_store.hpp"
 
 #include <string>
 
@@ -11,7 +12,7 @@ namespace {
 constexpr const char* kJobColumns =
     "id, type, state, track_id, vehicle_id, lto_job_id, options, idempotency_key, attempts, "
     "max_attempts, cancel_requested, worker_pid, progress, error, result, created_at, started_at, "
-    "finished_at, worker_node, parent_job_id";
+    "finished_at, worker_node, parent_job_id, log_id, output_vehicle_id, client";
 
 JobRecord readJob(const Statement& st) {
   JobRecord j;
@@ -35,6 +36,9 @@ JobRecord readJob(const Statement& st) {
   j.finished_at = st.columnOptionalText(17);
   j.worker_node = st.columnOptionalText(18);
   j.parent_job_id = st.columnOptionalInt(19);
+  j.log_id = st.columnOptionalInt(20);
+  j.output_vehicle_id = st.columnOptionalInt(21);
+  j.client = st.columnText(22);
   return j;
 }
 
@@ -105,8 +109,9 @@ std::int64_t JobStore::insertQueued(const NewJob& job, const std::string& type,
   // when the queue is empty (ids only grow, and no turn is larger than its job's id).
   Statement st = db_.prepare(
       std::string("INSERT INTO jobs (type, state, track_id, vehicle_id, lto_job_id, options, "
-                  "idempotency_key, request_sha256, max_attempts, client, parent_job_id, turn, "
-                  "created_at) VALUES (?1, 'queued', ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, "
+                  "idempotency_key, request_sha256, max_attempts, client, parent_job_id, log_id, "
+                  "turn, created_at) VALUES (?1, 'queued', ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, "
+                  "?11, "
                   "COALESCE((SELECT MAX(turn) + 1 FROM jobs WHERE client = ?9 AND state = "
                   "'queued'), (SELECT MIN(turn) FROM jobs WHERE state = 'queued'), (SELECT "
                   "COALESCE(MAX(id), 0) + 1 FROM jobs)), ") +
@@ -115,7 +120,7 @@ std::int64_t JobStore::insertQueued(const NewJob& job, const std::string& type,
   st.bind(1, type).bind(2, job.track_id).bind(3, job.vehicle_id).bind(4, job.lto_job_id);
   st.bind(5, options).bind(6, part ? std::nullopt : job.idempotency_key);
   st.bind(7, job.request_sha256).bind(8, job.max_attempts).bind(9, job.client);
-  st.bind(10, parent_id);
+  st.bind(10, parent_id).bind(11, part ? std::nullopt : job.log_id);
   if (!st.step()) return 0;
   const std::int64_t id = st.columnInt(0);
   st.run();
@@ -270,6 +275,14 @@ bool JobStore::finish(std::int64_t id, int attempt, const JobOutcome& outcome) {
   st.bind(4, outcome.state).bind(5, id).bind(6, attempt);
   st.run();
   if (db_.changes() == 0) return false;
+  if (outcome.new_vehicle) {
+    VehicleRecord vehicle = *outcome.new_vehicle;
+    vehicle.job_id = id;
+    const std::int64_t vehicle_id = VehicleStore(db_).insertInTransaction(vehicle);
+    Statement link = db_.prepare("UPDATE jobs SET output_vehicle_id = ? WHERE id = ?");
+    link.bind(1, vehicle_id).bind(2, id);
+    link.run();
+  }
   for (const JobFile& f : outcome.files) {
     Statement ins = db_.prepare(
         "INSERT INTO job_files (job_id, name, content_type, content, sha256) VALUES (?, ?, ?, ?, "

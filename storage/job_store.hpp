@@ -17,6 +17,7 @@ struct NewJob {
   std::int64_t track_id = 0;
   std::int64_t vehicle_id = 0;
   std::optional<std::int64_t> lto_job_id;
+  std::optional<std::int64_t> log_id;  // identify jobs
   std::string options = "{}";
   int max_attempts = 3;
   std::optional<std::string> idempotency_key;
@@ -68,6 +69,9 @@ struct JobOutcome {
   std::vector<JobFile> files;
   std::vector<double> lap_times_s;
   std::string final_event_data = "{}";  // JSON object for the final SSE event
+  // A vehicle the job made (an identify job's car), stored with the outcome or not at all, as the
+  // job's output_vehicle_id; its job_id is set to the job's.
+  std::optional<VehicleRecord> new_vehicle;
 };
 
 // Every state change of a job goes through here, each in one write transaction that also

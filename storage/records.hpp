@@ -36,16 +36,38 @@ struct VehicleRecord {
   std::string created_at;
   std::string client;
   std::int64_t stored_bytes = 0;
+  // An identified vehicle (an identify job's output): the vehicle it was identified from, the
+  // log it was identified on and the job that did it. None for an uploaded vehicle.
+  std::optional<std::int64_t> parent_vehicle_id;
+  std::optional<std::int64_t> log_id;
+  std::optional<std::int64_t> job_id;
+};
+
+// A driven run's log as uploaded (the simulator's log format, docs/identify.md): the input of
+// an identify job.
+struct LogRecord {
+  std::int64_t id = 0;
+  std::string name;
+  std::string filename;
+  std::string source;  // the uploaded bytes, verbatim; read by findWithSource() only
+  std::string source_sha256;
+  std::string facts;  // JSON: rows, columns, time span, largest s
+  std::string client;
+  std::int64_t stored_bytes = 0;
+  std::string created_at;
 };
 
 struct JobRecord {
   std::int64_t id = 0;
-  std::string type;   // "lto" | "sim" | "sweep" | "sweep_part"
+  std::string type;   // "lto" | "sim" | "sweep" | "sweep_part" | "identify"
   std::string state;  // "queued" | "running" | "succeeded" | "failed" | "cancelled"
   std::int64_t track_id = 0;
   std::int64_t vehicle_id = 0;
   std::optional<std::int64_t> lto_job_id;     // the race line a sim job follows
   std::optional<std::int64_t> parent_job_id;  // the sweep a sweep_part job belongs to
+  std::optional<std::int64_t> log_id;         // the log an identify job identifies from
+  std::optional<std::int64_t> output_vehicle_id;  // the vehicle an identify job stored
+  std::string client;                             // who queued it (api/client_identity.hpp)
   std::string options;                        // JSON object
   std::optional<std::string> idempotency_key;
   int attempts = 0;

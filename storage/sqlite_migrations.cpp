@@ -165,6 +165,35 @@ CREATE TABLE sweep_points (
   PRIMARY KEY (sweep_job_id, point)
 ) WITHOUT ROWID;
 )sql",
+      // 9: identification. A log (a driven lap in the simulator's format, docs/identify.md) is
+      // an upload like a track; an identify job reads one (log_id) and stores the car it found
+      // as a new vehicle (output_vehicle_id), which names the vehicle it was identified from,
+      // the log and the job. The type CHECK widens as in step 8.
+      R"sql(
+PRAGMA writable_schema=ON;
+UPDATE sqlite_schema SET sql = replace(sql,
+  'CHECK (type IN (''lto'', ''sim'', ''sweep'', ''sweep_part''))',
+  'CHECK (type IN (''lto'', ''sim'', ''sweep'', ''sweep_part'', ''identify''))')
+  WHERE type = 'table' AND name = 'jobs';
+PRAGMA writable_schema=RESET;
+CREATE TABLE logs (
+  id INTEGER PRIMARY KEY,
+  name TEXT NOT NULL,
+  filename TEXT NOT NULL,
+  source BLOB NOT NULL,
+  source_sha256 TEXT NOT NULL,
+  facts TEXT NOT NULL,
+  client TEXT NOT NULL DEFAULT '',
+  stored_bytes INTEGER NOT NULL DEFAULT 0,
+  created_at TEXT NOT NULL
+);
+CREATE INDEX logs_by_client ON logs(client);
+ALTER TABLE jobs ADD COLUMN log_id INTEGER REFERENCES logs(id);
+ALTER TABLE jobs ADD COLUMN output_vehicle_id INTEGER REFERENCES vehicles(id);
+ALTER TABLE vehicles ADD COLUMN parent_vehicle_id INTEGER REFERENCES vehicles(id);
+ALTER TABLE vehicles ADD COLUMN log_id INTEGER REFERENCES logs(id);
+ALTER TABLE vehicles ADD COLUMN job_id INTEGER REFERENCES jobs(id);
+)sql",
   };
   return list;
 }

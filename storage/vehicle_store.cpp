@@ -15,26 +15,38 @@ VehicleRecord readVehicle(const Statement& st) {
   v.created_at = st.columnText(4);
   v.client = st.columnText(5);
   v.stored_bytes = st.columnInt(6);
+  v.parent_vehicle_id = st.columnOptionalInt(7);
+  v.log_id = st.columnOptionalInt(8);
+  v.job_id = st.columnOptionalInt(9);
   return v;
 }
 
-constexpr const char* kColumns = "id, name, params, is_default, created_at, client, stored_bytes";
+constexpr const char* kColumns =
+    "id, name, params, is_default, created_at, client, stored_bytes, parent_vehicle_id, log_id, "
+    "job_id";
 
 }  // namespace
 
 VehicleRecord VehicleStore::insert(const VehicleRecord& vehicle) {
   WriteTransaction tx(db_);
+  const std::int64_t id = insertInTransaction(vehicle);
+  tx.commit();
+  return *find(id);
+}
+
+std::int64_t VehicleStore::insertInTransaction(const VehicleRecord& vehicle) {
   Statement st = db_.prepare(
       std::string("INSERT INTO vehicles (name, params, is_default, client, stored_bytes, "
-                  "created_at) VALUES (?, ?, 0, ?, ?, ") +
+                  "parent_vehicle_id, log_id, job_id, created_at) VALUES (?, ?, 0, ?, ?, ?, ?, "
+                  "?, ") +
       db_.nowSql() + ") RETURNING id");
   st.bind(1, vehicle.name).bind(2, vehicle.params).bind(3, vehicle.client);
   st.bind(4, static_cast<std::int64_t>(vehicle.name.size() + vehicle.params.size()));
+  st.bind(5, vehicle.parent_vehicle_id).bind(6, vehicle.log_id).bind(7, vehicle.job_id);
   st.step();
   const std::int64_t id = st.columnInt(0);
   st.run();
-  tx.commit();
-  return *find(id);
+  return id;
 }
 
 std::int64_t VehicleStore::ensureDefault(const std::string& name, const std::string& params_json) {

@@ -251,4 +251,20 @@ VehicleIdentification identifyVehicle(const VehicleParams& nominal,
   return out;
 }
 
+std::vector<SampleResidual> sampleResiduals(const VehicleParams& nominal,
+                                            const VehicleIdentification& identification,
+                                            const std::vector<MotionSample>& samples,
+                                            ModelKind model) {
+  const VehicleParams before = fitModel(nominal, Theta::Ones(), model);
+  const VehicleParams after = fitModel(identification.vehicle, Theta::Ones(), model);
+  std::vector<SampleResidual> out;
+  out.reserve(samples.size());
+  for (const MotionSample& m : samples) {
+    const Residual a = residual(before, m);
+    const Residual b = residual(after, m);
+    out.push_back({m.time, {a[0], a[1], a[2]}, {b[0], b[1], b[2]}});
+  }
+  return out;
+}
+
 }  // namespace pitwall

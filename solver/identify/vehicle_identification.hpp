@@ -1,5 +1,6 @@
 #pragma once
 
+#include <array>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -63,5 +64,18 @@ struct IdentificationOptions {
 VehicleIdentification identifyVehicle(const VehicleParams& nominal,
                                       const std::vector<MotionSample>& samples,
                                       const IdentificationOptions& options = {});
+
+// One sample's residuals (logged minus modelled dv_x, dv_y, dr, the channels of ChannelFit) with
+// the vehicle file's values and with the identified ones, in the fit's model: what a plot of the
+// fit shows.
+struct SampleResidual {
+  double time = 0.0;  // [s]
+  std::array<double, 3> nominal{};
+  std::array<double, 3> identified{};
+};
+std::vector<SampleResidual> sampleResiduals(const VehicleParams& nominal,
+                                            const VehicleIdentification& identification,
+                                            const std::vector<MotionSample>& samples,
+                                            ModelKind model);
 
 }  // namespace pitwall

@@ -762,3 +762,74 @@ test('a parameter sweep is plotted: a line for one parameter, a heat map for two
   await page.waitForSelector('#sweep-plot[data-kind="line"][data-points="4"]');
   assert.deepEqual(pageErrors, []);
 });
+
+// An identify job's fit as the page shows it: a lap the full plant drove with 10% less grip
+// than the job's car, its log uploaded, the car identified. The table must hold the stored
+// result's values, the interval plot the stored changes, and the residual plot every stored
+// sample, with the rms the result has recomputed from what it drew.
+test('an identify job shows its identified values, their intervals and the residuals', {
+  timeout: 3 * SOLVE_TIMEOUT_MS,
+}, async () => {
+  const succeeded = (await apiJson('GET', '/v1/jobs?type=lto&state=succeeded&limit=200')).body.items;
+  const lto = succeeded[succeeded.length - 1];
+  const car = (await apiJson('GET', `/v1/vehicles/${lto.vehicle_id}`)).body.params;
+  const plantCar = {
+    ...car,
+    name: 'less grip',
+    tire_front: { ...car.tire_front, D: 0.9 * car.tire_front.D },
+    tire_rear: { ...car.tire_rear, D: 0.9 * car.tire_rear.D },
+  };
+  const plant = await apiJson('POST', '/v1/vehicles', plantCar);
+  assert.equal(plant.status, 201, JSON.stringify(plant.body));
+  const sim = await apiJson('POST', '/v1/jobs', {
+    type: 'sim', lto_job_id: lto.id, options: { laps: 1, plant_vehicle_id: plant.body.id },
+  });
+  assert.equal(sim.status, 202, JSON.stringify(sim.body));
+  const simDone = await jobEnded(sim.body.id);
+  assert.equal(simDone.state, 'succeeded', JSON.stringify(simDone));
+  const log = await (await fetch(`${server.baseUrl}/v1/jobs/${sim.body.id}/log`)).text();
+  const uploaded = await fetch(`${server.baseUrl}/v1/logs?name=less-grip-lap`, {
+    method: 'POST', body: log, headers: { 'Content-Type': 'text/csv' },
+  });
+  assert.equal(uploaded.status, 201);
+  const logId = (await uploaded.json()).id;
+  const job = await apiJson('POST', '/v1/jobs', { type: 'identify', track_id: lto.track_id, log_id: logId });
+  assert.equal(job.status, 202, JSON.stringify(job.body));
+  const done = await jobEnded(job.body.id);
+  assert.equal(done.state, 'succeeded', JSON.stringify(done));
+
+  await page.goto(`${server.baseUrl}/#job=${done.id}`);
+  await page.waitForSelector('body[data-ready="true"]');
+  await page.waitForSelector('#identify-residuals[data-samples]');
+  assert.match(await page.textContent('#identify-status'), new RegExp(`job #${done.id} succeeded`));
+  const parameters = done.result.identification.parameters;
+  for (const p of parameters) {
+    const cells = await page.$$eval(`#identify-table tr[data-key="${p.key}"] td`, (tds) => tds.map((td) => td.textContent));
+    assert.equal(cells[0], p.key);
+    assert.ok(Math.abs(Number(cells[1]) / p.nominal - 1) < 1e-3, `${p.key} file ${cells[1]} vs ${p.nominal}`);
+    assert.ok(Math.abs(Number(cells[2]) / p.value - 1) < 1e-3, `${p.key} identified ${cells[2]} vs ${p.value}`);
+    const [lo, hi] = cells[4].split('…').map(Number);
+    assert.ok(Math.abs(lo / p.ci95[0] - 1) < 1e-3 && Math.abs(hi / p.ci95[1] - 1) < 1e-3, `${p.key} interval ${cells[4]}`);
+  }
+  // The grip it found is the plant's, not the file's (the page shows what the fit found).
+  const front = parameters.find((p) => p.key === 'tire_front.D');
+  assert.ok(Math.abs(front.value / plantCar.tire_front.D - 1) < 0.03, `front D ${front.value}`);
+  const changes = (await page.getAttribute('#identify-intervals', 'data-changes-pct')).split(',').map(Number);
+  assert.deepEqual(changes, parameters.map((p) => Number((100 * (p.value / p.nominal - 1)).toFixed(2))));
+  // Every stored sample is drawn, with the rms the result has.
+  const csv = await (await fetch(`${server.baseUrl}/v1/jobs/${done.id}/residuals`)).text();
+  const rows = csv.trim().split('\n').length - 1;
+  assert.equal(Number(await page.getAttribute('#identify-residuals', 'data-samples')), rows);
+  const rms = (await page.getAttribute('#identify-residuals', 'data-rms')).split(',').map((pair) => pair.split('/').map(Number));
+  done.result.identification.residuals.forEach((c, k) => {
+    assert.ok(Math.abs(rms[k][0] - c.rms_nominal) <= 1e-3 * (1 + c.rms_nominal), `${c.name} ${rms[k][0]} vs ${c.rms_nominal}`);
+    assert.ok(Math.abs(rms[k][1] - c.rms_identified) <= 1e-3 * (1 + c.rms_identified), `${c.name} ${rms[k][1]} vs ${c.rms_identified}`);
+  });
+  // Both series are drawn in their colours.
+  assert.ok(await pixelsNear(page, '#identify-residuals', [0x1f, 0x6f, 0xd1]) > 300, 'no identified residuals drawn');
+  assert.ok(await pixelsNear(page, '#identify-residuals', [0x9a, 0x9a, 0x9a]) > 300, 'no file residuals drawn');
+  assert.equal(await page.textContent('#identify-vehicle'), `stored as vehicle #${done.identified_vehicle_id}`);
+  await page.locator('#identify-view').scrollIntoViewIfNeeded();
+  await page.screenshot({ path: path.join(tmpdir(), 'pitwall-web-identify.png'), fullPage: true });
+  assert.deepEqual(pageErrors, []);
+});

@@ -176,6 +176,26 @@ expect_code "$i" 200
 expect_json "$i" "(.delta_s - $(jq '.laps[0].gap_to_plan_s' <<< "$analysis") | fabs) < 1e-6
   and (.differences | map(.name) | index(\"type\")) != null"
 
+find_cmd 'LOG=$('
+expect_code "$i" 201
+log_id=$(var LOG)
+[[ $log_id =~ ^[0-9]+$ ]] || fail "LOG is '$log_id', not a log id"
+submitted IDENT
+server_json "/v1/jobs/$job" '.type == "identify" and .log_id == '"$log_id"' and .state == "succeeded"
+  and (.identified_vehicle_id | type) == "number"'
+followed IDENT
+find_cmd '$S/v1/jobs/$IDENT | jq'
+expect_code "$i" 200
+# The sim drove the file's car: every value within 5% of the file's, inside its interval.
+expect_json "$i" '(.parameters | length) == 3 and all(.parameters[]; ((.value / .nominal - 1) | fabs) < 0.05
+  and .ci95[0] < .value and .ci95[1] > .value) and (.identified_vehicle_id | type) == "number"'
+server_json "/v1/vehicles/$(jq .identified_vehicle_id "$work/out/$i")" \
+  '.identified.log_id == '"$log_id"' and .identified.parent_vehicle_id == 2 and .is_default == false'
+find_cmd 'identified.csv'
+expect_code "$i" 200
+grep -q '^# s_m; x_m; y_m; psi_rad; kappa_radpm; vx_mps; ax_mps2' "$work/repo/identified.csv" ||
+  fail "identified.csv is not a TUM race line"
+
 submitted EULER
 server_json "/v1/jobs/$job" '.type == "lto" and .options.scheme == "euler" and .track_id == 1 and .state == "succeeded"'
 followed EULER

@@ -9,6 +9,7 @@ add_executable(pitwall_integration_tests
   fair_queue_test.cpp
   hostile_json_test.cpp
   hostile_track_test.cpp
+  identify_test.cpp
   job_limits_test.cpp
   idempotency_race_test.cpp
   jobs_test.cpp

@@ -51,6 +51,23 @@ TEST_F(PostgresServerTest, LtoAndSimJobsRunAndTheirResultsComeFromTheDatabase) {
   const auto log = client().Get("/v1/jobs/" + std::to_string(sim["id"].get<int>()) + "/log");
   ASSERT_TRUE(log && log->status == 200) << describe(log);
   EXPECT_GT(log->body.size(), 100u);
+
+  // The lap identified: the car stored in the job's transaction, with its links.
+  const auto uploaded = client().Post("/v1/logs?name=lap", log->body, "text/csv");
+  ASSERT_TRUE(uploaded && uploaded->status == 201) << describe(uploaded);
+  const json log_record = json::parse(uploaded->body);
+  const json identify = submitJob(
+      client(), {{"type", "identify"}, {"track_id", track_id_}, {"log_id", log_record["id"]}});
+  const json identified = waitForTerminal(client(), identify["id"].get<std::int64_t>());
+  ASSERT_EQ(identified["state"], "succeeded") << identified.dump();
+  ASSERT_TRUE(identified["identified_vehicle_id"].is_number()) << identified.dump();
+  const auto vehicle = client().Get(
+      "/v1/vehicles/" + std::to_string(identified["identified_vehicle_id"].get<std::int64_t>()));
+  ASSERT_TRUE(vehicle && vehicle->status == 200) << describe(vehicle);
+  const json links = json::parse(vehicle->body)["identified"];
+  EXPECT_EQ(links["job_id"], identified["id"]);
+  EXPECT_EQ(links["log_id"], log_record["id"]);
+  EXPECT_EQ(links["parent_vehicle_id"], identified["vehicle_id"]);
 }
 
 TEST_F(PostgresServerTest, UnreachableDatabaseIs503AndTheServiceComesBackWithIt) {

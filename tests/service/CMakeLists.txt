@@ -14,6 +14,7 @@ add_executable(pitwall_service_tests
   job_store_test.cpp
   api_handlers_test.cpp
   api_jobs_test.cpp
+  api_logs_test.cpp
   api_compare_test.cpp
   api_analysis_test.cpp
   job_progress_estimate_test.cpp

@@ -27,7 +27,7 @@ TEST(JobOptionTable, DocsShowTheTableAsItIs) {
 
 TEST(JobOptionTable, EveryOptionIsAFieldWithItsDefaultAndAFlag) {
   const WorkerBounds bounds;
-  for (const char* type : {"lto", "sim"}) {
+  for (const char* type : {"lto", "sim", "identify"}) {
     const json defaults = normalizeJobOptions(type, json::object(), bounds);
     const json fields = jobOptionFieldsJson(type, bounds);
     ASSERT_EQ(fields.size(), defaults.size()) << type;

@@ -9,6 +9,7 @@
 #include "storage/client_usage.hpp"
 #include "storage/deployment_store.hpp"
 #include "storage/job_store.hpp"
+#include "storage/log_store.hpp"
 #include "storage/migration_list.hpp"
 #include "storage/migrations.hpp"
 #include "storage/regress_store.hpp"
@@ -267,6 +268,110 @@ TEST_P(StorageContract, AVersion6DatabaseMigratesWithoutLoss) {
   next.vehicle_id = 1;
   next.client = "token:x";
   EXPECT_TRUE(JobStore(*db).create(next).second);
+}
+
+LogRecord sampleLog(const std::string& source = std::string("time_s,s_m\n0,1\n\0\xfe", 17)) {
+  LogRecord l;
+  l.name = "lap1";
+  l.filename = "lap1.csv";
+  l.source = source;
+  l.source_sha256 = "h";
+  l.facts = "{\"rows\":2}";
+  l.client = "token:a";
+  return l;
+}
+
+TEST_P(StorageContract, LogsKeepTheUploadedBytesAndCountForTheirClient) {
+  LogStore logs(db());
+  const LogRecord stored = logs.insert(sampleLog());
+  EXPECT_TRUE(stored.source.empty());  // find() leaves the bytes in the database
+  EXPECT_EQ(stored.facts, "{\"rows\":2}");
+  EXPECT_EQ(logs.findWithSource(stored.id)->source, sampleLog().source);
+  EXPECT_EQ(stored.stored_bytes, 17 + 10);
+  EXPECT_FALSE(logs.find(stored.id + 1));
+  logs.insert(sampleLog());
+  EXPECT_EQ(logs.list(std::nullopt, 10).size(), 2u);
+  EXPECT_EQ(logs.list(stored.id + 1, 10).size(), 1u);
+  EXPECT_EQ(ClientUsage(db()).storedBytes("token:a"), 2 * (17 + 10));
+}
+
+// The identified car is stored in the transaction that finishes its job, linked to the vehicle
+// it came from, its log and the job; a failed, cancelled or late outcome stores none.
+TEST_P(StorageContract, AnIdentifiedVehicleIsStoredWithItsJobOrNotAtAll) {
+  const SeededJob seeded = seedJob(db(), "identify");
+  const std::int64_t log_id = LogStore(db()).insert(sampleLog()).id;
+  JobStore jobs(db());
+  NewJob job = seeded.job;
+  job.log_id = log_id;
+  const JobRecord created = jobs.create(job).first;
+  EXPECT_EQ(created.log_id, log_id);
+  ASSERT_TRUE(jobs.claimNext());
+  JobOutcome outcome;
+  outcome.state = "succeeded";
+  outcome.result = "{\"status\":\"identified\"}";
+  VehicleRecord car;
+  car.name = "car (identified from log lap1)";
+  car.params = "{\"mass_kg\":200}";
+  car.client = "token:a";
+  car.parent_vehicle_id = seeded.vehicle_id;
+  car.log_id = log_id;
+  outcome.new_vehicle = car;
+  // A late write of an earlier attempt stores nothing, the vehicle included.
+  EXPECT_FALSE(jobs.finish(created.id, 2, outcome));
+  EXPECT_EQ(VehicleStore(db()).list(std::nullopt, 10).size(), 1u);
+  ASSERT_TRUE(jobs.finish(created.id, 1, outcome));
+  const JobRecord done = *jobs.find(created.id);
+  ASSERT_TRUE(done.output_vehicle_id);
+  const VehicleRecord stored = *VehicleStore(db()).find(*done.output_vehicle_id);
+  EXPECT_EQ(stored.name, car.name);
+  EXPECT_EQ(stored.params, car.params);
+  EXPECT_EQ(stored.parent_vehicle_id, seeded.vehicle_id);
+  EXPECT_EQ(stored.log_id, log_id);
+  EXPECT_EQ(stored.job_id, created.id);
+  EXPECT_FALSE(stored.is_default);
+  // An uploaded vehicle has no links.
+  const VehicleRecord parent = *VehicleStore(db()).find(seeded.vehicle_id);
+  EXPECT_FALSE(parent.job_id);
+  EXPECT_FALSE(parent.parent_vehicle_id);
+
+  // A refused identification: failed, no vehicle.
+  const JobRecord second = jobs.create(job).first;
+  ASSERT_TRUE(jobs.claimNext());
+  JobOutcome refused;
+  refused.state = "failed";
+  refused.error = "identification refused: the log has 12 usable rows";
+  ASSERT_TRUE(jobs.finish(second.id, 1, refused));
+  EXPECT_FALSE(jobs.find(second.id)->output_vehicle_id);
+  EXPECT_EQ(VehicleStore(db()).list(std::nullopt, 10).size(), 2u);
+  EXPECT_EQ(jobs.list(JobFilter{std::nullopt, std::string("identify"), std::nullopt, std::nullopt},
+                      std::nullopt, 10)
+                .size(),
+            2u);
+}
+
+TEST_P(StorageContract, AVersion8DatabaseTakesLogsAndIdentifyJobs) {
+  const std::unique_ptr<Database> db = databaseAtVersion(*this, 8);
+  db->execute(
+      "INSERT INTO tracks (name, format, filename, source, source_sha256, facts, created_at) "
+      "VALUES ('old', 'tum_csv', 'old.csv', 'abcdef', 'h-old', '{}', '2026-01-01T00:00:00.000Z')");
+  db->execute(
+      "INSERT INTO vehicles (name, params, is_default, created_at) VALUES ('car', '{}', 1, "
+      "'2026-01-01T00:00:00.000Z')");
+  db->execute(
+      "INSERT INTO jobs (type, state, track_id, vehicle_id, options, max_attempts, created_at, "
+      "turn) VALUES ('sweep', 'queued', 1, 1, '{}', 3, '2026-01-01T00:00:00.000Z', 1)");
+  migrate(*db);
+  EXPECT_EQ(db->schemaVersion(), latestSchemaVersion());
+  const JobRecord sweep = *JobStore(*db).find(1);
+  EXPECT_EQ(sweep.type, "sweep");
+  EXPECT_FALSE(sweep.log_id);
+  EXPECT_FALSE(VehicleStore(*db).find(1)->job_id);
+  NewJob identify;
+  identify.type = "identify";
+  identify.track_id = 1;
+  identify.vehicle_id = 1;
+  identify.log_id = LogStore(*db).insert(sampleLog()).id;
+  EXPECT_TRUE(JobStore(*db).create(identify).second);
 }
 
 TEST_P(StorageContract, AnIdenticalTrackIsStoredOnce) {

@@ -74,6 +74,7 @@ export const api = {
   // A sweep's table: every point, solved or not yet.
   result: (id) => request('GET', `/v1/jobs/${id}/result`),
   simLog: (id) => request('GET', `/v1/jobs/${id}/log`, { as: 'text' }),
+  residuals: (id) => request('GET', `/v1/jobs/${id}/residuals`, { as: 'text' }),
   analysis: (id, lap, sectorStarts) =>
     request('GET', `/v1/jobs/${id}/analysis?${lapQuery({ lap }, sectorStarts)}`),
 

@@ -15,6 +15,13 @@ import {
 import { drawComparePlot, LINE_COLORS } from './compare_plot.js';
 import { renderJobsTable } from './jobs_table.js';
 import { renderSensitivityTable } from './sensitivity_table.js';
+import {
+  drawIntervals,
+  drawResiduals,
+  parseResiduals,
+  renderIdentifyTable,
+  renderResidualTable,
+} from './identify_view.js';
 import { drawGG, drawLapChannels, readout } from './lap_analysis_plot.js';
 import { watchJob } from './job_watch.js';
 import { drawProfile } from './profile_plot.js';
@@ -40,6 +47,8 @@ const state = {
   // lap: zoomed in one, zoomed in all; kept when the lap or the comparison changes.
   sRange: null,
   sweep: null, // {job, table (GET /v1/jobs/{id}/result)} of the sweep shown
+  // The identify job shown: {job, residuals (parsed GET /v1/jobs/{id}/residuals) or null}.
+  identify: null,
 };
 // What each plot over s last drew: mouse x → s (s_zoom.js).
 const plotGeometry = { profile: null, compare: null, analysis: null };
@@ -95,6 +104,13 @@ function redraw() {
       : null;
     drawTrackMap($('track-map'), { ...state, driven, compared });
     $('sweep-view').hidden = !state.sweep;
+    const fit = state.identify;
+    $('identify-view').hidden = !fit;
+    if (fit && fit.job.result && fit.job.result.identification) {
+      drawIntervals($('identify-intervals'), fit.job.result.identification);
+    }
+    $('identify-residuals').hidden = !(fit && fit.residuals);
+    if (fit && fit.residuals) drawResiduals($('identify-residuals'), fit.residuals);
     if (state.sweep) $('sweep-caption').textContent = drawSweepPlot($('sweep-plot'), state.sweep.table);
     $('compare-view').hidden = !c;
     $('profile-view').hidden = Boolean(c);
@@ -337,6 +353,7 @@ async function showLto(job) {
 
 // An LTO job in its section: drawn when it has a race line, followed while it runs.
 async function showLtoJob(job) {
+  state.identify = null;
   const section = sections.lto;
   releaseSection(section);
   section.job = job;
@@ -385,6 +402,7 @@ async function showSweepTable(job) {
 }
 
 async function showSweepJob(job) {
+  state.identify = null;
   const section = sections.sweep;
   releaseSection(section);
   section.job = job;
@@ -608,7 +626,13 @@ async function cancelJob(job) {
 async function openJob(id) {
   hideCompare();
   const job = await api.job(id);
+  state.identify = null;
   if (job.type === 'sweep_part') return openJob(job.parent_job_id);
+  if (job.type === 'identify') {
+    state.sweep = null;
+    if (!state.track || state.track.id !== job.track_id) await selectTrack(job.track_id);
+    return showIdentifyJob(job);
+  }
   if (job.type === 'sweep') {
     if (!state.track || state.track.id !== job.track_id) await selectTrack(job.track_id);
     return showSweepJob(job);
@@ -621,6 +645,53 @@ async function openJob(id) {
   $('sim-progress').value = 0;
   await showLtoJob(lto);
   if (job.type === 'sim') await showSimJob(job, lto);
+}
+
+// An identify job: its fit (values, intervals, residuals) once it has one, followed while it
+// runs; the vehicle it stored and the race line solved for it are links.
+async function showIdentifyJob(job) {
+  const r = job.result || {};
+  const identification = r.identification;
+  const text = finishedText(job);
+  const samples = identification ? `, ${identification.samples} samples (${identification.effective_samples.toFixed(0)} independent)` : '';
+  const lap = typeof r.lap_time_s === 'number' ? `; its race line laps in ${r.lap_time_s.toFixed(3)} s` : '';
+  $('identify-status').textContent = `identify ${text}, model ${r.model || job.options.model}, ` +
+    `log #${job.log_id}, vehicle #${job.vehicle_id}${samples}${lap}`;
+  $('identify-table').hidden = !identification;
+  $('identify-residual-table').hidden = !identification;
+  if (identification) {
+    renderIdentifyTable($('identify-table'), identification);
+    renderResidualTable($('identify-residual-table'), identification);
+  }
+  const vehicle = $('identify-vehicle');
+  vehicle.hidden = job.identified_vehicle_id == null;
+  if (!vehicle.hidden) {
+    vehicle.textContent = `stored as vehicle #${job.identified_vehicle_id}`;
+    vehicle.href = `/v1/vehicles/${job.identified_vehicle_id}`;
+  }
+  const line = $('download-identify-line');
+  line.hidden = job.state !== 'succeeded';
+  if (!line.hidden) setDownload(line, job.id, 'tum', `pitwall-job-${job.id}-raceline.csv`);
+  state.identify = { job, residuals: null };
+  if (job.state === 'succeeded') {
+    const residuals = parseResiduals(await api.residuals(job.id));
+    if (state.identify && state.identify.job.id === job.id) state.identify.residuals = residuals;
+  } else if (job.state === 'queued' || job.state === 'running') {
+    watchIdentify(job);
+  }
+  $('identify-view').dataset.job = String(job.id);
+  redraw();
+}
+
+// Polls a running identify job's state until it ends (its fit arrives with the result).
+function watchIdentify(job) {
+  const poll = async () => {
+    if (!state.identify || state.identify.job.id !== job.id) return;
+    const now = await api.job(job.id);
+    if (now.state === 'queued' || now.state === 'running') setTimeout(() => poll().catch(showError), 1000);
+    else await showIdentifyJob(now);
+  };
+  setTimeout(() => poll().catch(showError), 1000);
 }
 
 // ---- comparing two race lines of one track ------------------------------------------------
