@@ -40,8 +40,9 @@ class RaceLineController : public Controller {
   void prepareFirstStates();
 
   // Reads the race line file and makes it the one followed from the next control() on, with the
-  // commands sent so far continued; that step plans cold within its cap. Throws (RaceLineError, std::exception) and keeps the line in use
-  // when the file cannot be read, is no race line, or does not fit the track.
+  // commands sent so far continued; that step plans cold within its cap. Throws (RaceLineError,
+  // std::exception) and keeps the line in use when the file cannot be read, is no race line, or
+  // does not fit the track.
   LineLoad load(const std::string& path);
 
   const RaceLine& line() const { return active_->line; }

@@ -15,7 +15,8 @@ TEST(LineCommand, ALoadLineMessageGivesItsPath) {
 }
 
 TEST(LineCommand, StatesAreNoCommand) {
-  EXPECT_FALSE(parseLineCommand(R"({"t":1,"x":0,"y":0,"psi":0,"vx":1,"vy":0,"r":0,"delta":0,"T":0})"));
+  EXPECT_FALSE(
+      parseLineCommand(R"({"t":1,"x":0,"y":0,"psi":0,"vx":1,"vy":0,"r":0,"delta":0,"T":0})"));
   // A state may carry extra keys, "type" with another value among them.
   EXPECT_FALSE(parseLineCommand(R"({"type":"state","t":1})"));
   // The word elsewhere, or no JSON object, is no command either: the state parser says why.
