@@ -116,14 +116,22 @@ ApiResponse getTrackRaceLine(ServiceContext& ctx, const ApiRequest& request) {
 
 namespace {
 
-// A CSV a finished job of `type` stored under `name`; `what` names it in the errors.
+// "an LTO job", "a sim job": a job type as the errors say it.
+std::string jobKind(const std::string& type) {
+  if (type == "lto") return "an LTO job";
+  if (type == "identify") return "an identify job";
+  return "a " + type + " job";
+}
+
+// A CSV a finished job of `type` stored under `name`; `what` names it in the errors, `plural`
+// too ("logs are for sim jobs").
 ApiResponse storedJobFile(ServiceContext& ctx, const ApiRequest& request, const char* type,
-                          const char* name, const std::string& what) {
+                          const char* name, const std::string& what, const std::string& plural) {
   storage::JobStore jobs(ctx.db());
   const storage::JobRecord job = requireJob(jobs, pathId(request));
   if (job.type != type) {
-    throw notFound(what, "job " + std::to_string(job.id) + " is a " + job.type + " job; the " +
-                             what + " is for " + type + " jobs");
+    throw notFound(what, "job " + std::to_string(job.id) + " is " + jobKind(job.type) + "; " +
+                             plural + " are for " + type + " jobs");
   }
   const auto file = jobs.file(job.id, name);
   if (!file) {
@@ -139,11 +147,11 @@ ApiResponse storedJobFile(ServiceContext& ctx, const ApiRequest& request, const 
 }  // namespace
 
 ApiResponse getSimLog(ServiceContext& ctx, const ApiRequest& request) {
-  return storedJobFile(ctx, request, "sim", kSimLogFile, "log");
+  return storedJobFile(ctx, request, "sim", kSimLogFile, "log", "logs");
 }
 
 ApiResponse getIdentifyResiduals(ServiceContext& ctx, const ApiRequest& request) {
-  return storedJobFile(ctx, request, "identify", kIdentifyResidualsFile, "residuals");
+  return storedJobFile(ctx, request, "identify", kIdentifyResidualsFile, "residuals", "residuals");
 }
 
 }  // namespace pitwall::api
