@@ -7,6 +7,7 @@ add_library(pitwall_job_options STATIC
   worker_bounds.cpp
   job_option_table.cpp
   sweep_options.cpp
+  frontier_options.cpp
 )
 target_include_directories(pitwall_job_options PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(pitwall_job_options PUBLIC pitwall_solver nlohmann_json::nlohmann_json)

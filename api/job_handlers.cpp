@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "api/client_quotas.hpp"
+#include "api/frontier_options.hpp"
 #include "api/job_option_table.hpp"
 #include "api/job_options.hpp"
 #include "api/json_body.hpp"
@@ -57,6 +58,17 @@ void checkFits(ServiceContext& ctx, const storage::TrackRecord& track,
       nlohmann::json{{"code", "too_narrow"}, {"field", "vehicle_id"}, {"index", at.at("node")}});
 }
 
+// The track's shortest path between its edges (a stored fact), against which a frontier's least
+// budget is checked; facts stored before it existed are made once more.
+std::optional<double> shortestPathOf(ServiceContext& ctx, const storage::TrackRecord& track) {
+  nlohmann::json facts = nlohmann::json::parse(track.facts, nullptr, false);
+  if (!facts.is_object() || !facts.contains("shortest_path_m")) {
+    facts = completeTrackSummary(ctx, track, false).facts;
+  }
+  const nlohmann::json path = facts.value("shortest_path_m", nlohmann::json());
+  return path.is_number() ? std::optional(path.get<double>()) : std::nullopt;
+}
+
 ApiResponse jobResponse(int status, const storage::JobRecord& job) {
   ApiResponse response;
   response.status = status;
@@ -70,8 +82,10 @@ ApiResponse jobResponse(int status, const storage::JobRecord& job) {
 ApiResponse createJob(ServiceContext& ctx, const ApiRequest& request) {
   const nlohmann::json body = parseJsonObject(request.body);
   FieldReader in(body, "");
-  const std::string type = in.oneOf("type", {"lto", "sim", "sweep"}).value_or("");
-  if (type.empty()) throw invalidField("type", "required: \"lto\", \"sim\" or \"sweep\"");
+  const std::string type = in.oneOf("type", {"lto", "sim", "sweep", "frontier"}).value_or("");
+  if (type.empty()) {
+    throw invalidField("type", "required: \"lto\", \"sim\", \"sweep\" or \"frontier\"");
+  }
   std::optional<std::int64_t> track_id = in.integer("track_id", 1, INT64_MAX);
   std::optional<std::int64_t> vehicle_id = in.integer("vehicle_id", 1, INT64_MAX);
   const std::optional<std::int64_t> lto_job_id = in.integer("lto_job_id", 1, INT64_MAX);
@@ -120,10 +134,13 @@ ApiResponse createJob(ServiceContext& ctx, const ApiRequest& request) {
   if (!track) throw unknownReference("track_id", *track_id);
   const auto vehicle = storage::VehicleStore(db).find(*vehicle_id);
   if (!vehicle) throw unknownReference("vehicle_id", *vehicle_id);
-  if (type == "sweep") {
+  if (storage::isSweepType(type)) {
     // The parameters' ranges are the job's car's: known only now.
     const VehicleParams car = vehicleFromJson(nlohmann::json::parse(vehicle->params));
-    const nlohmann::json sweep = normalizeSweepOptions(raw_options, car, ctx.limits().worker);
+    const nlohmann::json sweep =
+        type == "frontier" ? normalizeFrontierOptions(raw_options, car, ctx.limits().worker,
+                                                      shortestPathOf(ctx, *track))
+                           : normalizeSweepOptions(raw_options, car, ctx.limits().worker);
     job.options = dumpJson(sweep);
     const SweepSpec spec = sweepSpecFromJson(sweep);
     for (const std::vector<int>& chain : sweepChains(spec.sizes())) {
@@ -131,7 +148,7 @@ ApiResponse createJob(ServiceContext& ctx, const ApiRequest& request) {
     }
   }
   checkFits(ctx, *track, *vehicle);
-  if (type == "lto" || type == "sweep") {
+  if (type == "lto" || storage::isSweepType(type)) {
     const nlohmann::json facts = nlohmann::json::parse(track->facts, nullptr, false);
     if (facts.is_object() && facts.value("length_m", nlohmann::json()).is_number() &&
         facts.value("max_abs_curvature_per_m", nlohmann::json()).is_number()) {
@@ -208,9 +225,9 @@ ApiResponse listJobs(ServiceContext& ctx, const ApiRequest& request) {
     filter.state = *state;
   }
   if (auto type = request.queryValue("type")) {
-    if (*type != "lto" && *type != "sim" && *type != "sweep" && *type != "sweep_part") {
+    if (*type != "lto" && *type != "sim" && !storage::isSweepType(*type) && *type != "sweep_part") {
       throw ApiError(400, "invalid_parameter", "Invalid query parameter",
-                     "type must be lto, sim, sweep or sweep_part, got '" + *type + "'",
+                     "type must be lto, sim, sweep, frontier or sweep_part, got '" + *type + "'",
                      nlohmann::json{{"parameter", "type"}});
     }
     filter.type = *type;

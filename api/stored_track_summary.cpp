@@ -11,7 +11,8 @@ StoredTrackSummary completeTrackSummary(ServiceContext& ctx, const storage::Trac
   storage::TrackStore store(ctx.db());
   StoredTrackSummary out;
   out.facts = nlohmann::json::parse(track.facts, nullptr, false);
-  bool complete = out.facts.is_object() && out.facts.contains("narrowest");
+  bool complete = out.facts.is_object() && out.facts.contains("narrowest") &&
+                  out.facts.contains("shortest_path_m");
   if (need_geometry && complete) {
     const std::optional<std::string> geometry = store.geometry(track.id);
     if (geometry) {

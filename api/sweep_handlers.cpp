@@ -38,7 +38,7 @@ SweepPointRef requirePointOf(ServiceContext& ctx, const ApiRequest& request) {
   const std::int64_t id = pathId(request);
   const auto job = storage::JobStore(ctx.db()).find(id);
   if (!job) throw notFound("job", "no job with id " + std::to_string(id));
-  if (job->type != "sweep") {
+  if (!storage::isSweepType(job->type)) {
     throw notFound("point", "job " + std::to_string(id) + " is a " + job->type +
                                 " job; points belong to sweep jobs");
   }
@@ -70,12 +70,13 @@ ApiResponse getJobResult(ServiceContext& ctx, const ApiRequest& request) {
   const auto job = jobs.find(id);
   if (!job) throw notFound("job", "no job with id " + std::to_string(id));
   ApiResponse response;
-  if (job->type != "sweep") {
+  if (!storage::isSweepType(job->type)) {
     if (csv) {
-      throw ApiError(406, "not_acceptable", "No CSV form",
-                     "job " + std::to_string(id) + " is a " + job->type +
-                         " job: its result is JSON only (CSV tables are for sweep jobs)",
-                     json{{"parameter", "format"}});
+      throw ApiError(
+          406, "not_acceptable", "No CSV form",
+          "job " + std::to_string(id) + " is a " + job->type +
+              " job: its result is JSON only (CSV tables are for sweep and frontier jobs)",
+          json{{"parameter", "format"}});
     }
     if (!job->result) {
       throw ApiError(404, "no_result", "No result yet",
@@ -93,7 +94,8 @@ ApiResponse getJobResult(ServiceContext& ctx, const ApiRequest& request) {
     response.content_type = "text/csv";
     response.body = sweepTableCsv(table);
     response.headers.emplace_back(
-        "Content-Disposition", "attachment; filename=\"job-" + std::to_string(id) + "-sweep.csv\"");
+        "Content-Disposition",
+        "attachment; filename=\"job-" + std::to_string(id) + "-" + job->type + ".csv\"");
   } else {
     response.body = dumpJson(table);
   }

@@ -10,11 +10,26 @@ namespace {
 
 using nlohmann::json;
 
+bool isEnergyBudget(const SweepParameter& p) {
+  return !p.vehicle_field &&
+         (p.axis.key == "energy_per_lap_kwh" || p.axis.key == "options.energy_per_lap_kwh");
+}
+
+// Whether the points solve with an energy budget: swept, or the same for every point.
+bool hasEnergyBudget(const SweepSpec& spec) {
+  for (const SweepParameter& p : spec.parameters) {
+    if (isEnergyBudget(p)) return true;
+  }
+  return spec.lto_options.value("energy_per_lap_kwh", json()).is_number();
+}
+
 // The swept parameters' own sensitivities (a vehicle field: its key in the point's
-// sensitivities; an LTO option has none).
+// sensitivities; the energy budget: the point's seconds per kWh; another LTO option has none).
 json sweptSensitivities(const SweepSpec& spec, const json& summary) {
   json out = json::object();
-  for (const SweepParameter& p : spec.parameters) out[p.axis.key] = nullptr;
+  for (const SweepParameter& p : spec.parameters) {
+    out[p.axis.key] = isEnergyBudget(p) ? summary.value("seconds_per_kwh", json()) : json();
+  }
   const json* list = nullptr;
   if (summary.contains("sensitivities") && summary["sensitivities"].contains("parameters")) {
     list = &summary["sensitivities"]["parameters"];
@@ -22,7 +37,7 @@ json sweptSensitivities(const SweepSpec& spec, const json& summary) {
   if (!list) return out;
   for (const json& s : *list) {
     const std::string key = s.value("key", "");
-    if (out.contains(key)) out[key] = s.value("s_per_unit", json());
+    if (out.contains(key) && out[key].is_null()) out[key] = s.value("s_per_unit", json());
   }
   return out;
 }
@@ -71,12 +86,17 @@ json sweepTableJson(const storage::JobRecord& job, const SweepSpec& spec,
   int solved = 0;
   int failed = 0;
   const int total = spec.points();
+  const bool budget = hasEnergyBudget(spec);
   for (int point = 0; point < total; ++point) {
     json row = {{"point", point}, {"values", sweepPointValues(spec, point)}};
     const auto it = stored.find(point);
     if (it == stored.end()) {
       row["state"] = "pending";
       row["lap_time_s"] = nullptr;
+      if (budget) {
+        row["energy_per_lap_kwh"] = nullptr;
+        row["seconds_per_kwh"] = nullptr;
+      }
       rows.push_back(std::move(row));
       continue;
     }
@@ -86,7 +106,12 @@ json sweepTableJson(const storage::JobRecord& job, const SweepSpec& spec,
     failed += ok ? 0 : 1;
     row["state"] = it->second->state;
     row["lap_time_s"] = it->second->lap_time_s ? json(*it->second->lap_time_s) : json();
-    row["s_per_unit"] = sweptSensitivities(spec, summary);
+    row["s_per_unit"] = sweptSensitivities(spec, ok ? summary : json::object());
+    if (budget) {
+      // What the point's lap took (at most its budget) and d(lap time)/d(budget) there.
+      row["energy_per_lap_kwh"] = ok ? summary.value("energy_per_lap_kwh", json()) : json();
+      row["seconds_per_kwh"] = ok ? summary.value("seconds_per_kwh", json()) : json();
+    }
     row["iterations"] = summary.value("iterations", json());
     row["nodes"] = summary.value("nodes", json());
     row["solve_time_s"] = summary.value("solve_time_s", json());
@@ -98,7 +123,9 @@ json sweepTableJson(const storage::JobRecord& job, const SweepSpec& spec,
     rows.push_back(std::move(row));
   }
   return {{"job_id", job.id},
+          {"type", job.type},
           {"state", job.state},
+          {"energy_budget", budget},
           {"track_id", job.track_id},
           {"vehicle_id", job.vehicle_id},
           {"params", params},
@@ -117,6 +144,9 @@ std::string sweepTableCsv(const json& table) {
   for (const std::string& n : names) out << "," << n;
   out << ",state,lap_time_s";
   for (const std::string& n : names) out << ",s_per_unit:" << n;
+  const bool budget = table.value("energy_budget", false);
+  // The energy the lap used, beside the budget's own column when the budget is swept.
+  if (budget) out << ",used:energy_per_lap_kwh,seconds_per_kwh";
   out << ",iterations,nodes,solve_time_s,warm_start,error\n";
   for (const json& row : table.at("points")) {
     out << row.at("point").get<int>();
@@ -125,6 +155,10 @@ std::string sweepTableCsv(const json& table) {
     for (const std::string& n : names) {
       out << ","
           << csvCell(row.contains("s_per_unit") ? row["s_per_unit"].value(n, json()) : json());
+    }
+    if (budget) {
+      out << "," << csvCell(row.value("energy_per_lap_kwh", json())) << ","
+          << csvCell(row.value("seconds_per_kwh", json()));
     }
     for (const char* key : {"iterations", "nodes", "solve_time_s", "warm_start", "error"}) {
       out << "," << csvCell(row.value(key, json()));

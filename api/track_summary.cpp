@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "api/problem.hpp"
+#include "solver/lto/lap_energy.hpp"
 #include "solver/track/track_error.hpp"
 #include "solver/track/track_source.hpp"
 
@@ -50,6 +51,7 @@ nlohmann::json trackFacts(const Track& track, const TrackSource& source) {
           {"max_abs_curvature_per_m", kmax},
           {"min_radius_m", kmax > 0 ? nlohmann::json(1.0 / kmax) : nlohmann::json(nullptr)},
           {"node_spacing_m", track.nodeSpacing()},
+          {"shortest_path_m", shortestPathM(track)},
           {"clipped_nodes", track.clippedNodes()}};
 }
 

@@ -185,10 +185,10 @@ int runWorker(const std::string& db_path, std::int64_t job_id, int attempt,
     const VehicleParams vehicle = vehicleFromJson(json::parse(vehicle_record->params));
     checkTrackFitsCar(track, corridorWidth(corridorOf(vehicle)));
     const JobOutcome outcome =
-        job->type == "lto"          ? runLto(jobs, *job, track, vehicle, memory_mib)
-        : job->type == "sweep"      ? runSweep(jobs, *job, track, vehicle, memory_mib)
-        : job->type == "sweep_part" ? runSweepPart(jobs, *job, track, vehicle, memory_mib)
-                                    : runSim(db, jobs, *job, track, vehicle);
+        job->type == "lto"                ? runLto(jobs, *job, track, vehicle, memory_mib)
+        : storage::isSweepType(job->type) ? runSweep(jobs, *job, track, vehicle, memory_mib)
+        : job->type == "sweep_part"       ? runSweepPart(jobs, *job, track, vehicle, memory_mib)
+                                          : runSim(db, jobs, *job, track, vehicle);
     // The outcome is the work of the whole attempt: a lock held past the busy timeout, or a
     // database restart (about 13 s of retries), must not throw it away.
     const bool stored = storage::retryOnBusy([&] { return jobs.finish(job_id, attempt, outcome); },

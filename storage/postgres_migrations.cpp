@@ -170,6 +170,13 @@ CREATE TABLE sweep_points (
   PRIMARY KEY (sweep_job_id, point)
 );
 )sql",
+      // 9: lap-time-versus-energy frontiers: a sweep of the energy budget with its own type.
+      R"sql(
+ALTER TABLE jobs DROP CONSTRAINT jobs_type_check;
+ALTER TABLE jobs ADD CONSTRAINT jobs_type_check
+  CHECK (type IN ('lto', 'sim', 'sweep', 'sweep_part', 'frontier'));
+CREATE INDEX jobs_by_type ON jobs(type, state, id);
+)sql",
   };
   return list;
 }

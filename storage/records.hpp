@@ -38,9 +38,15 @@ struct VehicleRecord {
   std::int64_t stored_bytes = 0;
 };
 
+// A job that fans out into sweep_part jobs and stores its points as sweep_points: a sweep, or a
+// frontier (a sweep of the energy budget).
+inline bool isSweepType(const std::string& type) {
+  return type == "sweep" || type == "frontier";
+}
+
 struct JobRecord {
   std::int64_t id = 0;
-  std::string type;   // "lto" | "sim" | "sweep" | "sweep_part"
+  std::string type;   // "lto" | "sim" | "sweep" | "sweep_part" | "frontier"
   std::string state;  // "queued" | "running" | "succeeded" | "failed" | "cancelled"
   std::int64_t track_id = 0;
   std::int64_t vehicle_id = 0;

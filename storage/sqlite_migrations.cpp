@@ -165,6 +165,18 @@ CREATE TABLE sweep_points (
   PRIMARY KEY (sweep_job_id, point)
 ) WITHOUT ROWID;
 )sql",
+      // 9: lap-time-versus-energy frontiers, a sweep of the energy budget with a type of its own
+      // (stored like a sweep: sweep_part jobs, sweep_points). The CHECK is widened in place as in
+      // 8; the index (jobs by type, for ?type= and the metrics) bumps the schema cookie.
+      R"sql(
+PRAGMA writable_schema=ON;
+UPDATE sqlite_schema SET sql = replace(sql,
+  'CHECK (type IN (''lto'', ''sim'', ''sweep'', ''sweep_part''))',
+  'CHECK (type IN (''lto'', ''sim'', ''sweep'', ''sweep_part'', ''frontier''))')
+  WHERE type = 'table' AND name = 'jobs';
+PRAGMA writable_schema=RESET;
+CREATE INDEX jobs_by_type ON jobs(type, state, id);
+)sql",
   };
   return list;
 }

@@ -10,6 +10,8 @@ add_executable(pitwall
   sim_command.cpp
   remote_commands.cpp
   sweep_command.cpp
+  sweep_job.cpp
+  frontier_command.cpp
   remote_command_support.cpp
   lap_commands.cpp
   job_option_flags.cpp

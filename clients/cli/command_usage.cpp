@@ -108,9 +108,8 @@ const std::vector<CommandText>& commandTexts() {
        "  pitwall fetch (JOB | --track-id N [--vehicle-id N]) [--format tum|csv|json] --out FILE\n",
        "Downloads a job's race line, or the one deployed for a track and car.\n"},
       {"jobs",
-       "  pitwall jobs [--state S] [--type lto|sim|sweep|sweep_part] [--track-id N] [--vehicle-id "
-       "N]\n"
-       "               [--limit N]\n",
+       "  pitwall jobs [--state S] [--type lto|sim|sweep|frontier|sweep_part] [--track-id N]\n"
+       "               [--vehicle-id N] [--limit N]\n",
        "Lists jobs, newest first (a table on stderr, JSON on stdout).\n"},
       {"sweep",
        "  pitwall sweep (--track FILE | --track-id N) [--vehicle FILE | --vehicle-id N]\n"
@@ -122,6 +121,16 @@ const std::vector<CommandText>& commandTexts() {
        "points), each point warm-started from its neighbour, the points spread over the server's\n"
        "workers. Follows it to its end and prints the table (point, values, state, lap time, dT/d\n"
        "of each swept parameter); --csv FILE writes its CSV form.\n"
+       "exit 0 succeeded, 1 failed or cancelled, 6 timed out.\n"},
+      {"frontier",
+       "  pitwall frontier (--track FILE | --track-id N) [--vehicle FILE | --vehicle-id N]\n"
+       "                   --energy FROM:TO:POINTS [LTO OPTIONS] [--csv FILE] [--timeout S]\n"
+       "                   [--quiet]\n",
+       "Queues a frontier job: the lap-time-versus-energy frontier, the LTO at POINTS energy\n"
+       "budgets per lap from FROM to TO [kWh] (rising, 2 to 51 points, FROM above the least any\n"
+       "lap of the track can take), each warm-started from its neighbour along the budget. Prints\n"
+       "the table (budget, state, lap time, energy the lap used, seconds per kWh: d lap time /\n"
+       "d budget, 0 where the budget does not bind); --csv FILE writes its CSV form.\n"
        "exit 0 succeeded, 1 failed or cancelled, 6 timed out.\n"},
       {"compare",
        "  pitwall compare JOB_A JOB_B [--sectors corners|K | --sector-starts S1,S2,...]\n"
@@ -155,8 +164,9 @@ const std::vector<CommandText>& commandTexts() {
 }
 
 bool isRemote(const std::string& name) {
-  static const std::vector<std::string> remote = {"submit",  "status", "wait",     "fetch", "jobs",
-                                                  "compare", "log",    "analysis", "sweep"};
+  static const std::vector<std::string> remote = {"submit", "status",  "wait", "fetch",
+                                                  "jobs",   "compare", "log",  "analysis",
+                                                  "sweep",  "frontier"};
   return std::find(remote.begin(), remote.end(), name) != remote.end();
 }
 
@@ -182,7 +192,9 @@ std::string commandUsage(const std::string& command) {
   for (const CommandText& t : commandTexts()) {
     if (command != t.name) continue;
     std::string text = std::string("usage:\n") + t.synopsis + "\n" + t.details;
-    if (command == "sweep") text += "LTO OPTIONS\n" + jobOptionFlagsUsage("lto");
+    if (command == "sweep" || command == "frontier") {
+      text += "LTO OPTIONS\n" + jobOptionFlagsUsage("lto");
+    }
     if (command == "submit") {
       text += "LTO OPTIONS\n" + jobOptionFlagsUsage("lto") + "SIM OPTIONS\n" +
               jobOptionFlagsUsage("sim");

@@ -20,5 +20,8 @@ int runCompareCommand(const std::vector<std::string>& args);
 // A sweep job (one or two --param KEY=FROM:TO:POINTS), followed to its end: the table of lap
 // times on stdout, --csv FILE for the CSV form.
 int runSweepCommand(const std::vector<std::string>& args);
+// A frontier job (--energy FROM:TO:POINTS, kWh per lap): the sweep of the energy budget, its
+// table with the energy each lap used and the seconds per kWh.
+int runFrontierCommand(const std::vector<std::string>& args);
 
 }  // namespace pitwall::cli

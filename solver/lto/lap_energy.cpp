@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cstddef>
+#include <sstream>
 
 #include "solver/lto/lto_stage.hpp"
 #include "solver/model/bicycle_model.hpp"
@@ -28,9 +29,6 @@ LapEnergy lapEnergy(const VehicleParams& vehicle, const LtoGrid& grid,
 }
 
 double minimumLapEnergyKwh(const VehicleParams& vehicle, const LtoGrid& grid) {
-  const double drag =
-      vehicle.model == ModelKind::Car ? vehicle.plant.drag_coefficient : vehicle.drag_coefficient;
-  const double force = vehicle.rolling_resistance + drag * vehicle.vx_min * vehicle.vx_min;
   double path = 0.0;
   for (int k = 0; k < grid.intervalCount(); ++k) {
     // The interval's points (its nodes and midpoint): the least 1 - n kappa among them.
@@ -42,7 +40,40 @@ double minimumLapEnergyKwh(const VehicleParams& vehicle, const LtoGrid& grid) {
     }
     path += grid.interval_ds[static_cast<std::size_t>(k)] * std::max(0.0, shortest);
   }
-  return force * path / vehicle.drivetrain_efficiency / kJoulesPerKwh;
+  return minimumLapEnergyKwh(vehicle, path);
+}
+
+double minimumLapEnergyKwh(const VehicleParams& vehicle, double shortest_path_m) {
+  const double drag =
+      vehicle.model == ModelKind::Car ? vehicle.plant.drag_coefficient : vehicle.drag_coefficient;
+  const double force = vehicle.rolling_resistance + drag * vehicle.vx_min * vehicle.vx_min;
+  return force * shortest_path_m / vehicle.drivetrain_efficiency / kJoulesPerKwh;
+}
+
+std::string kwhText(double kwh) {
+  std::ostringstream out;
+  out.precision(4);
+  out << kwh << " kWh";
+  return out.str();
+}
+
+std::string budgetBelowLeastText(double budget, double least) {
+  return "the budget of " + kwhText(budget) + " per lap is below the " + kwhText(least) +
+         " that the rolling resistance and drag alone take over this track's shortest path at "
+         "the vehicle's minimum speed (vx_min_mps) with its drivetrain efficiency";
+}
+
+double shortestPathM(const Track& track) {
+  const std::vector<double>& s = track.nodeS();
+  double path = 0.0;
+  for (std::size_t k = 0; k < s.size(); ++k) {
+    const double ds = (k + 1 < s.size() ? s[k + 1] : track.length()) - s[k];
+    const double kappa = track.nodeCurvature()[k];
+    const double shortest =
+        std::min(1.0 - track.nodeWidthLeft()[k] * kappa, 1.0 + track.nodeWidthRight()[k] * kappa);
+    path += ds * std::max(0.0, shortest);
+  }
+  return path;
 }
 
 }  // namespace pitwall

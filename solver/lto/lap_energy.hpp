@@ -3,9 +3,11 @@
 // The accumulator energy of an LTO lap (docs/lto.md "Power and energy"): what a solution takes,
 // and the least any lap of the track can take, against which a budget is checked before a solve.
 
+#include <string>
 #include <vector>
 
 #include "solver/lto/lto_grid.hpp"
+#include "solver/track/track.hpp"
 #include "solver/vehicle/vehicle_params.hpp"
 
 namespace pitwall {
@@ -24,5 +26,20 @@ LapEnergy lapEnergy(const VehicleParams& vehicle, const LtoGrid& grid, const std
 // kinetic energy returns, so the accumulator supplies at least the losses / eta (regeneration
 // returns braking energy that was first drawn at 1/eta >= 1 > eta_r).
 double minimumLapEnergyKwh(const VehicleParams& vehicle, const LtoGrid& grid);
+
+// "0.05 kWh": a budget or an energy as messages give it.
+std::string kwhText(double kwh);
+
+// Why `budget` is refused against the bound `least` [kWh], in words.
+std::string budgetBelowLeastText(double budget, double least);
+
+// The same bound for a path of `shortest_path_m` [kWh].
+double minimumLapEnergyKwh(const VehicleParams& vehicle, double shortest_path_m);
+
+// The shortest path between the track's own edges, sum_k Delta s_k min(1 - N_L kappa,
+// 1 + N_R kappa) over its nodes [m]: no longer than the path a car's corridor (narrower than the
+// track) allows, so the bound it gives is never above the grid's. Stored with the track's
+// facts, so a job is checked against it without building the track again.
+double shortestPathM(const Track& track);
 
 }  // namespace pitwall

@@ -71,7 +71,9 @@ struct LtoResult {
   // Ipopt runs the block-chain KKT solver could not take and MUMPS solved instead
   // (LtoLinearSolver::BlockChain).
   int linear_solver_fallbacks = 0;
-  LtoLinearSolver linear_solver = LtoLinearSolver::BlockChain;  // as asked for
+  // The one the solves used: as asked for, but MUMPS with an energy budget (the block chain
+  // cannot carry its row); single solves that fell back are counted in linear_solver_fallbacks.
+  LtoLinearSolver linear_solver = LtoLinearSolver::BlockChain;
   LtoScheme scheme = LtoScheme::HermiteSimpson;
   ModelKind model = ModelKind::Paper;  // the equations the line was planned with
   int collocation_points = 0;

@@ -9,7 +9,6 @@
 #include <mutex>
 #include <numeric>
 #include <optional>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -96,13 +95,6 @@ LtoStatus statusFor(Ipopt::ApplicationReturnStatus s) {
     default:
       return LtoStatus::Failed;
   }
-}
-
-std::string kwhText(double kwh) {
-  std::ostringstream out;
-  out.precision(4);
-  out << kwh << " kWh";
-  return out.str();
 }
 
 std::string messageFor(LtoStatus status, const std::string& ipopt_name, const LtoOptions& o) {
@@ -266,7 +258,16 @@ struct IpoptRun {
   LtoMultipliers multipliers;
   // The block chain refused a system of this run (its dimension or pattern did not fit).
   bool linear_solver_failed = false;
+  // Solved with the car's own smoothing of an energy budget's kink: nothing left to narrow.
+  bool own_kink = false;
 };
+
+// The linear solver an NLP of these options gets: the energy budget's row reaches every point,
+// which the block chain's fronts do not carry, so MUMPS solves those (docs/lto.md "Power and
+// energy").
+LtoLinearSolver kktSolverFor(const LtoOptions& options, LtoLinearSolver asked) {
+  return options.energy_per_lap_kwh ? LtoLinearSolver::Mumps : asked;
+}
 
 // One Ipopt solve of the LTO on `grid` from `guess`. Progress is reported as `where` says (the
 // grid, the stage, and in `iteration` the iterations of the solves before this one), so a
@@ -297,9 +298,7 @@ IpoptRun runIpopt(const VehicleParams& vehicle, const LtoGrid& grid, double vx_m
   opts->SetIntegerValue("print_level", options.print_level);
   opts->SetStringValue("sb", "yes");
   std::optional<BlockChainMa27Scope> chain;
-  // The energy budget's row reaches every point, which the block chain's fronts do not carry:
-  // MUMPS solves those NLPs (docs/lto.md "Power and energy").
-  if (linear_solver == LtoLinearSolver::BlockChain && !options.energy_per_lap_kwh) {
+  if (kktSolverFor(options, linear_solver) == LtoLinearSolver::BlockChain) {
     const SchemeTable& table = schemeTable(grid.scheme);
     chain.emplace(LtoKktShape{grid.pointCount(), grid.intervalCount(), table.points_per_interval,
                               table.defect_blocks * State::kSize, stageInequalityCount(vehicle),
@@ -486,11 +485,7 @@ void checkEnergyBudget(const VehicleParams& vehicle, const LtoGrid& grid,
   }
   const double least = minimumLapEnergyKwh(vehicle, grid);
   if (budget < least) {
-    throw std::invalid_argument(
-        "energy_per_lap_kwh: the budget of " + kwhText(budget) +
-        " per lap is below the " + kwhText(least) +
-        " that the rolling resistance and drag alone take over this track's shortest path at "
-        "the vehicle's minimum speed (vx_min_mps) with its drivetrain efficiency");
+    throw std::invalid_argument("energy_per_lap_kwh: " + budgetBelowLeastText(budget, least));
   }
 }
 
@@ -500,7 +495,7 @@ LtoResult resultFor(const LtoGrid& grid, const LtoOptions& options) {
   result.track_length_m = grid.length;
   result.scheme = options.scheme;
   result.model = options.model;
-  result.linear_solver = options.linear_solver;
+  result.linear_solver = kktSolverFor(options, options.linear_solver);
   return result;
 }
 
@@ -609,13 +604,16 @@ class GridSolves {
       iterations_ += r.iterations;
     }
     where_.stage = "retry";  // what another solve of this grid would be
+    r.own_kink = kink == Kink::Own;
     return r;
   }
 
   // Mesh refinement: halve the intervals where the line between the collocation points asks
   // for more than the model gives, and solve again from the interpolated solution, at most
   // options.max_refinements rounds from `grid`.
+  // The refined grid starts at the run's kink (from the initial guess again: the wide one).
   void refine(LtoGrid& grid, IpoptRun& run) {
+    const Kink kink = run.own_kink ? Kink::Own : Kink::Starting;
     for (int round = 0; options_.refine && options_.scheme != LtoScheme::Euler &&
                         round < options_.max_refinements && converged(run.status);
          ++round) {
@@ -637,7 +635,7 @@ class GridSolves {
           resampleMultipliers(grid, run.multipliers, fine, stageInequalityCount(vehicle_));
       onGrid(result_.refinements + 2, "start");
       IpoptRun refined = attempt(fine, resampleSolution(vehicle_, grid, run.solution, fine),
-                                 refined_budget, &warm);
+                                 refined_budget, &warm, kink);
       if (!converged(refined.status) && !stopped(refined.status)) {
         refined = attempt(fine, ltoInitialGuess(vehicle_, fine, vx_max_), options_.max_iterations);
       }
@@ -655,8 +653,19 @@ class GridSolves {
 
   // An energy budget's kink narrowed to the car's own on the last grid (no budget: nothing).
   void narrowKink(const LtoGrid& grid, IpoptRun& run) {
+    if (run.own_kink || !options_.energy_per_lap_kwh) return;
     where_.grid = result_.refinements + 1;
     pitwall::narrowKink(vehicle_, grid, vx_max_, options_, progress_, where_, run, iterations_);
+    run.own_kink = converged(run.status);
+  }
+
+  // The kink narrowed on a grid refined for the wide one, then refined for the car's own: the
+  // narrowed line moves, and on FSG at 0.05 kWh (300 nodes) it left the corridor by 0.3 mm
+  // between collocation points of the grid refined before. Without a budget: nothing.
+  void narrowKinkAndRefine(LtoGrid& grid, IpoptRun& run) {
+    const bool narrowing = options_.energy_per_lap_kwh && !run.own_kink;
+    narrowKink(grid, run);
+    if (narrowing && run.own_kink) refine(grid, run);
   }
 
  private:
@@ -758,7 +767,7 @@ LtoResult solveLto(const Track& track, const VehicleParams& file_vehicle, const 
     run = solves.attempt(grid, ltoInitialGuess(vehicle, grid, vx_max), options.max_iterations);
   }
   solves.refine(grid, run);
-  solves.narrowKink(grid, run);
+  solves.narrowKinkAndRefine(grid, run);
   finishResult(track, file_vehicle, vehicle, options, grid, run, solves.iterations(),
                secondsSince(start), result);
   if (last) *last = LtoSolutionPoint{grid, run.solution, run.multipliers};
@@ -809,11 +818,21 @@ LtoResult continueLto(const Track& track, const VehicleParams& file_vehicle,
     solves.where().max_grids =
         1 + (options.refine && options.scheme != LtoScheme::Euler ? options.max_refinements : 0);
     solves.onGrid(1, "start");
-    IpoptRun run = solves.attempt(
-        grid, from.z, std::min(options.max_iterations, kRefinedIterationBudget), &from.multipliers);
+    const int budget = std::min(options.max_iterations, kRefinedIterationBudget);
+    // A neighbour along an energy budget (a frontier's) kept its budget at the car's own kink:
+    // solved there at once, its refined grids too, instead of widening the kink and narrowing
+    // it again (three solves of each point: docs/lto.md "Frontiers").
+    const bool near_budget = options.energy_per_lap_kwh && from.multipliers.energy != 0.0;
+    IpoptRun run;
+    if (near_budget) {
+      run = solves.attempt(grid, from.z, budget, &from.multipliers, GridSolves::Kink::Own);
+    }
+    if (!near_budget || (!converged(run.status) && !stopped(run.status))) {
+      run = solves.attempt(grid, from.z, budget, &from.multipliers);
+    }
     if (converged(run.status) || stopped(run.status)) {
       solves.refine(grid, run);
-      solves.narrowKink(grid, run);
+      solves.narrowKinkAndRefine(grid, run);
       finishResult(track, file_vehicle, vehicle, options, grid, run, solves.iterations(),
                    secondsSince(start), result);
       if (last) *last = LtoSolutionPoint{grid, run.solution, run.multipliers};

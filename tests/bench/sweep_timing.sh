@@ -27,20 +27,7 @@ pid=""
 cleanup() { [ -n "$pid" ] && kill "$pid" 2> /dev/null; wait 2> /dev/null; rm -rf "$work"; }
 trap cleanup EXIT
 
-# CPU seconds of the server and its reaped children (the workers) so far.
-cpu_seconds() {
-  awk -v hz="$(getconf CLK_TCK)" '{ print ($14 + $15 + $16 + $17) / hz }' "/proc/$pid/stat"
-}
-
-start_server() {
-  # The old server's "listening on" line must not be read for the new one.
-  rm -rf "$work/data" "$work/out"
-  "$bin/pitwall-server" --port 0 --data-dir "$work/data" --workers 2 > "$work/out" 2> "$work/err" &
-  pid=$!
-  for _ in $(seq 100); do grep -q "listening on" "$work/out" 2> /dev/null && break; sleep 0.1; done
-  url=$(sed -n 's/.*listening on \(http:[^ ]*\).*/\1/p' "$work/out")
-  curl -sf -F file=@"$fsg" -F name=FSG "$url/v1/tracks" > /dev/null
-}
+. "$here/bench_server.sh"
 
 for sweep in "${sweeps[@]}"; do
   params=$(for p in $sweep; do
@@ -50,7 +37,7 @@ for sweep in "${sweeps[@]}"; do
   done | jq -sc .)
   times=()
   for run in $(seq "$repeat"); do
-    start_server
+    start_server "$fsg"
     load=$(cut -d' ' -f1-3 /proc/loadavg)
     cpu0=$(cpu_seconds)
     t0=$(date +%s.%N)

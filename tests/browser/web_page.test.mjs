@@ -703,13 +703,9 @@ test('with --reads-need-token the download links send the token and save what th
   assert.deepEqual(pageErrors, []);
 });
 
-// A sweep from the page: lap time against one parameter as a line, against two as a heat map,
-// each drawn from the API's table (the plot's points are its solved rows), the caption naming
-// its fastest point, and the CSV download the bytes the API serves.
-test('a parameter sweep is plotted: a line for one parameter, a heat map for two', {
-  timeout: 2 * SOLVE_TIMEOUT_MS,
-}, async () => {
-  // FSG as the first test uploaded it (an identical upload is the stored track).
+// FSG as the first test uploaded it (an identical upload is the stored track), selected on a
+// fresh page, with a small grid for the sweeps' and frontiers' points.
+async function openFsgForSweeps() {
   const fsg = await (await uploadTrack(server.baseUrl,
     [{ name: 'file', value: await readFile(fsgTrack), filename: 'FSG.yaml' }])).json();
   assert.ok(fsg.id, JSON.stringify(fsg));
@@ -718,16 +714,29 @@ test('a parameter sweep is plotted: a line for one parameter, a heat map for two
   await page.selectOption('#track-select', String(fsg.id));
   await page.waitForSelector('#start-sweep:not([disabled])');
   await page.fill('#lto-options [data-option="nodes"]', '300');
+}
+
+// Starts a sweep or a frontier with its button and waits until it succeeded. The status still
+// names the last one's end until the new one is queued: wait for a new end, not that one.
+async function runToItsEnd(button) {
+  const before = await page.textContent('#sweep-status');
+  await page.click(button);
+  await page.waitForFunction((previous) => {
+    const status = document.getElementById('sweep-status').textContent;
+    return status !== previous && /job #\d+ (succeeded|failed|cancelled)/.test(status);
+  }, before, { timeout: SOLVE_TIMEOUT_MS });
+  assert.match(await page.textContent('#sweep-status'), /job #\d+ succeeded/);
+}
+
+// A sweep from the page: lap time against one parameter as a line, against two as a heat map,
+// each drawn from the API's table (the plot's points are its solved rows), the caption naming
+// its fastest point, and the CSV download the bytes the API serves.
+test('a parameter sweep is plotted: a line for one parameter, a heat map for two', {
+  timeout: 2 * SOLVE_TIMEOUT_MS,
+}, async () => {
+  await openFsgForSweeps();
   const runSweep = async (kind, points) => {
-    // The status still names the last sweep's end until the new one is queued: wait for a
-    // new end, not that one.
-    const before = await page.textContent('#sweep-status');
-    await page.click('#start-sweep');
-    await page.waitForFunction((previous) => {
-      const status = document.getElementById('sweep-status').textContent;
-      return status !== previous && /job #\d+ (succeeded|failed|cancelled)/.test(status);
-    }, before, { timeout: SOLVE_TIMEOUT_MS });
-    assert.match(await page.textContent('#sweep-status'), /job #\d+ succeeded/);
+    await runToItsEnd('#start-sweep');
     await page.waitForSelector(`#sweep-plot[data-kind="${kind}"][data-points="${points}"]`);
     const id = (await page.getAttribute('#download-sweep', 'href')).match(/\/v1\/jobs\/(\d+)\/result/)[1];
     const table = (await apiJson('GET', `/v1/jobs/${id}/result`)).body;
@@ -760,5 +769,53 @@ test('a parameter sweep is plotted: a line for one parameter, a heat map for two
   await page.goto(`${server.baseUrl}/#job=${line.id}`);
   await page.waitForSelector('body[data-ready="true"]');
   await page.waitForSelector('#sweep-plot[data-kind="line"][data-points="4"]');
+  assert.deepEqual(pageErrors, []);
+});
+
+// An energy frontier from the page: lap time against the energy each lap used, every plotted
+// point the stored table's (its energy and lap time, in budget order), drawn where the axes put
+// it (the canvas's pixel there is the line's blue), slower laps higher up at smaller budgets.
+test('an energy frontier is plotted: lap time against the energy used, the stored points', {
+  timeout: 2 * SOLVE_TIMEOUT_MS,
+}, async () => {
+  await openFsgForSweeps();
+  // From a budget that binds hard to one above what FSG's free lap takes (0.0747 kWh).
+  await page.fill('#frontier-from', '0.05');
+  await page.fill('#frontier-to', '0.08');
+  await page.fill('#frontier-points', '3');
+  await runToItsEnd('#start-frontier');
+  await page.waitForSelector('#sweep-plot[data-kind="frontier"][data-points="3"]');
+  const id = (await page.getAttribute('#download-sweep', 'href')).match(/\/v1\/jobs\/(\d+)\/result/)[1];
+  const job = (await apiJson('GET', `/v1/jobs/${id}`)).body;
+  assert.equal(job.type, 'frontier');
+  const table = (await apiJson('GET', `/v1/jobs/${id}/result`)).body;
+  assert.equal(table.solved, 3);
+  const plotted = JSON.parse(await page.getAttribute('#sweep-plot', 'data-plotted'));
+  assert.equal(plotted.length, 3);
+  table.points.forEach((row, i) => {
+    const [energy, lap] = plotted[i];
+    assert.equal(energy, row.energy_per_lap_kwh, `point ${i}: energy`);
+    assert.equal(lap, row.lap_time_s, `point ${i}: lap time`);
+    assert.ok(row.energy_per_lap_kwh <= row.values.energy_per_lap_kwh * (1 + 1e-6), `point ${i} over its budget`);
+  });
+  for (let i = 1; i < plotted.length; i++) {
+    assert.ok(plotted[i][2] > plotted[i - 1][2], 'more energy is further right');
+    assert.ok(plotted[i][3] >= plotted[i - 1][3], 'a faster lap is not higher up');
+  }
+  // The tightest budget's lap is the slowest: at the top of the plot, the free lap's at the bottom.
+  assert.ok(plotted[0][1] > plotted[2][1] + 0.3, JSON.stringify(plotted));
+  const colours = await page.$eval('#sweep-plot', (canvas, points) => {
+    const ratio = canvas.width / canvas.clientWidth;
+    const ctx = canvas.getContext('2d');
+    return points.map(([, , x, y]) => Array.from(
+      ctx.getImageData(Math.round(x * ratio), Math.round(y * ratio), 1, 1).data));
+  }, plotted);
+  for (const [r, g, b, a] of colours) {
+    assert.ok(a > 200 && b > 150 && r < 100, `the point's pixel is rgba(${r}, ${g}, ${b}, ${a})`);
+  }
+  assert.match(await page.textContent('#sweep-caption'),
+    new RegExp(`fastest ${Math.min(...table.points.map((p) => p.lap_time_s)).toFixed(3)} s`));
+  const csv = await download('#download-sweep');
+  assert.ok(csv.equals(await apiBytes(`/v1/jobs/${id}/result?format=csv`)), 'CSV download differs');
   assert.deepEqual(pageErrors, []);
 });

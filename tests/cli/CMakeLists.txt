@@ -40,6 +40,11 @@ set_tests_properties(cli.remote_commands PROPERTIES TIMEOUT 300)
 add_test(NAME cli.sweep_command COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_command_test.sh
          $<TARGET_FILE:pitwall> $<TARGET_FILE:pitwall-server> ${FSG})
 set_tests_properties(cli.sweep_command PROPERTIES TIMEOUT 120)
+# pitwall frontier against a real server: a 3-budget FSG frontier's table and CSV, the exit codes
+# of bad ranges. ~10 s idle.
+add_test(NAME cli.frontier_command COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/frontier_command_test.sh
+         $<TARGET_FILE:pitwall> $<TARGET_FILE:pitwall-server> ${FSG})
+set_tests_properties(cli.frontier_command PROPERTIES TIMEOUT 240 LABELS cli)
 # pitwall log and pitwall analysis against a real server: an FSG solve and a one-lap sim.
 add_test(NAME cli.lap_commands COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/lap_commands_test.sh
          $<TARGET_FILE:pitwall> $<TARGET_FILE:pitwall-server> ${FSG})

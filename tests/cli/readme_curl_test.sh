@@ -206,6 +206,19 @@ head -n 1 "$work/repo/sweep.csv" | grep -q '^point,mass_kg,state,lap_time_s,s_pe
 find_cmd 'point_0.json $S/v1/jobs/$SWEEP/points/0/raceline'
 expect_code "$i" 200
 jq -e '(.points | length) > 100' "$work/repo/point_0.json" > /dev/null || fail "point_0.json has no points"
+submitted FRONTIER
+server_json "/v1/jobs/$job" '.type == "frontier" and .state == "succeeded" and .result.solved == 3'
+followed FRONTIER
+find_cmd '$S/v1/jobs/$FRONTIER/result | jq'
+expect_code "$i" 200
+# Three budgets as asked; a larger one never slows the lap, none is exceeded; the tightest binds
+# (a slower lap, seconds per kWh well below 0), 0.08 kWh is above what the free lap takes.
+[ "$(grep -c . "$work/out/$i")" -eq 3 ] || fail "the frontier's table has not 3 rows: $(out "$i")"
+jq -se 'map(.budget) == [0.05,0.065,0.08]
+  and all(.[]; (.lap_time_s | type) == "number" and .energy_per_lap_kwh <= .budget * 1.000001)
+  and .[1].lap_time_s <= .[0].lap_time_s and .[2].lap_time_s <= .[1].lap_time_s
+  and .[0].seconds_per_kwh < -10 and (.[2].seconds_per_kwh | fabs) < 1' "$work/out/$i" > /dev/null ||
+  fail "the frontier's rows: $(out "$i")"
 find_cmd '$S/v1/jobs?state=running&type=lto&limit=10'
 expect_code "$i" 200
 expect_json "$i" '(.items | type) == "array" and all(.items[]; .state == "running" and .type == "lto")'

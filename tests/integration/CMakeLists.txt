@@ -7,6 +7,7 @@ add_executable(pitwall_integration_tests
   bad_input_test.cpp
   client_quota_test.cpp
   fair_queue_test.cpp
+  frontier_test.cpp
   hostile_json_test.cpp
   hostile_track_test.cpp
   job_limits_test.cpp

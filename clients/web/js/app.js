@@ -233,6 +233,7 @@ function updateButtons() {
   const following = sections.lto.watch || sections.sim.watch || sections.sweep.watch;
   $('start-lto').disabled = !state.track || Boolean(following);
   $('start-sweep').disabled = !state.track || Boolean(following);
+  $('start-frontier').disabled = $('start-sweep').disabled;
   $('start-sim').disabled = !state.ltoJob || Boolean(following);
   $('start-compare').disabled = !$('compare-a').value || !$('compare-b').value ||
     $('compare-a').value === $('compare-b').value;
@@ -380,7 +381,7 @@ async function showSweepTable(job) {
   state.sweep = { job, table: await api.result(job.id) };
   const csv = $('download-sweep');
   csv.href = `/v1/jobs/${job.id}/result?format=csv`;
-  csv.download = `pitwall-job-${job.id}-sweep.csv`;
+  csv.download = `pitwall-job-${job.id}-${job.type}.csv`;
   redraw();
 }
 
@@ -403,16 +404,22 @@ async function showSweepJob(job) {
   updateButtons();
 }
 
-async function startSweep() {
+// A sweep, or a frontier (the energy budget swept: {from, to, points} kWh per lap), with the LTO
+// options above.
+async function startSweep(type) {
   clearError();
   const fieldset = $('lto-options');
   clearFieldErrors(fieldset);
   if (placeUnreadableNumbers(fieldset)) return;
+  const own = type === 'frontier'
+    ? { energy: { from: Number($('frontier-from').value), to: Number($('frontier-to').value),
+      points: Number($('frontier-points').value) } }
+    : { params: sweepParams() };
   const job = await api.createJob({
-    type: 'sweep',
+    type,
     track_id: state.track.id,
     vehicle_id: Number($('vehicle-select').value),
-    options: { ...readOptions(fieldset), params: sweepParams() },
+    options: { ...readOptions(fieldset), ...own },
   });
   showAddress({ view: 'job', job: job.id });
   route = addressOf({ view: 'job', job: job.id });
@@ -609,7 +616,7 @@ async function openJob(id) {
   hideCompare();
   const job = await api.job(id);
   if (job.type === 'sweep_part') return openJob(job.parent_job_id);
-  if (job.type === 'sweep') {
+  if (job.type === 'sweep' || job.type === 'frontier') {
     if (!state.track || state.track.id !== job.track_id) await selectTrack(job.track_id);
     return showSweepJob(job);
   }
@@ -868,7 +875,8 @@ function init() {
   );
   $('start-lto').addEventListener('click', guarded(startLto));
   $('start-sim').addEventListener('click', guarded(startSim));
-  $('start-sweep').addEventListener('click', guarded(startSweep));
+  $('start-sweep').addEventListener('click', guarded(() => startSweep('sweep')));
+  $('start-frontier').addEventListener('click', guarded(() => startSweep('frontier')));
   $('cancel-sweep').addEventListener('click', guarded(() => cancelJob(sections.sweep.job)));
   $('cancel-lto').addEventListener('click', guarded(() => cancelJob(sections.lto.job)));
   $('cancel-sim').addEventListener('click', guarded(() => cancelJob(sections.sim.job)));

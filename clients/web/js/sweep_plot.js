@@ -1,8 +1,9 @@
 // A sweep's table (GET /v1/jobs/{id}/result) drawn: lap time against the parameter for one
 // parameter (a line through the solved points), a heat map of the lap time over both for two
 // (fast blue to slow red, the map's ramp; a point not solved yet or failed stays blank).
-// The canvas says what it drew in data-kind ("line" | "heatmap") and data-points (the solved
-// points drawn), for tests and readers.
+// A frontier job's table is its own line: lap time against energy per lap. The canvas says what it
+// drew in data-kind ("line" | "heatmap" | "frontier") and data-points (the solved points drawn),
+// for tests and readers.
 import { extent, formatTick, prepare, strokePath, ticks } from './canvas.js';
 import { rampColor } from './colormap.js';
 
@@ -42,6 +43,17 @@ function axes(ctx, width, height, xr, yr, xLabel, yLabel) {
   return { x, y };
 }
 
+// A line through the points, each marked with a dot.
+function drawCurve(ctx, xs, ys) {
+  strokePath(ctx, xs, ys, { color: '#1f5fbf', width: 2 });
+  ctx.fillStyle = '#1f5fbf';
+  for (let i = 0; i < xs.length; i++) {
+    ctx.beginPath();
+    ctx.arc(xs[i], ys[i], 3, 0, 2 * Math.PI);
+    ctx.fill();
+  }
+}
+
 function drawLine(canvas, table) {
   const { ctx, width, height } = prepare(canvas);
   const param = table.params[0];
@@ -52,13 +64,7 @@ function drawLine(canvas, table) {
   const { x, y } = axes(ctx, width, height, xr, yr, label(param), 'lap time [s]');
   const xs = rows.map((r) => x(r.values[param.name]));
   const ys = rows.map((r) => y(r.lap_time_s));
-  strokePath(ctx, xs, ys, { color: '#1f5fbf', width: 2 });
-  ctx.fillStyle = '#1f5fbf';
-  for (let i = 0; i < xs.length; i++) {
-    ctx.beginPath();
-    ctx.arc(xs[i], ys[i], 3, 0, 2 * Math.PI);
-    ctx.fill();
-  }
+  drawCurve(ctx, xs, ys);
   canvas.dataset.kind = 'line';
   canvas.dataset.points = String(rows.length);
 }
@@ -90,8 +96,46 @@ function drawHeatmap(canvas, table) {
   canvas.dataset.points = String(rows.length);
 }
 
+// A frontier's table: lap time against the energy each lap used (at most its budget; a budget
+// above what the free lap takes gives the free lap's energy), in budget order. data-plotted lists
+// the points drawn, [energy kWh, lap s, x px, y px] each, so a test can check them against the
+// stored table and the canvas's pixels.
+function drawFrontier(canvas, table) {
+  const { ctx, width, height } = prepare(canvas);
+  const rows = solvedRows(table).filter((r) => typeof r.energy_per_lap_kwh === 'number');
+  const energy = rows.map((r) => r.energy_per_lap_kwh);
+  let xr = rows.length ? extent(energy) : extent(table.params[0].values);
+  if (xr[1] - xr[0] < 1e-9) xr = [xr[0] - 0.001, xr[1] + 0.001];
+  let yr = rows.length ? extent(rows.map((r) => r.lap_time_s)) : [0, 1];
+  if (yr[1] - yr[0] < 1e-6) yr = [yr[0] - 0.01, yr[1] + 0.01];
+  const { x, y } = axes(ctx, width, height, xr, yr, 'energy per lap [kWh]', 'lap time [s]');
+  const xs = rows.map((r) => x(r.energy_per_lap_kwh));
+  const ys = rows.map((r) => y(r.lap_time_s));
+  drawCurve(ctx, xs, ys);
+  canvas.dataset.kind = 'frontier';
+  canvas.dataset.points = String(rows.length);
+  canvas.dataset.plotted = JSON.stringify(rows.map((r, i) => [r.energy_per_lap_kwh, r.lap_time_s, xs[i], ys[i]]));
+}
+
+function frontierCaption(table) {
+  const rows = solvedRows(table);
+  if (!rows.length) return `${table.total} budgets, none solved yet`;
+  const best = rows.reduce((a, b) => (b.lap_time_s < a.lap_time_s ? b : a));
+  const tight = rows[0];
+  const slope = typeof tight.seconds_per_kwh === 'number'
+    ? `, ${tight.seconds_per_kwh.toFixed(1)} s per kWh there` : '';
+  return `${rows.length} of ${table.total} budgets solved; fastest ${best.lap_time_s.toFixed(3)} s ` +
+    `using ${best.energy_per_lap_kwh.toFixed(4)} kWh; at ${tight.values.energy_per_lap_kwh} kWh ` +
+    `${tight.lap_time_s.toFixed(3)} s${slope}`;
+}
+
 // Draws the table; returns the caption's text (the fastest point, the lap-time range).
 export function drawSweepPlot(canvas, table) {
+  delete canvas.dataset.plotted;
+  if (table.type === 'frontier') {
+    drawFrontier(canvas, table);
+    return frontierCaption(table);
+  }
   if (table.params.length === 1) drawLine(canvas, table);
   else drawHeatmap(canvas, table);
   const rows = solvedRows(table);

@@ -148,6 +148,15 @@ TEST(LtoPower, SecondsPerKwhFromTheMultiplierMatchFiniteDifferencesOnFsg) {
   RecordProperty("finite_difference", std::to_string(fd));
 }
 
+TEST(LtoPower, ABudgetSolveReportsTheLinearSolverItUsed) {
+  const FsgBudget& b = fsgBudget();
+  // The free lap's NLP goes to the block chain (the default); the budget's row forces MUMPS.
+  EXPECT_EQ(b.free_lap.linear_solver, LtoLinearSolver::BlockChain);
+  EXPECT_EQ(b.budget_lap.linear_solver, LtoLinearSolver::Mumps);
+  EXPECT_EQ(ltoSummaryJson(b.budget_lap).at("linear_solver"), "mumps");
+  EXPECT_EQ(ltoSummaryJson(b.free_lap).at("linear_solver"), "block-chain");
+}
+
 TEST(LtoPower, TheLapTimeDoesNotRiseWithTheBudgetOnFsg) {
   const FsgBudget& b = fsgBudget();
   ASSERT_TRUE(b.free_lap.solved()) << b.free_lap.message;
