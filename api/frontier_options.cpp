@@ -3,6 +3,7 @@
 #include <cmath>
 #include <string>
 
+#include "api/job_option_table.hpp"
 #include "api/json_body.hpp"
 #include "api/problem.hpp"
 #include "api/sweep_options.hpp"
@@ -28,9 +29,11 @@ EnergyRange energyRange(const json& options) {
                        "required: the budgets {\"from\": 0.04, \"to\": 0.075, \"points\": "
                        "11} [kWh per lap]");
   }
+  // The budget option's own range, so a refusal names the frontier's field.
+  const JobOption& budget = *findJobOption("lto", kFrontierParameter);
   FieldReader in(*it, field);
-  const auto from = in.number("from", 0.0, 100.0);
-  const auto to = in.number("to", 0.0, 100.0);
+  const auto from = in.number("from", budget.min, budget.max);
+  const auto to = in.number("to", budget.min, budget.max);
   const auto points = in.integer("points", 2, kMaxFrontierPoints);
   in.rejectUnknown();
   if (!from) throw invalidField(field + ".from", "required: the least budget [kWh per lap]");

@@ -38,8 +38,8 @@ set +e
 [ $rc -eq 2 ] && grep -q "not a finite number" "$work/nan.txt" || fail "nan: exit $rc, $(cat "$work/nan.txt")"
 "$pitwall" frontier --track-id 1 > /dev/null 2> "$work/none.txt"; rc=$?
 [ $rc -eq 2 ] && grep -q -- "--energy FROM:TO:POINTS" "$work/none.txt" || fail "no --energy: exit $rc, $(cat "$work/none.txt")"
-"$pitwall" frontier --track-id 1 --energy 0.0001:0.05:3 > /dev/null 2> "$work/least.txt"; rc=$?
-[ $rc -eq 3 ] && grep -q "options.energy.from: the budget of 0.0001 kWh per lap is below" "$work/least.txt" ||
+"$pitwall" frontier --track-id 1 --energy 0.01:0.05:3 > /dev/null 2> "$work/least.txt"; rc=$?
+[ $rc -eq 3 ] && grep -q "options.energy.from: the budget of 0.01 kWh per lap is below" "$work/least.txt" ||
   fail "below the least: exit $rc, $(cat "$work/least.txt")"
 "$pitwall" frontier --track-id 1 --energy 0.04:0.07:60 > /dev/null 2> "$work/many.txt"; rc=$?
 [ $rc -eq 3 ] && grep -q "options.energy.points" "$work/many.txt" || fail "too many points: exit $rc, $(cat "$work/many.txt")"

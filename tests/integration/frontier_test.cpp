@@ -134,11 +134,15 @@ TEST_F(FrontierTest, EveryBadRangeIsRefusedBeforeAnythingIsQueued) {
     }
     return r ? json::parse(r->body, nullptr, false) : json();
   };
-  // Below what rolling resistance and drag alone take over the shortest path.
+  // Below what rolling resistance and drag alone take over the shortest path (about 0.017 kWh
+  // on FSG: 181 N at 1 m/s over 290 m at 85%).
   const json least =
-      expectProblem(frontier(track_id_, 0.0001, 0.05, 3), "budget_below_least", "is below the");
+      expectProblem(frontier(track_id_, 0.01, 0.05, 3), "budget_below_least", "is below the");
   EXPECT_EQ(least["field"], "options.energy.from");
-  EXPECT_GT(least["least_kwh"].get<double>(), 0.0001);
+  EXPECT_GT(least["least_kwh"].get<double>(), 0.01);
+  EXPECT_LT(least["least_kwh"].get<double>(), 0.03);
+  // Below the budget option's own range.
+  expectProblem(frontier(track_id_, 0.0001, 0.05, 3), "invalid_field", "options.energy.from");
   expectProblem(frontier(track_id_, 0.06, 0.05, 3), "invalid_field", "the budgets must rise");
   expectProblem(frontier(track_id_, 0.06, 0.06, 3), "invalid_field", "the budgets must rise");
   expectProblem(frontier(track_id_, 0.04, 0.07, 52), "invalid_field", "options.energy.points");

@@ -2,6 +2,7 @@
 // server: what the integration test cannot reach cheaply.
 #include <gtest/gtest.h>
 
+#include "api/frontier_options.hpp"
 #include "api/problem.hpp"
 #include "api/sweep_options.hpp"
 #include "api/sweep_table.hpp"
@@ -89,6 +90,71 @@ TEST(SweepTable, PendingPointsAreRowsAndTextWithCommasIsQuoted) {
             "warm_start,error\n"
             "0,150,pending,,,,,,,\n"
             "1,250,failed,,,3,,,,\"Ipopt failed: a, \"\"b\"\"\"\n");
+}
+
+// A frontier is stored as the sweep of the budget; its rows carry the energy used and the
+// seconds per kWh of solved points only (a failed point's summary may hold a multiplier of a
+// solve that did not converge).
+TEST(SweepTable, AFrontiersRowsCarryTheEnergyUsedAndSecondsPerKwh) {
+  const json stored =
+      normalizeFrontierOptions({{"energy", {{"from", 0.05}, {"to", 0.07}, {"points", 3}}}},
+                               defaultVehicle(), WorkerBounds{}, 300.0);
+  EXPECT_EQ(stored["params"][0]["name"], "energy_per_lap_kwh");
+  EXPECT_EQ(stored["params"][0]["kind"], "lto_option");
+  EXPECT_FALSE(stored.contains("energy"));
+  const SweepSpec spec = sweepSpecFromJson(stored);
+  storage::JobRecord job;
+  job.id = 9;
+  job.type = "frontier";
+  storage::SweepPointRecord solved;
+  solved.point = 0;
+  solved.state = "solved";
+  solved.lap_time_s = 19.9;
+  solved.summary = json{{"energy_per_lap_kwh", 0.0499}, {"seconds_per_kwh", -70.5}}.dump();
+  storage::SweepPointRecord failed;
+  failed.point = 1;
+  failed.state = "failed";
+  failed.summary = json{{"energy_per_lap_kwh", 0.07}, {"seconds_per_kwh", -1.0}}.dump();
+  const json table = sweepTableJson(job, spec, {solved, failed});
+  EXPECT_EQ(table["type"], "frontier");
+  EXPECT_TRUE(table["energy_budget"].get<bool>());
+  EXPECT_EQ(table["points"][0]["energy_per_lap_kwh"], 0.0499);
+  EXPECT_EQ(table["points"][0]["seconds_per_kwh"], -70.5);
+  EXPECT_EQ(table["points"][0]["s_per_unit"]["energy_per_lap_kwh"], -70.5);
+  EXPECT_TRUE(table["points"][1]["seconds_per_kwh"].is_null());
+  EXPECT_TRUE(table["points"][1]["s_per_unit"]["energy_per_lap_kwh"].is_null());
+  EXPECT_TRUE(table["points"][2]["energy_per_lap_kwh"].is_null());  // pending
+  const std::string csv = sweepTableCsv(table);
+  EXPECT_EQ(csv.substr(0, csv.find('\n')),
+            "point,energy_per_lap_kwh,state,lap_time_s,s_per_unit:energy_per_lap_kwh,"
+            "used:energy_per_lap_kwh,seconds_per_kwh,iterations,nodes,solve_time_s,warm_start,"
+            "error");
+  EXPECT_NE(csv.find("\n0,0.05,solved,19.9,-70.5,0.0499,-70.5,"), std::string::npos) << csv;
+}
+
+TEST(FrontierOptions, ABudgetBelowTheLeastOfTheShortestPathIsRefusedNamingBoth) {
+  // 100 km at the default car's minimum speed take far more than 0.002 kWh.
+  const json options = {{"energy", {{"from", 0.002}, {"to", 0.07}, {"points", 3}}}};
+  try {
+    normalizeFrontierOptions(options, defaultVehicle(), WorkerBounds{}, 1e5);
+    ADD_FAILURE() << "accepted";
+  } catch (const ApiError& e) {
+    EXPECT_EQ(e.status(), 400);
+    EXPECT_EQ(e.type(), "budget_below_least");
+    EXPECT_GT(e.extra()["least_kwh"].get<double>(), 0.002);
+    EXPECT_NE(std::string(e.what()).find("options.energy.from"), std::string::npos) << e.what();
+  }
+  // Without the track's fact the worker judges it.
+  EXPECT_NO_THROW(
+      normalizeFrontierOptions(options, defaultVehicle(), WorkerBounds{}, std::nullopt));
+  // Outside the budget option's own range: named at the frontier's field.
+  try {
+    normalizeFrontierOptions({{"energy", {{"from", 1e-5}, {"to", 0.07}, {"points", 3}}}},
+                             defaultVehicle(), WorkerBounds{}, std::nullopt);
+    ADD_FAILURE() << "accepted 1e-5 kWh";
+  } catch (const ApiError& e) {
+    EXPECT_EQ(e.extra()["field"], "options.energy.from") << e.what();
+  }
 }
 
 }  // namespace

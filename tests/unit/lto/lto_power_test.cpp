@@ -149,12 +149,22 @@ TEST(LtoPower, SecondsPerKwhFromTheMultiplierMatchFiniteDifferencesOnFsg) {
 }
 
 TEST(LtoPower, ABudgetSolveReportsTheLinearSolverItUsed) {
-  const FsgBudget& b = fsgBudget();
-  // The free lap's NLP goes to the block chain (the default); the budget's row forces MUMPS.
-  EXPECT_EQ(b.free_lap.linear_solver, LtoLinearSolver::BlockChain);
-  EXPECT_EQ(b.budget_lap.linear_solver, LtoLinearSolver::Mumps);
-  EXPECT_EQ(ltoSummaryJson(b.budget_lap).at("linear_solver"), "mumps");
-  EXPECT_EQ(ltoSummaryJson(b.free_lap).at("linear_solver"), "block-chain");
+  // The block chain asked for (the default) on the stadium: the free lap's NLP goes to it; a
+  // budget's row (10 kWh, far from binding) forces MUMPS, and the result says so.
+  LtoOptions options;
+  options.refine = false;
+  options.sensitivities = false;
+  ASSERT_EQ(options.linear_solver, LtoLinearSolver::BlockChain);
+  const LtoResult free_lap = solveLto(stadiumTrack(), defaultVehicle(), options);
+  options.energy_per_lap_kwh = 10.0;
+  const LtoResult budget_lap = solveLto(stadiumTrack(), defaultVehicle(), options);
+  ASSERT_TRUE(free_lap.solved()) << free_lap.message;
+  ASSERT_TRUE(budget_lap.solved()) << budget_lap.message;
+  EXPECT_EQ(free_lap.linear_solver, LtoLinearSolver::BlockChain);
+  EXPECT_EQ(budget_lap.linear_solver, LtoLinearSolver::Mumps);
+  EXPECT_EQ(ltoSummaryJson(free_lap).at("linear_solver"), "block-chain");
+  EXPECT_EQ(ltoSummaryJson(budget_lap).at("linear_solver"), "mumps");
+  EXPECT_EQ(budget_lap.linear_solver_fallbacks, 0);
 }
 
 TEST(LtoPower, TheLapTimeDoesNotRiseWithTheBudgetOnFsg) {
