@@ -134,8 +134,8 @@ TEST_F(FrontierTest, EveryBadRangeIsRefusedBeforeAnythingIsQueued) {
     }
     return r ? json::parse(r->body, nullptr, false) : json();
   };
-  // Below what rolling resistance and drag alone take over the shortest path (about 0.017 kWh
-  // on FSG: 181 N at 1 m/s over 290 m at 85%).
+  // Below what rolling resistance and drag alone take over the shortest path (0.0163 kWh on
+  // FSG: 181 N at 1 m/s over its 276 m at 85%).
   const json least =
       expectProblem(frontier(track_id_, 0.01, 0.05, 3), "budget_below_least", "is below the");
   EXPECT_EQ(least["field"], "options.energy.from");
