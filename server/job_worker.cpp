@@ -152,9 +152,9 @@ int runWorker(const std::string& db_path, std::int64_t job_id, int attempt,
     const VehicleParams vehicle = vehicleFromJson(json::parse(vehicle_record->params));
     checkTrackFitsCar(track, corridorWidth(corridorOf(vehicle)));
     const JobOutcome outcome =
-        job->type == "lto"          ? runLto(jobs, *job, track, vehicle, memory_mib)
-        : job->type == "sweep"      ? runSweep(jobs, *job, track, vehicle, memory_mib)
-        : job->type == "sweep_part" ? runSweepPart(jobs, *job, track, vehicle, memory_mib)
+        job->type == "lto"                ? runLto(jobs, *job, track, vehicle, memory_mib)
+        : storage::isSweepType(job->type) ? runSweep(jobs, *job, track, vehicle, memory_mib)
+        : job->type == "sweep_part"       ? runSweepPart(jobs, *job, track, vehicle, memory_mib)
         : job->type == "identify" ? runIdentify(db, jobs, *job, track, *vehicle_record, memory_mib)
                                   : runSim(db, jobs, *job, track, vehicle);
     // The outcome is the work of the whole attempt: a lock held past the busy timeout, or a

@@ -194,6 +194,13 @@ ALTER TABLE vehicles ADD COLUMN parent_vehicle_id BIGINT REFERENCES vehicles(id)
 ALTER TABLE vehicles ADD COLUMN log_id BIGINT REFERENCES logs(id);
 ALTER TABLE vehicles ADD COLUMN job_id BIGINT REFERENCES jobs(id);
 )sql",
+      // 10: lap-time-versus-energy frontiers: a sweep of the energy budget with its own type.
+      R"sql(
+ALTER TABLE jobs DROP CONSTRAINT jobs_type_check;
+ALTER TABLE jobs ADD CONSTRAINT jobs_type_check
+  CHECK (type IN ('lto', 'sim', 'sweep', 'sweep_part', 'identify', 'frontier'));
+CREATE INDEX jobs_by_type ON jobs(type, state, id);
+)sql",
   };
   return list;
 }

@@ -194,6 +194,18 @@ ALTER TABLE vehicles ADD COLUMN parent_vehicle_id INTEGER REFERENCES vehicles(id
 ALTER TABLE vehicles ADD COLUMN log_id INTEGER REFERENCES logs(id);
 ALTER TABLE vehicles ADD COLUMN job_id INTEGER REFERENCES jobs(id);
 )sql",
+      // 10: lap-time-versus-energy frontiers, a sweep of the energy budget with a type of its
+      // own (stored like a sweep: sweep_part jobs, sweep_points). The CHECK is widened in place
+      // as in 8; the index (jobs by type, for ?type= and the metrics) bumps the schema cookie.
+      R"sql(
+PRAGMA writable_schema=ON;
+UPDATE sqlite_schema SET sql = replace(sql,
+  'CHECK (type IN (''lto'', ''sim'', ''sweep'', ''sweep_part'', ''identify''))',
+  'CHECK (type IN (''lto'', ''sim'', ''sweep'', ''sweep_part'', ''identify'', ''frontier''))')
+  WHERE type = 'table' AND name = 'jobs';
+PRAGMA writable_schema=RESET;
+CREATE INDEX jobs_by_type ON jobs(type, state, id);
+)sql",
   };
   return list;
 }
