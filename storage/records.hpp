@@ -69,12 +69,12 @@ struct JobRecord {
   std::string state;  // "queued" | "running" | "succeeded" | "failed" | "cancelled"
   std::int64_t track_id = 0;
   std::int64_t vehicle_id = 0;
-  std::optional<std::int64_t> lto_job_id;     // the race line a sim job follows
-  std::optional<std::int64_t> parent_job_id;  // the sweep a sweep_part job belongs to
-  std::optional<std::int64_t> log_id;         // the log an identify job identifies from
+  std::optional<std::int64_t> lto_job_id;         // the race line a sim job follows
+  std::optional<std::int64_t> parent_job_id;      // the sweep a sweep_part job belongs to
+  std::optional<std::int64_t> log_id;             // the log an identify job identifies from
   std::optional<std::int64_t> output_vehicle_id;  // the vehicle an identify job stored
   std::string client;                             // who queued it (api/client_identity.hpp)
-  std::string options;                        // JSON object
+  std::string options;                            // JSON object
   std::optional<std::string> idempotency_key;
   int attempts = 0;
   int max_attempts = 0;
