@@ -26,7 +26,7 @@ add_test(NAME car.lto_raceline
 set_tests_properties(car.lto_raceline PROPERTIES FIXTURES_SETUP car_raceline TIMEOUT 300
                      PASS_REGULAR_EXPRESSION "\"status\":\"solved\"")
 
-foreach(scenario clean faults replay replay_faults csv simlog rest)
+foreach(scenario clean faults replay replay_faults csv simlog rest rest_right_edge)
   add_test(NAME car.stream_${scenario}
            COMMAND car_stream_test --binary $<TARGET_FILE:mpc-curv> --track ${CAR_FSG}
                    --raceline ${CAR_RACELINE} --workdir ${CMAKE_CURRENT_BINARY_DIR}

@@ -1,6 +1,6 @@
 // End-to-end test of the built mpc-curv binary on a recorded state stream (docs/car.md).
 //   car_stream_test --binary MPC_CURV --track TRACK --raceline TUM_FILE --workdir DIR
-//                   --scenario clean|faults|replay|replay_faults|csv|simlog|rest
+//                   --scenario clean|faults|replay|replay_faults|csv|simlog|rest|rest_right_edge
 // Writes a stream of states on the race line (40 Hz, the line's own speed, from its start), runs
 // the binary on it, and checks one command per input line with the expected mode, the value
 // boxes, the error messages on stderr and the closing statistics line. Exit 0 = pass.
@@ -279,9 +279,25 @@ int main(int argc, char** argv) {
     p.psi = line.psi[0];
     standing.push_back(p);
   }
-  const std::vector<Line> input = faults               ? faultyStream(samples)
-                                  : scenario == "rest" ? cleanStream(standing)
-                                                       : cleanStream(samples);
+  // The same beside the right edge: the body on the edge of the controller's corridor (the
+  // vehicle's edge margin inside the track's edge), aligned with the track, the line 1.6 m to its
+  // left. The plan stood there until its rear corners followed the rear axle at low speed.
+  const bool at_edge = scenario == "rest_right_edge";
+  if (at_edge) {
+    const pitwall::Track centre = pitwall::Track::fromSource(pitwall::loadTrackFile(track));
+    const double s0 = centre.project(Eigen::Vector2d(line.x[0], line.y[0])).s;
+    const double n = -(centre.widthRight(s0) - vehicle.edge_margin - 0.5 * vehicle.car_width);
+    const Eigen::Vector2d p = centre.toCartesian(s0, n);
+    for (Sample& q : standing) {
+      q.x = p.x();
+      q.y = p.y();
+      q.psi = centre.heading(s0);
+    }
+  }
+  const bool standing_still = scenario == "rest" || at_edge;
+  const std::vector<Line> input = faults           ? faultyStream(samples)
+                                  : standing_still ? cleanStream(standing)
+                                                   : cleanStream(samples);
   const std::string base = workdir + "/" + scenario;
   const bool csv_input = scenario == "csv" || scenario == "simlog";
   const std::string in_path = base + (csv_input ? ".csv" : ".ndjson");
@@ -321,7 +337,7 @@ int main(int argc, char** argv) {
 
   std::string command =
       quote(binary) + " --track " + quote(track) + " --raceline " + quote(raceline);
-  if (scenario == "clean" || scenario == "faults" || scenario == "rest") {
+  if (scenario == "clean" || scenario == "faults" || standing_still) {
     command += " < " + quote(in_path);
   } else {
     command += " --replay " + quote(in_path) + " --stats-every 20 < /dev/null";
@@ -354,7 +370,7 @@ int main(int argc, char** argv) {
             "simlog command " + std::to_string(i + 1) + " differs: " + a[i] + " vs " + b[i]);
     }
   }
-  if (scenario == "rest") {
+  if (standing_still) {
     // From v = 0 the controller drives off: it asks for throttle and its command builds up (the
     // stream stands still, so it asks again every period); before the low-speed branch every QP
     // failed here and the command was "fallback" for ever.

@@ -69,6 +69,26 @@ foreach(entry ${OUTSIDE_TRACKS})
   endforeach()
 endforeach()
 
+# A car on the grid beside either edge of FSG, its body on the edge of the controller's corridor
+# (0.10 m inside the track's edge, the line 1.6 m away): it drives off and laps with either
+# wiring. Beside the right edge it stood still until the plan's rear corners followed the rear
+# axle at low speed (docs/mpc.md, "Standing at the corridor's edge").
+foreach(side left right)
+  foreach(wiring targets rates)
+    set(test_name outside.FSG.grip1.0.${wiring}.rest_${side}_edge)
+    add_test(NAME ${test_name}
+             COMMAND outside_plant --controller $<TARGET_FILE:mpc-curv>
+                     --track ${OUTSIDE_DATA}/amz_fssim/FSG.yaml --raceline ${OUTSIDE_DIR}/FSG.tum
+                     --vehicle ${OUTSIDE_DIR}/car.json --wiring ${wiring} --start rest
+                     --start-beside ${side} --laps 2
+                     --controller-arg --actuator --controller-arg ${wiring}
+                     --expect-laps 2 --max-excess 0.1 --max-gap-pct 4
+                     --log ${OUTSIDE_DIR}/FSG-${wiring}-rest-${side}-edge.csv)
+    set_tests_properties(${test_name} PROPERTIES FIXTURES_REQUIRED "outside_setup;outside_FSG"
+                         TIMEOUT 300)
+  endforeach()
+endforeach()
+
 # The judge can fail: laps it cannot finish in the time given fail the check, and a vehicle file
 # it cannot read stops it with exit code 3, naming the key.
 add_test(NAME outside.fails_when_the_laps_are_not_done

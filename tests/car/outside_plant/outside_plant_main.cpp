@@ -3,10 +3,14 @@
 // would: one state per 25 ms period on its stdin, one command back on its stdout, the command
 // applied through the car's actuators (angle and torque targets, or integrated rates), the car
 // integrated at 1 ms. It times laps on the race line's start line, measures how far the body is
-// past an edge of its own reading of the track file, and the zigzag of the commands.
+// past an edge of its own reading of the track file, and the zigzag of the commands. A standing
+// start may be beside an edge instead of on the line (--start-beside): the grid box nearest the
+// line's start, aligned with the edge, the body --start-clearance inside it (default 0.10 m, the
+// default car's edge margin: the edge of the controller's corridor).
 //
 //   outside_plant --controller MPC_CURV --track TRACK --raceline TUM_FILE --vehicle FILE
 //                 [--wiring targets|rates] [--start flying|rest] [--laps K] [--grip G]
+//                 [--start-beside left|right] [--start-clearance M]
 //                 [--steering-lag S] [--dead-time S] [--motor-lag S] [--max-time S]
 //                 [--end-excess M] [--log FILE.csv] [--controller-arg ARG]...
 //                 [--expect-laps K] [--max-excess M] [--max-gap-pct P] [--max-zigzag RAD]
@@ -54,6 +58,8 @@ struct Options {
   std::vector<std::string> controller_args;
   Wiring wiring = Wiring::Targets;
   bool rest = false;
+  int beside = 0;  // a standing start beside the edge: +1 right, -1 left, 0 on the line
+  double start_clearance_m = 0.10;
   int laps = 2;
   CarSettings car;
   double dead_time_s = 0.025;
@@ -109,7 +115,13 @@ Options parse(int argc, char** argv) {
       const std::string s = value();
       if (s != "flying" && s != "rest") throw UsageError("--start must be flying or rest");
       o.rest = s == "rest";
-    } else if (a == "--laps")
+    } else if (a == "--start-beside") {
+      const std::string e = value();
+      if (e != "left" && e != "right") throw UsageError("--start-beside must be left or right");
+      o.beside = e == "right" ? 1 : -1;
+    } else if (a == "--start-clearance")
+      o.start_clearance_m = numberOf(a, value());
+    else if (a == "--laps")
       o.laps = static_cast<int>(numberOf(a, value()));
     else if (a == "--grip")
       o.car.grip = numberOf(a, value());
@@ -138,6 +150,8 @@ Options parse(int argc, char** argv) {
     throw UsageError("--controller, --track, --raceline and --vehicle are required");
   }
   if (o.laps < 1 || o.laps > 50) throw UsageError("--laps must be in [1, 50]");
+  if (o.beside != 0 && !o.rest) throw UsageError("--start-beside needs --start rest");
+  if (o.start_clearance_m < 0.0) throw UsageError("--start-clearance must be >= 0");
   if (!(o.car.grip > 0.0) || o.car.steering_lag_s < 0.0 || o.car.motor_lag_s < 0.0 ||
       o.dead_time_s < 0.0 || o.dead_time_s > 1.0) {
     throw UsageError("--grip must be > 0, the lags and the dead time in [0, 1] s");
@@ -174,6 +188,26 @@ void waitForReady(const std::string& stderr_path, double timeout_s) {
   throw std::runtime_error("the controller did not say it is ready (see " + stderr_path + ")");
 }
 
+// Puts a car at rest beside `edge` (the right one: side +1, the left: -1) next to where it is:
+// aligned with the edge's nearest segment, its outline `clearance` inside the edge.
+void placeBesideEdge(CarState& x, const Edge& edge, int side, double clearance,
+                     const CarParameters& car) {
+  const Point p{x.X, x.Y};
+  const auto& points = edge.points();
+  const int i = edge.nearest(p).segment;
+  const Point a = points[static_cast<std::size_t>(i)];
+  const Point b = points[static_cast<std::size_t>((i + 1) % edge.size())];
+  const double length = std::hypot(b.x - a.x, b.y - a.y);
+  const double dx = (b.x - a.x) / length;
+  const double dy = (b.y - a.y) / length;
+  const double t = std::clamp((p.x - a.x) * dx + (p.y - a.y) * dy, 0.0, length);
+  // Into the track: left of the right edge's direction, right of the left edge's.
+  const double inset = clearance + 0.5 * car.width;
+  x.X = a.x + t * dx - side * dy * inset;
+  x.Y = a.y + t * dy + side * dx * inset;
+  x.psi = std::atan2(dy, dx);
+}
+
 struct LapLine {
   Point origin;
   double tx, ty;  // unit direction of the race line at its start
@@ -202,7 +236,18 @@ int run(const Options& o) {
                      car.throttle_min, car.throttle_max);
     x.ay = x.vx * x.r;
   }
+  if (o.beside != 0) {
+    placeBesideEdge(x, o.beside > 0 ? edges.right() : edges.left(), o.beside, o.start_clearance_m,
+                    car);
+  }
   actuators.reset(x.delta, x.T);
+  // Where the body starts: < 0, that far inside the edges (-clearance beside an edge).
+  double start_excess = 0.0;
+  {
+    const auto c = model.corners(x);
+    const Point corners[4] = {{c[0], c[1]}, {c[2], c[3]}, {c[4], c[5]}, {c[6], c[7]}};
+    start_excess = tracker.excess({x.X, x.Y}, corners, 4);
+  }
 
   const std::string stderr_path =
       (o.log.empty() ? std::string("outside_plant") : o.log) + ".controller.stderr";
@@ -323,6 +368,8 @@ int run(const Options& o) {
   out["status"] = status;
   out["wiring"] = o.wiring == Wiring::Targets ? "targets" : "rates";
   out["start"] = o.rest ? "rest" : "flying";
+  if (o.beside != 0) out["start_beside"] = o.beside > 0 ? "right" : "left";
+  out["start_excess_m"] = start_excess;
   out["grip"] = o.car.grip;
   out["steering_lag_s"] = o.car.steering_lag_s;
   out["dead_time_s"] = o.dead_time_s;

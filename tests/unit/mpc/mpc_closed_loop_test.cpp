@@ -1,6 +1,7 @@
 // MPC-Curv racing the simulator's plant on FSG (race line, T = 40, terminal bound, the paper's
 // controller (3)): a lap must complete without a corner past the simulator's tolerance, and the
 // control step must not touch the heap.
+#include <algorithm>
 #include <cstdint>
 #include <string>
 
@@ -172,6 +173,47 @@ TEST(MpcCurvClosedLoop, StandingStartOnTheFullPlantDrivesOffAndLaps) {
     // The start costs the first lap 1.3-1.4 s when this was written; the second is a flying lap.
     EXPECT_GT(r.lap_times_s[0], r.lap_times_s[1] + 0.5);
     EXPECT_LT(r.lap_times_s[1], 1.05 * lto.lap_time_s);
+  }
+}
+
+// From rest anywhere across the corridor at FSG's start, aligned with the track, with either
+// actuator on the full plant: the car drives off and laps. At the corridor's right edge (its
+// right corners on the corridor's edge, the line 1.64 m to its left) it stood still: any yaw
+// towards the line swings the body's rear corners out, and the plan waited rather than pay the
+// track rows; 2 cm further in it drove off (docs/mpc.md, "Standing at the corridor's edge").
+TEST(MpcCurvClosedLoop, StandingStartsAcrossTheCorridorOnTheFullPlantDriveOffAndLap) {
+  const FsgSetup& f = fsg();
+  const LtoResult& lto = defaultFsgLine();
+  ASSERT_TRUE(lto.solved()) << lto.message;
+  const RaceLine line = raceLineFromResult(lto);
+  const double s0 = f.track.project({line.x[0], line.y[0]}).s;
+  // The car's centre can be this far from the centre line inside the corridor.
+  const double left = f.track.widthLeft(s0) - f.vehicle.edge_margin - 0.5 * f.vehicle.car_width;
+  const double right = f.track.widthRight(s0) - f.vehicle.edge_margin - 0.5 * f.vehicle.car_width;
+  for (const double n : {left, 0.5 * left, 0.0, -0.5 * right, -right}) {
+    for (const ActuatorInput actuator : {ActuatorInput::Targets, ActuatorInput::Rates}) {
+      SCOPED_TRACE("n = " + std::to_string(n) + " m, " + toString(actuator));
+      CarState rest;
+      const Eigen::Vector2d p = f.track.toCartesian(s0, n);
+      rest.x = p.x();
+      rest.y = p.y();
+      rest.psi = f.track.heading(s0);
+      ClosedLoopOptions o = fullPlantOptions(actuator);
+      o.start_state = rest;
+      o.sim.max_time_s = 40.0;
+      const SimResult r = runClosedLoop(f.track, f.vehicle, line, o);
+      ASSERT_FALSE(r.log.empty());
+      EXPECT_EQ(r.log.front().vx, 0.0);
+      ASSERT_EQ(r.status, SimStatus::Completed) << r.message;
+      EXPECT_LE(r.max_track_violation_m, SimOptions{}.off_track_tolerance_m);
+      // It drives off at once: 2 s after the start it is well past the low-speed branch.
+      const auto at2s = std::find_if(r.log.begin(), r.log.end(),
+                                     [](const SimLogRow& row) { return row.time >= 2.0; });
+      ASSERT_NE(at2s, r.log.end());
+      EXPECT_GT(at2s->vx, 8.0);
+      // The standing start costs the lap 1.1-1.4 s from the centre line (docs/mpc.md).
+      EXPECT_LT(r.lap_times_s[0], lto.lap_time_s + 2.5);
+    }
   }
 }
 
