@@ -216,10 +216,14 @@ void MpcCurv::shiftTrajectory() {
   // proximal QP per step need not lift it: on Sochi's long left-hander the plan braked along its
   // whole horizon for 6 s with no row active and the terminal bound free, where a plan
   // converged for the same state accelerated (docs/mpc.md). The driver's input
-  // (MpcOptions::driver_tail) heads for the speed the plan's end may have, so a tail the QP no
+  // (MpcOptions::tail) heads for the speed the plan's end may have, so a tail the QP no
   // longer holds down comes back up.
   const double s_last = s_bar_[n];
-  if (options_.driver_tail) u_bar_[n - 1] = driverInput(x_bar_[n - 1], s_last);
+  if (options_.tail != MpcTail::Repeated) {
+    const Input driver = driverInput(x_bar_[n - 1], s_last);
+    u_bar_[n - 1].throttle_rate = driver.throttle_rate;
+    if (options_.tail == MpcTail::Driver) u_bar_[n - 1].steer_rate = driver.steer_rate;
+  }
   const auto step = rk4Step(vehicle_, x_bar_[n - 1], u_bar_[n - 1],
                             reference_.path().curvature(s_last), options_.dt);
   x_bar_[n] = step.next;

@@ -118,7 +118,7 @@ class MpcCurv : public Controller {
   double throttleLimit(int k) const;
   void addDynamics(int k, double kappa);
   bool solveOnce(const State& x0, int& iterations);
-  // The previous plan one step on; its new last stage takes driverInput (MpcOptions::driver_tail).
+  // The previous plan one step on; its new last stage per MpcOptions::tail.
   void shiftTrajectory();
   void restartPlan();  // forget the plan (after too many failed QPs), stay initialised
   void updateProgress(double s0);

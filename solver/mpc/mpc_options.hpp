@@ -25,6 +25,15 @@ inline constexpr double kFullPlantSteeringRateWeightScale = 10.0;
 // model_steering_lag on the `full` plant (its steering follows the command with a lag).
 inline constexpr bool kFullPlantModelSteeringLag = true;
 
+// What the new last stage of the shifted plan takes each step. Repeated: its predecessor's
+// input, which hands a braking tail on from step to step; one proximal QP a step did not lift it
+// (Sochi's long left-hander with the targets wiring braked along the whole plan for 6 s with no
+// row active). Driver: the input of a driver heading for the terminal speed bound (the cold
+// start's rollout): the full-plant suite laps 0.4% faster (F1 circuits 0.9%), but a QP of the
+// car binary's fault replay failed and a first reply from a moved plan strayed 0.37 m from the
+// converged run (0.27 m repeated). DriverThrottle: the driver's throttle, the repeated steering.
+enum class MpcTail { Repeated, DriverThrottle, Driver };
+
 struct MpcOptions {
   // The equations the controller predicts with (docs/vehicle.md "Models"): Car, the vehicle
   // file's whole car, or Paper, the paper's model. With Car and model_steering_lag (below) the
@@ -89,14 +98,9 @@ struct MpcOptions {
   // are a set point held from the start of the step.
   ActuatorInput actuator = ActuatorInput::Rates;
   int sqp_iterations = 1;  // real-time iteration: one QP per control step
-  // The new last stage of the shifted plan each step: true = the input of a driver heading for
-  // the terminal speed bound (as the cold start's rollout); false = its predecessor's input
-  // repeated, which hands braking tails on from step to step that one QP per step does not lift
-  // (Sochi's long left-hander with the targets wiring). With true the full-plant suite laps 0.4%
-  // faster (F1 circuits 0.9%), but a QP of the car binary's fault replay fails and a first reply
-  // from a moved plan strays 0.37 m from the converged run (0.27 m with false): not yet the
-  // default (docs/mpc.md, "The shifted plan's last stage").
-  bool driver_tail = false;
+  // The new last stage of the shifted plan each step (MpcTail, docs/mpc.md "The shifted plan's
+  // last stage").
+  MpcTail tail = MpcTail::Repeated;
   int cold_start_iterations = 8;  // SQP iterations on the first call / after reset()
   // After a failed QP: true = re-linearise on the shifted previous plan (QP started cold) for
   // recovery_sqp_iterations; false = a fresh rollout with cold_start_iterations, whose work the

@@ -1,9 +1,9 @@
 // The shifted plan's new last stage. A real-time iteration solves one QP a step from the previous
 // plan shifted by a step, so the new last stage's input is a guess. Repeating its predecessor's
-// braking (the default) hands each step a tail that brakes further than anything asks, and one
-// proximal QP a step does not lift it (Sochi's long left-hander, docs/mpc.md); the driver's
-// input (MpcOptions::driver_tail) does. Judged against the plan the same controller converges to
-// for the same state (prepare()).
+// braking hands each step a tail that brakes further than anything asks, and one proximal QP a
+// step does not lift it (Sochi's long left-hander, docs/mpc.md); the driver's throttle
+// (MpcOptions::tail, MpcTail::DriverThrottle) does, with or without the driver's steering. Judged
+// against the plan the same controller converges to for the same state (prepare()).
 #include <algorithm>
 #include <cmath>
 
@@ -42,10 +42,10 @@ struct TailRun {
   int steps_in_zone = 0;
 };
 
-TailRun brakeIntoTheZone(const ReferencePath& ref, bool driver_tail) {
+TailRun brakeIntoTheZone(const ReferencePath& ref, MpcTail tail) {
   const auto& f = fsg();
   MpcOptions o;  // the paper's set-up on its own model: no delay, the model plant
-  o.driver_tail = driver_tail;
+  o.tail = tail;
   MpcCurv mpc(f.vehicle, ref, o);
   PlantState ps;
   const RaceLinePoint& start = f.lto.points.front();
@@ -82,11 +82,14 @@ TailRun brakeIntoTheZone(const ReferencePath& ref, bool driver_tail) {
 TEST(MpcShiftedPlan, ABrakingTailComesBackUpToTheConvergedPlan) {
   const RaceLine line = withSlowZone(fsg().line);
   const ReferencePath ref = ReferencePath::fromRaceLine(line, fsg().track);
-  const TailRun driver = brakeIntoTheZone(ref, true);
-  ASSERT_GE(driver.steps_in_zone, 15);
-  EXPECT_LT(driver.max_difference, 0.1);
-  // The old shift on the same case: the test sees the fixed point.
-  const TailRun repeat = brakeIntoTheZone(ref, false);
+  // The driver's throttle and the driver's whole input lift the tail.
+  for (const MpcTail tail : {MpcTail::DriverThrottle, MpcTail::Driver}) {
+    const TailRun driver = brakeIntoTheZone(ref, tail);
+    ASSERT_GE(driver.steps_in_zone, 15);
+    EXPECT_LT(driver.max_difference, 0.1);
+  }
+  // The repeated stage (the default) on the same case: the test sees the fixed point.
+  const TailRun repeat = brakeIntoTheZone(ref, MpcTail::Repeated);
   ASSERT_GE(repeat.steps_in_zone, 15);
   EXPECT_GT(repeat.max_difference, 1.5);
 }
