@@ -28,6 +28,11 @@ std::string entryName(int e, int row, int col) {
          ")";
 }
 
+std::uint64_t couplingKey(int dimension, int hub, int partner) {
+  return static_cast<std::uint64_t>(hub) * static_cast<std::uint64_t>(dimension) +
+         static_cast<std::uint64_t>(partner);
+}
+
 }  // namespace
 
 BlockChainKkt::BlockChainKkt(BlockChainLayout layout, int nonzeros, const int* rows,
@@ -40,9 +45,12 @@ BlockChainKkt::BlockChainKkt(BlockChainLayout layout, int nonzeros, const int* r
   if (layout_.fronts.empty() || !layout_.fronts.back().trailing.empty()) {
     throw std::invalid_argument("the last front of a KKT layout must pass nothing on");
   }
-  std::vector<int> front_of(n, -1);
-  std::vector<int> own_position(n, -1);
-  std::vector<int> pair_of(n, -1);  // the pair an index belongs to, as leaf or hub
+  front_of_.assign(static_cast<std::size_t>(n), -1);
+  own_position_.assign(static_cast<std::size_t>(n), -1);
+  pair_of_.assign(static_cast<std::size_t>(n), -1);  // the pair an index belongs to, leaf or hub
+  std::vector<int>& front_of = front_of_;
+  std::vector<int>& own_position = own_position_;
+  std::vector<int>& pair_of = pair_of_;
   auto claim = [&](int i, const char* what) {
     if (i < 0 || i >= n) {
       throw std::invalid_argument(std::string(what) + " index " + std::to_string(i) +
@@ -75,13 +83,7 @@ BlockChainKkt::BlockChainKkt(BlockChainLayout layout, int nonzeros, const int* r
   }
 
   // Fronts: index lists, storage, and where each trailing pair goes in the next front.
-  auto positionIn = [&](int f, int i) {
-    if (front_of[i] == f) return own_position[i];
-    const auto& trailing = layout_.fronts[f].trailing;
-    const auto it = std::find(trailing.begin(), trailing.end(), i);
-    if (it == trailing.end()) return -1;
-    return static_cast<int>(layout_.fronts[f].own.size() + (it - trailing.begin()));
-  };
+  auto positionIn = [this](int f, int i) { return this->positionIn(f, i); };
   std::size_t storage = 0;
   std::size_t pivots = 0;
   int largest = 0;
@@ -127,8 +129,10 @@ BlockChainKkt::BlockChainKkt(BlockChainLayout layout, int nonzeros, const int* r
   }
 
   // The relay: which indices are its sources (and which copy each has) and its rows.
-  std::vector<int> copy_of(n0, -1);
-  std::vector<char> relay_row(n0, 0);
+  copy_of_.assign(static_cast<std::size_t>(n0), -1);
+  relay_row_.assign(static_cast<std::size_t>(n0), 0);
+  std::vector<int>& copy_of = copy_of_;
+  std::vector<char>& relay_row = relay_row_;
   for (int i = 0; i < relays; ++i) {
     const int source = layout_.relay.source[i];
     if (source < 0 || source >= n0 || copy_of[source] >= 0) {
@@ -149,11 +153,7 @@ BlockChainKkt::BlockChainKkt(BlockChainLayout layout, int nonzeros, const int* r
   std::vector<std::pair<int, int>> entry(nonzeros);
   const int base = one_based ? 1 : 0;
   std::vector<std::vector<int>> partner_list(static_cast<std::size_t>(pair_count));
-  std::unordered_map<std::uint64_t, int> slot_of;
-  auto key = [n](int v, int w) {
-    return static_cast<std::uint64_t>(v) * static_cast<std::uint64_t>(n) +
-           static_cast<std::uint64_t>(w);
-  };
+  std::unordered_map<std::uint64_t, int>& slot_of = slot_of_;
   for (int e = 0; e < nonzeros; ++e) {
     const int r = rows[e] - base;
     const int c = cols[e] - base;
@@ -161,12 +161,8 @@ BlockChainKkt::BlockChainKkt(BlockChainLayout layout, int nonzeros, const int* r
       throw std::invalid_argument("KKT " + entryName(e, rows[e], cols[e]) +
                                   " outside the dimension " + std::to_string(n0));
     }
-    if (relay_row[r] && copy_of[c] >= 0) {
-      entry[e] = {r, copy_of[c]};
-      continue;
-    }
-    if (relay_row[c] && copy_of[r] >= 0) {
-      entry[e] = {copy_of[r], c};
+    if ((relay_row[r] && copy_of[c] >= 0) || (relay_row[c] && copy_of[r] >= 0)) {
+      entry[e] = relayed(r, c);
       continue;
     }
     entry[e] = {r, c};
@@ -203,7 +199,7 @@ BlockChainKkt::BlockChainKkt(BlockChainLayout layout, int nonzeros, const int* r
       d.front = f;
     }
     for (int w : list) {
-      slot_of[key(d.hub, w)] = slots;
+      slot_of[couplingKey(n, d.hub, w)] = slots;
       partners_.push_back({w, slots++});
     }
     d.partner_end = static_cast<int>(partners_.size());
@@ -221,48 +217,28 @@ BlockChainKkt::BlockChainKkt(BlockChainLayout layout, int nonzeros, const int* r
     }
   }
 
-  // Where entry (r, c) of two front indices sits in the storage: in the first front that holds
-  // both; none when no front does.
-  auto frontOffset = [&](int r, int c) {
-    const int f = std::min(front_of[r], front_of[c]);
-    const int pr = positionIn(f, r);
-    const int pc = positionIn(f, c);
-    if (pr < 0 || pc < 0) return std::optional<std::size_t>();
-    const int size = static_cast<int>(fronts_[f].index.size());
-    return std::optional<std::size_t>(fronts_[f].offset + lowerOffset(size, pr, pc));
-  };
   entries_.resize(nonzeros);
   for (int e = 0; e < nonzeros; ++e) {
-    const auto [r, c] = entry[e];
-    EntryTarget& t = entries_[e];
-    if (pair_of[r] >= 0 && pair_of[r] == pair_of[c]) {
-      const PairData& d = pairs_[pair_of[r]];
-      const std::size_t slot = r != c ? 1 : (r == d.leaf ? 0 : 2);
-      t = {Target::PairBlock, 3 * static_cast<std::size_t>(pair_of[r]) + slot};
-    } else if (pair_of[r] >= 0 || pair_of[c] >= 0) {
-      const int v = pair_of[r] >= 0 ? r : c;
-      t = {Target::Coupling, static_cast<std::size_t>(slot_of.at(key(v, v == r ? c : r)))};
-    } else {
-      const auto where = frontOffset(r, c);
-      if (!where) {
-        throw std::invalid_argument("KKT " + entryName(e, rows[e], cols[e]) +
-                                    " couples two blocks that are not neighbours");
-      }
-      t = {Target::Front, *where};
+    const std::optional<EntryTarget> t = targetOf(entry[e].first, entry[e].second);
+    if (!t) {
+      throw std::invalid_argument("KKT " + entryName(e, rows[e], cols[e]) +
+                                  " couples two blocks that are not neighbours");
     }
+    entries_[e] = *t;
   }
 
   for (int i = 0; i < relays; ++i) {
     const int copy = n0 + i;
     const int relay = n0 + relays + i;
-    const auto to_copy = frontOffset(relay, copy);
-    const auto to_source = frontOffset(relay, layout_.relay.source[i]);
-    if (!to_copy || !to_source) {
+    const auto to_copy = targetOf(relay, copy);
+    const auto to_source = targetOf(relay, layout_.relay.source[i]);
+    if (!to_copy || !to_source || to_copy->kind != Target::Front ||
+        to_source->kind != Target::Front) {
       throw std::invalid_argument("relay " + std::to_string(i) +
                                   " does not meet its copy and its source in a front");
     }
-    fixed_.push_back({*to_copy, 1.0});
-    fixed_.push_back({*to_source, -1.0});
+    fixed_.push_back({to_copy->where, 1.0});
+    fixed_.push_back({to_source->where, -1.0});
   }
 
   storage_.assign(storage, 0.0);
@@ -273,6 +249,62 @@ BlockChainKkt::BlockChainKkt(BlockChainLayout layout, int nonzeros, const int* r
   scratch_.assign(3 * static_cast<std::size_t>(largest), 0.0);
   gathered_.assign(static_cast<std::size_t>(largest), 0.0);
   if (relays > 0) extended_rhs_.assign(static_cast<std::size_t>(n), 0.0);
+}
+
+int BlockChainKkt::positionIn(int f, int i) const {
+  if (front_of_[i] == f) return own_position_[i];
+  const auto& trailing = layout_.fronts[f].trailing;
+  const auto it = std::find(trailing.begin(), trailing.end(), i);
+  if (it == trailing.end()) return -1;
+  return static_cast<int>(layout_.fronts[f].own.size() + (it - trailing.begin()));
+}
+
+std::pair<int, int> BlockChainKkt::relayed(int r, int c) const {
+  if (relay_row_[r] && copy_of_[c] >= 0) return {r, copy_of_[c]};
+  if (relay_row_[c] && copy_of_[r] >= 0) return {copy_of_[r], c};
+  return {r, c};
+}
+
+std::optional<BlockChainKkt::EntryTarget> BlockChainKkt::targetOf(int r, int c) const {
+  if (pair_of_[r] >= 0 && pair_of_[r] == pair_of_[c]) {
+    const PairData& d = pairs_[pair_of_[r]];
+    const std::size_t slot = r != c ? 1 : (r == d.leaf ? 0 : 2);
+    return EntryTarget{Target::PairBlock, 3 * static_cast<std::size_t>(pair_of_[r]) + slot};
+  }
+  if (pair_of_[r] >= 0 || pair_of_[c] >= 0) {
+    const int v = pair_of_[r] >= 0 ? r : c;
+    const int w = v == r ? c : r;
+    if (v != pairs_[pair_of_[v]].hub || pair_of_[w] >= 0) return std::nullopt;
+    const auto it = slot_of_.find(couplingKey(layout_.extendedDimension(), v, w));
+    if (it == slot_of_.end()) return std::nullopt;
+    return EntryTarget{Target::Coupling, static_cast<std::size_t>(it->second)};
+  }
+  // In the first front that holds both; none when no front does.
+  const int f = std::min(front_of_[r], front_of_[c]);
+  const int pr = positionIn(f, r);
+  const int pc = positionIn(f, c);
+  if (pr < 0 || pc < 0) return std::nullopt;
+  const int size = static_cast<int>(fronts_[f].index.size());
+  return EntryTarget{Target::Front, fronts_[f].offset + lowerOffset(size, pr, pc)};
+}
+
+std::optional<BlockChainKkt::EntryMap> BlockChainKkt::mapPattern(int nonzeros, const int* rows,
+                                                                 const int* cols,
+                                                                 bool one_based) const {
+  const int n0 = layout_.dimension;
+  const int base = one_based ? 1 : 0;
+  EntryMap map;
+  map.targets_.resize(static_cast<std::size_t>(std::max(0, nonzeros)));
+  for (int e = 0; e < nonzeros; ++e) {
+    const int r = rows[e] - base;
+    const int c = cols[e] - base;
+    if (r < 0 || r >= n0 || c < 0 || c >= n0) return std::nullopt;
+    const auto [rr, cc] = relayed(r, c);
+    const std::optional<EntryTarget> t = targetOf(rr, cc);
+    if (!t) return std::nullopt;
+    map.targets_[static_cast<std::size_t>(e)] = *t;
+  }
+  return map;
 }
 
 FrontView BlockChainKkt::view(const FrontData& f) {
@@ -287,6 +319,14 @@ FrontView BlockChainKkt::view(const FrontData& f) {
 }
 
 bool BlockChainKkt::factor(const double* values) {
+  return factorEntries(entries_, values);
+}
+
+bool BlockChainKkt::factor(const EntryMap& map, const double* values) {
+  return factorEntries(map.targets_, values);
+}
+
+bool BlockChainKkt::factorEntries(const std::vector<EntryTarget>& entries, const double* values) {
   // Only the lower triangles are ever read.
   for (const FrontData& f : fronts_) {
     const int size = static_cast<int>(f.index.size());
@@ -297,8 +337,8 @@ bool BlockChainKkt::factor(const double* values) {
   }
   std::fill(pair_block_.begin(), pair_block_.end(), 0.0);
   std::fill(coupling_.begin(), coupling_.end(), 0.0);
-  for (std::size_t e = 0; e < entries_.size(); ++e) {
-    const EntryTarget& t = entries_[e];
+  for (std::size_t e = 0; e < entries.size(); ++e) {
+    const EntryTarget& t = entries[e];
     switch (t.kind) {
       case Target::Front:
         storage_[t.where] += values[e];

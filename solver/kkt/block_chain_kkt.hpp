@@ -15,6 +15,10 @@
 // Workspace is sized by the constructor; factor() and solve() allocate nothing.
 
 #include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include "solver/kkt/dense_front.hpp"
@@ -57,9 +61,22 @@ class BlockChainKkt {
   BlockChainKkt(BlockChainLayout layout, int nonzeros, const int* rows, const int* cols,
                 bool one_based);
 
+  // Where each entry of a pattern goes in this solver's fronts, pairs and couplings.
+  class EntryMap;
+
+  // Another pattern of the same system mapped onto this analysis, so a second matrix (the
+  // adjoint's K at the solution Ipopt's own pattern was analysed for) is factorised without a
+  // new analysis, in the storage this solver already holds. Nullopt when an entry does not fit
+  // it: outside the dimension, a coupling of a condensed pair this pattern did not have, or two
+  // blocks that are not neighbours.
+  std::optional<EntryMap> mapPattern(int nonzeros, const int* rows, const int* cols,
+                                     bool one_based) const;
+
   // Factorises the matrix with values[e] for entry e. False when it is singular (a pivot of
   // no acceptable size), in which case inertia() and solve() are meaningless.
   bool factor(const double* values);
+  // The same for the entries of a pattern mapPattern() mapped.
+  bool factor(const EntryMap& map, const double* values);
   const Inertia& inertia() const { return inertia_; }
   // Overwrites rhs (dimension entries) with the solution.
   void solve(double* rhs);
@@ -100,6 +117,14 @@ class BlockChainKkt {
     double value = 0.0;
   };
 
+  // Where entry (r, c), 0-based and already moved onto the relay's copies, goes; nullopt when
+  // it does not fit the analysis.
+  std::optional<EntryTarget> targetOf(int r, int c) const;
+  // (r, c) of the system as given, 0-based, moved onto a relay copy where the relay says so.
+  std::pair<int, int> relayed(int r, int c) const;
+  int positionIn(int front, int index) const;
+  bool factorEntries(const std::vector<EntryTarget>& entries, const double* values);
+
   FrontView view(const FrontData& f);
   // solve() on the extended index space (x has layout_.extendedDimension() entries).
   void solveExtended(double* x);
@@ -111,6 +136,13 @@ class BlockChainKkt {
   std::vector<std::size_t> update_offset_;
   std::vector<EntryTarget> entries_;
   std::vector<FixedEntry> fixed_;
+  // The analysis' index maps, kept for mapPattern().
+  std::vector<int> front_of_;
+  std::vector<int> own_position_;
+  std::vector<int> pair_of_;
+  std::vector<int> copy_of_;
+  std::vector<char> relay_row_;
+  std::unordered_map<std::uint64_t, int> slot_of_;  // (hub, partner) -> coupling slot
 
   std::vector<double> storage_;
   std::vector<int> swap_;
@@ -122,6 +154,15 @@ class BlockChainKkt {
   std::vector<double> extended_rhs_;  // with a relay: the right-hand side and its zero extension
   Inertia inertia_;
   double flops_ = 0.0;
+};
+
+class BlockChainKkt::EntryMap {
+ public:
+  int nonzeros() const { return static_cast<int>(targets_.size()); }
+
+ private:
+  friend class BlockChainKkt;
+  std::vector<EntryTarget> targets_;
 };
 
 }  // namespace pitwall

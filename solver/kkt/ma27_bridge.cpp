@@ -111,4 +111,8 @@ int BlockChainMa27Scope::factorizations() const {
   return active().factorizations;
 }
 
+std::unique_ptr<BlockChainKkt> BlockChainMa27Scope::releaseSolver() {
+  return std::move(active().kkt);
+}
+
 }  // namespace pitwall

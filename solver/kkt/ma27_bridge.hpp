@@ -6,6 +6,9 @@
 // (lto_kkt_layout.hpp). Ipopt's own logic is untouched: it reads the inertia from INFO(15),
 // regularises on INFO(1) = 3 (singular) and solves through MA27CD, as it would with HSL.
 
+#include <memory>
+
+#include "solver/kkt/block_chain_kkt.hpp"
 #include "solver/kkt/lto_kkt_layout.hpp"
 
 namespace pitwall {
@@ -24,6 +27,10 @@ class BlockChainMa27Scope {
   // run failed in its linear algebra, not in the NLP.
   bool rejected() const;
   int factorizations() const;
+  // The solver of the last system Ipopt analysed in this scope (null when none fitted), handed
+  // over so its analysis and storage serve a later system of the same shape (the sensitivities'
+  // adjoint, BlockChainKkt::mapPattern). Ipopt must not factorise through this scope after.
+  std::unique_ptr<BlockChainKkt> releaseSolver();
 };
 
 }  // namespace pitwall

@@ -275,7 +275,7 @@ std::vector<std::string> physicalVehicleKeys() {
 
 LtoSensitivities lapTimeSensitivities(const VehicleParams& file_vehicle, const LtoOptions& options,
                                       const LtoGrid& grid, const std::vector<double>& z,
-                                      const LtoMultipliers& multipliers) {
+                                      const LtoMultipliers& multipliers, BlockChainKkt* analysed) {
   const auto start = std::chrono::steady_clock::now();
   if (z.size() != static_cast<std::size_t>(grid.pointCount()) * kStageVars) {
     throw std::invalid_argument("lapTimeSensitivities: solution does not match the grid");
@@ -284,7 +284,7 @@ LtoSensitivities lapTimeSensitivities(const VehicleParams& file_vehicle, const L
   const TermWeights lagrangian = lagrangianWeights(vehicle, grid, multipliers);
   const std::optional<RegularizationAdjoint> adjoint =
       regularizationAdjoint(vehicle, grid, ltoSpeedLimit(vehicle, options), z, multipliers,
-                            options.energy_per_lap_kwh);
+                            options.energy_per_lap_kwh, analysed);
   const std::optional<TermWeights> adjoint_weights =
       adjoint ? std::optional<TermWeights>(adjointWeights(vehicle, grid, *adjoint)) : std::nullopt;
   const PointTermEvaluator evaluator(options, grid, z, adjoint ? &adjoint->x : nullptr);

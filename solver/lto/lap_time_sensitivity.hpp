@@ -21,6 +21,8 @@
 
 #include <vector>
 
+#include "solver/kkt/block_chain_kkt.hpp"
+
 #include "solver/lto/lto_grid.hpp"
 #include "solver/lto/lto_options.hpp"
 #include "solver/lto/lto_sensitivities.hpp"
@@ -36,8 +38,11 @@ std::vector<std::string> physicalVehicleKeys();
 // The sensitivities at the solution z (with its multipliers) of the LTO NLP that solveLto built
 // for `file_vehicle` and `options` on `grid` (its last grid). Each parameter is perturbed in the
 // file's car, which then goes through ltoVehicle, ltoInset and ltoSpeedLimit as in the solve.
+// `analysed`: the block chain the solve factorised its KKT system with, reused by the adjoint
+// (regularizationAdjoint); null to let the adjoint analyse its own.
 LtoSensitivities lapTimeSensitivities(const VehicleParams& file_vehicle, const LtoOptions& options,
                                       const LtoGrid& grid, const std::vector<double>& z,
-                                      const LtoMultipliers& multipliers);
+                                      const LtoMultipliers& multipliers,
+                                      BlockChainKkt* analysed = nullptr);
 
 }  // namespace pitwall

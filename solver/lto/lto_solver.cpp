@@ -266,6 +266,8 @@ struct IpoptRun {
   LtoMultipliers multipliers;
   // The block chain refused a system of this run (its dimension or pattern did not fit).
   bool linear_solver_failed = false;
+  // The block chain's analysis of the run's KKT system, for the sensitivities' adjoint.
+  std::shared_ptr<BlockChainKkt> kkt;
 };
 
 // One Ipopt solve of the LTO on `grid` from `guess`. Progress is reported as `where` says (the
@@ -359,6 +361,7 @@ IpoptRun runIpopt(const VehicleParams& vehicle, const LtoGrid& grid, double vx_m
     run.multipliers = nlp->multipliers();
   }
   run.linear_solver_failed = chain && chain->rejected();
+  if (chain && !run.linear_solver_failed) run.kkt = chain->releaseSolver();
   return run;
 }
 
@@ -487,8 +490,8 @@ void checkEnergyBudget(const VehicleParams& vehicle, const LtoGrid& grid,
   const double least = minimumLapEnergyKwh(vehicle, grid);
   if (budget < least) {
     throw std::invalid_argument(
-        "energy_per_lap_kwh: the budget of " + kwhText(budget) +
-        " per lap is below the " + kwhText(least) +
+        "energy_per_lap_kwh: the budget of " + kwhText(budget) + " per lap is below the " +
+        kwhText(least) +
         " that the rolling resistance and drag alone take over this track's shortest path at "
         "the vehicle's minimum speed (vx_min_mps) with its drivetrain efficiency");
   }
@@ -552,8 +555,8 @@ void finishResult(const Track& track, const VehicleParams& file_vehicle,
     // An extra on a race line that is already good: a failure here (memory in a worker near its
     // limit) must not lose the line.
     try {
-      result.sensitivities =
-          lapTimeSensitivities(file_vehicle, options, grid, run.solution, run.multipliers);
+      result.sensitivities = lapTimeSensitivities(file_vehicle, options, grid, run.solution,
+                                                  run.multipliers, run.kkt.get());
     } catch (const std::exception& e) {
       result.sensitivities = LtoSensitivities{};
       result.sensitivities.error = e.what();
@@ -636,6 +639,8 @@ class GridSolves {
       const LtoMultipliers warm =
           resampleMultipliers(grid, run.multipliers, fine, stageInequalityCount(vehicle_));
       onGrid(result_.refinements + 2, "start");
+      // Not two analyses in memory at once; a coarse run kept as the result then makes its own.
+      run.kkt.reset();
       IpoptRun refined = attempt(fine, resampleSolution(vehicle_, grid, run.solution, fine),
                                  refined_budget, &warm);
       if (!converged(refined.status) && !stopped(refined.status)) {

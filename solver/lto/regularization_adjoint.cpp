@@ -53,11 +53,9 @@ struct Triplets {
 
 }  // namespace
 
-std::optional<RegularizationAdjoint> regularizationAdjoint(const VehicleParams& vehicle,
-                                                           const LtoGrid& grid, double vx_max,
-                                                           const std::vector<double>& z,
-                                                           const LtoMultipliers& m,
-                                                           std::optional<double> energy_budget_kwh) {
+std::optional<RegularizationAdjoint> regularizationAdjoint(
+    const VehicleParams& vehicle, const LtoGrid& grid, double vx_max, const std::vector<double>& z,
+    const LtoMultipliers& m, std::optional<double> energy_budget_kwh, BlockChainKkt* analysed) {
   if (energy_budget_kwh) return std::nullopt;
   using Index = Ipopt::Index;
   // The NLP the solve built: its Jacobian, Hessian and bounds are K's, from the same code.
@@ -129,21 +127,33 @@ std::optional<RegularizationAdjoint> regularizationAdjoint(const VehicleParams& 
                           table.defect_blocks * State::kSize,
                           inequalities / grid.pointCount(),
                           kStageVars};
-  std::optional<BlockChainLayout> layout = ltoKktLayout(shape, dimension);
-  if (!layout) return std::nullopt;
+  if (shape.kktDimension() != dimension) return std::nullopt;
   // Where a regularisation goes, as Ipopt adds it when K is singular or has the wrong inertia:
   // +delta_x on the variables, -delta_c on the multipliers' diagonal.
   const std::size_t x_diagonal = hv.size();  // the Sigma_x entries follow the Hessian's
   const std::size_t y_diagonal = k.values.size();
   for (int r = eq0; r < dimension; ++r) k.add(r, r, 0.0);
   const std::vector<double> base = k.values;
-  BlockChainKkt solver(std::move(*layout), static_cast<int>(k.values.size()), k.rows.data(),
-                       k.cols.data(), false);
+  const int nonzeros = static_cast<int>(k.values.size());
+  // The solve's analysis when K fits it (the same system, so it does unless the solve's last
+  // system was not the NLP's): the symbolic work and the first touch of the fronts' storage
+  // are then the solve's.
+  std::optional<BlockChainKkt::EntryMap> map;
+  if (analysed && analysed->dimension() == dimension) {
+    map = analysed->mapPattern(nonzeros, k.rows.data(), k.cols.data(), false);
+  }
+  std::optional<BlockChainKkt> own;
+  if (!map) {
+    std::optional<BlockChainLayout> layout = ltoKktLayout(shape, dimension);
+    if (!layout) return std::nullopt;
+    own.emplace(std::move(*layout), nonzeros, k.rows.data(), k.cols.data(), false);
+  }
+  BlockChainKkt& solver = map ? *analysed : *own;
   bool factored = false;
   for (const auto& [delta_x, delta_c] : kRegularizations) {
     for (std::size_t v = 0; v < un; ++v) k.values[x_diagonal + v] = base[x_diagonal + v] + delta_x;
     for (std::size_t e = y_diagonal; e < k.values.size(); ++e) k.values[e] = -delta_c;
-    if (!solver.factor(k.values.data())) continue;
+    if (!(map ? solver.factor(*map, k.values.data()) : solver.factor(k.values.data()))) continue;
     const Inertia& inertia = solver.inertia();
     if (inertia.zero == 0 && inertia.positive == n + inequalities &&
         inertia.negative == equalities + inequalities) {

@@ -17,6 +17,7 @@
 #include <optional>
 #include <vector>
 
+#include "solver/kkt/block_chain_kkt.hpp"
 #include "solver/lto/lto_grid.hpp"
 #include "solver/lto/multiplier_resampling.hpp"
 #include "solver/vehicle/vehicle_params.hpp"
@@ -46,11 +47,14 @@ struct RegularizationAdjoint {
 // is singular or its inertia is not that of a strict local minimum (n + m_d positive, m_c + m_d
 // negative eigenvalues): then the regulariser's share is not removed. Also nullopt for an NLP with
 // an energy budget (energy_budget_kwh): its row reaches every point, which the block chain's
-// fronts do not carry.
+// fronts do not carry. `analysed`: the block chain of the solve's own K (the same layout, Ipopt's
+// pattern), whose analysis and storage then factorise K here (BlockChainKkt::mapPattern) instead
+// of a new analysis; null, or a pattern that does not fit it, and K gets its own.
 std::optional<RegularizationAdjoint> regularizationAdjoint(const VehicleParams& vehicle,
                                                            const LtoGrid& grid, double vx_max,
                                                            const std::vector<double>& z,
                                                            const LtoMultipliers& m,
-                                                           std::optional<double> energy_budget_kwh);
+                                                           std::optional<double> energy_budget_kwh,
+                                                           BlockChainKkt* analysed = nullptr);
 
 }  // namespace pitwall

@@ -225,6 +225,79 @@ TEST(BlockChainKkt, RejectsAPatternThatIsNotAChain) {
   }
 }
 
+// The sensitivities' adjoint factorises its own triplets of K with the analysis of Ipopt's
+// pattern (BlockChainKkt::mapPattern): the same matrix in another order and split, through the
+// mapped pattern, must give the fresh analysis' solution and inertia, bit for bit.
+TEST(BlockChainKkt, AnotherPatternOfTheSameSystemReusesTheAnalysis) {
+  const LtoKktShape s = shape(9, 2);
+  std::mt19937 rng(21);
+  const Kkt k = randomLtoKkt(s, 1e-7, rng);
+  BlockChainKkt analysed(*ltoKktLayout(s, s.kktDimension()), static_cast<int>(k.values.size()),
+                         k.rows.data(), k.cols.data(), true);
+  // The same entries, 0-based, in reverse order, every (r, c) written as (c, r), the first
+  // entry split once more.
+  std::vector<int> rows, cols;
+  std::vector<double> values;
+  for (std::size_t e = k.values.size(); e-- > 0;) {
+    rows.push_back(k.cols[e] - 1);
+    cols.push_back(k.rows[e] - 1);
+    values.push_back(k.values[e]);
+  }
+  rows.push_back(rows.front());
+  cols.push_back(cols.front());
+  values.push_back(0.5 * values.front());
+  values.front() *= 0.5;
+  const auto map =
+      analysed.mapPattern(static_cast<int>(values.size()), rows.data(), cols.data(), false);
+  ASSERT_TRUE(map.has_value());
+  EXPECT_EQ(map->nonzeros(), static_cast<int>(values.size()));
+  BlockChainKkt fresh(*ltoKktLayout(s, s.kktDimension()), static_cast<int>(values.size()),
+                      rows.data(), cols.data(), false);
+  ASSERT_TRUE(fresh.factor(values.data()));
+  // A different matrix first, so nothing of it may stay in the storage.
+  std::vector<double> other = k.values;
+  for (double& v : other) v *= -2.0;
+  analysed.factor(other.data());
+  ASSERT_TRUE(analysed.factor(*map, values.data()));
+  EXPECT_EQ(analysed.inertia().negative, fresh.inertia().negative);
+  EXPECT_EQ(analysed.inertia().positive, fresh.inertia().positive);
+  const Eigen::VectorXd b = Eigen::VectorXd::Random(s.kktDimension());
+  Eigen::VectorXd x = b;
+  Eigen::VectorXd y = b;
+  analysed.solve(x.data());
+  fresh.solve(y.data());
+  EXPECT_LT((k.dense * x - b).norm(), 1e-9 * (k.dense.norm() * x.norm()));
+  EXPECT_LT((x - y).norm(), 1e-12 * y.norm());
+}
+
+TEST(BlockChainKkt, MapPatternRefusesWhatTheAnalysisDoesNotHold) {
+  const LtoKktShape s = shape(8, 2);
+  std::mt19937 rng(23);
+  const Kkt k = randomLtoKkt(s, 0.0, rng);
+  const BlockChainKkt analysed(*ltoKktLayout(s, s.kktDimension()),
+                               static_cast<int>(k.values.size()), k.rows.data(), k.cols.data(),
+                               true);
+  const int n = s.variables();
+  const int md = s.inequalities();
+  const int mc = s.equalities();
+  auto mapped = [&](int r, int c) {
+    std::vector<int> rows = k.rows;
+    std::vector<int> cols = k.cols;
+    rows.push_back(r + 1);
+    cols.push_back(c + 1);
+    return analysed.mapPattern(static_cast<int>(rows.size()), rows.data(), cols.data(), true)
+        .has_value();
+  };
+  EXPECT_TRUE(mapped(0, 0));
+  // Inequality 0's multiplier couples to point 0 only: to a variable of point 1 is new.
+  EXPECT_FALSE(mapped(n + md + mc, s.variables_per_point));
+  // A defect row of interval 0 and a point four intervals away: no front holds both.
+  EXPECT_FALSE(mapped(n + md + 1, 4 * 2 * s.variables_per_point + 1));
+  // A slack (a pair's leaf) coupled to anything but its multiplier.
+  EXPECT_FALSE(mapped(n, 0));
+  EXPECT_FALSE(mapped(s.kktDimension(), 0));
+}
+
 TEST(BlockChainKkt, RejectsAnEntryOutsideTheDimension) {
   const LtoKktShape s = shape(4, 1);
   const std::vector<int> rows = {1, s.kktDimension() + 1};
