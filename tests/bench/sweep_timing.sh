@@ -3,7 +3,10 @@
 # wall time from POST /v1/jobs to the sweep's final event, over --repeat runs of each sweep (a
 # fresh server per run, so nothing is cached), median and worst, with the load average before
 # each run, and the CPU seconds the server and its workers spent on the sweep (cpu_s: on an idle
-# 2-core machine the wall time is about cpu_s / 2 plus the chains' imbalance); then every point
+# 2-core machine the wall time is about cpu_s / 2 plus the chains' imbalance), and of the worker
+# processes their CPU time and the time they were runnable but waited for a core
+# (workers_runqueue_wait_s, summed over the workers: on a loaded machine that, not sleeping, is
+# what the wall time beyond cpu_s / 2 is made of); then every point
 # of the last run against a cold solve of the same car
 # (bench_lto_sweep's cold_lap_time_s, an in-process solveLto per point).
 #   tests/bench/sweep_timing.sh [--repeat 3] [--sweep 'mass_kg=150:250:11'] ...
@@ -56,15 +59,37 @@ for sweep in "${sweeps[@]}"; do
     t0=$(date +%s.%N)
     id=$(curl -sf -H 'Content-Type: application/json' \
       -d "{\"type\":\"sweep\",\"track_id\":1,\"options\":{\"params\":$params}}" "$url/v1/jobs" | jq .id)
-    curl -sfN "$url/v1/jobs/$id/events" > /dev/null
+    # While the stream is open: every 0.1 s the scheduler's figures of each worker process
+    # (/proc/PID/schedstat: CPU time, time runnable but waiting for a core), the last sample
+    # of each kept (so up to 0.1 s of a worker's end is missed).
+    curl -sfN "$url/v1/jobs/$id/events" > /dev/null &
+    stream=$!
+    declare -A sched=()
+    while kill -0 "$stream" 2> /dev/null; do
+      for child in $(pgrep -P "$pid"); do
+        s=$(cat "/proc/$child/schedstat" 2> /dev/null) && sched[$child]=$s
+      done
+      sleep 0.1
+    done
+    wait "$stream" || true
     t1=$(date +%s.%N)
+    worker_cpu=0 worker_queue=0 workers=0
+    for child in "${!sched[@]}"; do
+      read -r on_cpu queued _ <<< "${sched[$child]}"
+      worker_cpu=$(echo "$worker_cpu + $on_cpu / 1000000000" | bc -l)
+      worker_queue=$(echo "$worker_queue + $queued / 1000000000" | bc -l)
+      workers=$((workers + 1))
+    done
+    unset sched
     sleep 0.3  # the supervisor reaps the last worker within a poll
     cpu=$(echo "$(cpu_seconds) - $cpu0" | bc -l)
     state=$(curl -sf "$url/v1/jobs/$id" | jq -r .state)
     wall=$(echo "$t1 - $t0" | bc -l)
     times+=("$wall")
     curl -sf "$url/v1/jobs/$id/result" > "$work/table.json"
-    echo "{\"sweep\":\"$sweep\",\"run\":$run,\"state\":\"$state\",\"wall_s\":$wall,\"cpu_s\":$cpu,\"load_before\":\"$load\",\"solved\":$(jq .solved "$work/table.json"),\"points\":$(jq .total "$work/table.json")}"
+    printf '{"sweep":"%s","run":%d,"state":"%s","wall_s":%s,"cpu_s":%s,"worker_processes":%d,"workers_cpu_s":%.2f,"workers_runqueue_wait_s":%.2f,"load_before":"%s","solved":%s,"points":%s}\n' \
+      "$sweep" "$run" "$state" "$wall" "$cpu" "$workers" "$worker_cpu" "$worker_queue" "$load" \
+      "$(jq .solved "$work/table.json")" "$(jq .total "$work/table.json")"
     kill "$pid"; wait "$pid" 2> /dev/null || true; pid=""
   done
   sorted=$(printf '%s\n' "${times[@]}" | sort -g)
