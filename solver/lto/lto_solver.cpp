@@ -260,6 +260,8 @@ struct IpoptRun {
   bool linear_solver_failed = false;
   // Solved with the car's own smoothing of an energy budget's kink: nothing left to narrow.
   bool own_kink = false;
+  // The block chain's analysis of the run's KKT system, for the sensitivities' adjoint.
+  std::shared_ptr<BlockChainKkt> kkt;
 };
 
 // The linear solver an NLP of these options gets: the energy budget's row reaches every point,
@@ -358,6 +360,7 @@ IpoptRun runIpopt(const VehicleParams& vehicle, const LtoGrid& grid, double vx_m
     run.multipliers = nlp->multipliers();
   }
   run.linear_solver_failed = chain && chain->rejected();
+  if (chain && !run.linear_solver_failed) run.kkt = chain->releaseSolver();
   return run;
 }
 
@@ -547,8 +550,8 @@ void finishResult(const Track& track, const VehicleParams& file_vehicle,
     // An extra on a race line that is already good: a failure here (memory in a worker near its
     // limit) must not lose the line.
     try {
-      result.sensitivities =
-          lapTimeSensitivities(file_vehicle, options, grid, run.solution, run.multipliers);
+      result.sensitivities = lapTimeSensitivities(file_vehicle, options, grid, run.solution,
+                                                  run.multipliers, run.kkt.get());
     } catch (const std::exception& e) {
       result.sensitivities = LtoSensitivities{};
       result.sensitivities.error = e.what();
@@ -634,6 +637,8 @@ class GridSolves {
       const LtoMultipliers warm =
           resampleMultipliers(grid, run.multipliers, fine, stageInequalityCount(vehicle_));
       onGrid(result_.refinements + 2, "start");
+      // Not two analyses in memory at once; a coarse run kept as the result then makes its own.
+      run.kkt.reset();
       IpoptRun refined = attempt(fine, resampleSolution(vehicle_, grid, run.solution, fine),
                                  refined_budget, &warm, kink);
       if (!converged(refined.status) && !stopped(refined.status)) {
