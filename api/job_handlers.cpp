@@ -72,8 +72,10 @@ void checkLogFitsTrack(storage::Database& db, std::int64_t log_id,
     return;  // the worker checks it against the track it builds
   }
   const double length = track_facts["length_m"].get<double>();
+  // Logs stored before s_min_m was a fact take the slow path below.
   if (facts.is_object() && facts.value("s_max_m", nlohmann::json()).is_number() &&
-      facts["s_max_m"].get<double>() < length) {
+      facts.value("s_min_m", nlohmann::json()).is_number() &&
+      facts["s_min_m"].get<double>() >= 0.0 && facts["s_max_m"].get<double>() < length) {
     return;
   }
   const auto stored = storage::LogStore(db).findWithSource(log_id);
@@ -170,7 +172,11 @@ ApiResponse createJob(ServiceContext& ctx, const ApiRequest& request) {
                            "of the lap the car is identified from");
       }
       job.log_id = *log_id;
-      job.options = dumpJson(normalizeJobOptions("identify", raw_options, ctx.limits().worker));
+      // The identified car's LTO runs with this server's bounds (the CPU limit under the job
+      // time limit), fixed here as an LTO job's are.
+      nlohmann::json options = normalizeJobOptions("identify", raw_options, ctx.limits().worker);
+      options["lto"] = normalizeLtoOptions({{"model", options.at("model")}}, ctx.limits().worker);
+      job.options = dumpJson(options);
     }
   }
   if (!vehicle_id) vehicle_id = ctx.defaultVehicleId();
@@ -195,11 +201,8 @@ ApiResponse createJob(ServiceContext& ctx, const ApiRequest& request) {
   if (type == "identify") checkLogFitsTrack(db, *job.log_id, *track);
   if (type == "lto" || storage::isSweepType(type) || type == "identify") {
     // An identify job solves the identified car's LTO on the default grid of its model.
-    const nlohmann::json lto_options =
-        type == "identify"
-            ? normalizeLtoOptions({{"model", nlohmann::json::parse(job.options).at("model")}},
-                                  ctx.limits().worker)
-            : nlohmann::json::parse(job.options);
+    const nlohmann::json stored = nlohmann::json::parse(job.options);
+    const nlohmann::json& lto_options = type == "identify" ? stored.at("lto") : stored;
     const nlohmann::json facts = nlohmann::json::parse(track->facts, nullptr, false);
     if (facts.is_object() && facts.value("length_m", nlohmann::json()).is_number() &&
         facts.value("max_abs_curvature_per_m", nlohmann::json()).is_number()) {

@@ -305,6 +305,11 @@ const JobOption* findJobOption(const std::string& job_type, const std::string& n
   return nullptr;
 }
 
+// `pitwall submit` queues LTO and sim jobs; an identify job is queued with the API.
+bool hasCliFlag(const JobOption& option) {
+  return option.job_type == "lto" || option.job_type == "sim";
+}
+
 std::string cliFlagOf(const JobOption& option) {
   std::string flag = "--" + option.name;
   std::replace(flag.begin(), flag.end(), '_', '-');
@@ -335,9 +340,11 @@ json jobOptionFieldsJson(const std::string& job_type, const WorkerBounds& bounds
   for (const JobOption* o : jobOptionsOf(job_type)) {
     const json value = defaultOf(*o, OptionContext{defaults, bounds});
     defaults[o->name] = value;
-    json f = {{"name", o->name},  {"kind", toString(o->kind)}, {"nullable", o->nullable},
-              {"default", value}, {"unit", o->unit},           {"label", o->label},
-              {"doc", o->doc},    {"cli_flag", cliFlagOf(*o)}};
+    json f = {
+        {"name", o->name},         {"kind", toString(o->kind)},
+        {"nullable", o->nullable}, {"default", value},
+        {"unit", o->unit},         {"label", o->label},
+        {"doc", o->doc},           {"cli_flag", hasCliFlag(*o) ? json(cliFlagOf(*o)) : json()}};
     if (o->kind == OptionKind::Integer) {
       f["min"] = static_cast<std::int64_t>(o->min);
       f["max"] = static_cast<std::int64_t>(o->max);
@@ -359,13 +366,17 @@ std::string jobOptionsMarkdown(const WorkerBounds& bounds) {
     md << "| " << type << " option | values | default | unit | what | `pitwall submit` |\n"
        << "|---|---|---|---|---|---|\n";
     for (const JobOption* o : jobOptionsOf(type)) {
-      std::string flag = cliFlagOf(*o);
-      if (o->kind == OptionKind::Boolean) flag += ", --no-" + cliFlagOf(*o).substr(2);
-      for (const std::string& alias : o->cli_aliases) {
-        flag += std::string(", --") + (o->kind == OptionKind::Boolean ? "no-" : "") + alias;
+      std::string flag = "-";
+      if (hasCliFlag(*o)) {
+        flag = cliFlagOf(*o);
+        if (o->kind == OptionKind::Boolean) flag += ", --no-" + cliFlagOf(*o).substr(2);
+        for (const std::string& alias : o->cli_aliases) {
+          flag += std::string(", --") + (o->kind == OptionKind::Boolean ? "no-" : "") + alias;
+        }
+        flag = "`" + flag + "`";
       }
       md << "| `" << o->name << "` | " << rangeText(*o) << " | " << defaultText(*o) << " | "
-         << (o->unit.empty() ? "-" : o->unit) << " | " << cell(o->doc) << " | `" << flag << "` |\n";
+         << (o->unit.empty() ? "-" : o->unit) << " | " << cell(o->doc) << " | " << flag << " |\n";
     }
     md << "\n";
   }

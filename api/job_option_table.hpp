@@ -35,7 +35,7 @@ struct OptionContext {
 };
 
 struct JobOption {
-  std::string job_type;  // "lto" | "sim"
+  std::string job_type;  // "lto" | "sim" | "identify"
   std::string name;      // the key in "options"
   OptionKind kind = OptionKind::Number;
   double min = 0.0;  // Integer, Number

@@ -16,8 +16,12 @@ namespace {
 
 // What a job needs to know of a log without reading it again.
 nlohmann::json logFacts(const DrivenLog& log, const std::string& content) {
-  double s_max = 0.0;
-  for (const SimLogRow& row : log.rows) s_max = std::max(s_max, row.s);
+  double s_min = log.rows.front().s;
+  double s_max = s_min;
+  for (const SimLogRow& row : log.rows) {
+    s_min = std::min(s_min, row.s);
+    s_max = std::max(s_max, row.s);
+  }
   // The header: the first line that is neither blank nor a comment (parseDrivenLog found it).
   nlohmann::json columns = nlohmann::json::array();
   std::string_view rest = content;
@@ -33,6 +37,7 @@ nlohmann::json logFacts(const DrivenLog& log, const std::string& content) {
           {"columns", columns},
           {"time_first_s", log.rows.front().time},
           {"time_last_s", log.rows.back().time},
+          {"s_min_m", s_min},
           {"s_max_m", s_max},
           {"has_position", log.has_position}};
 }
@@ -54,13 +59,14 @@ ApiResponse createLog(ServiceContext& ctx, const ApiRequest& request) {
                        " bytes, the server takes at most " +
                        std::to_string(ctx.limits().max_body_bytes));
   }
+  // A client over its share is refused before its upload is parsed, as tracks are.
+  checkStoredBytesQuota(ctx.db(), ctx.limits().quotas, request.client, upload.content.size());
   DrivenLog log;
   try {
     log = parseDrivenLog(upload.content, std::nullopt, kMaxLogRows);
   } catch (const DrivenLogError& e) {
     throw unreadableLog(e);
   }
-  checkStoredBytesQuota(ctx.db(), ctx.limits().quotas, request.client, upload.content.size());
   storage::LogRecord record;
   record.name = upload.name;
   record.filename = upload.filename;

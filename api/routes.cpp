@@ -162,7 +162,7 @@ const std::vector<Route>& apiRoutes() {
        {},
        createJob,
        true,
-       "Queue an LTO, sim, sweep or identify job; honours Idempotency-Key",
+       "Queue an LTO, sim, sweep, frontier or identify job; honours Idempotency-Key",
        "202",
        "application/json"},
       {"GET",

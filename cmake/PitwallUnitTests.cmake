@@ -6,7 +6,8 @@
 # static (the FSG race line of tests/unit/raceline/fsg_race_line.hpp is one solve per process),
 # which per-test processes solve again and again. The sanitizer build also leaves out the tests
 # of tests/sanitizer_skip.txt, by a negative gtest filter; a suite's ctest runs every other test
-# of it and gtest's output names the one that fails.
+# of it and gtest's output names the one that fails. A suite's TIMEOUT is 900 s, the most
+# ctest.every_test_has_a_timeout allows (TIMEOUT is the per-test limit of the Release build).
 set(PITWALL_SANITIZER_SKIP_LIST ${CMAKE_SOURCE_DIR}/tests/sanitizer_skip.txt)
 
 function(pitwall_unit_tests target)

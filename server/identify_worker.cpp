@@ -31,6 +31,8 @@ using storage::JobOutcome;
 
 // The residuals CSV holds at most this many samples (every k-th of a longer log): a plot's worth.
 constexpr std::size_t kMaxResidualRows = 5000;
+// A stored vehicle's name, as an uploaded one is bounded.
+constexpr std::size_t kMaxIdentifiedNameBytes = 200;
 
 std::string residualsCsv(const std::vector<SampleResidual>& residuals, std::size_t stride) {
   std::ostringstream out;
@@ -56,6 +58,15 @@ JobOutcome failed(json summary, const std::string& error, const std::string& sta
   outcome.final_event_data =
       json{{"state", state}, {"error", error}}.dump(-1, ' ', false, json::error_handler_t::replace);
   return outcome;
+}
+
+// At most `bytes` bytes of `text`, cut at a character boundary: names are stored as UTF-8
+// text, and PostgreSQL refuses half a character.
+std::string utf8Prefix(const std::string& text, std::size_t bytes) {
+  if (text.size() <= bytes) return text;
+  std::size_t end = bytes;
+  while (end > 0 && (static_cast<unsigned char>(text[end]) & 0xC0) == 0x80) --end;
+  return text.substr(0, end);
 }
 
 }  // namespace
@@ -99,8 +110,8 @@ JobOutcome runIdentify(storage::Database& db, storage::JobStore& jobs,
   if (writer.cancelRequested()) return failed(summary, "cancelled by request", "cancelled");
 
   VehicleParams identified = id.vehicle;
-  identified.name =
-      (nominal.name + " (identified from log " + log_record->name + ")").substr(0, 200);
+  identified.name = utf8Prefix(nominal.name + " (identified from log " + log_record->name + ")",
+                               kMaxIdentifiedNameBytes);
   summary["vehicle"] = identified.name;
   try {
     checkTrackFitsCar(track, corridorWidth(corridorOf(identified)));
@@ -109,7 +120,11 @@ JobOutcome runIdentify(storage::Database& db, storage::JobStore& jobs,
   }
   api::WorkerBounds bounds;
   bounds.memory_mib = memory_mib;
-  const json lto_json = api::normalizeLtoOptions({{"model", toString(model)}}, bounds);
+  // The LTO options were normalized when the job was queued, with the server's job time limit
+  // (max_cpu_time_s); a job queued without them takes this worker's defaults.
+  const json lto_json = options.contains("lto")
+                            ? options.at("lto")
+                            : api::normalizeLtoOptions({{"model", toString(model)}}, bounds);
   const LtoOptions lto_options = api::ltoOptionsFromJson(lto_json, track, bounds);
   const LtoResult line = solveLtoWithProgress(jobs, job, track, identified, lto_options);
   summary["lto_options"] = lto_json;
@@ -131,8 +146,9 @@ JobOutcome runIdentify(storage::Database& db, storage::JobStore& jobs,
       makeJobFile(api::kIdentifyResidualsFile, "text/csv", residualsCsv(residuals, stride)));
   summary["residual_samples"] = {{"samples", residuals.size()}, {"stride", stride}};
   summary["status"] = "identified";
+  // No lap_times row: those are keyed by the job's vehicle, the nominal car, and this lap is
+  // the identified car's (it is in the result and the stored line).
   summary["lap_time_s"] = line.lap_time_s;
-  outcome.lap_times_s.push_back(line.lap_time_s);
   outcome.state = "succeeded";
   outcome.result = summary.dump(-1, ' ', false, json::error_handler_t::replace);
   outcome.final_event_data =

@@ -1,6 +1,9 @@
 #include "clients/car/race_line_controller.hpp"
 
 #include <chrono>
+#include <filesystem>
+#include <stdexcept>
+#include <string>
 
 #include "clients/car/first_states.hpp"
 #include "solver/raceline/race_line_file.hpp"
@@ -8,6 +11,27 @@
 #include "solver/vehicle/model_kind.hpp"
 
 namespace pitwall::car {
+namespace {
+
+// A race line is read while the car waits for its next command: only a regular file of a line's
+// size, not a FIFO or a device that would block the loop, nor a file that takes long to read.
+// 16 MiB holds a TUM file of about 200 000 points, 50 times an F1 circuit's line.
+constexpr std::uintmax_t kMaxLineFileBytes = std::uintmax_t{16} << 20;
+
+void checkLineFile(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::file_status status = fs::status(path, ec);
+  if (ec || !fs::exists(status)) return;  // the reader names a file it cannot open
+  if (!fs::is_regular_file(status)) throw std::runtime_error(path + ": not a regular file");
+  const std::uintmax_t bytes = fs::file_size(path, ec);
+  if (!ec && bytes > kMaxLineFileBytes) {
+    throw std::runtime_error(path + ": " + std::to_string(bytes) +
+                             " bytes; a race line file has at most 16 MiB");
+  }
+}
+
+}  // namespace
 
 RaceLineController::RaceLineController(const VehicleParams& vehicle, const Track& track,
                                        const MpcOptions& options, bool centerline_reference,
@@ -55,6 +79,7 @@ std::vector<std::string> RaceLineController::mismatches() const {
 
 LineLoad RaceLineController::load(const std::string& path) {
   const auto start = std::chrono::steady_clock::now();
+  checkLineFile(path);
   std::unique_ptr<Active> next = build(loadRaceLineFile(path));
   // No plan is prepared here: that solve is not capped, and the car's next state waits for this
   // reply. The next control() starts the new line's plan cold, within the step's cap (docs/mpc.md,

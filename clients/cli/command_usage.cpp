@@ -108,8 +108,8 @@ const std::vector<CommandText>& commandTexts() {
        "  pitwall fetch (JOB | --track-id N [--vehicle-id N]) [--format tum|csv|json] --out FILE\n",
        "Downloads a job's race line, or the one deployed for a track and car.\n"},
       {"jobs",
-       "  pitwall jobs [--state S] [--type lto|sim|sweep|frontier|sweep_part] [--track-id N]\n"
-       "               [--vehicle-id N] [--limit N]\n",
+       "  pitwall jobs [--state S] [--type lto|sim|sweep|frontier|identify|sweep_part]\n"
+       "               [--track-id N] [--vehicle-id N] [--limit N]\n",
        "Lists jobs, newest first (a table on stderr, JSON on stdout).\n"},
       {"sweep",
        "  pitwall sweep (--track FILE | --track-id N) [--vehicle FILE | --vehicle-id N]\n"

@@ -360,7 +360,11 @@ IpoptRun runIpopt(const VehicleParams& vehicle, const LtoGrid& grid, double vx_m
     run.multipliers = nlp->multipliers();
   }
   run.linear_solver_failed = chain && chain->rejected();
-  if (chain && !run.linear_solver_failed) run.kkt = chain->releaseSolver();
+  // Only a converged run can be the result the sensitivities are taken at; a failed one's
+  // analysis would stay in memory beside its retry's.
+  const bool result_candidate =
+      run.status == Ipopt::Solve_Succeeded || run.status == Ipopt::Solved_To_Acceptable_Level;
+  if (chain && !run.linear_solver_failed && result_candidate) run.kkt = chain->releaseSolver();
   return run;
 }
 

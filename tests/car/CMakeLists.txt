@@ -72,7 +72,11 @@ add_test(NAME car.load_line_without_path_is_refused
          COMMAND sh -c "printf '{\"type\":\"load_line\"}\\n' | $<TARGET_FILE:mpc-curv> --track ${CAR_FSG} --raceline ${CAR_RACELINE} 2>/dev/null | grep -q '^{\"type\":\"line_rejected\",\"seq\":1,\"ok\":false,\"path\":\"\",\"error\":\"field .path. is missing'")
 add_test(NAME car.load_line_loads_a_line
          COMMAND sh -c "printf '{\"type\":\"load_line\",\"path\":\"${CAR_RACELINE}\"}\\n' | $<TARGET_FILE:mpc-curv> --track ${CAR_FSG} --raceline ${CAR_RACELINE} 2>/dev/null | grep -q '^{\"type\":\"line_loaded\",\"seq\":1,\"ok\":true'")
+# A FIFO would block the control loop in its read: refused by what it is, not read.
+add_test(NAME car.load_line_refuses_a_fifo
+         COMMAND sh -c "d=$(mktemp -d) && mkfifo $d/line && printf '{\"type\":\"load_line\",\"path\":\"'$d/line'\"}\\n' | timeout 20 $<TARGET_FILE:mpc-curv> --track ${CAR_FSG} --raceline ${CAR_RACELINE} 2>/dev/null | grep -q 'line_rejected.*not a regular file'; rc=$?; rm -rf $d; exit $rc")
 set_tests_properties(car.load_line_without_path_is_refused car.load_line_loads_a_line
+                     car.load_line_refuses_a_fifo
                      PROPERTIES FIXTURES_REQUIRED car_raceline TIMEOUT 60)
 
 add_subdirectory(outside_plant)

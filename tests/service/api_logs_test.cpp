@@ -73,7 +73,15 @@ TEST_F(ApiLogsTest, AnIdentifyJobNamesItsLogAndModel) {
   const json job = json::parse(r.body);
   EXPECT_EQ(job.at("type"), "identify");
   EXPECT_EQ(job.at("log_id"), log);
-  EXPECT_EQ(job.at("options"), json({{"model", "car"}}));
+  EXPECT_EQ(job.at("options").at("model"), "car");
+  // The identified car's LTO options are fixed when the job is queued, with this server's
+  // bounds: the CPU limit of an LTO job queued here, not a worker's own default.
+  const api::ApiResponse lto =
+      api::createJob(ctx_, jsonRequest({{"type", "lto"}, {"track_id", track}}));
+  ASSERT_EQ(lto.status, 202) << lto.body;
+  EXPECT_EQ(job.at("options").at("lto").at("max_cpu_time_s"),
+            json::parse(lto.body).at("options").at("max_cpu_time_s"));
+  EXPECT_EQ(job.at("options").at("lto").at("model"), "car");
   EXPECT_TRUE(job.at("identified_vehicle_id").is_null());
   EXPECT_EQ(job.at("links").at("input_log"), "/v1/logs/" + std::to_string(log));
   const json bad_model = problemOf(
@@ -91,6 +99,18 @@ TEST_F(ApiLogsTest, AnIdentifyJobNamesItsLogAndModel) {
       },
       400);
   EXPECT_EQ(no_track.value("field", ""), "track_id") << no_track;
+  // A log behind the start line (s < 0) is not of this track: refused before it is queued,
+  // naming the row, like one past the track's end.
+  const std::int64_t behind =
+      json::parse(upload(kHeader + rows(10, -1.0)).body).at("id").get<std::int64_t>();
+  const json off = problemOf(
+      [&] {
+        api::createJob(
+            ctx_, jsonRequest({{"type", "identify"}, {"track_id", track}, {"log_id", behind}}));
+      },
+      422);
+  EXPECT_EQ(off.value("type", ""), "/problems/log_not_of_track") << off;
+  EXPECT_TRUE(off.contains("line")) << off;
 }
 
 }  // namespace

@@ -35,9 +35,14 @@ TEST(JobOptionTable, EveryOptionIsAFieldWithItsDefaultAndAFlag) {
     for (const json& f : fields) {
       const std::string name = f.at("name");
       EXPECT_EQ(f.at("default"), defaults.at(name)) << name;
-      EXPECT_EQ(f.at("cli_flag").get<std::string>().substr(0, 2), "--") << name;
-      EXPECT_TRUE(flags.insert(f.at("cli_flag")).second)
-          << "two options share " << f.at("cli_flag");
+      // `pitwall submit` queues LTO and sim jobs only: an identify option has no flag.
+      if (std::string(type) == "identify") {
+        EXPECT_TRUE(f.at("cli_flag").is_null()) << name;
+      } else {
+        EXPECT_EQ(f.at("cli_flag").get<std::string>().substr(0, 2), "--") << name;
+        EXPECT_TRUE(flags.insert(f.at("cli_flag")).second)
+            << "two options share " << f.at("cli_flag");
+      }
       EXPECT_FALSE(f.at("doc").get<std::string>().empty()) << name;
     }
   }

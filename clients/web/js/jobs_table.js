@@ -4,7 +4,9 @@
 function lapTimes(job) {
   const r = job.result;
   if (!r) return '';
-  if (job.type === 'lto') return typeof r.lap_time_s === 'number' ? r.lap_time_s.toFixed(3) : '';
+  if (job.type === 'lto' || job.type === 'identify') {
+    return typeof r.lap_time_s === 'number' ? r.lap_time_s.toFixed(3) : '';
+  }
   if (job.type === 'sweep' || job.type === 'frontier') {
     const fastest = r.fastest && r.fastest.lap_time_s;
     return typeof fastest === 'number' ? `fastest ${fastest.toFixed(3)}` : '';
@@ -18,6 +20,7 @@ function typeName(job) {
   if (job.type === 'sweep') return 'sweep';
   if (job.type === 'frontier') return 'frontier';
   if (job.type === 'sweep_part') return `part of #${job.parent_job_id}`;
+  if (job.type === 'identify') return `identify (log #${job.log_id})`;
   return `sim of #${job.lto_job_id}`;
 }
 
