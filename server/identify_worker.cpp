@@ -21,6 +21,7 @@
 #include "solver/vehicle/vehicle_json.hpp"
 #include "storage/log_store.hpp"
 #include "storage/progress_writer.hpp"
+#include "storage/utf8_prefix.hpp"
 
 namespace pitwall::server {
 
@@ -33,6 +34,8 @@ using storage::JobOutcome;
 constexpr std::size_t kMaxResidualRows = 5000;
 // A stored vehicle's name, as an uploaded one is bounded.
 constexpr std::size_t kMaxIdentifiedNameBytes = 200;
+// The job's progress once the fit is done; the identified car's LTO takes it to 1.
+constexpr double kIdentifiedProgress = 0.1;
 
 std::string residualsCsv(const std::vector<SampleResidual>& residuals, std::size_t stride) {
   std::ostringstream out;
@@ -58,15 +61,6 @@ JobOutcome failed(json summary, const std::string& error, const std::string& sta
   outcome.final_event_data =
       json{{"state", state}, {"error", error}}.dump(-1, ' ', false, json::error_handler_t::replace);
   return outcome;
-}
-
-// At most `bytes` bytes of `text`, cut at a character boundary: names are stored as UTF-8
-// text, and PostgreSQL refuses half a character.
-std::string utf8Prefix(const std::string& text, std::size_t bytes) {
-  if (text.size() <= bytes) return text;
-  std::size_t end = bytes;
-  while (end > 0 && (static_cast<unsigned char>(text[end]) & 0xC0) == 0x80) --end;
-  return text.substr(0, end);
 }
 
 }  // namespace
@@ -106,12 +100,13 @@ JobOutcome runIdentify(storage::Database& db, storage::JobStore& jobs,
   summary["log_rows"] = log.rows.size();
   summary["identification"] = identificationJson(id);
   storage::ProgressWriter writer(jobs, job.id, job.attempts);
-  writer.write(0.1, "identified", json{{"identification", summary["identification"]}}.dump());
+  writer.write(kIdentifiedProgress, "identified",
+               json{{"identification", summary["identification"]}}.dump());
   if (writer.cancelRequested()) return failed(summary, "cancelled by request", "cancelled");
 
   VehicleParams identified = id.vehicle;
-  identified.name = utf8Prefix(nominal.name + " (identified from log " + log_record->name + ")",
-                               kMaxIdentifiedNameBytes);
+  identified.name = storage::utf8Prefix(
+      nominal.name + " (identified from log " + log_record->name + ")", kMaxIdentifiedNameBytes);
   summary["vehicle"] = identified.name;
   try {
     checkTrackFitsCar(track, corridorWidth(corridorOf(identified)));
@@ -126,7 +121,8 @@ JobOutcome runIdentify(storage::Database& db, storage::JobStore& jobs,
                             ? options.at("lto")
                             : api::normalizeLtoOptions({{"model", toString(model)}}, bounds);
   const LtoOptions lto_options = api::ltoOptionsFromJson(lto_json, track, bounds);
-  const LtoResult line = solveLtoWithProgress(jobs, job, track, identified, lto_options);
+  const LtoResult line =
+      solveLtoWithProgress(jobs, job, track, identified, lto_options, kIdentifiedProgress);
   summary["lto_options"] = lto_json;
   summary["lto"] = ltoSummaryJson(line);
   if (!line.solved()) {

@@ -28,12 +28,12 @@ storage::JobFile makeJobFile(const std::string& name, const std::string& type,
 
 LtoResult solveLtoWithProgress(storage::JobStore& jobs, const storage::JobRecord& job,
                                const Track& track, const VehicleParams& vehicle,
-                               const LtoOptions& options) {
+                               const LtoOptions& options, double progress_from) {
   storage::ProgressWriter writer(jobs, job.id, job.attempts);
   api::LtoProgressBar bar(options.tolerance);
   const auto finite = [](double v) { return std::isfinite(v) ? json(v) : json(); };
   const LtoProgressCallback progress = [&](const LtoProgress& p) {
-    const double fraction = bar.update(p);
+    const double fraction = progress_from + (1.0 - progress_from) * bar.update(p);
     // "iteration" counts as the result does; the grid says which solve it belongs to.
     const json data = {{"iteration", p.iteration},
                        {"solve_iteration", p.solve_iteration},

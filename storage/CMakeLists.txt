@@ -23,6 +23,7 @@ add_library(pitwall_storage STATIC
   deployment_store.cpp
   regress_store.cpp
   client_usage.cpp
+  utf8_prefix.cpp
 )
 target_include_directories(pitwall_storage PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(pitwall_storage PUBLIC PkgConfig::SQLITE3 PRIVATE PkgConfig::LIBPQ

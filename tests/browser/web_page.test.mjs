@@ -721,11 +721,31 @@ async function openFsgForSweeps() {
 async function runToItsEnd(button) {
   const before = await page.textContent('#sweep-status');
   await page.click(button);
-  await page.waitForFunction((previous) => {
-    const status = document.getElementById('sweep-status').textContent;
-    return status !== previous && /job #\d+ (succeeded|failed|cancelled)/.test(status);
-  }, before, { timeout: SOLVE_TIMEOUT_MS });
+  try {
+    await page.waitForFunction((previous) => {
+      const status = document.getElementById('sweep-status').textContent;
+      return status !== previous && /job #\d+ (succeeded|failed|cancelled)/.test(status);
+    }, before, { timeout: SOLVE_TIMEOUT_MS });
+  } catch (e) {
+    throw new Error(`${e.message}\n${await whatTheServerWasDoing('#sweep-status')}`);
+  }
   assert.match(await page.textContent('#sweep-status'), /job #\d+ succeeded/);
+}
+
+// For a wait that timed out: what the page showed, the newest jobs as the API has them, and
+// the server's log, so a failure says whether the job hung or the page missed its end.
+async function whatTheServerWasDoing(statusSelector) {
+  const shown = await page.textContent(statusSelector).catch((e) => `(unreadable: ${e.message})`);
+  const error = await page.evaluate(() => (document.getElementById('error').hidden ? 'none' :
+    document.getElementById('error').textContent.trim())).catch((e) => `(unreadable: ${e.message})`);
+  const jobs = await apiJson('GET', '/v1/jobs?limit=8').then((r) => r.body.items || r.body)
+    .catch((e) => `(unreadable: ${e.message})`);
+  const brief = Array.isArray(jobs) ? jobs.map((j) => ({
+    id: j.id, type: j.type, state: j.state, progress: j.progress, attempts: j.attempts,
+    parent: j.parent_job_id, error: j.error, started_at: j.started_at, finished_at: j.finished_at,
+  })) : jobs;
+  return `page shows "${shown}", its error box: ${error}, page errors: ${JSON.stringify(pageErrors)}\nnewest jobs: ${JSON.stringify(brief, null, 1)}\n` +
+    `server log (last 4000 characters):\n${server.log().slice(-4000)}`;
 }
 
 // A sweep from the page: lap time against one parameter as a line, against two as a heat map,

@@ -141,6 +141,23 @@ TEST_F(IdentifyJobTest, ALapOnALessGrippyCarGivesItsGripAsAStoredVehicleWithItsL
   }
   EXPECT_LT(channels[1].at("rms_identified").get<double>(),
             channels[1].at("rms_nominal").get<double>());
+
+  // Its progress only goes forward: the fit, then its LTO's iterations from where the fit left.
+  const SseStream stream = readEvents(port(), job.at("id").get<std::int64_t>());
+  double progress = 0.0;
+  bool identified_event = false;
+  int iterations = 0;
+  for (const SseEvent& e : stream.events) {
+    if (e.event == "identified") identified_event = true;
+    if (e.event != "iteration") continue;
+    ++iterations;
+    EXPECT_TRUE(identified_event) << "an LTO iteration before the fit's event";
+    const double p = json::parse(e.data).at("progress").get<double>();
+    EXPECT_GE(p, progress) << "progress went back at iteration event " << iterations;
+    EXPECT_GE(p, 0.1) << e.data;
+    progress = p;
+  }
+  EXPECT_GT(iterations, 5);
 }
 
 TEST_F(IdentifyJobTest, RefusalsFailTheJobWithTheirMessageAndStoreNothing) {

@@ -22,6 +22,7 @@ add_executable(pitwall_service_tests
   sweep_options_test.cpp
   request_guard_test.cpp
   regress_report_test.cpp
+  utf8_prefix_test.cpp
 )
 target_link_libraries(pitwall_service_tests PRIVATE pitwall_api pitwall_regress pitwall_test_postgres
   GTest::gtest_main)
