@@ -712,9 +712,54 @@ async function openFsgForSweeps() {
   await page.goto(`${server.baseUrl}/`);
   await page.waitForSelector('body[data-ready="true"]');
   await page.selectOption('#track-select', String(fsg.id));
+  await page.waitForSelector('#track-select:not([data-loading])');
   await page.waitForSelector('#start-sweep:not([disabled])');
   await page.fill('#lto-options [data-option="nodes"]', '300');
 }
+
+// A click on a start button while the chosen track is still loading used to start nothing but a
+// "Cannot read properties of null" (the buttons were still on from the last track); and a track
+// the user moved away from while it loaded must not replace the one chosen after it.
+test('no job starts on a track that is still loading; a track left while loading is not shown', async () => {
+  const upload = async (file, filename) => (await (await uploadTrack(server.baseUrl,
+    [{ name: 'file', value: await readFile(file), filename }])).json());
+  const fsg = await upload(fsgTrack, 'FSG.yaml');
+  const thin = await upload(path.join(shared, 'data/tracks/amz_fssim/thin.yaml'), 'thin.yaml');
+  assert.ok(fsg.id && thin.id && fsg.id !== thin.id, JSON.stringify([fsg, thin]));
+  await page.goto(`${server.baseUrl}/`);
+  await page.waitForSelector('body[data-ready="true"]');
+  await page.selectOption('#track-select', String(thin.id));
+  await page.waitForSelector('#track-select:not([data-loading])');
+  await page.waitForSelector('#start-sweep:not([disabled])');
+  const thinFacts = await page.textContent('#track-facts');
+  assert.match(thinFacts, /m long/);
+
+  // FSG's answer is held back until the test lets it through.
+  let letThrough;
+  const held = new Promise((resolve) => { letThrough = resolve; });
+  const isFsg = (url) => url.pathname === `/v1/tracks/${fsg.id}`;
+  await page.route(isFsg, async (route) => { await held; await route.continue(); });
+  try {
+    await page.selectOption('#track-select', String(fsg.id));
+    for (const button of ['#start-lto', '#start-sweep', '#start-frontier']) {
+      assert.ok(await page.isDisabled(button), `${button} is on while FSG loads`);
+    }
+    assert.equal(await page.textContent('#track-facts'), '');
+    // Back to thin before FSG's answer came: thin is loaded and shown, and stays so once FSG's
+    // late answer arrives.
+    await page.selectOption('#track-select', String(thin.id));
+    await page.waitForFunction((facts) => document.getElementById('track-facts').textContent === facts, thinFacts);
+    letThrough();
+    await page.waitForSelector('#track-select:not([data-loading])');
+  } finally {
+    letThrough();
+    await page.unroute(isFsg);
+  }
+  assert.equal(await page.textContent('#track-facts'), thinFacts);
+  assert.equal(await page.inputValue('#track-select'), String(thin.id));
+  assert.ok(!(await page.isDisabled('#start-sweep')), "thin's start buttons are on after FSG's late answer");
+  assert.deepEqual(pageErrors, []);
+});
 
 // Starts a sweep or a frontier with its button and waits until it succeeded. The status still
 // names the last one's end until the new one is queued: wait for a new end, not that one.

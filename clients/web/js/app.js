@@ -149,7 +149,11 @@ async function loadTracks(selectedId) {
   return items;
 }
 
+// Counts selectTrack calls: the answer for a track the user has since moved away from is dropped.
+let trackChoice = 0;
+
 async function selectTrack(id) {
+  const choice = ++trackChoice;
   state.track = null;
   state.ltoJob = state.raceLine = state.speedRange = state.simLog = state.analysis = null;
   state.sRange = null;
@@ -162,17 +166,31 @@ async function selectTrack(id) {
   $('downloads').hidden = true;
   $('sim-laps').textContent = '–';
   $('track-facts').textContent = '';
-  if (id) {
-    state.track = await api.track(id);
-    const f = state.track.facts;
-    $('track-facts').textContent =
-      `${f.length_m.toFixed(1)} m long, ${f.min_width_m.toFixed(2)}–${f.max_width_m.toFixed(2)} m ` +
-      `wide, tightest radius ${f.min_radius_m ? f.min_radius_m.toFixed(1) + ' m' : '–'}`;
-    $('track-select').value = String(id);
-  }
-  await loadCompareChoices();
+  // Until the track is loaded nothing can start on it: the buttons still showed the last track.
   updateButtons();
-  redraw();
+  // data-loading: how many choices are still being loaded (what a test waits for).
+  const select = $('track-select');
+  select.dataset.loading = String(Number(select.dataset.loading || 0) + 1);
+  try {
+    if (id) {
+      const track = await api.track(id);
+      if (choice !== trackChoice) return;
+      state.track = track;
+      const f = track.facts;
+      $('track-facts').textContent =
+        `${f.length_m.toFixed(1)} m long, ${f.min_width_m.toFixed(2)}–${f.max_width_m.toFixed(2)} m ` +
+        `wide, tightest radius ${f.min_radius_m ? f.min_radius_m.toFixed(1) + ' m' : '–'}`;
+      select.value = String(id);
+    }
+    await loadCompareChoices();
+    if (choice !== trackChoice) return;
+    updateButtons();
+    redraw();
+  } finally {
+    const loading = Number(select.dataset.loading) - 1;
+    if (loading > 0) select.dataset.loading = String(loading);
+    else delete select.dataset.loading;
+  }
 }
 
 async function uploadTrack(file) {
@@ -371,10 +389,17 @@ async function showLtoJob(job) {
   updateButtons();
 }
 
+// The track a job is started on; the start buttons are off while none is loaded, so this only
+// names the cause should a click come through anyway.
+function chosenTrack() {
+  if (!state.track) throw new Error('no track is loaded yet: pick one (or wait until it has loaded)');
+  return state.track;
+}
+
 async function startLto() {
   const job = await submitJob('lto', {
     type: 'lto',
-    track_id: state.track.id,
+    track_id: chosenTrack().id,
     vehicle_id: Number($('vehicle-select').value),
   });
   if (job && job.state === 'succeeded') await showLto(job);
@@ -393,9 +418,15 @@ function sweepParams() {
   return params;
 }
 
-// The sweep's table, drawn; fetched again as its points come in.
+// The sweep's table, drawn; fetched again as its points come in. A fetch answered after a newer
+// one (the final table's, say) is dropped: it would draw fewer points.
+let sweepTableFetch = 0;
+
 async function showSweepTable(job) {
-  state.sweep = { job, table: await api.result(job.id) };
+  const asked = ++sweepTableFetch;
+  const table = await api.result(job.id);
+  if (asked !== sweepTableFetch) return;
+  state.sweep = { job, table };
   const csv = $('download-sweep');
   csv.href = `/v1/jobs/${job.id}/result?format=csv`;
   csv.download = `pitwall-job-${job.id}-${job.type}.csv`;
@@ -439,7 +470,7 @@ async function startSweep(type) {
                                     {params: sweepParams()};
   const job = await api.createJob({
     type,
-    track_id: state.track.id,
+    track_id: chosenTrack().id,
     vehicle_id: Number($('vehicle-select').value),
     options: {...readOptions(fieldset), ...own},
   });
