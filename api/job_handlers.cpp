@@ -1,5 +1,6 @@
 #include "api/job_handlers.hpp"
 
+#include <algorithm>
 #include <cstdio>
 
 #include "api/client_quotas.hpp"
@@ -115,12 +116,10 @@ ApiResponse jobResponse(int status, const storage::JobRecord& job) {
 ApiResponse createJob(ServiceContext& ctx, const ApiRequest& request) {
   const nlohmann::json body = parseJsonObject(request.body);
   FieldReader in(body, "");
-  const std::string type =
-      in.oneOf("type", {"lto", "sim", "sweep", "frontier", "identify"}).value_or("");
-  if (type.empty()) {
+  const std::string type = in.oneOf("type", storage::submittableJobTypes()).value_or("");
+  if (type.empty())
     throw invalidField("type",
-                       "required: \"lto\", \"sim\", \"sweep\", \"frontier\" or \"identify\"");
-  }
+                       "required: one of " + commaSeparated(storage::submittableJobTypes()));
   std::optional<std::int64_t> track_id = in.integer("track_id", 1, INT64_MAX);
   std::optional<std::int64_t> vehicle_id = in.integer("vehicle_id", 1, INT64_MAX);
   const std::optional<std::int64_t> lto_job_id = in.integer("lto_job_id", 1, INT64_MAX);
@@ -280,12 +279,11 @@ ApiResponse listJobs(ServiceContext& ctx, const ApiRequest& request) {
     filter.state = *state;
   }
   if (auto type = request.queryValue("type")) {
-    if (*type != "lto" && *type != "sim" && !storage::isSweepType(*type) && *type != "sweep_part" &&
-        *type != "identify") {
-      throw ApiError(
-          400, "invalid_parameter", "Invalid query parameter",
-          "type must be lto, sim, sweep, frontier, sweep_part or identify, got '" + *type + "'",
-          nlohmann::json{{"parameter", "type"}});
+    const std::vector<std::string>& types = storage::storedJobTypes();
+    if (std::find(types.begin(), types.end(), *type) == types.end()) {
+      throw ApiError(400, "invalid_parameter", "Invalid query parameter",
+                     "type must be one of " + commaSeparated(types) + ", got '" + *type + "'",
+                     nlohmann::json{{"parameter", "type"}});
     }
     filter.type = *type;
   }

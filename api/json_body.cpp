@@ -129,6 +129,12 @@ std::optional<std::string> FieldReader::string(const std::string& key, std::size
   return value;
 }
 
+std::string commaSeparated(const std::vector<std::string>& values) {
+  std::string list;
+  for (const std::string& value : values) list += (list.empty() ? "" : ", ") + value;
+  return list;
+}
+
 std::optional<std::string> FieldReader::oneOf(const std::string& key,
                                               const std::vector<std::string>& values) {
   std::optional<std::string> value = string(key);
@@ -136,9 +142,8 @@ std::optional<std::string> FieldReader::oneOf(const std::string& key,
   for (const std::string& allowed : values) {
     if (*value == allowed) return value;
   }
-  std::string list;
-  for (const std::string& allowed : values) list += (list.empty() ? "" : ", ") + allowed;
-  throw invalidField(path(key), "must be one of " + list + ", got \"" + *value + "\"");
+  throw invalidField(path(key),
+                     "must be one of " + commaSeparated(values) + ", got \"" + *value + "\"");
 }
 
 std::optional<nlohmann::json> FieldReader::object(const std::string& key) {

@@ -22,6 +22,9 @@ inline constexpr std::size_t kMaxRequestJsonElements = 50000;
 // "json_too_large".
 nlohmann::json parseJsonObject(const std::string& body);
 
+// "a, b, c": the values a field may take, as an error message lists them.
+std::string commaSeparated(const std::vector<std::string>& values);
+
 // Typed, range-checked access to the members of a request object. Every accessor records the
 // key; rejectUnknown() then names the first member nobody asked for, so a typo such as
 // "node" for "nodes" is an error instead of a silently ignored option.

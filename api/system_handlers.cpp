@@ -41,7 +41,7 @@ ApiResponse metrics(ServiceContext& ctx, const ApiRequest&) {
   static const double buckets[] = {0.5, 1, 2, 5, 10, 30, 60, 120, 300, 600};
   out << "# HELP pitwall_job_duration_seconds Wall time from start to finish of finished jobs.\n"
       << "# TYPE pitwall_job_duration_seconds histogram\n";
-  for (const char* type : {"lto", "sim", "sweep", "frontier", "identify"}) {
+  for (const std::string& type : storage::submittableJobTypes()) {
     const std::vector<double> durations = storage::JobStore(db).finishedDurations(type);
     double sum = 0;
     for (const double d : durations) sum += d;

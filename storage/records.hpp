@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace pitwall::storage {
 
@@ -63,9 +64,26 @@ inline bool isSweepType(const std::string& type) {
   return type == "sweep" || type == "frontier";
 }
 
+// The job types a client queues; a sweep_part is queued by its sweep or frontier.
+inline const std::vector<std::string>& submittableJobTypes() {
+  static const std::vector<std::string> types = {"lto", "sim", "sweep", "frontier", "identify"};
+  return types;
+}
+
+// Every type the jobs table holds. The schema's CHECK (the newest migration) lists the same; a
+// storage contract test writes each on both engines.
+inline const std::vector<std::string>& storedJobTypes() {
+  static const std::vector<std::string> types = [] {
+    std::vector<std::string> all = submittableJobTypes();
+    all.push_back("sweep_part");
+    return all;
+  }();
+  return types;
+}
+
 struct JobRecord {
   std::int64_t id = 0;
-  std::string type;   // "lto" | "sim" | "sweep" | "sweep_part" | "identify" | "frontier"
+  std::string type;   // one of storedJobTypes()
   std::string state;  // "queued" | "running" | "succeeded" | "failed" | "cancelled"
   std::int64_t track_id = 0;
   std::int64_t vehicle_id = 0;

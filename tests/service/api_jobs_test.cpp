@@ -58,6 +58,26 @@ TEST_F(ApiJobsTest, BadRequestsNameTheField) {
   EXPECT_TRUE(json::parse(api::listJobs(ctx_, list).body).at("items").empty());
 }
 
+// The list filters on every type the store holds (a sweep's parts too); any other type is a 400
+// that names the ones there are.
+TEST_F(ApiJobsTest, TheListFiltersOnEveryStoredTypeAndNamesThemForAnother) {
+  for (const std::string& type : storage::storedJobTypes()) {
+    api::ApiRequest list;
+    list.query["type"] = type;
+    EXPECT_EQ(api::listJobs(ctx_, list).status, 200) << type;
+  }
+  api::ApiRequest bogus;
+  bogus.query["type"] = "qp";
+  const json problem = problemOf([&] { api::listJobs(ctx_, bogus); }, 400);
+  EXPECT_EQ(problem.value("parameter", ""), "type") << problem.dump();
+  EXPECT_EQ(problem.value("detail", ""),
+            "type must be one of lto, sim, sweep, frontier, identify, sweep_part, got 'qp'");
+  // A part is not queued by a client.
+  EXPECT_EQ(problemOf([&] { submit({{"type", "sweep_part"}, {"track_id", uploadFsg()}}); }, 400)
+                .value("detail", ""),
+            "type: must be one of lto, sim, sweep, frontier, identify, got \"sweep_part\"");
+}
+
 TEST_F(ApiJobsTest, ATrackNarrowerThanTheCarIsRefusedNamingWhere) {
   // A 30 m circle 1.6 m wide: the default car is 1.5 m wide, its corridor with the 10 cm edge
   // margins 1.7 m. FSG (3.3 m at its narrowest) is accepted without a rebuild (its stored

@@ -374,12 +374,13 @@ TEST_P(StorageContract, AVersion8DatabaseTakesLogsAndIdentifyJobs) {
   EXPECT_TRUE(JobStore(*db).create(identify).second);
   // Migrations 9 and 10 each widen the type CHECK (SQLite: by editing the table's stored SQL,
   // which does nothing if its text is not found): after both, every type a build writes is
-  // taken, and the CHECK still refuses others.
-  for (const char* type : {"lto", "sim", "sweep", "sweep_part", "identify", "frontier"}) {
-    EXPECT_NO_THROW(db->execute(
-        std::string("INSERT INTO jobs (type, state, track_id, vehicle_id, options, max_attempts, "
-                    "created_at, turn) VALUES ('") +
-        type + "', 'queued', 1, 1, '{}', 3, '2026-01-01T00:00:00.000Z', 1)"))
+  // taken (the list the API checks requests against), and the CHECK still refuses others.
+  ASSERT_EQ(storedJobTypes().size(), 6u);
+  for (const std::string& type : storedJobTypes()) {
+    EXPECT_NO_THROW(
+        db->execute("INSERT INTO jobs (type, state, track_id, vehicle_id, options, max_attempts, "
+                    "created_at, turn) VALUES ('" +
+                    type + "', 'queued', 1, 1, '{}', 3, '2026-01-01T00:00:00.000Z', 1)"))
         << type;
   }
   EXPECT_ANY_THROW(db->execute(
