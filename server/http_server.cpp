@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "api/client_identity.hpp"
+#include "api/decimal_id.hpp"
 #include "api/last_event_id.hpp"
 #include "api/problem.hpp"
 #include "api/request_guard.hpp"
@@ -350,11 +351,11 @@ void HttpServer::installEventStream() {
     std::int64_t after = 0;
     std::unique_ptr<api::EventStreamSlots::Slot> slot;
     try {
-      // (\d+) matched: at most 18 digits fit an id; more is no job, not a std::out_of_range 500.
+      // (\d+) matched: more than 18 digits is no job, not a std::out_of_range 500.
       const std::string id_text = req.matches[1];
-      if (id_text.size() > 18)
-        throw api::notFound("job", "no job with id " + id_text.substr(0, 40));
-      job_id = std::stoll(id_text);
+      const std::optional<std::int64_t> id = api::parseDecimalId(id_text);
+      if (!id) throw api::notFound("job", "no job with id " + id_text.substr(0, 40));
+      job_id = *id;
       if (!storage::JobStore(ctx_.db()).find(job_id)) {
         throw api::notFound("job", "no job with id " + std::to_string(job_id));
       }
