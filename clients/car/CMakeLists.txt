@@ -6,6 +6,7 @@ add_library(pitwall_car STATIC
   command_message.cpp
   deadline_stats.cpp
   line_reader.cpp
+  signal_flags.cpp
   car_options.cpp
   car_loop.cpp
   first_states.cpp

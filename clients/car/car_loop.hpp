@@ -39,6 +39,8 @@ class CarLoop {
   // An input line that is no state (a command message, answered by the caller): it takes the
   // next seq, which is returned, and changes nothing else.
   long long countOtherLine() { return ++seq_; }
+  // The seq of the last input line answered (0 before the first).
+  long long seq() const { return seq_; }
 
   // What the last step has to say to the operator (empty: nothing): the reason for a stop, or the
   // start of a run of fallback commands.

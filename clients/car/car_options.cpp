@@ -22,6 +22,8 @@ throttle_rate. Every command carries both.
 --model paper (default): the controller predicts with the paper's bicycle model; car: with the
 vehicle file's whole car (aero, load transfer, the Magic Formula with E, wheel inertia, and with
 --settings car the steering and motor lags), docs/vehicle.md "Models".
+A line {"type":"load_line","path":FILE} on stdin, or SIGHUP (the --raceline file, or the last
+one load_line named, read again), loads a new race line between two periods.
 See docs/car.md for the protocol.
 exit codes: 0 stream ended, 2 usage, 3 bad track/race line/vehicle/replay file, 4 stdout closed,
             1 internal error

@@ -2,9 +2,11 @@
 // NDJSON on stdin (or a recorded log with --replay), answers each with one command line on
 // stdout, and ends with deadline statistics on stderr. Everything but the wiring lives in the
 // small testable units next to this file.
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <cerrno>
 #include <chrono>
-#include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <exception>
@@ -21,6 +23,7 @@
 #include "clients/car/line_command.hpp"
 #include "clients/car/line_reader.hpp"
 #include "clients/car/race_line_controller.hpp"
+#include "clients/car/signal_flags.hpp"
 #include "clients/car/state_csv.hpp"
 #include "clients/car/state_message.hpp"
 #include "solver/mpc/mpc_curv.hpp"
@@ -44,26 +47,6 @@ constexpr int kExitUsage = 2;
 constexpr int kExitBadInput = 3;
 constexpr int kExitOutputClosed = 4;
 
-volatile std::sig_atomic_t g_signal = 0;
-
-extern "C" void onSignal(int sig) {
-  g_signal = sig;
-}
-
-// SIGINT/SIGTERM end the run cleanly (statistics still printed): no SA_RESTART, so a blocked
-// read returns and the loop sees the end of input. SIGPIPE is ignored: a closed stdout is a
-// write error we report.
-void installSignalHandlers() {
-  struct sigaction sa;
-  std::memset(&sa, 0, sizeof sa);
-  sa.sa_handler = onSignal;
-  sigemptyset(&sa.sa_mask);
-  sa.sa_flags = 0;
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
-  std::signal(SIGPIPE, SIG_IGN);
-}
-
 struct Setup {
   VehicleParams vehicle;
   std::optional<Track> track;
@@ -83,10 +66,16 @@ bool writeText(const std::string& text) {
   return std::fputc('\n', stdout) != EOF && std::fflush(stdout) == 0;
 }
 
-// {"type":"load_line"}: the reply line, in input order like every command; the old line stays
-// in use unless the new one loaded.
-std::string answerLoadLine(RaceLineController& controller, const LoadLineRequest& request,
-                           long long seq) {
+// What asked for a race line: a load_line line (answered with its seq, in input order), or a
+// SIGHUP (after the command of `after_seq`: no input line is answered).
+struct LineRequestOrigin {
+  long long seq = 0;
+  bool signal = false;
+};
+
+// The reply line to a race line request; the old line stays in use unless the new one loaded.
+std::string answerLineRequest(RaceLineController& controller, const LoadLineRequest& request,
+                              const LineRequestOrigin& origin) {
   nlohmann::ordered_json reply;
   std::string error = request.error;
   LineLoad loaded;
@@ -98,23 +87,30 @@ std::string answerLoadLine(RaceLineController& controller, const LoadLineRequest
     }
   }
   reply["type"] = error.empty() ? "line_loaded" : "line_rejected";
-  reply["seq"] = seq;
+  if (origin.signal) {
+    reply["signal"] = "SIGHUP";
+    reply["after_seq"] = origin.seq;
+  } else {
+    reply["seq"] = origin.seq;
+  }
   reply["ok"] = error.empty();
   reply["path"] = request.path;
+  char at[64];
+  std::snprintf(at, sizeof at, origin.signal ? "SIGHUP after seq %lld" : "seq %lld", origin.seq);
   if (error.empty()) {
     reply["points"] = loaded.points;
     reply["length_m"] = loaded.length_m;
     reply["lap_time_s"] = loaded.lap_time_s;
     reply["load_ms"] = loaded.load_ms;
     for (const std::string& w : loaded.warnings) {
-      std::fprintf(stderr, "mpc-curv: seq %lld: warning: %s\n", seq, w.c_str());
+      std::fprintf(stderr, "mpc-curv: %s: warning: %s\n", at, w.c_str());
     }
-    std::fprintf(stderr, "mpc-curv: seq %lld: race line '%s' loaded (%zu points, %.1f ms)\n", seq,
+    std::fprintf(stderr, "mpc-curv: %s: race line '%s' loaded (%zu points, %.1f ms)\n", at,
                  request.path.c_str(), loaded.points, loaded.load_ms);
   } else {
     reply["error"] = error;
-    std::fprintf(stderr, "mpc-curv: seq %lld: race line not loaded, the old one stays: %s\n", seq,
-                 error.c_str());
+    std::fprintf(stderr, "mpc-curv: %s: race line '%s' not loaded, the old one stays: %s\n", at,
+                 request.path.c_str(), error.c_str());
   }
   return reply.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace);
 }
@@ -136,9 +132,9 @@ int run(const CarOptions& options) {
     return kExitBadInput;
   }
 
-  FilePtr replay;
+  UniqueFd replay;
   if (!options.replay.empty()) {
-    replay.reset(std::fopen(options.replay.c_str(), "rb"));
+    replay = UniqueFd(::open(options.replay.c_str(), O_RDONLY | O_CLOEXEC));
     if (!replay) {
       std::fprintf(stderr, "mpc-curv: cannot open replay log '%s': %s\n", options.replay.c_str(),
                    std::strerror(errno));
@@ -153,9 +149,8 @@ int run(const CarOptions& options) {
   mpc_options.model = *parseModelKind(options.model);
   std::unique_ptr<RaceLineController> controller;
   try {
-    controller = std::make_unique<RaceLineController>(setup.vehicle, *setup.track, mpc_options,
-                                                      options.reference == "centerline",
-                                                      setup.line);
+    controller = std::make_unique<RaceLineController>(
+        setup.vehicle, *setup.track, mpc_options, options.reference == "centerline", setup.line);
   } catch (const RaceLineError& e) {
     std::fprintf(stderr, "mpc-curv: %s\n", e.what());
     return kExitBadInput;
@@ -192,9 +187,9 @@ int run(const CarOptions& options) {
     ready["delay_steps"] = mpc_options.delay_steps;
     ready["track_margin_m"] = controller->mpc().trackMargin();
     ready["actuator"] = options.actuator;
-    ready["prepared"] = nlohmann::ordered_json::array(
-        {"at rest on the race line's start", "at rest on the centre line there",
-         "flying on the race line's start"});
+    ready["prepared"] = nlohmann::ordered_json::array({"at rest on the race line's start",
+                                                       "at rest on the centre line there",
+                                                       "flying on the race line's start"});
     ready["prepared_plans"] = controller->mpc().preparedPlans();
     ready["prepare_ms"] = prepare_ms;
     ready["qp_kernel"] = qpKernelName(controller->mpc().qpKernel());
@@ -203,14 +198,27 @@ int run(const CarOptions& options) {
     std::fprintf(stderr, "%s\n", ready.dump().c_str());
   }
 
-  LineReader reader(replay ? replay.get() : stdin, kMaxStateLineBytes);
+  LineReader reader(replay ? replay.get() : STDIN_FILENO, kMaxStateLineBytes, waitForInput);
+  // SIGHUP reads the race line again from here: the start's file, or the last one load_line named.
+  std::string reload_path = options.raceline;
   std::optional<StateCsv> csv;
   bool first = true;
   bool output_closed = false;
   std::string_view line;
   StateMessage message;
-  while (g_signal == 0) {
+  while (stopSignal() == 0) {
+    // Between two periods, as a load_line is: the next state is answered on the new line.
+    if (takeReloadRequest()) {
+      LoadLineRequest request;
+      request.path = reload_path;
+      if (!writeText(answerLineRequest(*controller, request, {loop.seq(), true}))) {
+        std::fprintf(stderr, "mpc-curv: cannot write to stdout: %s\n", std::strerror(errno));
+        output_closed = true;
+        break;
+      }
+    }
     const LineReader::Result result = reader.next(line);
+    if (result == LineReader::Result::Interrupted) continue;  // a signal: look at the flags
     if (result == LineReader::Result::End) break;
     if (first && replay && result == LineReader::Result::Line) {
       first = false;
@@ -237,7 +245,8 @@ int run(const CarOptions& options) {
     first = false;
     if (!csv && result == LineReader::Result::Line) {
       if (const auto request = parseLineCommand(line)) {
-        if (!writeText(answerLoadLine(*controller, *request, loop.countOtherLine()))) {
+        if (request->ok()) reload_path = request->path;
+        if (!writeText(answerLineRequest(*controller, *request, {loop.countOtherLine(), false}))) {
           std::fprintf(stderr, "mpc-curv: cannot write to stdout: %s\n", std::strerror(errno));
           output_closed = true;
           break;
@@ -265,10 +274,11 @@ int run(const CarOptions& options) {
       std::fprintf(stderr, "%s\n", loop.stats().toJson().c_str());
     }
   }
-  if (g_signal != 0) std::fprintf(stderr, "mpc-curv: signal %d, stopping\n", int(g_signal));
+  const int stopped_by = stopSignal();
+  if (stopped_by != 0) std::fprintf(stderr, "mpc-curv: signal %d, stopping\n", stopped_by);
   std::fprintf(stderr, "%s\n", loop.stats().toJson().c_str());
   if (output_closed) return kExitOutputClosed;
-  return g_signal != 0 ? 128 + int(g_signal) : kExitOk;
+  return stopped_by != 0 ? 128 + stopped_by : kExitOk;
 }
 
 }  // namespace

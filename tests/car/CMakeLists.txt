@@ -79,6 +79,15 @@ set_tests_properties(car.load_line_without_path_is_refused car.load_line_loads_a
                      car.load_line_refuses_a_fifo
                      PROPERTIES FIXTURES_REQUIRED car_raceline TIMEOUT 60)
 
+# SIGHUP reads the race line again (docs/car.md, "Reloading the race line on SIGHUP") while the
+# binary waits for a state: the start's file, then the one load_line named, a broken file and a
+# FIFO refused with the old line kept; SIGTERM still ends the wait.
+add_test(NAME car.sighup_reloads_the_line_file
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sighup_reload_test.sh $<TARGET_FILE:mpc-curv> ${CAR_FSG}
+                 ${CAR_RACELINE})
+set_tests_properties(car.sighup_reloads_the_line_file PROPERTIES FIXTURES_REQUIRED car_raceline
+                     TIMEOUT 120)
+
 add_subdirectory(outside_plant)
 
 pitwall_default_test_timeout(120)

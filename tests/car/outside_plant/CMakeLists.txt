@@ -21,7 +21,7 @@ target_link_libraries(outside_plant PRIVATE nlohmann_json::nlohmann_json yaml-cp
 set(OUTSIDE_DIR ${CMAKE_CURRENT_BINARY_DIR})
 set(OUTSIDE_DATA ${PITWALL_DATA_DIR}/tracks)
 add_test(NAME outside.setup
-         COMMAND sh -c "$<TARGET_FILE:pitwall> vehicle default > ${OUTSIDE_DIR}/car.json && ${CMAKE_CURRENT_SOURCE_DIR}/make_narrow_track.sh ${OUTSIDE_DATA}/epfl_track_database/fsds_default/fsds_default_center_line.csv ${OUTSIDE_DIR}/narrow_fsds_default.csv")
+         COMMAND sh -c "$<TARGET_FILE:pitwall> vehicle default > ${OUTSIDE_DIR}/car.json && ${CMAKE_CURRENT_SOURCE_DIR}/make_narrow_track.sh ${OUTSIDE_DATA}/epfl_track_database/fsds_default/fsds_default_center_line.csv ${OUTSIDE_DIR}/narrow_fsds_default.csv && printf '# s_m; x_m; y_m; psi_rad; kappa_radpm; vx_mps; ax_mps2\\n0.0; 1.0; oops\\n' > ${OUTSIDE_DIR}/broken_line.tum")
 set_tests_properties(outside.setup PROPERTIES FIXTURES_SETUP outside_setup TIMEOUT 60)
 
 # name, track file, flying laps, and the largest flying-lap gap to the LTO [%] at grip 1 / 0.9
@@ -135,3 +135,20 @@ add_test(NAME outside.FSG.load_other_track_line_keeps_the_line
                  --expect-load rejected --min-speed-last-lap 23)
 set_tests_properties(outside.FSG.load_other_track_line_keeps_the_line PROPERTIES
                      FIXTURES_REQUIRED "outside_setup;outside_FSG;outside_Norisring" TIMEOUT 300)
+
+# The same by SIGHUP (docs/car.md, "Reloading the race line on SIGHUP"): the car's supervisor
+# replaces the file the binary was started with and signals it while it waits for its next
+# state. The reply must come within 5 s unasked by any input line, and the laps are judged as
+# above: the last one follows the new line; a broken file is refused and the old line kept.
+add_test(NAME outside.FSG.sighup_reloads_the_line
+         COMMAND outside_plant ${OUTSIDE_FSG_RUN} --load-line ${OUTSIDE_DIR}/FSG_slow.tum
+                 --load-by-signal --expect-load loaded --last-lap-follows new
+                 --max-speed-last-lap 20 --log ${OUTSIDE_DIR}/FSG-sighup.csv)
+set_tests_properties(outside.FSG.sighup_reloads_the_line PROPERTIES
+                     FIXTURES_REQUIRED "outside_setup;outside_FSG;outside_FSG_slow" TIMEOUT 300)
+add_test(NAME outside.FSG.sighup_broken_file_keeps_the_line
+         COMMAND outside_plant ${OUTSIDE_FSG_RUN} --load-line ${OUTSIDE_DIR}/broken_line.tum
+                 --load-by-signal --expect-load rejected --min-speed-last-lap 23
+                 --log ${OUTSIDE_DIR}/FSG-sighup-broken.csv)
+set_tests_properties(outside.FSG.sighup_broken_file_keeps_the_line PROPERTIES
+                     FIXTURES_REQUIRED "outside_setup;outside_FSG" TIMEOUT 300)

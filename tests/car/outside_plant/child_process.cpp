@@ -134,4 +134,10 @@ int ChildProcess::finish(double timeout_s) {
   return -1;
 }
 
+void ChildProcess::sendSignal(int sig) {
+  if (pid_ <= 0 || ::kill(pid_, sig) != 0) {
+    throw std::runtime_error("cannot signal the controller: " + std::string(std::strerror(errno)));
+  }
+}
+
 }  // namespace outside

@@ -22,6 +22,8 @@ class ChildProcess {
   std::string readLine(double timeout_s);
   // Closes its stdin and waits for it to exit; returns the exit status (128 + signal if killed).
   int finish(double timeout_s);
+  // kill(2) on the child, e.g. SIGHUP to make it read its race line again.
+  void sendSignal(int sig);
 
  private:
   int pid_ = -1;

@@ -15,7 +15,7 @@
 //                 [--end-excess M] [--log FILE.csv] [--controller-arg ARG]...
 //                 [--expect-laps K] [--max-excess M] [--max-gap-pct P] [--max-zigzag RAD]
 //                 [--load-line FILE [--load-after-lap K] [--expect-load loaded|rejected]
-//                  [--max-gap-pct-on-new-line P] [--last-lap-follows old|new]]
+//                  [--load-by-signal] [--max-gap-pct-on-new-line P] [--last-lap-follows old|new]]
 //                 [--max-speed-last-lap V] [--min-speed-last-lap V]
 //
 // --load-line: after lap K (default 1) the car sends {"type":"load_line","path":FILE} between two
@@ -23,7 +23,10 @@
 // judged against --raceline's LTO lap (--max-gap-pct), the laps after the next one (which has
 // the change in it) against FILE's (--max-gap-pct-on-new-line). --last-lap-follows: over the last
 // lap the body's mean distance from that line must be under half its mean distance from the
-// other one.
+// other one. --load-by-signal: the controller runs on a copy of --raceline (LOG.line.tum), and
+// the load replaces that copy with FILE (written to a temporary name, then renamed) and sends the
+// controller SIGHUP instead of load_line, while the controller waits for its next state: its
+// reply must come within 5 s, unasked for by any input line.
 //
 // The last line on stdout is one JSON object (status, laps, gaps, excess, zigzag, replies).
 // Exit 0: ran and every --expect/--max check held; 1: a check failed (each is named on stderr);
@@ -34,6 +37,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -80,6 +84,7 @@ struct Options {
   std::string load_line;
   int load_after_lap = 1;
   std::string expect_load;  // "loaded" | "rejected" | "" (no check)
+  bool load_by_signal = false;
   std::optional<double> max_gap_pct_on_new_line, max_speed_last_lap, min_speed_last_lap;
   std::string last_lap_follows;  // "old" | "new" | "" (no check)
 };
@@ -160,6 +165,8 @@ Options parse(int argc, char** argv) {
       o.max_zigzag_rad = numberOf(a, value());
     else if (a == "--load-line")
       o.load_line = value();
+    else if (a == "--load-by-signal")
+      o.load_by_signal = true;
     else if (a == "--load-after-lap")
       o.load_after_lap = static_cast<int>(numberOf(a, value()));
     else if (a == "--expect-load") {
@@ -187,6 +194,9 @@ Options parse(int argc, char** argv) {
   if (o.laps < 1 || o.laps > 50) throw UsageError("--laps must be in [1, 50]");
   if (!o.load_line.empty() && (o.load_after_lap < 1 || o.load_after_lap >= o.laps)) {
     throw UsageError("--load-after-lap must be at least 1 and below --laps");
+  }
+  if (o.load_by_signal && o.load_line.empty()) {
+    throw UsageError("--load-by-signal needs --load-line");
   }
   if (o.beside != 0 && !o.rest) throw UsageError("--start-beside needs --start rest");
   if (o.start_clearance_m < 0.0) throw UsageError("--start-clearance must be >= 0");
@@ -246,6 +256,20 @@ void placeBesideEdge(CarState& x, const Edge& edge, int side, double clearance,
   x.psi = std::atan2(dy, dx);
 }
 
+// Copies `from` over `to` through a temporary name and rename(2), as a car's supervisor replaces
+// the file a running controller reads: it never sees half a file.
+void copyFileAtomically(const std::string& from, const std::string& to) {
+  const std::string tmp = to + ".tmp";
+  {
+    std::ifstream in(from, std::ios::binary);
+    if (!in) throw std::runtime_error("cannot read " + from);
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    out << in.rdbuf();
+    if (!out.flush()) throw std::runtime_error("cannot write " + tmp);
+  }
+  if (std::rename(tmp.c_str(), to.c_str()) != 0) throw std::runtime_error("cannot rename " + tmp);
+}
+
 struct LapLine {
   Point origin;
   double tx, ty;  // unit direction of the race line at its start
@@ -289,8 +313,13 @@ int run(const Options& o) {
 
   const std::string stderr_path =
       (o.log.empty() ? std::string("outside_plant") : o.log) + ".controller.stderr";
-  std::vector<std::string> argv = {o.controller, "--track",   o.track,  "--raceline",
-                                   o.raceline,   "--vehicle", o.vehicle};
+  // With --load-by-signal the controller's line file is a copy that the load replaces.
+  const std::string controller_line =
+      o.load_by_signal ? (o.log.empty() ? std::string("outside_plant") : o.log) + ".line.tum"
+                       : o.raceline;
+  if (o.load_by_signal) copyFileAtomically(o.raceline, controller_line);
+  std::vector<std::string> argv = {o.controller,    "--track",   o.track,  "--raceline",
+                                   controller_line, "--vehicle", o.vehicle};
   argv.insert(argv.end(), o.controller_args.begin(), o.controller_args.end());
   ChildProcess child(argv, stderr_path);
   waitForReady(stderr_path, 120.0);
@@ -338,15 +367,20 @@ int run(const Options& o) {
   double last_lap_distance_old = -1.0, last_lap_distance_new = -1.0;
 
   for (long k = 0; time < max_time - 1e-9; ++k) {
-    if (!o.load_line.empty() && !load_sent &&
-        static_cast<int>(laps.size()) >= o.load_after_lap) {
+    if (!o.load_line.empty() && !load_sent && static_cast<int>(laps.size()) >= o.load_after_lap) {
       load_sent = true;
       const auto asked = std::chrono::steady_clock::now();
       try {
-        child.writeLine(nlohmann::json{{"type", "load_line"}, {"path", o.load_line}}.dump());
-        load_reply = nlohmann::json::parse(child.readLine(30.0));
+        if (o.load_by_signal) {
+          copyFileAtomically(o.load_line, controller_line);
+          child.sendSignal(SIGHUP);
+          load_reply = nlohmann::json::parse(child.readLine(5.0));
+        } else {
+          child.writeLine(nlohmann::json{{"type", "load_line"}, {"path", o.load_line}}.dump());
+          load_reply = nlohmann::json::parse(child.readLine(30.0));
+        }
       } catch (const std::exception& e) {
-        child_error = std::string("load_line: ") + e.what();
+        child_error = std::string(o.load_by_signal ? "SIGHUP: " : "load_line: ") + e.what();
         status = "controller_failed";
         break;
       }
@@ -491,6 +525,12 @@ int run(const Options& o) {
     out["line_load"] = load_reply;
     out["line_load_reply_ms"] = load_reply_ms;
     const std::string got = load_reply.is_object() ? load_reply.value("type", "?") : "none";
+    if (o.load_by_signal && load_reply.is_object() &&
+        (load_reply.value("signal", "") != "SIGHUP" ||
+         load_reply.value("path", "") != controller_line)) {
+      failed.push_back("line load: the reply does not answer SIGHUP for " + controller_line + ": " +
+                       load_reply.dump());
+    }
     if (!o.expect_load.empty() && got != "line_" + o.expect_load) {
       failed.push_back("line load: expected line_" + o.expect_load + ", got " + got + " " +
                        load_reply.dump());
@@ -512,10 +552,10 @@ int run(const Options& o) {
   if (new_line_file) {
     out["last_lap_mean_distance_m"] = {{"old_line", last_lap_distance_old},
                                        {"new_line", last_lap_distance_new}};
-    const bool follows_new = last_lap_distance_new >= 0.0 &&
-                             last_lap_distance_new < 0.5 * last_lap_distance_old;
-    const bool follows_old = last_lap_distance_old >= 0.0 &&
-                             last_lap_distance_old < 0.5 * last_lap_distance_new;
+    const bool follows_new =
+        last_lap_distance_new >= 0.0 && last_lap_distance_new < 0.5 * last_lap_distance_old;
+    const bool follows_old =
+        last_lap_distance_old >= 0.0 && last_lap_distance_old < 0.5 * last_lap_distance_new;
     if ((o.last_lap_follows == "new" && !follows_new) ||
         (o.last_lap_follows == "old" && !follows_old)) {
       failed.push_back("the last lap does not follow the " + o.last_lap_follows +

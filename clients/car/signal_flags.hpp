@@ -1,0 +1,27 @@
+#pragma once
+
+// The car binary's signals (docs/car.md, "Exit codes" and "Reloading the race line on SIGHUP").
+// The handlers only set lock-free atomic flags; the control loop reads them between two periods.
+//   SIGINT, SIGTERM -> stop: the loop ends and the statistics are printed;
+//   SIGHUP          -> reload: the race line file is read again before the next state.
+// None is installed with SA_RESTART, and waitForInput() waits for the input so that a signal
+// that comes while the loop waits for a state is seen at once, not at the next state.
+
+namespace pitwall::car {
+
+void installSignalHandlers();
+
+// The signal that asked the loop to stop (SIGINT or SIGTERM), 0 while none has.
+int stopSignal();
+
+// True once for each run of SIGHUPs since the last call: the reload asked for, taken.
+bool takeReloadRequest();
+
+// Blocks until `fd` is readable (or at its end or in error: the read that follows says which),
+// or until one of the signals above is caught. Returns false when a signal ended the wait or had
+// been caught before it (its flag is set): the caller looks at the flags and waits again. No
+// signal is lost between the look at the flags and the wait: they are blocked in between and
+// unblocked atomically by the wait itself (ppoll).
+bool waitForInput(int fd);
+
+}  // namespace pitwall::car
