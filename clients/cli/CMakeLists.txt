@@ -12,6 +12,7 @@ add_executable(pitwall
   sweep_command.cpp
   sweep_job.cpp
   frontier_command.cpp
+  identify_job_command.cpp
   remote_command_support.cpp
   lap_commands.cpp
   job_option_flags.cpp

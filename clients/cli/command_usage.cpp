@@ -89,7 +89,8 @@ const std::vector<CommandText>& commandTexts() {
        "  --model        the equations of the fit: car (default, the vehicle file's whole car)\n"
        "                 or paper\n"
        "  --out-vehicle  the vehicle file with the identified values\n"
-       "  --track/--out  also solve the identified car's race line on TRACK into RACELINE (TUM)\n"},
+       "  --track/--out  also solve the identified car's race line on TRACK into RACELINE (TUM)\n"
+       "On a pitwall-server, as a job the team can see: pitwall identify-job.\n"},
       {"submit",
        "  pitwall submit (--track FILE [--name N] | --track-id N) [--vehicle FILE | --vehicle-id "
        "N]\n"
@@ -132,6 +133,23 @@ const std::vector<CommandText>& commandTexts() {
        "the table (budget, state, lap time, energy the lap used, seconds per kWh: d lap time /\n"
        "d budget, 0 where the budget does not bind); --csv FILE writes its CSV form.\n"
        "exit 0 succeeded, 1 failed or cancelled, 6 timed out.\n"},
+      {"identify-job",
+       "  pitwall identify-job (--log LOG.csv [--log-name N] | --log-id N)\n"
+       "                       (--track FILE [--name N] | --track-id N)\n"
+       "                       [--vehicle FILE | --vehicle-id N] [--model car|paper]\n"
+       "                       [--idempotency-key K] [--wait [--quiet] [--timeout S]\n"
+       "                       [--out-vehicle FILE] [--out RACELINE [--format tum|csv|json]]]\n",
+       "Queues an identify job, pitwall identify on the server (docs/identify.md). Uploads\n"
+       "the log (the sim's log format; a stored one with --log-id) and the track or vehicle file\n"
+       "when given, then queues the job for the car of --vehicle (default car). --wait follows it "
+       "to\n"
+       "its end and prints the identified grip D of each axle and the mass with their 95%\n"
+       "intervals (a table on stderr, the JSON line on stdout). The server stores the identified\n"
+       "car as a vehicle (identified_vehicle_id) and solves its race line: --out-vehicle writes\n"
+       "that car's vehicle file, --out its race line (TUM by default).\n"
+       "  --model   the equations of the fit and of the LTO: car (the server's default) or paper\n"
+       "exit 0 queued (succeeded with --wait), 1 failed or cancelled, 3 refused (the server's\n"
+       "problem detail is printed: a log it cannot read, a log off the track), 6 timed out.\n"},
       {"compare",
        "  pitwall compare JOB_A JOB_B [--sectors corners|K | --sector-starts S1,S2,...]\n"
        "                  [--lap-a N] [--lap-b N]\n",
@@ -164,9 +182,9 @@ const std::vector<CommandText>& commandTexts() {
 }
 
 bool isRemote(const std::string& name) {
-  static const std::vector<std::string> remote = {"submit", "status",  "wait", "fetch",
-                                                  "jobs",   "compare", "log",  "analysis",
-                                                  "sweep",  "frontier"};
+  static const std::vector<std::string> remote = {"submit", "status",   "wait",        "fetch",
+                                                  "jobs",   "compare",  "log",         "analysis",
+                                                  "sweep",  "frontier", "identify-job"};
   return std::find(remote.begin(), remote.end(), name) != remote.end();
 }
 

@@ -49,22 +49,6 @@ bool writeAtomically(const std::string& path, const std::string& text) {
   return false;
 }
 
-void printTable(const VehicleIdentification& id) {
-  std::fprintf(stderr, "pitwall: identified from %d rows (%.0f independent):\n", id.samples,
-               id.effective_samples);
-  std::fprintf(stderr, "  %-14s %10s %10s %8s %22s\n", "parameter", "file", "identified", "change",
-               "95% interval");
-  for (const IdentifiedParameter& p : id.parameters) {
-    std::fprintf(stderr, "  %-14s %10.4g %10.4g %+7.2f%% [%10.4g, %10.4g]\n", p.key.c_str(),
-                 p.nominal, p.value, 100.0 * (p.value / p.nominal - 1.0), p.ci95_low, p.ci95_high);
-  }
-  std::fprintf(stderr, "  residual rms   %10s %10s\n", "file", "identified");
-  for (const ChannelFit& c : id.channels) {
-    std::fprintf(stderr, "  %-14s %10.4g %10.4g\n", c.name.c_str(), c.rms_nominal,
-                 c.rms_identified);
-  }
-}
-
 }  // namespace
 
 int runIdentifyCommand(const std::vector<std::string>& args) {
@@ -86,12 +70,13 @@ int runIdentifyCommand(const std::vector<std::string>& args) {
     const DrivenLog log = parseDrivenLog(
         readText(log_path, "log"), track ? std::optional<double>(track->length()) : std::nullopt);
     const VehicleIdentification id = identifyVehicle(vehicle, motionSamples(log.rows), options);
-    printTable(id);
+    const nlohmann::json identification = identificationJson(id);
+    std::cerr << "pitwall: " << identificationTable(identification);
     nlohmann::json summary = {{"status", "identified"},
                               {"log", log_path},
                               {"vehicle", vehicle.name},
                               {"model", toString(options.model)},
-                              {"identification", identificationJson(id)}};
+                              {"identification", identification}};
     VehicleParams identified = id.vehicle;
     identified.name = vehicle.name + " (identified from " + log_path + ")";
     if (auto out_vehicle = cl.option("out-vehicle")) {

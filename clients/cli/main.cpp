@@ -44,6 +44,7 @@ int main(int argc, char** argv) {
     if (command == "compare") return runCompareCommand(rest);
     if (command == "sweep") return runSweepCommand(rest);
     if (command == "frontier") return runFrontierCommand(rest);
+    if (command == "identify-job") return runIdentifyJobCommand(rest);
     if (command == "log") return runLogCommand(rest);
     if (command == "analysis") return runAnalysisCommand(rest);
     throw UsageError("unknown command '" + command + "' (pitwall --help lists them)");

@@ -23,5 +23,9 @@ int runSweepCommand(const std::vector<std::string>& args);
 // A frontier job (--energy FROM:TO:POINTS, kWh per lap): the sweep of the energy budget, its
 // table with the energy each lap used and the seconds per kWh.
 int runFrontierCommand(const std::vector<std::string>& args);
+// An identify job (docs/identify.md): the log uploaded (--log FILE) or named (--log-id N), the job
+// queued; with --wait followed to its end, the identified values printed and, with --out-vehicle
+// and --out, the identified car and its race line fetched.
+int runIdentifyJobCommand(const std::vector<std::string>& args);
 
 }  // namespace pitwall::cli

@@ -112,6 +112,34 @@ std::string simResultLine(const nlohmann::json& r) {
   return line;
 }
 
+std::string identificationTable(const nlohmann::json& identification) {
+  char row[160];
+  std::snprintf(row, sizeof row, "identified from %d rows (%.0f independent):\n",
+                identification.value("samples", 0), number(identification, "effective_samples"));
+  std::string text = row;
+  std::snprintf(row, sizeof row, "  %-14s %10s %10s %8s %22s\n", "parameter", "file", "identified",
+                "change", "95% interval");
+  text += row;
+  for (const nlohmann::json& p : identification.at("parameters")) {
+    const double nominal = number(p, "nominal");
+    const double value = number(p, "value");
+    const nlohmann::json& ci = p.at("ci95");
+    std::snprintf(row, sizeof row, "  %-14s %10.4g %10.4g %+7.2f%% [%10.4g, %10.4g]\n",
+                  p.value("key", std::string("?")).c_str(), nominal, value,
+                  100.0 * (value / nominal - 1.0), ci.at(0).get<double>(), ci.at(1).get<double>());
+    text += row;
+  }
+  std::snprintf(row, sizeof row, "  residual rms   %10s %10s\n", "file", "identified");
+  text += row;
+  for (const nlohmann::json& c : identification.at("residuals")) {
+    std::snprintf(row, sizeof row, "  %-14s %10.4g %10.4g\n",
+                  c.value("name", std::string("?")).c_str(), number(c, "rms_nominal"),
+                  number(c, "rms_identified"));
+    text += row;
+  }
+  return text;
+}
+
 std::string jobOutcomeLine(const nlohmann::json& job) {
   std::string line =
       "job " + std::to_string(job.value("id", 0)) + " " + job.value("state", std::string("?"));

@@ -17,6 +17,10 @@ std::string ltoResultLine(const nlohmann::json& result);
 std::string simResultLine(const nlohmann::json& result);
 // The result's "sensitivities" as a text table, one parameter per line, as the JSON sorts them.
 std::string sensitivityTable(const nlohmann::json& result);
+// An identification (identificationJson, the "identification" of an identify job's result) as the
+// table a person reads: "identified from N rows (M independent):", then per parameter the file's
+// value, the identified one, the change and the 95% interval, then each channel's residual rms.
+std::string identificationTable(const nlohmann::json& identification);
 // A job as GET /v1/jobs/{id} gives it: "job 3 succeeded: <result line>", or its error.
 std::string jobOutcomeLine(const nlohmann::json& job);
 

@@ -102,16 +102,21 @@ nlohmann::json ServerClient::postJson(const std::string& path, const nlohmann::j
   return nlohmann::json::parse(check("POST " + path, res->status, res->body, "", false).body);
 }
 
-TrackUpload ServerClient::uploadTrack(const std::string& filename, const std::string& content,
-                                      const std::string& name) {
-  httplib::MultipartFormDataItems items = {{"file", content, filename, "application/octet-stream"},
-                                           {"name", name, "", ""}};
-  auto res = client_->Post("/v1/tracks", headersWith(token_), items);
+HttpReply ServerClient::uploadFile(const std::string& path, const std::string& filename,
+                                   const std::string& content, const std::string& name) {
+  httplib::MultipartFormDataItems items = {{"file", content, filename, "application/octet-stream"}};
+  if (!name.empty()) items.push_back({"name", name, "", ""});
+  auto res = client_->Post(path.c_str(), headersWith(token_), items);
   if (!res) {
     throw RemoteError(kExitUnreachable,
-                      "POST " + base_url_ + "/v1/tracks: " + httplib::to_string(res.error()));
+                      "POST " + base_url_ + path + ": " + httplib::to_string(res.error()));
   }
-  const HttpReply reply = check("upload " + filename, res->status, res->body, "", false);
+  return check("upload " + filename, res->status, res->body, "", false);
+}
+
+TrackUpload ServerClient::uploadTrack(const std::string& filename, const std::string& content,
+                                      const std::string& name) {
+  const HttpReply reply = uploadFile("/v1/tracks", filename, content, name);
   return {nlohmann::json::parse(reply.body), reply.status == 200};
 }
 
@@ -123,6 +128,11 @@ nlohmann::json ServerClient::uploadVehicleFile(const std::string& path) {
   const nlohmann::json doc = nlohmann::json::parse(readFileBytes(path), nullptr, false);
   if (doc.is_discarded()) throw RemoteError(kExitRejected, path + " is not valid JSON");
   return postJson("/v1/vehicles", doc);
+}
+
+nlohmann::json ServerClient::uploadLogFile(const std::string& path, const std::string& name) {
+  return nlohmann::json::parse(
+      uploadFile("/v1/logs", baseName(path), readFileBytes(path), name).body);
 }
 
 bool ServerClient::streamEvents(

@@ -70,6 +70,9 @@ class ServerClient {
   TrackUpload uploadTrackFile(const std::string& path, const std::string& name);
   // Reads a vehicle JSON file (kExitIoError / kExitBadInput) and POSTs it to /v1/vehicles.
   nlohmann::json uploadVehicleFile(const std::string& path);
+  // Reads a driven lap's log (kExitIoError) and uploads it to /v1/logs under its base name (an
+  // empty `name`: the base name without extension, the server's default); the stored log.
+  nlohmann::json uploadLogFile(const std::string& path, const std::string& name);
   HttpReply get(const std::string& path, bool allow_not_modified = false);
   // Streams GET `path` as Server-Sent Events until `on_event` returns false or the server
   // ends the stream. `last_event_id` resumes. Returns false if the connection broke.
@@ -79,6 +82,9 @@ class ServerClient {
   const std::string& baseUrl() const { return base_url_; }
 
  private:
+  // POSTs `content` as the multipart part "file" (and "name" when not empty) to `path`.
+  HttpReply uploadFile(const std::string& path, const std::string& filename,
+                       const std::string& content, const std::string& name);
   HttpReply check(const std::string& what, int status, std::string body, std::string content_type,
                   bool allow_not_modified);
   std::string base_url_;

@@ -97,5 +97,11 @@ endif()
 add_test(NAME cli.identify COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/identify_test.sh
          $<TARGET_FILE:pitwall> ${FSG})
 set_tests_properties(cli.identify PROPERTIES TIMEOUT 300)
+# pitwall identify-job against a real server: the log uploaded, the identify job followed, the
+# identified car and its race line fetched and checked against the API and the plant's grip; a
+# broken log is the server's 400.
+add_test(NAME cli.identify_job_command COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/identify_job_test.sh
+         $<TARGET_FILE:pitwall> $<TARGET_FILE:pitwall-server> ${FSG})
+set_tests_properties(cli.identify_job_command PROPERTIES TIMEOUT 300 LABELS cli)
 
 pitwall_default_test_timeout(300)

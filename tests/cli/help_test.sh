@@ -6,7 +6,7 @@ set -euo pipefail
 pitwall=$1 server=$2 car=$3
 fail() { echo "FAIL: $*" >&2; exit 1; }
 
-commands="track vehicle lto sim identify sweep frontier submit status wait fetch jobs compare log analysis regress"
+commands="track vehicle lto sim identify identify-job sweep frontier submit status wait fetch jobs compare log analysis regress"
 all=$("$pitwall" --help) || fail "pitwall --help exit $?"
 for c in $commands; do
   for h in --help -h; do
@@ -22,7 +22,7 @@ for c in $commands; do
   if grep -q "pitwall $other --track" <<< "$("$pitwall" "$c" --help)"; then fail "pitwall $c --help shows $other"; fi
 done
 # The commands that talk to a server say how to name it; the local ones do not.
-for c in submit status wait fetch jobs compare log analysis sweep frontier; do
+for c in submit status wait fetch jobs compare log analysis sweep frontier identify-job; do
   grep -q 'PITWALL_SERVER' <<< "$("$pitwall" "$c" --help)" || fail "pitwall $c --help does not say how to reach the server"
 done
 if grep -q 'PITWALL_SERVER' <<< "$("$pitwall" lto --help)"; then fail "pitwall lto --help talks of a server"; fi
