@@ -34,12 +34,12 @@ sigset_t handledSignals() {
   return set;
 }
 
-void install(int sig, void (*handler)(int)) {
+void install(int sig, void (*handler)(int), int flags) {
   struct sigaction sa;
   std::memset(&sa, 0, sizeof sa);
   sa.sa_handler = handler;
   sigemptyset(&sa.sa_mask);
-  sa.sa_flags = 0;  // no SA_RESTART: a blocked read returns EINTR
+  sa.sa_flags = flags;
   sigaction(sig, &sa, nullptr);
 }
 
@@ -51,9 +51,12 @@ bool signalCaught() {
 }  // namespace
 
 void installSignalHandlers() {
-  install(SIGINT, onStopSignal);
-  install(SIGTERM, onStopSignal);
-  install(SIGHUP, onReloadSignal);
+  install(SIGINT, onStopSignal, 0);
+  install(SIGTERM, onStopSignal, 0);
+  install(SIGHUP, onReloadSignal, SA_RESTART);
+  // A parent may hand over a blocked mask; these must reach their handlers.
+  const sigset_t handled = handledSignals();
+  pthread_sigmask(SIG_UNBLOCK, &handled, nullptr);
   // A closed stdout is a write error the loop reports, not a reason to die.
   std::signal(SIGPIPE, SIG_IGN);
 }
@@ -73,8 +76,8 @@ bool waitForInput(int fd) {
   bool readable = false;
   if (!signalCaught()) {
     pollfd p{fd, POLLIN, 0};
-    // `before` does not block them (installSignalHandlers() runs with none blocked): a signal
-    // pending now or coming during the wait interrupts it.
+    // `before` does not block them (installSignalHandlers() unblocked them): a signal pending
+    // now or coming during the wait interrupts it.
     const int rc = ppoll(&p, 1, nullptr, &before);
     readable = rc > 0 || (rc < 0 && errno != EINTR);
   }

@@ -4,8 +4,10 @@
 // The handlers only set lock-free atomic flags; the control loop reads them between two periods.
 //   SIGINT, SIGTERM -> stop: the loop ends and the statistics are printed;
 //   SIGHUP          -> reload: the race line file is read again before the next state.
-// None is installed with SA_RESTART, and waitForInput() waits for the input so that a signal
-// that comes while the loop waits for a state is seen at once, not at the next state.
+// waitForInput() waits for the input with ppoll, which a caught signal always interrupts (even
+// with SA_RESTART), so that a signal while the loop waits for a state is seen at once, not at
+// the next state. SIGHUP restarts the other calls (SA_RESTART): a write of a command to a slow
+// reader must not fail because of a reload. SIGINT/SIGTERM do not: they end a blocked write.
 
 namespace pitwall::car {
 
