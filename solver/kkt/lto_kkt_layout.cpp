@@ -5,7 +5,9 @@
 namespace pitwall {
 
 std::optional<BlockChainLayout> ltoKktLayout(const LtoKktShape& shape, int dimension) {
-  if (dimension != shape.kktDimension() || shape.intervals < 2) return std::nullopt;
+  if (dimension != shape.kktDimension() || shape.intervals < 2 || shape.lap_inequalities != 0) {
+    return std::nullopt;
+  }
   const int n = shape.variables();
   const int md = shape.inequalities();
   const int mc = shape.equalities();
@@ -46,6 +48,27 @@ std::optional<BlockChainLayout> ltoKktLayout(const LtoKktShape& shape, int dimen
   // Each slack couples only to its multiplier, which then couples to its point's variables.
   layout.pairs.reserve(static_cast<std::size_t>(md));
   for (int j = 0; j < md; ++j) layout.pairs.push_back({n + j, n + md + mc + j});
+  return layout;
+}
+
+std::optional<BorderedLayout> ltoBorderedKktLayout(const LtoKktShape& shape, int dimension) {
+  if (dimension != shape.kktDimension() || shape.lap_inequalities < 0) return std::nullopt;
+  LtoKktShape chain_shape = shape;
+  chain_shape.lap_inequalities = 0;
+  std::optional<BlockChainLayout> chain = ltoKktLayout(chain_shape, chain_shape.kktDimension());
+  if (!chain) return std::nullopt;
+  BorderedLayout layout;
+  layout.dimension = dimension;
+  // Ipopt's order: [x, s, y_c, y_d], the lap rows last among the inequalities.
+  const int n = shape.variables();
+  const int md = shape.inequalities();
+  const int lap = shape.lap_inequalities;
+  const int mc = shape.equalities();
+  for (int g = 0; g < lap; ++g) {
+    layout.border.push_back(n + md + g);
+    layout.border.push_back(n + (md + lap) + mc + md + g);
+  }
+  layout.chain = std::move(*chain);
   return layout;
 }
 

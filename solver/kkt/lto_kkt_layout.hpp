@@ -20,6 +20,7 @@
 #include <optional>
 
 #include "solver/kkt/block_chain_kkt.hpp"
+#include "solver/kkt/bordered_kkt.hpp"
 
 namespace pitwall {
 
@@ -30,16 +31,25 @@ struct LtoKktShape {
   int defect_rows_per_interval = 0;
   int inequalities_per_point = 0;
   int variables_per_point = 0;
+  int lap_inequalities = 0;  // rows over the whole lap, after every interval's rows
 
   int variables() const { return points * variables_per_point; }
   int equalities() const { return intervals * defect_rows_per_interval; }
   int inequalities() const { return points * inequalities_per_point; }
   // The dimension of the augmented system of the NLP itself. (Ipopt's restoration phase
   // condenses its extra variables onto a system of this same shape.)
-  int kktDimension() const { return variables() + 2 * inequalities() + equalities(); }
+  int kktDimension() const {
+    return variables() + 2 * (inequalities() + lap_inequalities) + equalities();
+  }
 };
 
-// The layout for a system of `dimension`; nullopt when that is not the LTO's own system.
+// The chain's layout for a system of `dimension`; nullopt when that is not the LTO's own system
+// or the shape has lap inequalities (ltoBorderedKktLayout).
 std::optional<BlockChainLayout> ltoKktLayout(const LtoKktShape& shape, int dimension);
+
+// The layout of any system of the shape: the lap inequalities' slacks and multipliers as the
+// border, the chain of the shape without them inside. Nullopt when `dimension` is not the
+// shape's.
+std::optional<BorderedLayout> ltoBorderedKktLayout(const LtoKktShape& shape, int dimension);
 
 }  // namespace pitwall

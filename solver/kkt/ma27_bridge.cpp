@@ -8,7 +8,7 @@
 #include <optional>
 #include <stdexcept>
 
-#include "solver/kkt/block_chain_kkt.hpp"
+#include "solver/kkt/bordered_kkt.hpp"
 
 namespace pitwall {
 namespace {
@@ -16,7 +16,7 @@ namespace {
 struct ActiveSolver {
   bool active = false;
   LtoKktShape shape;
-  std::unique_ptr<BlockChainKkt> kkt;
+  std::unique_ptr<BorderedKkt> kkt;
   bool rejected = false;
   int factorizations = 0;
 };
@@ -48,9 +48,9 @@ void blockChainMa27ad(ipfint* n, ipfint* nz, const ipfint* irn, const ipfint* ic
   s.kkt.reset();
   try {
     if (!s.active) throw std::logic_error("no block-chain scope");
-    std::optional<BlockChainLayout> layout = ltoKktLayout(s.shape, *n);
+    std::optional<BorderedLayout> layout = ltoBorderedKktLayout(s.shape, *n);
     if (!layout) throw std::invalid_argument("not the LTO's KKT system");
-    s.kkt = std::make_unique<BlockChainKkt>(std::move(*layout), *nz, irn, icn, true);
+    s.kkt = std::make_unique<BorderedKkt>(std::move(*layout), *nz, irn, icn, true);
     *ops = s.kkt->factorFlops();
     info[4] = 1;
     info[5] = 1;
@@ -112,7 +112,11 @@ int BlockChainMa27Scope::factorizations() const {
 }
 
 std::unique_ptr<BlockChainKkt> BlockChainMa27Scope::releaseSolver() {
-  return std::move(active().kkt);
+  ActiveSolver& s = active();
+  if (!s.kkt) return nullptr;
+  std::unique_ptr<BlockChainKkt> chain = s.kkt->releaseChain();
+  s.kkt.reset();
+  return chain;
 }
 
 }  // namespace pitwall

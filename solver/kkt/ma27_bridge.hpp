@@ -3,7 +3,8 @@
 // Debian's Ipopt 3.11 is built without HSL, but its MA27 interface calls the four MA27 routines
 // through function pointers that a program may install (LSL_setMA27, HSLLoader.h). This bridge
 // installs routines with MA27's calling convention that factorise with the LTO's block chain
-// (lto_kkt_layout.hpp). Ipopt's own logic is untouched: it reads the inertia from INFO(15),
+// (lto_kkt_layout.hpp), bordered by an energy budget's row when the NLP has one
+// (bordered_kkt.hpp). Ipopt's own logic is untouched: it reads the inertia from INFO(15),
 // regularises on INFO(1) = 3 (singular) and solves through MA27CD, as it would with HSL.
 
 #include <memory>
@@ -27,9 +28,10 @@ class BlockChainMa27Scope {
   // run failed in its linear algebra, not in the NLP.
   bool rejected() const;
   int factorizations() const;
-  // The solver of the last system Ipopt analysed in this scope (null when none fitted), handed
-  // over so its analysis and storage serve a later system of the same shape (the sensitivities'
-  // adjoint, BlockChainKkt::mapPattern). Ipopt must not factorise through this scope after.
+  // The solver of the last system Ipopt analysed in this scope (null when none fitted or the
+  // system had a border), handed over so its analysis and storage serve a later system of the
+  // same shape (the sensitivities' adjoint, BlockChainKkt::mapPattern). Ipopt must not
+  // factorise through this scope after.
   std::unique_ptr<BlockChainKkt> releaseSolver();
 };
 

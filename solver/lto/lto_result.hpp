@@ -71,8 +71,8 @@ struct LtoResult {
   // Ipopt runs the block-chain KKT solver could not take and MUMPS solved instead
   // (LtoLinearSolver::BlockChain).
   int linear_solver_fallbacks = 0;
-  // The one the solves used: as asked for, but MUMPS with an energy budget (the block chain
-  // cannot carry its row); single solves that fell back are counted in linear_solver_fallbacks.
+  // The one the solves used: as asked for (an energy budget's row is the block chain's border,
+  // bordered_kkt.hpp); single solves that fell back are counted in linear_solver_fallbacks.
   LtoLinearSolver linear_solver = LtoLinearSolver::BlockChain;
   LtoScheme scheme = LtoScheme::HermiteSimpson;
   ModelKind model = ModelKind::Paper;  // the equations the line was planned with

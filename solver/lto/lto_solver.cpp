@@ -264,13 +264,6 @@ struct IpoptRun {
   std::shared_ptr<BlockChainKkt> kkt;
 };
 
-// The linear solver an NLP of these options gets: the energy budget's row reaches every point,
-// which the block chain's fronts do not carry, so MUMPS solves those (docs/lto.md "Power and
-// energy").
-LtoLinearSolver kktSolverFor(const LtoOptions& options, LtoLinearSolver asked) {
-  return options.energy_per_lap_kwh ? LtoLinearSolver::Mumps : asked;
-}
-
 // One Ipopt solve of the LTO on `grid` from `guess`. Progress is reported as `where` says (the
 // grid, the stage, and in `iteration` the iterations of the solves before this one), so a
 // multi-grid solve reports one sequence that ends at the result's iteration count.
@@ -300,11 +293,12 @@ IpoptRun runIpopt(const VehicleParams& vehicle, const LtoGrid& grid, double vx_m
   opts->SetIntegerValue("print_level", options.print_level);
   opts->SetStringValue("sb", "yes");
   std::optional<BlockChainMa27Scope> chain;
-  if (kktSolverFor(options, linear_solver) == LtoLinearSolver::BlockChain) {
+  if (linear_solver == LtoLinearSolver::BlockChain) {
     const SchemeTable& table = schemeTable(grid.scheme);
+    // An energy budget's row reaches every point: the border around the chain.
     chain.emplace(LtoKktShape{grid.pointCount(), grid.intervalCount(), table.points_per_interval,
                               table.defect_blocks * State::kSize, stageInequalityCount(vehicle),
-                              kStageVars});
+                              kStageVars, options.energy_per_lap_kwh ? 1 : 0});
     // Ipopt's MA27 interface, with the block chain behind it (ma27_bridge.hpp). The system is
     // not scaled: Ipopt would need HSL's MC19 for that, and MUMPS runs unscaled here too.
     opts->SetStringValue("linear_solver", "ma27");
@@ -502,7 +496,7 @@ LtoResult resultFor(const LtoGrid& grid, const LtoOptions& options) {
   result.track_length_m = grid.length;
   result.scheme = options.scheme;
   result.model = options.model;
-  result.linear_solver = kktSolverFor(options, options.linear_solver);
+  result.linear_solver = options.linear_solver;
   return result;
 }
 

@@ -46,8 +46,8 @@ struct RegularizationAdjoint {
 // ltoVehicle) on `grid` with speed limit vx_max; nullopt when K, even regularised as Ipopt does,
 // is singular or its inertia is not that of a strict local minimum (n + m_d positive, m_c + m_d
 // negative eigenvalues): then the regulariser's share is not removed. Also nullopt for an NLP with
-// an energy budget (energy_budget_kwh): its row reaches every point, which the block chain's
-// fronts do not carry. `analysed`: the block chain of the solve's own K (the same layout, Ipopt's
+// an energy budget (energy_budget_kwh): K here is built without the budget's row, which Ipopt's
+// solves carry as the border of a bordered chain (bordered_kkt.hpp). `analysed`: the block chain of the solve's own K (the same layout, Ipopt's
 // pattern), whose analysis and storage then factorise K here (BlockChainKkt::mapPattern) instead
 // of a new analysis; null, or a pattern that does not fit it, and K gets its own.
 std::optional<RegularizationAdjoint> regularizationAdjoint(const VehicleParams& vehicle,

@@ -10,102 +10,15 @@
 
 #include "solver/kkt/block_chain_kkt.hpp"
 #include "solver/kkt/lto_kkt_layout.hpp"
-#include "tests/unit/qp/allocation_counter.hpp"
+#include "tests/unit/kkt/random_lto_kkt.hpp"
 
 namespace pitwall {
 namespace {
 
-// A random matrix with the LTO's KKT pattern, as triplets (1-based, either triangle, some
-// entries split into duplicates), and its dense copy.
-struct Kkt {
-  std::vector<int> rows;
-  std::vector<int> cols;
-  std::vector<double> values;
-  Eigen::MatrixXd dense;
-};
-
-// What to make hard about the random system.
-struct Twist {
-  double slack_scale = 1.0;    // scales every slack's Sigma (drawn in [0.1, 10])
-  int copied_row = -1;         // this defect row of interval 1 becomes 0.3 x the one before
-  bool flat_last_var = false;  // variable 0 of the last interval's points: no curvature at all
-};
-
-Kkt randomLtoKkt(const LtoKktShape& s, double delta_c, std::mt19937& rng, Twist twist = {}) {
-  std::normal_distribution<double> g;
-  std::uniform_real_distribution<double> positive(0.1, 10.0);
-  const int dim = s.kktDimension();
-  const int n = s.variables();
-  const int md = s.inequalities();
-  const int mc = s.equalities();
-  Kkt k;
-  k.dense = Eigen::MatrixXd::Zero(dim, dim);
-  int entry = 0;
-  auto add = [&](int i, int j, double v) {
-    // Alternate triangles, and split every third entry in two.
-    const bool upper = (entry++ % 2) == 1;
-    const int r = upper ? j : i;
-    const int c = upper ? i : j;
-    if (entry % 3 == 0) {
-      k.rows.insert(k.rows.end(), {r + 1, r + 1});
-      k.cols.insert(k.cols.end(), {c + 1, c + 1});
-      k.values.insert(k.values.end(), {0.25 * v, 0.75 * v});
-    } else {
-      k.rows.push_back(r + 1);
-      k.cols.push_back(c + 1);
-      k.values.push_back(v);
-    }
-    k.dense(i, j) += v;
-    if (i != j) k.dense(j, i) += v;
-  };
-  const int vpp = s.variables_per_point;
-  const int last_points = (s.intervals - 1) * s.points_per_interval;
-  auto flat = [&](int p, int v) { return twist.flat_last_var && p >= last_points && v == 0; };
-  for (int p = 0; p < s.points; ++p) {
-    for (int a = 0; a < vpp; ++a) {
-      for (int b = 0; b <= a; ++b) add(p * vpp + a, p * vpp + b, flat(p, a) ? 0.0 : g(rng));
-    }
-  }
-  std::vector<double> previous;
-  for (int k2 = 0; k2 < s.intervals; ++k2) {
-    for (int r = 0; r < s.defect_rows_per_interval; ++r) {
-      const int row = n + md + k2 * s.defect_rows_per_interval + r;
-      const bool copy = k2 == 1 && r == twist.copied_row;
-      std::vector<double> coefficients;
-      for (int q = 0; q <= s.points_per_interval; ++q) {
-        const int p = (k2 * s.points_per_interval + q) % s.points;
-        for (int v = 0; v < vpp; ++v) {
-          const double c = copy ? 0.3 * previous[coefficients.size()] : g(rng);
-          coefficients.push_back(c);
-          add(row, p * vpp + v, c);
-        }
-      }
-      add(row, row, -delta_c);
-      previous = coefficients;
-    }
-  }
-  for (int j = 0; j < md; ++j) {
-    const int slack = n + j;
-    const int mult = n + md + mc + j;
-    const int p = j / s.inequalities_per_point;
-    add(slack, slack, twist.slack_scale * positive(rng));
-    add(mult, slack, -1.0);
-    add(mult, mult, -delta_c);
-    for (int v = 0; v < vpp; ++v) add(mult, p * vpp + v, flat(p, v) ? 0.0 : g(rng));
-  }
-  return k;
-}
-
-LtoKktShape shape(int intervals, int points_per_interval) {
-  LtoKktShape s;
-  s.intervals = intervals;
-  s.points_per_interval = points_per_interval;
-  s.points = intervals * points_per_interval;
-  s.defect_rows_per_interval = 3 * points_per_interval;
-  s.inequalities_per_point = 2;
-  s.variables_per_point = 4;
-  return s;
-}
+using test::Kkt;
+using test::randomLtoKkt;
+using test::smallLtoShape;
+using test::Twist;
 
 void expectMatchesDense(const LtoKktShape& s, double delta_c, unsigned seed, Twist twist = {}) {
   std::mt19937 rng(seed);
@@ -131,13 +44,13 @@ void expectMatchesDense(const LtoKktShape& s, double delta_c, unsigned seed, Twi
 }
 
 TEST(BlockChainKkt, HermiteSimpsonLayoutMatchesTheDenseSolveAndInertia) {
-  expectMatchesDense(shape(7, 2), 0.0, 1);
-  expectMatchesDense(shape(12, 2), 1e-6, 2);
+  expectMatchesDense(smallLtoShape(7, 2), 0.0, 1);
+  expectMatchesDense(smallLtoShape(12, 2), 1e-6, 2);
 }
 
 TEST(BlockChainKkt, EulerLayoutMatchesTheDenseSolveAndInertia) {
-  expectMatchesDense(shape(9, 1), 0.0, 3);
-  expectMatchesDense(shape(2, 1), 1e-8, 4);
+  expectMatchesDense(smallLtoShape(9, 1), 0.0, 3);
+  expectMatchesDense(smallLtoShape(2, 1), 1e-8, 4);
 }
 
 TEST(BlockChainKkt, TinySlackCurvatureLosesNoAccuracy) {
@@ -146,7 +59,7 @@ TEST(BlockChainKkt, TinySlackCurvatureLosesNoAccuracy) {
     SCOPED_TRACE(scale);
     Twist twist;
     twist.slack_scale = scale;
-    expectMatchesDense(shape(8, 2), 0.0, 21, twist);
+    expectMatchesDense(smallLtoShape(8, 2), 0.0, 21, twist);
   }
 }
 
@@ -155,8 +68,8 @@ TEST(BlockChainKkt, LastIntervalWithoutCurvatureStillFactorises) {
   // the constraints, not singular.
   Twist twist;
   twist.flat_last_var = true;
-  expectMatchesDense(shape(6, 2), 0.0, 23, twist);
-  expectMatchesDense(shape(6, 1), 0.0, 24, twist);
+  expectMatchesDense(smallLtoShape(6, 2), 0.0, 23, twist);
+  expectMatchesDense(smallLtoShape(6, 1), 0.0, 24, twist);
 }
 
 TEST(BlockChainKkt, ReportsDependentDefectRows) {
@@ -164,7 +77,7 @@ TEST(BlockChainKkt, ReportsDependentDefectRows) {
   // must hear (to regularise) rather than get a step of size 1e30.
   for (unsigned seed = 1; seed <= 6; ++seed) {
     SCOPED_TRACE(seed);
-    const LtoKktShape s = shape(5, 2);
+    const LtoKktShape s = smallLtoShape(5, 2);
     std::mt19937 rng(seed);
     Twist twist;
     twist.copied_row = 1;
@@ -176,25 +89,16 @@ TEST(BlockChainKkt, ReportsDependentDefectRows) {
 }
 
 TEST(BlockChainKkt, FactorAndSolveAllocateNothing) {
-  const LtoKktShape s = shape(30, 2);
+  const LtoKktShape s = smallLtoShape(30, 2);
   std::mt19937 rng(7);
   const Kkt k = randomLtoKkt(s, 0.0, rng);
   BlockChainKkt solver(*ltoKktLayout(s, s.kktDimension()), static_cast<int>(k.values.size()),
                        k.rows.data(), k.cols.data(), true);
-  Eigen::VectorXd x = Eigen::VectorXd::Ones(s.kktDimension());
-  long allocations = 0;
-  {
-    test::AllocationWindow window;
-    const bool ok = solver.factor(k.values.data());
-    solver.solve(x.data());
-    allocations = window.count();
-    EXPECT_TRUE(ok);
-  }
-  EXPECT_EQ(allocations, 0);
+  EXPECT_EQ(test::factorAndSolveAllocations(solver, k), 0);
 }
 
 TEST(BlockChainKkt, ReportsASingularSystem) {
-  const LtoKktShape s = shape(6, 2);
+  const LtoKktShape s = smallLtoShape(6, 2);
   std::mt19937 rng(9);
   Kkt k = randomLtoKkt(s, 0.0, rng);
   // Zero every entry of one defect row: its multiplier is then free.
@@ -208,7 +112,7 @@ TEST(BlockChainKkt, ReportsASingularSystem) {
 }
 
 TEST(BlockChainKkt, RejectsAPatternThatIsNotAChain) {
-  const LtoKktShape s = shape(8, 2);
+  const LtoKktShape s = smallLtoShape(8, 2);
   std::mt19937 rng(13);
   Kkt k = randomLtoKkt(s, 0.0, rng);
   // Couple the first interval's defect row to a point four intervals away.
@@ -229,7 +133,7 @@ TEST(BlockChainKkt, RejectsAPatternThatIsNotAChain) {
 // pattern (BlockChainKkt::mapPattern): the same matrix in another order and split, through the
 // mapped pattern, must give the fresh analysis' solution and inertia, bit for bit.
 TEST(BlockChainKkt, AnotherPatternOfTheSameSystemReusesTheAnalysis) {
-  const LtoKktShape s = shape(9, 2);
+  const LtoKktShape s = smallLtoShape(9, 2);
   std::mt19937 rng(21);
   const Kkt k = randomLtoKkt(s, 1e-7, rng);
   BlockChainKkt analysed(*ltoKktLayout(s, s.kktDimension()), static_cast<int>(k.values.size()),
@@ -271,7 +175,7 @@ TEST(BlockChainKkt, AnotherPatternOfTheSameSystemReusesTheAnalysis) {
 }
 
 TEST(BlockChainKkt, MapPatternRefusesWhatTheAnalysisDoesNotHold) {
-  const LtoKktShape s = shape(8, 2);
+  const LtoKktShape s = smallLtoShape(8, 2);
   std::mt19937 rng(23);
   const Kkt k = randomLtoKkt(s, 0.0, rng);
   const BlockChainKkt analysed(*ltoKktLayout(s, s.kktDimension()),
@@ -299,7 +203,7 @@ TEST(BlockChainKkt, MapPatternRefusesWhatTheAnalysisDoesNotHold) {
 }
 
 TEST(BlockChainKkt, RejectsAnEntryOutsideTheDimension) {
-  const LtoKktShape s = shape(4, 1);
+  const LtoKktShape s = smallLtoShape(4, 1);
   const std::vector<int> rows = {1, s.kktDimension() + 1};
   const std::vector<int> cols = {1, 1};
   EXPECT_THROW(BlockChainKkt(*ltoKktLayout(s, s.kktDimension()), 2, rows.data(), cols.data(), true),
@@ -310,7 +214,7 @@ TEST(BlockChainKkt, RejectsAnEntryOutsideTheDimension) {
 // not the rows; a relay with an index outside the system, a row that is also a source, or copies
 // that no front eliminates is refused.
 TEST(BlockChainKkt, FrontsCarryTheRelaysInsteadOfTheClosingRows) {
-  const LtoKktShape s = shape(6, 2);
+  const LtoKktShape s = smallLtoShape(6, 2);
   const auto layout = ltoKktLayout(s, s.kktDimension());
   ASSERT_TRUE(layout.has_value());
   EXPECT_EQ(layout->relay.source.size(), static_cast<std::size_t>(s.variables_per_point));
@@ -322,7 +226,7 @@ TEST(BlockChainKkt, FrontsCarryTheRelaysInsteadOfTheClosingRows) {
 }
 
 TEST(BlockChainKkt, RejectsABrokenRelay) {
-  const LtoKktShape s = shape(6, 2);
+  const LtoKktShape s = smallLtoShape(6, 2);
   std::mt19937 rng(17);
   const Kkt k = randomLtoKkt(s, 0.0, rng);
   auto build = [&](const BlockChainLayout& layout) {
@@ -343,7 +247,7 @@ TEST(BlockChainKkt, RejectsABrokenRelay) {
 }
 
 TEST(LtoKktLayout, TakesOnlyTheNlpsOwnSystem) {
-  const LtoKktShape s = shape(10, 2);
+  const LtoKktShape s = smallLtoShape(10, 2);
   EXPECT_TRUE(ltoKktLayout(s, s.kktDimension()).has_value());
   // A system with two more variables per constraint row (as an uncondensed restoration
   // phase would have) is not the LTO's.

@@ -90,7 +90,7 @@ TEST(LtoPower, OnAStraightTheSpeedFollowsTheClosedFormOfConstantPower) {
   EXPECT_GT(run.back()->vx - first.vx, 3.0) << "accelerates over " << distance << " m";
   // 7.5e-4 when this was written, over 171 m from 20.3 to 25.5 m/s.
   EXPECT_LT(worst, 1.5e-3) << "over " << distance << " m from " << first.vx << " to "
-                         << run.back()->vx << " m/s";
+                           << run.back()->vx << " m/s";
   RecordProperty("max_relative_speed_residual", std::to_string(worst));
 }
 
@@ -149,22 +149,54 @@ TEST(LtoPower, SecondsPerKwhFromTheMultiplierMatchFiniteDifferencesOnFsg) {
 }
 
 TEST(LtoPower, ABudgetSolveReportsTheLinearSolverItUsed) {
-  // The block chain asked for (the default) on the stadium: the free lap's NLP goes to it; a
-  // budget's row (10 kWh, far from binding) forces MUMPS, and the result says so.
+  // On the stadium with a budget (10 kWh, far from binding): the block chain (the default)
+  // takes the budget's row as its border, so no run falls back and the result names it; MUMPS
+  // asked for is MUMPS used.
   LtoOptions options;
   options.refine = false;
   options.sensitivities = false;
   ASSERT_EQ(options.linear_solver, LtoLinearSolver::BlockChain);
-  const LtoResult free_lap = solveLto(stadiumTrack(), defaultVehicle(), options);
   options.energy_per_lap_kwh = 10.0;
-  const LtoResult budget_lap = solveLto(stadiumTrack(), defaultVehicle(), options);
-  ASSERT_TRUE(free_lap.solved()) << free_lap.message;
-  ASSERT_TRUE(budget_lap.solved()) << budget_lap.message;
-  EXPECT_EQ(free_lap.linear_solver, LtoLinearSolver::BlockChain);
-  EXPECT_EQ(budget_lap.linear_solver, LtoLinearSolver::Mumps);
-  EXPECT_EQ(ltoSummaryJson(free_lap).at("linear_solver"), "block-chain");
-  EXPECT_EQ(ltoSummaryJson(budget_lap).at("linear_solver"), "mumps");
-  EXPECT_EQ(budget_lap.linear_solver_fallbacks, 0);
+  const LtoResult chain_lap = solveLto(stadiumTrack(), defaultVehicle(), options);
+  options.linear_solver = LtoLinearSolver::Mumps;
+  const LtoResult mumps_lap = solveLto(stadiumTrack(), defaultVehicle(), options);
+  ASSERT_TRUE(chain_lap.solved()) << chain_lap.message;
+  ASSERT_TRUE(mumps_lap.solved()) << mumps_lap.message;
+  EXPECT_EQ(chain_lap.linear_solver, LtoLinearSolver::BlockChain);
+  EXPECT_EQ(chain_lap.linear_solver_fallbacks, 0);
+  EXPECT_EQ(mumps_lap.linear_solver, LtoLinearSolver::Mumps);
+  EXPECT_EQ(ltoSummaryJson(chain_lap).at("linear_solver"), "block-chain");
+  EXPECT_EQ(ltoSummaryJson(mumps_lap).at("linear_solver"), "mumps");
+  EXPECT_NEAR(chain_lap.lap_time_s, mumps_lap.lap_time_s, 1e-6 * mumps_lap.lap_time_s);
+}
+
+// The fixture's binding budget on FSG went through the bordered block chain; MUMPS, which shares
+// no code with it, must find the same lap: the same time, energy and seconds per kWh, in about
+// as many iterations (both factorise the same matrices).
+TEST(LtoPower, ABudgetSolveWithTheBlockChainGivesMumpsLapOnFsg) {
+  const FsgBudget& b = fsgBudget();
+  ASSERT_TRUE(b.budget_lap.solved()) << b.budget_lap.message;
+  EXPECT_EQ(b.budget_lap.linear_solver, LtoLinearSolver::BlockChain);
+  EXPECT_EQ(b.budget_lap.linear_solver_fallbacks, 0);
+  LtoOptions o = b.options;
+  o.tolerance = LtoOptions{}.tolerance;  // as the fixture's budget lap was solved
+  o.linear_solver = LtoLinearSolver::Mumps;
+  const LtoResult mumps = solveLto(test::fsgTrack(), defaultVehicle(), o);
+  ASSERT_TRUE(mumps.solved()) << mumps.message;
+  EXPECT_EQ(mumps.linear_solver, LtoLinearSolver::Mumps);
+  EXPECT_EQ(b.budget_lap.nodes, mumps.nodes);
+  EXPECT_NEAR(b.budget_lap.lap_time_s, mumps.lap_time_s, 1e-6 * mumps.lap_time_s);
+  EXPECT_NEAR(b.budget_lap.energy_per_lap_kwh, mumps.energy_per_lap_kwh,
+              1e-6 * mumps.energy_per_lap_kwh);
+  ASSERT_TRUE(b.budget_lap.seconds_per_kwh.has_value());
+  ASSERT_TRUE(mumps.seconds_per_kwh.has_value());
+  EXPECT_NEAR(*b.budget_lap.seconds_per_kwh, *mumps.seconds_per_kwh,
+              1e-4 * std::abs(*mumps.seconds_per_kwh));
+  EXPECT_NEAR(b.budget_lap.iterations, mumps.iterations, 0.1 * mumps.iterations);
+  RecordProperty("block_chain_iterations", std::to_string(b.budget_lap.iterations));
+  RecordProperty("mumps_iterations", std::to_string(mumps.iterations));
+  RecordProperty("block_chain_solve_s", std::to_string(b.budget_lap.solve_time_s));
+  RecordProperty("mumps_solve_s", std::to_string(mumps.solve_time_s));
 }
 
 TEST(LtoPower, TheLapTimeDoesNotRiseWithTheBudgetOnFsg) {
