@@ -168,6 +168,10 @@ TEST(LtoPower, ABudgetSolveReportsTheLinearSolverItUsed) {
   EXPECT_EQ(ltoSummaryJson(chain_lap).at("linear_solver"), "block-chain");
   EXPECT_EQ(ltoSummaryJson(mumps_lap).at("linear_solver"), "mumps");
   EXPECT_NEAR(chain_lap.lap_time_s, mumps_lap.lap_time_s, 1e-6 * mumps_lap.lap_time_s);
+  RecordProperty("block_chain_iterations", std::to_string(chain_lap.iterations));
+  RecordProperty("mumps_iterations", std::to_string(mumps_lap.iterations));
+  RecordProperty("block_chain_solve_s", std::to_string(chain_lap.solve_time_s));
+  RecordProperty("mumps_solve_s", std::to_string(mumps_lap.solve_time_s));
 }
 
 // The fixture's binding budget on FSG went through the bordered block chain; MUMPS, which shares
