@@ -54,4 +54,4 @@ target_include_directories(pitwall_api PUBLIC ${CMAKE_SOURCE_DIR} ${PITWALL_GENE
 add_dependencies(pitwall_api pitwall_version)
 target_link_libraries(pitwall_api PUBLIC pitwall_job_options pitwall_storage pitwall_solver
   nlohmann_json::nlohmann_json)
-pitwall_precompile_headers(pitwall_api EIGEN JSON)
+pitwall_precompile_headers(pitwall_api REUSE_FROM pitwall_solver)

@@ -14,7 +14,7 @@ add_library(pitwall_car STATIC
 )
 target_include_directories(pitwall_car PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(pitwall_car PUBLIC pitwall_solver)
-pitwall_precompile_headers(pitwall_car EIGEN JSON)
+pitwall_precompile_headers(pitwall_car REUSE_FROM pitwall_solver)
 
 add_executable(mpc-curv main.cpp)
 target_link_libraries(mpc-curv PRIVATE pitwall_car)

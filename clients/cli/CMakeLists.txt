@@ -21,7 +21,7 @@ add_executable(pitwall
 target_include_directories(pitwall PRIVATE ${CMAKE_SOURCE_DIR})
 target_link_libraries(pitwall PRIVATE pitwall_solver pitwall_job_options pitwall_server_client
   pitwall_regress)
-pitwall_precompile_headers(pitwall EIGEN JSON HTTPLIB)
+pitwall_precompile_headers(pitwall REUSE_FROM pitwall_regress)
 
 # The client side of the HTTP API, shared by the remote commands and `pitwall regress`.
 add_library(pitwall_server_client STATIC

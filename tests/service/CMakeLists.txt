@@ -27,5 +27,5 @@ target_link_libraries(pitwall_service_tests PRIVATE pitwall_api pitwall_regress 
   GTest::gtest_main)
 target_compile_definitions(pitwall_service_tests PRIVATE PITWALL_DATA_DIR="${PITWALL_DATA_DIR}"
   PITWALL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-pitwall_precompile_headers(pitwall_service_tests EIGEN JSON GTEST)
+pitwall_precompile_headers(pitwall_service_tests REUSE_FROM pitwall_unit_tests)
 pitwall_unit_tests(pitwall_service_tests TIMEOUT 300)
