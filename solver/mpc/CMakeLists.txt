@@ -26,10 +26,12 @@ if(PITWALL_QP_AVX2)
   # keep one of each, and generic code could end up calling AVX2 instructions (SIGILL on an
   # older CPU). So: link it into one relocatable object with its COMDAT groups resolved, then
   # make every symbol local except the two entry points. tests/unit/mpc checks the result.
+  # GNU ld by name: with clang CMAKE_LINKER is ld.lld, which has no --force-group-allocation.
+  find_program(PITWALL_GNU_LD NAMES ld.bfd REQUIRED)
   set(_isolated ${CMAKE_CURRENT_BINARY_DIR}/mpc_qp_avx2_isolated.o)
   add_custom_command(
     OUTPUT ${_isolated}
-    COMMAND ${CMAKE_LINKER} -r --force-group-allocation -o ${_isolated}.tmp
+    COMMAND ${PITWALL_GNU_LD} -r --force-group-allocation -o ${_isolated}.tmp
             $<TARGET_OBJECTS:pitwall_mpc_qp_avx2>
     COMMAND ${CMAKE_OBJCOPY} --keep-global-symbol=_ZN7pitwall15mpcQpLayoutAvx2Ev
             --keep-global-symbol=_ZN7pitwall19makeMpcQpEngineAvx2EiRKNS_13OcpQpSettingsE
