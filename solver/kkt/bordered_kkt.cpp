@@ -64,6 +64,7 @@ BorderedKkt::BorderedKkt(BorderedLayout layout, int nonzeros, const int* rows, c
                                   std::to_string(rows[e]) + ", " + std::to_string(cols[e]) +
                                   ") outside the dimension " + std::to_string(dimension_));
     }
+    if (b == 0) continue;  // no border: the chain takes the whole pattern as it is (below)
     const int sr = slot_of[r];
     const int sc = slot_of[c];
     if (sr < 0 && sc < 0) {
