@@ -761,6 +761,50 @@ test('no job starts on a track that is still loading; a track left while loading
   assert.deepEqual(pageErrors, []);
 });
 
+// The comparison menus list the chosen track's jobs. Their fetch for a track the user has left
+// used to be answered after the next track's and fill the menus with the left track's jobs.
+test('the comparison menus hold the chosen track\'s jobs when the last track\'s answer comes late', async () => {
+  const upload = async (file, filename) => (await (await uploadTrack(server.baseUrl,
+    [{ name: 'file', value: await readFile(file), filename }])).json());
+  const thin = await upload(path.join(shared, 'data/tracks/amz_fssim/thin.yaml'), 'thin.yaml');
+  const small = await upload(path.join(shared, 'data/tracks/eufs_sim_qut/small_track.csv'), 'small_track.csv');
+  assert.ok(thin.id && small.id && thin.id !== small.id, JSON.stringify([thin, small]));
+  const queued = await apiJson('POST', '/v1/jobs', { type: 'lto', track_id: thin.id });
+  assert.equal(queued.status, 202, JSON.stringify(queued.body));
+  assert.equal((await jobEnded(queued.body.id)).state, 'succeeded');
+  const succeededLtos = async (trackId) => (await apiJson('GET',
+    `/v1/jobs?type=lto&state=succeeded&track_id=${trackId}&limit=200`)).body.items.map((j) => String(j.id));
+  const thinJobs = await succeededLtos(thin.id);
+  assert.ok(thinJobs.includes(String(queued.body.id)), JSON.stringify(thinJobs));
+
+  await page.goto(`${server.baseUrl}/`);
+  await page.waitForSelector('body[data-ready="true"]');
+  // thin's list of LTO jobs is held back until small_track is chosen and shown.
+  let letThrough;
+  const held = new Promise((resolve) => { letThrough = resolve; });
+  let seen;
+  const asked = new Promise((resolve) => { seen = resolve; });
+  const isThinsLtos = (url) => url.pathname === '/v1/jobs' && url.searchParams.get('type') === 'lto' &&
+    url.searchParams.get('track_id') === String(thin.id);
+  await page.route(isThinsLtos, async (route) => { seen(); await held; await route.continue(); });
+  try {
+    await page.selectOption('#track-select', String(thin.id));
+    await asked;
+    await page.selectOption('#track-select', String(small.id));
+    await page.waitForFunction((n) => document.getElementById('track-select').dataset.loading === n, '1');
+    letThrough();
+    await page.waitForSelector('#track-select:not([data-loading])');
+  } finally {
+    letThrough();
+    await page.unroute(isThinsLtos);
+  }
+  const smallJobs = await succeededLtos(small.id);
+  const listed = await page.$$eval('#compare-a optgroup[label="race lines (LTO)"] option', (os) => os.map((o) => o.value));
+  assert.deepEqual(listed, smallJobs, `thin's jobs ${JSON.stringify(thinJobs)} in small_track's menu`);
+  assert.equal(await page.inputValue('#track-select'), String(small.id));
+  assert.deepEqual(pageErrors, []);
+});
+
 // Starts a sweep or a frontier with its button and waits until it succeeded. The status still
 // names the last one's end until the new one is queued: wait for a new end, not that one.
 async function runToItsEnd(button) {

@@ -750,9 +750,14 @@ function simLabel(job) {
   return `#${job.id} sim ${best} on #${job.lto_job_id}, car ${job.vehicle_id}`;
 }
 
+// Counts loadCompareChoices calls: only the newest one fills the menus, so the jobs of a track the
+// user has since moved away from (its answer came late) never replace the chosen track's.
+let compareChoicesCall = 0;
+
 // The succeeded LTO jobs of the selected track, newest first: A defaults to the second newest,
 // B to the newest, the usual question being "what did the last change do".
 async function loadCompareChoices(chosen = {}) {
+  const call = ++compareChoicesCall;
   const a = $('compare-a');
   const b = $('compare-b');
   const keepA = chosen.a ? String(chosen.a) : a.value;
@@ -764,6 +769,7 @@ async function loadCompareChoices(chosen = {}) {
       api.jobs({ type: 'lto', state: 'succeeded', track_id: state.track.id, limit: 200 }),
       api.jobs({ type: 'sim', state: 'succeeded', track_id: state.track.id, limit: 200 }),
     ]);
+    if (call !== compareChoicesCall) return;
     for (const select of [a, b]) {
       const lines = document.createElement('optgroup');
       lines.label = 'race lines (LTO)';
