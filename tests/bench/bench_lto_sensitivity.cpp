@@ -8,7 +8,8 @@
 // (default: FSG, every parameter that enters the model). Checked: |value - fd| <= 2% of |fd|, or
 // <= 1e-4 s on the effect of 1%. "fd_objective" is the same difference of the objective (lap time
 // + regulariser): the envelope theorem's own quantity; fd_lap - fd_objective is the
-// regulariser's share.
+// regulariser's share. "forward_*" and "backward_*" are the one-sided differences against the
+// nominal car re-solved at the same tolerance.
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -114,6 +115,13 @@ int main(int argc, char** argv) {
         const bool pass = ok && (error <= 0.02 * std::abs(fd) || error <= 1e-4);
         row["fd_s_per_percent"] = fd;
         row["fd_objective_s_per_percent"] = fd_objective;
+        // One-sided differences: where they part as the step shrinks, the optimal lap has a kink
+        // at p (an inequality's active set changes there) and the central one is their mean.
+        const double one_side = 0.01 / step;
+        row["forward_s_per_percent"] = (lap[0] - centre.lap_time_s) * one_side;
+        row["backward_s_per_percent"] = (centre.lap_time_s - lap[1]) * one_side;
+        row["forward_objective_s_per_percent"] = (objective[0] - centre.objective) * one_side;
+        row["backward_objective_s_per_percent"] = (centre.objective - objective[1]) * one_side;
         row["relative_error"] = fd != 0.0 ? error / std::abs(fd) : error;
         row["absolute_error_s"] = error;
         row["resolves_solved"] = ok;

@@ -80,6 +80,44 @@ TEST(LapTimeSensitivity, MatchesCentralDifferencesOfResolvesOnFsg) {
   }
 }
 
+// The value is the lap's local slope. Where the optimal lap curves over 1% of the parameter, the
+// +-1% difference is a secant of that curve and not the slope: the tyres' shape factors C on FSG
+// differ from it by 20-30%. The slope lies between the two one-sided secants (the lap is convex
+// or concave there over the step), and the central difference converges onto it as the step
+// shrinks: within 2% at +-0.01%.
+TEST(LapTimeSensitivity, IsTheLocalSlopeWhereTheLapCurvesOverOnePercent) {
+  const NominalFsg& n = nominal();
+  ASSERT_TRUE(n.result.solved()) << n.result.message;
+  LtoOptions check = n.options;
+  check.sensitivities = false;
+  check.tolerance = 1e-10;
+  const LtoResult centre = resolveLto(test::fsgTrack(), defaultVehicle(), check, n.point);
+  ASSERT_TRUE(centre.solved()) << centre.message;
+  for (const std::string key : {"tire_front.C", "tire_rear.C"}) {
+    SCOPED_TRACE(key);
+    const ParameterSensitivity* p = find(n.result.sensitivities, key);
+    ASSERT_NE(p, nullptr);
+    ASSERT_TRUE(p->seconds_per_percent.has_value());
+    const auto lapAt = [&](double relative) {
+      VehicleParams car = defaultVehicle();
+      findVehicleField(key)->member(car) = p->value * (1.0 + relative);
+      const LtoResult r = resolveLto(test::fsgTrack(), car, check, n.point);
+      EXPECT_TRUE(r.solved()) << r.message;
+      return r.lap_time_s;
+    };
+    // The effects of 1% from each side, and the central difference at +-1% and +-0.01%.
+    const double forward = lapAt(0.01) - centre.lap_time_s;
+    const double backward = centre.lap_time_s - lapAt(-0.01);
+    const double secant = 0.5 * (forward + backward);
+    const double fine = (lapAt(1e-4) - lapAt(-1e-4)) / 2e-2;
+    const double value = *p->seconds_per_percent;
+    EXPECT_GT(std::abs(value - secant), 0.1 * std::abs(secant)) << "the lap no longer curves here";
+    EXPECT_GE(value, std::min(forward, backward));
+    EXPECT_LE(value, std::max(forward, backward));
+    EXPECT_NEAR(value, fine, 0.02 * std::abs(fine));
+  }
+}
+
 // On the 21_05_2023 centre line the solution is degenerate (K is singular as it stands; Ipopt's
 // regularisation delta_c = 1e-9 makes it factorise): the regulariser's share is still removed,
 // and the mass's value still matches the re-solves.
