@@ -29,9 +29,10 @@ inline constexpr bool kFullPlantModelSteeringLag = true;
 // input, which hands a braking tail on from step to step; one proximal QP a step did not lift it
 // (Sochi's long left-hander with the targets wiring braked along the whole plan for 6 s with no
 // row active). Driver: the input of a driver heading for the terminal speed bound (the cold
-// start's rollout): the full-plant suite laps 0.4% faster (F1 circuits 0.9%), but a QP of the
-// car binary's fault replay failed and a first reply from a moved plan strayed 0.37 m from the
-// converged run (0.27 m repeated). DriverThrottle: the driver's throttle, the repeated steering.
+// start's rollout), but its steering made a QP of the car binary's fault replay fail.
+// DriverThrottle (the default): the driver's throttle and the repeated steering; with it the
+// targets wiring laps within 0.5% of the rates one (docs/mpc.md "The driver's throttle in the
+// tail").
 enum class MpcTail { Repeated, DriverThrottle, Driver };
 
 struct MpcOptions {
@@ -100,7 +101,7 @@ struct MpcOptions {
   int sqp_iterations = 1;  // real-time iteration: one QP per control step
   // The new last stage of the shifted plan each step (MpcTail, docs/mpc.md "The shifted plan's
   // last stage").
-  MpcTail tail = MpcTail::Repeated;
+  MpcTail tail = MpcTail::DriverThrottle;
   int cold_start_iterations = 8;  // SQP iterations on the first call / after reset()
   // After a failed QP: true = re-linearise on the shifted previous plan (QP started cold) for
   // recovery_sqp_iterations; false = a fresh rollout with cold_start_iterations, whose work the
