@@ -240,6 +240,8 @@ TermWeights adjointWeights(const VehicleParams& vehicle, const LtoGrid& grid,
   }
   TermWeights w;
   rowWeights(grid, inequalities, rows, w);
+  // The budget's row (the last inequality): w's entry there weighs the lap's energy.
+  if (adj.lap_rows == 1) w.energy = adj.inequality.back();
   w.row_upper.resize(adj.slack.size());
   for (std::size_t d = 0; d < adj.slack.size(); ++d) {
     w.row_upper[d] = -adj.slack[d] * adj.sigma_slack[d];
@@ -301,6 +303,12 @@ LtoSensitivities lapTimeSensitivities(const VehicleParams& file_vehicle, const L
   if (adjoint) {
     result.adjoint_delta_x = adjoint->delta_x;
     result.adjoint_delta_c = adjoint->delta_c;
+  }
+  if (adjoint && adjoint->lap_rows == 1) {
+    // dJ*/du = -lambda_E for the budget u; R's share: dR*/du = -w^T dF/du, and u enters F only
+    // through the budget slack's barrier term -Sigma_s u, so dR*/du = w_s Sigma_s.
+    result.lap_seconds_per_kwh =
+        -multipliers.energy - adjoint->slack.back() * adjoint->sigma_slack.back();
   }
   for (const VehicleField& field : vehicleFields()) {
     if (isControllerWeight(field.path)) continue;

@@ -101,11 +101,14 @@ struct LtoResult {
   double energy_per_lap_kwh = 0.0;
   double max_accumulator_power_kw = 0.0;
   // With an energy budget (LtoOptions::energy_per_lap_kwh): the budget, and what one more kWh
-  // of it is worth, -d(lap time)/d(budget) from the budget row's multiplier [s/kWh] (0 when the
-  // budget does not bind). It is the objective's derivative; the regulariser's share of it is
-  // small against the lap time's (docs/lto.md).
+  // of it is worth, d(lap time)/d(budget) [s/kWh] (negative; 0 when the budget does not bind):
+  // the budget row's multiplier -lambda with the regulariser's share taken off by the
+  // sensitivities' adjoint (LtoSensitivities::lap_seconds_per_kwh). Without that adjoint
+  // (sensitivities off, or a K it cannot factorise) it is -lambda, the objective's derivative,
+  // and seconds_per_kwh_is_lap_time is false.
   std::optional<double> energy_budget_kwh;
   std::optional<double> seconds_per_kwh;
+  bool seconds_per_kwh_is_lap_time = false;
   std::vector<RaceLinePoint> points;
   // d(lap time)/d(parameter) for the vehicle file's parameters, from the solution's multipliers
   // (lap_time_sensitivity.hpp); computed when LtoOptions::sensitivities and the solve converged.

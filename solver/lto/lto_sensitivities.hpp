@@ -37,6 +37,9 @@ struct LtoSensitivities {
   // a regular solution).
   double adjoint_delta_x = 0.0;
   double adjoint_delta_c = 0.0;
+  // With an energy budget and the regulariser's share removed: d(lap time)/d(budget) [s/kWh],
+  // the budget multiplier's -lambda less the regulariser's share (LtoResult::seconds_per_kwh).
+  std::optional<double> lap_seconds_per_kwh;
   double compute_time_s = 0.0;
   // Why they could not be computed for a solved line (computed false), else empty.
   std::string error;  // wall time of the computation, beside LtoResult::solve_time_s

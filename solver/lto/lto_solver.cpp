@@ -550,6 +550,10 @@ void finishResult(const Track& track, const VehicleParams& file_vehicle,
     try {
       result.sensitivities = lapTimeSensitivities(file_vehicle, options, grid, run.solution,
                                                   run.multipliers, run.kkt.get());
+      if (result.seconds_per_kwh && result.sensitivities.lap_seconds_per_kwh) {
+        result.seconds_per_kwh = result.sensitivities.lap_seconds_per_kwh;
+        result.seconds_per_kwh_is_lap_time = true;
+      }
     } catch (const std::exception& e) {
       result.sensitivities = LtoSensitivities{};
       result.sensitivities.error = e.what();

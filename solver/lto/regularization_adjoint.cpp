@@ -9,6 +9,7 @@
 #include <IpTNLP.hpp>
 
 #include "solver/kkt/block_chain_kkt.hpp"
+#include "solver/kkt/bordered_kkt.hpp"
 #include "solver/kkt/lto_kkt_layout.hpp"
 #include "solver/lto/lto_nlp.hpp"
 #include "solver/model/jet.hpp"
@@ -56,10 +57,11 @@ struct Triplets {
 std::optional<RegularizationAdjoint> regularizationAdjoint(
     const VehicleParams& vehicle, const LtoGrid& grid, double vx_max, const std::vector<double>& z,
     const LtoMultipliers& m, std::optional<double> energy_budget_kwh, BlockChainKkt* analysed) {
-  if (energy_budget_kwh) return std::nullopt;
   using Index = Ipopt::Index;
-  // The NLP the solve built: its Jacobian, Hessian and bounds are K's, from the same code.
-  Ipopt::SmartPtr<LtoNlp> nlp = new LtoNlp(vehicle, grid, vx_max, {}, {});
+  // The NLP the solve built: its Jacobian, Hessian and bounds are K's, from the same code. An
+  // energy budget is one more inequality row, the NLP's last, over every point.
+  Ipopt::SmartPtr<LtoNlp> nlp = new LtoNlp(vehicle, grid, vx_max, {}, {}, energy_budget_kwh);
+  const int lap_rows = energy_budget_kwh ? 1 : 0;
   Index n = 0, mrows = 0, nnz_jac = 0, nnz_h = 0;
   Ipopt::TNLP::IndexStyleEnum style = Ipopt::TNLP::C_STYLE;
   nlp->get_nlp_info(n, mrows, nnz_jac, nnz_h, style);
@@ -71,14 +73,18 @@ std::optional<RegularizationAdjoint> regularizationAdjoint(
   std::vector<double> jv(jr.size());
   std::vector<Index> hr(static_cast<std::size_t>(nnz_h)), hc(hr.size());
   std::vector<double> hv(hr.size());
+  // The rows' multipliers in the NLP's order: the intervals' rows, then the budget's.
+  std::vector<double> lambda = m.lambda;
+  if (lap_rows) lambda.push_back(m.energy);
+  if (lambda.size() != um) return std::nullopt;
   // Each evaluation says false on a non-finite value: then there is no system to solve.
   const bool finite =
       nlp->eval_g(n, z.data(), true, mrows, g.data()) &&
       nlp->eval_jac_g(n, z.data(), true, mrows, nnz_jac, jr.data(), jc.data(), nullptr) &&
       nlp->eval_jac_g(n, z.data(), false, mrows, nnz_jac, nullptr, nullptr, jv.data()) &&
-      nlp->eval_h(n, z.data(), true, 1.0, mrows, m.lambda.data(), true, nnz_h, hr.data(), hc.data(),
+      nlp->eval_h(n, z.data(), true, 1.0, mrows, lambda.data(), true, nnz_h, hr.data(), hc.data(),
                   nullptr) &&
-      nlp->eval_h(n, z.data(), false, 1.0, mrows, m.lambda.data(), false, nnz_h, nullptr, nullptr,
+      nlp->eval_h(n, z.data(), false, 1.0, mrows, lambda.data(), false, nnz_h, nullptr, nullptr,
                   hv.data());
   if (!finite) return std::nullopt;
 
@@ -114,7 +120,7 @@ std::optional<RegularizationAdjoint> regularizationAdjoint(
     if (g_l[r] == g_u[r]) continue;
     const int d = kkt_row[r];
     const double upper = g_u[r] < kNoBound ? relaxed(g_u[r], 1.0) : kNoBound;
-    const double sigma = barrierDiagonal(m.lambda[r], upper - g[r]);
+    const double sigma = barrierDiagonal(lambda[r], upper - g[r]);
     adj.sigma_slack[static_cast<std::size_t>(d)] = sigma;
     k.add(slack0 + d, slack0 + d, sigma);
     k.add(ineq0 + d, slack0 + d, -1.0);
@@ -125,8 +131,9 @@ std::optional<RegularizationAdjoint> regularizationAdjoint(
                           grid.intervalCount(),
                           table.points_per_interval,
                           table.defect_blocks * State::kSize,
-                          inequalities / grid.pointCount(),
-                          kStageVars};
+                          (inequalities - lap_rows) / grid.pointCount(),
+                          kStageVars,
+                          lap_rows};
   if (shape.kktDimension() != dimension) return std::nullopt;
   // Where a regularisation goes, as Ipopt adds it when K is singular or has the wrong inertia:
   // +delta_x on the variables, -delta_c on the multipliers' diagonal.
@@ -135,26 +142,38 @@ std::optional<RegularizationAdjoint> regularizationAdjoint(
   for (int r = eq0; r < dimension; ++r) k.add(r, r, 0.0);
   const std::vector<double> base = k.values;
   const int nonzeros = static_cast<int>(k.values.size());
-  // The solve's analysis when K fits it (the same system, so it does unless the solve's last
-  // system was not the NLP's): the symbolic work and the first touch of the fronts' storage
-  // are then the solve's.
+  // A budget's slack and multiplier couple to every point: the border around the chain, as in
+  // the solve's own factorisations (bordered_kkt.hpp). Without one, the solve's analysis when K
+  // fits it (the same system, so it does unless the solve's last system was not the NLP's): the
+  // symbolic work and the first touch of the fronts' storage are then the solve's.
+  std::optional<BorderedKkt> bordered;
   std::optional<BlockChainKkt::EntryMap> map;
-  if (analysed && analysed->dimension() == dimension) {
-    map = analysed->mapPattern(nonzeros, k.rows.data(), k.cols.data(), false);
-  }
   std::optional<BlockChainKkt> own;
-  if (!map) {
-    std::optional<BlockChainLayout> layout = ltoKktLayout(shape, dimension);
+  if (lap_rows) {
+    std::optional<BorderedLayout> layout = ltoBorderedKktLayout(shape, dimension);
     if (!layout) return std::nullopt;
-    own.emplace(std::move(*layout), nonzeros, k.rows.data(), k.cols.data(), false);
+    bordered.emplace(std::move(*layout), nonzeros, k.rows.data(), k.cols.data(), false);
+  } else {
+    if (analysed && analysed->dimension() == dimension) {
+      map = analysed->mapPattern(nonzeros, k.rows.data(), k.cols.data(), false);
+    }
+    if (!map) {
+      std::optional<BlockChainLayout> layout = ltoKktLayout(shape, dimension);
+      if (!layout) return std::nullopt;
+      own.emplace(std::move(*layout), nonzeros, k.rows.data(), k.cols.data(), false);
+    }
   }
-  BlockChainKkt& solver = map ? *analysed : *own;
+  BlockChainKkt* chain = map ? analysed : own ? &*own : nullptr;
+  const auto factor = [&](const double* values) {
+    if (bordered) return bordered->factor(values);
+    return map ? chain->factor(*map, values) : chain->factor(values);
+  };
   bool factored = false;
   for (const auto& [delta_x, delta_c] : kRegularizations) {
     for (std::size_t v = 0; v < un; ++v) k.values[x_diagonal + v] = base[x_diagonal + v] + delta_x;
     for (std::size_t e = y_diagonal; e < k.values.size(); ++e) k.values[e] = -delta_c;
-    if (!(map ? solver.factor(*map, k.values.data()) : solver.factor(k.values.data()))) continue;
-    const Inertia& inertia = solver.inertia();
+    if (!factor(k.values.data())) continue;
+    const Inertia& inertia = bordered ? bordered->inertia() : chain->inertia();
     if (inertia.zero == 0 && inertia.positive == n + inequalities &&
         inertia.negative == equalities + inequalities) {
       adj.delta_x = delta_x;
@@ -178,12 +197,17 @@ std::optional<RegularizationAdjoint> regularizationAdjoint(
       rhs[static_cast<std::size_t>(p) * kStageVars + i] = w * out.regularization.g[i];
     }
   }
-  solver.solve(rhs.data());
+  if (bordered) {
+    bordered->solve(rhs.data());
+  } else {
+    chain->solve(rhs.data());
+  }
   const auto begin = rhs.begin();
   adj.x.assign(begin, begin + n);
   adj.slack.assign(begin + slack0, begin + eq0);
   adj.equality.assign(begin + eq0, begin + ineq0);
   adj.inequality.assign(begin + ineq0, begin + dimension);
+  adj.lap_rows = lap_rows;
   return adj;
 }
 

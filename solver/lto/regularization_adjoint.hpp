@@ -40,16 +40,20 @@ struct RegularizationAdjoint {
   // regular solution): +delta_x on the variables, -delta_c on the multipliers.
   double delta_x = 0.0;
   double delta_c = 0.0;
+  // Rows over the whole lap (an energy budget: 1), the last entries of slack, inequality and
+  // sigma_slack, after every interval's rows.
+  int lap_rows = 0;
 };
 
 // The adjoint at the solution z (multipliers m) of the LTO NLP for `vehicle` (the LTO's car,
 // ltoVehicle) on `grid` with speed limit vx_max; nullopt when K, even regularised as Ipopt does,
 // is singular or its inertia is not that of a strict local minimum (n + m_d positive, m_c + m_d
-// negative eigenvalues): then the regulariser's share is not removed. Also nullopt for an NLP with
-// an energy budget (energy_budget_kwh): K here is built without the budget's row, which Ipopt's
-// solves carry as the border of a bordered chain (bordered_kkt.hpp). `analysed`: the block chain of the solve's own K (the same layout, Ipopt's
-// pattern), whose analysis and storage then factorise K here (BlockChainKkt::mapPattern) instead
-// of a new analysis; null, or a pattern that does not fit it, and K gets its own.
+// negative eigenvalues): then the regulariser's share is not removed. With an energy budget
+// (energy_budget_kwh) K carries the budget's row, and its slack and multiplier are the border of a
+// bordered chain (bordered_kkt.hpp), as in the solve's own factorisations. `analysed`: the block
+// chain of the solve's own K (the same layout, Ipopt's pattern), whose analysis and storage then
+// factorise K here (BlockChainKkt::mapPattern) instead of a new analysis; null, or a pattern that
+// does not fit it, and K gets its own (always with a budget).
 std::optional<RegularizationAdjoint> regularizationAdjoint(const VehicleParams& vehicle,
                                                            const LtoGrid& grid, double vx_max,
                                                            const std::vector<double>& z,

@@ -3,6 +3,7 @@
 // differences of re-solves at nearby budgets and powers, and the order of lap times in the budget.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -146,6 +147,65 @@ TEST(LtoPower, SecondsPerKwhFromTheMultiplierMatchFiniteDifferencesOnFsg) {
       << "budget " << budget << " kWh, lap " << b.budget_lap.lap_time_s << " s";
   RecordProperty("seconds_per_kwh", std::to_string(reported));
   RecordProperty("finite_difference", std::to_string(fd));
+}
+
+// With the sensitivities on (the default) the budget's seconds per kWh are the lap time's: the
+// adjoint carries the budget's row as the border of the block chain and takes the regulariser's
+// share off the multiplier. Judged against the lap times of re-solves at +-1% of the budget, which
+// the objective's -lambda misses by more; and so are the parameters' values at a budget: motor
+// force, whose regulariser share is 4/5 of dJ*/dp on FSG.
+TEST(LtoPower, WithTheAdjointTheBudgetsSecondsPerKwhAreTheLapTimes) {
+  const FsgBudget& b = fsgBudget();
+  ASSERT_TRUE(b.budget_lap.solved()) << b.budget_lap.message;
+  LtoOptions o = b.options;
+  o.tolerance = LtoOptions{}.tolerance;
+  o.sensitivities = true;
+  const LtoResult lap = solveLto(test::fsgTrack(), defaultVehicle(), o);
+  ASSERT_TRUE(lap.solved()) << lap.message;
+  ASSERT_TRUE(lap.sensitivities.computed);
+  EXPECT_TRUE(lap.sensitivities.regularization_removed);
+  ASSERT_TRUE(lap.seconds_per_kwh.has_value());
+  ASSERT_TRUE(lap.sensitivities.lap_seconds_per_kwh.has_value());
+  EXPECT_TRUE(lap.seconds_per_kwh_is_lap_time);
+  EXPECT_EQ(ltoSummaryJson(lap).at("seconds_per_kwh_of"), "lap_time");
+  ASSERT_TRUE(b.budget_lap.seconds_per_kwh.has_value());
+  const double objective = *b.budget_lap.seconds_per_kwh;  // the fixture's: no adjoint
+  EXPECT_EQ(ltoSummaryJson(b.budget_lap).at("seconds_per_kwh_of"), "objective");
+
+  const double budget = *b.options.energy_per_lap_kwh;
+  const double step = 0.01 * budget;
+  const LtoResult more = resolveAtBudget(b, budget + step, b.budget_point);
+  const LtoResult less = resolveAtBudget(b, budget - step, b.budget_point);
+  ASSERT_TRUE(more.solved() && less.solved());
+  const double fd = (more.lap_time_s - less.lap_time_s) / (2.0 * step);
+  const double reported = *lap.seconds_per_kwh;
+  std::printf("[ budget ] s/kWh: lap time's %.4f, objective's %.4f, re-solves +-1%% %.4f\n",
+              reported, objective, fd);
+  EXPECT_NEAR(reported, fd, 0.005 * std::abs(fd));
+  EXPECT_LT(std::abs(reported - fd), std::abs(objective - fd));
+
+  const ParameterSensitivity* motor = nullptr;
+  for (const ParameterSensitivity& p : lap.sensitivities.parameters) {
+    if (p.key == "motor_force_n") motor = &p;
+  }
+  ASSERT_NE(motor, nullptr);
+  ASSERT_TRUE(motor->seconds_per_percent.has_value());
+  double laps[2] = {0.0, 0.0};
+  for (int side = 0; side < 2; ++side) {
+    VehicleParams car = defaultVehicle();
+    car.motor_force = motor->value * (side == 0 ? 1.01 : 0.99);
+    LtoOptions check = b.options;
+    check.tolerance = 1e-10;
+    const LtoResult r = resolveLto(test::fsgTrack(), car, check, b.budget_point);
+    ASSERT_TRUE(r.solved()) << r.message;
+    laps[side] = r.lap_time_s;
+  }
+  const double motor_fd = (laps[0] - laps[1]) / 2.0;
+  const double motor_objective = motor->objective_seconds_per_unit * motor->value / 100.0;
+  std::printf(
+      "[ budget ] motor force s per 1%%: lap time's %.4e, objective's %.4e, re-solves %.4e\n",
+      *motor->seconds_per_percent, motor_objective, motor_fd);
+  EXPECT_NEAR(*motor->seconds_per_percent, motor_fd, std::max(0.02 * std::abs(motor_fd), 1e-4));
 }
 
 TEST(LtoPower, ABudgetSolveReportsTheLinearSolverItUsed) {
