@@ -7,9 +7,10 @@
 # defaults: build, a temp dir, plant full (or model), the controller's own car. A WORK_DIR that
 # already holds a track's race line (and its LTO summary) is reused: the LTO is not solved again.
 # SUITE_TRACKS="amz_fssim/FSG.yaml ..." replaces the track list; SIM_ARGS="--grip-scale 0.9" adds
-# options to every `pitwall sim`. SUITE_ACTUATORS="rates targets" runs each track with each
-# actuator (`pitwall sim --actuator`, default rates); SUITE_STARTS="flying rest" from each start
-# (default flying). From rest the run is two laps: lap_s is the second (flying) one, lap1_s the
+# options to every `pitwall sim`; SUITE_DATA is the tracks' folder (default
+# ../shared/data/tracks). SUITE_ACTUATORS="rates targets" runs each track with each actuator
+# (`pitwall sim --actuator`, default rates); SUITE_STARTS="flying rest" from each start (default
+# flying). From rest the run is two laps: lap_s is the second (flying) one, lap1_s the
 # first, with the start in it.
 set -uo pipefail
 cd "$(dirname "$0")/../.."
@@ -24,7 +25,7 @@ if [ -n "${SIM_ARGS:-}" ]; then
   read -r -a extra <<<"$SIM_ARGS"
   sim_args+=("${extra[@]}")
 fi
-data=../shared/data/tracks
+data=${SUITE_DATA:-../shared/data/tracks}
 pitwall="$build/bin/pitwall"
 
 # FS-sized tracks first, the F1 circuits (10-70 s of LTO each) last.

@@ -32,6 +32,12 @@ add_test(NAME cli.sim_plant_default_full_and_model COMMAND sh -c "$<TARGET_FILE:
 add_test(NAME cli.sim_bad_plant_exit_2 COMMAND sh -c "$<TARGET_FILE:pitwall> sim --track ${FSG} --raceline /tmp/x.csv --plant car; test $? -eq 2")
 add_test(NAME cli.sim_bad_plant_vehicle_exit_3 COMMAND sh -c "echo '{\"plant\": {\"cog_height_m\": -1}}' > ${CMAKE_CURRENT_BINARY_DIR}/bad_plant.json && $<TARGET_FILE:pitwall> lto --track ${FSG} --nodes 150 --out ${CMAKE_CURRENT_BINARY_DIR}/bad_plant_line.csv >/dev/null; $<TARGET_FILE:pitwall> sim --track ${FSG} --raceline ${CMAKE_CURRENT_BINARY_DIR}/bad_plant_line.csv --plant-vehicle ${CMAKE_CURRENT_BINARY_DIR}/bad_plant.json | grep -q 'plant.cog_height_m'")
 add_test(NAME cli.sim_bad_raceline_exit_3 COMMAND sh -c "echo 'not a race line' > ${CMAKE_CURRENT_BINARY_DIR}/bad_line.csv && $<TARGET_FILE:pitwall> sim --track ${FSG} --raceline ${CMAKE_CURRENT_BINARY_DIR}/bad_line.csv; test $? -eq 3")
+# Issue 26: every FS-size closed track laps on the full plant with either wiring of the car, no
+# corner over 0.1 m past an edge, targets within 0.5% of rates (21 LTO solves, 42 laps).
+add_test(NAME cli.closed_loop_fs_tracks_both_wirings
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/closed_loop_fs_tracks_test.sh ${CMAKE_SOURCE_DIR}
+         ${CMAKE_BINARY_DIR} ${PITWALL_DATA_DIR})
+set_tests_properties(cli.closed_loop_fs_tracks_both_wirings PROPERTIES TIMEOUT 900 LABELS cli)
 # The commands that talk to a server, against a real pitwall-server on a free port.
 add_test(NAME cli.remote_commands COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/remote_commands_test.sh
          $<TARGET_FILE:pitwall> $<TARGET_FILE:pitwall-server> ${FSG})

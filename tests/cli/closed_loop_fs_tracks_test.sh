@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# Issue 26's closed loop on every FS-size closed track of the shared data (FSG, thin, the 16 EPFL
+# centre lines and cone maps, small_track, FSDS_Training, droneport): each track's LTO line, then
+# one flying lap on the full plant (noise seed 1) with each wiring of the car (integrated rates,
+# angle and torque targets). Fails when a run does not complete its lap, goes more than 0.1 m
+# past an edge, a line point leaves the controller's corridor, or the targets wiring is more than
+# 0.5% slower than the rates one. The laps are simulated time, so the result does not depend on
+# the machine's load. The F1 circuits are the benchmark's (tests/bench/closed_loop_suite.sh).
+#   tests/cli/closed_loop_fs_tracks_test.sh SOURCE_DIR BUILD_DIR DATA_DIR
+set -uo pipefail
+src=$1
+build=$2
+export SUITE_DATA=$3/tracks
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cd "$src" || exit 2
+tracks="amz_fssim/FSG.yaml amz_fssim/thin.yaml epfl_track_database/*/*_center_line.csv
+  epfl_track_database/*/*_cones.csv eufs_sim_qut/small_track.csv eufs_sim_qut/FSDS_Training.csv
+  fsds/track_droneport.csv"
+SUITE_TRACKS="$(echo $tracks)" SUITE_ACTUATORS="rates targets" \
+  tests/bench/closed_loop_suite.sh "$build" "$work" full >"$work/suite.tsv" 2>"$work/suite.err"
+cat "$work/suite.tsv"
+# Columns: track length lto clearance actuator start status lap gap lap1 excess ...
+awk -F'\t' '
+  NR == 1 { next }
+  {
+    runs++
+    if ($7 != "completed") { print "FAIL " $1 " (" $5 "): " $7; bad++ }
+    if ($11 + 0 > 0.1) { print "FAIL " $1 " (" $5 "): " $11 " m past an edge"; bad++ }
+    if ($4 != "-" && $4 + 0 < 0) { print "FAIL " $1 ": the line leaves the corridor by " (-$4) " m"; bad++ }
+    if ($5 == "rates") rates[$1] = $8
+    if ($5 == "targets") targets[$1] = $8
+  }
+  END {
+    for (t in targets) {
+      if (!(t in rates) || rates[t] == "-" || targets[t] == "-") continue
+      ratio = targets[t] / rates[t] - 1
+      if (ratio > 0.005) { printf "FAIL %s: targets %.3f s against rates %.3f s (%+.2f%%)\n", t, targets[t], rates[t], 100 * ratio; bad++ }
+    }
+    if (runs != 42) { print "FAIL: " runs " runs, expected 21 tracks x 2 wirings"; bad++ }
+    if (bad) exit 1
+    print "all " runs " runs lap, within 0.1 m of the edges, targets within 0.5% of rates"
+  }' "$work/suite.tsv" || { tail -20 "$work/suite.err"; exit 1; }
