@@ -12,6 +12,7 @@ add_library(pitwall_car STATIC
   first_states.cpp
   line_command.cpp
   race_line_controller.cpp
+  realtime.cpp
 )
 target_include_directories(pitwall_car PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(pitwall_car PUBLIC pitwall_solver)

@@ -10,6 +10,7 @@ const char* const kCarUsage = R"(usage:
   mpc-curv --track TRACK --raceline FILE [--vehicle FILE] [--reference raceline|centerline]
            [--horizon N] [--no-terminal] [--settings car|paper] [--actuator targets|rates]
            [--model paper|car] [--stale-ms MS] [--replay LOG] [--stats-every K]
+           [--realtime PRIORITY] [--cpu N]
 
 Reads one JSON state estimate per line on stdin (or from LOG with --replay, as fast as possible)
 and writes one JSON command per line on stdout; deadline statistics go to stderr as the last line.
@@ -24,9 +25,12 @@ vehicle file's whole car (aero, load transfer, the Magic Formula with E, wheel i
 --settings car the steering and motor lags), docs/vehicle.md "Models".
 A line {"type":"load_line","path":FILE} on stdin, or SIGHUP (the --raceline file, or the last
 one load_line named, read again), loads a new race line between two periods.
+--realtime PRIORITY: run under SCHED_FIFO at PRIORITY (1-99) with every page locked in memory
+(needs root or CAP_SYS_NICE and CAP_IPC_LOCK; refused is exit 3 naming why); --cpu N: only on
+core N. Both are taken after start-up, before the first state is read.
 See docs/car.md for the protocol.
-exit codes: 0 stream ended, 2 usage, 3 bad track/race line/vehicle/replay file, 4 stdout closed,
-            1 internal error
+exit codes: 0 stream ended, 2 usage, 3 bad track/race line/vehicle/replay file or a refused
+            --realtime/--cpu, 4 stdout closed, 1 internal error
 )";
 
 namespace {
@@ -101,6 +105,10 @@ CarOptions parseCarOptions(const std::vector<std::string>& args) {
       o.replay = value();
     } else if (a == "--stats-every") {
       o.stats_every = parseInteger(a, value(), 0, 1000000000);
+    } else if (a == "--realtime") {
+      o.realtime_priority = static_cast<int>(parseInteger(a, value(), 1, 99));
+    } else if (a == "--cpu") {
+      o.cpu = static_cast<int>(parseInteger(a, value(), 0, 1023));
     } else {
       throw UsageError("unknown option '" + a + "'");
     }

@@ -9,6 +9,7 @@ namespace pitwall::car {
 // mpc-curv --track TRACK --raceline FILE [--vehicle FILE] [--reference raceline|centerline]
 //          [--horizon N] [--no-terminal] [--settings car|paper] [--actuator targets|rates]
 //          [--model paper|car] [--stale-ms MS] [--replay LOG] [--stats-every K]
+//          [--realtime PRIORITY] [--cpu N]
 struct CarOptions {
   std::string track;
   std::string raceline;
@@ -30,6 +31,8 @@ struct CarOptions {
   double stale_ms = 100.0;
   std::string replay;         // empty: live on stdin
   long long stats_every = 0;  // 0: statistics only at the end
+  int realtime_priority = 0;  // SCHED_FIFO priority, 1-99 (realtime.hpp); 0: the normal scheduler
+  int cpu = -1;               // the only core it runs on; -1: any
   bool help = false;
 };
 

@@ -23,6 +23,7 @@
 #include "clients/car/line_command.hpp"
 #include "clients/car/line_reader.hpp"
 #include "clients/car/race_line_controller.hpp"
+#include "clients/car/realtime.hpp"
 #include "clients/car/signal_flags.hpp"
 #include "clients/car/state_csv.hpp"
 #include "clients/car/state_message.hpp"
@@ -174,6 +175,16 @@ int run(const CarOptions& options) {
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - prepare_start)
           .count();
 
+  // After start-up (the files read, the plans prepared), before the first state: the loop runs
+  // on the real-time scheduler and touches no page that is not resident.
+  RealtimeState realtime;
+  try {
+    realtime = enterRealtime({options.realtime_priority, options.cpu});
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "mpc-curv: %s\n", e.what());
+    return kExitBadInput;
+  }
+
   {
     nlohmann::ordered_json ready;
     ready["event"] = "ready";
@@ -194,6 +205,13 @@ int run(const CarOptions& options) {
     ready["prepare_ms"] = prepare_ms;
     ready["qp_kernel"] = qpKernelName(controller->mpc().qpKernel());
     ready["stale_ms"] = options.stale_ms;
+    nlohmann::ordered_json scheduler;
+    scheduler["policy"] = realtime.policy;
+    scheduler["priority"] = realtime.priority;
+    scheduler["memory_locked"] = realtime.memory_locked;
+    scheduler["cpu"] =
+        realtime.cpu < 0 ? nlohmann::ordered_json() : nlohmann::ordered_json(realtime.cpu);
+    ready["scheduler"] = scheduler;
     ready["input"] = options.replay.empty() ? "stdin" : options.replay;
     std::fprintf(stderr, "%s\n", ready.dump().c_str());
   }

@@ -9,7 +9,7 @@
 // --period-ms P one line is written every P ms, as a car sends its state once per control period,
 // so mpc-curv sleeps between messages as it does on a car (and every reply follows a wake-up).
 //   build/bin/bench_car_latency --car build/bin/mpc-curv --track TRACK --raceline LINE --log
-//   LOG.csv [--period-ms 25]
+//   LOG.csv [--period-ms 25] [-- MPC_CURV_OPTION...]   (e.g. -- --realtime 50 --cpu 1)
 #include <fcntl.h>
 #include <sys/types.h>
 #include <sys/wait.h>
@@ -128,7 +128,17 @@ bool waitForReady(const std::string& stderr_path, double timeout_s) {
 int main(int argc, char** argv) {
   std::string car, track_path, raceline, log_path;
   double period_ms = 0.0;
-  for (int i = 1; i + 1 < argc; i += 2) {
+  // Everything after "--" goes to mpc-curv as it is (--realtime 50 --cpu 1, --actuator rates).
+  std::vector<std::string> car_args;
+  int own_args = argc;
+  for (int i = 1; i < argc; ++i) {
+    if (std::string(argv[i]) == "--") {
+      own_args = i;
+      car_args.assign(argv + i + 1, argv + argc);
+      break;
+    }
+  }
+  for (int i = 1; i + 1 < own_args; i += 2) {
     const std::string a = argv[i];
     if (a == "--car") car = argv[i + 1];
     if (a == "--track") track_path = argv[i + 1];
@@ -139,7 +149,7 @@ int main(int argc, char** argv) {
   if (car.empty() || track_path.empty() || raceline.empty() || log_path.empty() ||
       !(period_ms >= 0.0 && period_ms <= 1000.0)) {
     std::cerr << "usage: bench_car_latency --car MPC_CURV --track TRACK --raceline LINE --log LOG"
-                 " [--period-ms P, 0-1000]\n";
+                 " [--period-ms P, 0-1000] [-- MPC_CURV_OPTION...]\n";
     return 2;
   }
   const pitwall::Track track = pitwall::Track::fromSource(pitwall::loadTrackFile(track_path));
@@ -164,8 +174,12 @@ int main(int argc, char** argv) {
     close(err_fd);
     close(to_car[1]);
     close(from_car[0]);
-    execl(car.c_str(), car.c_str(), "--track", track_path.c_str(), "--raceline", raceline.c_str(),
-          static_cast<char*>(nullptr));
+    std::vector<std::string> args = {car, "--track", track_path, "--raceline", raceline};
+    args.insert(args.end(), car_args.begin(), car_args.end());
+    std::vector<char*> argv_car;
+    for (std::string& a : args) argv_car.push_back(a.data());
+    argv_car.push_back(nullptr);
+    execv(car.c_str(), argv_car.data());
     _exit(127);
   }
   close(to_car[0]);

@@ -9,6 +9,7 @@ add_executable(car_unit_tests
   car_loop_test.cpp
   car_options_test.cpp
   line_command_test.cpp
+  realtime_test.cpp
 )
 target_link_libraries(car_unit_tests PRIVATE pitwall_car GTest::gtest_main)
 pitwall_precompile_headers(car_unit_tests EIGEN JSON GTEST)
@@ -34,6 +35,13 @@ foreach(scenario clean faults replay replay_faults csv simlog rest rest_right_ed
                    --scenario ${scenario})
   set_tests_properties(car.stream_${scenario} PROPERTIES FIXTURES_REQUIRED car_raceline TIMEOUT 120)
 endforeach()
+
+# --realtime and --cpu through the binary: SCHED_FIFO as the ready line says, or a refusal that
+# names the call and the capability (tests/car/realtime_binary_test.sh).
+add_test(NAME car.realtime_scheduler
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/realtime_binary_test.sh $<TARGET_FILE:mpc-curv>
+                 ${CAR_FSG} ${CAR_RACELINE} ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(car.realtime_scheduler PROPERTIES FIXTURES_REQUIRED car_raceline TIMEOUT 60)
 
 # Exit codes of the binary.
 add_test(NAME car.usage_exit_2

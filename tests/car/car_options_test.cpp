@@ -20,6 +20,8 @@ TEST(CarOptions, Defaults) {
   EXPECT_DOUBLE_EQ(o.stale_ms, 100.0);
   EXPECT_TRUE(o.replay.empty());
   EXPECT_EQ(o.stats_every, 0);
+  EXPECT_EQ(o.realtime_priority, 0);
+  EXPECT_EQ(o.cpu, -1);
 }
 
 TEST(CarOptions, Everything) {
@@ -38,6 +40,10 @@ TEST(CarOptions, Everything) {
   EXPECT_DOUBLE_EQ(o.stale_ms, 62.5);
   EXPECT_EQ(o.replay, "log.ndjson");
   EXPECT_EQ(o.stats_every, 400);
+  const CarOptions rt =
+      parseCarOptions({"--track", "t", "--raceline", "r", "--realtime", "80", "--cpu", "3"});
+  EXPECT_EQ(rt.realtime_priority, 80);
+  EXPECT_EQ(rt.cpu, 3);
 }
 
 TEST(CarOptions, Refusals) {
@@ -61,6 +67,11 @@ TEST(CarOptions, Refusals) {
   EXPECT_THROW(parseCarOptions(with({"--settings"})), UsageError);
   EXPECT_THROW(parseCarOptions(with({"--model", "full"})), UsageError);
   EXPECT_THROW(parseCarOptions(with({"--model"})), UsageError);
+  EXPECT_THROW(parseCarOptions(with({"--realtime", "0"})), UsageError);
+  EXPECT_THROW(parseCarOptions(with({"--realtime", "100"})), UsageError);
+  EXPECT_THROW(parseCarOptions(with({"--realtime"})), UsageError);
+  EXPECT_THROW(parseCarOptions(with({"--cpu", "-1"})), UsageError);
+  EXPECT_THROW(parseCarOptions(with({"--cpu", "two"})), UsageError);
   EXPECT_TRUE(parseCarOptions({"--help"}).help);
 }
 
