@@ -4,6 +4,7 @@
 // solution at a tight tolerance (resolveLto). Prints one JSON line per parameter and one per
 // track with the sensitivities' cost against the solve.
 //   build/bin/bench_lto_sensitivity [--model paper|car] [--step 0.01] [--tol 1e-10]
+//                                   [--nominal-tol T (the solve the values come from)]
 //                                   [--param KEY]... [TRACK ...]
 // (default: FSG, every parameter that enters the model). Checked: |value - fd| <= 2% of |fd|, or
 // <= 1e-4 s on the effect of 1%. "fd_objective" is the same difference of the objective (lap time
@@ -29,6 +30,7 @@ int main(int argc, char** argv) {
   ModelKind model = LtoOptions{}.model;
   double step = 0.01;
   double tolerance = 1e-10;
+  double nominal_tolerance = 0.0;  // 0: the default solve's (LtoOptions::tolerance)
   std::vector<std::string> only;
   std::vector<std::string> tracks;
   for (int i = 1; i < argc; ++i) {
@@ -44,6 +46,8 @@ int main(int argc, char** argv) {
       step = std::atof(argv[++i]);
     } else if (a == "--tol" && i + 1 < argc) {
       tolerance = std::atof(argv[++i]);
+    } else if (a == "--nominal-tol" && i + 1 < argc) {
+      nominal_tolerance = std::atof(argv[++i]);
     } else if (a == "--param" && i + 1 < argc) {
       only.emplace_back(argv[++i]);
     } else {
@@ -61,6 +65,7 @@ int main(int argc, char** argv) {
       LtoOptions options;
       options.model = model;
       options.nodes = defaultLtoNodes(track, options.scheme);
+      if (nominal_tolerance > 0.0) options.tolerance = nominal_tolerance;
       LtoSolutionPoint nominal_point;
       const LtoResult nominal = solveLto(track, vehicle, options, {}, &nominal_point);
       summary["status"] = toString(nominal.status);
