@@ -11,11 +11,13 @@ add_library(pitwall_car STATIC
   car_loop.cpp
   first_states.cpp
   line_command.cpp
+  line_loader.cpp
   race_line_controller.cpp
   realtime.cpp
 )
 target_include_directories(pitwall_car PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(pitwall_car PUBLIC pitwall_solver)
+find_package(Threads REQUIRED)
+target_link_libraries(pitwall_car PUBLIC pitwall_solver Threads::Threads)
 pitwall_precompile_headers(pitwall_car REUSE_FROM pitwall_solver)
 
 add_executable(mpc-curv main.cpp)

@@ -21,6 +21,7 @@
 #include "clients/car/car_loop.hpp"
 #include "clients/car/car_options.hpp"
 #include "clients/car/line_command.hpp"
+#include "clients/car/line_loader.hpp"
 #include "clients/car/line_reader.hpp"
 #include "clients/car/race_line_controller.hpp"
 #include "clients/car/realtime.hpp"
@@ -67,26 +68,15 @@ bool writeText(const std::string& text) {
   return std::fputc('\n', stdout) != EOF && std::fflush(stdout) == 0;
 }
 
-// What asked for a race line: a load_line line (answered with its seq, in input order), or a
-// SIGHUP (after the command of `after_seq`: no input line is answered).
-struct LineRequestOrigin {
-  long long seq = 0;
-  bool signal = false;
-};
-
-// The reply line to a race line request; the old line stays in use unless the new one loaded.
-std::string answerLineRequest(RaceLineController& controller, const LoadLineRequest& request,
-                              const LineRequestOrigin& origin) {
+// The reply line to a finished race line request, installing the line when it was read; the old
+// line stays in use otherwise.
+std::string answerLineRequest(RaceLineController& controller, FinishedLoad done) {
+  const LineRequest& request = done.request;
+  const LineRequestOrigin& origin = request.origin;
   nlohmann::ordered_json reply;
-  std::string error = request.error;
+  const std::string& error = done.error;
   LineLoad loaded;
-  if (error.empty()) {
-    try {
-      loaded = controller.load(request.path);
-    } catch (const std::exception& e) {
-      error = e.what();
-    }
-  }
+  if (error.empty()) loaded = controller.install(std::move(done.line));
   reply["type"] = error.empty() ? "line_loaded" : "line_rejected";
   if (origin.signal) {
     reply["signal"] = "SIGHUP";
@@ -103,10 +93,12 @@ std::string answerLineRequest(RaceLineController& controller, const LoadLineRequ
     reply["length_m"] = loaded.length_m;
     reply["lap_time_s"] = loaded.lap_time_s;
     reply["load_ms"] = loaded.load_ms;
+    reply["install_ms"] = loaded.install_ms;
     for (const std::string& w : loaded.warnings) {
       std::fprintf(stderr, "mpc-curv: %s: warning: %s\n", at, w.c_str());
     }
-    std::fprintf(stderr, "mpc-curv: %s: race line '%s' loaded (%zu points, %.1f ms)\n", at,
+    std::fprintf(stderr,
+                 "mpc-curv: %s: race line '%s' loaded (%zu points, %.1f ms beside the loop)\n", at,
                  request.path.c_str(), loaded.points, loaded.load_ms);
   } else {
     reply["error"] = error;
@@ -216,7 +208,24 @@ int run(const CarOptions& options) {
     std::fprintf(stderr, "%s\n", ready.dump().c_str());
   }
 
-  LineReader reader(replay ? replay.get() : STDIN_FILENO, kMaxStateLineBytes, waitForInput);
+  // New race lines are read beside the loop; a finished one is taken into use between two
+  // periods, and its reply written then. The wait for input also ends when one is ready.
+  std::optional<LineLoader> loader;
+  try {
+    loader.emplace(
+        [&line_source = *controller](const std::string& path) { return line_source.read(path); });
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "mpc-curv: %s\n", e.what());
+    return kExitInternal;
+  }
+  const int wake_fd = loader->wakeFd();
+  LineReader reader(replay ? replay.get() : STDIN_FILENO, kMaxStateLineBytes,
+                    [wake_fd](int fd) { return waitForInputOrWake(fd, wake_fd); });
+  // A replay reads as fast as it can: its loads are waited for, so a replay is deterministic.
+  const bool wait_for_loads = static_cast<bool>(replay);
+  const auto answerFinished = [&](FinishedLoad done) {
+    return writeText(answerLineRequest(*controller, std::move(done)));
+  };
   // SIGHUP reads the race line again from here: the start's file, or the last one load_line named.
   std::string reload_path = options.raceline;
   std::optional<StateCsv> csv;
@@ -225,15 +234,22 @@ int run(const CarOptions& options) {
   std::string_view line;
   StateMessage message;
   while (stopSignal() == 0) {
-    // Between two periods, as a load_line is: the next state is answered on the new line.
-    if (takeReloadRequest()) {
-      LoadLineRequest request;
-      request.path = reload_path;
-      if (!writeText(answerLineRequest(*controller, request, {loop.seq(), true}))) {
-        std::fprintf(stderr, "mpc-curv: cannot write to stdout: %s\n", std::strerror(errno));
-        output_closed = true;
-        break;
-      }
+    // Between two periods: a line read meanwhile is taken into use, and the next state is
+    // answered on it.
+    bool written = true;
+    while (written) {
+      std::optional<FinishedLoad> done = loader->take();
+      if (!done) break;
+      written = answerFinished(std::move(*done));
+    }
+    if (written && takeReloadRequest()) {
+      loader->request({reload_path, {loop.seq(), true}, ""});
+      if (wait_for_loads) written = answerFinished(loader->wait());
+    }
+    if (!written) {
+      std::fprintf(stderr, "mpc-curv: cannot write to stdout: %s\n", std::strerror(errno));
+      output_closed = true;
+      break;
     }
     const LineReader::Result result = reader.next(line);
     if (result == LineReader::Result::Interrupted) continue;  // a signal: look at the flags
@@ -264,7 +280,9 @@ int run(const CarOptions& options) {
     if (!csv && result == LineReader::Result::Line) {
       if (const auto request = parseLineCommand(line)) {
         if (request->ok()) reload_path = request->path;
-        if (!writeText(answerLineRequest(*controller, *request, {loop.countOtherLine(), false}))) {
+        // Queued even when refused, so that the replies keep the order of the requests.
+        loader->request({request->path, {loop.countOtherLine(), false}, request->error});
+        if (wait_for_loads && !answerFinished(loader->wait())) {
           std::fprintf(stderr, "mpc-curv: cannot write to stdout: %s\n", std::strerror(errno));
           output_closed = true;
           break;
@@ -290,6 +308,13 @@ int run(const CarOptions& options) {
     }
     if (options.stats_every > 0 && command.seq % options.stats_every == 0) {
       std::fprintf(stderr, "%s\n", loop.stats().toJson().c_str());
+    }
+  }
+  // At the end of the input every request still gets its reply (not after a stop signal).
+  while (!output_closed && stopSignal() == 0 && loader->pending()) {
+    if (!answerFinished(loader->wait())) {
+      std::fprintf(stderr, "mpc-curv: cannot write to stdout: %s\n", std::strerror(errno));
+      output_closed = true;
     }
   }
   const int stopped_by = stopSignal();

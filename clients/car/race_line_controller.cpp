@@ -77,23 +77,36 @@ std::vector<std::string> RaceLineController::mismatches() const {
   return out;
 }
 
-LineLoad RaceLineController::load(const std::string& path) {
+std::unique_ptr<RaceLineController::LoadedLine> RaceLineController::read(
+    const std::string& path) const {
   const auto start = std::chrono::steady_clock::now();
   checkLineFile(path);
-  std::unique_ptr<Active> next = build(loadRaceLineFile(path));
-  // No plan is prepared here: that solve is not capped, and the car's next state waits for this
-  // reply. The next control() starts the new line's plan cold, within the step's cap (docs/mpc.md,
+  std::unique_ptr<LoadedLine> next = build(loadRaceLineFile(path));
+  next->read_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  return next;
+}
+
+LineLoad RaceLineController::install(std::unique_ptr<LoadedLine> next) {
+  const auto start = std::chrono::steady_clock::now();
+  // No plan is prepared here: that solve is not capped, and the car's next state waits for it.
+  // The next control() starts the new line's plan cold, within the step's cap (docs/mpc.md,
   // "The first reply"), from the commands sent so far.
   next->mpc->continueCommandsOf(*active_->mpc);
   LineLoad out;
   out.points = next->line.size();
   out.length_m = next->line.length_m;
   out.lap_time_s = next->line.lap_time_s;
+  out.load_ms = next->read_ms;
   active_ = std::move(next);
   out.warnings = mismatches();
-  out.load_ms =
+  out.install_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return out;
+}
+
+LineLoad RaceLineController::load(const std::string& path) {
+  return install(read(path));
 }
 
 }  // namespace pitwall::car

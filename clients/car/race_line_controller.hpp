@@ -23,6 +23,7 @@ struct LineLoad {
   double length_m = 0.0;
   double lap_time_s = 0.0;
   double load_ms = 0.0;               // reading the file and building the path, wall time
+  double install_ms = 0.0;            // taking it into use between two periods, wall time
   std::vector<std::string> warnings;  // the corridor or model the line was planned for differs
 };
 
@@ -39,10 +40,25 @@ class RaceLineController : public Controller {
   // The plans for where a car starts (first_states.hpp).
   void prepareFirstStates();
 
-  // Reads the race line file and makes it the one followed from the next control() on, with the
-  // commands sent so far continued; that step plans cold within its cap. Throws (RaceLineError,
-  // std::exception) and keeps the line in use when the file cannot be read, is no race line, or
-  // does not fit the track.
+  // A race line read and its path and controller built, not yet in use.
+  struct LoadedLine {
+    RaceLine line;
+    std::unique_ptr<ReferencePath> reference;  // the controller's path, at a fixed address
+    std::unique_ptr<MpcCurv> mpc;
+    double read_ms = 0.0;  // reading the file and building, wall time
+  };
+
+  // Reads the race line file and builds its controller. Touches nothing of the line in use and
+  // only reads this object, so it may run on another thread while control() runs (line_loader).
+  // Throws (RaceLineError, std::exception) when the file cannot be read, is no race line, or does
+  // not fit the track.
+  std::unique_ptr<LoadedLine> read(const std::string& path) const;
+
+  // Makes a read line the one followed from the next control() on, with the commands sent so far
+  // continued; that step plans cold within its cap.
+  LineLoad install(std::unique_ptr<LoadedLine> next);
+
+  // read() and install() in one: the line in use stays when read() throws.
   LineLoad load(const std::string& path);
 
   const RaceLine& line() const { return active_->line; }
@@ -52,11 +68,7 @@ class RaceLineController : public Controller {
   std::vector<std::string> mismatches() const;
 
  private:
-  struct Active {
-    RaceLine line;
-    std::unique_ptr<ReferencePath> reference;  // the controller's path, at a fixed address
-    std::unique_ptr<MpcCurv> mpc;
-  };
+  using Active = LoadedLine;
   std::unique_ptr<Active> build(RaceLine line) const;
 
   VehicleParams vehicle_;

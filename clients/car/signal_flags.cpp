@@ -70,16 +70,21 @@ bool takeReloadRequest() {
 }
 
 bool waitForInput(int fd) {
+  return waitForInputOrWake(fd, -1);
+}
+
+bool waitForInputOrWake(int fd, int wake_fd) {
   const sigset_t handled = handledSignals();
   sigset_t before;
   pthread_sigmask(SIG_BLOCK, &handled, &before);
   bool readable = false;
   if (!signalCaught()) {
-    pollfd p{fd, POLLIN, 0};
+    pollfd p[2] = {{fd, POLLIN, 0}, {wake_fd, POLLIN, 0}};
     // `before` does not block them (installSignalHandlers() unblocked them): a signal pending
-    // now or coming during the wait interrupts it.
-    const int rc = ppoll(&p, 1, nullptr, &before);
-    readable = rc > 0 || (rc < 0 && errno != EINTR);
+    // now or coming during the wait interrupts it. A negative wake_fd is ignored by ppoll.
+    const int rc = ppoll(p, 2, nullptr, &before);
+    const bool woken = rc > 0 && (p[1].revents & POLLIN) != 0;
+    readable = !woken && (rc > 0 || (rc < 0 && errno != EINTR));
   }
   pthread_sigmask(SIG_SETMASK, &before, nullptr);
   return readable;

@@ -26,4 +26,8 @@ bool takeReloadRequest();
 // unblocked atomically by the wait itself (ppoll).
 bool waitForInput(int fd);
 
+// The same, and also ended (false) when `wake_fd` becomes readable: another thread of the
+// program has something for the loop (line_loader.hpp). The caller drains wake_fd. -1: none.
+bool waitForInputOrWake(int fd, int wake_fd);
+
 }  // namespace pitwall::car

@@ -126,8 +126,9 @@ bool waitForReady(const std::string& stderr_path, double timeout_s) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string car, track_path, raceline, log_path;
+  std::string car, track_path, raceline, log_path, load_line;
   double period_ms = 0.0;
+  long long load_at = -1;  // with --load-line: before which message the load_line line goes
   // Everything after "--" goes to mpc-curv as it is (--realtime 50 --cpu 1, --actuator rates).
   std::vector<std::string> car_args;
   int own_args = argc;
@@ -145,11 +146,14 @@ int main(int argc, char** argv) {
     if (a == "--raceline") raceline = argv[i + 1];
     if (a == "--log") log_path = argv[i + 1];
     if (a == "--period-ms") period_ms = std::atof(argv[i + 1]);
+    if (a == "--load-line") load_line = argv[i + 1];
+    if (a == "--load-at") load_at = std::atoll(argv[i + 1]);
   }
   if (car.empty() || track_path.empty() || raceline.empty() || log_path.empty() ||
       !(period_ms >= 0.0 && period_ms <= 1000.0)) {
-    std::cerr << "usage: bench_car_latency --car MPC_CURV --track TRACK --raceline LINE --log LOG"
-                 " [--period-ms P, 0-1000] [-- MPC_CURV_OPTION...]\n";
+    std::cerr
+        << "usage: bench_car_latency --car MPC_CURV --track TRACK --raceline LINE --log LOG"
+           " [--period-ms P, 0-1000] [--load-line FILE --load-at K] [-- MPC_CURV_OPTION...]\n";
     return 2;
   }
   const pitwall::Track track = pitwall::Track::fromSource(pitwall::loadTrackFile(track_path));
@@ -202,21 +206,45 @@ int main(int argc, char** argv) {
   const auto period = std::chrono::duration_cast<Clock::duration>(
       std::chrono::duration<double, std::milli>(period_ms));
   Clock::time_point next_write = Clock::now();
+  // With --load-line: the load_line line is written right before message K (the worst moment: a
+  // loop that read the line first makes that state wait for it), and its reply is not waited
+  // for; the states go on at their pace. Its reply is a line with a "type", skipped while waiting
+  // for a command.
+  double load_reply_ms = std::nan("");
+  std::vector<double> after_load_ms;  // the latencies of the 8 messages after the load_line
+  Clock::time_point load_start;
+  bool load_sent = false;
+  bool load_answered = false;
+  const auto readCommand = [&](std::string& out) {
+    for (;;) {
+      if (!readLine(from_car[0], pending, out)) return false;
+      if (out.find("\"type\":\"line_") == std::string::npos) return true;
+      load_reply_ms = std::chrono::duration<double, std::milli>(Clock::now() - load_start).count();
+      load_answered = true;
+    }
+  };
+  long long index = 0;
   for (const std::string& line : lines) {
     if (period_ms > 0.0) {
       std::this_thread::sleep_until(next_write);
       next_write += period;
     }
+    if (!load_line.empty() && index == load_at) {
+      const std::string request = "{\"type\":\"load_line\",\"path\":\"" + load_line + "\"}\n";
+      load_start = Clock::now();
+      if (!writeAll(to_car[1], request)) break;
+      load_sent = true;
+    }
     const Clock::time_point start = Clock::now();
-    if (!writeAll(to_car[1], line) || !readLine(from_car[0], pending, reply)) break;
-    latency_ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - start).count());
+    if (!writeAll(to_car[1], line) || !readCommand(reply)) break;
+    const double ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+    latency_ms.push_back(ms);
+    if (load_sent && index < load_at + 8) after_load_ms.push_back(ms);
     const double solve = replySolveMs(reply);
     if (std::isfinite(solve)) solve_ms.push_back(solve);
+    ++index;
   }
-  close(to_car[1]);
-  close(from_car[0]);
-  int status = 0;
-  waitpid(child, &status, 0);
+  if (!load_sent || load_answered) close(to_car[1]);
 
   nlohmann::json row = {{"log", log_path},
                          {"period_ms", period_ms},
@@ -234,6 +262,24 @@ int main(int argc, char** argv) {
     row["first_solve_ms"] = solve_ms.front();
     row["solve_ms"] = summary(solve_ms);
   }
+  if (load_sent) {
+    // The reply may come after the last command: the stream's end waits for it.
+    if (!load_answered) {
+      close(to_car[1]);
+      std::string rest;
+      while (readLine(from_car[0], pending, rest)) {
+        if (rest.find("\"type\":\"line_") != std::string::npos) {
+          load_reply_ms =
+              std::chrono::duration<double, std::milli>(Clock::now() - load_start).count();
+        }
+      }
+    }
+    row["load_reply_ms"] =
+        std::isfinite(load_reply_ms) ? nlohmann::json(load_reply_ms) : nlohmann::json();
+    row["after_load_ms"] = after_load_ms;
+  }
+  close(from_car[0]);
+  waitpid(child, nullptr, 0);
   std::cout << row.dump() << std::endl;
   return latency_ms.size() == lines.size() ? 0 : 1;
 }

@@ -10,6 +10,7 @@ add_executable(car_unit_tests
   car_options_test.cpp
   line_command_test.cpp
   realtime_test.cpp
+  line_loader_test.cpp
 )
 target_link_libraries(car_unit_tests PRIVATE pitwall_car GTest::gtest_main)
 pitwall_precompile_headers(car_unit_tests EIGEN JSON GTEST)

@@ -1,0 +1,107 @@
+#include "clients/car/line_loader.hpp"
+
+#include <pthread.h>
+#include <sched.h>
+#include <sys/eventfd.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdint>
+#include <cstring>
+#include <exception>
+#include <stdexcept>
+#include <utility>
+
+namespace pitwall::car {
+
+LineLoader::LineLoader(Read read)
+    : read_(std::move(read)), wake_(eventfd(0, EFD_CLOEXEC | EFD_NONBLOCK)) {
+  if (!wake_) throw std::runtime_error(std::string("eventfd: ") + std::strerror(errno));
+  worker_ = std::thread([this] { run(); });
+}
+
+LineLoader::~LineLoader() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stop_ = true;
+    queued_.clear();
+  }
+  work_cv_.notify_all();
+  worker_.join();
+}
+
+void LineLoader::request(LineRequest r) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    queued_.push_back(std::move(r));
+  }
+  work_cv_.notify_one();
+}
+
+void LineLoader::run() {
+  // The normal scheduler: at the loop's SCHED_FIFO priority on the loop's core this thread would
+  // run to its end before the loop could answer the next state.
+  sched_param normal{};
+  pthread_setschedparam(pthread_self(), SCHED_OTHER, &normal);
+  std::unique_lock<std::mutex> lock(mutex_);
+  for (;;) {
+    work_cv_.wait(lock, [this] { return stop_ || !queued_.empty(); });
+    if (stop_) return;
+    LineRequest r = std::move(queued_.front());
+    queued_.pop_front();
+    running_ = true;
+    lock.unlock();
+    FinishedLoad out;
+    if (r.error.empty()) {
+      try {
+        out.line = read_(r.path);
+      } catch (const std::exception& e) {
+        out.error = e.what();
+      }
+    } else {
+      out.error = r.error;
+    }
+    out.request = std::move(r);
+    lock.lock();
+    done_.push_back(std::move(out));
+    running_ = false;
+    const std::uint64_t one = 1;
+    // Fails only on a full counter, when the loop is woken already.
+    [[maybe_unused]] const ssize_t n = ::write(wake_.get(), &one, sizeof one);
+    done_cv_.notify_all();
+  }
+}
+
+std::optional<FinishedLoad> LineLoader::take() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::uint64_t count = 0;
+  [[maybe_unused]] const ssize_t n = ::read(wake_.get(), &count, sizeof count);
+  if (done_.empty()) return std::nullopt;
+  FinishedLoad out = std::move(done_.front());
+  done_.pop_front();
+  // Others still waiting: stay readable, so the loop takes them too.
+  if (!done_.empty()) {
+    const std::uint64_t one = 1;
+    [[maybe_unused]] const ssize_t w = ::write(wake_.get(), &one, sizeof one);
+  }
+  return out;
+}
+
+FinishedLoad LineLoader::wait() {
+  std::unique_lock<std::mutex> lock(mutex_);
+  done_cv_.wait(lock, [this] { return !done_.empty(); });
+  FinishedLoad out = std::move(done_.front());
+  done_.pop_front();
+  if (done_.empty()) {
+    std::uint64_t count = 0;
+    [[maybe_unused]] const ssize_t n = ::read(wake_.get(), &count, sizeof count);
+  }
+  return out;
+}
+
+bool LineLoader::pending() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return running_ || !queued_.empty() || !done_.empty();
+}
+
+}  // namespace pitwall::car
