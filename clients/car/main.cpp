@@ -223,6 +223,12 @@ int run(const CarOptions& options) {
                     [wake_fd](int fd) { return waitForInputOrWake(fd, wake_fd); });
   // A replay reads as fast as it can: its loads are waited for, so a replay is deterministic.
   const bool wait_for_loads = static_cast<bool>(replay);
+  bool output_closed = false;
+  // Every write to stdout that fails ends the loop the same way: said once, then exit 4.
+  const auto closeOutput = [&output_closed] {
+    std::fprintf(stderr, "mpc-curv: cannot write to stdout: %s\n", std::strerror(errno));
+    output_closed = true;
+  };
   const auto answerFinished = [&](FinishedLoad done) {
     return writeText(answerLineRequest(*controller, std::move(done)));
   };
@@ -230,7 +236,6 @@ int run(const CarOptions& options) {
   std::string reload_path = options.raceline;
   std::optional<StateCsv> csv;
   bool first = true;
-  bool output_closed = false;
   std::string_view line;
   StateMessage message;
   while (stopSignal() == 0) {
@@ -247,8 +252,7 @@ int run(const CarOptions& options) {
       if (wait_for_loads) written = answerFinished(loader->wait());
     }
     if (!written) {
-      std::fprintf(stderr, "mpc-curv: cannot write to stdout: %s\n", std::strerror(errno));
-      output_closed = true;
+      closeOutput();
       break;
     }
     const LineReader::Result result = reader.next(line);
@@ -283,8 +287,7 @@ int run(const CarOptions& options) {
         // Queued even when refused, so that the replies keep the order of the requests.
         loader->request({request->path, {loop.countOtherLine(), false}, request->error});
         if (wait_for_loads && !answerFinished(loader->wait())) {
-          std::fprintf(stderr, "mpc-curv: cannot write to stdout: %s\n", std::strerror(errno));
-          output_closed = true;
+          closeOutput();
           break;
         }
         continue;
@@ -298,8 +301,7 @@ int run(const CarOptions& options) {
     }
     const Command& command = loop.step(message);
     if (!writeCommand(command)) {
-      std::fprintf(stderr, "mpc-curv: cannot write to stdout: %s\n", std::strerror(errno));
-      output_closed = true;
+      closeOutput();
       break;
     }
     if (!loop.lastNotice().empty()) {
@@ -312,10 +314,7 @@ int run(const CarOptions& options) {
   }
   // At the end of the input every request still gets its reply (not after a stop signal).
   while (!output_closed && stopSignal() == 0 && loader->pending()) {
-    if (!answerFinished(loader->wait())) {
-      std::fprintf(stderr, "mpc-curv: cannot write to stdout: %s\n", std::strerror(errno));
-      output_closed = true;
-    }
+    if (!answerFinished(loader->wait())) closeOutput();
   }
   const int stopped_by = stopSignal();
   if (stopped_by != 0) std::fprintf(stderr, "mpc-curv: signal %d, stopping\n", stopped_by);

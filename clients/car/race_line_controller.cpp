@@ -42,8 +42,8 @@ RaceLineController::RaceLineController(const VehicleParams& vehicle, const Track
       centerline_reference_(centerline_reference),
       active_(build(std::move(line))) {}
 
-std::unique_ptr<RaceLineController::Active> RaceLineController::build(RaceLine line) const {
-  auto next = std::make_unique<Active>();
+std::unique_ptr<RaceLineController::LoadedLine> RaceLineController::build(RaceLine line) const {
+  auto next = std::make_unique<LoadedLine>();
   next->line = std::move(line);
   next->reference = std::make_unique<ReferencePath>(
       centerline_reference_ ? ReferencePath::fromCenterline(track_, next->line)
@@ -103,10 +103,6 @@ LineLoad RaceLineController::install(std::unique_ptr<LoadedLine> next) {
   out.install_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return out;
-}
-
-LineLoad RaceLineController::load(const std::string& path) {
-  return install(read(path));
 }
 
 }  // namespace pitwall::car

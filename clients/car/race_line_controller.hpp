@@ -58,9 +58,6 @@ class RaceLineController : public Controller {
   // continued; that step plans cold within its cap.
   LineLoad install(std::unique_ptr<LoadedLine> next);
 
-  // read() and install() in one: the line in use stays when read() throws.
-  LineLoad load(const std::string& path);
-
   const RaceLine& line() const { return active_->line; }
   const ReferencePath& reference() const { return *active_->reference; }
   const MpcCurv& mpc() const { return *active_->mpc; }
@@ -68,14 +65,13 @@ class RaceLineController : public Controller {
   std::vector<std::string> mismatches() const;
 
  private:
-  using Active = LoadedLine;
-  std::unique_ptr<Active> build(RaceLine line) const;
+  std::unique_ptr<LoadedLine> build(RaceLine line) const;
 
   VehicleParams vehicle_;
   const Track& track_;
   MpcOptions options_;
   bool centerline_reference_;
-  std::unique_ptr<Active> active_;
+  std::unique_ptr<LoadedLine> active_;
 };
 
 }  // namespace pitwall::car

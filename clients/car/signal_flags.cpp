@@ -69,10 +69,6 @@ bool takeReloadRequest() {
   return g_reload.exchange(false, std::memory_order_relaxed);
 }
 
-bool waitForInput(int fd) {
-  return waitForInputOrWake(fd, -1);
-}
-
 bool waitForInputOrWake(int fd, int wake_fd) {
   const sigset_t handled = handledSignals();
   sigset_t before;
