@@ -104,11 +104,10 @@ struct LtoResult {
   // of it is worth, d(lap time)/d(budget) [s/kWh] (negative; 0 when the budget does not bind):
   // the budget row's multiplier -lambda with the regulariser's share taken off by the
   // sensitivities' adjoint (LtoSensitivities::lap_seconds_per_kwh). Without that adjoint
-  // (sensitivities off, or a K it cannot factorise) it is -lambda, the objective's derivative,
-  // and seconds_per_kwh_is_lap_time is false.
+  // (sensitivities off, or a K it cannot factorise: lap_seconds_per_kwh empty) it is -lambda,
+  // the objective's derivative.
   std::optional<double> energy_budget_kwh;
   std::optional<double> seconds_per_kwh;
-  bool seconds_per_kwh_is_lap_time = false;
   std::vector<RaceLinePoint> points;
   // d(lap time)/d(parameter) for the vehicle file's parameters, from the solution's multipliers
   // (lap_time_sensitivity.hpp); computed when LtoOptions::sensitivities and the solve converged.

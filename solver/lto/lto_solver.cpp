@@ -552,7 +552,6 @@ void finishResult(const Track& track, const VehicleParams& file_vehicle,
                                                   run.multipliers, run.kkt.get());
       if (result.seconds_per_kwh && result.sensitivities.lap_seconds_per_kwh) {
         result.seconds_per_kwh = result.sensitivities.lap_seconds_per_kwh;
-        result.seconds_per_kwh_is_lap_time = true;
       }
     } catch (const std::exception& e) {
       result.sensitivities = LtoSensitivities{};

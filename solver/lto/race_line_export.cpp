@@ -150,7 +150,7 @@ nlohmann::json ltoSummaryJson(const LtoResult& r) {
     j["energy_budget_kwh"] = *r.energy_budget_kwh;
     j["seconds_per_kwh"] = r.seconds_per_kwh ? finiteOrNull(*r.seconds_per_kwh) : nlohmann::json();
     // Whose derivative it is: the lap time's, or (no adjoint) the objective's, regulariser in it.
-    j["seconds_per_kwh_of"] = r.seconds_per_kwh_is_lap_time ? "lap_time" : "objective";
+    j["seconds_per_kwh_of"] = r.sensitivities.lap_seconds_per_kwh ? "lap_time" : "objective";
   }
   if (r.sensitivities.computed) {
     j["sensitivities"] = sensitivitiesToJson(r.sensitivities);

@@ -244,7 +244,13 @@ int main(int argc, char** argv) {
     if (std::isfinite(solve)) solve_ms.push_back(solve);
     ++index;
   }
-  if (!load_sent || load_answered) close(to_car[1]);
+  close(to_car[1]);
+  // A load reply that came after the last command is still on its way: read to the end for it.
+  if (load_sent && !load_answered) {
+    std::string rest;
+    while (readCommand(rest)) {
+    }
+  }
 
   nlohmann::json row = {{"log", log_path},
                          {"period_ms", period_ms},
@@ -263,17 +269,6 @@ int main(int argc, char** argv) {
     row["solve_ms"] = summary(solve_ms);
   }
   if (load_sent) {
-    // The reply may come after the last command: the stream's end waits for it.
-    if (!load_answered) {
-      close(to_car[1]);
-      std::string rest;
-      while (readLine(from_car[0], pending, rest)) {
-        if (rest.find("\"type\":\"line_") != std::string::npos) {
-          load_reply_ms =
-              std::chrono::duration<double, std::milli>(Clock::now() - load_start).count();
-        }
-      }
-    }
     row["load_reply_ms"] =
         std::isfinite(load_reply_ms) ? nlohmann::json(load_reply_ms) : nlohmann::json();
     row["after_load_ms"] = after_load_ms;

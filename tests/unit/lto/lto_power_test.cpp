@@ -166,7 +166,7 @@ TEST(LtoPower, WithTheAdjointTheBudgetsSecondsPerKwhAreTheLapTimes) {
   EXPECT_TRUE(lap.sensitivities.regularization_removed);
   ASSERT_TRUE(lap.seconds_per_kwh.has_value());
   ASSERT_TRUE(lap.sensitivities.lap_seconds_per_kwh.has_value());
-  EXPECT_TRUE(lap.seconds_per_kwh_is_lap_time);
+  EXPECT_EQ(*lap.seconds_per_kwh, *lap.sensitivities.lap_seconds_per_kwh);
   EXPECT_EQ(ltoSummaryJson(lap).at("seconds_per_kwh_of"), "lap_time");
   ASSERT_TRUE(b.budget_lap.seconds_per_kwh.has_value());
   const double objective = *b.budget_lap.seconds_per_kwh;  // the fixture's: no adjoint
