@@ -142,38 +142,29 @@ std::optional<RegularizationAdjoint> regularizationAdjoint(
   for (int r = eq0; r < dimension; ++r) k.add(r, r, 0.0);
   const std::vector<double> base = k.values;
   const int nonzeros = static_cast<int>(k.values.size());
-  // A budget's slack and multiplier couple to every point: the border around the chain, as in
-  // the solve's own factorisations (bordered_kkt.hpp). Without one, the solve's analysis when K
-  // fits it (the same system, so it does unless the solve's last system was not the NLP's): the
-  // symbolic work and the first touch of the fronts' storage are then the solve's.
-  std::optional<BorderedKkt> bordered;
+  // The solve's analysis when K fits it (no budget, and the solve's last system was the NLP's):
+  // the symbolic work and the first touch of the fronts' storage are then the solve's. Else an
+  // analysis of its own, with a budget's slack and multiplier (they couple to every point) as
+  // the border around the chain, as in the solve's own factorisations (bordered_kkt.hpp).
   std::optional<BlockChainKkt::EntryMap> map;
-  std::optional<BlockChainKkt> own;
-  if (lap_rows) {
+  if (!lap_rows && analysed && analysed->dimension() == dimension) {
+    map = analysed->mapPattern(nonzeros, k.rows.data(), k.cols.data(), false);
+  }
+  std::optional<BorderedKkt> own;
+  if (!map) {
     std::optional<BorderedLayout> layout = ltoBorderedKktLayout(shape, dimension);
     if (!layout) return std::nullopt;
-    bordered.emplace(std::move(*layout), nonzeros, k.rows.data(), k.cols.data(), false);
-  } else {
-    if (analysed && analysed->dimension() == dimension) {
-      map = analysed->mapPattern(nonzeros, k.rows.data(), k.cols.data(), false);
-    }
-    if (!map) {
-      std::optional<BlockChainLayout> layout = ltoKktLayout(shape, dimension);
-      if (!layout) return std::nullopt;
-      own.emplace(std::move(*layout), nonzeros, k.rows.data(), k.cols.data(), false);
-    }
+    own.emplace(std::move(*layout), nonzeros, k.rows.data(), k.cols.data(), false);
   }
-  BlockChainKkt* chain = map ? analysed : own ? &*own : nullptr;
   const auto factor = [&](const double* values) {
-    if (bordered) return bordered->factor(values);
-    return map ? chain->factor(*map, values) : chain->factor(values);
+    return map ? analysed->factor(*map, values) : own->factor(values);
   };
   bool factored = false;
   for (const auto& [delta_x, delta_c] : kRegularizations) {
     for (std::size_t v = 0; v < un; ++v) k.values[x_diagonal + v] = base[x_diagonal + v] + delta_x;
     for (std::size_t e = y_diagonal; e < k.values.size(); ++e) k.values[e] = -delta_c;
     if (!factor(k.values.data())) continue;
-    const Inertia& inertia = bordered ? bordered->inertia() : chain->inertia();
+    const Inertia& inertia = map ? analysed->inertia() : own->inertia();
     if (inertia.zero == 0 && inertia.positive == n + inequalities &&
         inertia.negative == equalities + inequalities) {
       adj.delta_x = delta_x;
@@ -197,10 +188,10 @@ std::optional<RegularizationAdjoint> regularizationAdjoint(
       rhs[static_cast<std::size_t>(p) * kStageVars + i] = w * out.regularization.g[i];
     }
   }
-  if (bordered) {
-    bordered->solve(rhs.data());
+  if (map) {
+    analysed->solve(rhs.data());
   } else {
-    chain->solve(rhs.data());
+    own->solve(rhs.data());
   }
   const auto begin = rhs.begin();
   adj.x.assign(begin, begin + n);

@@ -229,6 +229,23 @@ TEST(LapTimeSensitivity, NoneWithoutAConvergedSolveOrWhenSwitchedOff) {
   EXPECT_FALSE(ltoSummaryJson(off).contains("sensitivities"));
 }
 
+// The adjoint factorises K with the solve's own analysis when it is handed over, else with one
+// of its own (a chain with no border): the same system, so the same values, bit for bit.
+TEST(LapTimeSensitivity, AnAnalysisOfItsOwnGivesTheSameValues) {
+  const NominalFsg& n = nominal();
+  ASSERT_TRUE(n.result.sensitivities.regularization_removed);
+  const LtoSensitivities own = lapTimeSensitivities(defaultVehicle(), n.options, n.point.grid,
+                                                    n.point.z, n.point.multipliers);
+  ASSERT_TRUE(own.regularization_removed);
+  ASSERT_EQ(own.parameters.size(), n.result.sensitivities.parameters.size());
+  for (std::size_t i = 0; i < own.parameters.size(); ++i) {
+    EXPECT_EQ(own.parameters[i].key, n.result.sensitivities.parameters[i].key);
+    EXPECT_EQ(own.parameters[i].seconds_per_unit,
+              n.result.sensitivities.parameters[i].seconds_per_unit)
+        << own.parameters[i].key;
+  }
+}
+
 TEST(LapTimeSensitivity, RejectsMultipliersOfAnotherGrid) {
   const NominalFsg& n = nominal();
   LtoMultipliers short_lambda = n.point.multipliers;
