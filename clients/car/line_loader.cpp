@@ -65,38 +65,42 @@ void LineLoader::run() {
     lock.lock();
     done_.push_back(std::move(out));
     running_ = false;
-    const std::uint64_t one = 1;
-    // Fails only on a full counter, when the loop is woken already.
-    [[maybe_unused]] const ssize_t n = ::write(wake_.get(), &one, sizeof one);
+    signalDone();
     done_cv_.notify_all();
   }
 }
 
-std::optional<FinishedLoad> LineLoader::take() {
-  std::lock_guard<std::mutex> lock(mutex_);
+void LineLoader::signalDone() {
+  // The descriptor is readable exactly while a finished load waits: drained, then raised again if
+  // one is left. A write fails only on a full counter, when it is readable anyway.
   std::uint64_t count = 0;
   [[maybe_unused]] const ssize_t n = ::read(wake_.get(), &count, sizeof count);
-  if (done_.empty()) return std::nullopt;
-  FinishedLoad out = std::move(done_.front());
-  done_.pop_front();
-  // Others still waiting: stay readable, so the loop takes them too.
   if (!done_.empty()) {
     const std::uint64_t one = 1;
     [[maybe_unused]] const ssize_t w = ::write(wake_.get(), &one, sizeof one);
   }
+}
+
+FinishedLoad LineLoader::popDone() {
+  FinishedLoad out = std::move(done_.front());
+  done_.pop_front();
+  signalDone();
   return out;
+}
+
+std::optional<FinishedLoad> LineLoader::take() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (done_.empty()) {
+    signalDone();
+    return std::nullopt;
+  }
+  return popDone();
 }
 
 FinishedLoad LineLoader::wait() {
   std::unique_lock<std::mutex> lock(mutex_);
   done_cv_.wait(lock, [this] { return !done_.empty(); });
-  FinishedLoad out = std::move(done_.front());
-  done_.pop_front();
-  if (done_.empty()) {
-    std::uint64_t count = 0;
-    [[maybe_unused]] const ssize_t n = ::read(wake_.get(), &count, sizeof count);
-  }
-  return out;
+  return popDone();
 }
 
 bool LineLoader::pending() const {

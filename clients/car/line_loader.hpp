@@ -65,6 +65,10 @@ class LineLoader {
 
  private:
   void run();  // the worker thread
+  // With mutex_ held: the wake-up descriptor readable exactly while done_ holds a load.
+  void signalDone();
+  // With mutex_ held and done_ not empty: the oldest finished load.
+  FinishedLoad popDone();
 
   Read read_;
   UniqueFd wake_;
