@@ -61,7 +61,8 @@ const std::vector<CommandText>& commandTexts() {
        "                   or car (the vehicle file's whole car, with the lags on full)\n"
        "  --actuator       how the car takes the command: rates (default: its ECU integrates\n"
        "                   them) or targets (angle and torque set points, the angle reported)\n"
-       "  --start          flying (on the race line at its speed, default) or rest (v = 0)\n"
+       "  --start          flying (on the race line at its speed, default) or rest (v = 0;\n"
+       "                   the default with --adapt)\n"
        "  --plant-vehicle  simulate another car than the controller plans with\n"
        "  --horizon        MPC horizon in steps of 25 ms (default 40)\n"
        "  --no-terminal    drop the terminal speed bound\n"
@@ -76,9 +77,10 @@ const std::vector<CommandText>& commandTexts() {
        "  --no-steering-lag        plan without the steering's lag (with it on full)\n"
        "  --steering-weight-scale  factor on the steering-rate weight (10 on full, 1 on model)\n"
        "  --seed           seed of the plant's estimation noise (1)\n"
-       "  --adapt          lap 1 on the line as given, then the car identified from its log\n"
-       "                   (pitwall identify), its LTO re-solved and the next laps driven on\n"
-       "                   the new line with the identified car (--laps default 3)\n"},
+       "  --adapt          lap 1 on the line as given (from rest unless --start flying), then\n"
+       "                   the car identified from its log (pitwall identify), its LTO re-solved\n"
+       "                   and the next laps driven on the new line with the identified car\n"
+       "                   (--laps default 3)\n"},
       {"identify",
        "  pitwall identify --log LOG.csv [--vehicle FILE] [--model car|paper]\n"
        "                   [--out-vehicle FILE] [--track TRACK --out RACELINE]\n",

@@ -32,12 +32,12 @@
 namespace pitwall::cli {
 namespace {
 
-// What --adapt learnt after lap 1 and the line it drove on afterwards.
+// What --adapt learnt on the laps on the given line and the line it drove on afterwards.
 nlohmann::json adaptSummaryJson(const AdaptiveRun& run) {
+  const std::vector<double>& learning = run.learning_laps.lap_times_s;
   nlohmann::json out = {
-      {"identification_lap_s", run.identification_lap.lap_times_s.empty()
-                                   ? nlohmann::json()
-                                   : nlohmann::json(run.identification_lap.lap_times_s[0])},
+      {"identification_lap_s", learning.empty() ? nlohmann::json() : nlohmann::json(learning[0])},
+      {"learning_laps", run.learningLapCount()},
       {"replan_wall_s", run.replan_wall_s}};
   out["identification"] =
       run.identification ? identificationJson(*run.identification) : nlohmann::json();
@@ -63,8 +63,17 @@ int runSimCommand(const std::vector<std::string>& args) {
   if (reference_kind != "raceline" && reference_kind != "centerline") {
     throw UsageError("--reference must be raceline or centerline");
   }
-  const std::string start = cl.option("start").value_or("flying");
+  const bool adapt = cl.flag("adapt");
+  // The identification lap of --adapt starts from rest, as a trackdrive's first lap does: from a
+  // flying start a car that differs from its file meets the first corner at the nominal line's
+  // speed before anything has been learnt (docs/identify.md).
+  const std::string start = cl.option("start").value_or(adapt ? "rest" : "flying");
   if (start != "flying" && start != "rest") throw UsageError("--start must be flying or rest");
+  if (adapt && start == "flying") {
+    std::cerr << "pitwall: warning: --adapt with --start flying: lap 1 meets the first corner at "
+                 "the nominal line's speed, which a car that differs from its file may not hold "
+                 "(the identification lap starts from rest by default)\n";
+  }
   MpcOptions mpc_options;
   const auto model = parseModelKind(cl.option("model").value_or("paper"));
   if (!model) throw UsageError("--model must be car or paper");
@@ -126,7 +135,6 @@ int runSimCommand(const std::vector<std::string>& args) {
     if (*seed < 0) throw UsageError("--seed must be a non-negative integer");
     sim_options.seed = static_cast<std::uint32_t>(*seed);
   }
-  const bool adapt = cl.flag("adapt");
   if (adapt && !cl.option("laps")) sim_options.laps = 3;
   if (adapt && sim_options.laps < 2) {
     throw UsageError(

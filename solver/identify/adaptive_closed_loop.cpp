@@ -30,6 +30,42 @@ SimResult joined(const SimResult& earlier, const SimResult& later) {
   return all;
 }
 
+// "lap 3" or "laps 3-5".
+std::string lapRange(int first, int last) {
+  if (first == last) return "lap " + std::to_string(first);
+  return "laps " + std::to_string(first) + "-" + std::to_string(last);
+}
+
+// The callback of a run that continues `before`: times and laps counted from the start of the
+// whole run.
+SimProgressCallback continuing(const SimProgressCallback& progress, const SimResult& before) {
+  if (!progress) return {};
+  const double t_offset = before.sim_time_s;
+  const int laps_before = static_cast<int>(before.lap_times_s.size());
+  const double last_lap = before.lap_times_s.empty() ? 0.0 : before.lap_times_s.back();
+  return [progress, t_offset, laps_before, last_lap](const SimProgress& p) {
+    SimProgress q = p;
+    q.sim_time_s += t_offset;
+    q.laps_completed += laps_before;
+    if (p.laps_completed == 0) q.last_lap_s = last_lap;
+    return progress(q);
+  };
+}
+
+// `laps` more laps after `before`, from where it ended, with `controller` planning on `line`.
+SimResult drivenOn(const Track& track, const VehicleParams& controller, const RaceLine& line,
+                   const ClosedLoopOptions& options, const VehicleParams& file_car,
+                   const SimResult& before, int laps, const SimProgressCallback& progress) {
+  ClosedLoopOptions next = options;
+  next.sim.laps = laps;
+  next.sim.max_time_s = std::max(options.sim.max_time_s - before.sim_time_s, 1.0);
+  next.flying_start = true;
+  next.start_state = before.final_state;
+  // The plant is the car it was: the file's, or the one the run was told to simulate.
+  next.plant_vehicle = options.plant_vehicle ? *options.plant_vehicle : file_car;
+  return runClosedLoop(track, controller, line, next, continuing(progress, before));
+}
+
 }  // namespace
 
 AdaptiveRun runAdaptiveClosedLoop(const Track& track, const VehicleParams& vehicle,
@@ -44,12 +80,9 @@ AdaptiveRun runAdaptiveClosedLoop(const Track& track, const VehicleParams& vehic
   AdaptiveRun run;
   ClosedLoopOptions first = options;
   first.sim.laps = 1;
-  run.identification_lap = runClosedLoop(track, vehicle, line, first, progress);
-  run.combined = run.identification_lap;
-  if (run.identification_lap.status != SimStatus::Completed) return run;
+  run.learning_laps = runClosedLoop(track, vehicle, line, first, progress);
 
   using Clock = std::chrono::steady_clock;
-  const Clock::time_point replan_start = Clock::now();
   // The fit takes the equations the LTO and the controller plan with: what the re-plan needs
   // are the values that make *those* equations reproduce the lap. With the paper's model they
   // are effective values (D carries the aero downforce the model lacks, the mass the wheels'
@@ -58,51 +91,60 @@ AdaptiveRun runAdaptiveClosedLoop(const Track& track, const VehicleParams& vehic
   // D (1.42) gave 21.05 s laps where the nominal line gave 20.36 s (docs/identify.md).
   IdentificationOptions id_options;
   id_options.model = options.mpc.model;
-  try {
-    run.identification =
-        identifyVehicle(vehicle, motionSamples(run.identification_lap.log), id_options);
-  } catch (const IdentificationError& e) {
-    run.identification_error = e.what();
-    run.combined.status = SimStatus::SolverFailed;
-    run.combined.message = std::string("identification after lap 1: ") + e.what();
-    return run;
+  Clock::time_point replan_start;
+  for (;;) {
+    if (run.learning_laps.status != SimStatus::Completed) {
+      run.combined = run.learning_laps;
+      return run;
+    }
+    replan_start = Clock::now();
+    try {
+      run.identification =
+          identifyVehicle(vehicle, motionSamples(run.learning_laps.log), id_options);
+      run.identification_error.clear();
+      break;
+    } catch (const IdentificationError& e) {
+      run.identification_error = e.what();
+    }
+    const int driven = run.learningLapCount();
+    if (driven >= options.sim.laps) {
+      run.combined = run.learning_laps;
+      run.combined.message = "all " + std::to_string(driven) +
+                             " laps on the given line: their log did not identify the car (" +
+                             run.identification_error + ")";
+      return run;
+    }
+    run.learning_laps = joined(run.learning_laps, drivenOn(track, vehicle, line, options, vehicle,
+                                                           run.learning_laps, 1, progress));
   }
+
   LtoOptions lto = lto_options;
   lto.model = options.mpc.model;
   if (lto.nodes == 0) lto.nodes = defaultLtoNodes(track, lto.scheme);
   run.replanned = solveLto(track, run.identification->vehicle, lto);
   run.replan_wall_s = std::chrono::duration<double>(Clock::now() - replan_start).count();
+  const int learning = run.learningLapCount();
+  run.combined = run.learning_laps;
   if (!run.replanned->solved()) {
     run.combined.status = SimStatus::SolverFailed;
     run.combined.message = "the identified car's LTO did not solve: " + run.replanned->message;
     return run;
   }
-
-  ClosedLoopOptions rest = options;
-  rest.sim.laps = options.sim.laps - 1;
-  rest.sim.max_time_s = std::max(options.sim.max_time_s - run.identification_lap.sim_time_s, 1.0);
-  rest.flying_start = true;
-  rest.start_state = run.identification_lap.final_state;
-  // The plant is the car it was: the file's, or the one the run was told to simulate.
-  rest.plant_vehicle = options.plant_vehicle ? *options.plant_vehicle : vehicle;
-  const double t_offset = run.identification_lap.sim_time_s;
-  SimProgressCallback shifted;
-  if (progress) {
-    shifted = [&](const SimProgress& p) {
-      SimProgress q = p;
-      q.sim_time_s += t_offset;
-      q.laps_completed += 1;
-      if (p.laps_completed == 0) q.last_lap_s = run.identification_lap.lap_times_s.back();
-      return progress(q);
-    };
+  if (learning >= options.sim.laps) {
+    run.combined.message = std::to_string(learning) +
+                           " laps completed on the given line; the car "
+                           "was identified after the last, with no lap left for its line";
+    return run;
   }
-  run.adapted_laps = runClosedLoop(track, run.identification->vehicle,
-                                   raceLineFromResult(*run.replanned), rest, shifted);
-  run.combined = joined(run.identification_lap, run.adapted_laps);
+  run.adapted_laps =
+      drivenOn(track, run.identification->vehicle, raceLineFromResult(*run.replanned), options,
+               vehicle, run.learning_laps, options.sim.laps - learning, progress);
+  run.combined = joined(run.learning_laps, run.adapted_laps);
   if (run.combined.status == SimStatus::Completed) {
-    run.combined.message = std::to_string(run.combined.lap_times_s.size()) +
-                           " laps completed (lap 1 on the given line, the others on the "
-                           "identified car's)";
+    const int laps = static_cast<int>(run.combined.lap_times_s.size());
+    run.combined.message = std::to_string(laps) + " laps completed (" + lapRange(1, learning) +
+                           " on the given line, " + lapRange(learning + 1, laps) +
+                           " on the identified car's)";
   }
   return run;
 }

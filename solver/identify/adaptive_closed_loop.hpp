@@ -13,25 +13,32 @@
 
 namespace pitwall {
 
-// The lap-2 pipeline in the simulator: lap 1 on the nominal line with the nominal car, the
-// car identified from that lap's log, the LTO re-solved for the identified car, and the
-// remaining laps on the new line with the identified car in the controller, from where lap 1
-// ended (the plant runs on: same car, same place and speed).
+// The lap-2 pipeline in the simulator: laps on the nominal line with the nominal car until their
+// log determines the car (one lap, when it corners near the grip limit and accelerates at full
+// throttle; a slow lap from rest on a short track may not), the LTO re-solved for the
+// identified car, and the remaining laps on the new line with the identified car in the
+// controller, from where the learning laps ended (the plant runs on: same car, same place and
+// speed).
 struct AdaptiveRun {
-  SimResult identification_lap;  // lap 1, nominal
+  SimResult learning_laps;  // on the nominal line, the log the car is identified from
   std::optional<VehicleIdentification> identification;
-  std::string identification_error;    // why there is none (the log did not determine it)
+  // Why the log of the learning laps did not determine the car (the last attempt's reason);
+  // empty when it did.
+  std::string identification_error;
   std::optional<LtoResult> replanned;  // the identified car's line
   double replan_wall_s = 0.0;          // identification + LTO, wall time
-  SimResult adapted_laps;              // laps 2.. on the new line
+  SimResult adapted_laps;              // the laps after the learning ones, on the new line
   // Both runs as one: the laps in order, the logs joined (the second's times shifted), the
   // status of the last run that was driven.
   SimResult combined;
+
+  int learningLapCount() const { return static_cast<int>(learning_laps.lap_times_s.size()); }
 };
 
-// options.sim.laps is the total (at least 2: one to learn, one to drive). When lap 1 does not
-// complete, or the log does not determine the car, or the LTO does not solve, the run stops
-// there and `combined` says why.
+// options.sim.laps is the total (at least 2: one to learn, one to drive). The identification is
+// tried after each learning lap on the log of all of them. When a lap does not complete or the
+// LTO does not solve, the run stops there and `combined` says why; when no lap's log determines
+// the car, every lap is driven on the nominal line and `combined` completes, saying so.
 AdaptiveRun runAdaptiveClosedLoop(const Track& track, const VehicleParams& vehicle,
                                   const RaceLine& line, const ClosedLoopOptions& options,
                                   const LtoOptions& lto_options,

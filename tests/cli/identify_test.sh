@@ -2,7 +2,8 @@
 # pitwall identify on a lap the `full` plant drove with 10% less grip than the controller's
 # vehicle file says: the identified grip is the plant's (within 3%), the mass the file's (within
 # 5%), the written vehicle file is valid, and the race line solved for it is slower than the
-# nominal one; sim --adapt drives a lap, identifies and drives on. Bad logs are exit 3 naming
+# nominal one; sim --adapt drives a lap (from rest), identifies and drives on, and drives another
+# lap on the given line when the first did not determine the car. Bad logs are exit 3 naming
 # what is wrong; --out without --track and --adapt with one lap are exit 2.
 # Usage: identify_test.sh PITWALL FSG
 set -euo pipefail
@@ -44,7 +45,29 @@ adapt=$("$pitwall" sim --track "$fsg" --raceline "$work/line.csv" --plant-vehicl
 jq -en --argjson a "$adapt" '$a.status == "completed" and ($a.lap_times_s | length) == 2
   and ($a.adapt.identification.parameters | map(.key)) == ["tire_front.D", "tire_rear.D", "mass_kg"]
   and $a.adapt.lto.status == "solved" and $a.adapt.replan_wall_s > 0
-  and ($a.message | test("lap 1 on the given line"))' > /dev/null || fail "sim --adapt summary: $adapt"
+  and $a.adapt.learning_laps == 1 and ($a.message | test("lap 1 on the given line, lap 2 on the identified"))' \
+  > /dev/null || fail "sim --adapt summary: $adapt"
+# Lap 1 starts from rest unless told otherwise, and a flying one is warned of.
+"$pitwall" sim --track "$fsg" --raceline "$work/line.csv" --laps 2 --adapt --start flying --quiet \
+  > /dev/null 2> "$work/adapt_flying.err" || fail "sim --adapt --start flying: $(cat "$work/adapt_flying.err")"
+grep -q "warning: --adapt with --start flying" "$work/adapt_flying.err" \
+  || fail "no warning for a flying identification lap: $(cat "$work/adapt_flying.err")"
+# On thin.yaml the lap from rest with 10% less grip does not determine the rear grip (10.1%
+# standard error): lap 2 is driven on the given line too, and the car is identified from both.
+thin=$(dirname "$fsg")/thin.yaml
+"$pitwall" lto --track "$thin" --out "$work/thin.csv" > /dev/null || fail "LTO on thin.yaml"
+adapt=$("$pitwall" sim --track "$thin" --raceline "$work/thin.csv" --plant-vehicle "$work/less_grip.json" \
+  --laps 3 --adapt --quiet | tail -n 1) || fail "sim --adapt on thin.yaml exit $?: $adapt"
+jq -en --argjson a "$adapt" '$a.status == "completed" and ($a.lap_times_s | length) == 3
+  and $a.adapt.learning_laps == 2 and $a.adapt.identification != null
+  and ($a.message | test("laps 1-2 on the given line, lap 3 on the identified"))' > /dev/null \
+  || fail "sim --adapt on thin.yaml: $adapt"
+# With two laps both are on the given line: the car is identified after lap 2 and its line solved.
+adapt=$("$pitwall" sim --track "$thin" --raceline "$work/thin.csv" --plant-vehicle "$work/less_grip.json" \
+  --laps 2 --adapt --quiet | tail -n 1) || fail "sim --adapt --laps 2 on thin.yaml exit $?: $adapt"
+jq -en --argjson a "$adapt" '$a.status == "completed" and $a.adapt.learning_laps == 2
+  and $a.adapt.lto.status == "solved" and ($a.message | test("no lap left for its line"))' \
+  > /dev/null || fail "sim --adapt --laps 2 on thin.yaml: $adapt"
 
 set +e
 "$pitwall" sim --track "$fsg" --raceline "$work/line.csv" --laps 1 --adapt > /dev/null 2> "$work/adapt1.err"; rc=$?

@@ -53,7 +53,7 @@ TEST(AdaptiveClosedLoop, MoreMassThanTheFileIsLearntOnLapOneAndLapTwoIsNearTheTr
   EXPECT_LT(adapted, 1.02 * true_lto.lap_time_s);
   EXPECT_LE(adaptive.combined.max_track_violation_m, 0.1);
   // One log over both runs, times continuing.
-  ASSERT_GT(adaptive.combined.log.size(), adaptive.identification_lap.log.size());
+  ASSERT_GT(adaptive.combined.log.size(), adaptive.learning_laps.log.size());
   for (std::size_t k = 1; k < adaptive.combined.log.size(); ++k) {
     ASSERT_GT(adaptive.combined.log[k].time, adaptive.combined.log[k - 1].time) << "row " << k;
   }
