@@ -14,6 +14,9 @@
 //     `full` plant shares it): it moves load from the inner wheel to the outer one, which leaves
 //     the inner wheel less grip for its quarter of the motor force (frictionRows in
 //     constraints.hpp); the axle's lateral force, linear in the wheel loads, does not change;
+//   - with CarFriction::PerWheel (vehicle_params.hpp) each wheel's longitudinal force takes its
+//     share of the wheel's lateral force (combinedSlipLoad below); PerAxle leaves the pure slip
+//     force and the axle's friction row bounds the combination;
 //   - the wheels' rotational inertia, the mass m_rot = n I_w / r^2 on v_x (VehicleParams::
 //     rotating_mass, set by withModel);
 //   - the actuators' first-order lags where a level resolves them (VehicleParams::
@@ -106,6 +109,7 @@ ModelForces<S> carForces(const VehicleParams& p, const ModelState<S>& x, const M
   const S quarter = 0.25 * f.motor_force;
   f.drive_left = quarter - split;
   f.drive_right = quarter + split;
+  if (p.car_friction == CarFriction::PerAxle) return f;
   const S half_front = 0.5 * f.load_front;
   const S half_rear = 0.5 * f.load_rear;
   const double grip_front = std::abs(p.tire_front.D);

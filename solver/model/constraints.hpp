@@ -48,9 +48,14 @@ constexpr int kFrictionConstraints = 2;
 //     same on both wheels of an axle (the force goes with the load), the longitudinal one is
 //     larger on the wheel the lateral transfer unloads: that wheel binds first. With no
 //     transfer and no split a wheel's row is its axle's row of the paper's form.
+//   ModelKind::Car with CarFriction::PerAxle: the ellipse of each axle on the axle's load,
+//       (rho_long F_x,axle / (lambda |D| F_z,axle))^2 + (D sin(...) / (lambda |D|))^2 <= 1,
+//     F_x,axle the axle's half of F_M, [0] front, [1] rear: the paper's row on the car's loads.
 constexpr int kMaxFrictionRows = 4;
 inline int frictionRowCount(const VehicleParams& p) {
-  return p.model == ModelKind::Car ? 4 : kFrictionConstraints;
+  return p.model == ModelKind::Car && p.car_friction == CarFriction::PerWheel
+             ? 4
+             : kFrictionConstraints;
 }
 
 template <typename S>
@@ -67,6 +72,13 @@ std::array<S, kMaxFrictionRows> frictionRows(const VehicleParams& p, const Model
   const S lateral_rear = f.lateral_per_load_rear / grip_rear;
   const S lat_front2 = lateral_front * lateral_front;
   const S lat_rear2 = lateral_rear * lateral_rear;
+  if (p.car_friction == CarFriction::PerAxle) {
+    const S axle = left + right;
+    const S long_front = axle / (grip_front * f.load_front);
+    const S long_rear = axle / (grip_rear * f.load_rear);
+    return {long_front * long_front + lat_front2, long_rear * long_rear + lat_rear2, S(0.0),
+            S(0.0)};
+  }
   const S half_front = 0.5 * f.load_front;
   const S half_rear = 0.5 * f.load_rear;
   const S long_fl = left / (grip_front * (half_front - f.transfer_front));

@@ -64,20 +64,25 @@ VehicleParams withWheelInertia(VehicleParams v, bool on) {
   return v;
 }
 
-// A first-order lag tau behind a command that ramps over each step lags the ramp by tau once
-// settled; a target held from the step's start leads the step's ramp by dt/2 on average, so the
-// wheels lag the plan's ramp by tau - dt/2.
-double effectiveLag(double tau, ActuatorInput actuator, double dt) {
-  const double lag = std::max(tau, 0.0);
-  return actuator == ActuatorInput::Targets ? lag - 0.5 * dt : lag;
+// The lag of the car model's wheels behind the plan's ramp, delta_wheel = delta - lag
+// d(delta)/dt (car_model.hpp). A first-order lag tau behind a settled ramp lags it by tau, and a
+// target held from the step's start leads the step's ramp by dt/2 (tau - dt/2). But the term
+// also moves the wheels at once when the plan changes its rate, where the real lag takes about
+// tau to follow, so the settled value overstates what a new rate does in its first steps. With
+// tau in the rates wiring the car-model controller wove at 8-10 m/s (track_2's centre line
+// +28%, 21_05_2023's cones +33%) and left track_5; with tau - dt/2 in both wirings all 23 FS
+// tracks lapped (docs/mpc.md "The car model").
+double predictionLag(double tau, double dt) {
+  return std::max(std::max(tau, 0.0) - 0.5 * dt, 0.0);
 }
 
 VehicleParams planningVehicle(const VehicleParams& vehicle, const MpcOptions& o) {
   VehicleParams v = withModel(
       withWheelInertia(withGripScale(vehicle, o.grip_scale), o.model_wheel_inertia), o.model);
+  if (o.model == ModelKind::Car) v.car_friction = o.car_friction;
   if (o.model == ModelKind::Car && o.model_steering_lag) {
-    v.model_steering_lag = effectiveLag(v.plant.steering_time_constant, o.actuator, o.dt);
-    v.model_motor_lag = effectiveLag(v.plant.motor_time_constant, o.actuator, o.dt);
+    v.model_steering_lag = predictionLag(v.plant.steering_time_constant, o.dt);
+    v.model_motor_lag = predictionLag(v.plant.motor_time_constant, o.dt);
   }
   return v;
 }
@@ -438,8 +443,11 @@ void MpcCurv::addCarFrictionRows(int k) {
       forces.lateral_per_load_front / (p.ellipse_scale * std::abs(p.tire_front.D)),
       forces.lateral_per_load_rear / (p.ellipse_scale * std::abs(p.tire_rear.D))};
   for (int i = 0; i < kFrictionRows; ++i) {
-    // The wheel of axle i that the lateral transfer unloads: the one whose ellipse binds first.
-    const J9& wheel = wheels[2 * i].v >= wheels[2 * i + 1].v ? wheels[2 * i] : wheels[2 * i + 1];
+    // Per axle: the axle's row. Per wheel: the wheel of axle i that the lateral transfer
+    // unloads, the one whose ellipse binds first.
+    const J9& wheel = p.car_friction == CarFriction::PerAxle   ? wheels[i]
+                      : wheels[2 * i].v >= wheels[2 * i + 1].v ? wheels[2 * i]
+                                                               : wheels[2 * i + 1];
     const J9 norm = sqrt(wheel + kEllipseFloor);
     const int cut = kTrackRows + i;
     const int side = kTrackRows + kFrictionRows + i;

@@ -41,6 +41,14 @@ struct MpcOptions {
   // prediction also carries the steering's and the motor's lags (the plant section's time
   // constants), as their response to the planned ramp.
   ModelKind model = ModelKind::Paper;
+  // With the car model: how the prediction shares each tyre's friction (CarFriction,
+  // vehicle_params.hpp). The LTO plans per wheel, the car the plant is. The controller plans
+  // per axle: per wheel, the nearly unloaded inner wheel's row forbade braking in a corner the
+  // car entered off its plan, and the combined slip's coupling swung the one-QP-a-step
+  // linearisation. On the full plant with each track's car-model LTO line, one flying lap, seed
+  // 1, both wirings: per wheel 23 of the 46 runs on the FS tracks left the corridor; per axle
+  // none of the 96 on all 48 tracks (docs/mpc.md "Per axle in the prediction").
+  CarFriction car_friction = CarFriction::PerAxle;
   int horizon = 40;                       // T steps (paper: 40 = 1 s)
   double dt = 0.025;                      // control period and discretisation step [s]
   bool terminal_speed_constraint = true;  // v_x,T <= V̄_x(s_T) from the LTO profile

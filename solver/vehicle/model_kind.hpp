@@ -20,6 +20,20 @@ enum class ModelKind {
   Car,
 };
 
+// How the car model (ModelKind::Car) shares each tyre's friction between the longitudinal and
+// the lateral force (car_model.hpp, constraints.hpp frictionRows):
+//   PerWheel: as the car does it. Each wheel carries its quarter of the motor force and the
+//     torque vectoring's split on its own load, the lateral transfer unloading the inner wheel;
+//     that force takes its share of the wheel's lateral force (combined slip), and each wheel's
+//     friction ellipse is a row.
+//   PerAxle: as the paper's model does it, on the car's loads. The lateral force is the pure
+//     slip one, and the ellipse of each axle on the axle's load bounds the combination.
+// PerAxle is the relaxation a controller needs: with PerWheel the inner wheel's row, nearly
+// unloaded in a corner, forbids braking there once the car is off its plan, and the combined
+// slip's coupling made the real-time iteration's linearisation swing (docs/mpc.md "The car
+// model": FSG left in 5 of 6 runs per wheel, 0 of 6 per axle).
+enum class CarFriction { PerWheel, PerAxle };
+
 const char* toString(ModelKind kind);                         // "paper" | "car"
 std::optional<ModelKind> parseModelKind(std::string_view s);  // nullopt for anything else
 

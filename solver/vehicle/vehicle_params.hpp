@@ -65,6 +65,10 @@ struct VehicleParams {
   // commanded ramp, delta_wheel = delta - tau d(delta)/dt (bicycle_model.hpp).
   double model_steering_lag = 0.0;
   double model_motor_lag = 0.0;
+  // ModelKind::Car only: where the model shares the tyres' friction. Not a
+  // vehicle-file key: the LTO plans PerWheel, MPC-Curv PerAxle (MpcOptions::car_friction;
+  // CarFriction in model_kind.hpp).
+  CarFriction car_friction = CarFriction::PerWheel;
 
   TireParams tire_front;
   TireParams tire_rear;

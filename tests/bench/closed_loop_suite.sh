@@ -7,7 +7,7 @@
 # defaults: build, a temp dir, plant full (or model), the controller's own car. A WORK_DIR that
 # already holds a track's race line (and its LTO summary) is reused: the LTO is not solved again.
 # SUITE_TRACKS="amz_fssim/FSG.yaml ..." replaces the track list; SIM_ARGS="--grip-scale 0.9" adds
-# options to every `pitwall sim`; SUITE_DATA is the tracks' folder (default
+# options to every `pitwall sim`, LTO_ARGS="--model car" to every `pitwall lto`; SUITE_DATA is the tracks' folder (default
 # ../shared/data/tracks). SUITE_ACTUATORS="rates targets" runs each track with each actuator
 # (`pitwall sim --actuator`, default rates); SUITE_STARTS="flying rest" from each start (default
 # flying). From rest the run is two laps: lap_s is the second (flying) one, lap1_s the
@@ -25,6 +25,8 @@ if [ -n "${SIM_ARGS:-}" ]; then
   read -r -a extra <<<"$SIM_ARGS"
   sim_args+=("${extra[@]}")
 fi
+lto_args=()
+if [ -n "${LTO_ARGS:-}" ]; then read -r -a lto_args <<<"$LTO_ARGS"; fi
 data=${SUITE_DATA:-../shared/data/tracks}
 pitwall="$build/bin/pitwall"
 
@@ -53,7 +55,7 @@ for rel in "${tracks[@]}"; do
     if [ -s "$line" ] && [ -s "$line.lto.json" ]; then
       lto=$(cat "$line.lto.json")
     else
-      lto=$("$pitwall" lto --track "$track" --out "$line" | tail -1)
+      lto=$("$pitwall" lto --track "$track" "${lto_args[@]}" --out "$line" | tail -1)
       echo "$lto" >"$line.lto.json"
     fi
     if [ "$(jq -r .status <<<"$lto")" != solved ]; then

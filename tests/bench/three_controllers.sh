@@ -5,17 +5,19 @@
 # controller and plant on stdout: lap times, best lap against the LTO, largest edge excess.
 #   tests/bench/three_controllers.sh [BUILD_DIR] [LAPS] [TRACK]
 # defaults: build, 3 laps, ../shared/data/tracks/amz_fssim/FSG.yaml. The LTO line is the default
-# `pitwall lto` solve (the default scheme and grid), written to a temporary folder.
+# `pitwall lto` solve (the default scheme and grid), written to a temporary folder. MODEL=car plans
+# with the car model at both levels (`--model car` for the LTO and the controllers; default paper).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 build=${1:-build}
 laps=${2:-3}
 track=${3:-../shared/data/tracks/amz_fssim/FSG.yaml}
 pitwall="$build/bin/pitwall"
+model=${MODEL:-paper}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 
-lto=$("$pitwall" lto --track "$track" --out "$work/line.csv" | tail -1)
+lto=$("$pitwall" lto --track "$track" --model "$model" --out "$work/line.csv" | tail -1)
 [ "$(jq -r .status <<<"$lto")" = solved ] || {
   echo "three_controllers: LTO not solved: $lto" >&2
   exit 1
@@ -33,7 +35,7 @@ for plant in full model; do
     read -r -a extra <<<"${controller_args[$c]}"
     # A controller that leaves the track exits 1 with its JSON still on stdout.
     sim=$("$pitwall" sim --track "$track" --raceline "$work/line.csv" --plant "$plant" \
-      --laps "$laps" --start flying "${extra[@]}" | tail -1) || true
+      --laps "$laps" --start flying --model "$model" "${extra[@]}" | tail -1) || true
     jq -r --arg c "$c" --arg plant "$plant" --argjson lto "$lto_lap" '[$c, $plant, .status,
         (.lap_times_s | map(. * 1000 | round / 1000 | tostring) | join(" / ")),
         (if (.lap_times_s | length) > 0

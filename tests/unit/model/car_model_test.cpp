@@ -151,6 +151,56 @@ TEST(CarModel, ReducesToThePapersModelWithoutTheFilesExtraTerms) {
   }
 }
 
+// CarFriction::PerAxle (MPC-Curv's prediction): the same loads, the pure-slip lateral force of
+// each axle, and the paper's ellipse per axle on the car's axle load. It is a relaxation of the
+// wheels' rows: an axle's usage (F_L + F_R) / (F_z,L + F_z,R) lies between its wheels' (both
+// forces of one sign), so the axle's row is never above its worse wheel's.
+TEST(CarModel, PerAxleFrictionIsThePapersEllipseOnTheCarsAxleLoads) {
+  const VehicleParams wheel = carVehicle();
+  VehicleParams axle = wheel;
+  axle.car_friction = CarFriction::PerAxle;
+  EXPECT_EQ(frictionRowCount(wheel), 4);
+  EXPECT_EQ(frictionRowCount(axle), 2);
+  std::mt19937 rng(31);
+  int compared = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const State x = randomState(rng, 0.3);
+    const ModelForces<double> fw = modelForces(wheel, x);
+    const ModelForces<double> fa = modelForces(axle, x);
+    EXPECT_NEAR(fa.load_front, fw.load_front, 1e-9 * fw.load_front) << "trial " << trial;
+    EXPECT_NEAR(fa.load_rear, fw.load_rear, 1e-9 * fw.load_rear) << "trial " << trial;
+    const double mu_front = magicFormulaPerLoad(axle.tire_front, axle.plant.tire_E, fa.alpha_front);
+    const double mu_rear = magicFormulaPerLoad(axle.tire_rear, axle.plant.tire_E, fa.alpha_rear);
+    EXPECT_NEAR(fa.fy_front, fa.load_front * mu_front, 1e-9 * fa.load_front) << "trial " << trial;
+    EXPECT_NEAR(fa.fy_rear, fa.load_rear * mu_rear, 1e-9 * fa.load_rear) << "trial " << trial;
+
+    const auto rows = frictionRows(axle, fa);
+    const double half_force = axle.ellipse_long_weight * 0.5 * fa.motor_force;
+    const double loads[2] = {fa.load_front, fa.load_rear};
+    const double mus[2] = {mu_front, mu_rear};
+    const double grips[2] = {axle.ellipse_scale * std::abs(axle.tire_front.D),
+                             axle.ellipse_scale * std::abs(axle.tire_rear.D)};
+    for (int i = 0; i < 2; ++i) {
+      const double used = half_force / (grips[i] * loads[i]);
+      const double lateral = mus[i] / grips[i];
+      EXPECT_NEAR(rows[i], used * used + lateral * lateral, 1e-9) << "axle " << i;
+    }
+    EXPECT_EQ(rows[2], 0.0);
+    EXPECT_EQ(rows[3], 0.0);
+
+    const auto wheels = frictionRows(wheel, fw);
+    const bool one_sign = fw.drive_left * fw.drive_right > 0.0;
+    const bool loaded = 0.5 * fw.load_front > std::abs(fw.transfer_front) &&
+                        0.5 * fw.load_rear > std::abs(fw.transfer_rear);
+    if (!one_sign || !loaded) continue;
+    ++compared;
+    for (int i = 0; i < 2; ++i) {
+      EXPECT_LE(rows[i], std::max(wheels[2 * i], wheels[2 * i + 1]) + 1e-12) << "axle " << i;
+    }
+  }
+  EXPECT_GT(compared, 150);
+}
+
 // The wheels' inertia: a straight-line launch accelerates as F_x / (m + n I_w / r^2).
 TEST(CarModel, WheelInertiaAddsItsEquivalentMassOnVx) {
   const VehicleParams p = carVehicle();

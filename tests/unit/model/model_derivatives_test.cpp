@@ -34,12 +34,15 @@ std::vector<double> outputsAt(const VehicleParams& p, const std::array<double, k
   return flatOutputs(evaluateStage(p, z, d));
 }
 
-// Both models: the paper's and the car's (ModelKind::Car, four friction rows, lags modelled).
-std::array<VehicleParams, 2> bothModels() {
+// Every model: the paper's, the car's (ModelKind::Car, four friction rows, lags modelled) and
+// the car's as MPC-Curv predicts it (CarFriction::PerAxle: two rows, no combined slip).
+std::array<VehicleParams, 3> allModels() {
   VehicleParams car = withModel(defaultVehicle(), ModelKind::Car);
   car.model_steering_lag = 0.03;
   car.model_motor_lag = 0.02;
-  return {defaultVehicle(), car};
+  VehicleParams per_axle = car;
+  per_axle.car_friction = CarFriction::PerAxle;
+  return {defaultVehicle(), car, per_axle};
 }
 
 void expectJetGradientMatchesFiniteDifferences(const VehicleParams& p) {
@@ -67,7 +70,7 @@ void expectJetGradientMatchesFiniteDifferences(const VehicleParams& p) {
 }
 
 TEST(ModelDerivatives, JetGradientMatchesFiniteDifferences) {
-  for (const VehicleParams& p : bothModels()) {
+  for (const VehicleParams& p : allModels()) {
     SCOPED_TRACE(toString(p.model));
     expectJetGradientMatchesFiniteDifferences(p);
   }
@@ -110,7 +113,7 @@ void expectHessianJetMatchesFiniteDifferencesOfJetGradient(const VehicleParams& 
 }
 
 TEST(ModelDerivatives, HessianJetMatchesFiniteDifferencesOfJetGradient) {
-  for (const VehicleParams& p : bothModels()) {
+  for (const VehicleParams& p : allModels()) {
     SCOPED_TRACE(toString(p.model));
     expectHessianJetMatchesFiniteDifferencesOfJetGradient(p);
   }
@@ -137,7 +140,7 @@ TEST(ModelDerivatives, JetElementaryFunctionsAreExact) {
 // The LTO's Hessians come from the tape (hessian_tape.hpp): it must give HessianJet's Hessian of
 // the same weighted sum of outputs, to roundoff, including weights of zero and of either sign.
 TEST(ModelDerivatives, TapeHessianOfAWeightedSumMatchesHessianJet) {
-  for (const VehicleParams& p : bothModels()) {
+  for (const VehicleParams& p : allModels()) {
     SCOPED_TRACE(toString(p.model));
     const StageData d{0.09, 1.5, 1.5};
     std::mt19937 rng(5);

@@ -95,6 +95,16 @@ const LtoResult& defaultFsgLine() {
   return lto;
 }
 
+const LtoResult& carModelFsgLine() {
+  static const LtoResult lto = [] {
+    LtoOptions lto_options;
+    lto_options.model = ModelKind::Car;
+    lto_options.nodes = defaultLtoNodes(fsg().track, lto_options.scheme);
+    return solveLto(fsg().track, fsg().vehicle, lto_options);
+  }();
+  return lto;
+}
+
 TEST(MpcCurvClosedLoop, FlyingLapOnFsgOnTheFullPlantStaysOnTrack) {
   const FsgSetup& f = fsg();
   // The user's default line (the fixture's N = 300 line stays on with 5 cm as well).
@@ -110,15 +120,10 @@ TEST(MpcCurvClosedLoop, FlyingLapOnFsgOnTheFullPlantStaysOnTrack) {
 
 // The car model at both levels (LTO and MPC-Curv) on its own plant: the lap completes within
 // the tolerance, near the car model's optimum (19.31 s against the LTO's 19.02 s when this was
-// written). Not on the full plant: there the car-model controller is not yet robust. It left
-// FSG at the first hairpin under ASan's -O1 and with noise seed 2, and laps 4-9% slow otherwise,
-// so a test there tested rounding (issue 27; docs/mpc.md "The car model").
+// written).
 TEST(MpcCurvClosedLoop, CarModelAtBothLevelsLapsFsgOnItsOwnPlant) {
   const FsgSetup& f = fsg();
-  LtoOptions lto_options;
-  lto_options.model = ModelKind::Car;
-  lto_options.nodes = defaultLtoNodes(f.track, lto_options.scheme);
-  const LtoResult lto = solveLto(f.track, f.vehicle, lto_options);
+  const LtoResult& lto = carModelFsgLine();
   ASSERT_TRUE(lto.solved()) << lto.message;
   ClosedLoopOptions o;
   o.mpc.model = ModelKind::Car;
@@ -128,6 +133,31 @@ TEST(MpcCurvClosedLoop, CarModelAtBothLevelsLapsFsgOnItsOwnPlant) {
   const SimResult r = runClosedLoop(f.track, f.vehicle, raceLineFromResult(lto), o);
   expectCleanLap(r);
   EXPECT_LT(r.lap_times_s[0], 1.05 * lto.lap_time_s);
+}
+
+// The car model at both levels on the full plant (per-wheel loads and combined slip, lags,
+// dead time, noise: not the controller's equations), two laps in each wiring. The controller
+// predicts with CarFriction::PerAxle; with the LTO's PerWheel the rates run left FSG at the
+// first hairpin (t = 2.6 s), and 5 of 6 runs over seeds 1-3 left within 3 laps (docs/mpc.md
+// "The car model").
+// Per axle, seeds 1-4: 19.14-19.62 s, +0.7..+3.2% on the LTO's 19.02 s, at most 0.044 m past
+// an edge.
+TEST(MpcCurvClosedLoop, CarModelAtBothLevelsLapsFsgOnTheFullPlantInBothWirings) {
+  const FsgSetup& f = fsg();
+  const LtoResult& lto = carModelFsgLine();
+  ASSERT_TRUE(lto.solved()) << lto.message;
+  for (const ActuatorInput actuator : {ActuatorInput::Rates, ActuatorInput::Targets}) {
+    ClosedLoopOptions o = fullPlantOptions(actuator);
+    o.mpc.model = ModelKind::Car;
+    ASSERT_EQ(o.mpc.car_friction, CarFriction::PerAxle);
+    o.sim.laps = 2;
+    o.sim.max_time_s = 60.0;
+    const SimResult r = runClosedLoop(f.track, f.vehicle, raceLineFromResult(lto), o);
+    const char* wiring = actuator == ActuatorInput::Rates ? "rates" : "targets";
+    ASSERT_EQ(r.status, SimStatus::Completed) << wiring << ": " << r.message;
+    EXPECT_LE(r.max_track_violation_m, SimOptions{}.off_track_tolerance_m) << wiring;
+    EXPECT_LT(r.lap_times_s[1], 1.05 * lto.lap_time_s) << wiring;
+  }
 }
 
 // A car whose actuators take the controller's targets (a position-controlled steering motor
