@@ -77,10 +77,11 @@ const std::vector<CommandText>& commandTexts() {
        "  --no-steering-lag        plan without the steering's lag (with it on full)\n"
        "  --steering-weight-scale  factor on the steering-rate weight (10 on full, 1 on model)\n"
        "  --seed           seed of the plant's estimation noise (1)\n"
-       "  --adapt          lap 1 on the line as given (from rest unless --start flying), then\n"
-       "                   the car identified from its log (pitwall identify), its LTO re-solved\n"
-       "                   and the next laps driven on the new line with the identified car\n"
-       "                   (--laps default 3)\n"},
+       "  --adapt          lap 1 on the line as given (from rest unless --start flying, at 0.9\n"
+       "                   of the believed grip), the car identified from its log (pitwall\n"
+       "                   identify; another lap when the log does not determine it), its LTO\n"
+       "                   re-solved and the next laps driven on the new line with the\n"
+       "                   identified car (--laps default 3)\n"},
       {"identify",
        "  pitwall identify --log LOG.csv [--vehicle FILE] [--model car|paper]\n"
        "                   [--out-vehicle FILE] [--track TRACK --out RACELINE]\n",

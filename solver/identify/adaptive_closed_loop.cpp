@@ -78,7 +78,9 @@ AdaptiveRun runAdaptiveClosedLoop(const Track& track, const VehicleParams& vehic
         "on, one to drive on its new line");
   }
   AdaptiveRun run;
-  ClosedLoopOptions first = options;
+  ClosedLoopOptions learning_options = options;
+  learning_options.mpc.grip_scale *= kLearningGripScale;
+  ClosedLoopOptions first = learning_options;
   first.sim.laps = 1;
   run.learning_laps = runClosedLoop(track, vehicle, line, first, progress);
 
@@ -114,8 +116,9 @@ AdaptiveRun runAdaptiveClosedLoop(const Track& track, const VehicleParams& vehic
                              run.identification_error + ")";
       return run;
     }
-    run.learning_laps = joined(run.learning_laps, drivenOn(track, vehicle, line, options, vehicle,
-                                                           run.learning_laps, 1, progress));
+    run.learning_laps = joined(
+        run.learning_laps,
+        drivenOn(track, vehicle, line, learning_options, vehicle, run.learning_laps, 1, progress));
   }
 
   LtoOptions lto = lto_options;

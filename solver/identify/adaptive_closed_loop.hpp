@@ -13,12 +13,21 @@
 
 namespace pitwall {
 
-// The lap-2 pipeline in the simulator: laps on the nominal line with the nominal car until their
+// The lap-2 pipeline in the simulator: laps on the nominal line with the nominal car (driven at
+// kLearningGripScale of the believed grip) until their
 // log determines the car (one lap, when it corners near the grip limit and accelerates at full
 // throttle; a slow lap from rest on a short track may not), the LTO re-solved for the
 // identified car, and the remaining laps on the new line with the identified car in the
 // controller, from where the learning laps ended (the plant runs on: same car, same place and
 // speed).
+// The learning laps are driven below the grip the controller believes the car has (this factor on
+// MpcOptions::grip_scale), as a trackdrive's first, logged lap is: a car with less grip than its
+// file must not leave the track before anything has been learnt. With the car model at both
+// levels and the full plant at 10% less grip, lap 1 from rest at the full belief left the
+// corridor on 5 of 6 tracks; at 0.9 the six laps (and the 15%-heavier car's) stayed on, and the
+// fit still found D within 1.5% and the mass within 2% (docs/identify.md).
+inline constexpr double kLearningGripScale = 0.9;
+
 struct AdaptiveRun {
   SimResult learning_laps;  // on the nominal line, the log the car is identified from
   std::optional<VehicleIdentification> identification;

@@ -52,22 +52,23 @@ jq -en --argjson a "$adapt" '$a.status == "completed" and ($a.lap_times_s | leng
   > /dev/null 2> "$work/adapt_flying.err" || fail "sim --adapt --start flying: $(cat "$work/adapt_flying.err")"
 grep -q "warning: --adapt with --start flying" "$work/adapt_flying.err" \
   || fail "no warning for a flying identification lap: $(cat "$work/adapt_flying.err")"
-# On thin.yaml the lap from rest with 10% less grip does not determine the rear grip (10.1%
-# standard error): lap 2 is driven on the given line too, and the car is identified from both.
-thin=$(dirname "$fsg")/thin.yaml
-"$pitwall" lto --track "$thin" --out "$work/thin.csv" > /dev/null || fail "LTO on thin.yaml"
-adapt=$("$pitwall" sim --track "$thin" --raceline "$work/thin.csv" --plant-vehicle "$work/less_grip.json" \
-  --laps 3 --adapt --quiet | tail -n 1) || fail "sim --adapt on thin.yaml exit $?: $adapt"
+# On small_track the slow lap from rest (at 0.9 of the believed grip) with 10% less grip does
+# not determine the front grip: lap 2 is driven on the given line too, and the car is identified
+# from both.
+small=$(dirname "$fsg")/../eufs_sim_qut/small_track.csv
+"$pitwall" lto --track "$small" --out "$work/small.csv" > /dev/null || fail "LTO on small_track"
+adapt=$("$pitwall" sim --track "$small" --raceline "$work/small.csv" --plant-vehicle "$work/less_grip.json" \
+  --laps 3 --adapt --quiet | tail -n 1) || fail "sim --adapt on small_track exit $?: $adapt"
 jq -en --argjson a "$adapt" '$a.status == "completed" and ($a.lap_times_s | length) == 3
   and $a.adapt.learning_laps == 2 and $a.adapt.identification != null
   and ($a.message | test("laps 1-2 on the given line, lap 3 on the identified"))' > /dev/null \
-  || fail "sim --adapt on thin.yaml: $adapt"
+  || fail "sim --adapt on small_track: $adapt"
 # With two laps both are on the given line: the car is identified after lap 2 and its line solved.
-adapt=$("$pitwall" sim --track "$thin" --raceline "$work/thin.csv" --plant-vehicle "$work/less_grip.json" \
-  --laps 2 --adapt --quiet | tail -n 1) || fail "sim --adapt --laps 2 on thin.yaml exit $?: $adapt"
+adapt=$("$pitwall" sim --track "$small" --raceline "$work/small.csv" --plant-vehicle "$work/less_grip.json" \
+  --laps 2 --adapt --quiet | tail -n 1) || fail "sim --adapt --laps 2 on small_track exit $?: $adapt"
 jq -en --argjson a "$adapt" '$a.status == "completed" and $a.adapt.learning_laps == 2
   and $a.adapt.lto.status == "solved" and ($a.message | test("no lap left for its line"))' \
-  > /dev/null || fail "sim --adapt --laps 2 on thin.yaml: $adapt"
+  > /dev/null || fail "sim --adapt --laps 2 on small_track: $adapt"
 
 set +e
 "$pitwall" sim --track "$fsg" --raceline "$work/line.csv" --laps 1 --adapt > /dev/null 2> "$work/adapt1.err"; rc=$?

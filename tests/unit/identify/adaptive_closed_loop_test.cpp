@@ -42,8 +42,13 @@ TEST(AdaptiveClosedLoop, MoreMassThanTheFileIsLearntOnLapOneAndLapTwoIsNearTheTr
   ASSERT_EQ(adaptive.combined.lap_times_s.size(), 2u);
   ASSERT_TRUE(adaptive.identification.has_value());
   ASSERT_TRUE(adaptive.replanned && adaptive.replanned->solved());
-  // Lap 1 is the same run in both.
-  EXPECT_DOUBLE_EQ(adaptive.combined.lap_times_s[0], nominal.lap_times_s[0]);
+  // Lap 1, the learning lap, is the nominal controller's below its believed grip.
+  ClosedLoopOptions learning = fullPlantLaps(truth, 1);
+  learning.mpc.grip_scale = kLearningGripScale;
+  const SimResult learning_lap = runClosedLoop(fsg().track, fsg().vehicle, fsg().line, learning);
+  ASSERT_EQ(learning_lap.status, SimStatus::Completed) << learning_lap.message;
+  EXPECT_DOUBLE_EQ(adaptive.combined.lap_times_s[0], learning_lap.lap_times_s[0]);
+  EXPECT_GT(adaptive.combined.lap_times_s[0], nominal.lap_times_s[0]);
   // The controller's paper model takes effective values: a mass above the file's (the ballast
   // and the wheels' inertia) and a grip above it too (the aero downforce the paper's model does
   // not have), so the new line is faster than the file's although the car is heavier.
@@ -56,6 +61,35 @@ TEST(AdaptiveClosedLoop, MoreMassThanTheFileIsLearntOnLapOneAndLapTwoIsNearTheTr
   ASSERT_GT(adaptive.combined.log.size(), adaptive.learning_laps.log.size());
   for (std::size_t k = 1; k < adaptive.combined.log.size(); ++k) {
     ASSERT_GT(adaptive.combined.log[k].time, adaptive.combined.log[k - 1].time) << "row " << k;
+  }
+}
+
+// The car model at both levels, the plant with 10% less grip than the file: from rest, the
+// learning lap (below the believed grip) stays on the track, which at the full belief it left,
+// and the fit finds the plant's physical values (the car model's are not effective ones).
+TEST(AdaptiveClosedLoop, CarModelLearnsLessGripOnASlowLapFromRestAndStaysOnTrack) {
+  VehicleParams truth = fsg().vehicle;
+  truth.tire_front.D *= 0.9;
+  truth.tire_rear.D *= 0.9;
+  LtoOptions lto_options;
+  lto_options.model = ModelKind::Car;
+  lto_options.nodes = defaultLtoNodes(fsg().track, lto_options.scheme);
+  const LtoResult nominal_line = solveLto(fsg().track, fsg().vehicle, lto_options);
+  ASSERT_TRUE(nominal_line.solved()) << nominal_line.message;
+  ClosedLoopOptions o = fullPlantLaps(truth, 2);
+  o.mpc.model = ModelKind::Car;
+  o.flying_start = false;
+  const AdaptiveRun run = runAdaptiveClosedLoop(fsg().track, fsg().vehicle,
+                                                raceLineFromResult(nominal_line), o, LtoOptions{});
+  ASSERT_EQ(run.combined.status, SimStatus::Completed) << run.combined.message;
+  EXPECT_LE(run.combined.max_track_violation_m, SimOptions{}.off_track_tolerance_m);
+  ASSERT_TRUE(run.identification.has_value());
+  for (const IdentifiedParameter& p : run.identification->parameters) {
+    if (p.key == "mass_kg") {
+      EXPECT_NEAR(p.value, truth.mass, 0.05 * truth.mass);
+    } else {
+      EXPECT_NEAR(p.value, 1.44, 0.03 * 1.44) << p.key;
+    }
   }
 }
 
