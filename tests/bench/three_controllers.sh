@@ -6,7 +6,8 @@
 #   tests/bench/three_controllers.sh [BUILD_DIR] [LAPS] [TRACK]
 # defaults: build, 3 laps, ../shared/data/tracks/amz_fssim/FSG.yaml. The LTO line is the default
 # `pitwall lto` solve (the default scheme and grid), written to a temporary folder. MODEL=car plans
-# with the car model at both levels (`--model car` for the LTO and the controllers; default paper).
+# with the car model at both levels (`--model car` for the LTO and the controllers; default paper);
+# START=rest starts every controller from rest (default flying: on the race line at its speed).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 build=${1:-build}
@@ -14,6 +15,7 @@ laps=${2:-3}
 track=${3:-../shared/data/tracks/amz_fssim/FSG.yaml}
 pitwall="$build/bin/pitwall"
 model=${MODEL:-paper}
+start=${START:-flying}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 
@@ -35,7 +37,7 @@ for plant in full model; do
     read -r -a extra <<<"${controller_args[$c]}"
     # A controller that leaves the track exits 1 with its JSON still on stdout.
     sim=$("$pitwall" sim --track "$track" --raceline "$work/line.csv" --plant "$plant" \
-      --laps "$laps" --start flying --model "$model" "${extra[@]}" | tail -1) || true
+      --laps "$laps" --start "$start" --model "$model" "${extra[@]}" | tail -1) || true
     jq -r --arg c "$c" --arg plant "$plant" --argjson lto "$lto_lap" '[$c, $plant, .status,
         (.lap_times_s | map(. * 1000 | round / 1000 | tostring) | join(" / ")),
         (if (.lap_times_s | length) > 0
