@@ -11,9 +11,11 @@ run --suite "$suites/ci_smoke.json" > "$work/first.json" 2> "$work/first.err" ||
 grep -q '"status":"passed"' "$work/first.json" || fail "first run: $(cat "$work/first.json")"
 run --suite "$suites/ci_smoke.json" > "$work/second.json" 2>&1 || fail "second run must pass against the first"
 grep -q '"baseline":"run #1"' "$work/second.json" || fail "second run must compare with run #1: $(cat "$work/second.json")"
-# The history says which model planned each case (the suite's options name none: paper).
+# The history says which model planned each case (paper where the suite's options name none, car
+# for the case that asks for it at both levels).
 curl -sf "$url/v1/regress-runs?limit=50&suite=ci-smoke" > "$work/history.json" || fail "no history"
-jq -e '[.items[].results[].model] | length == 6 and all(. == "paper")' "$work/history.json" > /dev/null ||
+jq -e '[.items[] | [.results[].model]] == [range(2) | ["paper", "paper", "paper", "car"]]' \
+  "$work/history.json" > /dev/null ||
   fail "history does not record the model: $(cat "$work/history.json")"
 set +e
 run --suite "$suites/ci_smoke_worsened.json" > "$work/worse.json" 2> "$work/worse.err"
