@@ -71,7 +71,8 @@ SimResult drivenOn(const Track& track, const VehicleParams& controller, const Ra
 AdaptiveRun runAdaptiveClosedLoop(const Track& track, const VehicleParams& vehicle,
                                   const RaceLine& line, const ClosedLoopOptions& options,
                                   const LtoOptions& lto_options,
-                                  const SimProgressCallback& progress) {
+                                  const SimProgressCallback& progress,
+                                  IdentificationOptions identification) {
   if (options.sim.laps < 2) {
     throw std::invalid_argument(
         "an adaptive run needs at least 2 laps: one to identify the car "
@@ -91,7 +92,7 @@ AdaptiveRun runAdaptiveClosedLoop(const Track& track, const VehicleParams& vehic
   // inertia). The car model's values are the car's physical ones, and with the paper's model
   // they plan a line slower than the car can drive: on FSG with 10% less grip, the car model's
   // D (1.42) gave 21.05 s laps where the nominal line gave 20.36 s (docs/identify.md).
-  IdentificationOptions id_options;
+  IdentificationOptions& id_options = identification;
   id_options.model = options.mpc.model;
   Clock::time_point replan_start;
   for (;;) {

@@ -48,9 +48,11 @@ struct AdaptiveRun {
 // tried after each learning lap on the log of all of them. When a lap does not complete or the
 // LTO does not solve, the run stops there and `combined` says why; when no lap's log determines
 // the car, every lap is driven on the nominal line and `combined` completes, saying so.
+// `identification` sets how sure the fit must be (its model is always the controller's).
 AdaptiveRun runAdaptiveClosedLoop(const Track& track, const VehicleParams& vehicle,
                                   const RaceLine& line, const ClosedLoopOptions& options,
                                   const LtoOptions& lto_options,
-                                  const SimProgressCallback& progress = {});
+                                  const SimProgressCallback& progress = {},
+                                  IdentificationOptions identification = {});
 
 }  // namespace pitwall

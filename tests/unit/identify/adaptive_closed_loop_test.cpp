@@ -93,6 +93,28 @@ TEST(AdaptiveClosedLoop, CarModelLearnsLessGripOnASlowLapFromRestAndStaysOnTrack
   }
 }
 
+// A log that never determines the car (here: a fit asked for an impossible certainty): every lap
+// is driven on the given line, the run completes, and it says what the log lacked.
+TEST(AdaptiveClosedLoop, ALogThatNeverDeterminesTheCarLeavesEveryLapOnTheGivenLine) {
+  ClosedLoopOptions o;
+  o.sim.plant = PlantKind::Model;
+  o.sim.laps = 2;
+  o.sim.max_time_s = 60.0;
+  IdentificationOptions strict;
+  strict.max_relative_std_error = 1e-9;
+  const AdaptiveRun run =
+      runAdaptiveClosedLoop(fsg().track, fsg().vehicle, fsg().line, o, LtoOptions{}, {}, strict);
+  ASSERT_EQ(run.combined.status, SimStatus::Completed) << run.combined.message;
+  EXPECT_EQ(run.combined.lap_times_s.size(), 2u);
+  EXPECT_EQ(run.learningLapCount(), 2);
+  EXPECT_FALSE(run.identification.has_value());
+  EXPECT_FALSE(run.replanned.has_value());
+  EXPECT_NE(run.identification_error.find("does not determine"), std::string::npos)
+      << run.identification_error;
+  EXPECT_NE(run.combined.message.find("did not identify the car"), std::string::npos)
+      << run.combined.message;
+}
+
 TEST(AdaptiveClosedLoop, OneLapIsNotEnoughToLearnAndDrive) {
   EXPECT_THROW(runAdaptiveClosedLoop(fsg().track, fsg().vehicle, fsg().line,
                                      fullPlantLaps(fsg().vehicle, 1), LtoOptions{}),
