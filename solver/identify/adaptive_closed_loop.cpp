@@ -92,8 +92,7 @@ AdaptiveRun runAdaptiveClosedLoop(const Track& track, const VehicleParams& vehic
   // inertia). The car model's values are the car's physical ones, and with the paper's model
   // they plan a line slower than the car can drive: on FSG with 10% less grip, the car model's
   // D (1.42) gave 21.05 s laps where the nominal line gave 20.36 s (docs/identify.md).
-  IdentificationOptions& id_options = identification;
-  id_options.model = options.mpc.model;
+  identification.model = options.mpc.model;
   Clock::time_point replan_start;
   for (;;) {
     if (run.learning_laps.status != SimStatus::Completed) {
@@ -103,7 +102,7 @@ AdaptiveRun runAdaptiveClosedLoop(const Track& track, const VehicleParams& vehic
     replan_start = Clock::now();
     try {
       run.identification =
-          identifyVehicle(vehicle, motionSamples(run.learning_laps.log), id_options);
+          identifyVehicle(vehicle, motionSamples(run.learning_laps.log), identification);
       run.identification_error.clear();
       break;
     } catch (const IdentificationError& e) {

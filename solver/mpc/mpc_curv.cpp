@@ -70,8 +70,9 @@ VehicleParams withWheelInertia(VehicleParams v, bool on) {
 // also moves the wheels at once when the plan changes its rate, where the real lag takes about
 // tau to follow, so the settled value overstates what a new rate does in its first steps. With
 // tau in the rates wiring the car-model controller wove at 8-10 m/s (track_2's centre line
-// +28%, 21_05_2023's cones +33%) and left track_5; with tau - dt/2 in both wirings all 23 FS
-// tracks lapped (docs/mpc.md "The car model").
+// +28%, 21_05_2023's cones +33%) and left track_5; with tau - dt/2 in both wirings, for the
+// steering and the motor, all 48 tracks lapped in both (docs/mpc.md "Per axle in the
+// prediction").
 double predictionLag(double tau, double dt) {
   return std::max(std::max(tau, 0.0) - 0.5 * dt, 0.0);
 }
