@@ -16,13 +16,26 @@ namespace pitwall {
 //   [2], [3]: -n ± (L_c/2) sin mu + (W_c/2) cos mu <= N_R(s)
 // (The paper prints "n - L_c/2 sin|mu|" on the left side; with a minus a yawed car could put a
 // corner over the edge, so we use the geometric extent on both sides.)
-template <typename S>
-std::array<S, 4> trackConstraints(const VehicleParams& p, const ModelState<S>& x) {
+// The same rows with the front corners front_half_length ahead of the centre and the rear ones
+// rear_half_length behind it: [0] front left, [1] rear left, [2] rear right, [3] front right.
+// MPC-Curv moves the rear corners to the rear axle in the rolling car (rearHalfLength there).
+// Each half length is a double or the scalar type (the rolling car's rear one depends on v_x).
+template <typename S, typename Front, typename Rear>
+std::array<S, 4> bodyCornerRows(const VehicleParams& p, const ModelState<S>& x,
+                                const Front& front_half_length, const Rear& rear_half_length) {
   using std::cos;
   using std::sin;
-  const S along = (0.5 * p.car_length) * sin(x.mu);
+  const S sin_mu = sin(x.mu);
+  const S front = front_half_length * sin_mu;
+  const S rear = rear_half_length * sin_mu;
   const S across = (0.5 * p.car_width) * cos(x.mu);
-  return {x.n + along + across, x.n - along + across, -x.n + along + across, -x.n - along + across};
+  return {x.n + front + across, x.n - rear + across, -x.n + rear + across, -x.n - front + across};
+}
+
+template <typename S>
+std::array<S, 4> trackConstraints(const VehicleParams& p, const ModelState<S>& x) {
+  const double half_length = 0.5 * p.car_length;
+  return bodyCornerRows(p, x, half_length, half_length);
 }
 constexpr int kTrackConstraints = 4;
 

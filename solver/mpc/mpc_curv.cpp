@@ -94,19 +94,6 @@ VehicleParams withoutLags(VehicleParams v) {
   return v;
 }
 
-// The track rows of the LTO (trackConstraints: [0] front left, [1] rear left, [2] rear right,
-// [3] front right corner) with the rear corners `rear_half_length` behind the centre.
-template <typename S>
-std::array<S, kTrackRows> bodyCorners(const VehicleParams& p, const ModelState<S>& x,
-                                      const S& rear_half_length) {
-  using std::cos;
-  using std::sin;
-  const S front = (0.5 * p.car_length) * sin(x.mu);
-  const S rear = rear_half_length * sin(x.mu);
-  const S across = (0.5 * p.car_width) * cos(x.mu);
-  return {x.n + front + across, x.n - rear + across, -x.n + rear + across, -x.n - front + across};
-}
-
 // How far behind the centre the track rows put the rear corners: the body's L_c/2 at speed, the
 // rear axle (l_R) in the rolling car of the low-speed branch, blended with its dynamic weight.
 // A car rolling without slip moves its rear axle along its heading, so turning from rest towards
@@ -361,7 +348,8 @@ void MpcCurv::addTrackRows(int k, const ModelState<Jet<kNx>>& xj, double s) {
   ModelState<J7> across = xj;
   across.n = xj.n * std::cos(edge_offset);
   across.mu = xj.mu + edge_offset;
-  const auto track = bodyCorners(vehicle_, across, rearHalfLength(vehicle_, low_speed_, xj.vx));
+  const auto track = bodyCornerRows(vehicle_, across, 0.5 * vehicle_.car_length,
+                                    rearHalfLength(vehicle_, low_speed_, xj.vx));
   const double w_left = path.widthLeft(s) - track_margin_;
   const double w_right = path.widthRight(s) - track_margin_;
   const double widths[kTrackRows] = {w_left, w_left, w_right, w_right};
