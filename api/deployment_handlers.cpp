@@ -50,9 +50,9 @@ ApiResponse pinDeployment(ServiceContext& ctx, const ApiRequest& request) {
                                      std::to_string(job->track_id) + ", not track " +
                                      std::to_string(track_id));
   }
-  if (job->state != "succeeded") {
+  if (job->state != storage::JobState::Succeeded) {
     throw ApiError(409, "lto_not_succeeded", "LTO job has no race line",
-                   "job_id: job " + std::to_string(job->id) + " is " + job->state,
+                   "job_id: job " + std::to_string(job->id) + " is " + toString(job->state),
                    nlohmann::json{{"field", "job_id"}, {"state", job->state}});
   }
   const storage::Deployment d =

@@ -138,9 +138,9 @@ ApiResponse createJob(ServiceContext& ctx, const ApiRequest& request) {
                          "required for a sim job: the LTO job whose race line it follows");
     const auto lto = jobs.find(*lto_job_id);
     if (!lto || lto->type != "lto") throw unknownReference("lto_job_id", *lto_job_id);
-    if (lto->state != "succeeded") {
+    if (lto->state != storage::JobState::Succeeded) {
       throw ApiError(409, "lto_not_succeeded", "LTO job has no race line",
-                     "lto_job_id: job " + std::to_string(lto->id) + " is " + lto->state +
+                     "lto_job_id: job " + std::to_string(lto->id) + " is " + toString(lto->state) +
                          "; a sim job needs a succeeded LTO job",
                      nlohmann::json{{"field", "lto_job_id"}, {"state", lto->state}});
     }
@@ -268,15 +268,13 @@ ApiResponse listJobs(ServiceContext& ctx, const ApiRequest& request) {
   const Page page = parsePage(request, ctx.limits().page_limit_max);
   storage::JobFilter filter;
   if (auto state = request.queryValue("state")) {
-    static const std::vector<std::string> states = {"queued", "running", "succeeded", "failed",
-                                                    "cancelled"};
-    if (std::find(states.begin(), states.end(), *state) == states.end()) {
+    filter.state = storage::parseJobState(*state);
+    if (!filter.state) {
       throw ApiError(
           400, "invalid_parameter", "Invalid query parameter",
           "state must be queued, running, succeeded, failed or cancelled, got '" + *state + "'",
           nlohmann::json{{"parameter", "state"}});
     }
-    filter.state = *state;
   }
   if (auto type = request.queryValue("type")) {
     const std::vector<std::string>& types = storage::storedJobTypes();
@@ -308,13 +306,14 @@ ApiResponse cancelJob(ServiceContext& ctx, const ApiRequest& request) {
   const auto before = jobs.find(id);
   if (!before) throw notFound("job", "no job with id " + std::to_string(id));
   if (before->terminal()) {
-    throw ApiError(409, "job_finished", "Job already finished",
-                   "job " + std::to_string(id) + " is " + before->state + "; nothing to cancel",
-                   nlohmann::json{{"state", before->state}});
+    throw ApiError(
+        409, "job_finished", "Job already finished",
+        "job " + std::to_string(id) + " is " + toString(before->state) + "; nothing to cancel",
+        nlohmann::json{{"state", before->state}});
   }
   const auto after = jobs.requestCancel(id);
   ctx.jobQueued();  // wakes the supervisor, which stops a running worker
-  return jobResponse(after->state == "cancelled" ? 200 : 202, *after);
+  return jobResponse(after->state == storage::JobState::Cancelled ? 200 : 202, *after);
 }
 
 ApiResponse jobOptionDefaults(ServiceContext& ctx, const ApiRequest&) {

@@ -106,10 +106,10 @@ storage::JobRecord succeededLtoJob(storage::JobStore& jobs, std::int64_t id,
                            parameter + ": job " + std::to_string(job->id) + " is a " + job->type +
                                " job; name the LTO job whose race line it drove");
   }
-  if (job->state != "succeeded") {
+  if (job->state != storage::JobState::Succeeded) {
     throw parameterProblem(409, "lto_not_succeeded", "LTO job has no race line", parameter,
-                           parameter + ": job " + std::to_string(job->id) + " is " + job->state +
-                               "; only succeeded LTO jobs have a race line",
+                           parameter + ": job " + std::to_string(job->id) + " is " +
+                               toString(job->state) + "; only succeeded LTO jobs have a race line",
                            json{{"state", job->state}});
   }
   return *job;
@@ -133,15 +133,15 @@ JobLaps lapsOfJob(storage::JobStore& jobs, std::int64_t id, const std::string& p
   }
   if (!job->terminal()) {
     throw parameterProblem(409, "job_not_finished", "Job not finished", parameter,
-                           parameter + ": job " + std::to_string(job->id) + " is " + job->state +
-                               "; its laps can be read once it has finished",
+                           parameter + ": job " + std::to_string(job->id) + " is " +
+                               toString(job->state) + "; its laps can be read once it has finished",
                            json{{"state", job->state}});
   }
   const auto log = jobs.file(job->id, kSimLogFile);
   if (!log) {
     throw parameterProblem(404, "no_result", "No log", parameter,
-                           parameter + ": job " + std::to_string(job->id) + " is " + job->state +
-                               " and stored no log");
+                           parameter + ": job " + std::to_string(job->id) + " is " +
+                               toString(job->state) + " and stored no log");
   }
   readPlan(jobs, succeededLtoJob(jobs, job->lto_job_id.value_or(0), "lto_job_id"), out);
   try {

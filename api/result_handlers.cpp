@@ -79,11 +79,12 @@ ApiResponse getJobRaceLine(ServiceContext& ctx, const ApiRequest& request) {
   }
   const auto file = jobs.file(job.id, name);
   if (!file) {
-    throw ApiError(404, "no_result", "No race line",
-                   "job " + std::to_string(job.id) + " is " + job.state +
-                       (job.state == "failed" ? ": " + job.error.value_or("") : "") +
-                       "; a race line exists once it has succeeded",
-                   nlohmann::json{{"state", job.state}});
+    throw ApiError(
+        404, "no_result", "No race line",
+        "job " + std::to_string(job.id) + " is " + toString(job.state) +
+            (job.state == storage::JobState::Failed ? ": " + job.error.value_or("") : "") +
+            "; a race line exists once it has succeeded",
+        nlohmann::json{{"state", job.state}});
   }
   return fileResponse(request, *file, job);
 }
@@ -135,11 +136,12 @@ ApiResponse storedJobFile(ServiceContext& ctx, const ApiRequest& request, const 
   }
   const auto file = jobs.file(job.id, name);
   if (!file) {
-    throw ApiError(404, "no_result", "No " + what,
-                   "job " + std::to_string(job.id) + " is " + job.state +
-                       (job.state == "failed" ? ": " + job.error.value_or("") : "") + "; no " +
-                       what + " stored",
-                   nlohmann::json{{"state", job.state}});
+    throw ApiError(
+        404, "no_result", "No " + what,
+        "job " + std::to_string(job.id) + " is " + toString(job.state) +
+            (job.state == storage::JobState::Failed ? ": " + job.error.value_or("") : "") +
+            "; no " + what + " stored",
+        nlohmann::json{{"state", job.state}});
   }
   return fileResponse(request, *file, job);
 }

@@ -80,7 +80,7 @@ ApiResponse getJobResult(ServiceContext& ctx, const ApiRequest& request) {
     }
     if (!job->result) {
       throw ApiError(404, "no_result", "No result yet",
-                     "job " + std::to_string(id) + " is " + job->state +
+                     "job " + std::to_string(id) + " is " + toString(job->state) +
                          "; it has a result once "
                          "it has finished",
                      json{{"state", job->state}});

@@ -51,11 +51,12 @@ std::string residualsCsv(const std::vector<SampleResidual>& residuals, std::size
   return out.str();
 }
 
-JobOutcome failed(json summary, const std::string& error, const std::string& state = "failed") {
+JobOutcome failed(json summary, const std::string& error,
+                  storage::JobState state = storage::JobState::Failed) {
   JobOutcome outcome;
   outcome.state = state;
   outcome.error = error;
-  summary["status"] = state == "cancelled" ? "cancelled" : "failed";
+  summary["status"] = state == storage::JobState::Cancelled ? "cancelled" : "failed";
   summary["error"] = error;
   outcome.result = summary.dump(-1, ' ', false, json::error_handler_t::replace);
   outcome.final_event_data =
@@ -102,7 +103,8 @@ JobOutcome runIdentify(storage::Database& db, storage::JobStore& jobs,
   storage::ProgressWriter writer(jobs, job.id, job.attempts);
   writer.write(kIdentifiedProgress, "identified",
                json{{"identification", summary["identification"]}}.dump());
-  if (writer.cancelRequested()) return failed(summary, "cancelled by request", "cancelled");
+  if (writer.cancelRequested())
+    return failed(summary, "cancelled by request", storage::JobState::Cancelled);
 
   VehicleParams identified = id.vehicle;
   identified.name = storage::utf8Prefix(
@@ -130,7 +132,7 @@ JobOutcome runIdentify(storage::Database& db, storage::JobStore& jobs,
     return failed(
         summary,
         std::string("LTO of the identified car ") + toString(line.status) + ": " + line.message,
-        cancelled ? "cancelled" : "failed");
+        cancelled ? storage::JobState::Cancelled : storage::JobState::Failed);
   }
 
   JobOutcome outcome;
@@ -145,7 +147,7 @@ JobOutcome runIdentify(storage::Database& db, storage::JobStore& jobs,
   // No lap_times row: those are keyed by the job's vehicle, the nominal car, and this lap is
   // the identified car's (it is in the result and the stored line).
   summary["lap_time_s"] = line.lap_time_s;
-  outcome.state = "succeeded";
+  outcome.state = storage::JobState::Succeeded;
   outcome.result = summary.dump(-1, ' ', false, json::error_handler_t::replace);
   outcome.final_event_data =
       json{{"state", "succeeded"}, {"lap_time_s", line.lap_time_s}, {"error", nullptr}}.dump();

@@ -178,14 +178,14 @@ void JobSupervisor::enforceCancelAndLimits() {
     r.process.wait();
     storage::JobOutcome outcome;
     if (cancel_overdue) {
-      outcome.state = "cancelled";
+      outcome.state = storage::JobState::Cancelled;
       outcome.error = "cancelled by request";
     } else if (time_overdue) {
-      outcome.state = "failed";
+      outcome.state = storage::JobState::Failed;
       outcome.error = "time limit of " + std::to_string(options_.job_time_limit_s) +
                       " s exceeded; the worker was stopped";
     } else {
-      outcome.state = "failed";
+      outcome.state = storage::JobState::Failed;
       outcome.error = "the worker needed more than " + std::to_string(options_.worker_memory_mib) +
                       " MiB of memory (the server's --worker-memory-mb) and was stopped";
     }

@@ -54,9 +54,10 @@ JobOutcome runLto(storage::JobStore& jobs, const storage::JobRecord& job, const 
   if (result.solved()) {
     addRaceLineFiles(result, outcome);
     outcome.lap_times_s.push_back(result.lap_time_s);
-    outcome.state = "succeeded";
+    outcome.state = storage::JobState::Succeeded;
   } else {
-    outcome.state = result.status == LtoStatus::Cancelled ? "cancelled" : "failed";
+    outcome.state = result.status == LtoStatus::Cancelled ? storage::JobState::Cancelled
+                                                          : storage::JobState::Failed;
     outcome.error = std::string("LTO ") + toString(result.status) + ": " + result.message;
     // Ipopt turns a failed allocation into this status: the worker's RLIMIT_AS.
     if (result.ipopt_status == "Insufficient_Memory") {
@@ -122,9 +123,10 @@ JobOutcome runSim(storage::Database& db, storage::JobStore& jobs, const storage:
   outcome.files.push_back(makeJobFile(api::kSimLogFile, "text/csv", log.str()));
   outcome.lap_times_s = result.lap_times_s;
   if (result.status == SimStatus::Completed) {
-    outcome.state = "succeeded";
+    outcome.state = storage::JobState::Succeeded;
   } else {
-    outcome.state = result.status == SimStatus::Cancelled ? "cancelled" : "failed";
+    outcome.state = result.status == SimStatus::Cancelled ? storage::JobState::Cancelled
+                                                          : storage::JobState::Failed;
     outcome.error = std::string("simulation ") + toString(result.status) + ": " + result.message;
   }
   outcome.result = summary.dump(-1, ' ', false, json::error_handler_t::replace);
@@ -144,7 +146,8 @@ int runWorker(const std::string& db_path, std::int64_t job_id, int attempt,
     storage::Database& db = *connection;
     storage::JobStore jobs(db);
     const auto job = jobs.find(job_id);
-    if (!job || job->state != "running" || job->attempts != attempt) return kWorkerStale;
+    if (!job || job->state != storage::JobState::Running || job->attempts != attempt)
+      return kWorkerStale;
     const auto track_record = storage::TrackStore(db).findWithSource(job->track_id);
     const auto vehicle_record = storage::VehicleStore(db).find(job->vehicle_id);
     if (!track_record || !vehicle_record) throw std::runtime_error("track or vehicle missing");
@@ -172,7 +175,7 @@ int runWorker(const std::string& db_path, std::int64_t job_id, int attempt,
     try {
       const std::unique_ptr<storage::Database> db = storage::openDatabase(db_path);
       JobOutcome outcome;
-      outcome.state = "failed";
+      outcome.state = storage::JobState::Failed;
       outcome.error = out_of_memory ? "the worker ran out of its " + std::to_string(memory_mib) +
                                           " MiB of memory (the server's --worker-memory-mb)"
                                     : std::string("worker error: ") + e.what();

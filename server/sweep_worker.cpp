@@ -27,7 +27,7 @@ using storage::JobOutcome;
 constexpr std::chrono::seconds kInProcessLease{60};
 constexpr std::chrono::milliseconds kPartPoll{100};
 
-JobOutcome endedOutcome(const std::string& state, const std::string& error) {
+JobOutcome endedOutcome(storage::JobState state, const std::string& error) {
   JobOutcome outcome;
   outcome.state = state;
   outcome.error = error;
@@ -79,8 +79,9 @@ JobOutcome runSweepPart(storage::JobStore& jobs, const storage::JobRecord& part,
   const auto sweep = jobs.find(*part.parent_job_id);
   if (!sweep) throw std::runtime_error("the sweep of this part is missing");
   if (sweep->terminal()) {
-    return endedOutcome("cancelled", "sweep " + std::to_string(sweep->id) + " is " + sweep->state +
-                                         "; its part was not run");
+    return endedOutcome(storage::JobState::Cancelled, "sweep " + std::to_string(sweep->id) +
+                                                          " is " + toString(sweep->state) +
+                                                          "; its part was not run");
   }
   const api::SweepSpec spec = api::sweepSpecFromJson(json::parse(sweep->options));
   const std::vector<int> chain = json::parse(part.options).at("points").get<std::vector<int>>();
@@ -141,7 +142,7 @@ JobOutcome runSweepPart(storage::JobStore& jobs, const storage::JobRecord& part,
     const bool stored = storage::retryOnBusy(
         [&] { return points.store(record, part.attempts, line, spec.points()); }, 10,
         std::chrono::milliseconds(200));
-    if (!stored) return endedOutcome("cancelled", "the part's attempt ended");
+    if (!stored) return endedOutcome(storage::JobState::Cancelled, "the part's attempt ended");
     solved += result.solved() ? 1 : 0;
     have_previous = result.solved();
     if (have_previous) previous = std::move(here);
@@ -154,10 +155,10 @@ JobOutcome runSweepPart(storage::JobStore& jobs, const storage::JobRecord& part,
                      .dump());
   }
   if (stale || writer.cancelRequested() || watch.ended()) {
-    return endedOutcome("cancelled", "cancelled by request (or the sweep ended)");
+    return endedOutcome(storage::JobState::Cancelled, "cancelled by request (or the sweep ended)");
   }
   JobOutcome outcome;
-  outcome.state = "succeeded";
+  outcome.state = storage::JobState::Succeeded;
   outcome.result = json{{"sweep_job_id", sweep->id},
                         {"points", chain},
                         {"solved", solved},
@@ -173,13 +174,14 @@ JobOutcome runSweep(storage::JobStore& jobs, const storage::JobRecord& job, cons
   const std::string node = job.worker_node.value_or("");
   storage::ProgressWriter writer(jobs, job.id, job.attempts);
   for (;;) {
-    if (writer.cancelRequested()) return endedOutcome("cancelled", "cancelled by request");
+    if (writer.cancelRequested())
+      return endedOutcome(storage::JobState::Cancelled, "cancelled by request");
     if (auto part = jobs.claimPart(job.id, node, kInProcessLease)) {
       JobOutcome outcome;
       try {
         outcome = runSweepPart(jobs, *part, track, vehicle, memory_mib, true);
       } catch (const std::exception& e) {
-        outcome = endedOutcome("failed", std::string("worker error: ") + e.what());
+        outcome = endedOutcome(storage::JobState::Failed, std::string("worker error: ") + e.what());
       }
       storage::retryOnBusy([&] { return jobs.finish(part->id, part->attempts, outcome); }, 10,
                            std::chrono::milliseconds(200));
@@ -200,13 +202,13 @@ JobOutcome runSweep(storage::JobStore& jobs, const storage::JobRecord& job, cons
   const int solved = table.at("solved").get<int>();
   const int pending = table.at("pending").get<int>();
   if (pending == 0 && solved > 0) {
-    outcome.state = "succeeded";
+    outcome.state = storage::JobState::Succeeded;
   } else {
-    outcome.state = "failed";
+    outcome.state = storage::JobState::Failed;
     std::string why;
     for (const storage::JobRecord& part : jobs.parts(job.id)) {
-      if (part.state != "succeeded" && why.empty()) {
-        why = "; part job " + std::to_string(part.id) + " " + part.state +
+      if (part.state != storage::JobState::Succeeded && why.empty()) {
+        why = "; part job " + std::to_string(part.id) + " " + toString(part.state) +
               (part.error ? ": " + *part.error : "");
       }
     }

@@ -3,6 +3,7 @@
 #include "storage/client_usage.hpp"
 #include "storage/vehicle_store.hpp"
 
+#include <stdexcept>
 #include <string>
 
 namespace pitwall::storage {
@@ -18,7 +19,13 @@ JobRecord readJob(const Statement& st) {
   JobRecord j;
   j.id = st.columnInt(0);
   j.type = st.columnText(1);
-  j.state = st.columnText(2);
+  const std::string state = st.columnText(2);
+  const std::optional<JobState> parsed = parseJobState(state);
+  if (!parsed) {
+    throw StorageError(Failure::Other,
+                       "job " + std::to_string(j.id) + " has the unknown state '" + state + "'");
+  }
+  j.state = *parsed;
   j.track_id = st.columnInt(3);
   j.vehicle_id = st.columnInt(4);
   j.lto_job_id = st.columnOptionalInt(5);
@@ -170,7 +177,9 @@ std::vector<JobRecord> JobStore::list(const JobFilter& filter,
       db_.prepare(select("WHERE (?1 IS NULL OR state = ?1) AND (?2 IS NULL OR type = ?2) AND "
                          "(?3 IS NULL OR track_id = ?3) AND (?4 IS NULL OR vehicle_id = ?4) AND "
                          "(?5 IS NULL OR id < ?5) ORDER BY id DESC LIMIT ?6"));
-  st.bind(1, filter.state).bind(2, filter.type).bind(3, filter.track_id);
+  std::optional<std::string> state;
+  if (filter.state) state = std::string(jobStateName(*filter.state));
+  st.bind(1, state).bind(2, filter.type).bind(3, filter.track_id);
   st.bind(4, filter.vehicle_id).bind(5, before_id).bind(6, limit);
   std::vector<JobRecord> out;
   while (st.step()) out.push_back(readJob(st));
@@ -271,8 +280,13 @@ bool JobStore::finish(std::int64_t id, int attempt, const JobOutcome& outcome) {
       std::string("UPDATE jobs SET state = ?, error = ?, result = ?, progress = CASE WHEN ? = "
                   "'succeeded' THEN 1 ELSE progress END, finished_at = ") +
       db_.nowSql() + " WHERE id = ? AND state = 'running' AND attempts = ?");
-  st.bind(1, outcome.state).bind(2, outcome.error).bind(3, outcome.result);
-  st.bind(4, outcome.state).bind(5, id).bind(6, attempt);
+  if (!isFinal(outcome.state)) {
+    throw std::invalid_argument("a job's outcome must be a final state, not " +
+                                std::string(jobStateName(outcome.state)));
+  }
+  const std::string state(jobStateName(outcome.state));
+  st.bind(1, state).bind(2, outcome.error).bind(3, outcome.result);
+  st.bind(4, state).bind(5, id).bind(6, attempt);
   st.run();
   if (db_.changes() == 0) return false;
   if (outcome.new_vehicle) {
@@ -299,7 +313,7 @@ bool JobStore::finish(std::int64_t id, int attempt, const JobOutcome& outcome) {
     ins.bind(1, id).bind(2, static_cast<std::int64_t>(lap + 1)).bind(3, outcome.lap_times_s[lap]);
     ins.run();
   }
-  appendEvent(id, outcome.state, outcome.final_event_data);
+  appendEvent(id, state, outcome.final_event_data);
   tx.commit();
   return true;
 }
@@ -320,9 +334,9 @@ bool JobStore::recordProgress(std::int64_t id, int attempt, double progress,
 void JobStore::cancelInTransaction(std::int64_t id) {
   std::optional<JobRecord> job = findLocked(id);
   if (!job) return;
-  if (job->state == "queued") {
+  if (job->state == JobState::Queued) {
     markCancelled(id, "cancelled by request");
-  } else if (job->state == "running") {
+  } else if (job->state == JobState::Running) {
     Statement st = db_.prepare("UPDATE jobs SET cancel_requested = 1 WHERE id = ?");
     st.bind(1, id);
     st.run();
@@ -357,7 +371,7 @@ bool JobStore::requeueOrFail(std::int64_t id, int attempt, const std::string& re
                              bool only_if_lease_expired) {
   WriteTransaction tx(db_);
   std::optional<JobRecord> job = findLocked(id);
-  if (!job || job->state != "running" || job->attempts != attempt) return false;
+  if (!job || job->state != JobState::Running || job->attempts != attempt) return false;
   if (only_if_lease_expired) {
     Statement st = db_.prepare(std::string("SELECT CASE WHEN lease_until_ms < ") +
                                db_.epochMsSql() + " THEN 1 ELSE 0 END FROM jobs WHERE id = ?");
@@ -393,7 +407,7 @@ bool JobStore::requeueOrFail(std::int64_t id, int attempt, const std::string& re
 void JobStore::handBack(std::int64_t id, int attempt, const std::string& reason) {
   WriteTransaction tx(db_);
   const std::optional<JobRecord> job = findLocked(id);
-  if (job && job->state == "running" && job->attempts == attempt && job->cancel_requested) {
+  if (job && job->state == JobState::Running && job->attempts == attempt && job->cancel_requested) {
     markCancelled(id, "cancelled by request (" + reason + ")");
     tx.commit();
     return;
@@ -437,8 +451,8 @@ int JobStore::recoverInterrupted(const std::string& node) {
 }
 
 std::map<std::string, int> JobStore::countByState() {
-  std::map<std::string, int> out{
-      {"queued", 0}, {"running", 0}, {"succeeded", 0}, {"failed", 0}, {"cancelled", 0}};
+  std::map<std::string, int> out;
+  for (JobState state : kJobStates) out[std::string(jobStateName(state))] = 0;
   Statement st = db_.prepare("SELECT state, count(*) FROM jobs GROUP BY state");
   while (st.step()) out[st.columnText(0)] = static_cast<int>(st.columnInt(1));
   return out;

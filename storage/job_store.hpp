@@ -55,7 +55,7 @@ class IdempotencyConflict : public std::runtime_error {
 };
 
 struct JobFilter {
-  std::optional<std::string> state;
+  std::optional<JobState> state;
   std::optional<std::string> type;
   std::optional<std::int64_t> track_id;
   std::optional<std::int64_t> vehicle_id;
@@ -63,7 +63,7 @@ struct JobFilter {
 
 // What a worker produces, written in one transaction with the final state.
 struct JobOutcome {
-  std::string state;  // "succeeded" | "failed" | "cancelled"
+  JobState state = JobState::Failed;  // one of the final states
   std::optional<std::string> error;
   std::optional<std::string> result;  // JSON summary
   std::vector<JobFile> files;

@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "storage/job_state.hpp"
+
 namespace pitwall::storage {
 
 // Timestamps are ISO 8601 UTC with milliseconds, written by the database itself
@@ -84,7 +86,7 @@ inline const std::vector<std::string>& storedJobTypes() {
 struct JobRecord {
   std::int64_t id = 0;
   std::string type;   // one of storedJobTypes()
-  std::string state;  // "queued" | "running" | "succeeded" | "failed" | "cancelled"
+  JobState state = JobState::Queued;
   std::int64_t track_id = 0;
   std::int64_t vehicle_id = 0;
   std::optional<std::int64_t> lto_job_id;         // the race line a sim job follows
@@ -106,9 +108,7 @@ struct JobRecord {
   std::optional<std::string> started_at;
   std::optional<std::string> finished_at;
 
-  bool terminal() const {
-    return state == "succeeded" || state == "failed" || state == "cancelled";
-  }
+  bool terminal() const { return isFinal(state); }
 };
 
 struct JobEvent {

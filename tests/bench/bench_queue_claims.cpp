@@ -58,7 +58,7 @@ Figures run(const std::string& target, int jobs, int workers) {
       const std::string node = "bench-" + std::to_string(w);
       std::vector<double> mine;
       storage::JobOutcome outcome;
-      outcome.state = "succeeded";
+      outcome.state = storage::JobState::Succeeded;
       for (;;) {
         const auto t0 = Clock::now();
         const auto claimed = store.claimNext(node, std::chrono::seconds(30));

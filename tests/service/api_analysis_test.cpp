@@ -33,7 +33,7 @@ class ApiAnalysisTest : public ApiTest {
   std::int64_t submit(const json& body) {
     return json::parse(api::createJob(ctx_, jsonRequest(body)).body).at("id").get<std::int64_t>();
   }
-  void finish(std::int64_t id, const std::string& state, const json& result,
+  void finish(std::int64_t id, storage::JobState state, const json& result,
               std::vector<storage::JobFile> files) {
     storage::JobStore jobs(ctx_.db());
     const auto claimed = jobs.claimNext();
@@ -46,7 +46,8 @@ class ApiAnalysisTest : public ApiTest {
   }
   std::int64_t solvedLto(double speed, const json& options = json::object()) {
     const std::int64_t id = submit({{"type", "lto"}, {"track_id", track_}, {"options", options}});
-    finish(id, "succeeded", {{"lap_time_s", length_ / speed}, {"scheme", "hermite-simpson"}},
+    finish(id, storage::JobState::Succeeded,
+           {{"lap_time_s", length_ / speed}, {"scheme", "hermite-simpson"}},
            {{api::kRaceLineJsonFile, "application/json", constantSpeedRaceLineJson(length_, speed),
              "hash"}});
     return id;
@@ -74,7 +75,7 @@ class ApiAnalysisTest : public ApiTest {
   }
   std::int64_t finishedSim(std::int64_t lto, double extra_s = 1.0) {
     const std::int64_t id = submit({{"type", "sim"}, {"lto_job_id", lto}});
-    finish(id, "succeeded",
+    finish(id, storage::JobState::Succeeded,
            {{"status", "completed"},
             {"plant", "model"},
             {"lap_times_s", {length_ / kDrivenSpeed, length_ / kDrivenSpeed}}},

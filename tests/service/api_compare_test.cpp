@@ -29,7 +29,7 @@ class ApiCompareTest : public ApiTest {
     const auto claimed = jobs.claimNext();
     EXPECT_EQ(claimed->id, id);
     storage::JobOutcome outcome;
-    outcome.state = "succeeded";
+    outcome.state = storage::JobState::Succeeded;
     outcome.result = json{{"lap_time_s", lengthOf(track) / speed}, {"scheme", "euler"}}.dump();
     const std::string line = constantSpeedRaceLineJson(lengthOf(track), speed);
     outcome.files.push_back({api::kRaceLineJsonFile, "application/json", line, "hash"});

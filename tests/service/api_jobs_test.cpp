@@ -181,7 +181,7 @@ TEST_F(ApiJobsTest, RaceLineServesStoredBytesWithETag) {
   storage::JobStore jobs(ctx_.db());
   const auto claimed = jobs.claimNext();
   storage::JobOutcome outcome;
-  outcome.state = "succeeded";
+  outcome.state = storage::JobState::Succeeded;
   outcome.files.push_back({api::kRaceLineTumFile, "text/csv", "# tum\n1;2\n", "d1"});
   outcome.files.push_back({api::kRaceLineJsonFile, "application/json", "{\"points\":[]}", "d2"});
   ASSERT_TRUE(jobs.finish(claimed->id, claimed->attempts, outcome));
@@ -210,7 +210,7 @@ TEST_F(ApiJobsTest, PinnedRaceLineIsWhatTheCarGetsUntilRepinned) {
     const json job = submit({{"type", "lto"}, {"track_id", track}});
     const auto claimed = jobs.claimNext();
     storage::JobOutcome outcome;
-    outcome.state = "succeeded";
+    outcome.state = storage::JobState::Succeeded;
     outcome.result = "{\"solver_version\":\"test\"}";
     outcome.files.push_back({api::kRaceLineTumFile, "text/csv", content, content + "-hash"});
     EXPECT_TRUE(jobs.finish(claimed->id, claimed->attempts, outcome));

@@ -2,9 +2,13 @@
 #include <chrono>
 #include <mutex>
 #include <set>
+#include <stdexcept>
+#include <string>
 #include <thread>
+#include <vector>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "storage/job_store.hpp"
 #include "storage/migrations.hpp"
@@ -18,6 +22,25 @@ namespace pitwall::storage {
 namespace {
 
 using pitwall::testing::Engine;
+
+TEST(JobState, NamesAreTheStoredFormatAndRoundTrip) {
+  const std::vector<std::string> names = {"queued", "running", "succeeded", "failed", "cancelled"};
+  ASSERT_EQ(kJobStates.size(), names.size());
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    EXPECT_EQ(jobStateName(kJobStates[i]), names[i]);
+    EXPECT_EQ(parseJobState(names[i]), kJobStates[i]);
+    // The API writes a state as its name, not as the enum's number.
+    EXPECT_EQ(nlohmann::json(kJobStates[i]), names[i]);
+  }
+  for (const char* bad : {"", "Queued", "done", "succeeded "}) {
+    EXPECT_FALSE(parseJobState(bad)) << bad;
+  }
+  EXPECT_FALSE(isFinal(JobState::Queued));
+  EXPECT_FALSE(isFinal(JobState::Running));
+  EXPECT_TRUE(isFinal(JobState::Succeeded));
+  EXPECT_TRUE(isFinal(JobState::Failed));
+  EXPECT_TRUE(isFinal(JobState::Cancelled));
+}
 
 class JobStoreTest : public pitwall::testing::StorageEngineTest {
  protected:
@@ -58,22 +81,22 @@ class JobStoreTest : public pitwall::testing::StorageEngineTest {
 TEST_P(JobStoreTest, LifecycleWritesStateAndEventsTogether) {
   const auto [job, created] = jobs().create(newJob());
   EXPECT_TRUE(created);
-  EXPECT_EQ(job.state, "queued");
+  EXPECT_EQ(job.state, JobState::Queued);
   const auto claimed = jobs().claimNext();
   ASSERT_TRUE(claimed);
   EXPECT_EQ(claimed->id, job.id);
-  EXPECT_EQ(claimed->state, "running");
+  EXPECT_EQ(claimed->state, JobState::Running);
   EXPECT_EQ(claimed->attempts, 1);
   EXPECT_FALSE(jobs().claimNext());
   EXPECT_TRUE(jobs().recordProgress(job.id, 1, 0.5, "iteration", "{\"iteration\":1}"));
   JobOutcome outcome;
-  outcome.state = "succeeded";
+  outcome.state = JobState::Succeeded;
   outcome.result = "{\"lap_time_s\":19.3}";
   outcome.files.push_back({"raceline.json", "application/json", "{}", "abc"});
   outcome.lap_times_s = {19.3};
   EXPECT_TRUE(jobs().finish(job.id, 1, outcome));
   const auto done = jobs().find(job.id);
-  EXPECT_EQ(done->state, "succeeded");
+  EXPECT_EQ(done->state, JobState::Succeeded);
   EXPECT_DOUBLE_EQ(done->progress, 1.0);
   EXPECT_TRUE(done->finished_at);
   EXPECT_EQ(jobs().file(job.id, "raceline.json")->sha256, "abc");
@@ -91,21 +114,43 @@ TEST_P(JobStoreTest, StaleAttemptCannotWrite) {
   jobs().requeueOrFail(job.id, 1, "worker died");
   EXPECT_FALSE(jobs().recordProgress(job.id, 1, 0.5, "iteration", "{}"));
   JobOutcome outcome;
-  outcome.state = "succeeded";
+  outcome.state = JobState::Succeeded;
   EXPECT_FALSE(jobs().finish(job.id, 1, outcome));
-  EXPECT_EQ(jobs().find(job.id)->state, "queued");
+  EXPECT_EQ(jobs().find(job.id)->state, JobState::Queued);
   EXPECT_TRUE(jobs().file(job.id, "x") == std::nullopt);
+}
+
+TEST_P(JobStoreTest, FinishRefusesAnOutcomeThatIsNotFinal) {
+  const auto job = jobs().create(newJob()).first;
+  jobs().claimNext();
+  JobOutcome outcome;
+  for (JobState state : {JobState::Queued, JobState::Running}) {
+    outcome.state = state;
+    try {
+      jobs().finish(job.id, 1, outcome);
+      ADD_FAILURE() << "finished as " << jobStateName(state);
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(std::string(jobStateName(state))), std::string::npos)
+          << e.what();
+    }
+  }
+  // Nothing was written: the attempt still runs and can end.
+  EXPECT_EQ(jobs().find(job.id)->state, JobState::Running);
+  EXPECT_EQ(eventKinds(job.id), (std::vector<std::string>{"queued", "started"}));
+  outcome.state = JobState::Failed;
+  EXPECT_TRUE(jobs().finish(job.id, 1, outcome));
+  EXPECT_EQ(jobs().find(job.id)->state, JobState::Failed);
 }
 
 TEST_P(JobStoreTest, RetriesUntilMaxAttemptsThenFailsWithReason) {
   const auto job = jobs().create(newJob()).first;
   jobs().claimNext();
   jobs().requeueOrFail(job.id, 1, "worker process killed by signal 9");
-  EXPECT_EQ(jobs().find(job.id)->state, "queued");
+  EXPECT_EQ(jobs().find(job.id)->state, JobState::Queued);
   EXPECT_EQ(jobs().claimNext()->attempts, 2);
   jobs().requeueOrFail(job.id, 2, "worker process killed by signal 9");
   const auto failed = jobs().find(job.id);
-  EXPECT_EQ(failed->state, "failed");
+  EXPECT_EQ(failed->state, JobState::Failed);
   EXPECT_NE(failed->error->find("killed by signal 9"), std::string::npos);
   EXPECT_NE(failed->error->find("no retries left"), std::string::npos);
   EXPECT_EQ(eventKinds(job.id).back(), "failed");
@@ -116,8 +161,8 @@ TEST_P(JobStoreTest, RecoverInterruptedRequeuesRunningJobs) {
   const auto b = jobs().create(newJob()).first;
   jobs().claimNext();
   EXPECT_EQ(jobs().recoverInterrupted(), 1);
-  EXPECT_EQ(jobs().find(a.id)->state, "queued");
-  EXPECT_EQ(jobs().find(b.id)->state, "queued");
+  EXPECT_EQ(jobs().find(a.id)->state, JobState::Queued);
+  EXPECT_EQ(jobs().find(b.id)->state, JobState::Queued);
   EXPECT_EQ(jobs().recoverInterrupted(), 0);
 }
 
@@ -126,7 +171,7 @@ TEST_P(JobStoreTest, HandBackDoesNotSpendTheAttempt) {
   jobs().claimNext();
   jobs().handBack(job.id, 1, "shutdown");
   const auto back = jobs().find(job.id);
-  EXPECT_EQ(back->state, "queued");
+  EXPECT_EQ(back->state, JobState::Queued);
   EXPECT_EQ(back->attempts, 0);
 }
 
@@ -147,10 +192,10 @@ TEST_P(JobStoreTest, CancelQueuedAtOnceRunningByFlag) {
   const auto waiting = jobs().create(newJob()).first;
   jobs().claimNext();  // takes the oldest
   jobs().requestCancel(waiting.id);
-  EXPECT_EQ(jobs().find(waiting.id)->state, "cancelled");
+  EXPECT_EQ(jobs().find(waiting.id)->state, JobState::Cancelled);
   EXPECT_TRUE(jobs().runningWithCancelRequest().empty());
   jobs().requestCancel(claimed.id);
-  EXPECT_EQ(jobs().find(claimed.id)->state, "running");
+  EXPECT_EQ(jobs().find(claimed.id)->state, JobState::Running);
   ASSERT_EQ(jobs().runningWithCancelRequest().size(), 1u);
   EXPECT_FALSE(jobs().requestCancel(9999));
 }
@@ -163,7 +208,7 @@ TEST_P(JobStoreTest, CancelRequestedBeforeALostAttemptEndsCancelledNotQueued) {
   jobs().requestCancel(id);
   EXPECT_EQ(jobs().recoverInterrupted(), 1);
   const auto job = jobs().find(id);
-  EXPECT_EQ(job->state, "cancelled");
+  EXPECT_EQ(job->state, JobState::Cancelled);
   EXPECT_TRUE(job->finished_at);
   EXPECT_EQ(eventKinds(id), (std::vector<std::string>{"queued", "started", "cancelled"}));
   EXPECT_EQ(jobs().countByState()["queued"], 0);
@@ -173,19 +218,19 @@ TEST_P(JobStoreTest, CancelRequestedBeforeALostAttemptEndsCancelledNotQueued) {
   ASSERT_TRUE(jobs().claimNext());
   jobs().requestCancel(crashed);
   jobs().requeueOrFail(crashed, 1, "worker process killed by signal 9");
-  EXPECT_EQ(jobs().find(crashed)->state, "cancelled");
+  EXPECT_EQ(jobs().find(crashed)->state, JobState::Cancelled);
   const std::int64_t handed = jobs().create(newJob()).first.id;
   ASSERT_TRUE(jobs().claimNext());
   jobs().requestCancel(handed);
   jobs().handBack(handed, 1, "shutdown");
-  EXPECT_EQ(jobs().find(handed)->state, "cancelled");
+  EXPECT_EQ(jobs().find(handed)->state, JobState::Cancelled);
 }
 
 TEST_P(JobStoreTest, StrandedQueuedCancelledRowsAreCancelledAtStartUp) {
   const std::int64_t id = jobs().create(newJob()).first.id;
   db().execute("UPDATE jobs SET cancel_requested = 1 WHERE id = " + std::to_string(id));
   EXPECT_EQ(jobs().recoverInterrupted(), 0);
-  EXPECT_EQ(jobs().find(id)->state, "cancelled");
+  EXPECT_EQ(jobs().find(id)->state, JobState::Cancelled);
 }
 
 TEST_P(JobStoreTest, ProgressWriterSurvivesALockAndSkipsNotFails) {
@@ -336,7 +381,7 @@ TEST_P(JobStoreTest, ListFiltersAndPages) {
   for (int i = 0; i < 3; ++i) jobs().create(newJob());
   jobs().claimNext();
   JobFilter running;
-  running.state = "running";
+  running.state = JobState::Running;
   EXPECT_EQ(jobs().list(running, std::nullopt, 10).size(), 1u);
   JobFilter sims;
   sims.type = "sim";
@@ -359,7 +404,7 @@ TEST_P(JobStoreTest, AnExpiredLeaseIsRequeuedAndItsNodeCanNoLongerWrite) {
   std::this_thread::sleep_for(milliseconds(250));
   EXPECT_EQ(jobs().requeueExpiredLeases(), 1);
   const auto requeued = jobs().find(id);
-  EXPECT_EQ(requeued->state, "queued");
+  EXPECT_EQ(requeued->state, JobState::Queued);
   EXPECT_EQ(requeued->attempts, 1);  // the lost attempt counts
   EXPECT_NE(requeued->error->find("node-a"), std::string::npos) << *requeued->error;
   const auto second = jobs().claimNext("node-b", std::chrono::seconds(30));
@@ -370,7 +415,7 @@ TEST_P(JobStoreTest, AnExpiredLeaseIsRequeuedAndItsNodeCanNoLongerWrite) {
   EXPECT_FALSE(jobs().renewLease(id, 1, milliseconds(1000)));
   EXPECT_FALSE(jobs().recordProgress(id, 1, 0.9, "iteration", "{}"));
   JobOutcome outcome;
-  outcome.state = "succeeded";
+  outcome.state = JobState::Succeeded;
   outcome.files.push_back({"raceline.csv", "text/csv", "stale", "x"});
   EXPECT_FALSE(jobs().finish(id, 1, outcome));
   EXPECT_FALSE(jobs().file(id, "raceline.csv"));
@@ -392,14 +437,14 @@ TEST_P(JobStoreTest, ARenewedLeaseIsNotRequeuedAndLastAttemptFails) {
     ASSERT_TRUE(jobs().renewLease(id, 1, milliseconds(2000)));
     EXPECT_EQ(jobs().requeueExpiredLeases(), 0);
   }
-  EXPECT_EQ(jobs().find(id)->state, "running");
+  EXPECT_EQ(jobs().find(id)->state, JobState::Running);
   std::this_thread::sleep_for(milliseconds(2300));
   EXPECT_EQ(jobs().requeueExpiredLeases(), 1);
   ASSERT_TRUE(jobs().claimNext("node-b", milliseconds(50)));
   std::this_thread::sleep_for(milliseconds(150));
   EXPECT_EQ(jobs().requeueExpiredLeases(), 1);
   const auto failed = jobs().find(id);
-  EXPECT_EQ(failed->state, "failed");
+  EXPECT_EQ(failed->state, JobState::Failed);
   EXPECT_NE(failed->error->find("no retries left"), std::string::npos) << *failed->error;
 }
 
@@ -409,8 +454,8 @@ TEST_P(JobStoreTest, RecoveryAtStartUpTakesOnlyThisNodesJobs) {
   ASSERT_EQ(jobs().claimNext("me", std::chrono::seconds(30))->id, mine);
   ASSERT_EQ(jobs().claimNext("other", std::chrono::seconds(30))->id, theirs);
   EXPECT_EQ(jobs().recoverInterrupted("me"), 1);
-  EXPECT_EQ(jobs().find(mine)->state, "queued");
-  EXPECT_EQ(jobs().find(theirs)->state, "running");  // its node is alive and renewing
+  EXPECT_EQ(jobs().find(mine)->state, JobState::Queued);
+  EXPECT_EQ(jobs().find(theirs)->state, JobState::Running);  // its node is alive and renewing
 }
 
 INSTANTIATE_TEST_SUITE_P(Engines, JobStoreTest, ::testing::Values(Engine::Sqlite, Engine::Postgres),

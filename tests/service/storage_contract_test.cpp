@@ -148,7 +148,7 @@ TEST_P(StorageContract, ResultFilesAndLapTimesAreStoredWithTheOutcome) {
   const std::int64_t id = jobs.create(seeded.job).first.id;
   ASSERT_TRUE(jobs.claimNext());
   JobOutcome outcome;
-  outcome.state = "succeeded";
+  outcome.state = JobState::Succeeded;
   const std::string log = std::string("t,x\n0,1\n\0\xfe", 10);
   outcome.files.push_back({"sim_log.csv", "text/csv", log, "d1"});
   outcome.lap_times_s = {20.5, 19.75};
@@ -256,7 +256,7 @@ TEST_P(StorageContract, AVersion6DatabaseMigratesWithoutLoss) {
   const auto job = JobStore(*db).find(1);
   ASSERT_TRUE(job);
   EXPECT_EQ(*job->idempotency_key, "k");
-  EXPECT_EQ(job->state, "queued");
+  EXPECT_EQ(job->state, JobState::Queued);
   const auto runs = RegressStore(*db).list("s", 10);
   ASSERT_EQ(runs.size(), 1u);
   EXPECT_EQ(runs[0].results, "[{\"case\":\"a\"}]");
@@ -307,7 +307,7 @@ TEST_P(StorageContract, AnIdentifiedVehicleIsStoredWithItsJobOrNotAtAll) {
   EXPECT_EQ(created.log_id, log_id);
   ASSERT_TRUE(jobs.claimNext());
   JobOutcome outcome;
-  outcome.state = "succeeded";
+  outcome.state = JobState::Succeeded;
   outcome.result = "{\"status\":\"identified\"}";
   VehicleRecord car;
   car.name = "car (identified from log lap1)";
@@ -338,7 +338,7 @@ TEST_P(StorageContract, AnIdentifiedVehicleIsStoredWithItsJobOrNotAtAll) {
   const JobRecord second = jobs.create(job).first;
   ASSERT_TRUE(jobs.claimNext());
   JobOutcome refused;
-  refused.state = "failed";
+  refused.state = JobState::Failed;
   refused.error = "identification refused: the log has 12 usable rows";
   ASSERT_TRUE(jobs.finish(second.id, 1, refused));
   EXPECT_FALSE(jobs.find(second.id)->output_vehicle_id);

@@ -75,7 +75,7 @@ TEST(SweepTable, PendingPointsAreRowsAndTextWithCommasIsQuoted) {
       WorkerBounds{});
   storage::JobRecord job;
   job.id = 7;
-  job.state = "running";
+  job.state = storage::JobState::Running;
   storage::SweepPointRecord failed;
   failed.point = 1;
   failed.part_job_id = 8;
