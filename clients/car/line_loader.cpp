@@ -17,7 +17,22 @@ namespace pitwall::car {
 LineLoader::LineLoader(Read read)
     : read_(std::move(read)), wake_(eventfd(0, EFD_CLOEXEC | EFD_NONBLOCK)) {
   if (!wake_) throw std::runtime_error(std::string("eventfd: ") + std::strerror(errno));
-  worker_ = std::thread([this] { run(); });
+  pthread_attr_t attr;
+  int rc = pthread_attr_init(&attr);
+  if (rc == 0) {
+    rc = pthread_attr_setstacksize(&attr, kLoaderStackBytes);
+    if (rc == 0) rc = pthread_create(&worker_, &attr, &LineLoader::entry, this);
+    pthread_attr_destroy(&attr);
+  }
+  if (rc != 0) {
+    throw std::runtime_error(std::string("the race-line loader thread: pthread_create: ") +
+                             std::strerror(rc) + " (locked memory: raise RLIMIT_MEMLOCK)");
+  }
+}
+
+void* LineLoader::entry(void* self) {
+  static_cast<LineLoader*>(self)->run();
+  return nullptr;
 }
 
 LineLoader::~LineLoader() {
@@ -27,7 +42,7 @@ LineLoader::~LineLoader() {
     queued_.clear();
   }
   work_cv_.notify_all();
-  worker_.join();
+  pthread_join(worker_, nullptr);
 }
 
 void LineLoader::request(LineRequest r) {

@@ -7,16 +7,19 @@
 // are answered in the order they came, a refused one (a bad path field) included: each waits for
 // the ones before it. One worker thread, started with the loader, at the normal scheduler's
 // priority: under `--realtime` it must not hold up the loop, which it would at the loop's own FIFO
-// priority on the loop's core.
+// priority on the loop's core. Its stack is kLoaderStackBytes, not the default 8 MiB: under
+// `--realtime` every page of it is locked in memory.
 
+#include <pthread.h>
 #include <condition_variable>
 #include <deque>
 #include <functional>
 #include <memory>
 #include <mutex>
 #include <optional>
+
+#include <cstddef>
 #include <string>
-#include <thread>
 
 #include "clients/car/line_reader.hpp"
 #include "clients/car/race_line_controller.hpp"
@@ -42,12 +45,16 @@ struct FinishedLoad {
   std::string error;
 };
 
+// The loader thread's stack. Every line load of the car.* and outside.* tests (load_line, SIGHUP,
+// --load-by-signal) ran with this at 256 KiB; this is eight times that.
+inline constexpr std::size_t kLoaderStackBytes = std::size_t{2} << 20;
+
 class LineLoader {
  public:
   using Read = std::function<std::unique_ptr<RaceLineController::LoadedLine>(const std::string&)>;
 
   // `read` runs on the worker thread (RaceLineController::read). Throws std::runtime_error when
-  // the wake-up descriptor cannot be made.
+  // the wake-up descriptor or the thread cannot be made.
   explicit LineLoader(Read read);
   ~LineLoader();  // drops the queued requests, waits for a load in progress
   LineLoader(const LineLoader&) = delete;
@@ -64,6 +71,7 @@ class LineLoader {
   int wakeFd() const { return wake_.get(); }
 
  private:
+  static void* entry(void* self);
   void run();  // the worker thread
   // With mutex_ held: the wake-up descriptor readable exactly while done_ holds a load.
   void signalDone();
@@ -79,7 +87,7 @@ class LineLoader {
   std::deque<FinishedLoad> done_;    // finished, not yet taken
   bool running_ = false;
   bool stop_ = false;
-  std::thread worker_;  // last member: started when the others are ready
+  pthread_t worker_{};  // started last in the constructor, when every member is ready
 };
 
 }  // namespace pitwall::car

@@ -167,6 +167,20 @@ int run(const CarOptions& options) {
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - prepare_start)
           .count();
 
+  // New race lines are read beside the loop; a finished one is taken into use between two
+  // periods, and its reply written then. The wait for input also ends when one is ready. Started
+  // before the real-time request: its thread keeps the normal scheduler and any CPU (both are
+  // per thread), its small stack is locked with the rest, and a thread that cannot be made (a
+  // tight RLIMIT_MEMLOCK) stops the binary before its ready line.
+  std::optional<LineLoader> loader;
+  try {
+    loader.emplace(
+        [&line_source = *controller](const std::string& path) { return line_source.read(path); });
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "mpc-curv: %s\n", e.what());
+    return kExitInternal;
+  }
+
   // After start-up (the files read, the plans prepared), before the first state: the loop runs
   // on the real-time scheduler and touches no page that is not resident.
   RealtimeState realtime;
@@ -208,16 +222,6 @@ int run(const CarOptions& options) {
     std::fprintf(stderr, "%s\n", ready.dump().c_str());
   }
 
-  // New race lines are read beside the loop; a finished one is taken into use between two
-  // periods, and its reply written then. The wait for input also ends when one is ready.
-  std::optional<LineLoader> loader;
-  try {
-    loader.emplace(
-        [&line_source = *controller](const std::string& path) { return line_source.read(path); });
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "mpc-curv: %s\n", e.what());
-    return kExitInternal;
-  }
   const int wake_fd = loader->wakeFd();
   LineReader reader(replay ? replay.get() : STDIN_FILENO, kMaxStateLineBytes,
                     [wake_fd](int fd) { return waitForInputOrWake(fd, wake_fd); });

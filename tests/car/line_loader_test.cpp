@@ -4,10 +4,12 @@
 #include "clients/car/line_loader.hpp"
 
 #include <poll.h>
+#include <pthread.h>
 
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
+#include <cstddef>
 #include <mutex>
 #include <stdexcept>
 #include <string>
@@ -84,6 +86,28 @@ TEST(LineLoader, DestroyedWithQueuedRequestsDropsThem) {
     for (int i = 0; i < 50; ++i) loader.request({"x.tum", {i, false}, ""});
   }
   EXPECT_LE(reads.load(), 2);
+}
+
+// The read runs on the loader's own thread with its small stack (under --realtime every page of
+// a thread's stack is locked; the default would be 8 MiB), not on the loop's thread.
+TEST(LineLoader, ReadsOnItsOwnThreadWithTheLoadersStack) {
+  std::size_t stack_bytes = 0;
+  pthread_t reader{};
+  LineLoader loader([&](const std::string&) {
+    reader = pthread_self();
+    pthread_attr_t attr;
+    if (pthread_getattr_np(pthread_self(), &attr) == 0) {
+      pthread_attr_getstacksize(&attr, &stack_bytes);
+      pthread_attr_destroy(&attr);
+    }
+    return std::make_unique<RaceLineController::LoadedLine>();
+  });
+  loader.request({"a.tum", {1, false}, ""});
+  const FinishedLoad done = loader.wait();
+  ASSERT_NE(done.line, nullptr);
+  EXPECT_EQ(pthread_equal(reader, pthread_self()), 0);
+  EXPECT_EQ(stack_bytes, kLoaderStackBytes);
+  EXPECT_LT(kLoaderStackBytes, std::size_t{8} << 20);
 }
 
 }  // namespace
