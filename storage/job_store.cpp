@@ -178,7 +178,7 @@ std::vector<JobRecord> JobStore::list(const JobFilter& filter,
                          "(?3 IS NULL OR track_id = ?3) AND (?4 IS NULL OR vehicle_id = ?4) AND "
                          "(?5 IS NULL OR id < ?5) ORDER BY id DESC LIMIT ?6"));
   std::optional<std::string> state;
-  if (filter.state) state = std::string(jobStateName(*filter.state));
+  if (filter.state) state = toString(*filter.state);
   st.bind(1, state).bind(2, filter.type).bind(3, filter.track_id);
   st.bind(4, filter.vehicle_id).bind(5, before_id).bind(6, limit);
   std::vector<JobRecord> out;
@@ -275,16 +275,16 @@ void JobStore::setWorkerPid(std::int64_t id, std::int64_t pid) {
 }
 
 bool JobStore::finish(std::int64_t id, int attempt, const JobOutcome& outcome) {
+  if (!isFinal(outcome.state)) {
+    throw std::invalid_argument("a job's outcome must be a final state, not " +
+                                toString(outcome.state));
+  }
   WriteTransaction tx(db_);
   Statement st = db_.prepare(
       std::string("UPDATE jobs SET state = ?, error = ?, result = ?, progress = CASE WHEN ? = "
                   "'succeeded' THEN 1 ELSE progress END, finished_at = ") +
       db_.nowSql() + " WHERE id = ? AND state = 'running' AND attempts = ?");
-  if (!isFinal(outcome.state)) {
-    throw std::invalid_argument("a job's outcome must be a final state, not " +
-                                std::string(jobStateName(outcome.state)));
-  }
-  const std::string state(jobStateName(outcome.state));
+  const std::string state = toString(outcome.state);
   st.bind(1, state).bind(2, outcome.error).bind(3, outcome.result);
   st.bind(4, state).bind(5, id).bind(6, attempt);
   st.run();

@@ -26,7 +26,7 @@ LineLoader::LineLoader(Read read)
   }
   if (rc != 0) {
     throw std::runtime_error(std::string("the race-line loader thread: pthread_create: ") +
-                             std::strerror(rc) + " (locked memory: raise RLIMIT_MEMLOCK)");
+                             std::strerror(rc));
   }
 }
 

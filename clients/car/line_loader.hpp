@@ -11,14 +11,14 @@
 // `--realtime` every page of it is locked in memory.
 
 #include <pthread.h>
+
 #include <condition_variable>
+#include <cstddef>
 #include <deque>
 #include <functional>
 #include <memory>
 #include <mutex>
 #include <optional>
-
-#include <cstddef>
 #include <string>
 
 #include "clients/car/line_reader.hpp"

@@ -170,8 +170,9 @@ int run(const CarOptions& options) {
   // New race lines are read beside the loop; a finished one is taken into use between two
   // periods, and its reply written then. The wait for input also ends when one is ready. Started
   // before the real-time request: its thread keeps the normal scheduler and any CPU (both are
-  // per thread), its small stack is locked with the rest, and a thread that cannot be made (a
-  // tight RLIMIT_MEMLOCK) stops the binary before its ready line.
+  // per thread), mlockall then locks its small stack with the rest (a RLIMIT_MEMLOCK too tight
+  // for that is refused there), and a thread that cannot be made stops the binary before its
+  // ready line.
   std::optional<LineLoader> loader;
   try {
     loader.emplace(
