@@ -2,6 +2,8 @@
 
 #include <libpq-fe.h>
 
+#include <poll.h>
+
 #include <charconv>
 #include <cstdlib>
 #include <cstring>
@@ -159,7 +161,21 @@ void PostgresDatabase::configureSession() {
 
 PostgresDatabase::~PostgresDatabase() = default;
 
+// An idle connection has nothing to read unless the server sent something on its own: a notice,
+// or, when it shut down or restarted, its FATAL message and then the end of the stream. libpq
+// only notices the second on the next query, which would then fail although the server is
+// back. So read what is waiting (the socket is non-blocking; this never waits) until the
+// stream is empty or ended, and the status says which.
+void PostgresDatabase::readWhatTheServerSentWhileIdle() {
+  for (int reads = 0; reads < 8 && PQstatus(conn_.get()) == CONNECTION_OK; ++reads) {
+    pollfd fd{PQsocket(conn_.get()), POLLIN, 0};
+    if (fd.fd < 0 || ::poll(&fd, 1, 0) <= 0) return;
+    if (PQconsumeInput(conn_.get()) == 0) return;  // the stream ended: the status is now bad
+  }
+}
+
 void PostgresDatabase::ensureConnected() {
+  if (!in_transaction_) readWhatTheServerSentWhileIdle();
   if (PQstatus(conn_.get()) == CONNECTION_OK) return;
   // A transaction open when the connection broke is gone with it (the server rolled it back):
   // its remaining statements must fail, not run on a new connection outside any transaction.

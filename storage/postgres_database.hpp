@@ -52,6 +52,7 @@ class PostgresDatabase : public Database {
 
  private:
   void ensureConnected();
+  void readWhatTheServerSentWhileIdle();
   void configureSession();
   PgResult check(PgResult result, const std::string& sql);
   struct ConnFree {

@@ -104,6 +104,19 @@ TEST_F(PostgresServerGoesAway, UnreachableIsUnavailableThenTheConnectionComesBac
   EXPECT_EQ(TrackStore(db).list(std::nullopt, 10).size(), 1u);
 }
 
+TEST_F(PostgresServerGoesAway, AnIdleConnectionOutlivesARestartItDidNotSee) {
+  PostgresDatabase db(server_->url());
+  migrate(db);
+  TrackStore(db).insert(pitwall::testing::sampleTrack());
+  server_->stop();
+  server_->start();
+  // The old session ended while nothing was asked of it: the next statement runs on a new one
+  // instead of failing on the server's goodbye.
+  EXPECT_EQ(TrackStore(db).list(std::nullopt, 10).size(), 1u);
+  TrackStore(db).insert(pitwall::testing::sampleTrack("u", "another source"));
+  EXPECT_EQ(TrackStore(db).list(std::nullopt, 10).size(), 2u);
+}
+
 TEST_F(PostgresServerGoesAway, ALostTransactionWritesNothingAfterTheBreak) {
   PostgresDatabase db(server_->url());
   migrate(db);
