@@ -303,6 +303,8 @@ LtoSensitivities lapTimeSensitivities(const VehicleParams& file_vehicle, const L
   if (adjoint) {
     result.adjoint_delta_x = adjoint->delta_x;
     result.adjoint_delta_c = adjoint->delta_c;
+    result.adjoint_refinements = adjoint->refinements;
+    result.adjoint_residual = adjoint->residual;
   }
   if (adjoint && adjoint->lap_rows == 1) {
     // dJ*/du = -lambda_E for the budget u; R's share: dR*/du = -w^T dF/du, and u enters F only

@@ -37,6 +37,10 @@ struct LtoSensitivities {
   // a regular solution).
   double adjoint_delta_x = 0.0;
   double adjoint_delta_c = 0.0;
+  // Its refinement against the unregularised system (RegularizationAdjoint::refinements,
+  // residual): 0 and 0 at a regular solution.
+  int adjoint_refinements = 0;
+  double adjoint_residual = 0.0;
   // With an energy budget and the regulariser's share removed: d(lap time)/d(budget) [s/kWh],
   // the budget multiplier's -lambda less the regulariser's share (LtoResult::seconds_per_kwh).
   std::optional<double> lap_seconds_per_kwh;

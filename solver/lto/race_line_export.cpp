@@ -105,6 +105,8 @@ nlohmann::json sensitivitiesToJson(const LtoSensitivities& s) {
           {"regularization_removed", s.regularization_removed},
           {"adjoint_delta_x", s.adjoint_delta_x},
           {"adjoint_delta_c", s.adjoint_delta_c},
+          {"adjoint_refinements", s.adjoint_refinements},
+          {"adjoint_residual", s.adjoint_residual},
           {"compute_time_s", s.compute_time_s},
           {"parameters", std::move(parameters)},
           {"not_in_model", s.not_in_model}};

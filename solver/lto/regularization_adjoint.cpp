@@ -31,6 +31,11 @@ constexpr double kNoBound = 1e19;  // Ipopt's "no bound" (lto_nlp.cpp)
 // the finite-difference check (docs/lto.md) measures what that costs.
 constexpr std::array<std::pair<double, double>, 5> kRegularizations = {
     {{0.0, 0.0}, {0.0, 1e-9}, {1e-8, 1e-9}, {1e-6, 1e-8}, {1e-4, 1e-8}}};
+// A regularised solve is refined against the unregularised K (residual against K, correction
+// from the regularised factors) while each step at least halves the residual, at most this
+// often, and until the residual is this small against the right-hand side's.
+constexpr int kMaxRefinements = 20;
+constexpr double kRefinedResidual = 1e-12;
 
 double relaxed(double bound, double direction) {
   return bound + direction * kBoundRelax * std::max(1.0, std::abs(bound));
@@ -50,7 +55,24 @@ struct Triplets {
     cols.push_back(c);
     values.push_back(v);
   }
+  // y = K x for the symmetric K these triplets hold one triangle of (Ipopt's format; an entry
+  // may repeat, and repeats add).
+  void multiply(const std::vector<double>& x, std::vector<double>& y) const {
+    std::fill(y.begin(), y.end(), 0.0);
+    for (std::size_t e = 0; e < values.size(); ++e) {
+      const auto r = static_cast<std::size_t>(rows[e]);
+      const auto c = static_cast<std::size_t>(cols[e]);
+      y[r] += values[e] * x[c];
+      if (r != c) y[c] += values[e] * x[r];
+    }
+  }
 };
+
+double norm(const std::vector<double>& v) {
+  double sum = 0.0;
+  for (const double x : v) sum += x * x;
+  return std::sqrt(sum);
+}
 
 }  // namespace
 
@@ -188,10 +210,37 @@ std::optional<RegularizationAdjoint> regularizationAdjoint(
       rhs[static_cast<std::size_t>(p) * kStageVars + i] = w * out.regularization.g[i];
     }
   }
-  if (map) {
-    analysed->solve(rhs.data());
-  } else {
-    own->solve(rhs.data());
+  const auto solve = [&](double* b) { map ? analysed->solve(b) : own->solve(b); };
+  const std::vector<double> b = rhs;
+  solve(rhs.data());
+  if (adj.delta_x > 0.0 || adj.delta_c > 0.0) {
+    // The regularised solution answers a nearby question: on a degenerate solution, where K's
+    // smallest eigenvalues are not far above delta, it misses by several percent (Spielberg's
+    // tyre shape coefficients, docs/lto.md). Refinement against K itself removes that part
+    // where K is nonsingular; where it is singular the residual stops falling (the right-hand
+    // side has a part K cannot reach) and the best iterate is kept.
+    Triplets exact = k;
+    exact.values = base;  // no delta_x on the variables, 0 on the multipliers' diagonal
+    std::vector<double> residual(b.size()), best = rhs;
+    const auto residualOf = [&](const std::vector<double>& w) {
+      exact.multiply(w, residual);
+      for (std::size_t i = 0; i < b.size(); ++i) residual[i] = b[i] - residual[i];
+      return norm(residual);
+    };
+    const double scale = std::max(norm(b), 1e-300);
+    double best_norm = residualOf(rhs);
+    adj.unrefined_residual = best_norm / scale;
+    for (int step = 0; step < kMaxRefinements && best_norm > kRefinedResidual * scale; ++step) {
+      solve(residual.data());
+      for (std::size_t i = 0; i < rhs.size(); ++i) rhs[i] = best[i] + residual[i];
+      const double next = residualOf(rhs);
+      if (!(next < 0.5 * best_norm)) break;
+      best = rhs;
+      best_norm = next;
+      ++adj.refinements;
+    }
+    rhs = best;
+    adj.residual = best_norm / scale;
   }
   const auto begin = rhs.begin();
   adj.x.assign(begin, begin + n);

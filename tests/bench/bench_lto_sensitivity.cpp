@@ -78,6 +78,8 @@ int main(int argc, char** argv) {
       summary["regularization_removed"] = nominal.sensitivities.regularization_removed;
       summary["adjoint_delta_x"] = nominal.sensitivities.adjoint_delta_x;
       summary["adjoint_delta_c"] = nominal.sensitivities.adjoint_delta_c;
+      summary["adjoint_refinements"] = nominal.sensitivities.adjoint_refinements;
+      summary["adjoint_residual"] = nominal.sensitivities.adjoint_residual;
       if (!nominal.solved()) {
         ++failures;
         std::cout << summary.dump() << std::endl;

@@ -118,8 +118,8 @@ TEST(LapTimeSensitivity, IsTheLocalSlopeWhereTheLapCurvesOverOnePercent) {
   }
 }
 
-// On the 21_05_2023 centre line the solution is degenerate (K is singular as it stands; Ipopt's
-// regularisation delta_c = 1e-9 makes it factorise): the regulariser's share is still removed,
+// On the 21_05_2023 centre line the solution is degenerate (K does not factorise as it stands;
+// Ipopt's regularisation delta_c = 1e-9 makes it): the regulariser's share is still removed,
 // and the mass's value still matches the re-solves.
 TEST(LapTimeSensitivity, RemovesTheRegularisersShareAtADegenerateSolution) {
   const Track track = Track::fromSource(
@@ -131,6 +131,11 @@ TEST(LapTimeSensitivity, RemovesTheRegularisersShareAtADegenerateSolution) {
   const LtoResult r = solveLto(track, defaultVehicle(), options, {}, &point);
   ASSERT_TRUE(r.solved()) << r.message;
   ASSERT_TRUE(r.sensitivities.regularization_removed);
+  // The adjoint was solved with the regularised factors and refined against K itself: its
+  // residual in K is that of a solve of K (2.5e-5 of the right-hand side unrefined).
+  EXPECT_GT(r.sensitivities.adjoint_delta_c, 0.0);
+  EXPECT_GE(r.sensitivities.adjoint_refinements, 1);
+  EXPECT_LT(r.sensitivities.adjoint_residual, 1e-11);
   const ParameterSensitivity* mass = find(r.sensitivities, "mass_kg");
   ASSERT_NE(mass, nullptr);
   LtoOptions check = options;
