@@ -52,7 +52,8 @@ const std::vector<CommandText>& commandTexts() {
        "              [--track-margin M] [--laps K] [--start flying|rest] [--max-time S]\n"
        "              [--actuator targets|rates] [--no-wheel-inertia] [--no-steering-lag]\n"
        "              [--steering-weight-scale W] [--qp-kernel auto|generic|avx2] [--seed N]\n"
-       "              [--model paper|car] [--adapt] [--out LOG.csv] [--quiet]\n",
+       "              [--model paper|car] [--braking-speed-factor F] [--adapt] [--out LOG.csv]\n"
+       "              [--quiet]\n",
        "Runs MPC-Curv in closed loop on the simulator; exit 0 only when the laps completed.\n"
        "Progress on stderr (each lap, and every 5 simulated seconds; --quiet: none), then one\n"
        "line of result in words; the JSON summary is the last stdout line.\n"
@@ -73,6 +74,9 @@ const std::vector<CommandText>& commandTexts() {
        "                   or PITWALL_QP_KERNEL), generic or avx2\n"
        "  --track-margin   back-off from the edges [m] (default: the vehicle's edge_margin_m,\n"
        "                   the corridor the LTO plans in; a warning when the line's differs)\n"
+       "  --braking-speed-factor  where the line's speed falls ahead, every stage of the plan\n"
+       "                   stays below F times it (0.98 with --model car, 0 = off: the\n"
+       "                   paper's default)\n"
        "  --no-wheel-inertia       plan without the wheels' inertia (with it on full)\n"
        "  --no-steering-lag        plan without the steering's lag (with it on full)\n"
        "  --steering-weight-scale  factor on the steering-rate weight (10 on full, 1 on model)\n"

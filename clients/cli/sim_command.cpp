@@ -55,7 +55,7 @@ int runSimCommand(const std::vector<std::string>& args) {
                               "start",       "max-time",      "track-margin",
                               "delay-steps", "grip-scale",    "qp-cap",
                               "qp-kernel",   "seed",          "steering-weight-scale",
-                              "actuator",    "model"},
+                              "actuator",    "model",         "braking-speed-factor"},
                        {"no-terminal", "no-wheel-inertia", "no-steering-lag", "quiet", "adapt"});
   if (!cl.positional().empty())
     throw UsageError("unexpected argument '" + cl.positional()[0] + "'");
@@ -115,6 +115,11 @@ int runSimCommand(const std::vector<std::string>& args) {
   if (auto m = cl.number("track-margin")) {
     if (*m < 0.0 || *m > 2.0) throw UsageError("--track-margin must be in [0, 2] m");
     mpc_options.track_margin_m = *m;
+  }
+  if (auto f = cl.number("braking-speed-factor")) {
+    if (*f < 0.0 || *f > 1.5)
+      throw UsageError("--braking-speed-factor must be in [0, 1.5] (0 = off)");
+    mpc_options.braking_speed_factor = *f;
   }
   const auto actuator = parseActuatorInput(cl.option("actuator").value_or("rates"));
   if (!actuator) throw UsageError("--actuator must be targets or rates");
@@ -219,6 +224,7 @@ int runSimCommand(const std::vector<std::string>& args) {
         line.model ? nlohmann::json(toString(*line.model)) : nlohmann::json();
     summary["model_wheel_inertia"] = mpc_options.model_wheel_inertia;
     summary["model_steering_lag"] = mpc_options.model_steering_lag;
+    summary["braking_speed_factor"] = brakingSpeedFactor(mpc_options);
     summary["steering_rate_weight_scale"] = mpc_options.steering_rate_weight_scale;
     summary["lto_lap_time_s"] = line.lap_time_s;
     summary["seed"] = sim_options.seed;

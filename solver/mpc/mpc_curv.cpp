@@ -125,6 +125,7 @@ MpcCurv::MpcCurv(const VehicleParams& vehicle, const ReferencePath& reference,
       x_bar_(static_cast<size_t>(options.horizon + 1)),
       u_bar_(static_cast<size_t>(options.horizon)),
       s_bar_(static_cast<size_t>(options.horizon + 1)),
+      qp_progress_(static_cast<size_t>(options.horizon + 1)),
       in_flight_(options.delay_steps) {}
 
 void MpcCurv::reset() {
@@ -227,6 +228,7 @@ void MpcCurv::buildQp(const State& x0) {
   using J7 = Jet<kNx>;
   const Track& path = reference_.path();
   qp_.x0 = toVector(x0);
+  std::copy(s_bar_.begin(), s_bar_.end(), qp_progress_.begin());
   for (int k = 0; k <= options_.horizon; ++k) {
     const State& xb = x_bar_[k];
     const double s = s_bar_[k];
@@ -318,6 +320,15 @@ void MpcCurv::addStateBoxes(int k, double s) {
   const bool terminal = k == options_.horizon && options_.terminal_speed_constraint;
   const double profile = speed_scale_ * reference_.speedLimit(s);
   st.ubx[kBoxSpeed] = terminal ? speedTarget(s) : p.vx_max;
+  // Where the profile falls ahead (a braking zone), the plan keeps below it at every stage,
+  // not just at its end (MpcOptions::braking_speed_factor, braking_deceleration_mps2).
+  const double braking = brakingSpeedFactor(options_);
+  const double ahead = speed_scale_ * reference_.speedLimit(s + options_.braking_lookahead_m);
+  const double deceleration =
+      (profile * profile - ahead * ahead) / (2.0 * options_.braking_lookahead_m);
+  if (!terminal && k > 0 && braking > 0.0 && deceleration > options_.braking_deceleration_mps2) {
+    st.ubx[kBoxSpeed] = std::min(p.vx_max, braking * profile);
+  }
   const double floor =
       terminal ? std::max(p.vx_min, options_.terminal_speed_floor * profile) : p.vx_min;
   st.lbx[kBoxSpeed] =

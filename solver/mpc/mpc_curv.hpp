@@ -72,6 +72,8 @@ class MpcCurv : public Controller {
   const MpcOptions& options() const { return options_; }
   // The last QP and its solution, for diagnostics (which soft row took the slack).
   const Qp& lastQp() const { return qp_; }
+  // The progress of each stage that QP was built at (predictedProgress() has moved on since).
+  const std::vector<double>& lastQpProgress() const { return qp_progress_; }
   const MpcQpSolution& lastQpSolution() const { return solver_->solution(); }
   // The compiled copy of the QP solver that runs (MpcOptions::qp_kernel): Generic or Avx2.
   QpKernel qpKernel() const { return solver_->kernel(); }
@@ -154,6 +156,7 @@ class MpcCurv : public Controller {
   std::vector<State> x_bar_;   // linearisation trajectory, stages 0..T
   std::vector<Input> u_bar_;   // stages 0..T-1
   std::vector<double> s_bar_;  // fixed progress per stage (unwrapped)
+  std::vector<double> qp_progress_;  // s_bar_ when the last QP was built
   bool has_solution_ = false;
   bool restart_ = false;  // the last QP failed: re-initialise the plan
   // The plan in x_bar_ was made by prepare() for the coming state: use it unshifted.

@@ -64,6 +64,28 @@ struct MpcOptions {
   // on its main straight (the floor against the friction rows of a top-speed yaw weave, slacks
   // 10-20), with 0.6 it laps in 161.5 s.
   double terminal_speed_floor = 0.6;
+  // In a braking zone every stage's speed is bounded by braking_speed_factor V̄_x(s_k), not only
+  // the plan's end (soft, like the terminal bound). A braking zone is where the profile falls
+  // at more than braking_deceleration_mps2 over the next braking_lookahead_m,
+  // (V̄_x(s)^2 - V̄_x(s + L)^2) / 2L. The terminal bound alone lets a plan brake late and soft,
+  // just enough to meet it one horizon ahead (every metre per second kept is progress); on the
+  // full plant the car then arrived fast at the corner, the inner wheel's row capped its
+  // braking, and it slid wide. With the car model, the 23 FS tracks, both wirings and noise
+  // seeds 1-8 (368 runs; gap to the car LTO median / p90 / worst):
+  //   without:                         362 lapped, +2.4% / +4.8% / +13.1%
+  //   0.98, 5 m, any fall (0 m/s^2):   368,        +1.6% / +3.7% / +9.8%
+  //   0.98, 5 m, 0.5 m/s^2 (default):  367,        +1.3% / +3.8% / +9.0%
+  //   1.0 / 0.96 (any fall):           368 / 368,  +1.9% / +2.7% median
+  //   lookahead 1 m / 10 m:            364 / 365
+  //   the bound at every stage, braking or not: +3.0% median.
+  // On the F1 circuits (seed 1, 50 runs) any fall cost 1.3 points of median (+0.5% to +1.8%:
+  // the profile dips gently for long stretches there); from 0.5 m/s^2 on, +0.5%. (docs/mpc.md
+  // "Braking zones".) With the paper's model the bound cost 0.5 points of FS median (+2.3% to
+  // +2.8% on its own LTO), so nullopt means: 0.98 with the car model, off with the paper's
+  // (brakingSpeedFactor); 0 is off.
+  std::optional<double> braking_speed_factor;
+  double braking_lookahead_m = 5.0;
+  double braking_deceleration_mps2 = 0.5;
   // The grip the car is believed to have relative to its vehicle file (e.g. 0.9 on a wet or cold
   // track): the controller plans with D g on both axles and bounds the terminal speed by
   // sqrt(g) V̄_x (at a given curvature the cornering speed scales with the square root of the
@@ -176,6 +198,12 @@ struct MpcOptions {
     return s;
   }();
 };
+
+// The braking zones' speed factor in effect (MpcOptions::braking_speed_factor): 0 when off.
+inline double brakingSpeedFactor(const MpcOptions& o) {
+  if (o.braking_speed_factor) return *o.braking_speed_factor;
+  return o.model == ModelKind::Car ? 0.98 : 0.0;
+}
 
 // The settings for a car that is not the controller's model: the `full` plant's defaults above,
 // with which its closed loop was validated (docs/mpc.md), and what the car binary starts with.

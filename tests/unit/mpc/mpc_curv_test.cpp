@@ -1,6 +1,8 @@
 // MPC-Curv against the plant it controls: its one-step prediction is what the plant does, its
 // commands respect the input boxes, and a QP it cannot solve gives the safe fallback.
+#include <algorithm>
 #include <cmath>
+#include <optional>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -194,6 +196,54 @@ TEST(MpcCurv, FirstReplyIsBoundedWithOrWithoutAPreparedPlan) {
   // s_reference is the plan's start, the state rolled through the two steps of delay (0.4 m).
   const Track::Frenet truth = ref.path().project({state.x, state.y});
   EXPECT_NEAR(out.s_reference, truth.s, 1.0);
+}
+
+// The speed row of every stage but the first and the last along 4 s of a flying FSG lap, where
+// the first hairpin is braked for: below 0.98 of the profile where it falls at more than
+// 0.5 m/s^2 over the next 5 m, the car's v_x,max elsewhere (MpcOptions::braking_speed_factor); with
+// the paper's model, v_x,max at every such stage. Both kinds of stage must occur, or the test saw
+// no braking zone.
+void expectBrakingZoneBounds(ModelKind model, std::optional<double> factor, double expected) {
+  const FsgSetup& f = fsg();
+  const ReferencePath ref = ReferencePath::fromRaceLine(f.line, f.track);
+  MpcOptions options;
+  options.model = model;
+  options.braking_speed_factor = factor;
+  MpcCurv mpc(f.vehicle, ref, options);
+  PlantState ps = plantFromCarState(f.track, flyingStart(f.line, f.vehicle));
+  int braking = 0;
+  int free = 0;
+  for (int step = 0; step < 160; ++step) {
+    const double t = 0.025 * step;
+    const ControlOutput out = mpc.control(carStateFromPlant(f.track, ps, t));
+    const auto& qp = mpc.lastQp();
+    const std::vector<double>& s = mpc.lastQpProgress();
+    for (int k = 1; k < options.horizon; ++k) {
+      const auto uk = static_cast<std::size_t>(k);
+      const double profile = ref.speedLimit(s[uk]);
+      const double ahead = ref.speedLimit(s[uk] + options.braking_lookahead_m);
+      const bool falls = (profile * profile - ahead * ahead) / (2.0 * options.braking_lookahead_m) >
+                         options.braking_deceleration_mps2;
+      const double bound = qp.stages[uk].ubx[2];  // the v_x row of the state box
+      (falls ? braking : free) += 1;
+      const double want = falls && expected > 0.0 ? std::min(f.vehicle.vx_max, expected * profile)
+                                                  : f.vehicle.vx_max;
+      EXPECT_DOUBLE_EQ(bound, want) << "step " << step << " stage " << k << " s " << s[uk];
+    }
+    ps = stepPlant(f.track, f.vehicle, ps, out.u, 0.025, 10);
+  }
+  EXPECT_GT(braking, 100);
+  EXPECT_GT(free, 100);
+}
+
+TEST(MpcCurv, WithTheCarModelEveryStageOfABrakingZoneKeepsBelowTheProfile) {
+  expectBrakingZoneBounds(ModelKind::Car, std::nullopt, 0.98);
+}
+
+TEST(MpcCurv, TheBrakingZoneBoundIsOffWithThePapersModelAndCanBeSetForEither) {
+  expectBrakingZoneBounds(ModelKind::Paper, std::nullopt, 0.0);
+  expectBrakingZoneBounds(ModelKind::Paper, 1.0, 1.0);
+  expectBrakingZoneBounds(ModelKind::Car, 0.0, 0.0);
 }
 
 TEST(MpcCurv, PlansInTheVehiclesCorridorUnlessToldOtherwise) {
