@@ -55,15 +55,16 @@ struct Triplets {
     cols.push_back(c);
     values.push_back(v);
   }
-  // y = K x for the symmetric K these triplets hold one triangle of (Ipopt's format; an entry
-  // may repeat, and repeats add).
-  void multiply(const std::vector<double>& x, std::vector<double>& y) const {
+  // y = K x for the symmetric K of this pattern with the given values, one triangle of it
+  // (Ipopt's format; an entry may repeat, and repeats add).
+  void multiply(const std::vector<double>& with_values, const std::vector<double>& x,
+                std::vector<double>& y) const {
     std::fill(y.begin(), y.end(), 0.0);
-    for (std::size_t e = 0; e < values.size(); ++e) {
+    for (std::size_t e = 0; e < with_values.size(); ++e) {
       const auto r = static_cast<std::size_t>(rows[e]);
       const auto c = static_cast<std::size_t>(cols[e]);
-      y[r] += values[e] * x[c];
-      if (r != c) y[c] += values[e] * x[r];
+      y[r] += with_values[e] * x[c];
+      if (r != c) y[c] += with_values[e] * x[r];
     }
   }
 };
@@ -214,22 +215,19 @@ std::optional<RegularizationAdjoint> regularizationAdjoint(
   const std::vector<double> b = rhs;
   solve(rhs.data());
   if (adj.delta_x > 0.0 || adj.delta_c > 0.0) {
-    // The regularised solution answers a nearby question: on a degenerate solution, where K's
-    // smallest eigenvalues are not far above delta, it misses by several percent (Spielberg's
-    // tyre shape coefficients, docs/lto.md). Refinement against K itself removes that part
-    // where K is nonsingular; where it is singular the residual stops falling (the right-hand
-    // side has a part K cannot reach) and the best iterate is kept.
-    Triplets exact = k;
-    exact.values = base;  // no delta_x on the variables, 0 on the multipliers' diagonal
+    // The regularised solution answers a nearby question: its residual in K itself was 2.5e-5
+    // of the right-hand side on 21_05_2023 (docs/lto.md). Refinement against K (base: no
+    // delta_x on the variables, 0 on the multipliers' diagonal) removes that part where K is
+    // nonsingular; where it is singular the residual stops falling (the right-hand side has a
+    // part K cannot reach) and the best iterate is kept.
     std::vector<double> residual(b.size()), best = rhs;
     const auto residualOf = [&](const std::vector<double>& w) {
-      exact.multiply(w, residual);
+      k.multiply(base, w, residual);
       for (std::size_t i = 0; i < b.size(); ++i) residual[i] = b[i] - residual[i];
       return norm(residual);
     };
     const double scale = std::max(norm(b), 1e-300);
     double best_norm = residualOf(rhs);
-    adj.unrefined_residual = best_norm / scale;
     for (int step = 0; step < kMaxRefinements && best_norm > kRefinedResidual * scale; ++step) {
       solve(residual.data());
       for (std::size_t i = 0; i < rhs.size(); ++i) rhs[i] = best[i] + residual[i];

@@ -41,9 +41,8 @@ struct RegularizationAdjoint {
   double delta_x = 0.0;
   double delta_c = 0.0;
   // A regularised solve's refinement against K itself: the steps it took, and K's residual
-  // ||b - K w|| / ||b|| before and after them (0 for a regular solution: no refinement).
+  // ||b - K w|| / ||b|| after them (0 and 0 for a regular solution: no refinement).
   int refinements = 0;
-  double unrefined_residual = 0.0;
   double residual = 0.0;
   // Rows over the whole lap (an energy budget: 1), the last entries of slack, inequality and
   // sigma_slack, after every interval's rows.

@@ -323,11 +323,13 @@ void MpcCurv::addStateBoxes(int k, double s) {
   // Where the profile falls ahead (a braking zone), the plan keeps below it at every stage,
   // not just at its end (MpcOptions::braking_speed_factor, braking_deceleration_mps2).
   const double braking = brakingSpeedFactor(options_);
-  const double ahead = speed_scale_ * reference_.speedLimit(s + options_.braking_lookahead_m);
-  const double deceleration =
-      (profile * profile - ahead * ahead) / (2.0 * options_.braking_lookahead_m);
-  if (!terminal && k > 0 && braking > 0.0 && deceleration > options_.braking_deceleration_mps2) {
-    st.ubx[kBoxSpeed] = std::min(p.vx_max, braking * profile);
+  if (!terminal && k > 0 && braking > 0.0) {
+    const double ahead = speed_scale_ * reference_.speedLimit(s + options_.braking_lookahead_m);
+    const double deceleration =
+        (profile * profile - ahead * ahead) / (2.0 * options_.braking_lookahead_m);
+    if (deceleration > options_.braking_deceleration_mps2) {
+      st.ubx[kBoxSpeed] = std::min(p.vx_max, braking * profile);
+    }
   }
   const double floor =
       terminal ? std::max(p.vx_min, options_.terminal_speed_floor * profile) : p.vx_min;
