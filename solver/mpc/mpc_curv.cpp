@@ -8,6 +8,7 @@
 
 #include "solver/model/constraints.hpp"
 #include "solver/model/jet.hpp"
+#include "solver/model/magic_formula.hpp"
 #include "solver/model/powertrain.hpp"
 #include "solver/mpc/rk4_step.hpp"
 #include "solver/track/periodic_coordinate.hpp"
@@ -109,6 +110,14 @@ S rearHalfLength(const VehicleParams& p, const LowSpeedBranch& branch, const S& 
   return axle + (body - axle) * low_speed::dynamicWeight(branch, vx);
 }
 
+// The deceleration a braking zone's bound may ask for (MpcOptions::braking_reach_share): a
+// share of the friction-limited one of the car without downforce, the weaker axle's grip on
+// the whole weight (the believed grip: vehicle is the planning vehicle).
+double brakingReach(const VehicleParams& vehicle, const MpcOptions& options) {
+  const double grip = std::min(std::abs(vehicle.tire_front.D), std::abs(vehicle.tire_rear.D));
+  return options.braking_reach_share * vehicle.ellipse_scale * grip * vehicle.gravity;
+}
+
 }  // namespace
 
 MpcCurv::MpcCurv(const VehicleParams& vehicle, const ReferencePath& reference,
@@ -116,6 +125,7 @@ MpcCurv::MpcCurv(const VehicleParams& vehicle, const ReferencePath& reference,
     : vehicle_(planningVehicle(vehicle, options)),
       rollout_vehicle_(withoutLags(vehicle_)),
       speed_scale_(std::sqrt(options.grip_scale)),
+      braking_reach_(brakingReach(vehicle_, options)),
       track_margin_(options.track_margin_m.value_or(vehicle.edge_margin)),
       low_speed_(lowSpeedBranchOf(vehicle)),
       reference_(reference),
@@ -321,14 +331,21 @@ void MpcCurv::addStateBoxes(int k, double s) {
   const double profile = speed_scale_ * reference_.speedLimit(s);
   st.ubx[kBoxSpeed] = terminal ? speedTarget(s) : p.vx_max;
   // Where the profile falls ahead (a braking zone), the plan keeps below it at every stage,
-  // not just at its end (MpcOptions::braking_speed_factor, braking_deceleration_mps2).
+  // not just at its end (MpcOptions::braking_speed_factor, braking_deceleration_mps2), but
+  // never below the speed that braking at braking_reach_ from the measured one reaches
+  // (MpcOptions::braking_reach_share): a bound no braking can meet is paid for in slack, and
+  // the cheapest way to shed body-frame v_x is then to turn the car across its path.
   const double braking = brakingSpeedFactor(options_);
   if (!terminal && k > 0 && braking > 0.0) {
     const double ahead = speed_scale_ * reference_.speedLimit(s + options_.braking_lookahead_m);
     const double deceleration =
         (profile * profile - ahead * ahead) / (2.0 * options_.braking_lookahead_m);
     if (deceleration > options_.braking_deceleration_mps2) {
-      st.ubx[kBoxSpeed] = std::min(p.vx_max, braking * profile);
+      double bound = braking * profile;
+      if (braking_reach_ > 0.0) {
+        bound = std::max(bound, x_bar_[0].vx - braking_reach_ * k * options_.dt);
+      }
+      st.ubx[kBoxSpeed] = std::min(p.vx_max, bound);
     }
   }
   const double floor =
@@ -441,9 +458,24 @@ void MpcCurv::addCarFrictionRows(int k) {
   const auto forces = modelForces(p, lowSpeedEvaluationState(p, low_speed_, point.x), point.u);
   const auto wheels = frictionRows(p, forces);
   const auto& zv = point.z;
-  const J9 lateral[kFrictionRows] = {
-      forces.lateral_per_load_front / (p.ellipse_scale * std::abs(p.tire_front.D)),
-      forces.lateral_per_load_rear / (p.ellipse_scale * std::abs(p.tire_rear.D))};
+  // Each axle's lateral row bounds the Magic Formula's angle by asin(ellipse_scale): the same
+  // |F_y| <= ellipse_scale |D| F_z below the tyre's peak. A row on the force itself has no
+  // gradient at the peak (the sine's is 0 there), so a plan that reached it stayed, paying the
+  // slack 1 / 0.8 - 1 at every stage for seconds (track_2's cones, +9.0%); the angle's row
+  // points back. FS tracks x both wirings x seeds 1-8, with braking_reach_share (368 runs):
+  // force row 368 laps, +1.25% / +3.3% / +13.0%; angle row 366, +1.1% / +2.6% / +6.1%
+  // (docs/mpc.md "The tyre's peak"). With ellipse_scale >= 1 no force row binds below the
+  // peak, and the force row stays.
+  const TireParams* tires[kFrictionRows] = {&p.tire_front, &p.tire_rear};
+  const J9* slips[kFrictionRows] = {&forces.alpha_front, &forces.alpha_rear};
+  const J9* per_load[kFrictionRows] = {&forces.lateral_per_load_front,
+                                       &forces.lateral_per_load_rear};
+  J9 lateral[kFrictionRows];
+  for (int i = 0; i < kFrictionRows; ++i) {
+    lateral[i] = p.ellipse_scale < 1.0 ? magicFormulaAngle(*tires[i], p.plant.tire_E, *slips[i]) /
+                                             std::asin(p.ellipse_scale)
+                                       : *per_load[i] / (p.ellipse_scale * std::abs(tires[i]->D));
+  }
   for (int i = 0; i < kFrictionRows; ++i) {
     // Per axle: the axle's row. Per wheel: the wheel of axle i that the lateral transfer
     // unloads, the one whose ellipse binds first.

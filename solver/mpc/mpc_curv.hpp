@@ -147,6 +147,7 @@ class MpcCurv : public Controller {
   // The same without the actuators' lags: the delay compensation rolls the steering's lag itself.
   VehicleParams rollout_vehicle_;
   double speed_scale_;   // sqrt(grip_scale) on the terminal speed bound
+  double braking_reach_;  // [m/s^2] the most a braking zone's bound asks for
   double track_margin_;  // [m]
   LowSpeedBranch low_speed_;
   const ReferencePath& reference_;

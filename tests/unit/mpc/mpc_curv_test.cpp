@@ -201,23 +201,35 @@ TEST(MpcCurv, FirstReplyIsBoundedWithOrWithoutAPreparedPlan) {
 // The speed row of every stage but the first and the last along 4 s of a flying FSG lap, where
 // the first hairpin is braked for: below 0.98 of the profile where it falls at more than
 // 0.5 m/s^2 over the next 5 m, the car's v_x,max elsewhere (MpcOptions::braking_speed_factor); with
-// the paper's model, v_x,max at every such stage. Both kinds of stage must occur, or the test saw
-// no braking zone.
-void expectBrakingZoneBounds(ModelKind model, std::optional<double> factor, double expected) {
+// the paper's model, v_x,max at every such stage. In a braking zone the bound is never below
+// the speed braking from the measured one at the reach reaches (braking_reach_share of ellipse
+// scale x min|D| x g). Both kinds of stage must occur, or the test saw no braking zone. The
+// start is `overspeed` faster than the line; returns how many stages the reach set.
+int expectBrakingZoneBounds(ModelKind model, std::optional<double> factor, double expected,
+                            double reach_share = MpcOptions{}.braking_reach_share,
+                            double overspeed = 0.0) {
   const FsgSetup& f = fsg();
   const ReferencePath ref = ReferencePath::fromRaceLine(f.line, f.track);
   MpcOptions options;
   options.model = model;
   options.braking_speed_factor = factor;
+  options.braking_reach_share = reach_share;
+  const double reach = reach_share * f.vehicle.ellipse_scale *
+                       std::min(std::abs(f.vehicle.tire_front.D), std::abs(f.vehicle.tire_rear.D)) *
+                       f.vehicle.gravity;
   MpcCurv mpc(f.vehicle, ref, options);
-  PlantState ps = plantFromCarState(f.track, flyingStart(f.line, f.vehicle));
+  CarState start = flyingStart(f.line, f.vehicle);
+  start.vx += overspeed;
+  PlantState ps = plantFromCarState(f.track, start);
   int braking = 0;
   int free = 0;
+  int reached = 0;
   for (int step = 0; step < 160; ++step) {
     const double t = 0.025 * step;
     const ControlOutput out = mpc.control(carStateFromPlant(f.track, ps, t));
     const auto& qp = mpc.lastQp();
     const std::vector<double>& s = mpc.lastQpProgress();
+    const double v0 = qp.x0(State::kVx);
     for (int k = 1; k < options.horizon; ++k) {
       const auto uk = static_cast<std::size_t>(k);
       const double profile = ref.speedLimit(s[uk]);
@@ -226,14 +238,19 @@ void expectBrakingZoneBounds(ModelKind model, std::optional<double> factor, doub
                          options.braking_deceleration_mps2;
       const double bound = qp.stages[uk].ubx[2];  // the v_x row of the state box
       (falls ? braking : free) += 1;
-      const double want = falls && expected > 0.0 ? std::min(f.vehicle.vx_max, expected * profile)
-                                                  : f.vehicle.vx_max;
+      double want = f.vehicle.vx_max;
+      if (falls && expected > 0.0) {
+        const double reachable = reach > 0.0 ? v0 - reach * k * options.dt : 0.0;
+        if (reachable > expected * profile && reachable < f.vehicle.vx_max) ++reached;
+        want = std::min(f.vehicle.vx_max, std::max(expected * profile, reachable));
+      }
       EXPECT_DOUBLE_EQ(bound, want) << "step " << step << " stage " << k << " s " << s[uk];
     }
     ps = stepPlant(f.track, f.vehicle, ps, out.u, 0.025, 10);
   }
   EXPECT_GT(braking, 100);
   EXPECT_GT(free, 100);
+  return reached;
 }
 
 TEST(MpcCurv, WithTheCarModelEveryStageOfABrakingZoneKeepsBelowTheProfile) {
@@ -244,6 +261,16 @@ TEST(MpcCurv, TheBrakingZoneBoundIsOffWithThePapersModelAndCanBeSetForEither) {
   expectBrakingZoneBounds(ModelKind::Paper, std::nullopt, 0.0);
   expectBrakingZoneBounds(ModelKind::Paper, 1.0, 1.0);
   expectBrakingZoneBounds(ModelKind::Car, 0.0, 0.0);
+}
+
+// A car 4 m/s faster than the line into FSG's first hairpin: the profile's bound at the first
+// stages is more than it can brake off, so there the reach sets them; with the share at 0 the
+// profile alone sets every one.
+TEST(MpcCurv, ABrakingZoneNeverAsksForMoreDecelerationThanTheReach) {
+  EXPECT_GT(expectBrakingZoneBounds(ModelKind::Car, std::nullopt, 0.98,
+                                    MpcOptions{}.braking_reach_share, 4.0),
+            20);
+  expectBrakingZoneBounds(ModelKind::Car, std::nullopt, 0.98, 0.0, 4.0);
 }
 
 TEST(MpcCurv, PlansInTheVehiclesCorridorUnlessToldOtherwise) {
