@@ -19,17 +19,6 @@ S magicFormulaPerLoad(const TireParams& tire, double E, const S& alpha) {
   return tire.D * sin(tire.C * atan(b_alpha - E * (b_alpha - atan(b_alpha))));
 }
 
-// The Magic Formula's angle, signed like its force: F_y / F_z = |D| sin(angle). Past the tyre's
-// peak (|angle| > pi/2) the force falls again while the angle keeps rising with the slip, so a
-// bound on the angle keeps a gradient where one on the force has none.
-template <typename S>
-S magicFormulaAngle(const TireParams& tire, double E, const S& alpha) {
-  using std::atan;
-  const S b_alpha = tire.B * alpha;
-  const double sign = tire.C * tire.D < 0.0 ? -1.0 : 1.0;
-  return sign * std::abs(tire.C) * atan(b_alpha - E * (b_alpha - atan(b_alpha)));
-}
-
 // The slip angle where |F_y| peaks (the atan's argument reaches tan(pi / (2|C|))), > 0. With
 // E = 0: tan(pi / (2|C|)) / B. |C| <= 1 has no peak below pi/2: then pi/2.
 inline double magicFormulaPeakSlip(const TireParams& tire, double E) {

@@ -8,7 +8,6 @@
 
 #include "solver/model/constraints.hpp"
 #include "solver/model/jet.hpp"
-#include "solver/model/magic_formula.hpp"
 #include "solver/model/powertrain.hpp"
 #include "solver/mpc/rk4_step.hpp"
 #include "solver/track/periodic_coordinate.hpp"
@@ -458,24 +457,13 @@ void MpcCurv::addCarFrictionRows(int k) {
   const auto forces = modelForces(p, lowSpeedEvaluationState(p, low_speed_, point.x), point.u);
   const auto wheels = frictionRows(p, forces);
   const auto& zv = point.z;
-  // Each axle's lateral row bounds the Magic Formula's angle by asin(ellipse_scale): the same
-  // |F_y| <= ellipse_scale |D| F_z below the tyre's peak. A row on the force itself has no
-  // gradient at the peak (the sine's is 0 there), so a plan that reached it stayed, paying the
-  // slack 1 / 0.8 - 1 at every stage for seconds (track_2's cones, +9.0%); the angle's row
-  // points back. FS tracks x both wirings x seeds 1-8, with braking_reach_share (368 runs):
-  // force row 368 laps, +1.25% / +3.3% / +13.0%; angle row 366, +1.1% / +2.6% / +6.1%
-  // (docs/mpc.md "The tyre's peak"). With ellipse_scale >= 1 no force row binds below the
-  // peak, and the force row stays.
-  const TireParams* tires[kFrictionRows] = {&p.tire_front, &p.tire_rear};
-  const J9* slips[kFrictionRows] = {&forces.alpha_front, &forces.alpha_rear};
-  const J9* per_load[kFrictionRows] = {&forces.lateral_per_load_front,
-                                       &forces.lateral_per_load_rear};
-  J9 lateral[kFrictionRows];
-  for (int i = 0; i < kFrictionRows; ++i) {
-    lateral[i] = p.ellipse_scale < 1.0 ? magicFormulaAngle(*tires[i], p.plant.tire_E, *slips[i]) /
-                                             std::asin(p.ellipse_scale)
-                                       : *per_load[i] / (p.ellipse_scale * std::abs(tires[i]->D));
-  }
+  // The lateral rows bound each axle's force per load, which has no gradient at the tyre's
+  // peak. A row on the Magic Formula's angle instead (the same bound below the peak, a
+  // gradient past it) was tried with the reach and not kept: better gaps on the project's
+  // plant, worse on the outside one (docs/mpc.md "Body speed, the reach and the tyre's peak").
+  const J9 lateral[kFrictionRows] = {
+      forces.lateral_per_load_front / (p.ellipse_scale * std::abs(p.tire_front.D)),
+      forces.lateral_per_load_rear / (p.ellipse_scale * std::abs(p.tire_rear.D))};
   for (int i = 0; i < kFrictionRows; ++i) {
     // Per axle: the axle's row. Per wheel: the wheel of axle i that the lateral transfer
     // unloads, the one whose ellipse binds first.

@@ -92,16 +92,14 @@ struct MpcOptions {
   // m/s^2 for the default car), whichever is higher. Without it the plan paid the slack it
   // could not brake off by turning the car across its path (body v_x falls as the car
   // yaws): on FSG, seed 4, targets, it spun in the first hairpin of lap 8 after a 6 m/s slack.
-  // FS tracks x both wirings x seeds 1-8 (368 runs; laps, median / p90 / worst), with the
-  // lateral row on the tyre's force (MpcCurv::addCarFrictionRows):
+  // FS tracks x both wirings x seeds 1-8 (368 runs; laps, median / p90 / worst):
   //   without:        367, +1.3% / +3.8% / +9.0%
   //   10 m/s^2:       368, +1.25% / +3.3% / +13.0% (track_2's cones, a run that sits at a
   //                   tyre's peak for 200 m)
   //   8 / 12 m/s^2:   367 / 364
-  // and with the row on the tyre's angle (the default): 367, +1.2% / +2.7% / +6.1%; 15 flying
-  // laps of FSG x seeds 1-16 x both wirings: 0 exits in 480 laps, 2 in 463 without
-  // (docs/mpc.md "Body speed, the reach and the tyre's peak"). 0 is the bound the profile
-  // alone sets.
+  // 15 flying laps of FSG x seeds 1-16 x both wirings: 0 exits in 480 laps, 2 in 463 without;
+  // the outside plant at grip 1.0: 16 of 16 within 0.1 m, as without (docs/mpc.md "Body speed,
+  // the reach and the tyre's peak"). 0 is the bound the profile alone sets.
   double braking_reach_share = 0.8;
   // The grip the car is believed to have relative to its vehicle file (e.g. 0.9 on a wet or cold
   // track): the controller plans with D g on both axles and bounds the terminal speed by

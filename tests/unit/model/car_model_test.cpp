@@ -45,36 +45,6 @@ VehicleParams carVehicle() {
 // near the steady state by < 4% of F_y,F, 60 N, which moves a_x by 60 sin(0.2) / m_eff
 // < 0.06 m/s^2 and a load by k a_x < 2 N, k = m h / L = 32.5 kg. (Far from it, with a wheel
 // near its ellipse, the loads are off by up to 1-2%: docs/vehicle.md "Models".)
-// The MPC's lateral row (MpcCurv::addCarFrictionRows) bounds the Magic Formula's angle: |D|
-// sin(angle) is the force per load at every slip, for the default tyre (C < 0) and a C > 0 one,
-// with and without E, and past the peak the angle keeps rising where the force falls.
-TEST(CarModel, TheMagicFormulasAngleGivesItsForceAndRisesPastThePeak) {
-  const TireParams tires[] = {defaultVehicle().tire_front, {10.0, 1.9, 1.2}};
-  for (const TireParams& tire : tires) {
-    for (const double E : {0.0, 0.97, -0.5}) {
-      const double peak = magicFormulaPeakSlip(tire, E);
-      const double direction =
-          magicFormulaAngle(tire, E, 0.01) > magicFormulaAngle(tire, E, 0.0) ? 1.0 : -1.0;
-      double last_angle = magicFormulaAngle(tire, E, -0.51);
-      for (double alpha = -0.5; alpha <= 0.5; alpha += 0.01) {
-        const double angle = magicFormulaAngle(tire, E, alpha);
-        EXPECT_NEAR(std::abs(tire.D) * std::sin(angle), magicFormulaPerLoad(tire, E, alpha), 1e-12)
-            << alpha;
-        EXPECT_GT(direction * (angle - last_angle), 0.0) << alpha;  // monotone in the slip
-        last_angle = angle;
-      }
-      // Beyond the peak the force is back below its peak value, the angle is not.
-      const double sign = magicFormulaPerLoad(tire, E, peak) < 0.0 ? -1.0 : 1.0;
-      const double at_peak = sign * magicFormulaAngle(tire, E, peak);
-      const double past = sign * magicFormulaAngle(tire, E, 2.0 * peak);
-      EXPECT_NEAR(at_peak, M_PI / 2.0, 1e-9) << tire.C << " " << E;
-      EXPECT_GT(past, at_peak + 0.05) << tire.C << " " << E;
-      EXPECT_LT(std::abs(magicFormulaPerLoad(tire, E, 2.0 * peak)),
-                std::abs(magicFormulaPerLoad(tire, E, peak)));
-    }
-  }
-}
-
 TEST(CarModel, AxleLoadsAreTheFullPlantsAtTheModelsAcceleration) {
   const VehicleParams p = carVehicle();
   ASSERT_GT(p.plant.downforce_coefficient, 0.0);
