@@ -88,7 +88,7 @@ struct MpcOptions {
   double braking_deceleration_mps2 = 0.5;
   // A car that arrives faster than the profile cannot meet the bound: each stage's bound is
   // then the speed that braking from the measured v_x at braking_reach_share of the car's
-  // friction-limited deceleration reaches (ellipse_scale min|D| g, without downforce: 10.0
+  // friction-limited deceleration reaches (ellipse_scale min|D| g, without downforce: 10.05
   // m/s^2 for the default car), whichever is higher. Without it the plan paid the slack it
   // could not brake off by turning the car across its path (body v_x falls as the car
   // yaws): on FSG, seed 4, targets, it spun in the first hairpin of lap 8 after a 6 m/s slack.
