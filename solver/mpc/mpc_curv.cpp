@@ -117,6 +117,13 @@ double brakingReach(const VehicleParams& vehicle, const MpcOptions& options) {
   return options.braking_reach_share * vehicle.ellipse_scale * grip * vehicle.gravity;
 }
 
+// The options with qp holding the settings in effect (qpSettingsOf), so that every later use
+// of options_.qp sees them.
+MpcOptions withQpSettingsResolved(MpcOptions options) {
+  options.qp = qpSettingsOf(options);
+  return options;
+}
+
 }  // namespace
 
 MpcCurv::MpcCurv(const VehicleParams& vehicle, const ReferencePath& reference,
@@ -128,9 +135,9 @@ MpcCurv::MpcCurv(const VehicleParams& vehicle, const ReferencePath& reference,
       track_margin_(options.track_margin_m.value_or(vehicle.edge_margin)),
       low_speed_(lowSpeedBranchOf(vehicle)),
       reference_(reference),
-      options_(options),
+      options_(withQpSettingsResolved(options)),
       qp_(options.horizon),
-      solver_(makeMpcQpEngine(options.horizon, options.qp, options.qp_kernel)),
+      solver_(makeMpcQpEngine(options_.horizon, options_.qp, options_.qp_kernel)),
       x_bar_(static_cast<size_t>(options.horizon + 1)),
       u_bar_(static_cast<size_t>(options.horizon)),
       s_bar_(static_cast<size_t>(options.horizon + 1)),

@@ -77,6 +77,9 @@ class MpcCurv : public Controller {
   const MpcQpSolution& lastQpSolution() const { return solver_->solution(); }
   // The compiled copy of the QP solver that runs (MpcOptions::qp_kernel): Generic or Avx2.
   QpKernel qpKernel() const { return solver_->kernel(); }
+  // The QP solver's settings as they stand (qpSettingsOf the options, with the warm start and
+  // the iteration cap of the last solve).
+  const OcpQpSettings& qpSettings() const { return solver_->settings(); }
 
  private:
   // The commands the controller has sent, integrated: what the car's actuators are heading to.

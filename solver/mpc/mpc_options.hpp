@@ -212,7 +212,22 @@ struct MpcOptions {
     s.warm_start_duals = true;
     return s;
   }();
+  // The QP's split primal and dual step lengths (OcpQpSettings::split_step; this, when set,
+  // replaces qp.split_step). nullopt: on with the car model, off with the paper's. FSG, car at
+  // both levels, full plant, 3 flying laps: 12% fewer QP iterations (median 12 -> 10 per step,
+  // steps at the cap of 24 from 149 to 71 of 2301); on the 23 FS tracks x both wirings x seeds
+  // 1-8 all 368 runs lap (366 without), gap median / p90 +1.3 / +3.3% as without. The paper's
+  // model gains as many iterations and laps the same 368 runs as without, but its closed loop
+  // is the paper's reproduction: it stays bit-identical (docs/mpc.md "Split step lengths").
+  std::optional<bool> qp_split_step;
 };
+
+// The QP settings in effect: MpcOptions::qp with qp_split_step resolved for the model.
+inline OcpQpSettings qpSettingsOf(const MpcOptions& o) {
+  OcpQpSettings s = o.qp;
+  s.split_step = o.qp_split_step.value_or(o.model == ModelKind::Car);
+  return s;
+}
 
 // The braking zones' speed factor in effect (MpcOptions::braking_speed_factor): 0 when off.
 inline double brakingSpeedFactor(const MpcOptions& o) {

@@ -13,6 +13,12 @@ struct OcpQpSettings {
   double regularization = 1e-12;
   // Fraction of the step to the boundary of t, lam >= 0 (Mehrotra's tau).
   double step_fraction = 0.995;
+  // Separate step lengths for the primal (x, u, t, soft slacks) and the dual (pi, lam)
+  // variables, each to its own boundary (HPIPM's split_step), instead of the shorter of the two
+  // for both. A warm-started QP, whose multipliers come from the previous plan, otherwise spends
+  // its first iterations on steps of a few percent that one multiplier heading for zero holds
+  // back. Near the solution both are 1 and the iteration is the same.
+  bool split_step = false;
   // A step shorter than this means the iteration is stuck: reported as NumericalFailure.
   double min_step = 1e-12;
   // Cold start: interior-point slacks are at least initial_slack, multipliers initial_mu / slack.

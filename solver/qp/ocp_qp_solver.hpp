@@ -360,7 +360,7 @@ class OcpQpSolver {
       // Without inequalities the QP is one linear system: the full Newton step solves it.
       for (std::size_t k = 0; k < stageCount(); ++k) complementarity_rhs_[k].setZero();
       computeStep(qp, dynamics, step_);
-      applyStep(1.0);
+      applyStep({1.0, 1.0});
       return true;
     }
 
@@ -369,13 +369,13 @@ class OcpQpSolver {
       complementarity_rhs_[k] = bounds_[k].active * vars_[k].lam * vars_[k].t;
     }
     computeStep(qp, dynamics, affine_);
-    const double alpha_affine = maxStep(affine_);
+    const StepLengths affine = maxStep(affine_);
     double mu_affine = 0.0;
     for (std::size_t k = 0; k < stageCount(); ++k) {
       const StageVariables& v = vars_[k];
       const StageVariables& d = affine_[k];
       mu_affine +=
-          (bounds_[k].active * (v.lam + alpha_affine * d.lam) * (v.t + alpha_affine * d.t)).sum();
+          (bounds_[k].active * (v.lam + affine.dual * d.lam) * (v.t + affine.primal * d.t)).sum();
     }
     mu_affine /= active_sides_;
     const double sigma = std::clamp(std::pow(mu_affine / mu, 3.0), 0.0, 1.0);
@@ -389,8 +389,11 @@ class OcpQpSolver {
           bounds_[k].active * (vars_[k].lam * vars_[k].t + affine_[k].lam * affine_[k].t - target);
     }
     computeStep(qp, dynamics, step_);
-    const double alpha = std::min(1.0, settings_.step_fraction * maxStep(step_));
-    if (!std::isfinite(alpha) || alpha < settings_.min_step) return false;
+    const StepLengths to_boundary = maxStep(step_);
+    const StepLengths alpha{std::min(1.0, settings_.step_fraction * to_boundary.primal),
+                            std::min(1.0, settings_.step_fraction * to_boundary.dual)};
+    const double shorter = std::min(alpha.primal, alpha.dual);
+    if (!std::isfinite(shorter) || shorter < settings_.min_step) return false;
     applyStep(alpha);
     return true;
   }
@@ -480,33 +483,42 @@ class OcpQpSolver {
     }
   }
 
-  // Largest alpha in (0, 1] keeping t + alpha dt >= 0 and lam + alpha dlam >= 0.
-  double maxStep(const std::vector<StageVariables>& step) const {
-    // alpha = 1 / max(1, max_i -d_i / v_i) over t and lam (both > 0 on every side: inactive
-    // sides hold t = 1, lam = 0 and a zero step). Branch-free, so it vectorizes; the branchy
-    // min over only the decreasing components was 10% of a solve in mispredictions.
-    double shrink = 1.0;
+  struct StepLengths {
+    double primal;  // x, u, the slacks t and the soft slacks
+    double dual;    // pi and lam
+  };
+
+  // Largest alphas in (0, 1] keeping t + primal dt >= 0 and lam + dual dlam >= 0; without
+  // split_step both are the smaller of the two.
+  StepLengths maxStep(const std::vector<StageVariables>& step) const {
+    // alpha = 1 / max(1, max_i -d_i / v_i) (t and lam are > 0 on every side: inactive sides
+    // hold t = 1, lam = 0 and a zero step). Branch-free, so it vectorizes; the branchy min over
+    // only the decreasing components was 10% of a solve in mispredictions.
+    double shrink_primal = 1.0;
+    double shrink_dual = 1.0;
     for (std::size_t k = 0; k < stageCount(); ++k) {
       const StageVariables& v = vars_[k];
       const StageVariables& d = step[k];
       const SideArray& active = bounds_[k].active;
-      shrink = std::max(shrink, (-d.t / v.t).maxCoeff());
-      shrink = std::max(shrink, (-(active * d.lam) / (v.lam + (1.0 - active))).maxCoeff());
+      shrink_primal = std::max(shrink_primal, (-d.t / v.t).maxCoeff());
+      shrink_dual =
+          std::max(shrink_dual, (-(active * d.lam) / (v.lam + (1.0 - active))).maxCoeff());
     }
-    return 1.0 / shrink;
+    if (!settings_.split_step) shrink_primal = shrink_dual = std::max(shrink_primal, shrink_dual);
+    return {1.0 / shrink_primal, 1.0 / shrink_dual};
   }
 
-  void applyStep(double alpha) {
+  void applyStep(const StepLengths& alpha) {
     for (std::size_t k = 0; k < stageCount(); ++k) {
       StageVariables& v = vars_[k];
       const StageVariables& d = step_[k];
-      if (k > 0) v.x += alpha * d.x;
-      v.u += alpha * d.u;
-      v.pi += alpha * d.pi;
-      v.t += alpha * d.t;
-      v.lam += alpha * d.lam;
-      v.sl += alpha * d.sl;
-      v.su += alpha * d.su;
+      if (k > 0) v.x += alpha.primal * d.x;
+      v.u += alpha.primal * d.u;
+      v.t += alpha.primal * d.t;
+      v.sl += alpha.primal * d.sl;
+      v.su += alpha.primal * d.su;
+      v.pi += alpha.dual * d.pi;
+      v.lam += alpha.dual * d.lam;
     }
   }
 

@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <iostream>
 #include <numeric>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -35,6 +36,7 @@ constexpr const char* kUsage =
     "usage: bench_mpc [--horizon N] [--steps K] [--laps L] [--plant full|model]\n"
     "                 [--delay-steps D] [--recovery rollout|shifted] [--qp-cap N]\n"
     "                 [--qp-tol TOL] [--warm-mu MU] [--warm-slack T] [--no-warm-duals]\n"
+    "                 [--split-step on|off]\n"
     "                 [--reference raceline|centerline] [--race-line FILE]\n"
     "                 [--qp-kernel auto|generic|avx2] [--start flying|rest]\n"
     "                 [--actuator rates|targets] [--model paper|car] [TRACK]\n"
@@ -52,6 +54,7 @@ int run(int argc, char** argv) {
   bool shifted_recovery = MpcOptions{}.recover_from_shifted_plan;
   int qp_cap = MpcOptions{}.qp_iterations_per_step;
   OcpQpSettings qp_settings = MpcOptions{}.qp;
+  std::optional<bool> split_step;  // the model's default
   QpKernel qp_kernel = QpKernel::Auto;
   std::string path = std::string(PITWALL_DATA_DIR) + "/tracks/amz_fssim/FSG.yaml";
   std::string race_line_path;
@@ -92,6 +95,8 @@ int run(int argc, char** argv) {
       qp_settings.warm_mu = std::atof(argv[++i]);
     } else if (a == "--no-warm-duals") {
       qp_settings.warm_start_duals = false;
+    } else if (a == "--split-step" && i + 1 < argc) {
+      split_step = std::string(argv[++i]) == "on";
     } else if (a == "--warm-slack" && i + 1 < argc) {
       qp_settings.warm_slack = std::atof(argv[++i]);
     } else if (a == "--qp-kernel" && i + 1 < argc) {
@@ -146,6 +151,7 @@ int run(int argc, char** argv) {
   options.recover_from_shifted_plan = shifted_recovery;
   options.qp_iterations_per_step = qp_cap;
   options.qp = qp_settings;
+  options.qp_split_step = split_step;
   options.qp_kernel = qp_kernel;
   options.actuator = actuator;
   options.model = model;
@@ -177,6 +183,7 @@ int run(int argc, char** argv) {
                         {"recovery", shifted_recovery ? "shifted" : "rollout"},
                         {"qp_iterations_per_step", qp_cap},
                         {"qp_kernel", qpKernelName(mpc.qpKernel())},
+                        {"qp_split_step", mpc.qpSettings().split_step},
                         {"start", rest ? "rest" : "flying"},
                         {"actuator", toString(actuator)},
                         {"reference", reference_kind},

@@ -6,6 +6,7 @@ target_sources(pitwall_unit_tests PRIVATE
   mpc_power_limit_test.cpp
   mpc_qp_kernel_test.cpp
   mpc_shift_tail_test.cpp
+  mpc_split_step_test.cpp
   mpc_tracking_test.cpp
 )
 if(PITWALL_QP_AVX2)

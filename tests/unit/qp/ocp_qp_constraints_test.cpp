@@ -95,7 +95,7 @@ TEST(OcpQpInputBox, OneSidedBoundsOnSmallSystem) {
 
 // Rows within +-0.3 of a feasible trajectory: many general rows bind. With the state boxes
 // narrowed to +-0.02 the state boxes bind instead. Both must satisfy the KKT conditions.
-void expectActiveRowsSatisfyKkt(bool narrow_state_boxes) {
+void expectActiveRowsSatisfyKkt(bool narrow_state_boxes, const OcpQpSettings& settings = {}) {
   for (unsigned seed = 1; seed <= 5; ++seed) {
     std::mt19937 rng(100 + seed);
     constexpr int kHorizon = 15;
@@ -110,7 +110,7 @@ void expectActiveRowsSatisfyKkt(bool narrow_state_boxes) {
         }
       }
     }
-    OcpQpSolver<7, 2, 8> solver(kHorizon);
+    OcpQpSolver<7, 2, 8> solver(kHorizon, settings);
     const OcpQpInfo& info = solver.solve(qp);
     ASSERT_EQ(info.status, OcpQpStatus::Solved) << toString(info.status) << " seed " << seed;
     const auto& sol = solver.solution();
@@ -142,6 +142,14 @@ TEST(OcpQpGeneral, ActiveGeneralRowsSatisfyKkt) {
 
 TEST(OcpQpGeneral, ActiveStateBoxesSatisfyKkt) {
   expectActiveRowsSatisfyKkt(true);
+}
+
+// Split primal and dual step lengths change the path, not the solution.
+TEST(OcpQpGeneral, ActiveRowsSatisfyKktWithSplitStepLengths) {
+  OcpQpSettings split;
+  split.split_step = true;
+  expectActiveRowsSatisfyKkt(false, split);
+  expectActiveRowsSatisfyKkt(true, split);
 }
 
 TEST(OcpQpGeneral, TerminalGeneralRowUsesStateOnly) {

@@ -125,5 +125,22 @@ TEST(OcpQpWarmStart, ShiftedMultipliersSaveIterationsOverThePrimalAlone) {
   EXPECT_LT(with_duals, primal_only);
 }
 
+TEST(OcpQpWarmStart, SplitStepLengthsSaveIterationsOverOneCommonLength) {
+  // A warm start's multipliers come from the previous solution: with one step length, a side
+  // whose multiplier heads for zero holds back the primal step too. Split lengths reach the
+  // same solutions (recedingHorizonIterations compares each with a cold solve) in fewer
+  // iterations (MPC-Curv with the car model: 12% fewer on FSG, docs/mpc.md).
+  OcpQpSettings common;
+  common.warm_start = true;
+  common.warm_start_duals = true;
+  OcpQpSettings split = common;
+  split.split_step = true;
+  const int with_common = recedingHorizonIterations(common).first;
+  const int with_split = recedingHorizonIterations(split).first;
+  std::printf("[ qp ] receding horizon: %d iterations with split step lengths, %d with one\n",
+              with_split, with_common);
+  EXPECT_LT(with_split, with_common);
+}
+
 }  // namespace
 }  // namespace pitwall
