@@ -117,6 +117,10 @@ double brakingReach(const VehicleParams& vehicle, const MpcOptions& options) {
   return options.braking_reach_share * vehicle.ellipse_scale * grip * vehicle.gravity;
 }
 
+// The largest stationarity (the QP's Lagrangian gradient, inf-norm) of a QP cut at its cap that
+// is still taken as a plan when the QP takes split step lengths (solveOnce).
+constexpr double kCutQpStationarityWithSplitSteps = 1e-2;
+
 // The options with qp holding the settings in effect (qpSettingsOf), so that every later use
 // of options_.qp sees them.
 MpcOptions withQpSettingsResolved(MpcOptions options) {
@@ -537,9 +541,15 @@ bool MpcCurv::solveOnce(const State& x0, int& iterations) {
   buildQp(x0);
   const OcpQpInfo& info = solver_->solve(qp_);
   iterations += info.iterations;
-  const bool usable =
-      info.status == OcpQpStatus::Solved ||
-      (info.status == OcpQpStatus::MaxIterations && info.equality < 1e-6 && info.inequality < 1e-4);
+  // A QP cut at its cap is still a plan when its iterate keeps the dynamics and the rows. With
+  // split step lengths the primal gets there long before the multipliers do, so such an iterate
+  // must also be near stationary: at T = 80 from a flying start on FSG (the paper's controller
+  // (2) with the car model) cut QPs with a stationarity of 0.07-0.5 were taken as plans and the
+  // car left the track in 5 of 6 noise seeds; with the bound it laps all 6 (docs/mpc.md).
+  const bool cut_but_feasible =
+      info.status == OcpQpStatus::MaxIterations && info.equality < 1e-6 && info.inequality < 1e-4 &&
+      (!options_.qp.split_step || info.stationarity < kCutQpStationarityWithSplitSteps);
+  const bool usable = info.status == OcpQpStatus::Solved || cut_but_feasible;
   if (!usable) return false;
   const auto& sol = solver_->solution();
   for (int k = 0; k <= options_.horizon; ++k) {

@@ -214,11 +214,13 @@ struct MpcOptions {
   }();
   // The QP's split primal and dual step lengths (OcpQpSettings::split_step; this, when set,
   // replaces qp.split_step). nullopt: on with the car model, off with the paper's. FSG, car at
-  // both levels, full plant, 3 flying laps: 12% fewer QP iterations (median 12 -> 10 per step,
-  // steps at the cap of 24 from 149 to 71 of 2301); on the 23 FS tracks x both wirings x seeds
-  // 1-8 all 368 runs lap (366 without), gap median / p90 +1.3 / +3.3% as without. The paper's
+  // both levels, full plant, 10 flying laps: 11% fewer QP iterations (median 12 -> 10 per
+  // step), solve median 0.54 -> 0.48 ms. On the 23 FS tracks x both wirings x seeds 1-8, with
+  // the bound on cut QPs that split steps need (MpcCurv::solveOnce): 367 of 368 runs lap (366
+  // without), gap median / p90 +1.3 / +3.1% (+1.3 / +3.3%), runs over +6% 3 (8). The paper's
   // model gains as many iterations and laps the same 368 runs as without, but its closed loop
-  // is the paper's reproduction: it stays bit-identical (docs/mpc.md "Split step lengths").
+  // is the paper's reproduction: it stays bit-identical (docs/mpc.md "Split step lengths in
+  // the car's QP").
   std::optional<bool> qp_split_step;
 };
 

@@ -3,6 +3,7 @@
 // control step must not touch the heap.
 #include <algorithm>
 #include <cstdint>
+#include <cstdio>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -158,6 +159,37 @@ TEST(MpcCurvClosedLoop, CarModelAtBothLevelsLapsFsgOnTheFullPlantInBothWirings) 
     EXPECT_LE(r.max_track_violation_m, SimOptions{}.off_track_tolerance_m) << wiring;
     EXPECT_LT(r.lap_times_s[1], 1.05 * lto.lap_time_s) << wiring;
   }
+}
+
+// The paper's controller (2) (race line, no terminal bound, T = 80) with the car model, from a
+// flying start into FSG's first hairpin on the full plant. Its QPs of 80 stages are cut at the
+// cap of 24 there, and with split step lengths a cut iterate keeps the dynamics and the rows
+// long before it is optimal. Taken as plans, cut iterates with a stationarity of 0.07-0.5 took
+// the car off at t = 2.0-2.3 s in 5 of the noise seeds 1-6; solveOnce now takes such an iterate
+// only when it is near stationary too. The start is at the edge of what this controller holds:
+// with one step length 5 of the 6 stay on as well (seed 3 leaves), with the bound seeds 1 and
+// 3-6 (docs/mpc.md "Split step lengths in the car's QP").
+TEST(MpcCurvClosedLoop, CarModelAtHorizon80TakesNoFarFromOptimalCutQpAsItsPlan) {
+  const FsgSetup& f = fsg();
+  const LtoResult& lto = carModelFsgLine();
+  ASSERT_TRUE(lto.solved()) << lto.message;
+  int on_track = 0;
+  for (std::uint32_t seed = 1; seed <= 6; ++seed) {
+    ClosedLoopOptions o = test::fullPlantLap(ActuatorInput::Rates, 6.0);
+    o.mpc.model = ModelKind::Car;
+    o.mpc.horizon = 80;
+    o.mpc.terminal_speed_constraint = false;
+    ASSERT_TRUE(qpSettingsOf(o.mpc).split_step);
+    o.sim.seed = seed;
+    const SimResult r = runClosedLoop(f.track, f.vehicle, raceLineFromResult(lto), o);
+    if (r.status == SimStatus::TimeLimit &&
+        r.max_track_violation_m <= SimOptions{}.off_track_tolerance_m) {
+      ++on_track;
+    } else {
+      std::printf("[ mpc ] T = 80, seed %u: %s\n", seed, r.message.c_str());
+    }
+  }
+  EXPECT_GE(on_track, 5);
 }
 
 // A car whose actuators take the controller's targets (a position-controlled steering motor
