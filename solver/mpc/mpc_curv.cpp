@@ -545,7 +545,8 @@ bool MpcCurv::solveOnce(const State& x0, int& iterations) {
   // split step lengths the primal gets there long before the multipliers do, so such an iterate
   // must also be near stationary: at T = 80 from a flying start on FSG (the paper's controller
   // (2) with the car model) cut QPs with a stationarity of 0.07-0.5 were taken as plans and the
-  // car left the track in 5 of 6 noise seeds; with the bound it laps all 6 (docs/mpc.md).
+  // car left the track in 5 of 6 noise seeds; with the bound `pitwall sim` laps all 6 on the
+  // exported line (docs/mpc.md).
   const bool cut_but_feasible =
       info.status == OcpQpStatus::MaxIterations && info.equality < 1e-6 && info.inequality < 1e-4 &&
       (!options_.qp.split_step || info.stationarity < kCutQpStationarityWithSplitSteps);

@@ -212,8 +212,9 @@ struct MpcOptions {
     s.warm_start_duals = true;
     return s;
   }();
-  // The QP's split primal and dual step lengths (OcpQpSettings::split_step; this, when set,
-  // replaces qp.split_step). nullopt: on with the car model, off with the paper's. FSG, car at
+  // The QP's split primal and dual step lengths (OcpQpSettings::split_step). qpSettingsOf sets
+  // qp.split_step from this, so a qp.split_step set directly is overwritten. nullopt: on with
+  // the car model, off with the paper's. FSG, car at
   // both levels, full plant, 10 flying laps: 11% fewer QP iterations (median 12 -> 10 per
   // step), solve median 0.54 -> 0.48 ms. On the 23 FS tracks x both wirings x seeds 1-8, with
   // the bound on cut QPs that split steps need (MpcCurv::solveOnce): 367 of 368 runs lap (366

@@ -129,7 +129,7 @@ TEST(OcpQpWarmStart, SplitStepLengthsSaveIterationsOverOneCommonLength) {
   // A warm start's multipliers come from the previous solution: with one step length, a side
   // whose multiplier heads for zero holds back the primal step too. Split lengths reach the
   // same solutions (recedingHorizonIterations compares each with a cold solve) in fewer
-  // iterations (MPC-Curv with the car model: 12% fewer on FSG, docs/mpc.md).
+  // iterations (MPC-Curv with the car model: 11% fewer over FSG's ten laps, docs/mpc.md).
   OcpQpSettings common;
   common.warm_start = true;
   common.warm_start_duals = true;
