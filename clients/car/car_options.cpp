@@ -9,8 +9,8 @@ namespace pitwall::car {
 const char* const kCarUsage = R"(usage:
   mpc-curv --track TRACK --raceline FILE [--vehicle FILE] [--reference raceline|centerline]
            [--horizon N] [--no-terminal] [--settings car|paper] [--actuator targets|rates]
-           [--model paper|car] [--stale-ms MS] [--replay LOG] [--stats-every K]
-           [--realtime PRIORITY] [--cpu N]
+           [--model paper|car] [--grip-scale G] [--grip-observer on|off] [--stale-ms MS]
+           [--replay LOG] [--stats-every K] [--realtime PRIORITY] [--cpu N]
 
 Reads one JSON state estimate per line on stdin (or from LOG with --replay, as fast as possible)
 and writes one JSON command per line on stdout; deadline statistics go to stderr as the last line.
@@ -23,6 +23,11 @@ throttle_rate. Every command carries both.
 --model paper (default): the controller predicts with the paper's bicycle model; car: with the
 vehicle file's whole car (aero, load transfer, the Magic Formula with E, wheel inertia, and with
 --settings car the steering and motor lags), docs/vehicle.md "Models".
+--grip-scale G (default 1): the grip the controller believes the car has, relative to its vehicle
+file (a wet or cold track); it plans with G times each tyre's D and sqrt(G) times the line's speed.
+--grip-observer on|off (default: on with --model car, off with paper): learn the grip from the
+measured lateral and yaw accelerations and plan with it once it is clearly below G's; the
+statistics line and the end of the run report it (docs/car.md "The grip observer").
 A line {"type":"load_line","path":FILE} on stdin, or SIGHUP (the --raceline file, or the last
 one load_line named, read again), loads a new race line between two periods.
 --realtime PRIORITY: run under SCHED_FIFO at PRIORITY (1-99) with every page locked in memory
@@ -98,6 +103,14 @@ CarOptions parseCarOptions(const std::vector<std::string>& args) {
       o.model = value();
       if (o.model != "paper" && o.model != "car") {
         throw UsageError("--model must be paper or car, got '" + o.model + "'");
+      }
+    } else if (a == "--grip-scale") {
+      o.grip_scale = parsePositive(a, value());
+      if (o.grip_scale > 1.5) throw UsageError("--grip-scale must be in (0, 1.5]");
+    } else if (a == "--grip-observer") {
+      o.grip_observer = value();
+      if (o.grip_observer != "on" && o.grip_observer != "off") {
+        throw UsageError("--grip-observer must be on or off, got '" + o.grip_observer + "'");
       }
     } else if (a == "--stale-ms") {
       o.stale_ms = parsePositive(a, value());

@@ -8,7 +8,8 @@ namespace pitwall::car {
 
 // mpc-curv --track TRACK --raceline FILE [--vehicle FILE] [--reference raceline|centerline]
 //          [--horizon N] [--no-terminal] [--settings car|paper] [--actuator targets|rates]
-//          [--model paper|car] [--stale-ms MS] [--replay LOG] [--stats-every K]
+//          [--model paper|car] [--grip-scale G] [--grip-observer on|off]
+//          [--stale-ms MS] [--replay LOG] [--stats-every K]
 //          [--realtime PRIORITY] [--cpu N]
 struct CarOptions {
   std::string track;
@@ -28,6 +29,12 @@ struct CarOptions {
   // model, or car, the vehicle file's whole car. Independent of --settings, which chooses how
   // the controller treats a car that is not its model.
   std::string model = "paper";
+  // The grip the controller believes the car has, relative to its vehicle file
+  // (MpcOptions::grip_scale).
+  double grip_scale = 1.0;
+  // Learn the grip while driving (MpcOptions::grip_observer): "on", "off", or "" for the
+  // model's default (on with car, off with paper).
+  std::string grip_observer;
   double stale_ms = 100.0;
   std::string replay;         // empty: live on stdin
   long long stats_every = 0;  // 0: statistics only at the end

@@ -4,6 +4,7 @@
 // small testable units next to this file.
 #include <fcntl.h>
 #include <unistd.h>
+#include <cmath>
 
 #include <cerrno>
 #include <chrono>
@@ -140,6 +141,8 @@ int run(const CarOptions& options) {
   mpc_options.terminal_speed_constraint = options.terminal;
   mpc_options.actuator = *parseActuatorInput(options.actuator);
   mpc_options.model = *parseModelKind(options.model);
+  mpc_options.grip_scale = options.grip_scale;
+  if (!options.grip_observer.empty()) mpc_options.grip_observer = options.grip_observer == "on";
   std::unique_ptr<RaceLineController> controller;
   try {
     controller = std::make_unique<RaceLineController>(
@@ -202,6 +205,8 @@ int run(const CarOptions& options) {
     ready["terminal_speed_constraint"] = mpc_options.terminal_speed_constraint;
     ready["settings"] = options.settings;
     ready["model"] = options.model;
+    ready["grip_scale"] = mpc_options.grip_scale;
+    ready["grip_observer"] = gripObserverOf(mpc_options);
     ready["delay_steps"] = mpc_options.delay_steps;
     ready["track_margin_m"] = controller->mpc().trackMargin();
     ready["actuator"] = options.actuator;
@@ -224,6 +229,8 @@ int run(const CarOptions& options) {
   }
 
   const int wake_fd = loader->wakeFd();
+  // The grip the controller plans with, as last said on stderr.
+  double announced_grip = controller->mpc().plannedGripScale();
   LineReader reader(replay ? replay.get() : STDIN_FILENO, kMaxStateLineBytes,
                     [wake_fd](int fd) { return waitForInputOrWake(fd, wake_fd); });
   // A replay reads as fast as it can: its loads are waited for, so a replay is deterministic.
@@ -313,6 +320,12 @@ int run(const CarOptions& options) {
       std::fprintf(stderr, "mpc-curv: seq %lld: %s%s\n", command.seq, loop.lastNotice().c_str(),
                    command.mode == CommandMode::Stop ? " -> stop" : "");
     }
+    if (std::fabs(controller->mpc().plannedGripScale() - announced_grip) >= 0.01) {
+      announced_grip = controller->mpc().plannedGripScale();
+      std::fprintf(stderr, "mpc-curv: seq %lld: planning with %.3f of the vehicle file's grip%s\n",
+                   command.seq, announced_grip,
+                   controller->mpc().gripObserver() ? " (grip observer)" : "");
+    }
     if (options.stats_every > 0 && command.seq % options.stats_every == 0) {
       std::fprintf(stderr, "%s\n", loop.stats().toJson().c_str());
     }
@@ -323,6 +336,15 @@ int run(const CarOptions& options) {
   }
   const int stopped_by = stopSignal();
   if (stopped_by != 0) std::fprintf(stderr, "mpc-curv: signal %d, stopping\n", stopped_by);
+  if (const GripObserver* observer = controller->mpc().gripObserver()) {
+    nlohmann::ordered_json grip;
+    grip["event"] = "grip";
+    grip["planned_grip_scale"] = controller->mpc().plannedGripScale();
+    grip["estimate"] = observer->estimate();
+    grip["information"] = observer->information();
+    grip["samples"] = observer->samples();
+    std::fprintf(stderr, "%s\n", grip.dump().c_str());
+  }
   std::fprintf(stderr, "%s\n", loop.stats().toJson().c_str());
   if (output_closed) return kExitOutputClosed;
   return stopped_by != 0 ? 128 + stopped_by : kExitOk;

@@ -52,8 +52,8 @@ const std::vector<CommandText>& commandTexts() {
        "              [--track-margin M] [--laps K] [--start flying|rest] [--max-time S]\n"
        "              [--actuator targets|rates] [--no-wheel-inertia] [--no-steering-lag]\n"
        "              [--steering-weight-scale W] [--qp-kernel auto|generic|avx2] [--seed N]\n"
-       "              [--model paper|car] [--braking-speed-factor F] [--adapt] [--out LOG.csv]\n"
-       "              [--quiet]\n",
+       "              [--model paper|car] [--braking-speed-factor F] [--grip-observer on|off]\n"
+       "              [--adapt] [--out LOG.csv] [--quiet]\n",
        "Runs MPC-Curv in closed loop on the simulator; exit 0 only when the laps completed.\n"
        "Progress on stderr (each lap, and every 5 simulated seconds; --quiet: none), then one\n"
        "line of result in words; the JSON summary is the last stdout line.\n"
@@ -69,6 +69,8 @@ const std::vector<CommandText>& commandTexts() {
        "  --no-terminal    drop the terminal speed bound\n"
        "  --delay-steps    delay compensation in control periods (2 on full, 0 on model)\n"
        "  --grip-scale     grip the controller believes the car has (1)\n"
+       "  --grip-observer  learn the grip from the measured accelerations and plan with it once\n"
+       "                   clearly below --grip-scale's (on with --model car, off with paper)\n"
        "  --qp-cap         QP iterations per step (24, 0 = no cap)\n"
        "  --qp-kernel      copy of the QP solver: auto (AVX2 where the CPU has it,\n"
        "                   or PITWALL_QP_KERNEL), generic or avx2\n"

@@ -49,13 +49,14 @@ nlohmann::json adaptSummaryJson(const AdaptiveRun& run) {
 }  // namespace
 
 int runSimCommand(const std::vector<std::string>& args) {
-  const CommandLine cl(args, {"track",       "raceline",      "vehicle",
-                              "plant",       "plant-vehicle", "reference",
-                              "horizon",     "laps",          "out",
-                              "start",       "max-time",      "track-margin",
-                              "delay-steps", "grip-scale",    "qp-cap",
-                              "qp-kernel",   "seed",          "steering-weight-scale",
-                              "actuator",    "model",         "braking-speed-factor"},
+  const CommandLine cl(args, {"track",        "raceline",      "vehicle",
+                              "plant",        "plant-vehicle", "reference",
+                              "horizon",      "laps",          "out",
+                              "start",        "max-time",      "track-margin",
+                              "delay-steps",  "grip-scale",    "qp-cap",
+                              "qp-kernel",    "seed",          "steering-weight-scale",
+                              "actuator",     "model",         "braking-speed-factor",
+                              "grip-observer"},
                        {"no-terminal", "no-wheel-inertia", "no-steering-lag", "quiet", "adapt"});
   if (!cl.positional().empty())
     throw UsageError("unexpected argument '" + cl.positional()[0] + "'");
@@ -111,6 +112,10 @@ int runSimCommand(const std::vector<std::string>& args) {
   if (auto g = cl.number("grip-scale")) {
     if (!(*g > 0.0) || *g > 1.5) throw UsageError("--grip-scale must be in (0, 1.5]");
     mpc_options.grip_scale = *g;
+  }
+  if (auto o = cl.option("grip-observer")) {
+    if (*o != "on" && *o != "off") throw UsageError("--grip-observer must be on or off");
+    mpc_options.grip_observer = *o == "on";
   }
   if (auto m = cl.number("track-margin")) {
     if (*m < 0.0 || *m > 2.0) throw UsageError("--track-margin must be in [0, 2] m");
@@ -213,6 +218,7 @@ int runSimCommand(const std::vector<std::string>& args) {
     summary["terminal_constraint"] = mpc_options.terminal_speed_constraint;
     summary["delay_steps"] = mpc_options.delay_steps;
     summary["grip_scale"] = mpc_options.grip_scale;
+    summary["grip_observer"] = gripObserverOf(mpc_options);
     summary["qp_iterations_per_step"] = mpc_options.qp_iterations_per_step;
     summary["qp_kernel"] = qpKernelName(mpc_options.qp_kernel);
     summary["track_margin_m"] = track_margin;

@@ -47,13 +47,7 @@ VehicleParams fitModel(const VehicleParams& nominal, const Theta& theta, ModelKi
 }
 
 Residual residual(const VehicleParams& p, const MotionSample& m) {
-  ModelState<double> x;
-  x.vx = m.vx;
-  x.vy = m.vy;
-  x.r = m.r;
-  x.delta = m.delta;
-  x.T = m.T;
-  const ModelState<double> d = timeDerivative(p, x, ModelInput<double>{}, 0.0);
+  const ModelState<double> d = measuredStateDerivative(p, m.vx, m.vy, m.r, m.delta, m.T);
   return {m.dvx - d.vx, m.dvy - d.vy, m.dr - d.r};
 }
 

@@ -69,6 +69,21 @@ ModelState<S> timeDerivative(const VehicleParams& p, const ModelState<S>& x, con
   return d;
 }
 
+// The body's accelerations at a measured state (its velocities and the actuators' reported
+// positions, so no input rate stands between them and the forces), as a log or a state
+// estimate gives them: what identification and the grip observer compare with the measured
+// ones. Curvature does not enter dv_x, dv_y, dr.
+inline ModelState<double> measuredStateDerivative(const VehicleParams& p, double vx, double vy,
+                                                  double r, double delta, double T) {
+  ModelState<double> x;
+  x.vx = vx;
+  x.vy = vy;
+  x.r = r;
+  x.delta = delta;
+  x.T = T;
+  return timeDerivative(p, x, ModelInput<double>{}, 0.0);
+}
+
 // f_s^c = f_t^c / s-dot (paper eq. spatialdomain): derivative with respect to progress s.
 template <typename S>
 ModelState<S> spaceDerivative(const VehicleParams& p, const ModelState<S>& x,

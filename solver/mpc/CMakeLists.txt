@@ -1,5 +1,5 @@
-target_sources(pitwall_solver PRIVATE closed_loop.cpp inputs_in_flight.cpp mpc_curv.cpp
-                                      mpc_qp_kernel.cpp)
+target_sources(pitwall_solver PRIVATE closed_loop.cpp grip_observer.cpp inputs_in_flight.cpp
+                                      mpc_curv.cpp mpc_qp_kernel.cpp)
 
 # The QP solver core a second time, for AVX2 + FMA, chosen at run time (mpc_qp.hpp). Only for
 # a generic x86-64 build: with PITWALL_TARGET_CPU the whole build already has the CPU's

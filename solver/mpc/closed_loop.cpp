@@ -22,7 +22,12 @@ SimResult runClosedLoop(const Track& track, const VehicleParams& vehicle, const 
     sim.start = StartMode::Rest;
   }
   const VehicleParams& plant = options.plant_vehicle ? *options.plant_vehicle : vehicle;
-  return runSimulation(track, plant, mpc, sim, progress);
+  SimResult result = runSimulation(track, plant, mpc, sim, progress);
+  if (const GripObserver* observer = mpc.gripObserver()) {
+    result.learnt_grip = SimResult::LearntGrip{mpc.plannedGripScale(), observer->estimate(),
+                                               observer->information()};
+  }
+  return result;
 }
 
 }  // namespace pitwall

@@ -88,6 +88,16 @@ VehicleParams planningVehicle(const VehicleParams& vehicle, const MpcOptions& o)
   return v;
 }
 
+// The model the grip observer takes the measured accelerations with: the planning vehicle
+// without the lags (the state reports the actuators' positions) and, with the car model, each
+// wheel's combined slip, which the plan leaves to its friction rows: a car braking or driving
+// in a corner has less lateral force than the pure-slip curve, and the estimate would take that
+// for less grip (FSG's full plant at the file's grip, over a lap: 0.94 per axle, 1.00 per wheel).
+VehicleParams observedVehicle(VehicleParams v) {
+  if (v.model == ModelKind::Car) v.car_friction = CarFriction::PerWheel;
+  return v;
+}
+
 VehicleParams withoutLags(VehicleParams v) {
   v.model_steering_lag = 0.0;
   v.model_motor_lag = 0.0;
@@ -134,6 +144,11 @@ MpcCurv::MpcCurv(const VehicleParams& vehicle, const ReferencePath& reference,
                  const MpcOptions& options)
     : vehicle_(planningVehicle(vehicle, options)),
       rollout_vehicle_(withoutLags(vehicle_)),
+      grip_front_D_(vehicle_.tire_front.D),
+      grip_rear_D_(vehicle_.tire_rear.D),
+      grip_observer_(gripObserverOf(options) ? std::make_unique<GripObserver>(
+                                                   observedVehicle(rollout_vehicle_), options.dt)
+                                             : nullptr),
       speed_scale_(std::sqrt(options.grip_scale)),
       braking_reach_(brakingReach(vehicle_, options)),
       track_margin_(options.track_margin_m.value_or(vehicle.edge_margin)),
@@ -147,6 +162,17 @@ MpcCurv::MpcCurv(const VehicleParams& vehicle, const ReferencePath& reference,
       s_bar_(static_cast<size_t>(options.horizon + 1)),
       qp_progress_(static_cast<size_t>(options.horizon + 1)),
       in_flight_(options.delay_steps) {}
+
+void MpcCurv::believeGrip(double belief) {
+  if (belief == believed_grip_) return;
+  believed_grip_ = belief;
+  vehicle_.tire_front.D = grip_front_D_ * belief;
+  vehicle_.tire_rear.D = grip_rear_D_ * belief;
+  rollout_vehicle_.tire_front.D = vehicle_.tire_front.D;
+  rollout_vehicle_.tire_rear.D = vehicle_.tire_rear.D;
+  speed_scale_ = std::sqrt(options_.grip_scale * belief);
+  braking_reach_ = brakingReach(vehicle_, options_);
+}
 
 void MpcCurv::reset() {
   prepared_pending_ = false;
@@ -747,6 +773,11 @@ void MpcCurv::continueCommandsOf(const MpcCurv& previous) {
   commanded_ = previous.commanded_;
   has_commanded_ = previous.has_commanded_;
   in_flight_ = previous.in_flight_;
+  // The car's grip does not change with its line: what was learnt carries over.
+  if (grip_observer_ && previous.grip_observer_) {
+    *grip_observer_ = *previous.grip_observer_;
+    believeGrip(grip_observer_->belief());
+  }
 }
 
 void MpcCurv::prepare(const CarState& expected) {
@@ -784,6 +815,10 @@ ControlOutput MpcCurv::control(const CarState& state) {
   const auto start = std::chrono::steady_clock::now();
   double s0 = 0.0;
   const State measured = toPathState(state, s0);
+  if (grip_observer_) {
+    grip_observer_->add(state);
+    believeGrip(grip_observer_->belief());
+  }
   if (!has_commanded_) {
     // Nothing sent yet: take the actuators to be at their command.
     commanded_ = {measured.delta, measured.T};

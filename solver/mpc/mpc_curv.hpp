@@ -13,6 +13,7 @@
 #include "solver/model/jet.hpp"
 #include "solver/model/low_speed_branch.hpp"
 #include "solver/model/model_state.hpp"
+#include "solver/mpc/grip_observer.hpp"
 #include "solver/mpc/inputs_in_flight.hpp"
 #include "solver/mpc/mpc_options.hpp"
 #include "solver/mpc/mpc_qp.hpp"
@@ -80,6 +81,10 @@ class MpcCurv : public Controller {
   // The QP solver's settings as they stand (qpSettingsOf the options, with the warm start and
   // the iteration cap of the last solve).
   const OcpQpSettings& qpSettings() const { return solver_->settings(); }
+  // The grip it plans with, relative to the vehicle file's (MpcOptions::grip_scale times what
+  // the grip observer believes), and the observer (nullptr when MpcOptions::grip_observer is off).
+  double plannedGripScale() const { return options_.grip_scale * believed_grip_; }
+  const GripObserver* gripObserver() const { return grip_observer_.get(); }
 
  private:
   // The commands the controller has sent, integrated: what the car's actuators are heading to.
@@ -127,6 +132,8 @@ class MpcCurv : public Controller {
   // |T| within which the motor's share alone stays on the friction ellipse at stage k.
   double throttleLimit(int k) const;
   void addDynamics(int k, double kappa);
+  // Plans from now on with `belief` times the grip MpcOptions::grip_scale gives.
+  void believeGrip(double belief);
   bool solveOnce(const State& x0, int& iterations);
   // The previous plan one step on; its new last stage per MpcOptions::tail.
   void shiftTrajectory();
@@ -149,7 +156,11 @@ class MpcCurv : public Controller {
   VehicleParams vehicle_;  // the vehicle with MpcOptions::grip_scale and model applied
   // The same without the actuators' lags: the delay compensation rolls the steering's lag itself.
   VehicleParams rollout_vehicle_;
-  double speed_scale_;   // sqrt(grip_scale) on the terminal speed bound
+  // Both tyres' D at MpcOptions::grip_scale: what believeGrip scales.
+  double grip_front_D_, grip_rear_D_;
+  double believed_grip_ = 1.0;  // the grip observer's belief in use
+  std::unique_ptr<GripObserver> grip_observer_;
+  double speed_scale_;    // sqrt(planned grip scale) on the terminal speed bound
   double braking_reach_;  // [m/s^2] the most a braking zone's bound asks for
   double track_margin_;  // [m]
   LowSpeedBranch low_speed_;

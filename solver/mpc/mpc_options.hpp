@@ -223,7 +223,18 @@ struct MpcOptions {
   // is the paper's reproduction: it stays bit-identical (docs/mpc.md "Split step lengths in
   // the car's QP").
   std::optional<bool> qp_split_step;
+  // Learn the grip while driving (GripObserver, grip_observer.hpp): once the measured lateral
+  // and yaw accelerations show clearly less grip than grip_scale's, plan with what they show
+  // (both tyres' D, the terminal bound's square root, the braking reach). nullopt: on with the
+  // car model, whose line spends the grip the paper's leaves as a margin, off with the paper's
+  // (its closed loop reproduces the paper's and stays as it was).
+  std::optional<bool> grip_observer;
 };
+
+// Whether the controller learns the grip (MpcOptions::grip_observer resolved for the model).
+inline bool gripObserverOf(const MpcOptions& o) {
+  return o.grip_observer.value_or(o.model == ModelKind::Car);
+}
 
 // The QP settings in effect: MpcOptions::qp with qp_split_step resolved for the model.
 inline OcpQpSettings qpSettingsOf(const MpcOptions& o) {

@@ -61,6 +61,11 @@ nlohmann::json simSummaryJson(const SimResult& result, double control_period_s) 
   j["steps"] = result.steps;
   j["sim_time_s"] = finiteOrNull(result.sim_time_s);
   j["wall_time_s"] = finiteOrNull(result.wall_time_s);
+  if (result.learnt_grip) {
+    j["learnt_grip"] = {{"planned_scale", finiteOrNull(result.learnt_grip->planned_scale)},
+                        {"estimate", finiteOrNull(result.learnt_grip->estimate)},
+                        {"information", finiteOrNull(result.learnt_grip->information)}};
+  }
   if (result.off_track) {
     const OffTrackEvent& e = *result.off_track;
     j["off_track"] = {{"time_s", finiteOrNull(e.time)},

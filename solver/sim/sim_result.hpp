@@ -53,6 +53,15 @@ struct SimResult {
   // Largest excess of a corner beyond an edge over the run, >= 0 [m].
   double max_track_violation_m = 0.0;
   std::optional<OffTrackEvent> off_track;
+  // What the controller learnt of the car's grip while it drove (MPC-Curv's grip observer,
+  // docs/mpc.md "The grip observer"), when it learns it: the grip it planned with at the end,
+  // relative to the vehicle file's, and the estimate behind it.
+  struct LearntGrip {
+    double planned_scale = 1.0;
+    double estimate = 1.0;
+    double information = 0.0;
+  };
+  std::optional<LearntGrip> learnt_grip;
   // The car's true state when the run ended: where a following run takes over (the lap-2
   // pipeline's laps on a new line start from it).
   CarState final_state;

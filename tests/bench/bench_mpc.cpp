@@ -36,7 +36,7 @@ constexpr const char* kUsage =
     "usage: bench_mpc [--horizon N] [--steps K] [--laps L] [--plant full|model]\n"
     "                 [--delay-steps D] [--recovery rollout|shifted] [--qp-cap N]\n"
     "                 [--qp-tol TOL] [--warm-mu MU] [--warm-slack T] [--no-warm-duals]\n"
-    "                 [--split-step on|off]\n"
+    "                 [--split-step on|off] [--grip-observer on|off]\n"
     "                 [--reference raceline|centerline] [--race-line FILE]\n"
     "                 [--qp-kernel auto|generic|avx2] [--start flying|rest]\n"
     "                 [--actuator rates|targets] [--model paper|car] [TRACK]\n"
@@ -55,6 +55,7 @@ int run(int argc, char** argv) {
   int qp_cap = MpcOptions{}.qp_iterations_per_step;
   OcpQpSettings qp_settings = MpcOptions{}.qp;
   std::optional<bool> split_step;  // the model's default
+  std::optional<bool> grip_observer;  // the model's default
   QpKernel qp_kernel = QpKernel::Auto;
   std::string path = std::string(PITWALL_DATA_DIR) + "/tracks/amz_fssim/FSG.yaml";
   std::string race_line_path;
@@ -97,6 +98,8 @@ int run(int argc, char** argv) {
       qp_settings.warm_start_duals = false;
     } else if (a == "--split-step" && i + 1 < argc) {
       split_step = std::string(argv[++i]) == "on";
+    } else if (a == "--grip-observer" && i + 1 < argc) {
+      grip_observer = std::string(argv[++i]) == "on";
     } else if (a == "--warm-slack" && i + 1 < argc) {
       qp_settings.warm_slack = std::atof(argv[++i]);
     } else if (a == "--qp-kernel" && i + 1 < argc) {
@@ -152,6 +155,7 @@ int run(int argc, char** argv) {
   options.qp_iterations_per_step = qp_cap;
   options.qp = qp_settings;
   options.qp_split_step = split_step;
+  options.grip_observer = grip_observer;
   options.qp_kernel = qp_kernel;
   options.actuator = actuator;
   options.model = model;
@@ -184,6 +188,7 @@ int run(int argc, char** argv) {
                         {"qp_iterations_per_step", qp_cap},
                         {"qp_kernel", qpKernelName(mpc.qpKernel())},
                         {"qp_split_step", mpc.qpSettings().split_step},
+                        {"grip_observer", mpc.gripObserver() != nullptr},
                         {"start", rest ? "rest" : "flying"},
                         {"actuator", toString(actuator)},
                         {"reference", reference_kind},

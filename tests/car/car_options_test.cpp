@@ -17,6 +17,8 @@ TEST(CarOptions, Defaults) {
   EXPECT_TRUE(o.terminal);
   EXPECT_EQ(o.settings, "car");
   EXPECT_EQ(o.model, "paper");
+  EXPECT_DOUBLE_EQ(o.grip_scale, 1.0);
+  EXPECT_TRUE(o.grip_observer.empty());  // the model's default
   EXPECT_DOUBLE_EQ(o.stale_ms, 100.0);
   EXPECT_TRUE(o.replay.empty());
   EXPECT_EQ(o.stats_every, 0);
@@ -44,6 +46,10 @@ TEST(CarOptions, Everything) {
       parseCarOptions({"--track", "t", "--raceline", "r", "--realtime", "80", "--cpu", "3"});
   EXPECT_EQ(rt.realtime_priority, 80);
   EXPECT_EQ(rt.cpu, 3);
+  const CarOptions grip = parseCarOptions(
+      {"--track", "t", "--raceline", "r", "--grip-scale", "0.9", "--grip-observer", "off"});
+  EXPECT_DOUBLE_EQ(grip.grip_scale, 0.9);
+  EXPECT_EQ(grip.grip_observer, "off");
 }
 
 TEST(CarOptions, Refusals) {
@@ -72,6 +78,11 @@ TEST(CarOptions, Refusals) {
   EXPECT_THROW(parseCarOptions(with({"--realtime"})), UsageError);
   EXPECT_THROW(parseCarOptions(with({"--cpu", "-1"})), UsageError);
   EXPECT_THROW(parseCarOptions(with({"--cpu", "two"})), UsageError);
+  EXPECT_THROW(parseCarOptions(with({"--grip-scale", "0"})), UsageError);
+  EXPECT_THROW(parseCarOptions(with({"--grip-scale", "1.6"})), UsageError);
+  EXPECT_THROW(parseCarOptions(with({"--grip-scale", "nan"})), UsageError);
+  EXPECT_THROW(parseCarOptions(with({"--grip-observer", "yes"})), UsageError);
+  EXPECT_THROW(parseCarOptions(with({"--grip-observer"})), UsageError);
   EXPECT_TRUE(parseCarOptions({"--help"}).help);
 }
 

@@ -69,6 +69,62 @@ foreach(entry ${OUTSIDE_TRACKS})
   endforeach()
 endforeach()
 
+# The car model's controller (`mpc-curv --model car`, its grip observer on by default) on each
+# track's car-model LTO line, with 10% less grip than the vehicle file says and not told of it:
+# the observer learns the grip on the first corners and the controller plans with it (docs/mpc.md
+# "The grip observer"). Without the observer FSG went 0.19-0.21 m past an edge in all four runs
+# and track_1's rates runs 0.17-0.19 m. From rest on FSG, track_1 and the narrow line, and flying
+# on FSG; the nominal grip flying on FSG, where the observer must leave the controller as it is.
+# (A flying start into track_1's first hairpin at the nominal line's speed is left out: it comes
+# 3.4 s after the start, before enough cornering has been seen, and goes 0.155 m past.)
+set(OUTSIDE_CAR_MODEL_RUNS
+    "FSG|${OUTSIDE_DATA}/amz_fssim/FSG.yaml|0.9|rest|6"
+    "FSG|${OUTSIDE_DATA}/amz_fssim/FSG.yaml|0.9|flying|6"
+    "FSG|${OUTSIDE_DATA}/amz_fssim/FSG.yaml|1.0|flying|4"
+    "track_1|${OUTSIDE_DATA}/epfl_track_database/track_1/track_1_center_line.csv|0.9|rest|8"
+    "narrow|${OUTSIDE_DIR}/narrow_fsds_default.csv|0.9|rest|8")
+foreach(name FSG track_1 narrow)
+  if(name STREQUAL "FSG")
+    set(track ${OUTSIDE_DATA}/amz_fssim/FSG.yaml)
+  elseif(name STREQUAL "track_1")
+    set(track ${OUTSIDE_DATA}/epfl_track_database/track_1/track_1_center_line.csv)
+  else()
+    set(track ${OUTSIDE_DIR}/narrow_fsds_default.csv)
+  endif()
+  add_test(NAME outside.lto_car_model_${name}
+           COMMAND $<TARGET_FILE:pitwall> lto --track ${track} --model car --format tum
+                   --out ${OUTSIDE_DIR}/${name}_car_model.tum)
+  set_tests_properties(outside.lto_car_model_${name} PROPERTIES
+                       FIXTURES_SETUP outside_car_model_${name} FIXTURES_REQUIRED outside_setup
+                       TIMEOUT 300 PASS_REGULAR_EXPRESSION "\"status\":\"solved\"")
+endforeach()
+foreach(entry ${OUTSIDE_CAR_MODEL_RUNS})
+  string(REPLACE "|" ";" fields "${entry}")
+  list(GET fields 0 name)
+  list(GET fields 1 track)
+  list(GET fields 2 grip)
+  list(GET fields 3 start)
+  list(GET fields 4 gap)
+  set(run_laps 2)
+  if(start STREQUAL "rest")
+    set(run_laps 3)
+  endif()
+  foreach(wiring targets rates)
+    set(test_name outside.car_model.${name}.grip${grip}.${wiring}.${start})
+    add_test(NAME ${test_name}
+             COMMAND outside_plant --controller $<TARGET_FILE:mpc-curv> --track ${track}
+                     --raceline ${OUTSIDE_DIR}/${name}_car_model.tum
+                     --vehicle ${OUTSIDE_DIR}/car.json --wiring ${wiring} --start ${start}
+                     --grip ${grip} --laps ${run_laps}
+                     --controller-arg --actuator --controller-arg ${wiring}
+                     --controller-arg --model --controller-arg car
+                     --expect-laps ${run_laps} --max-excess 0.1 --max-gap-pct ${gap}
+                     --log ${OUTSIDE_DIR}/car-model-${name}-${grip}-${wiring}-${start}.csv)
+    set_tests_properties(${test_name} PROPERTIES
+                         FIXTURES_REQUIRED "outside_setup;outside_car_model_${name}" TIMEOUT 300)
+  endforeach()
+endforeach()
+
 # A car on the grid beside either edge of FSG, its body on the edge of the controller's corridor
 # (0.10 m inside the track's edge, the line 1.6 m away): it drives off and laps with either
 # wiring. Beside the right edge it stood still until the plan's rear corners followed the rear

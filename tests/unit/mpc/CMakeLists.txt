@@ -3,6 +3,7 @@ target_sources(pitwall_unit_tests PRIVATE
   mpc_closed_loop_test.cpp
   mpc_curv_test.cpp
   mpc_first_reply_test.cpp
+  mpc_grip_observer_test.cpp
   mpc_power_limit_test.cpp
   mpc_qp_kernel_test.cpp
   mpc_shift_tail_test.cpp

@@ -1,0 +1,113 @@
+#include "solver/mpc/grip_observer.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "solver/model/bicycle_model.hpp"
+#include "solver/model/model_state.hpp"
+
+namespace pitwall {
+namespace {
+
+// The lateral and yaw accelerations of `p` at a sample's state, the actuators where the state
+// reports them.
+struct Accelerations {
+  double dvy = 0.0, dr = 0.0;
+};
+
+Accelerations modelAccelerations(const VehicleParams& p, const CarState& c) {
+  const ModelState<double> d = measuredStateDerivative(p, c.vx, c.vy, c.r, c.delta, c.T);
+  return {d.vy, d.r};
+}
+
+constexpr double kGripStep = 1e-3;  // of g, for phi by central differences
+
+VehicleParams withGrip(VehicleParams p, double scale) {
+  p.tire_front.D *= scale;
+  p.tire_rear.D *= scale;
+  return p;
+}
+
+}  // namespace
+
+GripObserver::GripObserver(const VehicleParams& model, double dt,
+                           const GripObserverSettings& settings)
+    : model_(model),
+      model_up_(withGrip(model, 1.0 + kGripStep)),
+      model_down_(withGrip(model, 1.0 - kGripStep)),
+      dt_(dt),
+      settings_(settings),
+      forget_(std::exp(-dt / settings.time_constant_s)),
+      yaw_weight_(model.yaw_inertia / (model.mass * 0.5 * (model.lf + model.lr))) {}
+
+GripObserver::ModelPoint GripObserver::modelPoint(const CarState& c) const {
+  ModelPoint m;
+  m.time = c.time;
+  m.vx = c.vx;
+  m.vy = c.vy;
+  m.r = c.r;
+  m.T = c.T;
+  if (!(c.vx >= settings_.min_speed_mps)) return m;
+  const Accelerations up = modelAccelerations(model_up_, c);
+  const Accelerations down = modelAccelerations(model_down_, c);
+  const Accelerations at = modelAccelerations(model_, c);
+  m.a_vy = at.dvy;
+  m.a_r = at.dr;
+  m.phi_vy = (up.dvy - down.dvy) / (2.0 * kGripStep);
+  m.phi_r = (up.dr - down.dr) / (2.0 * kGripStep);
+  m.usable = std::isfinite(m.a_vy) && std::isfinite(m.a_r) && std::isfinite(m.phi_vy) &&
+             std::isfinite(m.phi_r) && std::isfinite(c.vy) && std::isfinite(c.r);
+  return m;
+}
+
+void GripObserver::add(const CarState& state) {
+  if (count_ > 0) {
+    const double step = state.time - window_[4].time;
+    if (!(std::fabs(step - dt_) <= settings_.spacing_tolerance * dt_)) count_ = 0;
+  }
+  for (int i = 0; i < 4; ++i) window_[i] = window_[i + 1];
+  window_[4] = modelPoint(state);
+  count_ = std::min(count_ + 1, 5);
+  if (count_ == 5) addSample();
+}
+
+void GripObserver::addSample() {
+  for (const ModelPoint& m : window_) {
+    if (!m.usable || !(std::fabs(m.T) <= settings_.max_throttle)) return;
+  }
+  // Simpson's rule over the four periods, divided by their length: mean accelerations.
+  constexpr std::array<double, 5> kSimpson = {1.0 / 12, 4.0 / 12, 2.0 / 12, 4.0 / 12, 1.0 / 12};
+  double a_vy = 0.0, a_r = 0.0, phi_vy = 0.0, phi_r = 0.0;
+  for (int i = 0; i < 5; ++i) {
+    a_vy += kSimpson[i] * window_[i].a_vy;
+    a_r += kSimpson[i] * window_[i].a_r;
+    phi_vy += kSimpson[i] * window_[i].phi_vy;
+    phi_r += kSimpson[i] * window_[i].phi_r;
+  }
+  const double span = window_[4].time - window_[0].time;
+  const double dvy = (window_[4].vy - window_[0].vy) / span;
+  const double dr = (window_[4].r - window_[0].r) / span;
+  // y - a0, with a0 = a(1) - phi: what the tyres' lateral forces gave, per unit of g.
+  const double y_vy = dvy - (a_vy - phi_vy);
+  const double y_r = dr - (a_r - phi_r);
+  const double w = yaw_weight_ * yaw_weight_;
+  const double pp = phi_vy * phi_vy + w * phi_r * phi_r;
+  const double py = phi_vy * y_vy + w * phi_r * y_r;
+  if (!std::isfinite(pp) || !std::isfinite(py)) return;
+  s_pp_ = forget_ * s_pp_ + pp;
+  s_py_ = forget_ * s_py_ + py;
+  ++samples_;
+  const double g = estimate();
+  if (belief_ == 1.0) {
+    if (g < settings_.act_below) belief_ = std::max(g, settings_.min_belief);
+  } else {
+    belief_ = g > settings_.release_above ? 1.0 : std::clamp(g, settings_.min_belief, 1.0);
+  }
+}
+
+double GripObserver::estimate() const {
+  if (!(s_pp_ >= settings_.min_information) || samples_ < settings_.min_samples) return 1.0;
+  return s_py_ / s_pp_;
+}
+
+}  // namespace pitwall
