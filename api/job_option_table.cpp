@@ -186,6 +186,15 @@ std::vector<JobOption> simOptions() {
                      "The controller's equations, and the model plant's: the paper's bicycle "
                      "model, or the vehicle file's whole car (with the lags on the full plant; "
                      "docs/vehicle.md \"Models\")."));
+  JobOption observer =
+      boolean("sim", "grip_observer", false, "learn the grip while driving",
+              "Learn the car's grip from its measured lateral and yaw accelerations and plan "
+              "with it once it is clearly below grip_scale's (docs/mpc.md \"The grip "
+              "observer\"); the result's learnt_grip says what was learnt.");
+  // The car model's line spends the margin the paper's leaves: with it the controller learns.
+  observer.default_of = [](const OptionContext& c) { return json(c.so_far.at("model") == "car"); };
+  observer.default_text = "true with model car, false with paper";
+  t.push_back(observer);
   JobOption plant_vehicle =
       ranged("sim", "plant_vehicle_id", OptionKind::Id, 1, 0, nullptr, "", "plant vehicle",
              "A stored vehicle the plant simulates instead of the job's car "

@@ -83,6 +83,8 @@ SimJobOptions simOptionsFromJson(const nlohmann::json& normalized) {
   // the option existed predicted with the paper's.
   o.mpc.model = *parseModelKind(normalized.value("model", std::string("paper")));
   o.sim.model = o.mpc.model;
+  // Jobs stored before the option existed drove without it.
+  o.mpc.grip_observer = normalized.value("grip_observer", false);
   return o;
 }
 

@@ -9,7 +9,7 @@ namespace pitwall::car {
 const char* const kCarUsage = R"(usage:
   mpc-curv --track TRACK --raceline FILE [--vehicle FILE] [--reference raceline|centerline]
            [--horizon N] [--no-terminal] [--settings car|paper] [--actuator targets|rates]
-           [--model paper|car] [--grip-scale G] [--grip-observer on|off] [--stale-ms MS]
+           [--model paper|car] [--grip-scale G] [--[no-]grip-observer] [--stale-ms MS]
            [--replay LOG] [--stats-every K] [--realtime PRIORITY] [--cpu N]
 
 Reads one JSON state estimate per line on stdin (or from LOG with --replay, as fast as possible)
@@ -25,9 +25,10 @@ vehicle file's whole car (aero, load transfer, the Magic Formula with E, wheel i
 --settings car the steering and motor lags), docs/vehicle.md "Models".
 --grip-scale G (default 1): the grip the controller believes the car has, relative to its vehicle
 file (a wet or cold track); it plans with G times each tyre's D and sqrt(G) times the line's speed.
---grip-observer on|off (default: on with --model car, off with paper): learn the grip from the
-measured lateral and yaw accelerations and plan with it once it is clearly below G's; the
-statistics line and the end of the run report it (docs/car.md "The grip observer").
+--grip-observer, --no-grip-observer (default: on with --model car, off with paper): learn the
+grip from the measured lateral and yaw accelerations and plan with it once it is clearly below
+G's; the ready line names it, each change is a line on stderr and a grip line ends the run
+(docs/car.md "The grip observer").
 A line {"type":"load_line","path":FILE} on stdin, or SIGHUP (the --raceline file, or the last
 one load_line named, read again), loads a new race line between two periods.
 --realtime PRIORITY: run under SCHED_FIFO at PRIORITY (1-99) with every page locked in memory
@@ -107,11 +108,12 @@ CarOptions parseCarOptions(const std::vector<std::string>& args) {
     } else if (a == "--grip-scale") {
       o.grip_scale = parsePositive(a, value());
       if (o.grip_scale > 1.5) throw UsageError("--grip-scale must be in (0, 1.5]");
-    } else if (a == "--grip-observer") {
-      o.grip_observer = value();
-      if (o.grip_observer != "on" && o.grip_observer != "off") {
-        throw UsageError("--grip-observer must be on or off, got '" + o.grip_observer + "'");
+    } else if (a == "--grip-observer" || a == "--no-grip-observer") {
+      const std::string setting = a == "--grip-observer" ? "on" : "off";
+      if (!o.grip_observer.empty() && o.grip_observer != setting) {
+        throw UsageError("--grip-observer and --no-grip-observer exclude each other");
       }
+      o.grip_observer = setting;
     } else if (a == "--stale-ms") {
       o.stale_ms = parsePositive(a, value());
     } else if (a == "--replay") {

@@ -8,7 +8,7 @@ namespace pitwall::car {
 
 // mpc-curv --track TRACK --raceline FILE [--vehicle FILE] [--reference raceline|centerline]
 //          [--horizon N] [--no-terminal] [--settings car|paper] [--actuator targets|rates]
-//          [--model paper|car] [--grip-scale G] [--grip-observer on|off]
+//          [--model paper|car] [--grip-scale G] [--[no-]grip-observer]
 //          [--stale-ms MS] [--replay LOG] [--stats-every K]
 //          [--realtime PRIORITY] [--cpu N]
 struct CarOptions {
@@ -32,8 +32,8 @@ struct CarOptions {
   // The grip the controller believes the car has, relative to its vehicle file
   // (MpcOptions::grip_scale).
   double grip_scale = 1.0;
-  // Learn the grip while driving (MpcOptions::grip_observer): "on", "off", or "" for the
-  // model's default (on with car, off with paper).
+  // Learn the grip while driving (MpcOptions::grip_observer): "on" (--grip-observer), "off"
+  // (--no-grip-observer), or "" for the model's default (on with car, off with paper).
   std::string grip_observer;
   double stale_ms = 100.0;
   std::string replay;         // empty: live on stdin

@@ -343,6 +343,7 @@ int run(const CarOptions& options) {
     grip["estimate"] = observer->estimate();
     grip["information"] = observer->information();
     grip["samples"] = observer->samples();
+    grip["determined"] = observer->determined();
     std::fprintf(stderr, "%s\n", grip.dump().c_str());
   }
   std::fprintf(stderr, "%s\n", loop.stats().toJson().c_str());

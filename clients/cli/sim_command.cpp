@@ -49,15 +49,15 @@ nlohmann::json adaptSummaryJson(const AdaptiveRun& run) {
 }  // namespace
 
 int runSimCommand(const std::vector<std::string>& args) {
-  const CommandLine cl(args, {"track",        "raceline",      "vehicle",
-                              "plant",        "plant-vehicle", "reference",
-                              "horizon",      "laps",          "out",
-                              "start",        "max-time",      "track-margin",
-                              "delay-steps",  "grip-scale",    "qp-cap",
-                              "qp-kernel",    "seed",          "steering-weight-scale",
-                              "actuator",     "model",         "braking-speed-factor",
-                              "grip-observer"},
-                       {"no-terminal", "no-wheel-inertia", "no-steering-lag", "quiet", "adapt"});
+  const CommandLine cl(args, {"track",       "raceline",      "vehicle",
+                              "plant",       "plant-vehicle", "reference",
+                              "horizon",     "laps",          "out",
+                              "start",       "max-time",      "track-margin",
+                              "delay-steps", "grip-scale",    "qp-cap",
+                              "qp-kernel",   "seed",          "steering-weight-scale",
+                              "actuator",    "model",         "braking-speed-factor"},
+                       {"no-terminal", "no-wheel-inertia", "no-steering-lag", "quiet", "adapt",
+                        "grip-observer", "no-grip-observer"});
   if (!cl.positional().empty())
     throw UsageError("unexpected argument '" + cl.positional()[0] + "'");
   const std::string reference_kind = cl.option("reference").value_or("raceline");
@@ -113,10 +113,11 @@ int runSimCommand(const std::vector<std::string>& args) {
     if (!(*g > 0.0) || *g > 1.5) throw UsageError("--grip-scale must be in (0, 1.5]");
     mpc_options.grip_scale = *g;
   }
-  if (auto o = cl.option("grip-observer")) {
-    if (*o != "on" && *o != "off") throw UsageError("--grip-observer must be on or off");
-    mpc_options.grip_observer = *o == "on";
+  if (cl.flag("grip-observer") && cl.flag("no-grip-observer")) {
+    throw UsageError("--grip-observer and --no-grip-observer exclude each other");
   }
+  if (cl.flag("grip-observer")) mpc_options.grip_observer = true;
+  if (cl.flag("no-grip-observer")) mpc_options.grip_observer = false;
   if (auto m = cl.number("track-margin")) {
     if (*m < 0.0 || *m > 2.0) throw UsageError("--track-margin must be in [0, 2] m");
     mpc_options.track_margin_m = *m;

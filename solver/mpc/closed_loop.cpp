@@ -24,8 +24,9 @@ SimResult runClosedLoop(const Track& track, const VehicleParams& vehicle, const 
   const VehicleParams& plant = options.plant_vehicle ? *options.plant_vehicle : vehicle;
   SimResult result = runSimulation(track, plant, mpc, sim, progress);
   if (const GripObserver* observer = mpc.gripObserver()) {
-    result.learnt_grip = SimResult::LearntGrip{mpc.plannedGripScale(), observer->estimate(),
-                                               observer->information()};
+    result.learnt_grip =
+        SimResult::LearntGrip{mpc.plannedGripScale(), observer->estimate(), observer->information(),
+                              observer->samples(), observer->determined()};
   }
   return result;
 }

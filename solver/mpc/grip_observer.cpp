@@ -37,7 +37,6 @@ GripObserver::GripObserver(const VehicleParams& model, double dt,
       model_down_(withGrip(model, 1.0 - kGripStep)),
       dt_(dt),
       settings_(settings),
-      forget_(std::exp(-dt / settings.time_constant_s)),
       yaw_weight_(model.yaw_inertia / (model.mass * 0.5 * (model.lf + model.lr))) {}
 
 GripObserver::ModelPoint GripObserver::modelPoint(const CarState& c) const {
@@ -64,11 +63,28 @@ void GripObserver::add(const CarState& state) {
   if (count_ > 0) {
     const double step = state.time - window_[4].time;
     if (!(std::fabs(step - dt_) <= settings_.spacing_tolerance * dt_)) count_ = 0;
+    // The sums forget with time, whether or not this state gives a sample: an old corner does
+    // not keep its weight through a straight.
+    if (step > 0.0 && std::isfinite(step)) {
+      const double keep = std::exp(-step / settings_.time_constant_s);
+      s_pp_ *= keep;
+      s_py_ *= keep;
+    }
   }
   for (int i = 0; i < 4; ++i) window_[i] = window_[i + 1];
   window_[4] = modelPoint(state);
   count_ = std::min(count_ + 1, 5);
   if (count_ == 5) addSample();
+  // Without enough of it the belief stays what the last evidence made it: a straight, a stretch
+  // on the throttle or a stop says nothing of the grip.
+  if (!determined()) return;
+  const double g = estimate();
+  const double planned = std::clamp(g - settings_.margin, settings_.min_belief, 1.0);
+  if (belief_ == 1.0) {
+    if (g < settings_.act_below) belief_ = planned;
+  } else {
+    belief_ = g > settings_.release_above ? 1.0 : planned;
+  }
 }
 
 void GripObserver::addSample() {
@@ -91,23 +107,28 @@ void GripObserver::addSample() {
   const double y_vy = dvy - (a_vy - phi_vy);
   const double y_r = dr - (a_r - phi_r);
   const double w = yaw_weight_ * yaw_weight_;
+  // A sample the model at g = 1 (the grip it was given) misses by more than max_residual_mps2
+  // is a glitch of the estimator (a jump of v_y or r), not a tyre: what one sample can add to
+  // the sums is bounded.
+  const double miss_vy = y_vy - phi_vy;
+  const double miss_r = y_r - phi_r;
+  const double miss2 = miss_vy * miss_vy + w * miss_r * miss_r;
+  if (!(miss2 <= settings_.max_residual_mps2 * settings_.max_residual_mps2)) return;
   const double pp = phi_vy * phi_vy + w * phi_r * phi_r;
   const double py = phi_vy * y_vy + w * phi_r * y_r;
   if (!std::isfinite(pp) || !std::isfinite(py)) return;
-  s_pp_ = forget_ * s_pp_ + pp;
-  s_py_ = forget_ * s_py_ + py;
+  s_pp_ += pp;
+  s_py_ += py;
   ++samples_;
-  const double g = estimate();
-  if (belief_ == 1.0) {
-    if (g < settings_.act_below) belief_ = std::max(g, settings_.min_belief);
-  } else {
-    belief_ = g > settings_.release_above ? 1.0 : std::clamp(g, settings_.min_belief, 1.0);
-  }
+}
+
+bool GripObserver::determined() const {
+  return s_pp_ >= settings_.min_information && samples_ >= settings_.min_samples &&
+         std::isfinite(s_py_ / s_pp_);
 }
 
 double GripObserver::estimate() const {
-  if (!(s_pp_ >= settings_.min_information) || samples_ < settings_.min_samples) return 1.0;
-  return s_py_ / s_pp_;
+  return determined() ? s_py_ / s_pp_ : 1.0;
 }
 
 }  // namespace pitwall

@@ -15,8 +15,8 @@
 // model's accelerations are a0 + g phi in g (the tyres' lateral forces are proportional to D;
 // the car model's loads move with it only through the front tyre's share of the drag, so phi is
 // the derivative at g = 1). Channels are weighted as forces: m dv_y and I_z dr / l, l the mean
-// axle distance. Sums forget with a time constant; estimate() is their ratio, once they hold
-// enough cornering.
+// axle distance. The sums forget with a time constant in time (every state, sample or not);
+// estimate() is their ratio once they hold enough cornering.
 // Fixed-size, no allocation after construction: it runs inside the control step.
 
 #include <array>
@@ -27,7 +27,7 @@
 namespace pitwall {
 
 struct GripObserverSettings {
-  double time_constant_s = 4.0;  // the sums' forgetting
+  double time_constant_s = 4.0;  // the sums' forgetting, in time
   double min_speed_mps = 5.0;    // below it the slip angles say little of the tyres
   // Samples whose driver command exceeds this in size anywhere in the window are left out: a
   // steered wheel's drive or brake force turns with it (F_x sin(delta) into or out of the turn),
@@ -38,17 +38,29 @@ struct GripObserverSettings {
   // Enough cornering to tell the grip: the weighted sum of phi^2 [(m/s^2)^2 samples], about
   // one second of cornering at 5 m/s^2 of lateral tyre force.
   double min_information = 1000.0;
-  // and at least this many samples (one second of them): a hard corner right after a flying
-  // start gave 1000 in 7-19 samples, whose estimate (0.95-0.97 on the full plant at the file's
-  // grip: the plant still settling from the start's state) took 9 of 46 FS runs off 1.
+  // and at least this many samples: the first windows of a hard corner read low (a turn-in,
+  // before the car settles into the corner). On the full plant at the file's grip the first
+  // 10-30 samples after a flying start read 0.95-0.97 and, counted, moved 9 of the 46 FS runs of
+  // seed 1 with 0 and 10 samples, one with 25; with 40 none of 92 (seeds 1 and 2). It costs
+  // learning from rest (the outside plant at 0.9 of the grip, FSG, rates: learnt at 7.6 s
+  // against 3.2 s with none).
   int min_samples = 40;
   // The belief moves off 1 once the estimate falls below act_below, and back to 1 once it rises
   // above release_above: a car at its file's grip (whose estimate scatters around 1 by what the
   // model leaves out) keeps the planned grip, a car with clearly less plans with it.
   double act_below = 0.97;
   double release_above = 0.985;
-  double min_belief = 0.6;          // the belief never goes lower (a wrong sample is bounded)
-  double spacing_tolerance = 0.05;  // of the period: states further apart break the window
+  // Once it acts, the belief is this much below the estimate: what the estimate cannot see of a
+  // car that is not its model (the outside plant at its file's grip reads 1.008-1.017, and
+  // 0.909-0.917 at 0.9 of it, where planning with 0.92 still spun once in 16 runs).
+  double margin = 0.02;
+  double min_belief = 0.6;  // the belief never goes lower
+  // A sample whose lateral acceleration (and yaw, as force) the model at g = 1 misses by more
+  // than this is a glitch of the estimator, not a tyre (10 m/s^2: a whole g).
+  double max_residual_mps2 = 10.0;
+  // Of the period: states further apart or closer break the window (an estimator's jitter of a
+  // few milliseconds keeps it; Simpson's rule takes the states as evenly spaced).
+  double spacing_tolerance = 0.2;
 };
 
 class GripObserver {
@@ -63,13 +75,16 @@ class GripObserver {
   // Forgets the window of states (a gap in the stream), keeps what was learnt.
   void restartWindow() { count_ = 0; }
 
-  // S_phi,y / S_phi,phi, or 1 while the sums hold less than min_information or fewer than
-  // min_samples samples have been taken.
+  // Whether the sums tell the grip: at least min_information of phi^2 in them and min_samples
+  // samples taken.
+  bool determined() const;
+  // S_phi,y / S_phi,phi, relative to the model's grip; 1 while not determined().
   double estimate() const;
   double information() const { return s_pp_; }
   int samples() const { return samples_; }
   // The grip scale to plan with, relative to the model's: 1, or the estimate (within
-  // [min_belief, 1]) while it is below the hysteresis band.
+  // [min_belief, 1]) while it is below the hysteresis band. It moves only while determined():
+  // without evidence it stays what the last evidence made it.
   double belief() const { return belief_; }
 
  private:
@@ -86,7 +101,6 @@ class GripObserver {
   VehicleParams model_up_, model_down_;  // g = 1 +- a step: phi by central differences
   double dt_;
   GripObserverSettings settings_;
-  double forget_;      // exp(-dt / time_constant)
   double yaw_weight_;  // I_z / (m l): dr in the units of dv_y
   std::array<ModelPoint, 5> window_{};
   int count_ = 0;  // states in the window (<= 5), the newest at window_[4]

@@ -175,6 +175,8 @@ void MpcCurv::believeGrip(double belief) {
 }
 
 void MpcCurv::reset() {
+  // The car is the same after a reset: what the observer learnt stays, its window does not.
+  if (grip_observer_) grip_observer_->restartWindow();
   prepared_pending_ = false;
   in_flight_.clear();
   has_commanded_ = false;
@@ -773,8 +775,10 @@ void MpcCurv::continueCommandsOf(const MpcCurv& previous) {
   commanded_ = previous.commanded_;
   has_commanded_ = previous.has_commanded_;
   in_flight_ = previous.in_flight_;
-  // The car's grip does not change with its line: what was learnt carries over.
-  if (grip_observer_ && previous.grip_observer_) {
+  // The car's grip does not change with its line: what was learnt carries over (to a
+  // controller of the same car and believed grip, as the car binary's next line is).
+  if (grip_observer_ && previous.grip_observer_ &&
+      previous.options_.grip_scale == options_.grip_scale && previous.options_.dt == options_.dt) {
     *grip_observer_ = *previous.grip_observer_;
     believeGrip(grip_observer_->belief());
   }

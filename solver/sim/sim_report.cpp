@@ -62,9 +62,12 @@ nlohmann::json simSummaryJson(const SimResult& result, double control_period_s) 
   j["sim_time_s"] = finiteOrNull(result.sim_time_s);
   j["wall_time_s"] = finiteOrNull(result.wall_time_s);
   if (result.learnt_grip) {
-    j["learnt_grip"] = {{"planned_scale", finiteOrNull(result.learnt_grip->planned_scale)},
-                        {"estimate", finiteOrNull(result.learnt_grip->estimate)},
-                        {"information", finiteOrNull(result.learnt_grip->information)}};
+    const SimResult::LearntGrip& g = *result.learnt_grip;
+    j["learnt_grip"] = {{"planned_grip_scale", finiteOrNull(g.planned_grip_scale)},
+                        {"estimate", finiteOrNull(g.estimate)},
+                        {"information", finiteOrNull(g.information)},
+                        {"samples", g.samples},
+                        {"determined", g.determined}};
   }
   if (result.off_track) {
     const OffTrackEvent& e = *result.off_track;

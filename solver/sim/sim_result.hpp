@@ -55,11 +55,14 @@ struct SimResult {
   std::optional<OffTrackEvent> off_track;
   // What the controller learnt of the car's grip while it drove (MPC-Curv's grip observer,
   // docs/mpc.md "The grip observer"), when it learns it: the grip it planned with at the end,
-  // relative to the vehicle file's, and the estimate behind it.
+  // relative to the vehicle file it was given (after --adapt: the identified car's), and the
+  // estimate behind it, relative to the grip it was told (MpcOptions::grip_scale).
   struct LearntGrip {
-    double planned_scale = 1.0;
+    double planned_grip_scale = 1.0;
     double estimate = 1.0;
     double information = 0.0;
+    int samples = 0;
+    bool determined = false;  // the estimate told the grip when the run ended (not a straight)
   };
   std::optional<LearntGrip> learnt_grip;
   // The car's true state when the run ended: where a following run takes over (the lap-2

@@ -47,9 +47,11 @@ TEST(CarOptions, Everything) {
   EXPECT_EQ(rt.realtime_priority, 80);
   EXPECT_EQ(rt.cpu, 3);
   const CarOptions grip = parseCarOptions(
-      {"--track", "t", "--raceline", "r", "--grip-scale", "0.9", "--grip-observer", "off"});
+      {"--track", "t", "--raceline", "r", "--grip-scale", "0.9", "--no-grip-observer"});
   EXPECT_DOUBLE_EQ(grip.grip_scale, 0.9);
   EXPECT_EQ(grip.grip_observer, "off");
+  EXPECT_EQ(parseCarOptions({"--track", "t", "--raceline", "r", "--grip-observer"}).grip_observer,
+            "on");
 }
 
 TEST(CarOptions, Refusals) {
@@ -81,8 +83,7 @@ TEST(CarOptions, Refusals) {
   EXPECT_THROW(parseCarOptions(with({"--grip-scale", "0"})), UsageError);
   EXPECT_THROW(parseCarOptions(with({"--grip-scale", "1.6"})), UsageError);
   EXPECT_THROW(parseCarOptions(with({"--grip-scale", "nan"})), UsageError);
-  EXPECT_THROW(parseCarOptions(with({"--grip-observer", "yes"})), UsageError);
-  EXPECT_THROW(parseCarOptions(with({"--grip-observer"})), UsageError);
+  EXPECT_THROW(parseCarOptions(with({"--grip-observer", "--no-grip-observer"})), UsageError);
   EXPECT_TRUE(parseCarOptions({"--help"}).help);
 }
 

@@ -270,6 +270,19 @@ TEST_F(ApiJobsTest, SimOptionsDefaultToTheFullPlantWithDelayCompensation) {
   EXPECT_EQ(defaults.at("grip_scale"), 1.0);
   EXPECT_EQ(api::simOptionsFromJson(api::normalizeSimOptions({{"grip_scale", 0.9}})).mpc.grip_scale,
             0.9);
+  // The grip observer follows the model unless the job says; a stored job without the key
+  // drove without it.
+  EXPECT_EQ(defaults.at("grip_observer"), false);
+  const json car = api::normalizeSimOptions({{"model", "car"}});
+  EXPECT_EQ(car.at("grip_observer"), true);
+  EXPECT_EQ(api::simOptionsFromJson(car).mpc.grip_observer, true);
+  EXPECT_EQ(api::simOptionsFromJson(
+                api::normalizeSimOptions({{"model", "car"}, {"grip_observer", false}}))
+                .mpc.grip_observer,
+            false);
+  json stored = car;
+  stored.erase("grip_observer");
+  EXPECT_EQ(api::simOptionsFromJson(stored).mpc.grip_observer, false);
   const api::SimJobOptions full = api::simOptionsFromJson(defaults);
   EXPECT_EQ(full.sim.plant, PlantKind::Full);
   EXPECT_EQ(full.mpc.delay_steps, kFullPlantDelaySteps);

@@ -72,27 +72,30 @@ TEST(GripObserver, LearnsTheGripOfACarThatIsItsModelFromTheStatesAlone) {
     EXPECT_GT(observer.information(), 1000.0) << truth;
     // Within 1%: phi is the derivative at g = 1 and the car model's loads move a little with g.
     EXPECT_NEAR(observer.estimate(), truth, 0.01 * truth) << truth;
-    EXPECT_EQ(observer.belief(), truth < 0.97 ? observer.estimate() : 1.0) << truth;
+    // Below the band the controller plans margin (0.02) under what the car shows.
+    EXPECT_DOUBLE_EQ(observer.belief(), truth < 0.97 ? observer.estimate() - 0.02 : 1.0) << truth;
   }
 }
 
 TEST(GripObserver, AStraightTellsNothingAndTheBeliefStaysAtOne) {
   GripObserver observer(carModel(1.0), kDt);
   for (int k = 0; k < 400; ++k) {
-    observer.add(CarState{k * kDt, 0.0, 0.0, 0.0, 20.0 + 0.01 * k, 0.0, 0.0, 0.0, 0.3});
+    observer.add(CarState{k * kDt, 0.0, 0.0, 0.0, 20.0 + 0.01 * k, 0.0, 0.0, 0.0, 0.1});
   }
+  EXPECT_GT(observer.samples(), 300);  // taken, but they carry nothing
   EXPECT_LT(observer.information(), 1.0);
+  EXPECT_FALSE(observer.determined());
   EXPECT_EQ(observer.estimate(), 1.0);
   EXPECT_EQ(observer.belief(), 1.0);
 }
 
 TEST(GripObserver, StatesOutOfStepAndSlowOnesGiveNoSample) {
   GripObserver observer(carModel(1.0), kDt);
-  slalom(0.9, 1.0, [&](const CarState& s) { observer.add(s); });
+  slalom(0.9, 2.0, [&](const CarState& s) { observer.add(s); });
   const int before = observer.samples();
-  EXPECT_EQ(before, 40 - 4);  // the first sample needs five states
+  EXPECT_EQ(before, 80 - 4);  // one a state once five are in the window
   // A dropped message: the next four states rebuild the window before a sample.
-  CarState late{1.0 + 2.0 * kDt, 0.0, 0.0, 0.0, 15.0, 0.1, 0.2, 0.05, 0.1};
+  CarState late{2.0 + 2.0 * kDt, 0.0, 0.0, 0.0, 15.0, 0.0, 0.0, 0.0, 0.1};
   for (int k = 0; k < 4; ++k) {
     observer.add(late);
     late.time += kDt;
@@ -100,18 +103,77 @@ TEST(GripObserver, StatesOutOfStepAndSlowOnesGiveNoSample) {
   EXPECT_EQ(observer.samples(), before);
   observer.add(late);
   EXPECT_EQ(observer.samples(), before + 1);
-  // A car at walking pace says little of its tyres.
+  // A car at walking pace says little of its tyres, nor does one on the throttle.
   for (int k = 0; k < 10; ++k) {
     late.time += kDt;
     late.vx = 2.0;
     observer.add(late);
   }
-  EXPECT_LE(observer.samples(), before + 3);
+  EXPECT_EQ(observer.samples(), before + 1);
+  late.vx = 15.0;
+  late.T = 0.5;
+  for (int k = 0; k < 10; ++k) {
+    late.time += kDt;
+    observer.add(late);
+  }
+  EXPECT_EQ(observer.samples(), before + 1);
+}
+
+TEST(GripObserver, HoldsItsBeliefThroughAStraightAndReleasesItWhenTheGripReturns) {
+  GripObserver observer(carModel(1.0), kDt);
+  double t = 0.0;
+  slalom(0.85, 8.0, [&](CarState s) {
+    observer.add(s);
+    t = s.time;
+  });
+  const double learnt = observer.belief();
+  EXPECT_NEAR(learnt, 0.85 - 0.02, 0.01);
+  // 30 s of straight: the sums forget, the estimate is no longer determined, the belief holds.
+  for (int k = 1; k <= 1200; ++k) {
+    observer.add(CarState{t + k * kDt, 0.0, 0.0, 0.0, 15.0, 0.0, 0.0, 0.0, 0.1});
+  }
+  EXPECT_FALSE(observer.determined());
+  EXPECT_EQ(observer.estimate(), 1.0);
+  EXPECT_NEAR(observer.belief(), learnt, 0.005);  // the straight's first windows still turn
+  // The grip comes back (the tyres warm up): the belief returns to 1.
+  const double resume = t + 1201 * kDt;
+  slalom(1.0, 12.0, [&](CarState s) {
+    s.time += resume;
+    observer.add(s);
+  });
+  EXPECT_GT(observer.estimate(), 0.985);
+  EXPECT_EQ(observer.belief(), 1.0);
+}
+
+TEST(GripObserver, AGlitchOrANonFiniteStateDoesNotMoveTheEstimate) {
+  // The same slalom twice, the second time with one state of each kind of bad estimate in it:
+  // v_y 5 m/s off for one period (a glitch), NaN, and absurdly large but finite.
+  const auto run = [](bool bad) {
+    GripObserver observer(carModel(1.0), kDt);
+    int k = 0;
+    slalom(0.9, 8.0, [&](CarState s) {
+      ++k;
+      if (bad && k == 120) s.vy += 5.0;
+      if (bad && k == 160) s.r = std::nan("");
+      if (bad && k == 200) s.vy = 1e300;
+      observer.add(s);
+    });
+    return observer;
+  };
+  const GripObserver clean = run(false);
+  const GripObserver glitched = run(true);
+  // Each bad state spoils at most the five windows it is in (a glitch in a window's middle
+  // enters only the model's side, which may stay within the gate).
+  EXPECT_GE(clean.samples() - glitched.samples(), 10);
+  EXPECT_LE(clean.samples() - glitched.samples(), 15);
+  EXPECT_NEAR(glitched.estimate(), clean.estimate(), 0.002);
+  EXPECT_TRUE(std::isfinite(glitched.information()));
+  EXPECT_NEAR(glitched.estimate(), 0.9, 0.01);
 }
 
 TEST(GripObserver, AWrongSampleCannotTakeTheBeliefBelowItsFloor) {
   GripObserver observer(carModel(1.0), kDt);
-  slalom(0.3, 8.0, [&](const CarState& s) { observer.add(s); });
+  slalom(0.5, 8.0, [&](const CarState& s) { observer.add(s); });
   EXPECT_LT(observer.estimate(), 0.6);
   EXPECT_EQ(observer.belief(), GripObserverSettings{}.min_belief);
 }
@@ -151,6 +213,10 @@ struct ObservedLap {
   double first_below_s = -1.0;  // when it first planned with less than the file's grip
   double final_estimate = 0.0;
   double final_planned_grip = 0.0;
+  // What a controller for the next race line (continueCommandsOf) plans with, of the same
+  // believed grip and of another one.
+  double next_line_planned_grip = 0.0;
+  double other_belief_planned_grip = 0.0;
 };
 
 ObservedLap observedLap(const VehicleParams& plant, bool observe) {
@@ -180,6 +246,14 @@ ObservedLap observedLap(const VehicleParams& plant, bool observe) {
   lap.result = runSimulation(f.track, plant, recording, sim);
   lap.final_estimate = mpc.gripObserver() ? mpc.gripObserver()->estimate() : 1.0;
   lap.final_planned_grip = mpc.plannedGripScale();
+  MpcCurv next_line(f.vehicle, ref, o.mpc);
+  next_line.continueCommandsOf(mpc);
+  lap.next_line_planned_grip = next_line.plannedGripScale();
+  MpcOptions other = o.mpc;
+  other.grip_scale = 0.8;
+  MpcCurv other_belief(f.vehicle, ref, other);
+  other_belief.continueCommandsOf(mpc);
+  lap.other_belief_planned_grip = other_belief.plannedGripScale();
   return lap;
 }
 
@@ -190,12 +264,24 @@ TEST(MpcGripObserver, LearnsTenPercentLessGripOnTheFullPlantWithinALap) {
   const ObservedLap lap = observedLap(weaker, true);
   ASSERT_EQ(lap.result.status, SimStatus::Completed) << lap.result.message;
   EXPECT_NEAR(lap.final_estimate, 0.9, 0.03);
-  EXPECT_NEAR(lap.final_planned_grip, lap.final_estimate, 1e-12);
+  EXPECT_NEAR(lap.final_planned_grip, lap.final_estimate - 0.02, 1e-12);
   EXPECT_GT(lap.first_below_s, 0.0);
-  // Learnt in the lap's first 20 s: the observer takes samples only where |T| <= 0.15, which on
-  // this line (the paper model's) the car reaches at 11.9 s.
+  // Learnt within the lap (21 s): the observer takes samples only where |T| <= 0.15, which on
+  // this line (the paper model's) the car holds long enough first at about 12 s.
   EXPECT_LT(lap.first_below_s, 15.0);
   EXPECT_LE(lap.result.max_track_violation_m, 0.1);
+  // runClosedLoop (pitwall sim, sim jobs) reports the same in the result.
+  ClosedLoopOptions through = flyingFullPlantLap(true);
+  through.plant_vehicle = weaker;
+  const SimResult reported = runClosedLoop(fsg().track, fsg().vehicle, fsg().line, through);
+  ASSERT_TRUE(reported.learnt_grip.has_value());
+  EXPECT_EQ(reported.learnt_grip->planned_grip_scale, lap.final_planned_grip);
+  EXPECT_EQ(reported.learnt_grip->estimate, lap.final_estimate);
+  EXPECT_GT(reported.learnt_grip->samples, 40);
+  EXPECT_TRUE(reported.learnt_grip->determined);
+  // The next race line keeps what was learnt; a controller told another grip keeps its own.
+  EXPECT_EQ(lap.next_line_planned_grip, lap.final_planned_grip);
+  EXPECT_EQ(lap.other_belief_planned_grip, 0.8);
   std::printf("grip 0.9: estimate %.4f, below 1 from t = %.2f s, lap %.3f s, excess %.3f m\n",
               lap.final_estimate, lap.first_below_s, lap.result.lap_times_s[0],
               lap.result.max_track_violation_m);

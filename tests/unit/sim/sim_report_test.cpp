@@ -52,6 +52,16 @@ TEST(SimReport, SummaryJsonHasTheFields) {
   EXPECT_EQ(j["steps"], 20);
   EXPECT_NEAR(j["sim_time_s"].get<double>(), 0.5, 1e-9);
   EXPECT_FALSE(j.contains("off_track"));
+  EXPECT_FALSE(j.contains("learnt_grip"));  // no grip observer
+
+  result.learnt_grip = SimResult::LearntGrip{0.91, 0.91, 33000.0, 2257, true};
+  const nlohmann::json learnt = simSummaryJson(result)["learnt_grip"];
+  EXPECT_EQ(learnt["samples"], 2257);
+  EXPECT_EQ(learnt["determined"], true);
+  EXPECT_DOUBLE_EQ(learnt["planned_grip_scale"].get<double>(), 0.91);
+  EXPECT_DOUBLE_EQ(learnt["estimate"].get<double>(), 0.91);
+  EXPECT_DOUBLE_EQ(learnt["information"].get<double>(), 33000.0);
+  result.learnt_grip.reset();
 
   result.off_track = OffTrackEvent{1.0, 2.0, 3.0, 4.0, 0.2, true};
   result.status = SimStatus::OffTrack;
