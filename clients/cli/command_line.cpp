@@ -24,6 +24,8 @@ CommandLine::CommandLine(const std::vector<std::string>& args,
       key = key.substr(0, eq);
     }
     if (contains(flags, key)) {
+      // --flag=value would be read as the flag whatever the value says (--no-terminal=false).
+      if (inline_value) throw UsageError("--" + key + " takes no value, got --" + a.substr(2));
       flags_set_.push_back(key);
       continue;
     }

@@ -60,16 +60,27 @@ GripObserver::ModelPoint GripObserver::modelPoint(const CarState& c) const {
 }
 
 void GripObserver::add(const CarState& state) {
-  if (count_ > 0) {
-    const double step = state.time - window_[4].time;
-    if (!(std::fabs(step - dt_) <= settings_.spacing_tolerance * dt_)) count_ = 0;
-    // The sums forget with time, whether or not this state gives a sample: an old corner does
-    // not keep its weight through a straight.
-    if (step > 0.0 && std::isfinite(step)) {
-      const double keep = std::exp(-step / settings_.time_constant_s);
+  // The sums forget with time, whether or not this state gives a sample and across a restarted
+  // window (a stop, a gap in the states): an old corner does not keep its weight through a
+  // straight or a dropout.
+  if (has_last_time_) {
+    const double elapsed = state.time - last_time_;
+    if (elapsed > 0.0 && std::isfinite(elapsed)) {
+      const double keep = std::exp(-elapsed / settings_.time_constant_s);
       s_pp_ *= keep;
       s_py_ *= keep;
     }
+  }
+  if (std::isfinite(state.time)) {
+    last_time_ = state.time;
+    has_last_time_ = true;
+  }
+  // Once the sums no longer tell the grip, the count starts again: the next corner's first
+  // windows (a turn-in, which reads low) must not decide alone.
+  if (s_pp_ < settings_.min_information) recent_samples_ = 0;
+  if (count_ > 0) {
+    const double step = state.time - window_[4].time;
+    if (!(std::fabs(step - dt_) <= settings_.spacing_tolerance * dt_)) count_ = 0;
   }
   for (int i = 0; i < 4; ++i) window_[i] = window_[i + 1];
   window_[4] = modelPoint(state);
@@ -120,10 +131,11 @@ void GripObserver::addSample() {
   s_pp_ += pp;
   s_py_ += py;
   ++samples_;
+  ++recent_samples_;
 }
 
 bool GripObserver::determined() const {
-  return s_pp_ >= settings_.min_information && samples_ >= settings_.min_samples &&
+  return s_pp_ >= settings_.min_information && recent_samples_ >= settings_.min_samples &&
          std::isfinite(s_py_ / s_pp_);
 }
 

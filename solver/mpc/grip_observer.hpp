@@ -38,12 +38,12 @@ struct GripObserverSettings {
   // Enough cornering to tell the grip: the weighted sum of phi^2 [(m/s^2)^2 samples], about
   // one second of cornering at 5 m/s^2 of lateral tyre force.
   double min_information = 1000.0;
-  // and at least this many samples: the first windows of a hard corner read low (a turn-in,
-  // before the car settles into the corner). On the full plant at the file's grip the first
-  // 10-30 samples after a flying start read 0.95-0.97 and, counted, moved 9 of the 46 FS runs of
-  // seed 1 with 0 and 10 samples, one with 25; with 40 none of 92 (seeds 1 and 2). It costs
-  // learning from rest (the outside plant at 0.9 of the grip, FSG, rates: learnt at 7.6 s
-  // against 3.2 s with none).
+  // and at least this many samples since the sums last held less: the first windows of a hard
+  // corner read low (a turn-in, before the car settles into the corner). On the full plant at the
+  // file's grip the first 10-30 samples after a flying start read 0.95-0.97 and, counted, moved 9
+  // of the 46 FS runs of seed 1 with 0 and 10 samples, one with 25; with 40 none of 92 (seeds 1 and
+  // 2). It costs learning from rest (the outside plant at 0.9 of the grip, FSG, rates: learnt
+  // at 7.6 s against 3.2 s with none).
   int min_samples = 40;
   // The belief moves off 1 once the estimate falls below act_below, and back to 1 once it rises
   // above release_above: a car at its file's grip (whose estimate scatters around 1 by what the
@@ -76,7 +76,7 @@ class GripObserver {
   void restartWindow() { count_ = 0; }
 
   // Whether the sums tell the grip: at least min_information of phi^2 in them and min_samples
-  // samples taken.
+  // samples taken since they last held less.
   bool determined() const;
   // S_phi,y / S_phi,phi, relative to the model's grip; 1 while not determined().
   double estimate() const;
@@ -105,7 +105,10 @@ class GripObserver {
   std::array<ModelPoint, 5> window_{};
   int count_ = 0;  // states in the window (<= 5), the newest at window_[4]
   double s_pp_ = 0.0, s_py_ = 0.0;
-  int samples_ = 0;
+  int samples_ = 0;         // all samples taken
+  int recent_samples_ = 0;  // since the sums last fell below min_information
+  bool has_last_time_ = false;
+  double last_time_ = 0.0;  // of the last state: the sums forget from it
   double belief_ = 1.0;
 };
 

@@ -778,7 +778,8 @@ void MpcCurv::continueCommandsOf(const MpcCurv& previous) {
   // The car's grip does not change with its line: what was learnt carries over (to a
   // controller of the same car and believed grip, as the car binary's next line is).
   if (grip_observer_ && previous.grip_observer_ &&
-      previous.options_.grip_scale == options_.grip_scale && previous.options_.dt == options_.dt) {
+      previous.options_.grip_scale == options_.grip_scale && previous.options_.dt == options_.dt &&
+      previous.options_.model == options_.model) {
     *grip_observer_ = *previous.grip_observer_;
     believeGrip(grip_observer_->belief());
   }

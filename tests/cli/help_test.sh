@@ -34,6 +34,12 @@ err=$("$pitwall" lto --bogus 2>&1 >/dev/null); rc=$?
 set -e
 [ $rc -eq 2 ] || fail "lto --bogus exit $rc"
 echo "$err" | grep -q -- "--bogus" || fail "lto --bogus does not name the option: $err"
+# A flag given a value is refused, not read as the flag (--grip-observer=off would turn it on).
+set +e
+err=$("$pitwall" sim --track t --raceline r --grip-observer=off 2>&1 >/dev/null); rc=$?
+set -e
+[ $rc -eq 2 ] || fail "sim --grip-observer=off exit $rc"
+echo "$err" | grep -q -- "takes no value" || fail "sim --grip-observer=off: $err"
 
 version=$("$pitwall" --version) || fail "--version exit $?"
 echo "$version" | grep -Eqx '[0-9]+\.[0-9]+\.[0-9]+\+[0-9A-Za-z.-]+' || fail "--version prints '$version'"

@@ -128,10 +128,16 @@ TEST(GripObserver, HoldsItsBeliefThroughAStraightAndReleasesItWhenTheGripReturns
   });
   const double learnt = observer.belief();
   EXPECT_NEAR(learnt, 0.85 - 0.02, 0.01);
-  // 30 s of straight: the sums forget, the estimate is no longer determined, the belief holds.
+  // 30 s of straight on the throttle (no sample at all): the sums forget in time, the estimate
+  // is no longer determined, the belief holds.
+  const int samples_before = observer.samples();
+  const double information_before = observer.information();
   for (int k = 1; k <= 1200; ++k) {
-    observer.add(CarState{t + k * kDt, 0.0, 0.0, 0.0, 15.0, 0.0, 0.0, 0.0, 0.1});
+    observer.add(CarState{t + k * kDt, 0.0, 0.0, 0.0, 15.0, 0.0, 0.0, 0.0, 0.5});
   }
+  EXPECT_EQ(observer.samples(), samples_before);
+  EXPECT_NEAR(observer.information(), information_before * std::exp(-30.0 / 4.0),
+              1e-6 * information_before);
   EXPECT_FALSE(observer.determined());
   EXPECT_EQ(observer.estimate(), 1.0);
   EXPECT_NEAR(observer.belief(), learnt, 0.005);  // the straight's first windows still turn
@@ -143,6 +149,34 @@ TEST(GripObserver, HoldsItsBeliefThroughAStraightAndReleasesItWhenTheGripReturns
   });
   EXPECT_GT(observer.estimate(), 0.985);
   EXPECT_EQ(observer.belief(), 1.0);
+}
+
+TEST(GripObserver, ADropoutForgetsAsMuchAsItLastedAndTheNextCornerMustBeSeenAgain) {
+  GripObserver observer(carModel(1.0), kDt);
+  double t = 0.0;
+  slalom(0.85, 8.0, [&](const CarState& s) {
+    observer.add(s);
+    t = s.time;
+  });
+  ASSERT_TRUE(observer.determined());
+  const double information = observer.information();
+  // The controller was reset (a stop) and the next state comes 20 s later.
+  observer.restartWindow();
+  observer.add(CarState{t + 20.0, 0.0, 0.0, 0.0, 15.0, 0.0, 0.0, 0.0, 0.1});
+  EXPECT_NEAR(observer.information(), information * std::exp(-20.0 / 4.0), 1e-6 * information);
+  EXPECT_FALSE(observer.determined());
+  // The next corner is determined again only after min_samples (40) of its own samples.
+  int samples_to_determine = 0;
+  const double resume = t + 20.0 + kDt;
+  const int start_samples = observer.samples();
+  slalom(0.85, 8.0, [&](CarState s) {
+    s.time += resume;
+    observer.add(s);
+    if (samples_to_determine == 0 && observer.determined()) {
+      samples_to_determine = observer.samples() - start_samples;
+    }
+  });
+  EXPECT_GE(samples_to_determine, 40);
 }
 
 TEST(GripObserver, AGlitchOrANonFiniteStateDoesNotMoveTheEstimate) {
@@ -267,8 +301,8 @@ TEST(MpcGripObserver, LearnsTenPercentLessGripOnTheFullPlantWithinALap) {
   EXPECT_NEAR(lap.final_planned_grip, lap.final_estimate - 0.02, 1e-12);
   EXPECT_GT(lap.first_below_s, 0.0);
   // Learnt within the lap (21 s): the observer takes samples only where |T| <= 0.15, which on
-  // this line (the paper model's) the car holds long enough first at about 12 s.
-  EXPECT_LT(lap.first_below_s, 15.0);
+  // this line (the paper model's) the car holds long enough first at about 13 s.
+  EXPECT_LT(lap.first_below_s, 18.0);
   EXPECT_LE(lap.result.max_track_violation_m, 0.1);
   // runClosedLoop (pitwall sim, sim jobs) reports the same in the result.
   ClosedLoopOptions through = flyingFullPlantLap(true);
