@@ -5,6 +5,7 @@
 
 #include "solver/model/bicycle_model.hpp"
 #include "solver/model/model_state.hpp"
+#include "solver/vehicle/tyre_grip.hpp"
 
 namespace pitwall {
 namespace {
@@ -22,19 +23,13 @@ Accelerations modelAccelerations(const VehicleParams& p, const CarState& c) {
 
 constexpr double kGripStep = 1e-3;  // of g, for phi by central differences
 
-VehicleParams withGrip(VehicleParams p, double scale) {
-  p.tire_front.D *= scale;
-  p.tire_rear.D *= scale;
-  return p;
-}
-
 }  // namespace
 
 GripObserver::GripObserver(const VehicleParams& model, double dt,
                            const GripObserverSettings& settings)
     : model_(model),
-      model_up_(withGrip(model, 1.0 + kGripStep)),
-      model_down_(withGrip(model, 1.0 - kGripStep)),
+      model_up_(withTyreGripScaled(model, 1.0 + kGripStep)),
+      model_down_(withTyreGripScaled(model, 1.0 - kGripStep)),
       dt_(dt),
       settings_(settings),
       yaw_weight_(model.yaw_inertia / (model.mass * 0.5 * (model.lf + model.lr))) {}
@@ -45,8 +40,8 @@ GripObserver::ModelPoint GripObserver::modelPoint(const CarState& c) const {
   m.vx = c.vx;
   m.vy = c.vy;
   m.r = c.r;
-  m.T = c.T;
-  if (!(c.vx >= settings_.min_speed_mps)) return m;
+  // A window with a state on the throttle, or slow, gives no sample: no model evaluations.
+  if (!(c.vx >= settings_.min_speed_mps) || !(std::fabs(c.T) <= settings_.max_throttle)) return m;
   const Accelerations up = modelAccelerations(model_up_, c);
   const Accelerations down = modelAccelerations(model_down_, c);
   const Accelerations at = modelAccelerations(model_, c);
@@ -100,7 +95,7 @@ void GripObserver::add(const CarState& state) {
 
 void GripObserver::addSample() {
   for (const ModelPoint& m : window_) {
-    if (!m.usable || !(std::fabs(m.T) <= settings_.max_throttle)) return;
+    if (!m.usable) return;
   }
   // Simpson's rule over the four periods, divided by their length: mean accelerations.
   constexpr std::array<double, 5> kSimpson = {1.0 / 12, 4.0 / 12, 2.0 / 12, 4.0 / 12, 1.0 / 12};

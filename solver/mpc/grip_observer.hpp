@@ -90,9 +90,9 @@ class GripObserver {
  private:
   // The model at one state: its accelerations a(1) and their derivatives phi in g.
   struct ModelPoint {
-    double time = 0.0, vx = 0.0, vy = 0.0, r = 0.0, T = 0.0;
+    double time = 0.0, vx = 0.0, vy = 0.0, r = 0.0;
     double a_vy = 0.0, a_r = 0.0, phi_vy = 0.0, phi_r = 0.0;
-    bool usable = false;  // fast enough, finite
+    bool usable = false;  // fast enough, off the throttle, finite
   };
   ModelPoint modelPoint(const CarState& state) const;
   void addSample();

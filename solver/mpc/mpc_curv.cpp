@@ -5,12 +5,14 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <utility>
 
 #include "solver/model/constraints.hpp"
 #include "solver/model/jet.hpp"
 #include "solver/model/powertrain.hpp"
 #include "solver/mpc/rk4_step.hpp"
 #include "solver/track/periodic_coordinate.hpp"
+#include "solver/vehicle/tyre_grip.hpp"
 
 namespace pitwall {
 namespace {
@@ -54,9 +56,7 @@ VehicleParams withGripScale(VehicleParams v, double grip_scale) {
   if (!(grip_scale > 0.0 && grip_scale <= 1.5)) {
     throw std::invalid_argument("MpcOptions::grip_scale must be in (0, 1.5]");
   }
-  v.tire_front.D *= grip_scale;
-  v.tire_rear.D *= grip_scale;
-  return v;
+  return withTyreGripScaled(std::move(v), grip_scale);
 }
 
 VehicleParams withWheelInertia(VehicleParams v, bool on) {
