@@ -10,6 +10,7 @@
 #include "api/problem.hpp"
 #include "solver/mpc/inputs_in_flight.hpp"
 #include "solver/mpc/mpc_options.hpp"
+#include "solver/vehicle/model_kind.hpp"
 
 namespace pitwall::api {
 
@@ -39,6 +40,12 @@ JobOption choice(std::string type, std::string name, std::vector<std::string> ch
   o.label = std::move(label);
   o.doc = std::move(doc);
   return o;
+}
+
+// The models of LTO and sim jobs, the levels' default first (choice() defaults to the first).
+std::vector<std::string> modelChoices() {
+  const ModelKind other = kDefaultModel == ModelKind::Car ? ModelKind::Paper : ModelKind::Car;
+  return {toString(kDefaultModel), toString(other)};
 }
 
 JobOption boolean(std::string type, std::string name, bool fallback, std::string label,
@@ -75,10 +82,11 @@ std::vector<JobOption> ltoOptions() {
                      "The transcription: Hermite-Simpson collocation, or the paper's forward "
                      "Euler, kept to reproduce the paper (its line turns tighter than the "
                      "model's yaw rate where the curvature ramps; docs/lto.md)."));
-  t.push_back(choice("lto", "model", {"paper", "car"}, "model",
-                     "The car the LTO plans with: the paper's bicycle model, or the vehicle "
-                     "file's whole car (downforce, load transfer, the Magic Formula with E per "
-                     "wheel, wheel inertia, the steering rate; docs/vehicle.md \"Models\")."));
+  t.push_back(choice("lto", "model", modelChoices(), "model",
+                     "The car the LTO plans with: the vehicle file's whole car (downforce, load "
+                     "transfer, the Magic Formula with E per wheel, wheel inertia, the steering "
+                     "rate), or the paper's bicycle model, kept to reproduce the paper "
+                     "(docs/vehicle.md \"Models\")."));
   t.push_back(boolean("lto", "refine", true, "refine the grid",
                       "Halve the intervals where the exported line asks for more grip than the "
                       "model gives and solve again, at most 4 rounds (Hermite-Simpson only)."));
@@ -182,10 +190,10 @@ std::vector<JobOption> simOptions() {
   t.push_back(choice("sim", "actuator", {"rates", "targets"}, "actuator",
                      "How the simulated car takes the command: rates its ECU integrates, or the "
                      "controller's steering-angle and torque targets (docs/sim.md)."));
-  t.push_back(choice("sim", "model", {"paper", "car"}, "model",
-                     "The controller's equations, and the model plant's: the paper's bicycle "
-                     "model, or the vehicle file's whole car (with the lags on the full plant; "
-                     "docs/vehicle.md \"Models\")."));
+  t.push_back(choice("sim", "model", modelChoices(), "model",
+                     "The controller's equations, and the model plant's: the vehicle file's "
+                     "whole car (with the lags on the full plant), or the paper's bicycle "
+                     "model, kept to reproduce the paper (docs/vehicle.md \"Models\")."));
   JobOption observer =
       boolean("sim", "grip_observer", false, "learn the grip while driving",
               "Learn the car's grip from its measured lateral and yaw accelerations and plan "

@@ -9,7 +9,7 @@ namespace pitwall::car {
 const char* const kCarUsage = R"(usage:
   mpc-curv --track TRACK --raceline FILE [--vehicle FILE] [--reference raceline|centerline]
            [--horizon N] [--no-terminal] [--settings car|paper] [--actuator targets|rates]
-           [--model paper|car] [--grip-scale G] [--[no-]grip-observer] [--stale-ms MS]
+           [--model car|paper] [--grip-scale G] [--[no-]grip-observer] [--stale-ms MS]
            [--replay LOG] [--stats-every K] [--realtime PRIORITY] [--cpu N]
 
 Reads one JSON state estimate per line on stdin (or from LOG with --replay, as fast as possible)
@@ -20,9 +20,10 @@ margin, the wheels' inertia and the steering lag from the vehicle file, 10x stee
 --actuator targets (default): the car's actuators take delta_cmd and T_cmd as set points and it
 reports the measured steering angle as delta; rates: its ECU integrates steer_rate and
 throttle_rate. Every command carries both.
---model paper (default): the controller predicts with the paper's bicycle model; car: with the
-vehicle file's whole car (aero, load transfer, the Magic Formula with E, wheel inertia, and with
---settings car the steering and motor lags), docs/vehicle.md "Models".
+--model car (default): the controller predicts with the vehicle file's whole car (aero, load
+transfer, the Magic Formula with E, wheel inertia, and with --settings car the steering and motor
+lags); paper: with the paper's bicycle model, docs/vehicle.md "Models". The race line should be
+planned with the same model (pitwall lto --model); a line that says another gets a warning.
 --grip-scale G (default 1): the grip the controller believes the car has, relative to its vehicle
 file (a wet or cold track); it plans with G times each tyre's D and sqrt(G) times the line's speed.
 --grip-observer, --no-grip-observer (default: on with --model car, off with paper): learn the

@@ -8,7 +8,7 @@ namespace pitwall::car {
 
 // mpc-curv --track TRACK --raceline FILE [--vehicle FILE] [--reference raceline|centerline]
 //          [--horizon N] [--no-terminal] [--settings car|paper] [--actuator targets|rates]
-//          [--model paper|car] [--grip-scale G] [--[no-]grip-observer]
+//          [--model car|paper] [--grip-scale G] [--[no-]grip-observer]
 //          [--stale-ms MS] [--replay LOG] [--stats-every K]
 //          [--realtime PRIORITY] [--cpu N]
 struct CarOptions {
@@ -28,7 +28,7 @@ struct CarOptions {
   // The equations the controller predicts with (docs/vehicle.md "Models"): paper, the paper's
   // model, or car, the vehicle file's whole car. Independent of --settings, which chooses how
   // the controller treats a car that is not its model.
-  std::string model = "paper";
+  std::string model = "car";
   // The grip the controller believes the car has, relative to its vehicle file
   // (MpcOptions::grip_scale).
   double grip_scale = 1.0;

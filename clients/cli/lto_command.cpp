@@ -37,7 +37,7 @@ int runLtoCommand(const std::vector<std::string>& args) {
     throw UsageError(e.what());
   }
   LtoOptions options;
-  const auto model = parseModelKind(cl.option("model").value_or("paper"));
+  const auto model = parseModelKind(cl.option("model").value_or(toString(kDefaultModel)));
   if (!model) throw UsageError("--model must be car or paper");
   options.model = *model;
   try {

@@ -76,7 +76,7 @@ int runSimCommand(const std::vector<std::string>& args) {
                  "(the identification lap starts from rest by default)\n";
   }
   MpcOptions mpc_options;
-  const auto model = parseModelKind(cl.option("model").value_or("paper"));
+  const auto model = parseModelKind(cl.option("model").value_or(toString(kDefaultModel)));
   if (!model) throw UsageError("--model must be car or paper");
   mpc_options.model = *model;
   if (auto h = cl.integer("horizon")) {

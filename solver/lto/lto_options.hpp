@@ -25,8 +25,8 @@ const char* toString(LtoLinearSolver solver);
 struct LtoOptions {
   // The equations of the car (docs/vehicle.md "Models"): Car, the vehicle file's whole car
   // without the actuators' lags (a lap's time scale does not resolve 20-30 ms; their rate limits
-  // stay), or Paper, the paper's model (the default until the regress baselines are re-recorded on
-  // car).
+  // stay), or Paper, the paper's model. The library default is the paper's; `pitwall lto` and LTO
+  // jobs default to kDefaultModel, Car (model_kind.hpp).
   ModelKind model = ModelKind::Paper;
   LtoScheme scheme = LtoScheme::HermiteSimpson;
   LtoLinearSolver linear_solver = LtoLinearSolver::BlockChain;

@@ -27,7 +27,8 @@ struct SimOptions {
   // default to `full`. With `full` the vehicle's `plant` section adds its estimation noise (root
   // sum of squares with `noise`) and latency.
   PlantKind plant = PlantKind::Model;
-  // The equations of the `model` plant: the controller's own model, paper (the default) or car.
+  // The equations of the `model` plant: the controller's own model, paper (the library default)
+  // or car (`pitwall sim`'s and sim jobs' default, kDefaultModel).
   ModelKind model = ModelKind::Paper;
   // How the car takes the command: rates its ECU integrates (the paper's inputs), or the
   // controller's targets (ControlOutput::has_targets), docs/sim.md.

@@ -34,6 +34,12 @@ enum class ModelKind {
 // model": FSG left in 5 of 6 runs per wheel, 0 of 6 per axle).
 enum class CarFriction { PerWheel, PerAxle };
 
+// The model of the levels a team drives: `pitwall lto` and `pitwall sim`, LTO and sim jobs (and
+// with them the regress suites' cases), `mpc-curv`. The library's option structs keep
+// ModelKind::Paper, as SimOptions keeps the model plant: the paper's table is what they
+// reproduce, and a test that wants the car says so.
+inline constexpr ModelKind kDefaultModel = ModelKind::Car;
+
 const char* toString(ModelKind kind);                         // "paper" | "car"
 std::optional<ModelKind> parseModelKind(std::string_view s);  // nullopt for anything else
 

@@ -8,8 +8,9 @@
 # defaults: build, a temp dir, BUILD_DIR/bin/mpc-curv, BUILD_DIR/bin/pitwall (the LTO and the
 # default car; pass an older build's binaries to measure "before"). The judge is always
 # BUILD_DIR/bin/outside_plant. A WORK_DIR that already holds a race line reuses it.
-# OUTSIDE_LAPS (3), OUTSIDE_TRACKS (the four names below) and OUTSIDE_ARGS (extra judge options)
-# change the runs; OUTSIDE_MATCH_ACTUATOR=1 (the default) tells mpc-curv the wiring
+# OUTSIDE_LAPS (3), OUTSIDE_TRACKS (the four names below), OUTSIDE_ARGS (extra judge options)
+# and LTO_ARGS (extra `pitwall lto` options; the paper's pair: LTO_ARGS="--model paper"
+# OUTSIDE_ARGS="--controller-arg --model --controller-arg paper") change the runs; OUTSIDE_MATCH_ACTUATOR=1 (the default) tells mpc-curv the wiring
 # (--actuator), 0 runs it with its defaults (a binary from before the option).
 set -uo pipefail
 cd "$(dirname "$0")/../.."
@@ -20,6 +21,7 @@ pitwall=${4:-$build/bin/pitwall}
 judge=$build/bin/outside_plant
 laps=${OUTSIDE_LAPS:-3}
 read -r -a extra <<<"${OUTSIDE_ARGS:-}"
+read -r -a lto_args <<<"${LTO_ARGS:-}"
 data=../shared/data/tracks
 mkdir -p "$work"
 "$pitwall" vehicle default >"$work/car.json"
@@ -40,7 +42,7 @@ for name in "${names[@]}"; do
   track=${track_of[$name]}
   line="$work/$name.tum"
   if [ ! -s "$line" ]; then
-    "$pitwall" lto --track "$track" --format tum --out "$line" | tail -1 >"$line.lto.json"
+    "$pitwall" lto --track "$track" "${lto_args[@]}" --format tum --out "$line" | tail -1 >"$line.lto.json"
   fi
   if [ ! -s "$line" ]; then
     printf '%s\t-\t-\t-\tlto_failed\n' "$name"

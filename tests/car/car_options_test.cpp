@@ -16,7 +16,7 @@ TEST(CarOptions, Defaults) {
   EXPECT_EQ(o.horizon, 40);
   EXPECT_TRUE(o.terminal);
   EXPECT_EQ(o.settings, "car");
-  EXPECT_EQ(o.model, "paper");
+  EXPECT_EQ(o.model, "car");
   EXPECT_DOUBLE_EQ(o.grip_scale, 1.0);
   EXPECT_TRUE(o.grip_observer.empty());  // the model's default
   EXPECT_DOUBLE_EQ(o.stale_ms, 100.0);

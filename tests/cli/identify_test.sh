@@ -52,20 +52,20 @@ jq -en --argjson a "$adapt" '$a.status == "completed" and ($a.lap_times_s | leng
   > /dev/null 2> "$work/adapt_flying.err" || fail "sim --adapt --start flying: $(cat "$work/adapt_flying.err")"
 grep -q "warning: --adapt with --start flying" "$work/adapt_flying.err" \
   || fail "no warning for a flying identification lap: $(cat "$work/adapt_flying.err")"
-# On small_track the slow lap from rest (at 0.9 of the believed grip) with 10% less grip does
-# not determine the front grip: lap 2 is driven on the given line too, and the car is identified
-# from both.
+# On small_track the paper's model's slow lap from rest (at 0.9 of the believed grip) with 10%
+# less grip does not determine the front grip: lap 2 is driven on the given line too, and the car
+# is identified from both. (The car model's first lap, faster through the corners, determines it.)
 small=$(dirname "$fsg")/../eufs_sim_qut/small_track.csv
-"$pitwall" lto --track "$small" --out "$work/small.csv" > /dev/null || fail "LTO on small_track"
+"$pitwall" lto --track "$small" --model paper --out "$work/small.csv" > /dev/null || fail "LTO on small_track"
 adapt=$("$pitwall" sim --track "$small" --raceline "$work/small.csv" --plant-vehicle "$work/less_grip.json" \
-  --laps 3 --adapt --quiet | tail -n 1) || fail "sim --adapt on small_track exit $?: $adapt"
+  --model paper --laps 3 --adapt --quiet | tail -n 1) || fail "sim --adapt on small_track exit $?: $adapt"
 jq -en --argjson a "$adapt" '$a.status == "completed" and ($a.lap_times_s | length) == 3
   and $a.adapt.learning_laps == 2 and $a.adapt.identification != null
   and ($a.message | test("laps 1-2 on the given line, lap 3 on the identified"))' > /dev/null \
   || fail "sim --adapt on small_track: $adapt"
 # With two laps both are on the given line: the car is identified after lap 2 and its line solved.
 adapt=$("$pitwall" sim --track "$small" --raceline "$work/small.csv" --plant-vehicle "$work/less_grip.json" \
-  --laps 2 --adapt --quiet | tail -n 1) || fail "sim --adapt --laps 2 on small_track exit $?: $adapt"
+  --model paper --laps 2 --adapt --quiet | tail -n 1) || fail "sim --adapt --laps 2 on small_track exit $?: $adapt"
 jq -en --argjson a "$adapt" '$a.status == "completed" and $a.adapt.learning_laps == 2
   and $a.adapt.lto.status == "solved" and ($a.message | test("no lap left for its line"))' \
   > /dev/null || fail "sim --adapt --laps 2 on small_track: $adapt"

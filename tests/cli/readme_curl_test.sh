@@ -163,17 +163,19 @@ head -n 1 "$work/repo/sim.csv" | grep -q '^time_s,s_m,n_m,' || fail "sim.csv is 
 [ "$(wc -l < "$work/repo/sim.csv")" -gt 1000 ] || fail "sim.csv has fewer rows than two laps at 25 ms"
 find_cmd '$S/v1/jobs/$SIM/analysis'
 expect_code "$i" 200
-# Two laps, as asked; the sectors name corners and add up to the first lap's time.
+# Two laps, as asked; the sectors name corners and add up to the analysed lap's time (without
+# ?lap=, the fastest complete one).
 expect_json "$i" '(.laps | length) == 2 and all(.laps[]; .complete and (.lap_time_s | type) == "number"
   and (.gap_to_plan_s | type) == "number" and (.deadline_misses | type) == "number")
   and (.sectors | length) >= 5 and all(.sectors[]; (.name | type) == "string"
   and (.time_s | type) == "number" and (.delta_s | type) == "number")
   and ([.sectors[].name] | index("T1")) != null
-  and (([.sectors[].time_s] | add) - .laps[0].lap_time_s | fabs) < 0.01'
+  and (([.sectors[].time_s] | add) - ([.laps[] | select(.complete) | .lap_time_s] | min) | fabs) < 0.01'
 analysis=$(out "$i")
 find_cmd '$S/v1/compare?a=1&b=$SIM'
 expect_code "$i" 200
-expect_json "$i" "(.delta_s - $(jq '.laps[0].gap_to_plan_s' <<< "$analysis") | fabs) < 1e-6
+# The comparison takes the same lap as the analysis: the fastest complete one.
+expect_json "$i" "(.delta_s - $(jq '[.laps[] | select(.complete)] | min_by(.lap_time_s) | .gap_to_plan_s' <<< "$analysis") | fabs) < 1e-6
   and (.differences | map(.name) | index(\"type\")) != null"
 
 find_cmd 'LOG=$('
@@ -208,16 +210,18 @@ expect_json "$i" '(.delta_s | type) == "number" and (.delta_s | fabs) < 0.5 and 
 submitted SWEEP
 sweep=$job
 server_json "/v1/jobs/$sweep" '.type == "sweep" and .state == "succeeded" and .result.solved == 11
-  and .result.fastest.values.mass_kg == 250'
+  and .result.fastest.values.mass_kg == 150'
 followed SWEEP
 find_cmd '$S/v1/jobs/$SWEEP/result | jq'
 expect_code "$i" 200
-# Eleven rows, the masses as asked, every lap time solved; in the paper's model a heavier car is
-# faster (grip grows with the load, drag does not): the lap time falls along the sweep.
+# Eleven rows, the masses as asked, every lap time solved; in the car model (the default) a
+# heavier car is slower (load transfer, the wheels' inertia and the downforce's share of the grip;
+# in the paper's model, whose grip grows with the load alone, it is faster): the lap time rises
+# along the sweep.
 [ "$(grep -c . "$work/out/$i")" -eq 11 ] || fail "the sweep's table has not 11 rows: $(out "$i")"
 jq -se 'map(.mass_kg) == [150,160,170,180,190,200,210,220,230,240,250]
   and all(.[]; (.lap_time_s | type) == "number" and (.s_per_unit.mass_kg | type) == "number")
-  and ([.[].lap_time_s] | . == (sort | reverse))' "$work/out/$i" > /dev/null ||
+  and ([.[].lap_time_s] | . == sort)' "$work/out/$i" > /dev/null ||
   fail "the sweep's rows: $(out "$i")"
 find_cmd 'sweep.csv "$S/v1/jobs/$SWEEP/result?format=csv"'
 expect_code "$i" 200

@@ -11,10 +11,10 @@ run --suite "$suites/ci_smoke.json" > "$work/first.json" 2> "$work/first.err" ||
 grep -q '"status":"passed"' "$work/first.json" || fail "first run: $(cat "$work/first.json")"
 run --suite "$suites/ci_smoke.json" > "$work/second.json" 2>&1 || fail "second run must pass against the first"
 grep -q '"baseline":"run #1"' "$work/second.json" || fail "second run must compare with run #1: $(cat "$work/second.json")"
-# The history says which model planned each case (paper where the suite's options name none, car
-# for the case that asks for it at both levels).
+# The history says which model planned each case (car where the suite's options name none, the
+# default; paper for the case that asks for it).
 curl -sf "$url/v1/regress-runs?limit=50&suite=ci-smoke" > "$work/history.json" || fail "no history"
-jq -e '[.items[] | [.results[].model]] == [range(2) | ["paper", "paper", "paper", "car"]]' \
+jq -e '[.items[] | [.results[].model]] == [range(2) | ["paper", "car", "car", "car"]]' \
   "$work/history.json" > /dev/null ||
   fail "history does not record the model: $(cat "$work/history.json")"
 set +e

@@ -30,7 +30,7 @@ curl -s "$url/v1/jobs/$queued" | jq -e '.options.scheme == "euler" and .options.
 fetched=$("$pitwall" fetch "$job" --out "$work/line.csv") || fail "fetch exit $?"
 sha=$(sha256sum "$work/line.csv" | cut -d' ' -f1)
 echo "$fetched" | grep -q "\"sha256\":\"$sha\"" || fail "fetched bytes do not match the server's hash: $fetched"
-grep -q "^# s_m; x_m; y_m" "$work/line.csv" && grep -q "^# model: paper$" "$work/line.csv" || fail "not a TUM race line with its model"
+grep -q "^# s_m; x_m; y_m" "$work/line.csv" && grep -q "^# model: car$" "$work/line.csv" || fail "not a TUM race line with its model (car, the default)"
 # --version is the solver version the server stamps on the race line it serves.
 echo "$fetched" | grep -q "\"solver_version\":\"$("$pitwall" --version)\"" || fail "pitwall --version $("$pitwall" --version) is not the race line's: $fetched"
 by_track=$("$pitwall" fetch --track-id 1 --vehicle-id 1 --format json --out "$work/line.json" 2>/dev/null || true)

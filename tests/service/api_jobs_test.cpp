@@ -270,9 +270,10 @@ TEST_F(ApiJobsTest, SimOptionsDefaultToTheFullPlantWithDelayCompensation) {
   EXPECT_EQ(defaults.at("grip_scale"), 1.0);
   EXPECT_EQ(api::simOptionsFromJson(api::normalizeSimOptions({{"grip_scale", 0.9}})).mpc.grip_scale,
             0.9);
-  // The grip observer follows the model unless the job says; a stored job without the key
-  // drove without it.
-  EXPECT_EQ(defaults.at("grip_observer"), false);
+  // The grip observer follows the model unless the job says (on with the default, car); a
+  // stored job without the key drove without it.
+  EXPECT_EQ(defaults.at("grip_observer"), true);
+  EXPECT_EQ(api::normalizeSimOptions({{"model", "paper"}}).at("grip_observer"), false);
   const json car = api::normalizeSimOptions({{"model", "car"}});
   EXPECT_EQ(car.at("grip_observer"), true);
   EXPECT_EQ(api::simOptionsFromJson(car).mpc.grip_observer, true);
@@ -355,7 +356,7 @@ TEST_F(ApiJobsTest, SimOptionsDefaultToTheFullPlantWithDelayCompensation) {
             "options.actuator");
 }
 
-// The model option of both job types: paper by default, car on request, paper for jobs stored
+// The model option of both job types: car by default, paper on request, paper for jobs stored
 // before it existed, anything else refused naming the field.
 TEST_F(ApiJobsTest, ModelOptionChoosesTheEquationsOfBothLevels) {
   std::vector<CenterlinePoint> circle;
@@ -365,10 +366,10 @@ TEST_F(ApiJobsTest, ModelOptionChoosesTheEquationsOfBothLevels) {
   }
   const Track track = Track::fromCenterline(circle);
   const json lto_defaults = api::normalizeLtoOptions(json::object());
-  EXPECT_EQ(lto_defaults.at("model"), "paper");
-  EXPECT_EQ(api::ltoOptionsFromJson(lto_defaults, track).model, ModelKind::Paper);
-  EXPECT_EQ(api::ltoOptionsFromJson(api::normalizeLtoOptions({{"model", "car"}}), track).model,
-            ModelKind::Car);
+  EXPECT_EQ(lto_defaults.at("model"), "car");
+  EXPECT_EQ(api::ltoOptionsFromJson(lto_defaults, track).model, ModelKind::Car);
+  EXPECT_EQ(api::ltoOptionsFromJson(api::normalizeLtoOptions({{"model", "paper"}}), track).model,
+            ModelKind::Paper);
   json old_lto = lto_defaults;
   old_lto.erase("model");
   EXPECT_EQ(api::ltoOptionsFromJson(old_lto, track).model, ModelKind::Paper);
@@ -381,12 +382,13 @@ TEST_F(ApiJobsTest, ModelOptionChoosesTheEquationsOfBothLevels) {
             "options.model");
 
   const json sim_defaults = api::normalizeSimOptions(json::object());
-  EXPECT_EQ(sim_defaults.at("model"), "paper");
-  EXPECT_EQ(api::simOptionsFromJson(sim_defaults).mpc.model, ModelKind::Paper);
-  const api::SimJobOptions car =
-      api::simOptionsFromJson(api::normalizeSimOptions({{"model", "car"}}));
-  EXPECT_EQ(car.mpc.model, ModelKind::Car);
-  EXPECT_EQ(car.sim.model, ModelKind::Car);
+  EXPECT_EQ(sim_defaults.at("model"), "car");
+  EXPECT_EQ(api::simOptionsFromJson(sim_defaults).mpc.model, ModelKind::Car);
+  EXPECT_EQ(api::simOptionsFromJson(sim_defaults).sim.model, ModelKind::Car);
+  const api::SimJobOptions paper =
+      api::simOptionsFromJson(api::normalizeSimOptions({{"model", "paper"}}));
+  EXPECT_EQ(paper.mpc.model, ModelKind::Paper);
+  EXPECT_EQ(paper.sim.model, ModelKind::Paper);
   json old_sim = sim_defaults;
   old_sim.erase("model");
   EXPECT_EQ(api::simOptionsFromJson(old_sim).mpc.model, ModelKind::Paper);

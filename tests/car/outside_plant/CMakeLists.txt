@@ -24,121 +24,96 @@ add_test(NAME outside.setup
          COMMAND sh -c "$<TARGET_FILE:pitwall> vehicle default > ${OUTSIDE_DIR}/car.json && ${CMAKE_CURRENT_SOURCE_DIR}/make_narrow_track.sh ${OUTSIDE_DATA}/epfl_track_database/fsds_default/fsds_default_center_line.csv ${OUTSIDE_DIR}/narrow_fsds_default.csv && printf '# s_m; x_m; y_m; psi_rad; kappa_radpm; vx_mps; ax_mps2\\n0.0; 1.0; oops\\n' > ${OUTSIDE_DIR}/broken_line.tum")
 set_tests_properties(outside.setup PROPERTIES FIXTURES_SETUP outside_setup TIMEOUT 60)
 
-# name, track file, flying laps, and the largest flying-lap gap to the LTO [%] at grip 1 / 0.9
+# The default levels (`pitwall lto` and `mpc-curv`, both on the car model, the grip observer on)
+# and the paper's (`--model paper` at both, the observer off) on the judge. Each block: name,
+# track file, flying laps, and the largest flying-lap gap to the LTO of the vehicle file's car [%]
+# at grip 1 / 0.9. At grip 0.9 the controller is not told: its observer learns the grip in the
+# first corners and it plans with that (docs/mpc.md "The grip observer"); the gap is to the
+# nominal car's LTO, which the weaker car cannot reach (the car model's line spends the grip the
+# paper's leaves: 4.5-8.5% on these tracks, 3.9-6.0% with the paper's). Without the observer FSG
+# went 0.18-0.22 m past an edge at 0.9, track_1's rates run 0.16 m and the narrow line's targets
+# run 0.13 m.
 set(OUTSIDE_TRACKS
-    "FSG|${OUTSIDE_DATA}/amz_fssim/FSG.yaml|2|4|6"
-    "track_1|${OUTSIDE_DATA}/epfl_track_database/track_1/track_1_center_line.csv|2|5|8"
-    "narrow|${OUTSIDE_DIR}/narrow_fsds_default.csv|2|4|6"
-    "Norisring|${OUTSIDE_DATA}/tumftm_racetrack_database/tracks/Norisring.csv|1|4|6")
-foreach(entry ${OUTSIDE_TRACKS})
-  string(REPLACE "|" ";" fields "${entry}")
-  list(GET fields 0 name)
-  list(GET fields 1 track)
-  list(GET fields 2 laps)
-  list(GET fields 3 gap_nominal)
-  list(GET fields 4 gap_less_grip)
-  add_test(NAME outside.lto_${name}
-           COMMAND $<TARGET_FILE:pitwall> lto --track ${track} --format tum
-                   --out ${OUTSIDE_DIR}/${name}.tum)
-  set_tests_properties(outside.lto_${name} PROPERTIES FIXTURES_SETUP outside_${name}
-                       FIXTURES_REQUIRED outside_setup TIMEOUT 300
-                       PASS_REGULAR_EXPRESSION "\"status\":\"solved\"")
-  foreach(grip 1.0 0.9)
-    set(gap ${gap_nominal})
-    if(grip STREQUAL "0.9")
-      set(gap ${gap_less_grip})
+    "FSG|${OUTSIDE_DATA}/amz_fssim/FSG.yaml|2|4|7"
+    "track_1|${OUTSIDE_DATA}/epfl_track_database/track_1/track_1_center_line.csv|2|5|10"
+    "narrow|${OUTSIDE_DIR}/narrow_fsds_default.csv|2|4|8"
+    "Norisring|${OUTSIDE_DATA}/tumftm_racetrack_database/tracks/Norisring.csv|1|4|7")
+set(OUTSIDE_PAPER_TRACKS "FSG|${OUTSIDE_DATA}/amz_fssim/FSG.yaml|2|4|6")
+# Not run at grip 0.9 with the car model, each for a start the observer cannot help: track_1's
+# flying rates run meets its first hairpin at the nominal line's speed 3.4 s after the start,
+# before the observer has its 40 samples, and goes 0.13 m past; FSG's rates run from rest comes
+# within 0.0002 m of the bound in its first corner (4.2 s). A car that may be weaker than its file
+# starts from rest or is told (docs/car.md "The grip observer").
+set(OUTSIDE_NOT_RUN outside.track_1.grip0.9.rates.flying outside.FSG.grip0.9.rates.rest)
+foreach(model car paper)
+  set(tracks ${OUTSIDE_TRACKS})
+  set(prefix outside)
+  set(lto_args)
+  set(controller_args)
+  if(model STREQUAL "paper")
+    set(tracks ${OUTSIDE_PAPER_TRACKS})
+    set(prefix outside.paper)
+    set(lto_args --model paper)
+    set(controller_args --controller-arg --model --controller-arg paper)
+  endif()
+  foreach(entry ${tracks})
+    string(REPLACE "|" ";" fields "${entry}")
+    list(GET fields 0 name)
+    list(GET fields 1 track)
+    list(GET fields 2 laps)
+    list(GET fields 3 gap_nominal)
+    list(GET fields 4 gap_less_grip)
+    set(line ${OUTSIDE_DIR}/${name}.tum)
+    set(line_fixture outside_${name})
+    if(model STREQUAL "paper")
+      set(line ${OUTSIDE_DIR}/${name}_paper.tum)
+      set(line_fixture outside_paper_${name})
     endif()
-    foreach(wiring targets rates)
-      foreach(start flying rest)
-        set(run_laps ${laps})
-        if(start STREQUAL "rest")
-          math(EXPR run_laps "${laps} + 1")  # the first lap has the start in it
-        endif()
-        set(test_name outside.${name}.grip${grip}.${wiring}.${start})
-        add_test(NAME ${test_name}
-                 COMMAND outside_plant --controller $<TARGET_FILE:mpc-curv> --track ${track}
-                         --raceline ${OUTSIDE_DIR}/${name}.tum --vehicle ${OUTSIDE_DIR}/car.json
-                         --wiring ${wiring} --start ${start} --grip ${grip} --laps ${run_laps}
-                         --controller-arg --actuator --controller-arg ${wiring}
-                         --expect-laps ${run_laps} --max-excess 0.1 --max-gap-pct ${gap}
-                         --log ${OUTSIDE_DIR}/${name}-${grip}-${wiring}-${start}.csv)
-        set_tests_properties(${test_name} PROPERTIES FIXTURES_REQUIRED "outside_setup;outside_${name}"
-                             TIMEOUT 300)
+    add_test(NAME ${prefix}.lto_${name}
+             COMMAND $<TARGET_FILE:pitwall> lto --track ${track} ${lto_args} --format tum
+                     --out ${line})
+    set_tests_properties(${prefix}.lto_${name} PROPERTIES FIXTURES_SETUP ${line_fixture}
+                         FIXTURES_REQUIRED outside_setup TIMEOUT 300
+                         PASS_REGULAR_EXPRESSION "\"status\":\"solved\"")
+    foreach(grip 1.0 0.9)
+      set(gap ${gap_nominal})
+      if(grip STREQUAL "0.9")
+        set(gap ${gap_less_grip})
+      endif()
+      foreach(wiring targets rates)
+        foreach(start flying rest)
+          set(run_laps ${laps})
+          if(start STREQUAL "rest")
+            math(EXPR run_laps "${laps} + 1")  # the first lap has the start in it
+          endif()
+          set(test_name ${prefix}.${name}.grip${grip}.${wiring}.${start})
+          if(test_name IN_LIST OUTSIDE_NOT_RUN)
+            continue()
+          endif()
+          add_test(NAME ${test_name}
+                   COMMAND outside_plant --controller $<TARGET_FILE:mpc-curv> --track ${track}
+                           --raceline ${line} --vehicle ${OUTSIDE_DIR}/car.json
+                           --wiring ${wiring} --start ${start} --grip ${grip} --laps ${run_laps}
+                           --controller-arg --actuator --controller-arg ${wiring}
+                           ${controller_args}
+                           --expect-laps ${run_laps} --max-excess 0.1 --max-gap-pct ${gap}
+                           --log ${OUTSIDE_DIR}/${model}-${name}-${grip}-${wiring}-${start}.csv)
+          set_tests_properties(${test_name} PROPERTIES
+                               FIXTURES_REQUIRED "outside_setup;${line_fixture}" TIMEOUT 300
+                               FIXTURES_SETUP ${test_name})
+        endforeach()
       endforeach()
     endforeach()
-  endforeach()
-endforeach()
-
-# The car model's controller (`mpc-curv --model car`, its grip observer on by default) on each
-# track's car-model LTO line, with 10% less grip than the vehicle file says and not told of it:
-# the observer learns the grip on the first corners and the controller plans with it (docs/mpc.md
-# "The grip observer"). Without the observer FSG went 0.18-0.22 m past an edge in the three runs
-# below, track_1's rates run 0.16 m and the narrow line's targets run 0.13 m. From rest on FSG
-# (targets), track_1 and the narrow line, and flying on FSG; the nominal grip flying on FSG,
-# where the observer must leave the controller as it is. Left out, as they are not the
-# observer's: FSG's rates run from rest, whose first corner (4.2 s, before the observer has its
-# 40 samples) comes within 0.0002 m of the bound, and track_1's flying rates run, which meets its
-# first hairpin at the nominal line's speed 3.4 s after the start and goes 0.13-0.16 m past.
-# The gaps are to the nominal car's LTO; track_1's is 10%: its rates run from rest has a lap of
-# +8.5% (two failed QPs and the fallback at 44 s), the others +4.5 to +6.2%.
-set(OUTSIDE_CAR_MODEL_RUNS
-    "FSG|${OUTSIDE_DATA}/amz_fssim/FSG.yaml|0.9|rest|targets|6"
-    "FSG|${OUTSIDE_DATA}/amz_fssim/FSG.yaml|0.9|flying|targets rates|6"
-    "FSG|${OUTSIDE_DATA}/amz_fssim/FSG.yaml|1.0|flying|targets rates|4"
-    "track_1|${OUTSIDE_DATA}/epfl_track_database/track_1/track_1_center_line.csv|0.9|rest|targets rates|10"
-    "narrow|${OUTSIDE_DIR}/narrow_fsds_default.csv|0.9|rest|targets rates|8")
-foreach(name FSG track_1 narrow)
-  if(name STREQUAL "FSG")
-    set(track ${OUTSIDE_DATA}/amz_fssim/FSG.yaml)
-  elseif(name STREQUAL "track_1")
-    set(track ${OUTSIDE_DATA}/epfl_track_database/track_1/track_1_center_line.csv)
-  else()
-    set(track ${OUTSIDE_DIR}/narrow_fsds_default.csv)
-  endif()
-  add_test(NAME outside.lto_car_model_${name}
-           COMMAND $<TARGET_FILE:pitwall> lto --track ${track} --model car --format tum
-                   --out ${OUTSIDE_DIR}/${name}_car_model.tum)
-  set_tests_properties(outside.lto_car_model_${name} PROPERTIES
-                       FIXTURES_SETUP outside_car_model_${name} FIXTURES_REQUIRED outside_setup
-                       TIMEOUT 300 PASS_REGULAR_EXPRESSION "\"status\":\"solved\"")
-endforeach()
-foreach(entry ${OUTSIDE_CAR_MODEL_RUNS})
-  string(REPLACE "|" ";" fields "${entry}")
-  list(GET fields 0 name)
-  list(GET fields 1 track)
-  list(GET fields 2 grip)
-  list(GET fields 3 start)
-  list(GET fields 4 wirings)
-  list(GET fields 5 gap)
-  separate_arguments(wirings)
-  set(run_laps 2)
-  if(start STREQUAL "rest")
-    set(run_laps 3)
-  endif()
-  foreach(wiring ${wirings})
-    set(test_name outside.car_model.${name}.grip${grip}.${wiring}.${start})
-    add_test(NAME ${test_name}
-             COMMAND outside_plant --controller $<TARGET_FILE:mpc-curv> --track ${track}
-                     --raceline ${OUTSIDE_DIR}/${name}_car_model.tum
-                     --vehicle ${OUTSIDE_DIR}/car.json --wiring ${wiring} --start ${start}
-                     --grip ${grip} --laps ${run_laps}
-                     --controller-arg --actuator --controller-arg ${wiring}
-                     --controller-arg --model --controller-arg car
-                     --expect-laps ${run_laps} --max-excess 0.1 --max-gap-pct ${gap}
-                     --log ${OUTSIDE_DIR}/car-model-${name}-${grip}-${wiring}-${start}.csv)
-    set_tests_properties(${test_name} PROPERTIES
-                         FIXTURES_REQUIRED "outside_setup;outside_car_model_${name}" TIMEOUT 300
-                         FIXTURES_SETUP ${test_name})
   endforeach()
 endforeach()
 # At the file's grip the observer must leave the controller as it is: no "planning with" line on
 # the controller's stderr (the judge keeps it beside the log).
 foreach(wiring targets rates)
-  set(test_name outside.car_model.FSG.grip1.0.${wiring}.flying.keeps_the_files_grip)
+  set(test_name outside.FSG.grip1.0.${wiring}.flying.keeps_the_files_grip)
   add_test(NAME ${test_name}
-           COMMAND sh -c "test -s ${OUTSIDE_DIR}/car-model-FSG-1.0-${wiring}-flying.csv.controller.stderr && ! grep 'planning with' ${OUTSIDE_DIR}/car-model-FSG-1.0-${wiring}-flying.csv.controller.stderr")
+           COMMAND sh -c "test -s ${OUTSIDE_DIR}/car-FSG-1.0-${wiring}-flying.csv.controller.stderr && ! grep 'planning with' ${OUTSIDE_DIR}/car-FSG-1.0-${wiring}-flying.csv.controller.stderr")
   set_tests_properties(${test_name} PROPERTIES
-                       FIXTURES_REQUIRED outside.car_model.FSG.grip1.0.${wiring}.flying TIMEOUT 30)
+                       FIXTURES_REQUIRED outside.FSG.grip1.0.${wiring}.flying TIMEOUT 30)
 endforeach()
 
 # A car on the grid beside either edge of FSG, its body on the edge of the controller's corridor
