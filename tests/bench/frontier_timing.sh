@@ -6,16 +6,18 @@
 # the largest relative gap between a point's seconds per kWh and the central difference of its
 # neighbours (on the benchmark's coarse spacing this measures the spacing as much as the
 # multiplier: the test frontier_test.cpp checks 2% at 1% spacing).
-#   tests/bench/frontier_timing.sh [--repeat 3] [--energy 0.04:0.075:11] [--track FILE]
-# The default range is FSG's: its free lap takes 0.0747 kWh with the default car (80 kW), so
-# budgets from 0.04 to 0.075 kWh bind at every point but the last. (The issue's 0.15:0.40 was
-# written for a longer lap: on FSG no budget of it binds.)
+#   tests/bench/frontier_timing.sh [--repeat 3] [--energy 0.04:0.07:11] [--track FILE]
+# The default range is FSG's: its free lap takes 0.0698 kWh with the default car (80 kW) on the
+# default model, car (0.0747 on paper), so budgets from 0.04 to 0.07 kWh bind at every point but
+# the last. (The issue's 0.15:0.40 was written for a longer lap: on FSG no budget of it binds.)
+# "monotone" allows 1e-5 s between neighbours: where a budget does not bind, two solves of the
+# same free lap differ by Ipopt's tolerance (2.4e-6 s on FSG).
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 bin=${PITWALL_BIN:-$here/../../build/bin}
 track=${PITWALL_FSG:-$here/../../../shared/data/tracks/amz_fssim/FSG.yaml}
 repeat=3
-energy=0.04:0.075:11
+energy=0.04:0.07:11
 while [ $# -gt 0 ]; do
   case $1 in
     --repeat) repeat=$2; shift 2 ;;
@@ -56,7 +58,7 @@ for run in $(seq "$repeat"); do
        state: $state, wall_s: $wall, cpu_s: $cpu, load_before: $load, solved: .solved,
        points: .total,
        iterations: [.points[].iterations],
-       monotone: ([range(1; $s | length) | $s[.].lap_time_s <= $s[. - 1].lap_time_s + 1e-6] | all),
+       monotone: ([range(1; $s | length) | $s[.].lap_time_s <= $s[. - 1].lap_time_s + 1e-5] | all),
        max_slope_gap: ([range(1; ($s | length) - 1) as $i
          | (($s[$i + 1].lap_time_s - $s[$i - 1].lap_time_s)
             / ($s[$i + 1].values.energy_per_lap_kwh - $s[$i - 1].values.energy_per_lap_kwh)) as $fd

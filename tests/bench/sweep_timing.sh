@@ -71,6 +71,7 @@ for sweep in "${sweeps[@]}"; do
     sleep 0.3  # the supervisor reaps the last worker within a poll
     cpu=$(echo "$(cpu_seconds) - $cpu0" | bc -l)
     state=$(curl -sf "$url/v1/jobs/$id" | jq -r .state)
+    model=$(curl -sf "$url/v1/jobs/$id" | jq -r .options.model)
     wall=$(echo "$t1 - $t0" | bc -l)
     times+=("$wall")
     curl -sf "$url/v1/jobs/$id/result" > "$work/table.json"
@@ -82,8 +83,9 @@ for sweep in "${sweeps[@]}"; do
   sorted=$(printf '%s\n' "${times[@]}" | sort -g)
   median=$(sed -n "$(( (repeat + 1) / 2 ))p" <<< "$sorted")
   worst=$(tail -n 1 <<< "$sorted")
-  # Every point of the last run against a cold solve of its car.
-  bench_args=()
+  # Every point of the last run against a cold solve of its car, with the job's model (the
+  # bench's own default is the library's, the paper's).
+  bench_args=(--model "$model")
   for p in $sweep; do bench_args+=(--param "$p"); done
   "$bin/bench_lto_sweep" "${bench_args[@]}" "$fsg" > "$work/cold.jsonl" || true
   worst_rel=$(jq -s --slurpfile t "$work/table.json" '

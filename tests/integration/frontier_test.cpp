@@ -14,8 +14,8 @@
 namespace pitwall::testing {
 namespace {
 
-// FSG on a small grid (its free lap takes 0.0747 kWh on the default grid): a point solves in
-// about a second.
+// FSG on a small grid (its free lap takes 0.0698 kWh on the default grid with the default model,
+// car; 0.0747 with paper): a point solves in about a second.
 constexpr int kNodes = 300;
 
 json frontier(std::int64_t track_id, double from, double to, int points) {
