@@ -26,7 +26,7 @@ EnergyRange energyRange(const json& options) {
   const auto it = options.find("energy");
   if (it == options.end() || !it->is_object()) {
     throw invalidField(field,
-                       "required: the budgets {\"from\": 0.04, \"to\": 0.075, \"points\": "
+                       "required: the budgets {\"from\": 0.04, \"to\": 0.07, \"points\": "
                        "11} [kWh per lap]");
   }
   // The budget option's own range, so a refusal names the frontier's field.

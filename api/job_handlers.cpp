@@ -151,7 +151,8 @@ ApiResponse createJob(ServiceContext& ctx, const ApiRequest& request) {
     track_id = lto->track_id;
     if (!vehicle_id) vehicle_id = lto->vehicle_id;
     job.lto_job_id = lto->id;
-    const nlohmann::json sim_options = normalizeSimOptions(raw_options);
+    const nlohmann::json sim_options =
+        normalizeSimOptions(simOptionsOnLine(raw_options, nlohmann::json::parse(lto->options)));
     if (!sim_options.at("plant_vehicle_id").is_null()) {
       const std::int64_t id = sim_options.at("plant_vehicle_id").get<std::int64_t>();
       if (!storage::VehicleStore(db).find(id)) {

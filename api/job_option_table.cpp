@@ -190,10 +190,15 @@ std::vector<JobOption> simOptions() {
   t.push_back(choice("sim", "actuator", {"rates", "targets"}, "actuator",
                      "How the simulated car takes the command: rates its ECU integrates, or the "
                      "controller's steering-angle and torque targets (docs/sim.md)."));
-  t.push_back(choice("sim", "model", modelChoices(), "model",
-                     "The controller's equations, and the model plant's: the vehicle file's "
-                     "whole car (with the lags on the full plant), or the paper's bicycle "
-                     "model, kept to reproduce the paper (docs/vehicle.md \"Models\")."));
+  JobOption sim_model =
+      choice("sim", "model", modelChoices(), "model",
+             "The controller's equations, and the model plant's: the vehicle file's whole car "
+             "(with the lags on the full plant), or the paper's bicycle model, kept to "
+             "reproduce the paper (docs/vehicle.md \"Models\"). Unset: the race line's, so a line "
+             "is driven by its own model's controller.");
+  // The request is normalized after simOptionsOnLine has put the LTO job's model in.
+  sim_model.default_text = "the LTO job's model";
+  t.push_back(sim_model);
   JobOption observer =
       boolean("sim", "grip_observer", false, "learn the grip while driving",
               "Learn the car's grip from its measured lateral and yaw accelerations and plan "

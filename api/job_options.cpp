@@ -33,6 +33,14 @@ nlohmann::json normalizeSimOptions(const nlohmann::json& options) {
   return normalizeJobOptions("sim", options, WorkerBounds{});
 }
 
+nlohmann::json simOptionsOnLine(const nlohmann::json& options, const nlohmann::json& lto_options) {
+  if (!options.is_object() || options.contains("model")) return options;
+  nlohmann::json with_model = options;
+  with_model["model"] = lto_options.is_object() ? lto_options.value("model", std::string("paper"))
+                                                : std::string("paper");
+  return with_model;
+}
+
 LtoOptions ltoOptionsFromJson(const nlohmann::json& normalized, const Track& track,
                               const WorkerBounds& bounds) {
   LtoOptions o;

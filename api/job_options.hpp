@@ -19,6 +19,12 @@ namespace pitwall::api {
 nlohmann::json normalizeLtoOptions(const nlohmann::json& options, const WorkerBounds& bounds = {});
 nlohmann::json normalizeSimOptions(const nlohmann::json& options);
 
+// A sim's request options with the controller's `model` the race line's when the request names
+// none: the line was planned for that car, and the other model's controller drives it slower and
+// with less margin. `lto_options` are the LTO's stored (normalized) options; one stored before
+// `model` existed was solved with the paper's. The result is for normalizeSimOptions.
+nlohmann::json simOptionsOnLine(const nlohmann::json& options, const nlohmann::json& lto_options);
+
 // After normalizeLtoOptions, once the track is known: the default grid (nodes = 0) of a track of
 // this length and largest |curvature| must fit the worker too. 422 exceeds_worker_limits.
 void checkLtoGridFits(const nlohmann::json& normalized, double track_length_m,

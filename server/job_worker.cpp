@@ -3,7 +3,9 @@
 #include <chrono>
 #include <cmath>
 #include <iostream>
+#include <optional>
 #include <sstream>
+#include <string>
 
 #include <nlohmann/json.hpp>
 
@@ -22,6 +24,7 @@
 #include "solver/track/track.hpp"
 #include "solver/track/track_source.hpp"
 #include "solver/vehicle/corridor.hpp"
+#include "solver/vehicle/model_kind.hpp"
 #include "solver/vehicle/vehicle_json.hpp"
 #include "storage/busy_retry.hpp"
 #include "storage/content_hash.hpp"
@@ -116,6 +119,12 @@ JobOutcome runSim(storage::Database& db, storage::JobStore& jobs, const storage:
   summary["lto_lap_time_s"] = line.lap_time_s;
   summary["plant_vehicle_id"] = plant_vehicle_id;
   summary["qp_kernel"] = qpKernelName(o.mpc.qp_kernel);
+  // The controller's equations and the line's, and the warning `pitwall sim` gives when they
+  // differ (a job that names another model than its LTO job's asked for it).
+  summary["model"] = toString(o.mpc.model);
+  summary["raceline_model"] = line.model ? json(toString(*line.model)) : json();
+  const std::optional<std::string> model_warning = modelMismatch(line.model, o.mpc.model);
+  summary["model_warning"] = model_warning ? json(*model_warning) : json();
   summary["solver_version"] = PITWALL_VERSION;
   JobOutcome outcome;
   std::ostringstream log;

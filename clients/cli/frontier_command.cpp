@@ -16,8 +16,7 @@ namespace {
 // points; what is wrong in the text itself is a usage error here.
 nlohmann::json energyFromFlag(const CommandLine& cl) {
   const std::optional<std::string> spec = cl.option("energy");
-  if (!spec)
-    throw UsageError("frontier needs --energy FROM:TO:POINTS (0.04:0.075:11, kWh per lap)");
+  if (!spec) throw UsageError("frontier needs --energy FROM:TO:POINTS (0.04:0.07:11, kWh per lap)");
   SweepAxis axis;
   try {
     axis = parseSweepAxis("--energy=" + *spec);

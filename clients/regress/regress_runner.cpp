@@ -33,8 +33,8 @@ CaseResult solveLocally(const RegressCase& c) {
         c.vehicle_path ? loadVehicleFile(*c.vehicle_path) : defaultVehicle();
     const Track track = Track::fromSource(loadTrackFile(c.track_path));
     checkTrackFitsCar(track, corridorWidth(corridorOf(vehicle)));
-    const LtoOptions options =
-        api::ltoOptionsFromJson(api::normalizeLtoOptions(c.lto_options), track);
+    const nlohmann::json lto_options = api::normalizeLtoOptions(c.lto_options);
+    const LtoOptions options = api::ltoOptionsFromJson(lto_options, track);
     r.model = toString(options.model);
     const LtoResult lto = solveLto(track, vehicle, options);
     r.status = toString(lto.status);
@@ -47,8 +47,10 @@ CaseResult solveLocally(const RegressCase& c) {
     r.lap_time_s = lto.lap_time_s;
     r.max_path_accel_excess = lto.max_path_accel_excess;
     if (c.sim_options) {
-      const api::SimJobOptions o =
-          api::simOptionsFromJson(api::normalizeSimOptions(*c.sim_options));
+      // As a sim job on the case's LTO job would: the controller's model the line's unless the
+      // case says.
+      const api::SimJobOptions o = api::simOptionsFromJson(
+          api::normalizeSimOptions(api::simOptionsOnLine(*c.sim_options, lto_options)));
       const SimResult result = runClosedLoop(track, vehicle, raceLineFromResult(lto), o);
       if (!result.lap_times_s.empty()) r.sim_lap_time_s = result.lap_times_s.front();
       if (result.status != SimStatus::Completed) r.error = "sim " + result.message;

@@ -9,7 +9,7 @@ constexpr std::size_t kFixedBytes = std::size_t{16} << 20;
 // Bytes per interval: Hermite-Simpson has two collocation points per interval and a larger
 // KKT block per stage than Euler's one.
 std::size_t bytesPerInterval(LtoScheme scheme) {
-  return scheme == LtoScheme::Euler ? std::size_t{32} << 10 : std::size_t{64} << 10;
+  return scheme == LtoScheme::Euler ? std::size_t{36} << 10 : std::size_t{80} << 10;
 }
 
 }  // namespace

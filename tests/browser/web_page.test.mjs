@@ -959,7 +959,7 @@ test('an energy frontier is plotted: lap time against the energy used, the store
   timeout: 2 * SOLVE_TIMEOUT_MS,
 }, async () => {
   await openFsgForSweeps();
-  // From a budget that binds hard to one above what FSG's free lap takes (0.0747 kWh).
+  // From a budget that binds hard to one above what FSG's free lap takes (0.0698 kWh on the default model, car).
   await page.fill('#frontier-from', '0.05');
   await page.fill('#frontier-to', '0.08');
   await page.fill('#frontier-points', '3');

@@ -23,6 +23,9 @@ add_test(NAME cli.lto_json_export COMMAND sh -c "$<TARGET_FILE:pitwall> lto --tr
 # --model: the LTO's line records the model in its JSON line and its TUM header; pitwall sim
 # names the controller's model and the line's, and warns when they differ; a bad name is exit 2.
 add_test(NAME cli.lto_model_car_is_recorded COMMAND sh -c "$<TARGET_FILE:pitwall> lto --track ${FSG} --nodes 300 --model car --out ${CMAKE_CURRENT_BINARY_DIR}/car_line.csv | grep -q '\"model\":\"car\"' && grep -qx '# model: car' ${CMAKE_CURRENT_BINARY_DIR}/car_line.csv && $<TARGET_FILE:pitwall> sim --track ${FSG} --raceline ${CMAKE_CURRENT_BINARY_DIR}/car_line.csv --model paper --max-time 2 2> ${CMAKE_CURRENT_BINARY_DIR}/car_sim.err | grep '\"raceline_model\":\"car\"' | grep -q '\"model\":\"paper\"' && grep -q 'planned with the car model, the controller predicts with the paper model' ${CMAKE_CURRENT_BINARY_DIR}/car_sim.err")
+# The default levels agree: a default line is the car model's, and a default sim drives it with
+# the car model without a warning.
+add_test(NAME cli.default_model_is_the_car_at_both_levels COMMAND sh -c "$<TARGET_FILE:pitwall> lto --track ${FSG} --nodes 300 --out ${CMAKE_CURRENT_BINARY_DIR}/default_line.csv | grep -q '\"model\":\"car\"' && grep -qx '# model: car' ${CMAKE_CURRENT_BINARY_DIR}/default_line.csv && $<TARGET_FILE:pitwall> sim --track ${FSG} --raceline ${CMAKE_CURRENT_BINARY_DIR}/default_line.csv --max-time 2 2> ${CMAKE_CURRENT_BINARY_DIR}/default_sim.err | grep '\"raceline_model\":\"car\"' | grep -q '\"model\":\"car\"' && ! grep -q 'planned with' ${CMAKE_CURRENT_BINARY_DIR}/default_sim.err")
 add_test(NAME cli.model_usage_exit_2 COMMAND sh -c "$<TARGET_FILE:pitwall> lto --track ${FSG} --model bicycle --out /tmp/x.csv; test $? -eq 2 && $<TARGET_FILE:pitwall> sim --track ${FSG} --raceline /tmp/x.csv --model full; test $? -eq 2")
 # pitwall sim: the closed loop runs to a defined end (completed -> 0, anything else -> 1) and says
 # which; a race line it cannot read is exit 3.
@@ -33,8 +36,10 @@ add_test(NAME cli.sim_plant_default_full_and_model COMMAND sh -c "$<TARGET_FILE:
 add_test(NAME cli.sim_bad_plant_exit_2 COMMAND sh -c "$<TARGET_FILE:pitwall> sim --track ${FSG} --raceline /tmp/x.csv --plant car; test $? -eq 2")
 add_test(NAME cli.sim_bad_plant_vehicle_exit_3 COMMAND sh -c "echo '{\"plant\": {\"cog_height_m\": -1}}' > ${CMAKE_CURRENT_BINARY_DIR}/bad_plant.json && $<TARGET_FILE:pitwall> lto --track ${FSG} --nodes 150 --out ${CMAKE_CURRENT_BINARY_DIR}/bad_plant_line.csv >/dev/null; $<TARGET_FILE:pitwall> sim --track ${FSG} --raceline ${CMAKE_CURRENT_BINARY_DIR}/bad_plant_line.csv --plant-vehicle ${CMAKE_CURRENT_BINARY_DIR}/bad_plant.json | grep -q 'plant.cog_height_m'")
 add_test(NAME cli.sim_bad_raceline_exit_3 COMMAND sh -c "echo 'not a race line' > ${CMAKE_CURRENT_BINARY_DIR}/bad_line.csv && $<TARGET_FILE:pitwall> sim --track ${FSG} --raceline ${CMAKE_CURRENT_BINARY_DIR}/bad_line.csv; test $? -eq 3")
-# Issue 26: every FS-size closed track laps on the full plant with either wiring of the car, no
-# corner over 0.1 m past an edge, targets within 0.5% of rates (21 LTO solves, 42 laps).
+# Issues 26 and 27: every FS-size closed track laps on the full plant with either wiring of the
+# car on the default levels (the car model), no corner over 0.1 m past an edge but one known
+# (track_5's cones with rates, within 0.11 m), within 6% of the LTO, targets within 1.5% of rates
+# (21 LTO solves, 42 laps).
 add_test(NAME cli.closed_loop_fs_tracks_both_wirings
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/closed_loop_fs_tracks_test.sh ${CMAKE_SOURCE_DIR}
          ${CMAKE_BINARY_DIR} ${PITWALL_DATA_DIR})

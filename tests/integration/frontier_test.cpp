@@ -78,8 +78,9 @@ TEST_F(FrontierTest, MonotoneItsSlopeIsTheSecondsPerKwhAndItEndsAtTheFreeLap) {
   EXPECT_LT(std::abs(loose["seconds_per_kwh"].get<double>()), 1.0) << loose.dump();
 
   // Central differences at 80% of the free lap's energy with neighbours 1% of it away
-  // (h = 0.00075 kWh): the curvature of the frontier there moves a difference of that spacing by
-  // well under 1% (the 0.6 -> 0.8 -> 1.0 points above change the slope by a factor of ~3).
+  // (h = 0.0007 kWh on the car model): the curvature of the frontier there moves a difference of
+  // that spacing by well under 1% (the 0.6 -> 0.8 -> 1.0 points above change the slope by a factor
+  // of ~3).
   const double centre = 0.8 * free_energy;
   const double h = 0.01 * free_energy;
   const json fine = finishedTable(frontier(track_id_, centre - h, centre + h, 3));

@@ -106,7 +106,7 @@ TEST_F(JobLimitsTest, OptionsAreBoundedByTheJobTimeLimitAndTheWorkersMemory) {
   EXPECT_EQ(bodyJson(nodes)["field"], "options.nodes");
   const std::string detail = bodyJson(nodes)["detail"];
   EXPECT_NE(detail.find("1024 MiB (the server's --worker-memory-mb)"), std::string::npos) << detail;
-  EXPECT_NE(detail.find("at most 12031 nodes"), std::string::npos) << detail;
+  EXPECT_NE(detail.find("at most 9624 nodes"), std::string::npos) << detail;
   // Euler needs half the memory per node: 20000 nodes fit there.
   const auto euler = postJob(
       client(),
@@ -122,7 +122,7 @@ TEST_F(JobLimitsTest, OptionsAreBoundedByTheJobTimeLimitAndTheWorkersMemory) {
   ASSERT_TRUE(isProblem(big, 422, "exceeds_worker_limits")) << describe(big);
   EXPECT_EQ(bodyJson(big)["field"], "options.nodes");
   EXPECT_EQ(bodyJson(big)["limit_mib"], 1024);
-  EXPECT_EQ(bodyJson(big)["max_nodes"], 12031);
+  EXPECT_EQ(bodyJson(big)["max_nodes"], 9624);
 }
 
 TEST_F(JobLimitsTest, AWorkerIsHeldToItsMemoryAndTheJobFailsNamingTheLimit) {

@@ -111,6 +111,38 @@ TEST_F(ApiJobsTest, SimNeedsASucceededLto) {
   EXPECT_EQ(p.at("state"), "queued");
 }
 
+// A sim job that names no model drives with its race line's: the LTO job's (paper for one stored
+// before the option existed); one that names a model keeps it.
+TEST_F(ApiJobsTest, SimJobTakesTheModelOfItsRaceLine) {
+  const std::int64_t track = uploadFsg();
+  const auto succeed = [&](const json& request) {
+    const json job = submit(request);
+    storage::JobStore jobs(ctx_.db());
+    const auto claimed = jobs.claimNext();
+    storage::JobOutcome outcome;
+    outcome.state = storage::JobState::Succeeded;
+    outcome.files.push_back({api::kRaceLineJsonFile, "application/json", "{\"points\":[]}", "d"});
+    EXPECT_TRUE(jobs.finish(claimed->id, claimed->attempts, outcome));
+    return job.at("id").get<std::int64_t>();
+  };
+  const std::int64_t paper_line =
+      succeed({{"type", "lto"}, {"track_id", track}, {"options", {{"model", "paper"}}}});
+  const std::int64_t car_line = succeed({{"type", "lto"}, {"track_id", track}});
+  EXPECT_EQ(submit({{"type", "sim"}, {"lto_job_id", paper_line}}).at("options").at("model"),
+            "paper");
+  EXPECT_EQ(submit({{"type", "sim"}, {"lto_job_id", car_line}}).at("options").at("model"), "car");
+  EXPECT_EQ(submit({{"type", "sim"},
+                    {"lto_job_id", paper_line},
+                    {"options", {{"model", "car"}, {"laps", 2}}}})
+                .at("options")
+                .at("model"),
+            "car");
+  // The rule itself, on stored options: one without the key was the paper's.
+  EXPECT_EQ(api::simOptionsOnLine(json::object(), json::object()).at("model"), "paper");
+  EXPECT_EQ(api::simOptionsOnLine({{"laps", 3}}, {{"model", "car"}}).at("model"), "car");
+  EXPECT_EQ(api::simOptionsOnLine({{"model", "paper"}}, {{"model", "car"}}).at("model"), "paper");
+}
+
 TEST_F(ApiJobsTest, IdempotentRetryReturnsTheSameJob) {
   const std::int64_t track = uploadFsg();
   const json first = submit({{"type", "lto"}, {"track_id", track}}, "nightly-1");
@@ -301,7 +333,9 @@ TEST_F(ApiJobsTest, SimOptionsDefaultToTheFullPlantWithDelayCompensation) {
   EXPECT_EQ(full.mpc.steering_rate_weight_scale, kFullPlantSteeringRateWeightScale);
   const json model = api::normalizeSimOptions({{"plant", "model"}});
   EXPECT_EQ(model.at("delay_steps"), 0);
-  // The model plant is the paper's setup: the controller plans with the paper's model and cost.
+  // On the model plant the controller plans without the full plant's settings (no wheel inertia,
+  // lag or steering weight: the paper's cost), with the job's model, car by default.
+  EXPECT_EQ(api::simOptionsFromJson(model).mpc.model, ModelKind::Car);
   EXPECT_FALSE(api::simOptionsFromJson(model).mpc.model_wheel_inertia);
   EXPECT_FALSE(api::simOptionsFromJson(model).mpc.model_steering_lag);
   EXPECT_EQ(api::simOptionsFromJson(model).mpc.steering_rate_weight_scale, 1.0);

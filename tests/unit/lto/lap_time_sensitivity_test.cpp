@@ -29,14 +29,23 @@ struct NominalFsg {
   LtoSolutionPoint point;
 };
 
-// FSG on its default grid, refined: the result a user gets.
+NominalFsg solveNominal(ModelKind model) {
+  NominalFsg out;
+  out.options.model = model;
+  out.options.nodes = defaultLtoNodes(test::fsgTrack(), out.options.scheme);
+  out.result = solveLto(test::fsgTrack(), defaultVehicle(), out.options, {}, &out.point);
+  return out;
+}
+
+// FSG on its default grid, refined, with the paper's model (the library's default).
 const NominalFsg& nominal() {
-  static const NominalFsg n = [] {
-    NominalFsg out;
-    out.options.nodes = defaultLtoNodes(test::fsgTrack(), out.options.scheme);
-    out.result = solveLto(test::fsgTrack(), defaultVehicle(), out.options, {}, &out.point);
-    return out;
-  }();
+  static const NominalFsg n = solveNominal(ModelKind::Paper);
+  return n;
+}
+
+// The same with the car model: the result a user gets from `pitwall lto` and LTO jobs.
+const NominalFsg& nominalCar() {
+  static const NominalFsg n = solveNominal(ModelKind::Car);
   return n;
 }
 
@@ -51,8 +60,8 @@ bool listed(const std::vector<std::string>& keys, const std::string& key) {
   return std::find(keys.begin(), keys.end(), key) != keys.end();
 }
 
-TEST(LapTimeSensitivity, MatchesCentralDifferencesOfResolvesOnFsg) {
-  const NominalFsg& n = nominal();
+// Each key's value against the central difference of re-solves at +-1%.
+void expectCentralDifferences(const NominalFsg& n, const std::vector<std::string>& keys) {
   ASSERT_TRUE(n.result.solved()) << n.result.message;
   const LtoSensitivities& s = n.result.sensitivities;
   ASSERT_TRUE(s.computed);
@@ -60,8 +69,7 @@ TEST(LapTimeSensitivity, MatchesCentralDifferencesOfResolvesOnFsg) {
   LtoOptions check = n.options;
   check.sensitivities = false;
   check.tolerance = 1e-10;
-  for (const std::string key : {"mass_kg", "motor_force_n", "tire_front.D", "tire_rear.D",
-                                "drag_coefficient_kg_per_m", "car_width_m"}) {
+  for (const std::string& key : keys) {
     SCOPED_TRACE(key);
     const ParameterSensitivity* p = find(s, key);
     ASSERT_NE(p, nullptr);
@@ -78,6 +86,23 @@ TEST(LapTimeSensitivity, MatchesCentralDifferencesOfResolvesOnFsg) {
     EXPECT_NEAR(*p->seconds_per_percent, fd, std::max(0.02 * std::abs(fd), 1e-4))
         << "per unit " << p->seconds_per_unit;
   }
+}
+
+TEST(LapTimeSensitivity, MatchesCentralDifferencesOfResolvesOnFsg) {
+  expectCentralDifferences(nominal(), {"mass_kg", "motor_force_n", "tire_front.D", "tire_rear.D",
+                                       "drag_coefficient_kg_per_m", "car_width_m"});
+}
+
+// The car model's own terms (the plant section's aero, CoG height and track width enter it),
+// and the mass, which they turn around: in the car model a heavier car is slower. All 36 keys
+// that enter it pass at +-1% on FSG (tests/bench/bench_lto_sensitivity --model car).
+TEST(LapTimeSensitivity, TheCarModelsMatchCentralDifferencesOfResolvesOnFsg) {
+  expectCentralDifferences(
+      nominalCar(), {"plant.cog_height_m", "plant.downforce_coefficient_kg_per_m",
+                     "plant.aero_balance_front", "plant.track_width_m", "mass_kg", "tire_rear.D"});
+  const ParameterSensitivity* mass = find(nominalCar().result.sensitivities, "mass_kg");
+  ASSERT_NE(mass, nullptr);
+  EXPECT_GT(*mass->seconds_per_percent, 0.0);
 }
 
 // The value is the lap's local slope. Where the optimal lap curves over 1% of the parameter, the
