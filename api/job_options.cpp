@@ -34,7 +34,10 @@ nlohmann::json normalizeSimOptions(const nlohmann::json& options) {
 }
 
 nlohmann::json simOptionsOnLine(const nlohmann::json& options, const nlohmann::json& lto_options) {
-  if (!options.is_object() || options.contains("model")) return options;
+  // A null model is the default spelled out, as for every option.
+  if (!options.is_object()) return options;
+  const auto given = options.find("model");
+  if (given != options.end() && !given->is_null()) return options;
   nlohmann::json with_model = options;
   with_model["model"] = lto_options.is_object() ? lto_options.value("model", std::string("paper"))
                                                 : std::string("paper");

@@ -76,7 +76,10 @@ int runSimCommand(const std::vector<std::string>& args) {
                  "(the identification lap starts from rest by default)\n";
   }
   MpcOptions mpc_options;
-  const auto model = parseModelKind(cl.option("model").value_or(toString(kDefaultModel)));
+  // Without --model the controller predicts with the race line's model (its `# model:` line, read
+  // below), as a sim job does; kDefaultModel for a line that does not say.
+  const std::optional<std::string> model_flag = cl.option("model");
+  const auto model = parseModelKind(model_flag.value_or(toString(kDefaultModel)));
   if (!model) throw UsageError("--model must be car or paper");
   mpc_options.model = *model;
   if (auto h = cl.integer("horizon")) {
@@ -174,6 +177,7 @@ int runSimCommand(const std::vector<std::string>& args) {
                 << std::endl;
       return static_cast<int>(kExitBadInput);
     }
+    if (!model_flag && line.model) mpc_options.model = *line.model;
     const double track_margin = mpc_options.track_margin_m.value_or(vehicle.edge_margin);
     Corridor corridor = corridorOf(vehicle);
     corridor.edge_margin_m = track_margin;

@@ -47,7 +47,7 @@ if [ -n "${SUITE_TRACKS:-}" ]; then read -r -a tracks <<<"$SUITE_TRACKS"; fi
 read -r -a actuators <<<"${SUITE_ACTUATORS:-rates}"
 read -r -a starts <<<"${SUITE_STARTS:-flying}"
 
-printf 'track\tlength_m\tlto_lap_s\tcorridor_clearance_m\tactuator\tstart\tstatus\tlap_s\tgap_pct\tlap1_s\tmax_violation_m\tsolve_median_ms\tsolve_p99_ms\tsolve_max_ms\n'
+printf 'track\tlength_m\tlto_lap_s\tcorridor_clearance_m\tactuator\tstart\tstatus\tlap_s\tgap_pct\tlap1_s\tmax_violation_m\tsolve_median_ms\tsolve_p99_ms\tsolve_max_ms\toff_track_s_m\n'
 for rel in "${tracks[@]}"; do
   for track in $data/$rel; do
     name=${track#"$data/"}
@@ -59,7 +59,7 @@ for rel in "${tracks[@]}"; do
       echo "$lto" >"$line.lto.json"
     fi
     if [ "$(jq -r .status <<<"$lto")" != solved ]; then
-      printf '%s\t-\t-\t-\t-\t-\tlto_%s\t-\t-\t-\t-\t-\t-\t-\n' "$name" "$(jq -r .status <<<"$lto")"
+      printf '%s\t-\t-\t-\t-\t-\tlto_%s\t-\t-\t-\t-\t-\t-\t-\t-\n' "$name" "$(jq -r .status <<<"$lto")"
       continue
     fi
     for actuator in "${actuators[@]}"; do
@@ -79,7 +79,8 @@ for rel in "${tracks[@]}"; do
            (if $laps == 2 and (.lap_times_s | length) > 0 then (.lap_times_s[0] | ms) else "-" end),
            (.max_track_violation_m | ms),
            (.solve_ms.median | . * 100 | round / 100), (.solve_ms.p99 | . * 100 | round / 100),
-           (.solve_ms.max | . * 100 | round / 100)] | @tsv' <<<"$sim"
+           (.solve_ms.max | . * 100 | round / 100),
+           ((.off_track.s_m // null) | if . == null then "-" else . * 10 | round / 10 end)] | @tsv' <<<"$sim"
       done
     done
   done

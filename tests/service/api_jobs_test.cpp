@@ -141,6 +141,11 @@ TEST_F(ApiJobsTest, SimJobTakesTheModelOfItsRaceLine) {
   EXPECT_EQ(api::simOptionsOnLine(json::object(), json::object()).at("model"), "paper");
   EXPECT_EQ(api::simOptionsOnLine({{"laps", 3}}, {{"model", "car"}}).at("model"), "car");
   EXPECT_EQ(api::simOptionsOnLine({{"model", "paper"}}, {{"model", "car"}}).at("model"), "paper");
+  // A null model is the default spelled out: the line's, and the observer follows it.
+  const json spelled =
+      submit({{"type", "sim"}, {"lto_job_id", paper_line}, {"options", {{"model", nullptr}}}});
+  EXPECT_EQ(spelled.at("options").at("model"), "paper");
+  EXPECT_EQ(spelled.at("options").at("grip_observer"), false);
 }
 
 TEST_F(ApiJobsTest, IdempotentRetryReturnsTheSameJob) {
