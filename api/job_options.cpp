@@ -11,6 +11,17 @@
 
 namespace pitwall::api {
 
+namespace {
+
+// The model of a job's stored options; a job stored before `model` existed was solved and driven
+// with the paper's.
+ModelKind storedModelOf(const nlohmann::json& options) {
+  if (!options.is_object()) return ModelKind::Paper;
+  return *parseModelKind(options.value("model", std::string("paper")));
+}
+
+}  // namespace
+
 nlohmann::json normalizeLtoOptions(const nlohmann::json& options, const WorkerBounds& bounds) {
   return normalizeJobOptions("lto", options, bounds);
 }
@@ -39,8 +50,7 @@ nlohmann::json simOptionsOnLine(const nlohmann::json& options, const nlohmann::j
   const auto given = options.find("model");
   if (given != options.end() && !given->is_null()) return options;
   nlohmann::json with_model = options;
-  with_model["model"] = lto_options.is_object() ? lto_options.value("model", std::string("paper"))
-                                                : std::string("paper");
+  with_model["model"] = toString(storedModelOf(lto_options));
   return with_model;
 }
 
@@ -49,8 +59,7 @@ LtoOptions ltoOptionsFromJson(const nlohmann::json& normalized, const Track& tra
   LtoOptions o;
   // Jobs stored before the option existed were solved with the paper's Euler.
   o.scheme = parseLtoScheme(normalized.value("scheme", std::string("euler")));
-  // Jobs stored before the option existed were solved with the paper's model.
-  o.model = *parseModelKind(normalized.value("model", std::string("paper")));
+  o.model = storedModelOf(normalized);
   o.refine = normalized.value("refine", true);
   const int nodes = normalized.at("nodes").get<int>();
   o.nodes = nodes > 0 ? nodes : defaultLtoNodes(track, o.scheme);
@@ -90,9 +99,8 @@ SimJobOptions simOptionsFromJson(const nlohmann::json& normalized) {
   const auto actuator = parseActuatorInput(normalized.value("actuator", std::string("rates")));
   o.sim.actuator = actuator ? *actuator : ActuatorInput::Rates;
   o.mpc.actuator = o.sim.actuator;
-  // The controller's model, and with it the `model` plant's (runClosedLoop); jobs stored before
-  // the option existed predicted with the paper's.
-  o.mpc.model = *parseModelKind(normalized.value("model", std::string("paper")));
+  // The controller's model, and with it the `model` plant's (runClosedLoop).
+  o.mpc.model = storedModelOf(normalized);
   o.sim.model = o.mpc.model;
   // Jobs stored before the option existed drove without it.
   o.mpc.grip_observer = normalized.value("grip_observer", false);

@@ -29,10 +29,12 @@
 #include "clients/car/signal_flags.hpp"
 #include "clients/car/state_csv.hpp"
 #include "clients/car/state_message.hpp"
+#include "solver/mpc/closed_loop.hpp"
 #include "solver/mpc/mpc_curv.hpp"
 #include "solver/raceline/race_line_error.hpp"
 #include "solver/raceline/race_line_file.hpp"
 #include "solver/sim/actuator_input.hpp"
+#include "solver/sim/sim_report.hpp"
 #include "solver/track/track.hpp"
 #include "solver/track/track_source.hpp"
 #include "solver/vehicle/default_vehicle.hpp"
@@ -336,14 +338,11 @@ int run(const CarOptions& options) {
   }
   const int stopped_by = stopSignal();
   if (stopped_by != 0) std::fprintf(stderr, "mpc-curv: signal %d, stopping\n", stopped_by);
-  if (const GripObserver* observer = controller->mpc().gripObserver()) {
+  if (const auto learnt = learntGripOf(controller->mpc())) {
     nlohmann::ordered_json grip;
     grip["event"] = "grip";
-    grip["planned_grip_scale"] = controller->mpc().plannedGripScale();
-    grip["estimate"] = observer->estimate();
-    grip["information"] = observer->information();
-    grip["samples"] = observer->samples();
-    grip["determined"] = observer->determined();
+    const nlohmann::json fields = learntGripJson(*learnt);
+    for (const auto& field : fields.items()) grip[field.key()] = field.value();
     std::fprintf(stderr, "%s\n", grip.dump().c_str());
   }
   std::fprintf(stderr, "%s\n", loop.stats().toJson().c_str());

@@ -23,12 +23,16 @@ SimResult runClosedLoop(const Track& track, const VehicleParams& vehicle, const 
   }
   const VehicleParams& plant = options.plant_vehicle ? *options.plant_vehicle : vehicle;
   SimResult result = runSimulation(track, plant, mpc, sim, progress);
-  if (const GripObserver* observer = mpc.gripObserver()) {
-    result.learnt_grip =
-        SimResult::LearntGrip{mpc.plannedGripScale(), observer->estimate(), observer->information(),
-                              observer->samples(), observer->determined()};
-  }
+  result.learnt_grip = learntGripOf(mpc);
   return result;
+}
+
+std::optional<SimResult::LearntGrip> learntGripOf(const MpcCurv& mpc) {
+  const GripObserver* observer = mpc.gripObserver();
+  if (!observer) return std::nullopt;
+  return SimResult::LearntGrip{mpc.plannedGripScale(), observer->estimate(),
+                               observer->information(), observer->samples(),
+                               observer->determined()};
 }
 
 }  // namespace pitwall

@@ -29,6 +29,12 @@ struct ClosedLoopOptions {
 // MPC-Curv on the simulator along `line`: the one place that sets this up, for `pitwall sim`,
 // sim jobs of the service and `pitwall regress`. The controller plans with `vehicle`; the plant
 // simulates options.plant_vehicle if set, else `vehicle` too.
+class MpcCurv;
+
+// What the controller's grip observer learnt (nullopt without one): what runClosedLoop reports,
+// and mpc-curv at the end of a run.
+std::optional<SimResult::LearntGrip> learntGripOf(const MpcCurv& mpc);
+
 SimResult runClosedLoop(const Track& track, const VehicleParams& vehicle, const RaceLine& line,
                         const ClosedLoopOptions& options, const SimProgressCallback& progress = {});
 

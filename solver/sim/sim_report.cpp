@@ -61,14 +61,7 @@ nlohmann::json simSummaryJson(const SimResult& result, double control_period_s) 
   j["steps"] = result.steps;
   j["sim_time_s"] = finiteOrNull(result.sim_time_s);
   j["wall_time_s"] = finiteOrNull(result.wall_time_s);
-  if (result.learnt_grip) {
-    const SimResult::LearntGrip& g = *result.learnt_grip;
-    j["learnt_grip"] = {{"planned_grip_scale", finiteOrNull(g.planned_grip_scale)},
-                        {"estimate", finiteOrNull(g.estimate)},
-                        {"information", finiteOrNull(g.information)},
-                        {"samples", g.samples},
-                        {"determined", g.determined}};
-  }
+  if (result.learnt_grip) j["learnt_grip"] = learntGripJson(*result.learnt_grip);
   if (result.off_track) {
     const OffTrackEvent& e = *result.off_track;
     j["off_track"] = {{"time_s", finiteOrNull(e.time)},
@@ -79,6 +72,14 @@ nlohmann::json simSummaryJson(const SimResult& result, double control_period_s) 
                       {"side", e.left ? "left" : "right"}};
   }
   return j;
+}
+
+nlohmann::json learntGripJson(const SimResult::LearntGrip& grip) {
+  return {{"planned_grip_scale", finiteOrNull(grip.planned_grip_scale)},
+          {"estimate", finiteOrNull(grip.estimate)},
+          {"information", finiteOrNull(grip.information)},
+          {"samples", grip.samples},
+          {"determined", grip.determined}};
 }
 
 }  // namespace pitwall

@@ -26,4 +26,8 @@ void writeSimLogCsv(std::ostream& out, const SimResult& result);
 // violation_m, side} when the run left the track. Non-finite numbers become null.
 nlohmann::json simSummaryJson(const SimResult& result, double control_period_s = 0.025);
 
+// What the grip observer learnt: planned_grip_scale, estimate, information, samples, determined
+// (the sim summary's learnt_grip and mpc-curv's grip line at the end of a run).
+nlohmann::json learntGripJson(const SimResult::LearntGrip& grip);
+
 }  // namespace pitwall
