@@ -323,8 +323,14 @@ CarState flyingStart(const RaceLine& line, const VehicleParams& vehicle) {
   car.r = line.vx[0] * line.kappa[0];
   car.delta = std::clamp(std::atan(vehicle.wheelbase() * line.kappa[0]), -vehicle.steering_max,
                          vehicle.steering_max);
+  // The command that gives the line's own acceleration there, not a steady speed: track_5's
+  // cone map starts in a braking zone (-9.3 m/s^2), and a car put there at cruise throttle
+  // arrived at its first corner 1.5 m/s above the plan's braking bound, shed it by weaving, and
+  // left the track at 1.7 s.
   const double resistance = vehicle.rolling_resistance + vehicle.drag_coefficient * car.vx * car.vx;
-  car.T = std::clamp(resistance / vehicle.motor_force, vehicle.throttle_min, vehicle.throttle_max);
+  const double ax = line.ax.empty() ? 0.0 : line.ax[0];
+  const double force = (vehicle.mass + vehicle.rotating_mass) * ax + resistance;
+  car.T = std::clamp(force / vehicle.motor_force, vehicle.throttle_min, vehicle.throttle_max);
   return car;
 }
 

@@ -19,8 +19,8 @@ SimResult runSimulation(const Track& track, const VehicleParams& plant, Controll
                         const SimOptions& options, const SimProgressCallback& progress = {});
 
 // A flying start on the race line's first point: its pose and speed, the kinematic yaw rate
-// v_x kappa and steering atan(l kappa), and the driver command that balances drag and rolling
-// resistance.
+// v_x kappa and steering atan(l kappa), and the driver command that gives the line's
+// acceleration a_x there against drag and rolling resistance (0 when the line has none).
 CarState flyingStart(const RaceLine& line, const VehicleParams& vehicle);
 
 }  // namespace pitwall

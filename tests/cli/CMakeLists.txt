@@ -37,9 +37,8 @@ add_test(NAME cli.sim_bad_plant_exit_2 COMMAND sh -c "$<TARGET_FILE:pitwall> sim
 add_test(NAME cli.sim_bad_plant_vehicle_exit_3 COMMAND sh -c "echo '{\"plant\": {\"cog_height_m\": -1}}' > ${CMAKE_CURRENT_BINARY_DIR}/bad_plant.json && $<TARGET_FILE:pitwall> lto --track ${FSG} --nodes 150 --out ${CMAKE_CURRENT_BINARY_DIR}/bad_plant_line.csv >/dev/null; $<TARGET_FILE:pitwall> sim --track ${FSG} --raceline ${CMAKE_CURRENT_BINARY_DIR}/bad_plant_line.csv --plant-vehicle ${CMAKE_CURRENT_BINARY_DIR}/bad_plant.json | grep -q 'plant.cog_height_m'")
 add_test(NAME cli.sim_bad_raceline_exit_3 COMMAND sh -c "echo 'not a race line' > ${CMAKE_CURRENT_BINARY_DIR}/bad_line.csv && $<TARGET_FILE:pitwall> sim --track ${FSG} --raceline ${CMAKE_CURRENT_BINARY_DIR}/bad_line.csv; test $? -eq 3")
 # Issues 26 and 27: every FS-size closed track laps on the full plant with either wiring of the
-# car on the default levels (the car model), no corner over 0.1 m past an edge but one known
-# (track_5's cones with rates, within 0.11 m), within 6% of the LTO, targets within 1.5% of rates
-# (21 LTO solves, 42 laps).
+# car on the default levels (the car model), no corner over 0.1 m past an edge, within 6% of the
+# LTO, targets within 1.5% of rates (21 LTO solves, 42 laps).
 add_test(NAME cli.closed_loop_fs_tracks_both_wirings
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/closed_loop_fs_tracks_test.sh ${CMAKE_SOURCE_DIR}
          ${CMAKE_BINARY_DIR} ${PITWALL_DATA_DIR})

@@ -6,12 +6,12 @@
 # not complete its lap, goes more than 0.1 m past an edge, a line point leaves the controller's
 # corridor, a lap is more than 6% over its LTO (the worst is +4.7%), or the targets wiring is more
 # than 1.5% slower than the rates one (the most is +1.3%, fsds_competition_1's cones; with the
-# paper's model at both levels it was within 0.5% everywhere, issue 26). One known exit is
-# allowed and no other: track_5's cone map with rates goes 0.105 m past the right edge in its
-# first corner, 1.7 s after the flying start (s = 26.7 m; docs/mpc.md "Split step lengths in the
-# car's QP"); it may end there (s from 20 to 35 m) and nowhere else. The laps
-# are simulated time, so the result does not depend on the machine's load. The F1 circuits are
-# the benchmark's (tests/bench/closed_loop_suite.sh).
+# paper's model at both levels it was within 0.5% everywhere, issue 26). No exit is allowed:
+# track_5's cone map, whose line starts in a braking zone, left in its first corner with rates
+# (0.105 m, 1.7 s after the start) while the flying start put the car there at cruise throttle
+# (docs/mpc.md "The flying start's command"). The laps are simulated time, so the result does not
+# depend on the machine's load. The F1 circuits are the benchmark's
+# (tests/bench/closed_loop_suite.sh).
 #   tests/cli/closed_loop_fs_tracks_test.sh SOURCE_DIR BUILD_DIR DATA_DIR
 set -uo pipefail
 src=$1
@@ -32,9 +32,6 @@ awk -F'\t' '
   NR == 1 { next }
   {
     runs++
-    known = ($1 == "epfl_track_database/track_5/track_5_cones.csv" && $5 == "rates" &&
-             $7 == "off_track" && $15 != "-" && $15 + 0 >= 20 && $15 + 0 <= 35)
-    if (known) { exits++; next }
     if ($7 != "completed") { print "FAIL " $1 " (" $5 "): " $7 " at s = " $15 " m"; bad++ }
     if ($11 + 0 > 0.1) { print "FAIL " $1 " (" $5 "): " $11 " m past an edge"; bad++ }
     if ($4 != "-" && $4 + 0 < 0) { print "FAIL " $1 ": the line leaves the corridor by " (-$4) " m"; bad++ }
@@ -50,5 +47,5 @@ awk -F'\t' '
     }
     if (runs != 42) { print "FAIL: " runs " runs, expected 21 tracks x 2 wirings"; bad++ }
     if (bad) exit 1
-    print (runs - exits) " of " runs " runs lap within 0.1 m of the edges, within 6% of their LTO, targets within 1.5% of rates; " (exits + 0) " known exit (track_5 cones, rates, first corner)"
+    print runs " of " runs " runs lap within 0.1 m of the edges, within 6% of their LTO, targets within 1.5% of rates"
   }' "$work/suite.tsv" || { tail -20 "$work/suite.err"; exit 1; }

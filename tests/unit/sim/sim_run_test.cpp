@@ -284,7 +284,8 @@ TEST(SimRun, PlantMismatchChangesTheRunNotTheController) {
   EXPECT_GT(heavy_run.lap_times_s[0], light_run.lap_times_s[0]);  // slower to accelerate
 }
 
-TEST(SimRun, FlyingStartFromARaceLine) {
+// A race line round the 30 m circle at a constant speed vx that says it accelerates at ax.
+RaceLine circleLine(double vx, double ax) {
   RaceLine line;
   for (int i = 0; i < 20; ++i) {
     const double a = 2.0 * M_PI * i / 20.0;
@@ -293,10 +294,15 @@ TEST(SimRun, FlyingStartFromARaceLine) {
     line.y.push_back(30.0 * std::sin(a));
     line.psi.push_back(a + 0.5 * M_PI);
     line.kappa.push_back(1.0 / 30.0);
-    line.vx.push_back(8.0);
-    line.ax.push_back(0.0);
+    line.vx.push_back(vx);
+    line.ax.push_back(ax);
   }
   line.length_m = 60.0 * M_PI;
+  return line;
+}
+
+TEST(SimRun, FlyingStartFromARaceLine) {
+  const RaceLine line = circleLine(8.0, 0.0);
   const VehicleParams p = defaultVehicle();
   const CarState car = flyingStart(line, p);
   EXPECT_DOUBLE_EQ(car.x, 30.0);
@@ -313,6 +319,30 @@ TEST(SimRun, FlyingStartFromARaceLine) {
   const SimResult result = runSimulation(test::circleTrack(), p, driver, options);
   ASSERT_EQ(result.status, SimStatus::Completed) << result.message;
   EXPECT_NEAR(result.lap_times_s[0], test::circleTrack().length() / 8.0, 0.5);
+}
+
+// A flying start in a braking zone (track_5's cone map starts in one, at -9.3 m/s^2) must not
+// arrive at the line's first corner at cruise throttle: the car is put on the line with the
+// command that gives the line's acceleration there.
+TEST(SimRun, FlyingStartCommandsTheLinesAcceleration) {
+  const VehicleParams p = defaultVehicle();
+  for (const double ax : {-6.0, 0.0, 3.0}) {
+    const CarState car = flyingStart(circleLine(12.0, ax), p);
+    // Held (zero rates) for 0.2 s on the model plant, the car accelerates as the line does.
+    test::ConstantInputController hold(Input{});
+    SimOptions options;
+    options.start = StartMode::Flying;
+    options.initial_state = car;
+    options.max_time_s = 0.2;
+    runSimulation(test::circleTrack(), p, hold, options);
+    ASSERT_GE(hold.seen.size(), 8u);
+    const double elapsed = options.control_period_s * static_cast<double>(hold.seen.size() - 1);
+    const double measured = (hold.seen.back().vx - hold.seen.front().vx) / elapsed;
+    EXPECT_NEAR(measured, ax, 0.3) << "line a_x " << ax << ", command T " << car.T;
+    if (ax < 0.0) {
+      EXPECT_LT(car.T, 0.0);
+    }
+  }
 }
 
 TEST(SimRun, BadOptionsAreRejected) {
