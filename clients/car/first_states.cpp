@@ -15,7 +15,8 @@ std::vector<CarState> expectedFirstStates(const RaceLine& line, const Track& tra
   on_centre.x = track.position(s).x();
   on_centre.y = track.position(s).y();
   on_centre.psi = track.heading(s);
-  return {on_line, on_centre, flyingStart(line, vehicle)};
+  // A real car rolling: its v_x moves as the vehicle file's whole car's does.
+  return {on_line, on_centre, flyingStart(line, vehicle, ModelKind::Car)};
 }
 
 }  // namespace pitwall::car

@@ -15,13 +15,15 @@ SimResult runClosedLoop(const Track& track, const VehicleParams& vehicle, const 
   SimOptions sim = options.sim;
   // The `model` plant is the controller's own model.
   sim.model = options.mpc.model;
+  const VehicleParams& plant = options.plant_vehicle ? *options.plant_vehicle : vehicle;
   if (options.flying_start) {
     sim.start = StartMode::Flying;
-    sim.initial_state = options.start_state ? *options.start_state : flyingStart(line, vehicle);
+    // On the line with the command of its acceleration, for the car that drives.
+    sim.initial_state = options.start_state ? *options.start_state
+                                            : flyingStart(line, plant, longitudinalModelOf(sim));
   } else {
     sim.start = StartMode::Rest;
   }
-  const VehicleParams& plant = options.plant_vehicle ? *options.plant_vehicle : vehicle;
   SimResult result = runSimulation(track, plant, mpc, sim, progress);
   result.learnt_grip = learntGripOf(mpc);
   return result;

@@ -313,8 +313,10 @@ SimResult runSimulation(const Track& track, const VehicleParams& plant, Controll
   return result;
 }
 
-CarState flyingStart(const RaceLine& line, const VehicleParams& vehicle) {
+CarState flyingStart(const RaceLine& line, const VehicleParams& vehicle, ModelKind longitudinal) {
   if (line.size() == 0) throw std::invalid_argument("flyingStart: empty race line");
+  const double ax = line.ax.empty() ? 0.0 : line.ax[0];
+  if (!std::isfinite(ax)) throw std::invalid_argument("flyingStart: the line's a_x is not finite");
   CarState car;
   car.x = line.x[0];
   car.y = line.y[0];
@@ -323,15 +325,21 @@ CarState flyingStart(const RaceLine& line, const VehicleParams& vehicle) {
   car.r = line.vx[0] * line.kappa[0];
   car.delta = std::clamp(std::atan(vehicle.wheelbase() * line.kappa[0]), -vehicle.steering_max,
                          vehicle.steering_max);
-  // The command that gives the line's own acceleration there, not a steady speed: track_5's
-  // cone map starts in a braking zone (-9.3 m/s^2), and a car put there at cruise throttle
-  // arrived at its first corner 1.5 m/s above the plan's braking bound, shed it by weaving, and
-  // left the track at 1.7 s.
-  const double resistance = vehicle.rolling_resistance + vehicle.drag_coefficient * car.vx * car.vx;
-  const double ax = line.ax.empty() ? 0.0 : line.ax[0];
-  const double force = (vehicle.mass + vehicle.rotating_mass) * ax + resistance;
+  // The command of the line's own acceleration there, not a steady speed's: track_5's cone map
+  // starts in a braking zone (-9.3 m/s^2), and a car put there at cruise throttle arrived at its
+  // first corner 1.6 m/s above the plan's braking bound, shed it by weaving, and left the track
+  // at 1.7 s. On the bare mass: the command with the wheels' mass too (the exact one for the
+  // `full` plant) left track_5's first corner once in 126 FS runs, this one in none (docs/mpc.md
+  // "The flying start's command").
+  const double drag =
+      longitudinal == ModelKind::Car ? vehicle.plant.drag_coefficient : vehicle.drag_coefficient;
+  const double force = vehicle.mass * ax + vehicle.rolling_resistance + drag * car.vx * car.vx;
   car.T = std::clamp(force / vehicle.motor_force, vehicle.throttle_min, vehicle.throttle_max);
   return car;
+}
+
+ModelKind longitudinalModelOf(const SimOptions& options) {
+  return options.plant == PlantKind::Full ? ModelKind::Car : options.model;
 }
 
 }  // namespace pitwall

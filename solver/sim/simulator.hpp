@@ -19,8 +19,16 @@ SimResult runSimulation(const Track& track, const VehicleParams& plant, Controll
                         const SimOptions& options, const SimProgressCallback& progress = {});
 
 // A flying start on the race line's first point: its pose and speed, the kinematic yaw rate
-// v_x kappa and steering atan(l kappa), and the driver command that gives the line's
-// acceleration a_x there against drag and rolling resistance (0 when the line has none).
-CarState flyingStart(const RaceLine& line, const VehicleParams& vehicle);
+// v_x kappa and steering atan(l kappa), and the driver command that would give the car's bare
+// mass the line's acceleration a_x there against rolling resistance and the drag of
+// `longitudinal`'s equations (Car: the vehicle file's plant drag, as the `full` plant, the car
+// model and a real car have; Paper: the paper's). A car whose v_x also spins up its wheels (the
+// `full` plant, the car model: 30 kg on the default car) gets m / (m + m_w) of a_x, 86%: a start
+// that brakes a little softer than the line (docs/mpc.md "The flying start's command"). Throws
+// std::invalid_argument for an empty line or a non-finite a_x.
+CarState flyingStart(const RaceLine& line, const VehicleParams& vehicle,
+                     ModelKind longitudinal = ModelKind::Paper);
+// The equations a simulation's v_x follows: the `full` plant's are the car model's.
+ModelKind longitudinalModelOf(const SimOptions& options);
 
 }  // namespace pitwall

@@ -9,9 +9,9 @@
 # with the car model at both levels (`--model car` for the LTO and the controllers; default paper);
 # START=rest starts every controller from rest (default flying: on the race line at its speed).
 # SEED=N sets the full plant's noise seed (default 1). T80_QP_CAP=N gives the two T = 80
-# controllers a per-step QP cap of N (default: `pitwall sim`'s 24, sized for T = 40's stages;
-# 48 is the same budget per stage, and on FSG the same laps as no cap; docs/mpc.md "The paper's
-# three controllers from rest").
+# controllers a per-step QP cap of N (default: `pitwall sim`'s 24, sized for T = 40; 48 is twice
+# the iterations for twice the stages, and on FSG the same laps as no cap; docs/mpc.md "The
+# paper's three controllers from rest").
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 build=${1:-build}

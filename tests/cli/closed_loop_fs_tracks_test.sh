@@ -4,14 +4,13 @@
 # car model at both): each track's LTO line, then one flying lap on the full plant (noise seed 1)
 # with each wiring of the car (integrated rates, angle and torque targets). Fails when a run does
 # not complete its lap, goes more than 0.1 m past an edge, a line point leaves the controller's
-# corridor, a lap is more than 6% over its LTO (the worst is +4.7%), or the targets wiring is more
-# than 1.5% slower than the rates one (the most is +1.3%, fsds_competition_1's cones; with the
-# paper's model at both levels it was within 0.5% everywhere, issue 26). No exit is allowed:
-# track_5's cone map, whose line starts in a braking zone, left in its first corner with rates
-# (0.105 m, 1.7 s after the start) while the flying start put the car there at cruise throttle
-# (docs/mpc.md "The flying start's command"). The laps are simulated time, so the result does not
-# depend on the machine's load. The F1 circuits are the benchmark's
-# (tests/bench/closed_loop_suite.sh).
+# corridor, a lap is more than 6% over its LTO (the worst is +4.6%), or the targets wiring is more
+# than 1.5% slower than the rates one (the most is +1.0%; with the paper's model at both levels
+# it was within 0.5% everywhere, issue 26). No exit is allowed: track_5's cone map, whose line
+# starts in a braking zone, left in its first corner with rates (0.105 m, 1.7 s after the start)
+# while the flying start put the car there at cruise throttle (docs/mpc.md "The flying start's
+# command"). The laps are simulated time, so the result does not depend on the machine's load.
+# The F1 circuits are the benchmark's (tests/bench/closed_loop_suite.sh).
 #   tests/cli/closed_loop_fs_tracks_test.sh SOURCE_DIR BUILD_DIR DATA_DIR
 set -uo pipefail
 src=$1

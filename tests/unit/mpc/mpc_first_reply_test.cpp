@@ -115,6 +115,10 @@ class MpcFirstReply : public ::testing::Test {
 struct Case {
   std::string name;
   CarState state;
+  // Where the warm plan comes from a state whose turn-in into the first corner is not the cold
+  // reply's: how much further across and behind than the cold reply's run it may be [m].
+  double other_turn_in_across_m = 0.0;
+  double other_turn_in_behind_m = 0.0;
 };
 
 // Off the prepared states by up to half the region in each direction (MpcOptions::prepared_*),
@@ -122,13 +126,15 @@ struct Case {
 // than a cold start's. Judged against the controller's converged answer (a plan prepared,
 // uncapped, for exactly that state): the plan starts from the same state, and the car driven for
 // 2 s from the warm first reply stays inside the track and within a few decimetres of the
-// converged run, as one driven from a cold first reply does.
+// converged run, as one driven from a cold first reply does (flying 0.5 m beside the line: within
+// that case's other turn-in, below).
 TEST_F(MpcFirstReply, AStateNearAPreparedOneTakesThatPlanMovedToIt) {
   const std::vector<Case> cases = {
       {"on the grid, 0.5 m across", moved(grid, f.track, 0.0, -0.5, 0.0)},
       {"on the grid, 2 m behind, 0.1 rad off", moved(grid, f.track, -2.0, 0.0, 0.1)},
-      {"flying, 0.5 m across", moved(flying, f.track, 0.0, -0.5, 0.0)},
-      {"flying 1.5 m/s slower, 0.05 rad off", [&] {
+      {"flying, 0.5 m across", moved(flying, f.track, 0.0, -0.5, 0.0), 0.6, 1.0},
+      {"flying 1.5 m/s slower, 0.05 rad off",
+       [&] {
          CarState c = moved(flying, f.track, 0.0, 0.0, 0.05);
          c.vx -= 1.5;
          return c;
@@ -179,18 +185,16 @@ TEST_F(MpcFirstReply, AStateNearAPreparedOneTakesThatPlanMovedToIt) {
     // The converged run is not the only answer: the real-time iteration converges from each
     // first reply onto its own run. Flying 0.5 m beside the line, the car rides the left edge into
     // FSG's first corner and the runs turn in at different points. Since the flying start carries
-    // the line's acceleration (T = 0.48 here, flyingStart), the cold reply starts from the same
-    // rollout as the converged one and turns in with it (0.056 m across, 0.01 m behind at 2 s),
-    // while the warm one, from the plan of the state 0.5 m away, turns in later: 0.53 m across
-    // and 0.78 m behind at 2 s, 0.48 m behind at 18 s (the cold one 2.5 m ahead by then; with the
-    // cruise throttle before, warm 0.30 m and cold 0.48 m across at 2 s). What the prepared plans
-    // promise is a first reply in real time that drives no worse than a cold one: no further
-    // across, no further behind, and within 0.1 m where the cold one is; where the warm plan
-    // comes from another state's turn-in, within that turn-in's difference (0.6 m across, 1 m
-    // behind).
-    const bool another_turn_in = c.name == "flying, 0.5 m across";
-    EXPECT_LE(warm.n, std::max(another_turn_in ? 0.6 : 0.1, baseline.n) + 0.02);
-    EXPECT_GE(warm.s, std::min(another_turn_in ? -1.0 : 0.0, baseline.s) - 0.1);
+    // the line's acceleration (flyingStart), the cold reply starts from the same rollout as the
+    // converged one and turns in with it (0.056 m across, 0.01 m behind at 2 s), while the warm
+    // one, from the plan of the state 0.5 m away, turns in later: 0.53 m across and 0.78 m behind
+    // at 2 s, 0.48 m behind at 18 s (the cold one 2.5 m ahead by then; with the cruise throttle
+    // before, warm 0.30 m and cold 0.48 m across at 2 s). What the prepared plans promise is a
+    // first reply in real time that stays on the track (drive) and drives no worse than a cold
+    // one: no further across, no further behind, and within 0.1 m where the cold one is; where
+    // the warm plan comes from another state's turn-in, within that turn-in's difference.
+    EXPECT_LE(warm.n, std::max({0.1, c.other_turn_in_across_m, baseline.n}) + 0.02);
+    EXPECT_GE(warm.s, std::min(-c.other_turn_in_behind_m, baseline.s) - 0.1);
   }
 }
 

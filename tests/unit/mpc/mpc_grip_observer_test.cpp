@@ -276,7 +276,8 @@ ObservedLap observedLap(const VehicleParams& plant, bool observe) {
   SimOptions sim = o.sim;
   sim.model = o.mpc.model;
   sim.start = StartMode::Flying;
-  sim.initial_state = flyingStart(f.line, f.vehicle);
+  // runClosedLoop's flying start, for the car that drives.
+  sim.initial_state = flyingStart(f.line, plant, longitudinalModelOf(sim));
   lap.result = runSimulation(f.track, plant, recording, sim);
   lap.final_estimate = mpc.gripObserver() ? mpc.gripObserver()->estimate() : 1.0;
   lap.final_planned_grip = mpc.plannedGripScale();

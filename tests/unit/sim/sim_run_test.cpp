@@ -1,5 +1,6 @@
 // Closed-loop runs: lap timing, the end statuses, noise reproducibility, options.
 #include <cmath>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -326,23 +327,40 @@ TEST(SimRun, FlyingStartFromARaceLine) {
 // command that gives the line's acceleration there.
 TEST(SimRun, FlyingStartCommandsTheLinesAcceleration) {
   const VehicleParams p = defaultVehicle();
-  for (const double ax : {-6.0, 0.0, 3.0}) {
-    const CarState car = flyingStart(circleLine(12.0, ax), p);
-    // Held (zero rates) for 0.2 s on the model plant, the car accelerates as the line does.
-    test::ConstantInputController hold(Input{});
-    SimOptions options;
-    options.start = StartMode::Flying;
-    options.initial_state = car;
-    options.max_time_s = 0.2;
-    runSimulation(test::circleTrack(), p, hold, options);
-    ASSERT_GE(hold.seen.size(), 8u);
-    const double elapsed = options.control_period_s * static_cast<double>(hold.seen.size() - 1);
-    const double measured = (hold.seen.back().vx - hold.seen.front().vx) / elapsed;
-    EXPECT_NEAR(measured, ax, 0.3) << "line a_x " << ax << ", command T " << car.T;
-    if (ax < 0.0) {
-      EXPECT_LT(car.T, 0.0);
+  // The paper's model plant, and the car model's, whose v_x also spins up the wheels (30 kg on
+  // the default car, as on the `full` plant): the command is the bare mass's, so that car gets
+  // m / (m + m_w) of the line's acceleration.
+  for (const ModelKind model : {ModelKind::Paper, ModelKind::Car}) {
+    const double share =
+        model == ModelKind::Car ? p.mass / (p.mass + p.plant.equivalentWheelMass()) : 1.0;
+    for (const double ax : {-6.0, 0.0, 3.0}) {
+      SCOPED_TRACE(std::string(toString(model)) + ", line a_x " + std::to_string(ax));
+      SimOptions options;
+      options.model = model;
+      options.start = StartMode::Flying;
+      const CarState car = flyingStart(circleLine(12.0, ax), p, longitudinalModelOf(options));
+      // Held (zero rates) for 0.2 s, the car accelerates as the line does.
+      test::ConstantInputController hold(Input{});
+      options.initial_state = car;
+      options.max_time_s = 0.2;
+      runSimulation(test::circleTrack(), p, hold, options);
+      ASSERT_GE(hold.seen.size(), 8u);
+      const double elapsed = options.control_period_s * static_cast<double>(hold.seen.size() - 1);
+      const double measured = (hold.seen.back().vx - hold.seen.front().vx) / elapsed;
+      EXPECT_NEAR(measured, share * ax, 0.3) << "command T " << car.T;
+      if (ax < 0.0) {
+        EXPECT_LT(car.T, 0.0);
+      }
     }
   }
+  // The `full` plant moves v_x by the car's equations, the model plant by the model's.
+  SimOptions full;
+  full.plant = PlantKind::Full;
+  EXPECT_EQ(longitudinalModelOf(full), ModelKind::Car);
+  // A line whose a_x is not a number gives no start.
+  RaceLine bad = circleLine(12.0, 0.0);
+  bad.ax[0] = std::nan("");
+  EXPECT_THROW(flyingStart(bad, p), std::invalid_argument);
 }
 
 TEST(SimRun, BadOptionsAreRejected) {
