@@ -44,8 +44,7 @@ double minimumLapEnergyKwh(const VehicleParams& vehicle, const LtoGrid& grid) {
 }
 
 double minimumLapEnergyKwh(const VehicleParams& vehicle, double shortest_path_m) {
-  const double drag =
-      vehicle.model == ModelKind::Car ? vehicle.plant.drag_coefficient : vehicle.drag_coefficient;
+  const double drag = dragCoefficientOf(vehicle, vehicle.model);
   const double force = vehicle.rolling_resistance + drag * vehicle.vx_min * vehicle.vx_min;
   return force * shortest_path_m / vehicle.drivetrain_efficiency / kJoulesPerKwh;
 }

@@ -26,15 +26,15 @@ struct ClosedLoopOptions {
   std::optional<CarState> start_state;
 };
 
-// MPC-Curv on the simulator along `line`: the one place that sets this up, for `pitwall sim`,
-// sim jobs of the service and `pitwall regress`. The controller plans with `vehicle`; the plant
-// simulates options.plant_vehicle if set, else `vehicle` too.
 class MpcCurv;
 
 // What the controller's grip observer learnt (nullopt without one): what runClosedLoop reports,
 // and mpc-curv at the end of a run.
 std::optional<SimResult::LearntGrip> learntGripOf(const MpcCurv& mpc);
 
+// MPC-Curv on the simulator along `line`: the one place that sets this up, for `pitwall sim`,
+// sim jobs of the service and `pitwall regress`. The controller plans with `vehicle`; the plant
+// simulates options.plant_vehicle if set, else `vehicle` too.
 SimResult runClosedLoop(const Track& track, const VehicleParams& vehicle, const RaceLine& line,
                         const ClosedLoopOptions& options, const SimProgressCallback& progress = {});
 

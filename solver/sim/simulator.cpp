@@ -331,8 +331,7 @@ CarState flyingStart(const RaceLine& line, const VehicleParams& vehicle, ModelKi
   // at 1.7 s. On the bare mass: the command with the wheels' mass too (the exact one for the
   // `full` plant) left track_5's first corner once in 126 FS runs, this one in none (docs/mpc.md
   // "The flying start's command").
-  const double drag =
-      longitudinal == ModelKind::Car ? vehicle.plant.drag_coefficient : vehicle.drag_coefficient;
+  const double drag = dragCoefficientOf(vehicle, longitudinal);
   const double force = vehicle.mass * ax + vehicle.rolling_resistance + drag * car.vx * car.vx;
   car.T = std::clamp(force / vehicle.motor_force, vehicle.throttle_min, vehicle.throttle_max);
   return car;

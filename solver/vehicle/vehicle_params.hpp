@@ -131,4 +131,10 @@ inline VehicleParams withModel(VehicleParams v, ModelKind model) {
   return v;
 }
 
+// The drag coefficient c_d [kg/m] of `model`'s longitudinal equations: the vehicle file's plant
+// drag for the car model (and the `full` plant, whose v_x it shares), the paper's otherwise.
+inline double dragCoefficientOf(const VehicleParams& v, ModelKind model) {
+  return model == ModelKind::Car ? v.plant.drag_coefficient : v.drag_coefficient;
+}
+
 }  // namespace pitwall
